@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.25)
+project(ViewAwareWorkbench VERSION 0.1.0 LANGUAGES C CXX)
+
+option(VIEWAWARE_BUILD_TESTS "Build the doctest suites and register them with ctest" ON)
+option(VIEWAWARE_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+option(VIEWAWARE_BUILD_GUI "Build viz and the workbench (needs OpenGL, GLFW, ImGui)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/third_party/cmake")
+include(ViewAwareWarnings)
+
+add_subdirectory(third_party)
+add_subdirectory(solver)
+if(VIEWAWARE_BUILD_GUI)
+  add_subdirectory(viz)
+endif()
+add_subdirectory(workbench)
+if(VIEWAWARE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,63 @@
+// The built-in demo dataset: procedural part-based objects of the five categories, rendered
+// by a CPU rasteriser with a depth buffer, written as PNG + LabelMe JSON + <stem>.truth.json
+// (DESIGN.md). Same options and seed: byte-identical files.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "viewaware/camera.h"
+#include "viewaware/geometry.h"
+
+namespace viewaware {
+
+struct DemoOptions {
+  std::string category = "all";  // a built-in category name, or "all"
+  int count = 0;                 // images per category; 0 = the sizes of Table 2
+  std::uint64_t seed = 1;
+  double noise_px = 0.0;         // std. dev. of Gaussian noise on frame annotations, pixels
+  int width = 640;               // image size, pixels
+  int height = 480;
+  bool parallel_lines = true;    // write parallel_x|y|z line annotations from box-like parts
+
+  bool IsValid(std::string* why) const;
+};
+
+// Ground truth of one generated image (the <stem>.truth.json file).
+struct DemoPartTruth {
+  std::string component;  // type
+  int instance = 1;
+  Cuboid box;             // its true axis-aligned bounding box, world frame
+  std::string style;      // e.g. "tapered", "slatted", "turned"
+};
+
+struct DemoTruth {
+  Camera camera;
+  std::vector<DemoPartTruth> parts;
+};
+
+struct DemoFileSummary {
+  std::string category;
+  std::string stem;       // e.g. "chair_07"; files are <stem>.png, .json, .truth.json
+  int components = 0;
+};
+
+// Progress: called after each image with (done, total); return false to cancel.
+using DemoProgress = std::function<bool(int done, int total)>;
+
+// Writes the dataset into out_dir/<category>/ (with a category.json per folder). Returns one
+// entry per image written. Throws InputError for invalid options or an unwritable folder.
+std::vector<DemoFileSummary> GenerateDemoDataset(const DemoOptions& options,
+                                                 const std::string& out_dir,
+                                                 const DemoProgress& progress = {});
+
+// The Table 2 image count of a category (chair 42, cup 22, lamp 30, robot 23, toy_plane 15).
+int Table2ImageCount(const std::string& category);
+
+std::string DemoTruthToJson(const DemoTruth& truth);
+DemoTruth ParseDemoTruth(const std::string& json_text, const std::string& origin);
+DemoTruth ReadDemoTruth(const std::string& path);
+
+}  // namespace viewaware

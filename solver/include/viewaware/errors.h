@@ -1,0 +1,31 @@
+// Errors for bad input: every message names the file, the field (or shape index) and the
+// reason, on one line, as "FILE: FIELD: REASON".
+//
+// Two tiers (STYLE.md): programmer misuse asserts; bad data or options throw InputError from
+// the readers and builders below, which the CLI turns into exit code 2 and the workbench into
+// an error popup.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace viewaware {
+
+class InputError : public std::runtime_error {
+ public:
+  // `field` may be empty when the whole file is at fault (e.g. it does not exist).
+  InputError(std::string file, std::string field, std::string reason);
+
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_, field_, reason_;
+};
+
+// "FILE: FIELD: REASON" (or "FILE: REASON" with an empty field).
+std::string FormatInputError(const std::string& file, const std::string& field,
+                             const std::string& reason);
+
+}  // namespace viewaware

@@ -1,0 +1,49 @@
+// Plain geometric types shared by every stage: polygons in the image, axis-aligned cuboids
+// in the world (object) frame, the three coordinate planes.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace viewaware {
+
+using Polygon2d = std::vector<Eigen::Vector2d>;
+
+// Signed area (positive when counter-clockwise in a y-up frame, i.e. clockwise on screen).
+double SignedArea(const Polygon2d& polygon);
+
+// Even-odd point-in-polygon test.
+bool PolygonContains(const Polygon2d& polygon, const Eigen::Vector2d& point);
+
+// Length of the polygon's boundary, closed.
+double Perimeter(const Polygon2d& polygon);
+
+// `count` points spaced evenly along the closed boundary, starting at vertex 0.
+Polygon2d SampleBoundary(const Polygon2d& polygon, int count);
+
+// The world's coordinate planes. kYZ (x = 0) is the reflection plane of GlobReflection;
+// kXY (z = 0) is the ground of OnGround.
+enum class Plane { kYZ, kXZ, kXY };
+const char* ToString(Plane plane);           // "yz", "xz", "xy"
+bool PlaneFromString(const std::string& name, Plane* plane);
+int PlaneNormalAxis(Plane plane);            // 0 for yz, 1 for xz, 2 for xy
+
+// An axis-aligned box in the world frame: the cuboid proxy P_i of §3.2.
+struct Cuboid {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();  // full extents along x, y, z, > 0
+
+  Eigen::Vector3d min_corner() const { return center - 0.5 * size; }
+  Eigen::Vector3d max_corner() const { return center + 0.5 * size; }
+
+  // Corner i in 0..7: bit 0 selects max x, bit 1 max y, bit 2 max z.
+  Eigen::Vector3d Corner(int i) const;
+  std::array<Eigen::Vector3d, 8> Corners() const;
+
+  // The 12 edges as pairs of corner indices.
+  static const std::array<std::array<int, 2>, 12>& Edges();
+};
+
+}  // namespace viewaware

@@ -1,0 +1,59 @@
+// LabelMe JSON, as written by the `labelme` tool, read and written losslessly: fields this
+// project does not use (at the top level and in each shape) are kept and written back.
+//
+// Conventions (DESIGN.md): `polygon` shapes are component silhouettes (label = component
+// type, group_id = instance, null = 1; later shapes occlude earlier ones). The coordinate
+// frame: `point` shapes `origin` and `up`, `line` shapes `axis_x|y|z` (first point to second
+// = positive direction), optional `line` shapes `parallel_x|y|z`. Coordinates follow the pixel
+// convention of camera.h.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace viewaware {
+
+struct LabelMeShape {
+  std::string label;
+  std::string shape_type = "polygon";  // polygon, point, line, rectangle, linestrip, ...
+  std::vector<Eigen::Vector2d> points;
+  std::optional<int> group_id;
+  nlohmann::json extra = nlohmann::json::object();  // unknown fields, kept verbatim
+};
+
+struct LabelMeDocument {
+  std::string path;        // the file it was read from; "" when built in memory
+  std::string image_path;  // relative to the JSON file
+  std::string image_data;  // base64, "" when absent (null in the file)
+  int image_width = 0;
+  int image_height = 0;
+  std::vector<LabelMeShape> shapes;
+  nlohmann::json extra = nlohmann::json::object();  // unknown top-level fields, kept
+
+  // imagePath resolved against the folder of `path`.
+  std::string ResolvedImagePath() const;
+};
+
+// Parses LabelMe JSON text; `origin` (normally the file path) names it in errors, which
+// point at the field, e.g. "chair.json: shapes[3].points: a polygon needs 3 points, got 2".
+LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& origin);
+LabelMeDocument ReadLabelMe(const std::string& path);
+
+// Serialises with the known fields in LabelMe's own order, then the kept unknown ones.
+std::string LabelMeToJson(const LabelMeDocument& document);
+void WriteLabelMe(const std::string& path, const LabelMeDocument& document);  // atomic
+
+// The image of a document: imageData when present, else the file at imagePath.
+// Throws InputError naming the JSON file and `imagePath` / `imageData` on failure, and when
+// the decoded size disagrees with imageWidth / imageHeight.
+struct Image;
+Image LoadLabelMeImage(const LabelMeDocument& document);
+
+std::string Base64Encode(const std::string& bytes);
+// Throws InputError(origin, "", reason) on characters outside the alphabet.
+std::string Base64Decode(const std::string& text, const std::string& origin);
+
+}  // namespace viewaware

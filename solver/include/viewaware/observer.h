@@ -1,0 +1,84 @@
+// The one observer shape of every iterative solver in the project: coordinate-frame
+// calibration, proxy fitting, proxy conjoining and the Bayesian network's EM.
+//
+// A solver announces its problem once (OnStart with the trace header: terms, parameter
+// blocks, residual blocks), then reports each iteration (OnIteration), then its summary
+// (OnFinish). OnIteration may stop the solve (the workbench's Cancel button). Observers are
+// held as non-owning pointers in each solver's options; a solve with no observer computes
+// none of the per-iteration snapshots.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace viewaware {
+
+struct TermInfo {
+  std::string name;    // "fit", "unary", "pair"; "frame", "focal_prior"; "log_likelihood"
+  double weight = 1.0;
+};
+
+struct ParameterBlockInfo {
+  std::string name;                 // e.g. "seat#1" or "camera"
+  std::vector<std::string> labels;  // e.g. {"cx","cy","cz","sx","sy","sz"}
+};
+
+struct ResidualBlockInfo {
+  int id = 0;                           // index into IterationRecord::residuals
+  std::string term;                     // one of TermInfo::name
+  std::string constraint;               // "On", "Symmetry", ..., "fit", "origin", "axis_x"
+  std::vector<std::string> components;  // component names it involves
+};
+
+struct TraceHeader {
+  std::string stage;   // "calibration", "proxy_fit", "conjoin", "em"
+  std::string source;  // the annotation (or dataset) it ran on
+  std::vector<TermInfo> terms;
+  std::vector<ParameterBlockInfo> parameter_blocks;
+  std::vector<ResidualBlockInfo> residual_blocks;
+};
+
+struct IterationRecord {
+  int iteration = 0;
+  bool accepted = true;       // false: a rejected trust-region step (cost = the candidate's)
+  double cost = 0.0;          // total objective (Ceres convention: 0.5 * sum of squares)
+  std::vector<double> terms;  // per TraceHeader::terms, same convention, weights included
+  double gradient_norm = 0.0;
+  double step_norm = 0.0;
+  double trust_region_radius = 0.0;
+  double time_s = 0.0;              // since the solve started
+  std::vector<double> parameters;   // all parameter blocks, concatenated in header order
+  std::vector<double> residuals;    // per residual block: its cost (0.5 * |r|^2, weighted)
+};
+
+struct SolveSummary {
+  std::string termination = "NOT_RUN";  // CONVERGENCE, NO_CONVERGENCE, USER_STOP, FAILURE
+  std::string message;
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  double time_s = 0.0;
+
+  // CONVERGENCE or NO_CONVERGENCE with a finite cost.
+  bool IsSolutionUsable() const;
+  // One line, e.g. "proxy_fit: CONVERGENCE after 12 iterations, cost 3.1e+02 -> 4.5e+00".
+  std::string BriefReport(const std::string& stage) const;
+};
+
+enum class ObserverAction { kContinue, kStop };
+
+class SolverObserver {
+ public:
+  virtual ~SolverObserver() = default;
+  virtual void OnStart(const TraceHeader& /*header*/) {}
+  virtual ObserverAction OnIteration(const IterationRecord& record) = 0;
+  virtual void OnFinish(const SolveSummary& /*summary*/) {}
+};
+
+// Calls several observers in turn; stops when any asks to.
+ObserverAction NotifyIteration(const std::vector<SolverObserver*>& observers,
+                               const IterationRecord& record);
+void NotifyStart(const std::vector<SolverObserver*>& observers, const TraceHeader& header);
+void NotifyFinish(const std::vector<SolverObserver*>& observers, const SolveSummary& summary);
+
+}  // namespace viewaware

@@ -1,0 +1,104 @@
+// The image object of §3.1: the graph G = {V, E}. Each node is a component
+// C_i = {X_i, S_i, mc, P_i} (pixels, silhouette, major colour, cuboid proxy); an edge joins
+// two components whose silhouettes touch or overlap in the image and stores contact sample
+// points along the shared boundary. The camera and the coordinate-frame annotation belong to
+// the image object.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "viewaware/camera.h"
+#include "viewaware/category.h"
+#include "viewaware/geometry.h"
+#include "viewaware/image.h"
+#include "viewaware/labelme.h"
+
+namespace viewaware {
+
+struct Segment2d {
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();
+  Eigen::Vector2d to = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction() const { return to - from; }
+};
+
+// The annotated coordinate frame (App. A.1 inputs) and the optional parallel lines.
+struct CoordinateFrame {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // image of world (0, 0, 0)
+  Eigen::Vector2d up = Eigen::Vector2d::Zero();      // image of world (0, 0, 1)
+  std::array<Segment2d, 3> axes;                     // x, y, z: from -> to = positive
+  std::array<std::vector<Segment2d>, 3> parallel;    // images of lines parallel to x, y, z
+};
+
+struct Component {
+  std::string type;   // a type of the category spec, e.g. "front_leg"
+  int instance = 1;   // LabelMe group_id
+  int shape_index = -1;  // index of its polygon in the LabelMe shapes
+  Polygon2d silhouette;  // S_i, image pixels
+  Image mask;            // X_i: 1 channel, image-sized, 255 inside the silhouette
+  Image visible_mask;    // X_i minus what later shapes cover
+  int pixel_count = 0;
+  int visible_pixel_count = 0;
+  Image texture;         // RGB, image-sized: the component's pixels, occluded ones inpainted,
+                         // black outside the mask
+  Eigen::Vector3d major_color_rgb = Eigen::Vector3d::Zero();  // mc, 0..255
+  Eigen::Vector3d major_color_lab = Eigen::Vector3d::Zero();  // CIE L*a*b*
+  double major_color_share = 0.0;  // fraction of visible pixels in the dominant cluster
+  std::optional<Cuboid> proxy;     // P_i, filled by proxy fitting
+
+  std::string name() const;  // "type#instance"
+};
+
+struct ContactEdge {
+  int a = -1, b = -1;  // component indices, a < b
+  std::vector<Eigen::Vector2d> contact_points;  // samples along the shared boundary
+  int overlap_pixels = 0;                       // pixels of mask a within tolerance of mask b
+};
+
+struct ImageObject {
+  std::string source_path;  // the LabelMe file
+  std::string category;
+  Image image;              // RGB
+  CoordinateFrame frame;
+  std::vector<Component> components;  // in LabelMe paint order
+  std::vector<ContactEdge> edges;
+  std::optional<Camera> camera;       // filled by calibration
+
+  int FindComponent(const std::string& name) const;  // -1 when absent
+  std::vector<int> Neighbours(int component) const;
+};
+
+struct SceneOptions {
+  double contact_tolerance_px = 2.0;  // masks closer than this touch (pixels)
+  int contact_samples = 16;           // contact sample points per edge (at most)
+  bool inpaint_occluded = true;       // fill occluded texture pixels (OpenCV photo::inpaint)
+  double inpaint_radius_px = 3.0;
+  int kmeans_attempts = 3;            // k-means restarts for the major colour (k = 2)
+  int min_polygon_pixels = 4;         // a silhouette covering fewer pixels is an error
+
+  bool IsValid(std::string* why) const;
+};
+
+// The coordinate frame of a document. Throws InputError naming the missing or malformed
+// shape (e.g. "chair.json: shapes: no 'origin' point: the coordinate frame is missing").
+CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document);
+
+// Builds G from a LabelMe document and its image. Appends a line per oddity to `warnings`
+// (may be null): a label not in the spec, an instance above max_instances, a component
+// fully occluded. Throws InputError for degenerate polygons, a missing frame, a missing image.
+ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image,
+                             const CategorySpec& spec, const SceneOptions& options,
+                             std::vector<std::string>* warnings);
+
+// ReadLabelMe + LoadLabelMeImage + BuildImageObject.
+ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,
+                            const SceneOptions& options, std::vector<std::string>* warnings);
+
+// The category of an annotation: `override_name` when not empty, else category.json in the
+// annotation's folder ({"category": NAME} or a full spec), else an InputError saying so.
+CategorySpec ResolveCategory(const std::string& labelme_path, const std::string& override_name);
+
+}  // namespace viewaware

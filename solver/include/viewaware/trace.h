@@ -1,0 +1,50 @@
+// Traces: the recorded history of one solve, and its JSON Lines file (DESIGN.md):
+//   line 1    {"trace":"viewaware","version":1,"stage":..,"source":..,"terms":[..],
+//              "parameter_blocks":[..],"residual_blocks":[..]}
+//   then      one line per iteration (IterationRecord)
+//   last      {"summary":{termination, message, iterations, initial_cost, final_cost, time_s}}
+// A file may hold several traces one after the other (e.g. EM per structure candidate):
+// each starts with its header line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "viewaware/observer.h"
+
+namespace viewaware {
+
+struct Trace {
+  TraceHeader header;
+  std::vector<IterationRecord> iterations;
+  SolveSummary summary;
+
+  // Index of a term by name, -1 when absent.
+  int TermIndex(const std::string& name) const;
+};
+
+// An observer that records everything it is told into a Trace.
+class TraceRecorder : public SolverObserver {
+ public:
+  void OnStart(const TraceHeader& header) override;
+  ObserverAction OnIteration(const IterationRecord& record) override;
+  void OnFinish(const SolveSummary& summary) override;
+
+  const Trace& trace() const { return trace_; }
+  Trace TakeTrace() { return std::move(trace_); }
+
+ private:
+  Trace trace_;
+};
+
+std::string TraceToJsonLines(const Trace& trace);
+std::string TracesToJsonLines(const std::vector<Trace>& traces);
+
+// Parses every trace in a JSON Lines text. Errors name the line: "fit.jsonl: line 7:
+// iterations[5].parameters: expected 36 numbers, got 30". Non-finite numbers are written
+// as null and read back as NaN.
+std::vector<Trace> ParseTraces(const std::string& text, const std::string& origin);
+std::vector<Trace> ReadTraces(const std::string& path);
+void WriteTraces(const std::string& path, const std::vector<Trace>& traces);  // atomic
+
+}  // namespace viewaware
