@@ -13,7 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/third_party/cmake")
 include(ViewAwareWarnings)
 
-add_subdirectory(third_party)
+include(third_party/dependencies.cmake)
 add_subdirectory(solver)
 if(VIEWAWARE_BUILD_GUI)
   add_subdirectory(viz)

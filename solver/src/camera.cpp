@@ -1,0 +1,87 @@
+#include "viewaware/camera.h"
+
+#include <cmath>
+
+namespace viewaware {
+
+Eigen::Matrix3d RotationFromEulerZYX(const Eigen::Vector3d& euler_zyx) {
+  return (Eigen::AngleAxisd(euler_zyx[0], Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(euler_zyx[1], Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(euler_zyx[2], Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d EulerZYXFromRotation(const Eigen::Matrix3d& r) {
+  // R = Rz(a) Ry(b) Rx(c): r20 = -sin b, r21 = cos b sin c, r22 = cos b cos c,
+  // r10 = sin a cos b, r00 = cos a cos b.
+  const double b = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  double a, c;
+  if (std::abs(std::cos(b)) > 1e-9) {
+    a = std::atan2(r(1, 0), r(0, 0));
+    c = std::atan2(r(2, 1), r(2, 2));
+  } else {  // gimbal lock: put everything in a
+    a = std::atan2(-r(0, 1), r(1, 1));
+    c = 0.0;
+  }
+  return {a, b, c};
+}
+
+double RotationErrorDegrees(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const Eigen::AngleAxisd delta(a.transpose() * b);
+  return std::abs(delta.angle()) * 180.0 / M_PI;
+}
+
+Eigen::Matrix3d Camera::K() const {
+  Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
+  k(0, 0) = k(1, 1) = focal;
+  k(0, 2) = 0.5 * width;
+  k(1, 2) = 0.5 * height;
+  return k;
+}
+
+Eigen::Matrix3d Camera::cam_from_world_rotation() const {
+  return RotationFromEulerZYX(euler_zyx);
+}
+
+Eigen::Isometry3d Camera::cam_from_world() const {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = cam_from_world_rotation();
+  pose.translation() = translation;
+  return pose;
+}
+
+Eigen::Matrix<double, 3, 4> Camera::ProjectionMatrix() const {
+  Eigen::Matrix<double, 3, 4> rt;
+  rt.leftCols<3>() = cam_from_world_rotation();
+  rt.col(3) = translation;
+  return K() * rt;
+}
+
+Eigen::Vector3d Camera::camera_center_in_world() const {
+  return -cam_from_world_rotation().transpose() * translation;
+}
+
+Eigen::Vector3d Camera::ToCamera(const Eigen::Vector3d& point_in_world) const {
+  return cam_from_world_rotation() * point_in_world + translation;
+}
+
+double Camera::Depth(const Eigen::Vector3d& point_in_world) const {
+  return ToCamera(point_in_world).z();
+}
+
+Eigen::Vector2d Camera::Project(const Eigen::Vector3d& point_in_world) const {
+  const Eigen::Vector3d p = ToCamera(point_in_world);
+  return {focal * p.x() / p.z() + 0.5 * width, focal * p.y() / p.z() + 0.5 * height};
+}
+
+Eigen::Vector3d Camera::RayDirectionInWorld(const Eigen::Vector2d& pixel) const {
+  const Eigen::Vector3d in_cam((pixel.x() - 0.5 * width) / focal,
+                               (pixel.y() - 0.5 * height) / focal, 1.0);
+  return (cam_from_world_rotation().transpose() * in_cam).normalized();
+}
+
+bool Camera::IsFinite() const {
+  return std::isfinite(focal) && euler_zyx.allFinite() && translation.allFinite();
+}
+
+}  // namespace viewaware

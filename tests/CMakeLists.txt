@@ -1,0 +1,47 @@
+# One doctest executable per library, one ctest entry per TEST_CASE (doctest_discover_tests).
+include("${doctest_DIR}/doctest.cmake")
+
+# viewaware_add_test(NAME SOURCES ... LIBS ... [LABELS ...])
+function(viewaware_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE doctest::doctest ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    VIEWAWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VIEWAWARE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  viewaware_warnings(${name})
+  set(labels ${ARG_LABELS})
+  if(NOT labels)
+    set(labels unit)
+  endif()
+  doctest_discover_tests(${name} TEST_PREFIX "${name}: "
+    PROPERTIES LABELS "${labels}" ENVIRONMENT "LP_NUM_THREADS=2")
+endfunction()
+
+file(GLOB SOLVER_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/solver/*_test.cpp")
+viewaware_add_test(solver_tests
+  SOURCES test_main.cpp ${SOLVER_TEST_SOURCES}
+  LIBS viewaware::solver)
+
+if(TARGET viewaware::viz)
+  file(GLOB VIZ_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/viz/*_test.cpp")
+  if(VIZ_TEST_SOURCES)
+    viewaware_add_test(viz_tests
+      SOURCES test_main.cpp ${VIZ_TEST_SOURCES}
+      LIBS viewaware::viz)
+  endif()
+endif()
+
+file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/workbench/*_test.cpp")
+if(CLI_TEST_SOURCES)
+  viewaware_add_test(cli_tests
+    SOURCES test_main.cpp ${CLI_TEST_SOURCES}
+    LIBS viewaware::solver)
+  target_compile_definitions(cli_tests PRIVATE VIEWAWARE_CLI="$<TARGET_FILE:viewaware>")
+  add_dependencies(cli_tests viewaware)
+endif()
+
+if(VIEWAWARE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

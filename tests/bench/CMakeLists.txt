@@ -1,0 +1,11 @@
+# Google Benchmark programs: figures are printed, never asserted (no flaky timed tests).
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
+foreach(source ${BENCH_SOURCES})
+  get_filename_component(name "${source}" NAME_WE)
+  add_executable(${name} "${source}")
+  target_link_libraries(${name} PRIVATE benchmark::benchmark viewaware::solver)
+  if(TARGET viewaware::viz)
+    target_link_libraries(${name} PRIVATE viewaware::viz)
+  endif()
+  viewaware_warnings(${name})
+endforeach()

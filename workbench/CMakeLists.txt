@@ -1,0 +1,16 @@
+# The `viewaware` CLI (solver only) and the `workbench` application (GUI and headless).
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
+add_executable(viewaware ${CLI_SOURCES})
+target_include_directories(viewaware PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(viewaware PRIVATE viewaware::solver CLI11::CLI11)
+viewaware_warnings(viewaware)
+
+if(TARGET viewaware::viz)
+  file(GLOB APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/app/*.cpp")
+  if(APP_SOURCES)
+    add_executable(workbench ${APP_SOURCES})
+    target_include_directories(workbench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+    target_link_libraries(workbench PRIVATE viewaware::viz viewaware::solver CLI11::CLI11)
+    viewaware_warnings(workbench)
+  endif()
+endif()

@@ -1,0 +1,26 @@
+// viewaware: the command-line face of the solver library (DESIGN.md, "Command line").
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"viewaware: view-aware image object compositing (Chen et al. 2016)"};
+  app.require_subcommand(1);
+  int exit_code = viewaware::cli::kExitOk;
+  viewaware::cli::RegisterDemo(app, &exit_code);
+  viewaware::cli::RegisterInspect(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "viewaware: %s\n", e.what());
+    return viewaware::cli::kExitBadInput;
+  }
+  return exit_code;
+}
