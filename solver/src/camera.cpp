@@ -39,9 +39,7 @@ Eigen::Matrix3d Camera::K() const {
   return k;
 }
 
-Eigen::Matrix3d Camera::cam_from_world_rotation() const {
-  return RotationFromEulerZYX(euler_zyx);
-}
+Eigen::Matrix3d Camera::cam_from_world_rotation() const { return RotationFromEulerZYX(euler_zyx); }
 
 Eigen::Isometry3d Camera::cam_from_world() const {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

@@ -1,7 +1,5 @@
 #include "viewaware/file_io.h"
 
-#include <unistd.h>
-
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -9,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "viewaware/errors.h"
 
@@ -21,8 +21,8 @@ std::string ReadFileToString(const std::string& path) {
   if (fs::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError(path, "", fs::exists(path, ec) ? "cannot be opened for reading"
-                                                     : "no such file");
+    throw InputError(path, "",
+                     fs::exists(path, ec) ? "cannot be opened for reading" : "no such file");
   }
   std::ostringstream buffer;
   buffer << in.rdbuf();
@@ -38,8 +38,8 @@ void WriteFileAtomically(const std::string& path, const std::string& bytes) {
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw InputError(path, "", "cannot create its folder: " + ec.message());
   }
-  const std::string temp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                           std::to_string(counter.fetch_add(1));
+  const std::string temp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
   {
     std::FILE* file = std::fopen(temp.c_str(), "wb");
     if (!file) throw InputError(path, "", std::string("cannot write: ") + std::strerror(errno));

@@ -61,25 +61,40 @@ Polygon2d SampleBoundary(const Polygon2d& polygon, int count) {
 
 const char* ToString(Plane plane) {
   switch (plane) {
-    case Plane::kYZ: return "yz";
-    case Plane::kXZ: return "xz";
-    case Plane::kXY: return "xy";
+    case Plane::kYZ:
+      return "yz";
+    case Plane::kXZ:
+      return "xz";
+    case Plane::kXY:
+      return "xy";
   }
   return "?";
 }
 
 bool PlaneFromString(const std::string& name, Plane* plane) {
-  if (name == "yz") { *plane = Plane::kYZ; return true; }
-  if (name == "xz") { *plane = Plane::kXZ; return true; }
-  if (name == "xy") { *plane = Plane::kXY; return true; }
+  if (name == "yz") {
+    *plane = Plane::kYZ;
+    return true;
+  }
+  if (name == "xz") {
+    *plane = Plane::kXZ;
+    return true;
+  }
+  if (name == "xy") {
+    *plane = Plane::kXY;
+    return true;
+  }
   return false;
 }
 
 int PlaneNormalAxis(Plane plane) {
   switch (plane) {
-    case Plane::kYZ: return 0;
-    case Plane::kXZ: return 1;
-    case Plane::kXY: return 2;
+    case Plane::kYZ:
+      return 0;
+    case Plane::kXZ:
+      return 1;
+    case Plane::kXY:
+      return 2;
   }
   return 0;
 }
@@ -96,10 +111,18 @@ std::array<Eigen::Vector3d, 8> Cuboid::Corners() const {
 }
 
 const std::array<std::array<int, 2>, 12>& Cuboid::Edges() {
-  static const std::array<std::array<int, 2>, 12> edges = {{
-      {0, 1}, {2, 3}, {4, 5}, {6, 7},   // along x
-      {0, 2}, {1, 3}, {4, 6}, {5, 7},   // along y
-      {0, 4}, {1, 5}, {2, 6}, {3, 7}}};  // along z
+  static const std::array<std::array<int, 2>, 12> edges = {{{0, 1},
+                                                            {2, 3},
+                                                            {4, 5},
+                                                            {6, 7},  // along x
+                                                            {0, 2},
+                                                            {1, 3},
+                                                            {4, 6},
+                                                            {5, 7},  // along y
+                                                            {0, 4},
+                                                            {1, 5},
+                                                            {2, 6},
+                                                            {3, 7}}};  // along z
   return edges;
 }
 

@@ -1,9 +1,9 @@
 #include "viewaware/image.h"
 
+#include "cv_bridge.h"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "cv_bridge.h"
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
 
@@ -29,8 +29,7 @@ Image FromDecoded(const cv::Mat& decoded, bool keep_alpha) {
 
 Image DecodeImage(const std::string& bytes, const std::string& origin) {
   if (bytes.empty()) throw InputError(origin, "", "empty image data");
-  cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
-                 const_cast<char*>(bytes.data()));
+  cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
   cv::Mat decoded;
   try {
     decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);

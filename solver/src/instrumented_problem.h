@@ -12,10 +12,10 @@
 // Without observers, Solve() is a plain ceres::Solve: no snapshots are computed.
 #pragma once
 
-#include <ceres/ceres.h>
-
 #include <string>
 #include <vector>
+
+#include <ceres/ceres.h>
 
 #include "viewaware/observer.h"
 
@@ -35,8 +35,8 @@ class InstrumentedProblem {
 
   // Takes ownership of `cost` (and `loss`, may be null) as ceres::Problem does.
   ceres::ResidualBlockId AddResidualBlock(ceres::CostFunction* cost, ceres::LossFunction* loss,
-                                          const std::vector<double*>& parameter_blocks,
-                                          int term, const std::string& constraint,
+                                          const std::vector<double*>& parameter_blocks, int term,
+                                          const std::string& constraint,
                                           const std::vector<std::string>& components);
 
   ceres::Problem& problem() { return problem_; }

@@ -13,8 +13,8 @@ bool SolveSummary::IsSolutionUsable() const {
 std::string SolveSummary::BriefReport(const std::string& stage) const {
   char text[512];
   std::snprintf(text, sizeof(text), "%s: %s after %d iterations, cost %.4g -> %.4g (%.3f s)%s%s",
-                stage.c_str(), termination.c_str(), iterations, initial_cost, final_cost,
-                time_s, message.empty() ? "" : ": ", message.c_str());
+                stage.c_str(), termination.c_str(), iterations, initial_cost, final_cost, time_s,
+                message.empty() ? "" : ": ", message.c_str());
   return text;
 }
 

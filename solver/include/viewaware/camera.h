@@ -16,18 +16,18 @@
 namespace viewaware {
 
 struct Camera {
-  double focal = 1.0;                                      // f, pixels
-  Eigen::Vector3d euler_zyx = Eigen::Vector3d::Zero();     // (a, b, c), radians
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // t, world units
-  int width = 0;                                           // image size, pixels
+  double focal = 1.0;                                     // f, pixels
+  Eigen::Vector3d euler_zyx = Eigen::Vector3d::Zero();    // (a, b, c), radians
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, world units
+  int width = 0;                                          // image size, pixels
   int height = 0;
 
   Eigen::Vector2d principal_point() const { return {0.5 * width, 0.5 * height}; }
   Eigen::Matrix3d K() const;
-  Eigen::Matrix3d cam_from_world_rotation() const;         // R
-  Eigen::Isometry3d cam_from_world() const;                // [R | t]
-  Eigen::Matrix<double, 3, 4> ProjectionMatrix() const;    // M = K [R | t]
-  Eigen::Vector3d camera_center_in_world() const;          // -R^T t
+  Eigen::Matrix3d cam_from_world_rotation() const;       // R
+  Eigen::Isometry3d cam_from_world() const;              // [R | t]
+  Eigen::Matrix<double, 3, 4> ProjectionMatrix() const;  // M = K [R | t]
+  Eigen::Vector3d camera_center_in_world() const;        // -R^T t
 
   Eigen::Vector3d ToCamera(const Eigen::Vector3d& point_in_world) const;
   // Pixel position of a world point. Undefined (non-finite) at depth 0; check Depth first.

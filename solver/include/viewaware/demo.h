@@ -17,10 +17,10 @@ struct DemoOptions {
   std::string category = "all";  // a built-in category name, or "all"
   int count = 0;                 // images per category; 0 = the sizes of Table 2
   std::uint64_t seed = 1;
-  double noise_px = 0.0;         // std. dev. of Gaussian noise on frame annotations, pixels
-  int width = 640;               // image size, pixels
+  double noise_px = 0.0;  // std. dev. of Gaussian noise on frame annotations, pixels
+  int width = 640;        // image size, pixels
   int height = 480;
-  bool parallel_lines = true;    // write parallel_x|y|z line annotations from box-like parts
+  bool parallel_lines = true;  // write parallel_x|y|z line annotations from box-like parts
 
   bool IsValid(std::string* why) const;
 };
@@ -29,8 +29,8 @@ struct DemoOptions {
 struct DemoPartTruth {
   std::string component;  // type
   int instance = 1;
-  Cuboid box;             // its true axis-aligned bounding box, world frame
-  std::string style;      // e.g. "tapered", "slatted", "turned"
+  Cuboid box;         // its true axis-aligned bounding box, world frame
+  std::string style;  // e.g. "tapered", "slatted", "turned"
 };
 
 struct DemoTruth {
@@ -40,7 +40,7 @@ struct DemoTruth {
 
 struct DemoFileSummary {
   std::string category;
-  std::string stem;       // e.g. "chair_07"; files are <stem>.png, .json, .truth.json
+  std::string stem;  // e.g. "chair_07"; files are <stem>.png, .json, .truth.json
   int components = 0;
 };
 

@@ -2,10 +2,11 @@
 // in the world (object) frame, the three coordinate planes.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace viewaware {
 
@@ -26,9 +27,9 @@ Polygon2d SampleBoundary(const Polygon2d& polygon, int count);
 // The world's coordinate planes. kYZ (x = 0) is the reflection plane of GlobReflection;
 // kXY (z = 0) is the ground of OnGround.
 enum class Plane { kYZ, kXZ, kXY };
-const char* ToString(Plane plane);           // "yz", "xz", "xy"
+const char* ToString(Plane plane);  // "yz", "xz", "xy"
 bool PlaneFromString(const std::string& name, Plane* plane);
-int PlaneNormalAxis(Plane plane);            // 0 for yz, 1 for xz, 2 for xy
+int PlaneNormalAxis(Plane plane);  // 0 for yz, 1 for xz, 2 for xy
 
 // An axis-aligned box in the world frame: the cuboid proxy P_i of §3.2.
 struct Cuboid {

@@ -18,8 +18,7 @@ struct Image {
 
   Image() = default;
   Image(int w, int h, int c, std::uint8_t fill = 0)
-      : width(w), height(h), channels(c),
-        pixels(static_cast<size_t>(w) * h * c, fill) {}
+      : width(w), height(h), channels(c), pixels(static_cast<size_t>(w) * h * c, fill) {}
 
   bool empty() const { return pixels.empty(); }
   std::uint8_t* at(int x, int y) {

@@ -8,11 +8,12 @@
 // convention of camera.h.
 #pragma once
 
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 namespace viewaware {
 
@@ -21,7 +22,8 @@ struct LabelMeShape {
   std::string shape_type = "polygon";  // polygon, point, line, rectangle, linestrip, ...
   std::vector<Eigen::Vector2d> points;
   std::optional<int> group_id;
-  nlohmann::json extra = nlohmann::json::object();  // unknown fields, kept verbatim
+  // Unknown fields, kept verbatim in their order.
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
 };
 
 struct LabelMeDocument {
@@ -31,7 +33,8 @@ struct LabelMeDocument {
   int image_width = 0;
   int image_height = 0;
   std::vector<LabelMeShape> shapes;
-  nlohmann::json extra = nlohmann::json::object();  // unknown top-level fields, kept
+  // Unknown top-level fields (version, flags, ...), kept in their order.
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
 
   // imagePath resolved against the folder of `path`.
   std::string ResolvedImagePath() const;

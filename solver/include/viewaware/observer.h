@@ -14,7 +14,7 @@
 namespace viewaware {
 
 struct TermInfo {
-  std::string name;    // "fit", "unary", "pair"; "frame", "focal_prior"; "log_likelihood"
+  std::string name;  // "fit", "unary", "pair"; "frame", "focal_prior"; "log_likelihood"
   double weight = 1.0;
 };
 
@@ -46,9 +46,9 @@ struct IterationRecord {
   double gradient_norm = 0.0;
   double step_norm = 0.0;
   double trust_region_radius = 0.0;
-  double time_s = 0.0;              // since the solve started
-  std::vector<double> parameters;   // all parameter blocks, concatenated in header order
-  std::vector<double> residuals;    // per residual block: its cost (0.5 * |r|^2, weighted)
+  double time_s = 0.0;             // since the solve started
+  std::vector<double> parameters;  // all parameter blocks, concatenated in header order
+  std::vector<double> residuals;   // per residual block: its cost (0.5 * |r|^2, weighted)
 };
 
 struct SolveSummary {

@@ -5,11 +5,12 @@
 // the image object.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "viewaware/camera.h"
 #include "viewaware/category.h"
@@ -34,16 +35,16 @@ struct CoordinateFrame {
 };
 
 struct Component {
-  std::string type;   // a type of the category spec, e.g. "front_leg"
-  int instance = 1;   // LabelMe group_id
+  std::string type;      // a type of the category spec, e.g. "front_leg"
+  int instance = 1;      // LabelMe group_id
   int shape_index = -1;  // index of its polygon in the LabelMe shapes
   Polygon2d silhouette;  // S_i, image pixels
   Image mask;            // X_i: 1 channel, image-sized, 255 inside the silhouette
   Image visible_mask;    // X_i minus what later shapes cover
   int pixel_count = 0;
   int visible_pixel_count = 0;
-  Image texture;         // RGB, image-sized: the component's pixels, occluded ones inpainted,
-                         // black outside the mask
+  Image texture;  // RGB, image-sized: the component's pixels, occluded ones inpainted,
+                  // black outside the mask
   Eigen::Vector3d major_color_rgb = Eigen::Vector3d::Zero();  // mc, 0..255
   Eigen::Vector3d major_color_lab = Eigen::Vector3d::Zero();  // CIE L*a*b*
   double major_color_share = 0.0;  // fraction of visible pixels in the dominant cluster
@@ -53,7 +54,7 @@ struct Component {
 };
 
 struct ContactEdge {
-  int a = -1, b = -1;  // component indices, a < b
+  int a = -1, b = -1;                           // component indices, a < b
   std::vector<Eigen::Vector2d> contact_points;  // samples along the shared boundary
   int overlap_pixels = 0;                       // pixels of mask a within tolerance of mask b
 };
@@ -61,11 +62,11 @@ struct ContactEdge {
 struct ImageObject {
   std::string source_path;  // the LabelMe file
   std::string category;
-  Image image;              // RGB
+  Image image;  // RGB
   CoordinateFrame frame;
   std::vector<Component> components;  // in LabelMe paint order
   std::vector<ContactEdge> edges;
-  std::optional<Camera> camera;       // filled by calibration
+  std::optional<Camera> camera;  // filled by calibration
 
   int FindComponent(const std::string& name) const;  // -1 when absent
   std::vector<int> Neighbours(int component) const;
@@ -76,8 +77,8 @@ struct SceneOptions {
   int contact_samples = 16;           // contact sample points per edge (at most)
   bool inpaint_occluded = true;       // fill occluded texture pixels (OpenCV photo::inpaint)
   double inpaint_radius_px = 3.0;
-  int kmeans_attempts = 3;            // k-means restarts for the major colour (k = 2)
-  int min_polygon_pixels = 4;         // a silhouette covering fewer pixels is an error
+  int kmeans_attempts = 3;     // k-means restarts for the major colour (k = 2)
+  int min_polygon_pixels = 4;  // a silhouette covering fewer pixels is an error
 
   bool IsValid(std::string* why) const;
 };

@@ -5,9 +5,10 @@
 // With --json a command prints exactly one JSON object on stdout; human messages go to stderr.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 namespace viewaware::cli {
 

@@ -2,6 +2,7 @@
 #include <exception>
 
 #include "cli/commands.h"
+
 #include "viewaware/errors.h"
 
 namespace viewaware::cli {

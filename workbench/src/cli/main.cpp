@@ -1,8 +1,8 @@
 // viewaware: the command-line face of the solver library (DESIGN.md, "Command line").
-#include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "cli/commands.h"
+#include <CLI/CLI.hpp>
 
 int main(int argc, char** argv) {
   CLI::App app{"viewaware: view-aware image object compositing (Chen et al. 2016)"};

@@ -1,0 +1,471 @@
+#include "viewaware/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "cv_bridge.h"
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
+
+#include "viewaware/errors.h"
+#include "viewaware/file_io.h"
+
+namespace viewaware {
+
+namespace {
+
+using internal::MatView;
+
+std::string ShapeField(int index) { return "shapes[" + std::to_string(index) + "]"; }
+
+bool IsFrameLabel(const std::string& label) {
+  return label == "origin" || label == "up" || label.rfind("axis_", 0) == 0 ||
+         label.rfind("parallel_", 0) == 0;
+}
+
+// Axis index of "axis_x" / "parallel_y" style labels, or -1.
+int AxisOfLabel(const std::string& label, const std::string& prefix) {
+  if (label.size() != prefix.size() + 1 || label.compare(0, prefix.size(), prefix) != 0) return -1;
+  const char axis = label.back();
+  return axis >= 'x' && axis <= 'z' ? axis - 'x' : -1;
+}
+
+Segment2d ReadSegment(const LabelMeShape& shape, int index, const std::string& origin) {
+  if (shape.shape_type != "line" && shape.shape_type != "linestrip") {
+    throw InputError(origin, ShapeField(index) + ".shape_type",
+                     "'" + shape.label + "' must be a line, got '" + shape.shape_type + "'");
+  }
+  if (shape.points.size() != 2) {
+    throw InputError(
+        origin, ShapeField(index) + ".points",
+        "'" + shape.label + "' needs exactly 2 points, got " + std::to_string(shape.points.size()));
+  }
+  Segment2d segment{shape.points[0], shape.points[1]};
+  if (segment.direction().norm() < 1e-6) {
+    throw InputError(origin, ShapeField(index) + ".points",
+                     "'" + shape.label + "' has zero length");
+  }
+  return segment;
+}
+
+// The polygon of a shape: polygons as they are, rectangles as their four corners.
+Polygon2d ShapePolygon(const LabelMeShape& shape, int index, const std::string& origin) {
+  Polygon2d polygon = shape.points;
+  if (shape.shape_type == "rectangle") {
+    if (polygon.size() != 2) {
+      throw InputError(origin, ShapeField(index) + ".points", "a rectangle needs 2 points");
+    }
+    const Eigen::Vector2d a = polygon[0], b = polygon[1];
+    polygon = {a, {b.x(), a.y()}, b, {a.x(), b.y()}};
+  }
+  if (polygon.size() < 3) {
+    throw InputError(origin, ShapeField(index) + ".points",
+                     "polygon '" + shape.label + "' needs at least 3 points, got " +
+                         std::to_string(polygon.size()));
+  }
+  if (std::abs(SignedArea(polygon)) < 1e-3) {
+    throw InputError(origin, ShapeField(index) + ".points",
+                     "polygon '" + shape.label + "' has zero area");
+  }
+  return polygon;
+}
+
+// Rasterises a polygon given in the continuous pixel convention of camera.h: a pixel is
+// inside when its centre is. cv::fillPoly takes integer pixel centres, hence the -0.5 shift;
+// 8 fractional bits keep sub-pixel vertices.
+Image RasterisePolygon(const Polygon2d& polygon, int width, int height) {
+  constexpr int kShift = 8;
+  std::vector<cv::Point> points;
+  points.reserve(polygon.size());
+  for (const Eigen::Vector2d& p : polygon) {
+    points.emplace_back(static_cast<int>(std::lround((p.x() - 0.5) * (1 << kShift))),
+                        static_cast<int>(std::lround((p.y() - 0.5) * (1 << kShift))));
+  }
+  Image mask(width, height, 1, 0);
+  cv::Mat view = MatView(mask);
+  cv::fillPoly(view, std::vector<std::vector<cv::Point>>{points}, cv::Scalar(255), cv::LINE_8,
+               kShift);
+  return mask;
+}
+
+// Dominant colour by k-means with k = 2 (§3.1) in CIE L*a*b*, a perceptual space.
+void ComputeMajorColour(const Image& image, const Image& visible, const SceneOptions& options,
+                        Component* component) {
+  constexpr int kMaxSamples = 20000;
+  std::vector<cv::Vec3b> rgb;
+  const int count = component->visible_pixel_count;
+  const int stride = std::max(1, count / kMaxSamples);
+  int seen = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      if (!*visible.at(x, y)) continue;
+      if (seen++ % stride == 0) {
+        const std::uint8_t* p = image.at(x, y);
+        rgb.emplace_back(p[0], p[1], p[2]);
+      }
+    }
+  }
+  if (rgb.empty()) return;
+  cv::Mat rgb_mat(static_cast<int>(rgb.size()), 1, CV_8UC3, rgb.data());
+  cv::Mat rgb_float, lab;
+  rgb_mat.convertTo(rgb_float, CV_32FC3, 1.0 / 255.0);
+  cv::cvtColor(rgb_float, lab, cv::COLOR_RGB2Lab);
+  cv::Mat samples = lab.reshape(1, lab.rows);
+  if (samples.rows < 2) {
+    const cv::Vec3f c = lab.at<cv::Vec3f>(0);
+    component->major_color_lab = {c[0], c[1], c[2]};
+    component->major_color_rgb = {double(rgb[0][0]), double(rgb[0][1]), double(rgb[0][2])};
+    component->major_color_share = 1.0;
+    return;
+  }
+  cv::Mat labels, centres;
+  cv::theRNG().state = 0x5eed;  // deterministic k-means++ seeding
+  cv::kmeans(samples, 2, labels,
+             cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3),
+             std::max(1, options.kmeans_attempts), cv::KMEANS_PP_CENTERS, centres);
+  const int in_first = cv::countNonZero(labels == 0);
+  const int dominant = in_first * 2 >= labels.rows ? 0 : 1;
+  component->major_color_share =
+      double(dominant == 0 ? in_first : labels.rows - in_first) / labels.rows;
+  cv::Mat centre_lab(1, 1, CV_32FC3,
+                     cv::Scalar(centres.at<float>(dominant, 0), centres.at<float>(dominant, 1),
+                                centres.at<float>(dominant, 2)));
+  cv::Mat centre_rgb;
+  cv::cvtColor(centre_lab, centre_rgb, cv::COLOR_Lab2RGB);
+  const cv::Vec3f l = centre_lab.at<cv::Vec3f>(0), c = centre_rgb.at<cv::Vec3f>(0);
+  component->major_color_lab = {l[0], l[1], l[2]};
+  for (int k = 0; k < 3; ++k) {
+    component->major_color_rgb[k] = std::clamp(double(c[k]) * 255.0, 0.0, 255.0);
+  }
+}
+
+cv::Rect MaskBounds(const Image& mask) {
+  cv::Mat points;
+  cv::findNonZero(MatView(mask), points);
+  return points.empty() ? cv::Rect() : cv::boundingRect(points);
+}
+
+// The component's pixels with its occluded part filled from its own visible pixels only:
+// inside a margin around its bounding box, everything that is not visible is inpainted, so
+// the occluder's colours never bleed in.
+void BuildTexture(const Image& image, const SceneOptions& options, Component* component) {
+  component->texture = Image(image.width, image.height, 3, 0);
+  const cv::Rect bounds = MaskBounds(component->mask);
+  if (bounds.empty()) return;
+  const int margin = static_cast<int>(std::ceil(options.inpaint_radius_px)) + 2;
+  const cv::Rect roi = (bounds + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
+                       cv::Rect(0, 0, image.width, image.height);
+  const cv::Mat source = MatView(image)(roi);
+  const cv::Mat visible = MatView(component->visible_mask)(roi);
+  const cv::Mat mask = MatView(component->mask)(roi);
+  cv::Mat filled;
+  const bool occluded = component->visible_pixel_count < component->pixel_count;
+  if (options.inpaint_occluded && occluded && component->visible_pixel_count > 0) {
+    cv::Mat unknown;
+    cv::bitwise_not(visible, unknown);
+    cv::inpaint(source, unknown, filled, options.inpaint_radius_px, cv::INPAINT_TELEA);
+  } else {
+    filled = source;
+  }
+  cv::Mat target = MatView(component->texture)(roi);
+  filled.copyTo(target, mask);
+}
+
+// Edges of G: components whose silhouettes touch or overlap within the tolerance, with
+// contact samples along the boundary stretch where they meet.
+void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
+  const int n = static_cast<int>(object->components.size());
+  const int radius = std::max(1, static_cast<int>(std::ceil(options.contact_tolerance_px)));
+  const cv::Mat disk =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  std::vector<cv::Mat> grown(n);
+  std::vector<cv::Rect> bounds(n);
+  for (int i = 0; i < n; ++i) {
+    cv::dilate(MatView(object->components[i].mask), grown[i], disk);
+    bounds[i] = MaskBounds(object->components[i].mask);
+    bounds[i] = (bounds[i] + cv::Size(2 * radius, 2 * radius) - cv::Point(radius, radius));
+  }
+  const int width = object->image.width, height = object->image.height;
+  auto inside = [&](const cv::Mat& mask, const Eigen::Vector2d& p) {
+    const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+    return x >= 0 && y >= 0 && x < width && y < height && mask.at<std::uint8_t>(y, x) != 0;
+  };
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const cv::Rect common = bounds[a] & bounds[b];
+      if (common.empty()) continue;
+      const cv::Rect clipped = common & cv::Rect(0, 0, width, height);
+      if (clipped.empty()) continue;
+      cv::Mat touching;
+      cv::bitwise_and(grown[a](clipped), MatView(object->components[b].mask)(clipped), touching);
+      const int overlap = cv::countNonZero(touching);
+      if (overlap == 0) continue;
+      ContactEdge edge;
+      edge.a = a;
+      edge.b = b;
+      edge.overlap_pixels = overlap;
+      // Dense boundary samples (~1 px apart) of each silhouette near the other one.
+      std::vector<Eigen::Vector2d> shared;
+      for (const auto& [self, other] : {std::pair{a, b}, std::pair{b, a}}) {
+        const Polygon2d& outline = object->components[self].silhouette;
+        const int dense = std::max(8, static_cast<int>(Perimeter(outline)));
+        for (const Eigen::Vector2d& p : SampleBoundary(outline, dense)) {
+          if (inside(grown[other], p)) shared.push_back(p);
+        }
+      }
+      if (shared.empty()) {  // one silhouette inside the other: use the overlap's centre
+        const cv::Moments m = cv::moments(touching, true);
+        if (m.m00 > 0) {
+          shared.emplace_back(clipped.x + m.m10 / m.m00 + 0.5, clipped.y + m.m01 / m.m00 + 0.5);
+        }
+      }
+      const int keep = std::min<int>(options.contact_samples, shared.size());
+      for (int k = 0; k < keep; ++k) {
+        edge.contact_points.push_back(shared[(static_cast<size_t>(k) * shared.size()) / keep]);
+      }
+      object->edges.push_back(std::move(edge));
+    }
+  }
+}
+
+}  // namespace
+
+std::string Component::name() const { return type + "#" + std::to_string(instance); }
+
+int ImageObject::FindComponent(const std::string& component_name) const {
+  for (size_t i = 0; i < components.size(); ++i) {
+    if (components[i].name() == component_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<int> ImageObject::Neighbours(int component) const {
+  std::vector<int> neighbours;
+  for (const ContactEdge& edge : edges) {
+    if (edge.a == component) neighbours.push_back(edge.b);
+    if (edge.b == component) neighbours.push_back(edge.a);
+  }
+  return neighbours;
+}
+
+bool SceneOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  if (!(contact_tolerance_px >= 0.0 && contact_tolerance_px <= 50.0)) {
+    return fail("contact_tolerance_px must be in [0, 50]");
+  }
+  if (contact_samples < 1) return fail("contact_samples must be at least 1");
+  if (!(inpaint_radius_px > 0.0 && inpaint_radius_px <= 50.0)) {
+    return fail("inpaint_radius_px must be in (0, 50]");
+  }
+  if (kmeans_attempts < 1) return fail("kmeans_attempts must be at least 1");
+  if (min_polygon_pixels < 1) return fail("min_polygon_pixels must be at least 1");
+  return true;
+}
+
+CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document) {
+  const std::string& origin_name = document.path;
+  CoordinateFrame frame;
+  int origin_shape = -1, up_shape = -1;
+  std::array<int, 3> axis_shape = {-1, -1, -1};
+  for (int i = 0; i < static_cast<int>(document.shapes.size()); ++i) {
+    const LabelMeShape& shape = document.shapes[i];
+    if (shape.label == "origin" || shape.label == "up") {
+      int& seen = shape.label == "origin" ? origin_shape : up_shape;
+      if (seen >= 0) {
+        throw InputError(
+            origin_name, ShapeField(i),
+            "a second '" + shape.label + "' point (the first is " + ShapeField(seen) + ")");
+      }
+      if (shape.shape_type != "point" || shape.points.size() != 1) {
+        throw InputError(origin_name, ShapeField(i),
+                         "'" + shape.label + "' must be a point with exactly one coordinate");
+      }
+      seen = i;
+      (shape.label == "origin" ? frame.origin : frame.up) = shape.points[0];
+    } else if (const int axis = AxisOfLabel(shape.label, "axis_"); axis >= 0) {
+      if (axis_shape[axis] >= 0) {
+        throw InputError(origin_name, ShapeField(i),
+                         "a second '" + shape.label + "' line (the first is " +
+                             ShapeField(axis_shape[axis]) + ")");
+      }
+      axis_shape[axis] = i;
+      frame.axes[axis] = ReadSegment(shape, i, origin_name);
+    } else if (const int parallel = AxisOfLabel(shape.label, "parallel_"); parallel >= 0) {
+      frame.parallel[parallel].push_back(ReadSegment(shape, i, origin_name));
+    }
+  }
+  const char* const kMissing =
+      "the coordinate frame is missing (DESIGN.md: 'origin' and "
+      "'up' points, 'axis_x|y|z' lines)";
+  if (origin_shape < 0)
+    throw InputError(origin_name, "shapes", std::string("no 'origin' point: ") + kMissing);
+  if (up_shape < 0)
+    throw InputError(origin_name, "shapes", std::string("no 'up' point: ") + kMissing);
+  for (int axis = 0; axis < 3; ++axis) {
+    if (axis_shape[axis] < 0) {
+      throw InputError(origin_name, "shapes",
+                       std::string("no 'axis_") + char('x' + axis) + "' line: " + kMissing);
+    }
+  }
+  if ((frame.up - frame.origin).norm() < 1e-6) {
+    throw InputError(origin_name, ShapeField(up_shape), "'up' lies on 'origin'");
+  }
+  return frame;
+}
+
+ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image,
+                             const CategorySpec& spec, const SceneOptions& options,
+                             std::vector<std::string>* warnings) {
+  const std::string& origin = document.path;
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError(origin, "options", why);
+  if (image.empty() || image.channels != 3) {
+    throw InputError(origin, "imagePath", "the image is empty or not RGB");
+  }
+  auto warn = [&](const std::string& text) {
+    if (warnings) warnings->push_back(FormatInputError(origin, "", text));
+  };
+
+  ImageObject object;
+  object.source_path = document.path;
+  object.category = spec.name;
+  object.image = image;
+  object.frame = ExtractCoordinateFrame(document);
+
+  // Paint order: every polygon occludes the ones before it, known type or not.
+  struct Painted {
+    int shape;
+    Image mask;
+    bool is_component;
+  };
+  std::vector<Painted> painted;
+  std::map<std::string, int> first_shape_of_name;
+  for (int i = 0; i < static_cast<int>(document.shapes.size()); ++i) {
+    const LabelMeShape& shape = document.shapes[i];
+    if (shape.shape_type != "polygon" && shape.shape_type != "rectangle") {
+      if (!IsFrameLabel(shape.label)) {
+        warn(ShapeField(i) + ": " + shape.shape_type + " '" + shape.label +
+             "' is not part of the coordinate frame; ignored");
+      }
+      continue;
+    }
+    if (IsFrameLabel(shape.label)) {
+      throw InputError(origin, ShapeField(i) + ".shape_type",
+                       "'" + shape.label + "' is a frame label but the shape is a polygon");
+    }
+    Polygon2d polygon = ShapePolygon(shape, i, origin);
+    for (const Eigen::Vector2d& p : polygon) {
+      if (p.x() < -0.5 || p.y() < -0.5 || p.x() > image.width + 0.5 || p.y() > image.height + 0.5) {
+        warn(ShapeField(i) + ": polygon '" + shape.label + "' reaches outside the " +
+             std::to_string(image.width) + "x" + std::to_string(image.height) + " image; clipped");
+        break;
+      }
+    }
+    Image mask = RasterisePolygon(polygon, image.width, image.height);
+    const int pixels = cv::countNonZero(MatView(mask));
+    if (pixels < options.min_polygon_pixels) {
+      throw InputError(origin, ShapeField(i) + ".points",
+                       "polygon '" + shape.label + "' covers " + std::to_string(pixels) +
+                           " pixels (fewer than " + std::to_string(options.min_polygon_pixels) +
+                           ")");
+    }
+    const ComponentType* type = spec.FindType(shape.label);
+    if (!type) {
+      warn(ShapeField(i) + ": label '" + shape.label + "' is not a type of category '" + spec.name +
+           "'; it only occludes");
+      painted.push_back({i, std::move(mask), false});
+      continue;
+    }
+    Component component;
+    component.type = shape.label;
+    component.instance = shape.group_id.value_or(1);
+    component.shape_index = i;
+    component.silhouette = std::move(polygon);
+    component.pixel_count = pixels;
+    const std::string name = component.name();
+    if (const auto it = first_shape_of_name.find(name); it != first_shape_of_name.end()) {
+      throw InputError(origin, ShapeField(i) + ".group_id",
+                       "component '" + name + "' is already " + ShapeField(it->second) +
+                           " (give each instance its own group_id)");
+    }
+    first_shape_of_name[name] = i;
+    if (type->max_instances > 0 && component.instance > type->max_instances) {
+      warn(ShapeField(i) + ": '" + name + "' exceeds max_instances " +
+           std::to_string(type->max_instances) + " of type '" + type->name + "'");
+    }
+    painted.push_back({i, mask, true});
+    component.mask = std::move(mask);
+    object.components.push_back(std::move(component));
+  }
+  if (object.components.empty()) {
+    throw InputError(origin, "shapes", "no component polygons of category '" + spec.name + "'");
+  }
+
+  // Visible masks: subtract everything painted later.
+  cv::Mat covered_later(image.height, image.width, CV_8UC1, cv::Scalar(0));
+  int component_index = static_cast<int>(object.components.size());
+  for (int k = static_cast<int>(painted.size()) - 1; k >= 0; --k) {
+    if (painted[k].is_component) {
+      Component& component = object.components[--component_index];
+      component.visible_mask = component.mask;
+      cv::Mat visible = MatView(component.visible_mask);
+      visible.setTo(0, covered_later);
+      component.visible_pixel_count = cv::countNonZero(visible);
+      if (component.visible_pixel_count == 0) {
+        warn(ShapeField(component.shape_index) + ": '" + component.name() +
+             "' is fully occluded by later shapes");
+      }
+    }
+    cv::bitwise_or(covered_later, MatView(painted[k].mask), covered_later);
+  }
+
+  for (Component& component : object.components) {
+    ComputeMajorColour(image, component.visible_mask, options, &component);
+    BuildTexture(image, options, &component);
+  }
+  BuildContactGraph(options, &object);
+  return object;
+}
+
+ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,
+                            const SceneOptions& options, std::vector<std::string>* warnings) {
+  const LabelMeDocument document = ReadLabelMe(labelme_path);
+  const Image image = LoadLabelMeImage(document);
+  return BuildImageObject(document, image, spec, options, warnings);
+}
+
+CategorySpec ResolveCategory(const std::string& labelme_path, const std::string& override_name) {
+  if (!override_name.empty()) return LoadCategorySpec(override_name);
+  const std::filesystem::path spec_path =
+      std::filesystem::path(labelme_path).parent_path() / "category.json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(spec_path, ec)) {
+    throw InputError(labelme_path, "category",
+                     "unknown category: no category.json beside the file and no --category");
+  }
+  const std::string text = ReadFileToString(spec_path.string());
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    throw InputError(spec_path.string(), "", "malformed JSON");
+  }
+  if (root.is_object() && root.size() == 1 && root.contains("category") &&
+      root["category"].is_string()) {
+    try {
+      return LoadCategorySpec(root["category"].get<std::string>());
+    } catch (const InputError& e) {
+      throw InputError(spec_path.string(), "category", e.reason());
+    }
+  }
+  return ParseCategorySpec(text, spec_path.string());
+}
+
+}  // namespace viewaware
