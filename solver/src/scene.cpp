@@ -74,21 +74,31 @@ Polygon2d ShapePolygon(const LabelMeShape& shape, int index, const std::string& 
   return polygon;
 }
 
-// Rasterises a polygon given in the continuous pixel convention of camera.h: a pixel is
-// inside when its centre is. cv::fillPoly takes integer pixel centres, hence the -0.5 shift;
-// 8 fractional bits keep sub-pixel vertices.
+// Rasterises a polygon in the continuous pixel convention of camera.h: a pixel is inside when
+// its centre is (even-odd rule, half-open spans), so abutting polygons share no pixel and a
+// W x H box covers exactly W x H pixels. (cv::fillPoly also paints the boundary pixels.)
 Image RasterisePolygon(const Polygon2d& polygon, int width, int height) {
-  constexpr int kShift = 8;
-  std::vector<cv::Point> points;
-  points.reserve(polygon.size());
-  for (const Eigen::Vector2d& p : polygon) {
-    points.emplace_back(static_cast<int>(std::lround((p.x() - 0.5) * (1 << kShift))),
-                        static_cast<int>(std::lround((p.y() - 0.5) * (1 << kShift))));
-  }
   Image mask(width, height, 1, 0);
-  cv::Mat view = MatView(mask);
-  cv::fillPoly(view, std::vector<std::vector<cv::Point>>{points}, cv::Scalar(255), cv::LINE_8,
-               kShift);
+  std::vector<double> crossings;
+  const size_t n = polygon.size();
+  for (int y = 0; y < height; ++y) {
+    const double yc = y + 0.5;
+    crossings.clear();
+    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+      const Eigen::Vector2d& a = polygon[i];
+      const Eigen::Vector2d& b = polygon[j];
+      if ((a.y() > yc) != (b.y() > yc)) {
+        crossings.push_back(a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+      }
+    }
+    std::sort(crossings.begin(), crossings.end());
+    for (size_t k = 0; k + 1 < crossings.size(); k += 2) {
+      // Pixels whose centre x + 0.5 lies in [left, right).
+      const int first = std::max(0, static_cast<int>(std::ceil(crossings[k] - 0.5)));
+      const int last = std::min(width, static_cast<int>(std::ceil(crossings[k + 1] - 0.5)));
+      for (int x = first; x < last; ++x) *mask.at(x, y) = 255;
+    }
+  }
   return mask;
 }
 

@@ -1,0 +1,135 @@
+#include "viewaware/labelme.h"
+
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_util.h"
+#include "viewaware/file_io.h"
+#include "viewaware/image.h"
+
+namespace viewaware {
+namespace {
+
+using testing::InputErrorMessage;
+
+const char* const kDocument = R"({
+  "version": "5.2.1",
+  "flags": {"reviewed": true},
+  "shapes": [
+    {"label": "seat", "points": [[10, 10], [50, 10], [50, 30], [10, 30]], "group_id": null,
+     "description": "from the tool", "shape_type": "polygon", "flags": {}, "mask": null},
+    {"label": "front_leg", "points": [[12, 30], [16, 30], [16, 60], [12, 60]], "group_id": 2,
+     "shape_type": "polygon", "flags": {}},
+    {"label": "origin", "points": [[30, 60]], "group_id": null, "shape_type": "point",
+     "flags": {}}
+  ],
+  "imagePath": "chair.png",
+  "imageData": null,
+  "imageHeight": 80,
+  "imageWidth": 64,
+  "annotator": "someone else's tool"
+})";
+
+TEST_CASE("LabelMe parses shapes, instances and image fields") {
+  const LabelMeDocument doc = ParseLabelMe(kDocument, "chair.json");
+  REQUIRE(doc.shapes.size() == 3);
+  CHECK(doc.shapes[0].label == "seat");
+  CHECK_FALSE(doc.shapes[0].group_id.has_value());
+  CHECK(doc.shapes[1].group_id.value() == 2);
+  CHECK(doc.shapes[2].shape_type == "point");
+  CHECK(doc.shapes[1].points[2].x() == doctest::Approx(16));
+  CHECK(doc.image_path == "chair.png");
+  CHECK(doc.image_width == 64);
+  CHECK(doc.image_height == 80);
+}
+
+TEST_CASE("LabelMe round trip keeps unknown fields and their order") {
+  const LabelMeDocument doc = ParseLabelMe(kDocument, "chair.json");
+  const std::string written = LabelMeToJson(doc);
+  const nlohmann::ordered_json again = nlohmann::ordered_json::parse(written);
+  CHECK(again["annotator"] == "someone else's tool");
+  CHECK(again["flags"]["reviewed"] == true);
+  CHECK(again["version"] == "5.2.1");
+  CHECK(again["shapes"][0]["description"] == "from the tool");
+  CHECK(again["shapes"][0].contains("mask"));
+  CHECK(again["shapes"][1]["group_id"] == 2);
+  CHECK(again["imageData"].is_null());
+  // LabelMe's own key order comes first.
+  CHECK(again.begin().key() == "version");
+  // A second round trip is byte-identical.
+  CHECK(LabelMeToJson(ParseLabelMe(written, "again.json")) == written);
+  // And equal as JSON to the input.
+  CHECK(nlohmann::json::parse(written) == nlohmann::json::parse(kDocument));
+}
+
+TEST_CASE("LabelMe errors name the file, the field and the reason") {
+  CHECK(InputErrorMessage([] { ParseLabelMe("{\"shapes\": [", "bad.json"); })
+            .rfind("bad.json: malformed JSON: parse error", 0) == 0);
+  CHECK(InputErrorMessage([] { ParseLabelMe(R"({"imagePath": "a.png"})", "a.json"); }) ==
+        "a.json: shapes: missing or not an array");
+  CHECK(InputErrorMessage([] {
+          ParseLabelMe(R"({"imagePath": "a.png", "shapes": [{"label": "seat",
+            "points": [[1, 2], [3]], "shape_type": "polygon"}]})",
+                       "a.json");
+        }) == "a.json: shapes[0].points[1]: expected [x, y], got [3]");
+  CHECK(InputErrorMessage([] {
+          ParseLabelMe(R"({"shapes": []})", "a.json");
+        }) == "a.json: imagePath: no image: neither imagePath nor imageData is set");
+  CHECK(InputErrorMessage([] {
+          ParseLabelMe(R"({"imagePath": "a.png", "shapes": [{"points": []}]})", "a.json");
+        }) == "a.json: shapes[0].label: missing or not a string");
+  CHECK(InputErrorMessage([] {
+          ParseLabelMe(R"({"imagePath": "a.png", "imageWidth": -3, "shapes": []})", "a.json");
+        }) == "a.json: imageWidth: expected a positive integer, got -3");
+}
+
+TEST_CASE("base64 round trip and rejection of foreign characters") {
+  for (const std::string& text : std::vector<std::string>{"", "a", "ab", "abc", "abcd",
+                                                         std::string("\0\xff\x10", 3)}) {
+    CHECK(Base64Decode(Base64Encode(text), "t") == text);
+  }
+  CHECK(Base64Encode("Man") == "TWFu");
+  CHECK(Base64Encode("Ma") == "TWE=");
+  CHECK(InputErrorMessage([] { Base64Decode("TW!u", "x.json: imageData"); }) ==
+        "x.json: imageData: not base64: character 2 is '!'");
+}
+
+TEST_CASE("the image comes from imageData when present, else from imagePath") {
+  const std::string dir = testing::FreshDir("labelme_image");
+  Image red(4, 3, 3, 0);
+  for (int y = 0; y < 3; ++y) red.at(1, y)[0] = 200;
+  WritePng(dir + "/red.png", red);
+
+  LabelMeDocument doc;
+  doc.path = dir + "/doc.json";
+  doc.image_path = "red.png";
+  const Image from_path = LoadLabelMeImage(doc);
+  CHECK(from_path.width == 4);
+  CHECK(from_path.at(1, 2)[0] == 200);
+
+  LabelMeDocument embedded = doc;
+  embedded.image_path = "missing.png";
+  embedded.image_data = Base64Encode(EncodePng(red));
+  CHECK(LoadLabelMeImage(embedded).pixels == from_path.pixels);
+
+  LabelMeDocument missing = doc;
+  missing.image_path = "nowhere.png";
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(missing); }) ==
+        doc.path + ": imagePath: image 'nowhere.png': no such file");
+
+  LabelMeDocument wrong_size = doc;
+  wrong_size.image_width = 5;
+  wrong_size.image_height = 3;
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(wrong_size); }) ==
+        doc.path + ": imageWidth: the annotation says 5x3 but the image is 4x3");
+
+  WriteFileAtomically(dir + "/garbage.png", "not an image at all");
+  LabelMeDocument garbage = doc;
+  garbage.image_path = "garbage.png";
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(garbage); }) ==
+        doc.path + ": imagePath: image 'garbage.png': not a readable image (PNG, JPEG, ...)");
+}
+
+}  // namespace
+}  // namespace viewaware

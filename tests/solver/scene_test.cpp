@@ -1,0 +1,267 @@
+#include "viewaware/scene.h"
+
+#include <doctest/doctest.h>
+
+#include "test_util.h"
+#include "viewaware/file_io.h"
+
+namespace viewaware {
+namespace {
+
+using testing::InputErrorMessage;
+
+LabelMeShape Polygon(const std::string& label, std::optional<int> group,
+                     std::vector<Eigen::Vector2d> points) {
+  LabelMeShape shape;
+  shape.label = label;
+  shape.group_id = group;
+  shape.points = std::move(points);
+  return shape;
+}
+
+LabelMeShape Box(const std::string& label, std::optional<int> group, double x0, double y0,
+                 double x1, double y1) {
+  return Polygon(label, group, {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}});
+}
+
+LabelMeShape Point(const std::string& label, Eigen::Vector2d p) {
+  LabelMeShape shape;
+  shape.label = label;
+  shape.shape_type = "point";
+  shape.points = {p};
+  return shape;
+}
+
+LabelMeShape Line(const std::string& label, Eigen::Vector2d a, Eigen::Vector2d b) {
+  LabelMeShape shape;
+  shape.label = label;
+  shape.shape_type = "line";
+  shape.points = {a, b};
+  return shape;
+}
+
+void AddFrame(LabelMeDocument* doc) {
+  doc->shapes.push_back(Point("origin", {50, 90}));
+  doc->shapes.push_back(Point("up", {50, 40}));
+  doc->shapes.push_back(Line("axis_x", {50, 90}, {80, 95}));
+  doc->shapes.push_back(Line("axis_y", {50, 90}, {30, 80}));
+  doc->shapes.push_back(Line("axis_z", {50, 90}, {50, 60}));
+}
+
+// A 100x100 chair-like layout: a seat, a leg under it touching it, a far-away part, and a
+// back painted over the top of the seat.
+LabelMeDocument ChairDocument() {
+  LabelMeDocument doc;
+  doc.path = "chair.json";
+  doc.image_path = "chair.png";
+  doc.image_width = doc.image_height = 100;
+  doc.shapes.push_back(Box("seat", std::nullopt, 20, 40, 80, 50));  // 60 x 10 px
+  doc.shapes.push_back(Box("front_leg", 1, 22, 50, 26, 90));        // touches the seat
+  doc.shapes.push_back(Box("front_leg", 2, 90, 80, 95, 95));        // touches nothing
+  doc.shapes.push_back(Box("back", std::nullopt, 20, 10, 80, 44));  // covers seat rows 40..43
+  AddFrame(&doc);
+  return doc;
+}
+
+// Seat pixels: 70 % blue-ish, 30 % red; elsewhere grey.
+Image ChairImage() {
+  Image image(100, 100, 3, 128);
+  for (int y = 40; y < 50; ++y) {
+    for (int x = 20; x < 80; ++x) {
+      std::uint8_t* p = image.at(x, y);
+      const bool red = x >= 62;  // the last 18 of 60 columns
+      p[0] = red ? 220 : 30;
+      p[1] = red ? 20 : 60;
+      p[2] = red ? 20 : 200;
+    }
+  }
+  return image;
+}
+
+ImageObject BuildChair(std::vector<std::string>* warnings = nullptr) {
+  return BuildImageObject(ChairDocument(), ChairImage(), LoadCategorySpec("chair"),
+                          SceneOptions(), warnings);
+}
+
+TEST_CASE("default scene options are valid") {
+  std::string why;
+  CHECK(SceneOptions().IsValid(&why));
+  SceneOptions bad;
+  bad.contact_samples = 0;
+  CHECK_FALSE(bad.IsValid(&why));
+  CHECK(why == "contact_samples must be at least 1");
+}
+
+TEST_CASE("components keep paint order, names and pixel counts") {
+  const ImageObject object = BuildChair();
+  REQUIRE(object.components.size() == 4);
+  CHECK(object.components[0].name() == "seat#1");
+  CHECK(object.components[1].name() == "front_leg#1");
+  CHECK(object.components[2].name() == "front_leg#2");
+  CHECK(object.components[3].name() == "back#1");
+  CHECK(object.FindComponent("back#1") == 3);
+  CHECK(object.FindComponent("arm#1") == -1);
+  // Pixel centres inside [20, 80) x [40, 50): 60 x 10.
+  CHECK(object.components[0].pixel_count == 600);
+  CHECK(object.components[1].pixel_count == 4 * 40);
+}
+
+TEST_CASE("later shapes occlude earlier ones in the visible mask") {
+  const ImageObject object = BuildChair();
+  const Component& seat = object.components[0];
+  // The back covers seat rows 40..43: 4 of the 10 rows are hidden.
+  CHECK(seat.visible_pixel_count == 600 - 4 * 60);
+  CHECK(*seat.visible_mask.at(30, 42) == 0);
+  CHECK(*seat.visible_mask.at(30, 45) == 255);
+  CHECK(*seat.mask.at(30, 42) == 255);
+  // The back is painted last, so nothing hides it.
+  CHECK(object.components[3].visible_pixel_count == object.components[3].pixel_count);
+}
+
+TEST_CASE("occluded texture pixels are inpainted from the component's own pixels") {
+  const ImageObject object = BuildChair();
+  const Component& seat = object.components[0];
+  // Row 41 is hidden behind the back; its fill must come from the seat (blue), not the
+  // back's grey.
+  const std::uint8_t* filled = seat.texture.at(30, 41);
+  CHECK(filled[2] > 150);
+  CHECK(filled[0] < 80);
+  // Outside the mask the texture is black.
+  CHECK(seat.texture.at(10, 10)[2] == 0);
+}
+
+TEST_CASE("the major colour is the dominant k-means cluster") {
+  const ImageObject object = BuildChair();
+  const Component& seat = object.components[0];
+  // Visible seat rows 44..49: 44 blue columns against 18 red ones, 360 pixels in all.
+  CHECK(seat.major_color_rgb.x() == doctest::Approx(30).epsilon(0.05));
+  CHECK(seat.major_color_rgb.y() == doctest::Approx(60).epsilon(0.05));
+  CHECK(seat.major_color_rgb.z() == doctest::Approx(200).epsilon(0.05));
+  CHECK(seat.major_color_share == doctest::Approx(42.0 / 60.0).epsilon(0.01));
+  CHECK(seat.major_color_lab.x() > 20.0);  // L* of a mid blue
+}
+
+TEST_CASE("touching silhouettes are joined by an edge with contact points between them") {
+  const ImageObject object = BuildChair();
+  // seat-leg#1 touch (shared boundary y = 50); seat-back overlap; leg#2 is alone.
+  REQUIRE(object.edges.size() == 2);
+  const ContactEdge& seat_leg = object.edges[0];
+  CHECK(seat_leg.a == 0);
+  CHECK(seat_leg.b == 1);
+  REQUIRE_FALSE(seat_leg.contact_points.empty());
+  for (const Eigen::Vector2d& p : seat_leg.contact_points) {
+    CHECK(p.y() == doctest::Approx(50).epsilon(0.05));
+    CHECK(p.x() >= 20);
+    CHECK(p.x() <= 28);
+  }
+  CHECK(object.edges[1].a == 0);
+  CHECK(object.edges[1].b == 3);
+  CHECK(object.Neighbours(2).empty());
+  CHECK(object.Neighbours(0) == std::vector<int>{1, 3});
+}
+
+TEST_CASE("the contact tolerance decides whether a gap is a contact") {
+  LabelMeDocument doc = ChairDocument();
+  doc.shapes[1] = Box("front_leg", 1, 22, 53, 26, 90);  // a 3 px gap under the seat
+  SceneOptions options;
+  options.contact_tolerance_px = 2.0;
+  const CategorySpec chair = LoadCategorySpec("chair");
+  CHECK(BuildImageObject(doc, ChairImage(), chair, options, nullptr).Neighbours(1).empty());
+  options.contact_tolerance_px = 4.0;
+  CHECK(BuildImageObject(doc, ChairImage(), chair, options, nullptr).Neighbours(1) ==
+        std::vector<int>{0});
+}
+
+TEST_CASE("the coordinate frame is read from points and lines") {
+  const CoordinateFrame frame = ExtractCoordinateFrame(ChairDocument());
+  CHECK(frame.origin == Eigen::Vector2d(50, 90));
+  CHECK(frame.up == Eigen::Vector2d(50, 40));
+  CHECK(frame.axes[0].to == Eigen::Vector2d(80, 95));
+  CHECK(frame.axes[2].direction() == Eigen::Vector2d(0, -30));
+  CHECK(frame.parallel[0].empty());
+  LabelMeDocument doc = ChairDocument();
+  doc.shapes.push_back(Line("parallel_y", {0, 0}, {10, 3}));
+  doc.shapes.push_back(Line("parallel_y", {0, 9}, {10, 11}));
+  CHECK(ExtractCoordinateFrame(doc).parallel[1].size() == 2);
+}
+
+TEST_CASE("labels outside the category are warned about and only occlude") {
+  LabelMeDocument doc = ChairDocument();
+  doc.shapes.insert(doc.shapes.begin() + 1, Box("cushion", std::nullopt, 20, 45, 80, 50));
+  std::vector<std::string> warnings;
+  const ImageObject object = BuildImageObject(doc, ChairImage(), LoadCategorySpec("chair"),
+                                              SceneOptions(), &warnings);
+  CHECK(object.components.size() == 4);
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0] ==
+        "chair.json: shapes[1]: label 'cushion' is not a type of category 'chair'; it only "
+        "occludes");
+  // The cushion hides the seat's lower rows 45..49, the back rows 40..43: one row left.
+  CHECK(object.components[0].visible_pixel_count == 60);
+}
+
+TEST_CASE("degenerate annotations are rejected with the shape index and reason") {
+  const CategorySpec chair = LoadCategorySpec("chair");
+  const Image image = ChairImage();
+  auto build = [&](const LabelMeDocument& doc) {
+    BuildImageObject(doc, image, chair, SceneOptions(), nullptr);
+  };
+  LabelMeDocument two_points = ChairDocument();
+  two_points.shapes[0].points.resize(2);
+  CHECK(InputErrorMessage([&] { build(two_points); }) ==
+        "chair.json: shapes[0].points: polygon 'seat' needs at least 3 points, got 2");
+
+  LabelMeDocument flat = ChairDocument();
+  flat.shapes[1] = Polygon("front_leg", 1, {{10, 10}, {20, 20}, {30, 30}});
+  CHECK(InputErrorMessage([&] { build(flat); }) ==
+        "chair.json: shapes[1].points: polygon 'front_leg' has zero area");
+
+  LabelMeDocument duplicate = ChairDocument();
+  duplicate.shapes[2].group_id = 1;
+  CHECK(InputErrorMessage([&] { build(duplicate); }) ==
+        "chair.json: shapes[2].group_id: component 'front_leg#1' is already shapes[1] (give "
+        "each instance its own group_id)");
+
+  LabelMeDocument no_origin = ChairDocument();
+  no_origin.shapes.erase(no_origin.shapes.begin() + 4);
+  CHECK(InputErrorMessage([&] { build(no_origin); })
+            .rfind("chair.json: shapes: no 'origin' point: the coordinate frame is missing", 0) ==
+        0);
+
+  LabelMeDocument short_axis = ChairDocument();
+  short_axis.shapes[7].points.pop_back();
+  CHECK(InputErrorMessage([&] { build(short_axis); }) ==
+        "chair.json: shapes[7].points: 'axis_y' needs exactly 2 points, got 1");
+
+  LabelMeDocument up_on_origin = ChairDocument();
+  up_on_origin.shapes[5].points[0] = {50, 90};
+  CHECK(InputErrorMessage([&] { build(up_on_origin); }) ==
+        "chair.json: shapes[5]: 'up' lies on 'origin'");
+
+  LabelMeDocument tiny = ChairDocument();
+  tiny.shapes[2] = Box("front_leg", 2, 90.2, 80.2, 90.4, 80.4);
+  CHECK(InputErrorMessage([&] { build(tiny); }) ==
+        "chair.json: shapes[2].points: polygon 'front_leg' covers 0 pixels (fewer than 4)");
+
+  LabelMeDocument nothing = ChairDocument();
+  nothing.shapes.erase(nothing.shapes.begin(), nothing.shapes.begin() + 4);
+  CHECK(InputErrorMessage([&] { build(nothing); }) ==
+        "chair.json: shapes: no component polygons of category 'chair'");
+}
+
+TEST_CASE("the category comes from category.json beside the annotation") {
+  const std::string dir = testing::FreshDir("resolve_category");
+  WriteFileAtomically(dir + "/category.json", R"({"category": "cup"})");
+  CHECK(ResolveCategory(dir + "/a.json", "").name == "cup");
+  CHECK(ResolveCategory(dir + "/a.json", "lamp").name == "lamp");
+  WriteFileAtomically(dir + "/category.json", R"({"category": "sofa"})");
+  CHECK(InputErrorMessage([&] { ResolveCategory(dir + "/a.json", ""); })
+            .rfind(dir + "/category.json: category: neither a built-in category", 0) == 0);
+  const std::string empty = testing::FreshDir("resolve_category_none");
+  CHECK(InputErrorMessage([&] { ResolveCategory(empty + "/a.json", ""); }) ==
+        empty + "/a.json: category: unknown category: no category.json beside the file and no "
+                "--category");
+}
+
+}  // namespace
+}  // namespace viewaware
