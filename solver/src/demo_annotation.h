@@ -1,0 +1,42 @@
+// Private: the annotations the demo derives from its renders: component polygons traced from
+// each part's full silhouette, the LabelMe paint order (back to front) and visible box edges
+// for the parallel-line annotations.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "demo_mesh.h"
+#include "demo_raster.h"
+#include "viewaware/camera.h"
+#include "viewaware/geometry.h"
+
+namespace viewaware::internal {
+
+struct ImageSegment {
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();
+  Eigen::Vector2d to = Eigen::Vector2d::Zero();
+  double Length() const { return (to - from).norm(); }
+};
+
+// The outline of the largest blob of a 0/255 mask (cv::findContours + approxPolyDP, 1 px), in
+// image coordinates through the boundary pixels' centres. Empty when the mask has fewer than
+// `min_pixel_count` pixels set.
+Polygon2d TraceSilhouette(const std::vector<std::uint8_t>& mask, int width, int height,
+                          int min_pixel_count);
+
+// Part indices in LabelMe paint order: a part that occludes another comes after it (counted
+// from the depth buffer over the parts' full silhouettes); ties and cycles go farthest first.
+std::vector<int> BackToFrontOrder(const Camera& camera, const DemoObject& object,
+                                  const DemoRender& render);
+
+// Image segments of the visible stretches of box-primitive edges parallel to world x, y, z,
+// at least `min_length_px` long, longest first.
+std::array<std::vector<ImageSegment>, 3> VisibleBoxEdges(const Camera& camera,
+                                                         const DemoObject& object,
+                                                         const DemoRender& render,
+                                                         double min_length_px);
+
+}  // namespace viewaware::internal
