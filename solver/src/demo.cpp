@@ -147,18 +147,23 @@ Camera SampleCamera(const DemoObject& object, const std::vector<Vector3d>& frami
   const double elevation = random->Uniform(10.0, 40.0);
   const double focal = random->Uniform(500.0, 1100.0) * width / 640.0;
   const double roll = random->Uniform(-2.0, 2.0);
-  const double fill = random->Uniform(0.6, 0.85);
+  const double fill = random->Uniform(0.75, 0.95);  // of the tightest framing
   const Vector3d target = center + 0.05 * radius * Vector3d(random->Uniform(-1, 1),
                                                             random->Uniform(-1, 1),
                                                             random->Uniform(-1, 1));
-  double distance = focal * radius / (fill * 0.5 * std::min(width, height));
-  Camera camera;
-  for (int attempt = 0; attempt < 100; ++attempt, distance *= 1.05) {
-    camera = LookAt(target, Degrees(azimuth), Degrees(elevation), distance, Degrees(roll), focal,
-                    width, height);
-    if (AllInFrame(camera, framing_points)) break;
-  }
-  return camera;
+  auto camera_at = [&](double distance) {
+    return LookAt(target, Degrees(azimuth), Degrees(elevation), distance, Degrees(roll), focal,
+                  width, height);
+  };
+  auto fits = [&](double distance) { return AllInFrame(camera_at(distance), framing_points); };
+  // From the bounding sphere's distance: out until it fits, in to the tightest fit, then back
+  // to the sampled fill.
+  double distance = focal * radius / (0.5 * std::min(width, height));
+  for (int step = 0; step < 100 && !fits(distance); ++step) distance *= 1.05;
+  for (int step = 0; step < 100 && fits(0.97 * distance); ++step) distance *= 0.97;
+  distance /= fill;
+  for (int step = 0; step < 100 && !fits(distance); ++step) distance *= 1.03;
+  return camera_at(distance);
 }
 
 internal::DemoLighting SampleLighting(const Camera& camera, DemoRandom* random) {
@@ -241,7 +246,8 @@ GeneratedImage GenerateImage(const DemoOptions& options, const std::string& cate
                              int index, const std::string& stem) {
   DemoRandom random(internal::DemoImageSeed(options.seed, category, index, kSceneStream));
   DemoRandom noise(internal::DemoImageSeed(options.seed, category, index, kNoiseStream));
-  const DemoObject object = internal::BuildDemoObject(category, &random);
+  const DemoObject object = internal::BuildDemoObject(
+      category, internal::StrataOfImage(options.seed, category, index), &random);
   const double axis_length = random.Uniform(0.3, 0.5);
   const Camera camera = SampleCamera(object, FramingPoints(object, axis_length), options.width,
                                      options.height, &random);

@@ -327,10 +327,10 @@ DemoPart ChairArm(const ChairFrame& chair, double back_front_y, const DemoMateri
   return arm;
 }
 
-DemoObject BuildChair(DemoRandom* random) {
+DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
   // 5.8 components per image (Table 2: 243 / 42): legs 80 %, arms 20 %.
-  const bool has_legs = random->Bernoulli(0.8);
-  const bool has_arms = random->Bernoulli(0.2);
+  const bool has_legs = strata.first < 0.8;
+  const bool has_arms = strata.second < 0.2;
   ChairFrame chair;
   chair.leg_height = random->Uniform(0.40, 0.48);
   chair.seat_width = random->Uniform(0.42, 0.55);
@@ -474,12 +474,12 @@ DemoPart CupLid(const CupBody& body, const DemoMaterial& material, DemoRandom* r
   return lid;
 }
 
-DemoObject BuildCup(DemoRandom* random) {
+DemoObject BuildCup(const DemoStrata& strata, DemoRandom* random) {
   // 2 components per image (Table 2: 44 / 22): a handle nearly always, a lid rarely.
   const std::string style =
       std::vector<std::string>{"cylindrical", "conical", "barrel"}[random->UniformInt(0, 2)];
-  const bool has_handle = random->Bernoulli(0.92);
-  const bool has_lid = random->Bernoulli(0.1);
+  const bool has_handle = strata.second < 0.92;
+  const bool has_lid = strata.first < 0.1;
   const CupBody body = CupBodyProfile(style, random);
   const DemoMaterial material = SampleMaterial(Palette::kCeramic, random);
   DemoMaterial handle_material = material;
@@ -567,9 +567,9 @@ DemoPart LampShade(double z0, const DemoMaterial& material, DemoRandom* random) 
   return shade;
 }
 
-DemoObject BuildLamp(DemoRandom* random) {
+DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
   // 3 components per image (Table 2: 90 / 30): base, pole and shade; a finial rarely.
-  const bool has_finial = random->Bernoulli(0.12);
+  const bool has_finial = strata.first < 0.12;
   const DemoMaterial stand = SampleMaterial(random->Bernoulli(0.5) ? Palette::kMetal
                                                                    : Palette::kCeramic, random);
   DemoObject lamp;
@@ -653,10 +653,11 @@ DemoPart RobotHead(const RobotFrame& robot, const DemoMaterial& material,
                      {0, 0}});
     }
     head.primitives.push_back(MakeLathe(LatheFrame(), cap, 32, true, material));
-    front_y = -hw;
+    front_y = -std::sqrt(1.0 - 0.45 * 0.45) * hw;  // the surface at the eyes' x
   } else {
-    head.primitives.push_back(MakeSphereOn({0, 0, face_z0}, 0.5 * hh + 0.02, material));
-    front_y = -0.5 * hh - 0.02;
+    const double rho = 0.5 * hh + 0.02;
+    head.primitives.push_back(MakeSphereOn({0, 0, face_z0}, rho, material));
+    front_y = -std::sqrt(rho * rho - 0.2 * hw * hw) + 0.005;
   }
   // Eyes: a mirrored pair of small blocks on the face (part of the head).
   const double eye = 0.22 * hw, eye_z = face_z0 + 0.55 * hh;
@@ -745,10 +746,10 @@ DemoPart RobotBase(const RobotFrame& robot, const DemoMaterial& material,
   return base;
 }
 
-DemoObject BuildRobot(DemoRandom* random) {
+DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
   // 5.7 components per image (Table 2: 130 / 23): legs 80 %, arms 95 %.
-  const bool has_legs = random->Bernoulli(0.8);
-  const bool has_arms = random->Bernoulli(0.95);
+  const bool has_legs = strata.first < 0.8;
+  const bool has_arms = strata.second < 0.95;
   RobotFrame robot;
   robot.hip_z = has_legs ? random->Uniform(0.28, 0.4) : random->Uniform(0.18, 0.26);
   robot.torso_width = random->Uniform(0.3, 0.42);
@@ -897,9 +898,9 @@ DemoPart PlanePropeller(const PlaneFrame& plane, const DemoMaterial& material,
   return propeller;
 }
 
-DemoObject BuildToyPlane(DemoRandom* random) {
+DemoObject BuildToyPlane(const DemoStrata& strata, DemoRandom* random) {
   // 4.2 components per image (Table 2: 63 / 15): a propeller in one of five.
-  const bool has_propeller = random->Bernoulli(0.2);
+  const bool has_propeller = strata.first < 0.2;
   PlaneFrame plane;
   plane.length = random->Uniform(1.2, 1.6);
   const DemoMaterial body = SampleMaterial(Palette::kToy, random);
@@ -925,13 +926,26 @@ const std::vector<std::string>& DemoCategoryNames() {
   return kNames;
 }
 
-DemoObject BuildDemoObject(const std::string& category, DemoRandom* random) {
-  if (category == "chair") return BuildChair(random);
-  if (category == "cup") return BuildCup(random);
-  if (category == "lamp") return BuildLamp(random);
-  if (category == "robot") return BuildRobot(random);
+DemoStrata StrataOfImage(std::uint64_t dataset_seed, const std::string& category,
+                         int image_index) {
+  // Phases from the seed; steps: the golden ratio and sqrt(2) (fractional parts).
+  DemoRandom phases(DemoImageSeed(dataset_seed, category, 0, /*stream=*/0x5354524154ull));
+  const double first_phase = phases.Uniform01(), second_phase = phases.Uniform01();
+  auto fraction = [](double value) { return value - std::floor(value); };
+  DemoStrata strata;
+  strata.first = fraction(first_phase + image_index * 0.6180339887498949);
+  strata.second = fraction(second_phase + image_index * 0.4142135623730950);
+  return strata;
+}
+
+DemoObject BuildDemoObject(const std::string& category, const DemoStrata& strata,
+                           DemoRandom* random) {
+  if (category == "chair") return BuildChair(strata, random);
+  if (category == "cup") return BuildCup(strata, random);
+  if (category == "lamp") return BuildLamp(strata, random);
+  if (category == "robot") return BuildRobot(strata, random);
   assert(category == "toy_plane" && "BuildDemoObject: unknown category; check the options first");
-  return BuildToyPlane(random);
+  return BuildToyPlane(strata, random);
 }
 
 }  // namespace viewaware::internal

@@ -6,6 +6,7 @@
 // Side (a's side face in the plane of b's side face).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,19 @@ namespace viewaware::internal {
 // The categories the generator knows, in the order of Table 2.
 const std::vector<std::string>& DemoCategoryNames();
 
+// Which optional components an image gets (legs or a pedestal, arms, a lid, ...) is decided by
+// two numbers in [0, 1) per image, stratified over the image index (Weyl sequences with a
+// seed-dependent phase), so that any run of images has close to the component counts of
+// Table 2 rather than the luck of independent coin flips.
+struct DemoStrata {
+  double first = 0.0;
+  double second = 0.0;
+};
+DemoStrata StrataOfImage(std::uint64_t dataset_seed, const std::string& category,
+                         int image_index);
+
 // Builds one object of `category` (one of DemoCategoryNames()).
-DemoObject BuildDemoObject(const std::string& category, DemoRandom* random);
+DemoObject BuildDemoObject(const std::string& category, const DemoStrata& strata,
+                           DemoRandom* random);
 
 }  // namespace viewaware::internal
