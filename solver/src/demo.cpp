@@ -27,7 +27,7 @@ using internal::DemoRandom;
 using nlohmann::ordered_json;
 
 constexpr char kOptionsOrigin[] = "demo options";
-constexpr int kMinSilhouettePixels = 30;     // smaller parts are not annotated
+constexpr int kMinSilhouettePixels = 30;     // parts with fewer (visible) pixels: not annotated
 constexpr double kMinParallelLinePx = 25.0;  // shortest parallel-line annotation
 constexpr int kMaxParallelLinesPerAxis = 4;
 constexpr double kFrameMarginPx = 6.0;       // everything annotated stays this far inside
@@ -140,9 +140,15 @@ Camera SampleCamera(const DemoObject& object, const std::vector<Vector3d>& frami
   const Vector3d center = 0.5 * (lo + hi);
   double radius = 0.0;
   for (const Vector3d& p : framing_points) radius = std::max(radius, (p - center).norm());
-  // Three-quarter views, away from the axis-aligned ones; cups also from behind (handle side).
+  // Three-quarter views, away from the axis-aligned ones. Cups are seen from their sides, in
+  // front of or behind the handle (+y), so that the handle shows beside the body.
   double azimuth = random->Uniform(20.0, 70.0);
-  if (object.category == "cup" && random->Bernoulli(0.5)) azimuth = 180.0 - azimuth;
+  if (object.category == "robot") {
+    azimuth = random->Uniform(15.0, 45.0);  // nearer the front: the far arm stays in view
+  } else if (object.category == "cup") {
+    azimuth = random->Uniform(45.0, 78.0);
+    if (random->Bernoulli(0.5)) azimuth = 180.0 - azimuth;
+  }
   if (random->Bernoulli(0.5)) azimuth = -azimuth;
   const double elevation = random->Uniform(10.0, 40.0);
   const double focal = random->Uniform(500.0, 1100.0) * width / 640.0;
@@ -236,6 +242,14 @@ void AddParallelLineShapes(const std::array<std::vector<internal::ImageSegment>,
   }
 }
 
+int VisiblePixelCount(const internal::DemoRender& render, int part_index) {
+  int count = 0;
+  for (int y = 0; y < render.color.height; ++y) {
+    for (int x = 0; x < render.color.width; ++x) count += render.PartAt(x, y) == part_index;
+  }
+  return count;
+}
+
 struct GeneratedImage {
   Image color;
   LabelMeDocument annotation;
@@ -265,6 +279,8 @@ GeneratedImage GenerateImage(const DemoOptions& options, const std::string& cate
   document.extra["flags"] = nlohmann::json::object();
   for (int part_index : internal::BackToFrontOrder(camera, object, render)) {
     const internal::DemoPart& part = object.parts[part_index];
+    // A part hidden (nearly) entirely behind others is not annotated either: nobody could.
+    if (VisiblePixelCount(render, part_index) < kMinSilhouettePixels) continue;
     Polygon2d polygon = internal::TraceSilhouette(render.part_masks[part_index], options.width,
                                                   options.height, kMinSilhouettePixels);
     if (polygon.empty()) continue;
