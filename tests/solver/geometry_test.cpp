@@ -1,0 +1,84 @@
+#include "viewaware/geometry.h"
+
+#include <doctest/doctest.h>
+
+#include "test_util.h"
+#include "viewaware/file_io.h"
+#include "viewaware/image.h"
+
+namespace viewaware {
+namespace {
+
+TEST_CASE("polygon area, containment and perimeter by hand") {
+  const Polygon2d square = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  CHECK(SignedArea(square) == doctest::Approx(16));
+  CHECK(SignedArea({{0, 0}, {0, 4}, {4, 4}, {4, 0}}) == doctest::Approx(-16));
+  CHECK(Perimeter(square) == doctest::Approx(16));
+  CHECK(PolygonContains(square, {1, 1}));
+  CHECK_FALSE(PolygonContains(square, {5, 1}));
+  const Polygon2d samples = SampleBoundary(square, 8);
+  REQUIRE(samples.size() == 8);
+  CHECK((samples[1] - Eigen::Vector2d(2, 0)).norm() < 1e-12);
+  CHECK((samples[3] - Eigen::Vector2d(4, 2)).norm() < 1e-12);
+}
+
+TEST_CASE("cuboid corners follow the bit convention") {
+  Cuboid box;
+  box.center = {1, 2, 3};
+  box.size = {2, 4, 6};
+  CHECK(box.Corner(0) == Eigen::Vector3d(0, 0, 0));
+  CHECK(box.Corner(7) == Eigen::Vector3d(2, 4, 6));
+  CHECK(box.Corner(1 | 4) == Eigen::Vector3d(2, 0, 6));
+  for (const auto& edge : Cuboid::Edges()) {
+    const Eigen::Vector3d d = box.Corner(edge[1]) - box.Corner(edge[0]);
+    CHECK((d.array() != 0).count() == 1);  // every edge runs along one axis
+  }
+}
+
+TEST_CASE("planes convert to and from their names") {
+  for (Plane plane : {Plane::kYZ, Plane::kXZ, Plane::kXY}) {
+    Plane back;
+    REQUIRE(PlaneFromString(ToString(plane), &back));
+    CHECK(back == plane);
+  }
+  Plane unused;
+  CHECK_FALSE(PlaneFromString("zz", &unused));
+  CHECK(PlaneNormalAxis(Plane::kXY) == 2);
+}
+
+TEST_CASE("atomic writes replace the file whole and leave no temporary behind") {
+  const std::string dir = testing::FreshDir("atomic");
+  const std::string path = dir + "/sub/file.txt";
+  WriteFileAtomically(path, "first");
+  WriteFileAtomically(path, "second");
+  CHECK(ReadFileToString(path) == "second");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir + "/sub")) {
+    ++entries;
+  }
+  CHECK(entries == 1);
+  CHECK(testing::InputErrorMessage([&] { ReadFileToString(dir + "/none.txt"); }) ==
+        dir + "/none.txt: no such file");
+  CHECK(testing::InputErrorMessage([&] { ReadFileToString(dir); }) ==
+        dir + ": is a folder, not a file");
+}
+
+TEST_CASE("PNG encoding round trips RGB and RGBA pixels") {
+  Image rgba(3, 2, 4, 0);
+  rgba.at(2, 1)[0] = 10;
+  rgba.at(2, 1)[1] = 20;
+  rgba.at(2, 1)[2] = 30;
+  rgba.at(2, 1)[3] = 128;
+  const Image back = DecodeImage(EncodePng(rgba), "memory");
+  CHECK(back.channels == 4);
+  CHECK(back.pixels == rgba.pixels);
+  Image rgb(3, 2, 3, 0);
+  rgb.at(0, 1)[2] = 255;  // blue stays blue (no BGR mix-up)
+  const Image rgb_back = DecodeImage(EncodePng(rgb), "memory");
+  CHECK(rgb_back.channels == 3);
+  CHECK(rgb_back.at(0, 1)[2] == 255);
+  CHECK(rgb_back.at(0, 1)[0] == 0);
+}
+
+}  // namespace
+}  // namespace viewaware
