@@ -1,0 +1,43 @@
+// viewaware inspect FILE.json [--category NAME] [--json]
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/report.h"
+#include "viewaware/scene.h"
+
+namespace viewaware::cli {
+
+void RegisterInspect(CLI::App& app, int* exit_code) {
+  struct Args {
+    std::string file, category;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* command = app.add_subcommand(
+      "inspect", "Validate a LabelMe annotation; list its components, contact graph, warnings");
+  command->add_option("file", args->file, "LabelMe JSON file")->required();
+  command->add_option("--category", args->category,
+                      "category name or spec file (default: category.json beside the file)");
+  command->add_flag("--json", args->json, "print one JSON object on stdout");
+  command->callback([args, exit_code] {
+    *exit_code = RunGuarded([&] {
+      // The file's own errors first, then its category, then its image.
+      const LabelMeDocument document = ReadLabelMe(args->file);
+      const CategorySpec spec = ResolveCategory(args->file, args->category);
+      const Image image = LoadLabelMeImage(document);
+      std::vector<std::string> warnings;
+      const ImageObject object =
+          BuildImageObject(document, image, spec, SceneOptions(), &warnings);
+      if (args->json) {
+        std::printf("%s\n", ObjectReportJson(object, warnings).dump(2).c_str());
+      } else {
+        std::printf("%s", ObjectReportText(object, warnings).c_str());
+      }
+      return kExitOk;
+    });
+  });
+}
+
+}  // namespace viewaware::cli
