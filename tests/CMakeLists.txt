@@ -23,6 +23,9 @@ file(GLOB SOLVER_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/sol
 viewaware_add_test(solver_tests
   SOURCES test_main.cpp ${SOLVER_TEST_SOURCES}
   LIBS viewaware::solver)
+# Solver tests also exercise private pieces (instrumented_problem.h, cost functors).
+target_include_directories(solver_tests PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
+target_link_libraries(solver_tests PRIVATE Ceres::ceres)
 
 if(TARGET viewaware::viz)
   file(GLOB VIZ_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/viz/*_test.cpp")

@@ -47,6 +47,9 @@ class InstrumentedProblem {
                       double* total) const;
   // Snapshot of all parameter blocks concatenated in header order.
   std::vector<double> ParameterSnapshot() const;
+  // Total number of doubles in all parameter blocks (the length of a snapshot).
+  int parameter_count() const;
+  int num_residual_blocks() const { return static_cast<int>(blocks_.size()); }
 
   // Solves; reports to `observers` (may be empty) with the header's stage and source.
   // `ceres_summary` may be null.
@@ -74,6 +77,8 @@ class InstrumentedProblem {
   TraceHeader header_;
   std::vector<Block> blocks_;
   std::vector<Parameters> parameters_;
+  int max_residuals_ = 0;                       // largest residual block, for the scratch
+  mutable std::vector<double> residual_scratch_;  // EvaluateBlocks' residual buffer
 };
 
 }  // namespace viewaware::internal
