@@ -1,0 +1,94 @@
+// Coordinate-frame camera calibration (§3.2, App. A.1): the seven parameters f, (a, b, c),
+// t of x ~ K [R | t] X from the annotated origin, up point and three axis segments.
+//
+// The frame alone does not fix f (DESIGN.md, "Known pitfalls"): the axis-line equations of
+// A.1 leave a one-parameter family (f, R(f)). Calibrate resolves f, in this order, and reports
+// the source: "vanishing_points" (parallel_* lines, an axis with at least one parallel line
+// gives a vanishing point), "silhouettes" (extra_lines, e.g. box edges from hexagon fitting),
+// "prior" (focal_prior, else 1.2 * max(width, height)), or "fixed" (hold_focal).
+// Deviation from the paper: the paper initialises R by aligning a front-view box by hand; we
+// use the closed form R(f) per candidate f and pick the start with the lowest cost.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "viewaware/camera.h"
+#include "viewaware/observer.h"
+#include "viewaware/scene.h"
+
+namespace viewaware {
+
+struct CalibrationOptions {
+  double focal_prior = 0.0;         // f prior (pixels); <= 0: 1.2 * max(width, height)
+  double focal_prior_weight = 0.1;  // residual = weight * (f - prior) / prior (pixel-equivalent)
+  bool hold_focal = false;          // keep f = focal_prior fixed (needs focal_prior > 0)
+  double axis_weight = 1.0;         // weight of the axis-direction residuals (pixels)
+  double line_weight = 1.0;         // weight of parallel / extra line residuals (pixels)
+  // Extra lines per axis (x, y, z), images of scene lines parallel to it, from another
+  // source than the annotation; used when the annotation has no parallel lines.
+  std::array<std::vector<Segment2d>, 3> extra_lines;
+  std::string extra_lines_source = "silhouettes";  // the focal_source tag of extra_lines
+  double min_segment_length_px = 2.0;  // shorter axis / line segments are an error (pixels)
+  double min_axis_angle_deg = 2.0;     // axis images closer than this in angle: error (degrees)
+  double up_off_axis_warning = 0.05;   // warn when up is this far off the z line (/ |up - o|)
+  int max_iterations = 100;            // Levenberg-Marquardt iterations per start
+  int max_starts = 3;                  // starts refined (closed-form candidates, lowest cost)
+  std::string source;                  // the annotation's path: trace header, error messages
+  std::vector<SolverObserver*> observers;  // non-owning; see the final solve only
+
+  bool IsValid(std::string* why) const;
+};
+
+// Residuals at the solution. The a1_* values are the seven equations of App. A.1 in their
+// printed form, with l = (l1, l2, 1) the homogeneous line through each axis segment.
+struct CalibrationResiduals {
+  std::array<double, 7> a1_equations{};  // raw values (0 at an exact solution)
+  std::array<double, 7> a1_relative{};   // each divided by the sum of |its terms|
+  double origin_px = 0.0;                // |projected origin - annotated origin|
+  double up_px = 0.0;                    // |projected up - annotated up|
+  std::array<double, 3> axis_px{};       // per axis: off-line distance of the drawn end point
+  std::array<double, 3> line_rms_px{};   // per axis: RMS of the parallel / extra line residuals
+  double rms_px = 0.0;                   // RMS over every pixel residual
+};
+
+struct CalibrationSummary {
+  Camera camera;
+  std::string focal_source;       // "vanishing_points", "silhouettes" (tag), "prior", "fixed"
+  bool focal_determined = false;  // f fixed by data or the user; false: only the default prior
+  double min_singular_value = 0.0;           // of the residual Jacobian, focal prior included
+  double min_singular_value_no_prior = 0.0;  // the same without the focal prior residual
+  CalibrationResiduals residuals;
+  SolveSummary solve;             // the final Levenberg-Marquardt solve
+  std::vector<std::string> warnings;
+
+  // A few lines: source of f, camera, residuals, solve, warnings.
+  std::string BriefReport() const;
+};
+
+// Calibrates from a coordinate frame annotated on a width x height image. Throws InputError
+// (file = options.source, field = the shape, e.g. "axis_z") for bad input: non-finite or
+// zero-length shapes, nearly parallel axis images, up on the origin or behind it. Returns
+// false when the solve fails or the result is unusable (e.g. the object behind the camera);
+// summary->solve.message says why. Never returns non-finite numbers.
+bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
+               int height, CalibrationSummary* summary);
+
+// The focal valley: for each f, the best residual with f held (closed-form R and t, then a
+// short refine). Flat in frame_cost when the frame alone leaves f free.
+struct FocalValleyPoint {
+  double focal = 0.0;       // pixels
+  double frame_cost = 0.0;  // origin + up + axis residuals, 0.5 * sum of squares (pixels^2)
+  double line_cost = 0.0;   // parallel / extra line residuals, same convention
+  bool valid = false;       // false: no rotation with the object in front at this f
+};
+std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
+                                          const CoordinateFrame& frame, int width, int height,
+                                          const std::vector<double>& focals);
+
+// The seven A.1 equations (printed form) for a camera and a frame; see CalibrationResiduals.
+void EvaluateA1Equations(const Camera& camera, const CoordinateFrame& frame,
+                         std::array<double, 7>* equations, std::array<double, 7>* relative);
+
+}  // namespace viewaware

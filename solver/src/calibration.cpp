@@ -1,0 +1,720 @@
+#include "viewaware/calibration.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <numeric>
+
+#include "calibration_costs.h"
+#include "calibration_internal.h"
+#include "instrumented_problem.h"
+#include "vanishing_points.h"
+#include "viewaware/errors.h"
+
+namespace viewaware {
+namespace {
+
+using internal::InstrumentedProblem;
+
+constexpr const char* kAxisNames[3] = {"axis_x", "axis_y", "axis_z"};
+constexpr const char* kAxisLetters[3] = {"x", "y", "z"};
+constexpr double kDegrees = 180.0 / M_PI;
+
+double DefaultFocal(int width, int height) { return 1.2 * std::max(width, height); }
+
+std::string Format(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char text[256];
+  std::snprintf(text, sizeof(text), format, a, b, c);
+  return text;
+}
+
+double Finite(double value) { return std::isfinite(value) ? value : 0.0; }
+
+bool SegmentFinite(const Segment2d& segment) {
+  return segment.from.allFinite() && segment.to.allFinite();
+}
+
+// The image direction of world axis i at pixel p: (K r_i)_xy - p (r_i)_z (calibration_costs.h).
+Eigen::Vector2d AxisImageDirection(const Camera& camera, int axis, const Eigen::Vector2d& p) {
+  const Eigen::Vector3d r = camera.cam_from_world_rotation().col(axis);
+  const Eigen::Vector2d c = camera.principal_point();
+  return {camera.focal * r.x() + (c.x() - p.x()) * r.z(),
+          camera.focal * r.y() + (c.y() - p.y()) * r.z()};
+}
+
+// ---------------------------------------------------------------------------------------
+// Input checks: InputError naming the shape, or a warning.
+
+struct CheckedInput {
+  std::array<std::vector<Segment2d>, 3> parallel;  // usable parallel lines per axis
+  std::array<std::vector<Segment2d>, 3> extra;     // usable extra lines per axis
+};
+
+CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame& frame,
+                        int width, int height, std::vector<std::string>* warnings) {
+  const std::string file = options.source.empty() ? "coordinate frame" : options.source;
+  auto fail = [&](const std::string& field, const std::string& reason) {
+    throw InputError(file, field, reason);
+  };
+  if (width <= 0 || height <= 0) {
+    fail("imageWidth", "the image size must be positive, got " + std::to_string(width) + " x " +
+                           std::to_string(height));
+  }
+  if (!frame.origin.allFinite()) fail("origin", "coordinates are not finite");
+  if (!frame.up.allFinite()) fail("up", "coordinates are not finite");
+  const double min_length = options.min_segment_length_px;
+  for (int i = 0; i < 3; ++i) {
+    if (!SegmentFinite(frame.axes[i])) fail(kAxisNames[i], "coordinates are not finite");
+    const double length = frame.axes[i].direction().norm();
+    if (length < min_length) {
+      fail(kAxisNames[i], (length < 1e-9 ? std::string("zero-length segment")
+                                         : Format("segment too short (%.3g px)", length)) +
+                              Format(": at least %.3g px needed", min_length));
+    }
+  }
+  // Axis images nearly parallel: the frame is degenerate.
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      const Eigen::Vector2d a = frame.axes[i].direction().normalized();
+      const Eigen::Vector2d b = frame.axes[j].direction().normalized();
+      const double angle = std::asin(std::min(1.0, std::abs(a.x() * b.y() - a.y() * b.x())));
+      if (angle * kDegrees < options.min_axis_angle_deg) {
+        fail(kAxisNames[j], std::string("nearly parallel to ") + kAxisNames[i] +
+                                Format(" in the image (%.2f degrees; at least %.3g needed): "
+                                       "the coordinate frame is degenerate",
+                                       angle * kDegrees, options.min_axis_angle_deg));
+      }
+    }
+  }
+  // The up point: not on the origin, along +z, close to the z axis line.
+  const Eigen::Vector2d up_offset = frame.up - frame.origin;
+  if (up_offset.norm() < std::max(min_length, 1e-9)) {
+    fail("up", Format("coincides with the origin (%.3g px apart): it must be the image of "
+                      "(0, 0, 1)",
+                      up_offset.norm()));
+  }
+  const Eigen::Vector2d z_dir = frame.axes[2].direction().normalized();
+  const double along = up_offset.dot(z_dir);
+  const double off = std::abs(up_offset.x() * z_dir.y() - up_offset.y() * z_dir.x());
+  if (along <= 0.0) {
+    fail("up", "lies on the negative side of axis_z: the image of (0, 0, 1) must be along the "
+               "drawn +z direction from the origin");
+  }
+  if (off > 0.5 * up_offset.norm()) {
+    fail("up", Format("far off the z axis line (%.1f px, %.0f degrees): it must be the image "
+                      "of (0, 0, 1) on axis_z",
+                      off, std::atan2(off, along) * kDegrees));
+  }
+  if (off > options.up_off_axis_warning * up_offset.norm()) {
+    warnings->push_back(Format("up: %.1f px off the z axis line (%.1f %% of its distance to the "
+                               "origin); the frame is not consistent",
+                               off, 100.0 * off / up_offset.norm()));
+  }
+
+  CheckedInput checked;
+  auto take_lines = [&](const std::array<std::vector<Segment2d>, 3>& source,
+                        const std::string& name, std::array<std::vector<Segment2d>, 3>* out) {
+    for (int i = 0; i < 3; ++i) {
+      for (size_t k = 0; k < source[i].size(); ++k) {
+        const std::string field = name + kAxisLetters[i] + "[" + std::to_string(k) + "]";
+        if (!SegmentFinite(source[i][k])) fail(field, "coordinates are not finite");
+        const double length = source[i][k].direction().norm();
+        if (length < min_length) {
+          warnings->push_back(field + Format(": segment too short (%.3g px), ignored", length));
+          continue;
+        }
+        (*out)[i].push_back(source[i][k]);
+      }
+    }
+  };
+  take_lines(frame.parallel, "parallel_", &checked.parallel);
+  take_lines(options.extra_lines, "extra_lines_", &checked.extra);
+  return checked;
+}
+
+// ---------------------------------------------------------------------------------------
+// The least-squares problem: parameters, residual blocks, terms.
+
+struct CalibrationProblem {
+  double focal[1] = {1.0};
+  double euler[3] = {0.0, 0.0, 0.0};
+  double translation[3] = {0.0, 0.0, 1.0};
+  int width = 0, height = 0;
+  InstrumentedProblem problem;
+  int frame_term = -1, lines_term = -1, prior_term = -1;
+  std::vector<ceres::ResidualBlockId> prior_blocks, data_blocks;
+
+  CalibrationProblem(const CalibrationOptions& options, const CoordinateFrame& frame,
+                     const std::array<std::vector<Segment2d>, 3>& lines,
+                     const std::string& lines_name, int image_width, int image_height,
+                     double focal_prior, bool with_prior)
+      : width(image_width), height(image_height) {
+    const Eigen::Vector2d c(0.5 * width, 0.5 * height);
+    frame_term = problem.AddTerm("frame", 1.0);
+    lines_term = problem.AddTerm("lines", options.line_weight);
+    prior_term = problem.AddTerm("focal_prior", options.focal_prior_weight);
+    problem.AddParameterBlock(focal, 1, "focal", {"f"});
+    problem.AddParameterBlock(euler, 3, "rotation", {"a", "b", "c"});
+    problem.AddParameterBlock(translation, 3, "translation", {"tx", "ty", "tz"});
+    // f > 0 keeps the projection meaningful; the bound is far below any plausible focal.
+    problem.problem().SetParameterLowerBound(focal, 0, 0.01 * std::max(width, height));
+
+    data_blocks.push_back(problem.AddResidualBlock(
+        internal::PointReprojectionCost::Create(Eigen::Vector3d::Zero(), frame.origin, c),
+        nullptr, {focal, euler, translation}, frame_term, "origin", {"origin"}));
+    data_blocks.push_back(problem.AddResidualBlock(
+        internal::PointReprojectionCost::Create(Eigen::Vector3d::UnitZ(), frame.up, c), nullptr,
+        {focal, euler, translation}, frame_term, "up", {"up"}));
+    for (int i = 0; i < 3; ++i) {
+      data_blocks.push_back(problem.AddResidualBlock(
+          internal::SignedAxisCost::Create(i, frame.axes[i].from, frame.axes[i].to, c,
+                                           options.axis_weight),
+          nullptr, {focal, euler}, frame_term, kAxisNames[i], {kAxisNames[i]}));
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (size_t k = 0; k < lines[i].size(); ++k) {
+        const std::string shape =
+            lines_name + "_" + kAxisLetters[i] + "#" + std::to_string(k + 1);
+        const std::string constraint =
+            (lines_name == "parallel" ? std::string("vp_") : std::string("edge_")) +
+            kAxisLetters[i];
+        data_blocks.push_back(problem.AddResidualBlock(
+            internal::ParallelLineCost::Create(i, lines[i][k].from, lines[i][k].to, c,
+                                               options.line_weight),
+            nullptr, {focal, euler}, lines_term, constraint, {shape}));
+      }
+    }
+    if (with_prior) {
+      prior_blocks.push_back(problem.AddResidualBlock(
+          internal::FocalPriorCost::Create(focal_prior, options.focal_prior_weight), nullptr,
+          {focal}, prior_term, "focal_prior", {"focal"}));
+    }
+  }
+
+  void Set(const Camera& camera) {
+    focal[0] = camera.focal;
+    for (int k = 0; k < 3; ++k) {
+      euler[k] = camera.euler_zyx[k];
+      translation[k] = camera.translation[k];
+    }
+  }
+
+  Camera Get() const {
+    Camera camera;
+    camera.focal = focal[0];
+    // Wrap the angles into the canonical range of EulerZYXFromRotation.
+    camera.euler_zyx =
+        EulerZYXFromRotation(RotationFromEulerZYX(Eigen::Vector3d(euler[0], euler[1], euler[2])));
+    camera.translation = Eigen::Vector3d(translation[0], translation[1], translation[2]);
+    camera.width = width;
+    camera.height = height;
+    return camera;
+  }
+
+  double Cost(std::vector<double>* terms = nullptr) const {
+    double total = 0.0;
+    std::vector<double> local;
+    problem.EvaluateBlocks(nullptr, terms != nullptr ? terms : &local, &total);
+    return total;
+  }
+
+  void HoldFocal(bool hold) {
+    if (hold) {
+      problem.problem().SetParameterBlockConstant(focal);
+    } else {
+      problem.problem().SetParameterBlockVariable(focal);
+    }
+  }
+
+  // Smallest singular value of the Jacobian of `blocks` in scaled parameters: log f, radians,
+  // t / |t| (so the value does not depend on the units of f and t).
+  double MinSingularValue(const std::vector<ceres::ResidualBlockId>& blocks, bool focal_free,
+                          double* max_singular_value = nullptr) {
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.residual_blocks = blocks;
+    if (focal_free) evaluate.parameter_blocks.push_back(focal);
+    evaluate.parameter_blocks.push_back(euler);
+    evaluate.parameter_blocks.push_back(translation);
+    ceres::CRSMatrix crs;
+    double cost = 0.0;
+    if (!problem.problem().Evaluate(evaluate, &cost, nullptr, nullptr, &crs)) return 0.0;
+    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int row = 0; row < crs.num_rows; ++row) {
+      for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) {
+        jacobian(row, crs.cols[k]) = crs.values[k];
+      }
+    }
+    const int offset = focal_free ? 1 : 0;
+    if (focal_free) jacobian.col(0) *= focal[0];
+    const double t_norm = Eigen::Vector3d(translation[0], translation[1], translation[2]).norm();
+    for (int k = 0; k < 3; ++k) jacobian.col(offset + 3 + k) *= t_norm;
+    if (!jacobian.allFinite() || jacobian.rows() < jacobian.cols()) return 0.0;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
+    if (max_singular_value != nullptr) *max_singular_value = svd.singularValues().maxCoeff();
+    return svd.singularValues().minCoeff();
+  }
+};
+
+ceres::Solver::Options SolverOptions(int max_iterations) {
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = max_iterations;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-16;
+  options.parameter_tolerance = 1e-14;
+  options.logging_type = ceres::SILENT;
+  options.num_threads = 1;
+  return options;
+}
+
+// Focal candidates: a log-spaced scan over plausible f (the closed form makes the frame fit at
+// every f, so the line and prior residuals pick among them) plus any specific guesses.
+std::vector<double> ScanFocals(int width, int height) {
+  std::vector<double> focals;
+  const double d = std::max(width, height);
+  for (int k = 0; k < 25; ++k) focals.push_back(d * 0.25 * std::pow(32.0, k / 24.0));
+  return focals;
+}
+
+struct Start {
+  Camera camera;
+  double cost = 0.0;
+};
+
+std::vector<Start> RankStarts(CalibrationProblem* p, const std::vector<double>& focals,
+                              const CoordinateFrame& frame) {
+  std::vector<Start> starts;
+  for (double f : focals) {
+    for (const Camera& camera : internal::ClosedFormCameras(frame, f, p->width, p->height)) {
+      p->Set(camera);
+      const double cost = p->Cost();
+      if (std::isfinite(cost)) starts.push_back({camera, cost});
+    }
+  }
+  std::sort(starts.begin(), starts.end(),
+            [](const Start& a, const Start& b) { return a.cost < b.cost; });
+  return starts;
+}
+
+void FillResiduals(const Camera& camera, const CoordinateFrame& frame,
+                   const std::array<std::vector<Segment2d>, 3>& lines,
+                   const CalibrationOptions& options, CalibrationResiduals* out) {
+  EvaluateA1Equations(camera, frame, &out->a1_equations, &out->a1_relative);
+  double sum_squares = 0.0;
+  int count = 0;
+  const Eigen::Vector2d origin_error = camera.Project(Eigen::Vector3d::Zero()) - frame.origin;
+  const Eigen::Vector2d up_error = camera.Project(Eigen::Vector3d::UnitZ()) - frame.up;
+  out->origin_px = origin_error.norm();
+  out->up_px = up_error.norm();
+  sum_squares += origin_error.squaredNorm() + up_error.squaredNorm();
+  count += 4;
+  auto off_line = [&](int axis, const Segment2d& segment) {
+    // Distance of `to` from the projected line through `from` (sign-aware: a reversed axis
+    // counts its full length).
+    const Eigen::Vector2d d = AxisImageDirection(camera, axis, segment.from).normalized();
+    const Eigen::Vector2d w = segment.direction();
+    const double along = d.dot(w);
+    const double across = std::abs(d.x() * w.y() - d.y() * w.x());
+    return along >= 0.0 ? across : w.norm();
+  };
+  for (int i = 0; i < 3; ++i) {
+    out->axis_px[i] = Finite(off_line(i, frame.axes[i]) * options.axis_weight);
+    sum_squares += out->axis_px[i] * out->axis_px[i];
+    count += 1;
+    double line_sum = 0.0;
+    for (const Segment2d& segment : lines[i]) {
+      const Eigen::Vector2d d = AxisImageDirection(camera, i, segment.from).normalized();
+      const Eigen::Vector2d w = segment.direction();
+      const double r = (d.x() * w.y() - d.y() * w.x()) * options.line_weight;
+      line_sum += r * r;
+    }
+    out->line_rms_px[i] = lines[i].empty() ? 0.0 : Finite(std::sqrt(line_sum / lines[i].size()));
+    sum_squares += line_sum;
+    count += static_cast<int>(lines[i].size());
+  }
+  out->rms_px = Finite(std::sqrt(sum_squares / count));
+  out->origin_px = Finite(out->origin_px);
+  out->up_px = Finite(out->up_px);
+  for (double& value : out->a1_equations) value = Finite(value);
+  for (double& value : out->a1_relative) value = Finite(value);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+bool CalibrationOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& reason) {
+    if (why != nullptr) *why = reason;
+    return false;
+  };
+  if (!std::isfinite(focal_prior) || focal_prior < 0.0) {
+    return fail("focal_prior must be >= 0 pixels (0: the default)");
+  }
+  if (hold_focal && !(focal_prior > 0.0)) {
+    return fail("hold_focal needs focal_prior > 0 (the focal length to hold)");
+  }
+  if (!std::isfinite(focal_prior_weight) || focal_prior_weight <= 0.0) {
+    return fail("focal_prior_weight must be > 0");
+  }
+  if (!std::isfinite(axis_weight) || axis_weight <= 0.0) return fail("axis_weight must be > 0");
+  if (!std::isfinite(line_weight) || line_weight <= 0.0) return fail("line_weight must be > 0");
+  if (!std::isfinite(min_segment_length_px) || min_segment_length_px < 0.0) {
+    return fail("min_segment_length_px must be >= 0");
+  }
+  if (!(min_axis_angle_deg >= 0.0 && min_axis_angle_deg < 45.0)) {
+    return fail("min_axis_angle_deg must be in [0, 45) degrees");
+  }
+  if (!(up_off_axis_warning > 0.0)) return fail("up_off_axis_warning must be > 0");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (max_starts < 1) return fail("max_starts must be >= 1");
+  if (extra_lines_source.empty()) return fail("extra_lines_source must name the source");
+  for (const SolverObserver* observer : observers) {
+    if (observer == nullptr) return fail("observers must not hold null pointers");
+  }
+  return true;
+}
+
+void EvaluateA1Equations(const Camera& camera, const CoordinateFrame& frame,
+                         std::array<double, 7>* equations, std::array<double, 7>* relative) {
+  const double f = camera.focal, u = 0.5 * camera.width, v = 0.5 * camera.height;
+  const double c1 = std::cos(camera.euler_zyx[0]), s1 = std::sin(camera.euler_zyx[0]);
+  const double c2 = std::cos(camera.euler_zyx[1]), s2 = std::sin(camera.euler_zyx[1]);
+  const double c3 = std::cos(camera.euler_zyx[2]), s3 = std::sin(camera.euler_zyx[2]);
+  const double t1 = camera.translation[0], t2 = camera.translation[1],
+               t3 = camera.translation[2];
+  const double o1 = frame.origin.x(), o2 = frame.origin.y();
+  const double z1 = frame.up.x(), z2 = frame.up.y();
+  // l = (l1, l2, 1): the line through each axis segment scaled to a third component of 1, as
+  // printed; a line through pixel (0, 0) has no such form and keeps its unit-normal scale.
+  std::array<Eigen::Vector3d, 3> l;
+  for (int i = 0; i < 3; ++i) {
+    l[i] = internal::LineThrough(frame.axes[i]);
+    if (std::abs(l[i].z()) > 1e-12 * l[i].norm()) l[i] /= l[i].z();
+  }
+  const Eigen::Vector3d &lx = l[0], &ly = l[1], &lz = l[2];
+  // Each equation as its monomials, so that relative = |sum| / sum |monomial|.
+  const std::array<std::vector<double>, 7> terms = {{
+      {f * c1 * c2 * lx[0], -u * s2 * lx[0], f * c2 * s1 * lx[1], -v * s2 * lx[1], -s2 * lx[2]},
+      {f * c1 * s2 * s3 * ly[0], -f * c3 * s1 * ly[0], u * c2 * s3 * ly[0], f * c1 * c3 * ly[1],
+       f * s1 * s2 * s3 * ly[1], v * c2 * s3 * ly[1], c2 * s3 * ly[2]},
+      {f * s1 * s3 * lz[0], f * c1 * c3 * s2 * lz[0], u * c2 * c3 * lz[0],
+       f * c3 * s1 * s2 * lz[1], -f * c1 * s3 * lz[1], v * c2 * c3 * lz[1], c2 * c3 * lz[2]},
+      {f * t1, u * t3, -o1 * t3},
+      {f * t2, v * t3, -o2 * t3},
+      {f * s1 * s3, f * c1 * c3 * s2, u * c2 * c3, f * t1, u * t3, -z1 * c2 * c3, -z1 * t3},
+      {f * c3 * s1 * s2, -f * c1 * s3, v * c2 * c3, f * t2, v * t3, -z2 * c2 * c3, -z2 * t3},
+  }};
+  for (int k = 0; k < 7; ++k) {
+    double sum = 0.0, scale = 0.0;
+    for (double term : terms[k]) {
+      sum += term;
+      scale += std::abs(term);
+    }
+    (*equations)[k] = sum;
+    (*relative)[k] = scale > 0.0 ? sum / scale : 0.0;
+  }
+}
+
+std::string CalibrationSummary::BriefReport() const {
+  std::string report = "calibration: f = " + Format("%.2f px", camera.focal) + " from " +
+                       focal_source + (focal_determined ? "" : " (f UNDETERMINED by the data)");
+  report += Format(", euler_zyx = (%.3f, %.3f, %.3f) deg", camera.euler_zyx[0] * kDegrees,
+                   camera.euler_zyx[1] * kDegrees, camera.euler_zyx[2] * kDegrees);
+  report += Format(", t = (%.4g, %.4g, %.4g)\n", camera.translation[0], camera.translation[1],
+                   camera.translation[2]);
+  report += Format("  residuals: rms %.3g px, origin %.3g px, up %.3g px", residuals.rms_px,
+                   residuals.origin_px, residuals.up_px);
+  report += Format("; min singular value %.3g (without the focal prior %.3g)\n",
+                   min_singular_value, min_singular_value_no_prior);
+  report += "  " + solve.BriefReport("calibration");
+  for (const std::string& warning : warnings) report += "\n  warning: " + warning;
+  return report;
+}
+
+bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
+               int height, CalibrationSummary* summary) {
+  assert(summary != nullptr && "Calibrate needs a summary to write to");
+  *summary = CalibrationSummary();
+  std::string why;
+  if (!options.IsValid(&why)) {
+    throw InputError(options.source.empty() ? "calibration" : options.source, "options", why);
+  }
+  const CheckedInput input = CheckFrame(options, frame, width, height, &summary->warnings);
+
+  // The source of f, in the order (a) vanishing points, (b) extra lines, (c) prior; or fixed.
+  const bool user_prior = options.focal_prior > 0.0;
+  const double focal_prior = user_prior ? options.focal_prior : DefaultFocal(width, height);
+  auto has_lines = [](const std::array<std::vector<Segment2d>, 3>& lines) {
+    return !lines[0].empty() || !lines[1].empty() || !lines[2].empty();
+  };
+  const std::array<std::vector<Segment2d>, 3>* lines = &input.parallel;
+  std::string lines_name = "parallel";
+  if (options.hold_focal) {
+    summary->focal_source = "fixed";
+  } else if (has_lines(input.parallel)) {
+    summary->focal_source = "vanishing_points";
+  } else if (has_lines(input.extra)) {
+    summary->focal_source = options.extra_lines_source;
+    lines = &input.extra;
+    lines_name = "extra";
+  } else {
+    summary->focal_source = "prior";
+  }
+  if (options.hold_focal && has_lines(input.parallel)) {
+    summary->warnings.push_back("f is held fixed: the parallel lines only refine the rotation");
+  }
+
+  CalibrationProblem p(options, frame, *lines, lines_name, width, height, focal_prior,
+                       !options.hold_focal);
+  p.HoldFocal(options.hold_focal);
+
+  std::vector<double> focals;
+  if (options.hold_focal) {
+    focals = {focal_prior};
+  } else {
+    focals = ScanFocals(width, height);
+    focals.push_back(focal_prior);
+    double vp_focal = 0.0;
+    std::vector<std::string> notes;
+    if (internal::FocalFromVanishingPoints(*lines, frame, width, height, &vp_focal, &notes)) {
+      focals.push_back(vp_focal);
+    }
+    for (const std::string& note : notes) summary->warnings.push_back(note);
+  }
+  const std::vector<Start> starts = RankStarts(&p, focals, frame);
+  if (starts.empty()) {
+    summary->camera.focal = focal_prior;
+    summary->camera.width = width;
+    summary->camera.height = height;
+    summary->camera.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+    summary->solve.termination = "FAILURE";
+    summary->solve.message =
+        "no camera with the object in front matches the drawn axis directions (a left-handed "
+        "frame? the best solution puts the object behind the camera): check the axis "
+        "directions and the up point";
+    return false;
+  }
+
+  // Refine a few starts quietly; replay the best with the observers so they see that solve.
+  const ceres::Solver::Options solver_options = SolverOptions(options.max_iterations);
+  int best = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  const int count = std::min<int>(options.max_starts, starts.size());
+  for (int k = 0; k < count; ++k) {
+    p.Set(starts[k].camera);
+    const SolveSummary solve = p.problem.Solve(solver_options, "calibration", options.source, {});
+    const double cost = p.Cost();
+    const Camera camera = p.Get();
+    if (solve.IsSolutionUsable() && std::isfinite(cost) && camera.IsFinite() &&
+        camera.Depth(Eigen::Vector3d::Zero()) > 0.0 && cost < best_cost) {
+      best = k;
+      best_cost = cost;
+    }
+  }
+  p.Set(starts[best >= 0 ? best : 0].camera);
+  summary->solve =
+      p.problem.Solve(solver_options, "calibration", options.source, options.observers);
+  Camera camera = p.Get();
+  if (!camera.IsFinite()) {
+    camera = starts[best >= 0 ? best : 0].camera;
+    summary->solve.termination = "FAILURE";
+    summary->solve.message = "the solve produced non-finite parameters";
+  }
+  summary->camera = camera;
+  p.Set(camera);
+
+  // Sensitivity: with and without the focal prior.
+  std::vector<ceres::ResidualBlockId> all = p.data_blocks;
+  all.insert(all.end(), p.prior_blocks.begin(), p.prior_blocks.end());
+  summary->min_singular_value = Finite(p.MinSingularValue(all, !options.hold_focal));
+  double max_singular_value = 0.0;
+  summary->min_singular_value_no_prior =
+      Finite(p.MinSingularValue(p.data_blocks, !options.hold_focal, &max_singular_value));
+
+  FillResiduals(camera, frame, *lines, options, &summary->residuals);
+
+  // Is f determined? By the user (fixed, --focal), or by lines that constrain it.
+  if (summary->focal_source == "fixed") {
+    summary->focal_determined = true;
+  } else if (summary->focal_source == "prior") {
+    summary->focal_determined = user_prior;
+    summary->warnings.push_back(
+        std::string("f is not determined by the coordinate frame (a one-parameter family "
+                    "(f, R(f)) fits it equally well); no parallel_* lines or silhouette edges: ") +
+        (user_prior ? Format("used the given focal prior f = %.1f px", focal_prior)
+                    : Format("used the default prior f = 1.2 * max(width, height) = %.1f px; "
+                             "pass --focal or annotate parallel lines",
+                             focal_prior)));
+  } else {
+    // Lines were there, but do they fix f? A (near-)null direction says no.
+    // Relative to the largest singular value: the scaled Jacobian's conditioning.
+    summary->focal_determined =
+        summary->min_singular_value_no_prior > 1e-6 * std::max(1e-300, max_singular_value);
+    if (!summary->focal_determined) {
+      summary->warnings.push_back(summary->focal_source +
+                                  ": the lines do not determine f (degenerate configuration); "
+                                  "the focal prior resolved it");
+    }
+  }
+
+  if (camera.Depth(Eigen::Vector3d::Zero()) <= 0.0 ||
+      camera.Depth(Eigen::Vector3d::UnitZ()) <= 0.0) {
+    summary->solve.termination = "FAILURE";
+    summary->solve.message = "the best solution puts the object behind the camera";
+    return false;
+  }
+  if (summary->residuals.rms_px > 0.05 * std::max(width, height)) {
+    summary->warnings.push_back(Format("large residuals (rms %.1f px): the annotation is not "
+                                       "consistent with a pinhole camera",
+                                       summary->residuals.rms_px));
+  }
+  return summary->solve.IsSolutionUsable();
+}
+
+std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
+                                          const CoordinateFrame& frame, int width, int height,
+                                          const std::vector<double>& focals) {
+  std::vector<std::string> warnings;
+  const CheckedInput input = CheckFrame(options, frame, width, height, &warnings);
+  const bool parallel = !input.parallel[0].empty() || !input.parallel[1].empty() ||
+                        !input.parallel[2].empty();
+  CalibrationProblem p(options, frame, parallel ? input.parallel : input.extra,
+                       parallel ? "parallel" : "extra", width, height, 1.0, false);
+  p.HoldFocal(true);
+  const ceres::Solver::Options solver_options = SolverOptions(20);
+  std::vector<FocalValleyPoint> valley;
+  for (double f : focals) {
+    FocalValleyPoint point;
+    point.focal = f;
+    point.frame_cost = point.line_cost = std::numeric_limits<double>::infinity();
+    if (f > 0.0 && std::isfinite(f)) {
+      const std::vector<Start> starts = RankStarts(&p, {f}, frame);
+      for (int k = 0; k < std::min<int>(2, starts.size()); ++k) {
+        p.Set(starts[k].camera);
+        p.problem.Solve(solver_options, "focal_valley", options.source, {});
+        std::vector<double> terms;
+        const double cost = p.Cost(&terms);
+        if (std::isfinite(cost) && p.Get().Depth(Eigen::Vector3d::Zero()) > 0.0 &&
+            terms[p.frame_term] + terms[p.lines_term] < point.frame_cost + point.line_cost) {
+          point.frame_cost = terms[p.frame_term];
+          point.line_cost = terms[p.lines_term];
+          point.valid = true;
+        }
+      }
+    }
+    if (!point.valid) point.frame_cost = point.line_cost = 0.0;  // no NaN/inf in outputs
+    valley.push_back(point);
+  }
+  return valley;
+}
+
+// ---------------------------------------------------------------------------------------
+
+namespace internal {
+
+std::vector<Camera> ClosedFormCameras(const CoordinateFrame& frame, double focal, int width,
+                                      int height) {
+  Camera base;
+  base.focal = focal;
+  base.width = width;
+  base.height = height;
+  const Eigen::Matrix3d k = base.K();
+  std::array<Eigen::Vector3d, 3> n;
+  for (int i = 0; i < 3; ++i) n[i] = (k.transpose() * LineThrough(frame.axes[i])).normalized();
+  // Orthonormal basis (p, q) of the plane orthogonal to n_3.
+  Eigen::Vector3d p = n[2].unitOrthogonal();
+  const Eigen::Vector3d q = n[2].cross(p);
+  const double a1 = p.dot(n[0]), b1 = q.dot(n[0]), a2 = p.dot(n[1]), b2 = q.dot(n[1]);
+  const double n12 = n[0].dot(n[1]);
+  // (r3 . n1)(r3 . n2) - n1 . n2 = 0 with r3 = cos(th) p + sin(th) q:
+  //   A c^2 + B c s + C s^2 = 0  <=>  (A+C)/2 + (A-C)/2 cos(2th) + B/2 sin(2th) = 0.
+  const double A = a1 * a2 - n12, B = a1 * b2 + a2 * b1, C = b1 * b2 - n12;
+  const double amplitude = std::hypot(0.5 * (A - C), 0.5 * B);
+  std::vector<double> angles;
+  if (amplitude < 1e-12) {
+    for (int s = 0; s < 8; ++s) angles.push_back(s * M_PI / 4.0);  // degenerate: sample
+  } else {
+    const double phi = std::atan2(0.5 * B, 0.5 * (A - C));
+    const double alpha = std::acos(std::clamp(-0.5 * (A + C) / amplitude, -1.0, 1.0));
+    for (double two_theta : {phi + alpha, phi - alpha}) {
+      angles.push_back(0.5 * two_theta);
+      angles.push_back(0.5 * two_theta + M_PI);
+    }
+  }
+  const Eigen::Matrix3d k_inv = k.inverse();
+  const Eigen::Vector3d o_ray = k_inv * Eigen::Vector3d(frame.origin.x(), frame.origin.y(), 1.0);
+  const Eigen::Vector3d up_ray = k_inv * Eigen::Vector3d(frame.up.x(), frame.up.y(), 1.0);
+  std::vector<Camera> cameras;
+  for (double theta : angles) {
+    const Eigen::Vector3d r3 = std::cos(theta) * p + std::sin(theta) * q;
+    Eigen::Vector3d r1 = r3.cross(n[0]);
+    if (r1.norm() < 1e-12) continue;
+    r1.normalize();
+    for (double sign : {1.0, -1.0}) {
+      Eigen::Matrix3d rotation;
+      rotation.col(0) = sign * r1;
+      rotation.col(2) = r3;
+      rotation.col(1) = r3.cross(sign * r1);
+      Camera camera = base;
+      camera.euler_zyx = EulerZYXFromRotation(rotation);
+      // Sign-awareness: each projected axis points along its drawn direction.
+      bool along = true;
+      for (int i = 0; i < 3; ++i) {
+        along &= AxisImageDirection(camera, i, frame.axes[i].from)
+                     .dot(frame.axes[i].direction()) > 0.0;
+      }
+      if (!along) continue;
+      // lambda o_ray + r3 = mu up_ray (least squares), lambda, mu > 0: both in front.
+      Eigen::Matrix<double, 3, 2> m;
+      m.col(0) = o_ray;
+      m.col(1) = -up_ray;
+      const Eigen::Vector2d lambda_mu = m.colPivHouseholderQr().solve(-r3);
+      if (!(lambda_mu[0] > 0.0 && lambda_mu[1] > 0.0)) continue;
+      camera.translation = lambda_mu[0] * o_ray;
+      if (camera.IsFinite()) cameras.push_back(camera);
+    }
+  }
+  return cameras;
+}
+
+bool FocalFromVanishingPoints(const std::array<std::vector<Segment2d>, 3>& lines,
+                              const CoordinateFrame& frame, int width, int height,
+                              double* focal, std::vector<std::string>* notes) {
+  const Eigen::Vector2d c(0.5 * width, 0.5 * height);
+  const double scale = std::max(width, height);
+  std::array<VanishingPoint, 3> vps;
+  std::array<bool, 3> have{};
+  for (int i = 0; i < 3; ++i) {
+    if (lines[i].empty()) continue;
+    std::vector<Segment2d> segments = lines[i];
+    segments.push_back(frame.axes[i]);  // the axis line also passes through the VP
+    have[i] = EstimateVanishingPoint(segments, c, scale, &vps[i]) && vps[i].finite;
+  }
+  std::vector<double> focals;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      double f = 0.0;
+      if (have[i] && have[j] && FocalFromOrthogonalPair(vps[i].point, vps[j].point, c, &f)) {
+        focals.push_back(f);
+      } else if (have[i] && have[j]) {
+        notes->push_back(std::string("vanishing points of ") + kAxisLetters[i] + " and " +
+                         kAxisLetters[j] + " give no real f (inconsistent lines?); pair ignored");
+      }
+    }
+  }
+  if (focals.empty()) return false;
+  std::sort(focals.begin(), focals.end());
+  *focal = focals[focals.size() / 2];  // median: one bad pair of three does not decide
+  return true;
+}
+
+}  // namespace internal
+}  // namespace viewaware

@@ -1,0 +1,147 @@
+// Private: the cost functors of coordinate-frame calibration. Parameter blocks: focal[1]
+// (pixels), euler_zyx[3] (radians, R = Rz(a) Ry(b) Rx(c)), translation[3]. The principal point
+// (u, v) is a constant. Every residual is in pixels.
+//
+// Axis and line residuals use the image direction of world axis i at an image point p:
+//   d_i(p) = (K r_i)_xy - p (r_i)_z,
+// the direction in which the image of a point in front of the camera moves when the point
+// moves along +e_i (the derivative of the projection, up to a positive factor). d_i(p) is
+// parallel to the image line through p and the vanishing point K r_i, so "d_i(from) parallel
+// to the drawn segment" is the paper's l_i . (M e_i) = 0 for a segment through `from`; its
+// sign is what makes the axis residual sign-aware (the projected axis points toward the drawn
+// second point, not away). Deviation from the paper: A.1 writes the algebraic l_i . (K r_i),
+// which is neither in pixels nor sign-aware; its value is reported (EvaluateA1Equations).
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace viewaware::internal {
+
+// R = Rz(a) Ry(b) Rx(c), row-major r[row][col]; column i is world axis i in the camera frame.
+template <typename T>
+void RotationFromEuler(const T* abc, T r[3][3]) {
+  using std::cos;
+  using std::sin;
+  const T ca = cos(abc[0]), sa = sin(abc[0]);
+  const T cb = cos(abc[1]), sb = sin(abc[1]);
+  const T cc = cos(abc[2]), sc = sin(abc[2]);
+  r[0][0] = ca * cb;
+  r[1][0] = sa * cb;
+  r[2][0] = -sb;
+  r[0][1] = ca * sb * sc - sa * cc;
+  r[1][1] = ca * cc + sa * sb * sc;
+  r[2][1] = cb * sc;
+  r[0][2] = sa * sc + ca * sb * cc;
+  r[1][2] = sa * sb * cc - ca * sc;
+  r[2][2] = cb * cc;
+}
+
+// Pixel of a world point: residual = projection - observed (2 residuals).
+struct PointReprojectionCost {
+  PointReprojectionCost(const Eigen::Vector3d& point_in_world, const Eigen::Vector2d& pixel,
+                        const Eigen::Vector2d& principal_point)
+      : point_in_world_(point_in_world), pixel_(pixel), principal_point_(principal_point) {}
+
+  template <typename T>
+  bool operator()(const T* focal, const T* euler, const T* translation, T* residual) const {
+    T r[3][3];
+    RotationFromEuler(euler, r);
+    T p[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = r[k][0] * point_in_world_.x() + r[k][1] * point_in_world_.y() +
+             r[k][2] * point_in_world_.z() + translation[k];
+    }
+    residual[0] = focal[0] * p[0] / p[2] + principal_point_.x() - pixel_.x();
+    residual[1] = focal[0] * p[1] / p[2] + principal_point_.y() - pixel_.y();
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector3d& point_in_world,
+                                     const Eigen::Vector2d& pixel,
+                                     const Eigen::Vector2d& principal_point) {
+    return new ceres::AutoDiffCostFunction<PointReprojectionCost, 2, 1, 3, 3>(
+        new PointReprojectionCost(point_in_world, pixel, principal_point));
+  }
+
+  Eigen::Vector3d point_in_world_;
+  Eigen::Vector2d pixel_;
+  Eigen::Vector2d principal_point_;
+};
+
+// A segment from -> to that is the image of a line parallel to world axis `axis`.
+// signed_direction = true (the axis segments): residual = |to - from| * (unit d_i(from) -
+// unit drawn direction), 2 residuals, zero only when the projected axis points the drawn way;
+// about the pixel distance of `to` from the projected axis. signed_direction = false
+// (parallel lines, whose drawing direction means nothing): 1 residual, |to - from| times the
+// sine of the angle between them (the distance of `to` from the line through `from` and the
+// vanishing point). Both are scaled by `weight`.
+template <bool kSigned>
+struct AxisDirectionCost {
+  AxisDirectionCost(int axis, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                    const Eigen::Vector2d& principal_point, double weight)
+      : axis_(axis), from_(from), principal_point_(principal_point) {
+    const Eigen::Vector2d drawn = to - from;
+    length_ = drawn.norm() * weight;
+    drawn_unit_ = drawn.normalized();
+  }
+
+  template <typename T>
+  bool operator()(const T* focal, const T* euler, T* residual) const {
+    T r[3][3];
+    RotationFromEuler(euler, r);
+    const T rx = r[0][axis_], ry = r[1][axis_], rz = r[2][axis_];
+    // (K r_i)_xy - from * (r_i)_z with K's principal point.
+    const T dx = focal[0] * rx + (principal_point_.x() - from_.x()) * rz;
+    const T dy = focal[0] * ry + (principal_point_.y() - from_.y()) * rz;
+    // Guarded norm: d = 0 only when the vanishing point sits on `from` (degenerate).
+    const T norm = ceres::sqrt(dx * dx + dy * dy + T(1e-24));
+    const T ux = dx / norm, uy = dy / norm;
+    if constexpr (kSigned) {
+      residual[0] = length_ * (ux - drawn_unit_.x());
+      residual[1] = length_ * (uy - drawn_unit_.y());
+    } else {
+      residual[0] = length_ * (ux * drawn_unit_.y() - uy * drawn_unit_.x());
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(int axis, const Eigen::Vector2d& from,
+                                     const Eigen::Vector2d& to,
+                                     const Eigen::Vector2d& principal_point, double weight) {
+    return new ceres::AutoDiffCostFunction<AxisDirectionCost, kSigned ? 2 : 1, 1, 3>(
+        new AxisDirectionCost(axis, from, to, principal_point, weight));
+  }
+
+  int axis_;
+  Eigen::Vector2d from_;
+  Eigen::Vector2d principal_point_;
+  Eigen::Vector2d drawn_unit_;
+  double length_ = 0.0;
+};
+
+using SignedAxisCost = AxisDirectionCost<true>;
+using ParallelLineCost = AxisDirectionCost<false>;
+
+// The weak focal prior: weight * (f - prior) / prior. Only resolves the gauge of f.
+struct FocalPriorCost {
+  FocalPriorCost(double prior, double weight) : prior_(prior), weight_(weight) {}
+
+  template <typename T>
+  bool operator()(const T* focal, T* residual) const {
+    residual[0] = weight_ * (focal[0] - prior_) / prior_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double prior, double weight) {
+    return new ceres::AutoDiffCostFunction<FocalPriorCost, 1, 1>(
+        new FocalPriorCost(prior, weight));
+  }
+
+  double prior_;
+  double weight_;
+};
+
+}  // namespace viewaware::internal

@@ -1,0 +1,66 @@
+#include "vanishing_points.h"
+
+#include <Eigen/SVD>
+#include <cmath>
+
+namespace viewaware::internal {
+
+Eigen::Vector3d LineThrough(const Segment2d& segment) {
+  const Eigen::Vector3d line =
+      Eigen::Vector3d(segment.from.x(), segment.from.y(), 1.0)
+          .cross(Eigen::Vector3d(segment.to.x(), segment.to.y(), 1.0));
+  const double normal = line.head<2>().norm();
+  return normal > 0.0 ? Eigen::Vector3d(line / normal) : line;
+}
+
+bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen::Vector2d& center,
+                            double scale, VanishingPoint* vanishing_point) {
+  if (segments.size() < 2) return false;
+  Eigen::MatrixXd lines(segments.size(), 3);
+  for (size_t i = 0; i < segments.size(); ++i) {
+    Segment2d normalized;
+    normalized.from = (segments[i].from - center) / scale;
+    normalized.to = (segments[i].to - center) / scale;
+    lines.row(i) = LineThrough(normalized).transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(lines, Eigen::ComputeFullV);
+  const Eigen::Vector3d v = svd.matrixV().col(2);  // in normalised coordinates
+  // Back to pixels: x_pix = scale * x_norm + center (w unchanged).
+  Eigen::Vector3d in_pixels(scale * v.x() + center.x() * v.z(),
+                            scale * v.y() + center.y() * v.z(), v.z());
+  in_pixels.normalize();
+  VanishingPoint out;
+  out.point_h = in_pixels;
+  // Finite when the point lies within ~1e4 image scales of the centre.
+  out.finite = std::abs(v.z()) > 1e-4 * v.head<2>().norm();
+  if (out.finite) out.point = in_pixels.head<2>() / in_pixels.z();
+  double sum = 0.0;
+  int count = 0;
+  for (const Segment2d& segment : segments) {
+    // Distance of each end point from the line through the segment's midpoint and the VP.
+    const Eigen::Vector2d mid = 0.5 * (segment.from + segment.to);
+    Eigen::Vector2d direction = out.finite ? Eigen::Vector2d(out.point - mid)
+                                           : Eigen::Vector2d(in_pixels.head<2>());
+    if (direction.norm() == 0.0) continue;
+    direction.normalize();
+    for (const Eigen::Vector2d& p : {segment.from, segment.to}) {
+      const Eigen::Vector2d offset = p - mid;
+      const double distance = offset.x() * direction.y() - offset.y() * direction.x();
+      sum += distance * distance;
+      ++count;
+    }
+  }
+  out.rms_distance_px = count > 0 ? std::sqrt(sum / count) : 0.0;
+  *vanishing_point = out;
+  return true;
+}
+
+bool FocalFromOrthogonalPair(const Eigen::Vector2d& v_i, const Eigen::Vector2d& v_j,
+                             const Eigen::Vector2d& principal_point, double* focal) {
+  const double product = -(v_i - principal_point).dot(v_j - principal_point);
+  if (!(product > 0.0) || !std::isfinite(product)) return false;
+  *focal = std::sqrt(product);
+  return true;
+}
+
+}  // namespace viewaware::internal

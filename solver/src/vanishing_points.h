@@ -1,0 +1,34 @@
+// Private: image lines, their least-squares vanishing points, and the focal length from two
+// orthogonal vanishing points (principal point known).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "viewaware/scene.h"
+
+namespace viewaware::internal {
+
+// Homogeneous line through a segment's two points, scaled so that (l0, l1) is a unit normal:
+// l . (x, y, 1) is then the signed distance in pixels.
+Eigen::Vector3d LineThrough(const Segment2d& segment);
+
+struct VanishingPoint {
+  Eigen::Vector3d point_h = Eigen::Vector3d::Zero();  // homogeneous, unit norm, pixels
+  bool finite = false;         // false: the lines are (nearly) parallel in the image
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();    // pixel position when finite
+  double rms_distance_px = 0.0;  // RMS distance of the segments' end points from lines to it
+};
+
+// Least-squares intersection of two or more lines (smallest right singular vector of the
+// stacked lines, in coordinates centred on `center` and scaled by `scale` for conditioning).
+// Returns false with fewer than two segments.
+bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen::Vector2d& center,
+                            double scale, VanishingPoint* vanishing_point);
+
+// f^2 = -(v_i - c) . (v_j - c) for two finite vanishing points of orthogonal directions.
+// Returns false when the product is not negative (no real f: inconsistent or degenerate).
+bool FocalFromOrthogonalPair(const Eigen::Vector2d& v_i, const Eigen::Vector2d& v_j,
+                             const Eigen::Vector2d& principal_point, double* focal);
+
+}  // namespace viewaware::internal

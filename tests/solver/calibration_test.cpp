@@ -1,0 +1,490 @@
+// Ceres (through glog) defines CHECK: include it before doctest.
+#include <ceres/ceres.h>
+
+#include "calibration_costs.h"
+#include "calibration_internal.h"
+#include "vanishing_points.h"
+#include "viewaware/calibration.h"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "viewaware/errors.h"
+#include "viewaware/trace.h"
+
+namespace viewaware {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr int kWidth = 1024;
+constexpr int kHeight = 768;
+
+// A camera looking at (0, 0, 0.5) from azimuth/elevation/distance, with a roll.
+Camera LookAtCamera(double focal, double azimuth, double elevation, double distance,
+                    double roll) {
+  const Eigen::Vector3d target(0.0, 0.0, 0.5);
+  const Eigen::Vector3d center_in_world =
+      target + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                          std::cos(elevation) * std::sin(azimuth),
+                                          std::sin(elevation));
+  const Eigen::Vector3d forward = (target - center_in_world).normalized();
+  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d down = forward.cross(right);
+  Eigen::Matrix3d cam_from_world;
+  cam_from_world.row(0) = right;
+  cam_from_world.row(1) = down;
+  cam_from_world.row(2) = forward;
+  cam_from_world = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()) * cam_from_world;
+  Camera camera;
+  camera.focal = focal;
+  camera.width = kWidth;
+  camera.height = kHeight;
+  camera.euler_zyx = EulerZYXFromRotation(cam_from_world);
+  camera.translation = -cam_from_world * center_in_world;
+  return camera;
+}
+
+Camera RandomCamera(std::mt19937* rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double quadrant = std::floor(4.0 * unit(*rng)) * 90.0;
+  return LookAtCamera(600.0 + 1200.0 * unit(*rng), (quadrant + 25.0 + 40.0 * unit(*rng)) * kDeg,
+                      (10.0 + 30.0 * unit(*rng)) * kDeg, 3.0 + 3.0 * unit(*rng),
+                      (-10.0 + 20.0 * unit(*rng)) * kDeg);
+}
+
+// The frame of a camera: origin, up, axis end points 0.5 along each axis; with_lines adds the
+// projected edges of the unit box [-0.5, 0.5]^2 x [0, 1] as parallel lines for those axes.
+CoordinateFrame RenderFrame(const Camera& camera, std::array<bool, 3> with_lines = {false, false,
+                                                                                    false}) {
+  CoordinateFrame frame;
+  frame.origin = camera.Project(Eigen::Vector3d::Zero());
+  frame.up = camera.Project(Eigen::Vector3d::UnitZ());
+  for (int i = 0; i < 3; ++i) {
+    frame.axes[i].from = frame.origin;
+    frame.axes[i].to = camera.Project(0.5 * Eigen::Vector3d::Unit(i));
+  }
+  const Cuboid box{Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d::Ones()};
+  for (const auto& edge : Cuboid::Edges()) {
+    const Eigen::Vector3d a = box.Corner(edge[0]), b = box.Corner(edge[1]);
+    int axis = 0;
+    (b - a).cwiseAbs().maxCoeff(&axis);
+    if (!with_lines[axis]) continue;
+    frame.parallel[axis].push_back({camera.Project(a), camera.Project(b)});
+  }
+  return frame;
+}
+
+void AddNoise(double sigma, std::mt19937* rng, CoordinateFrame* frame) {
+  std::normal_distribution<double> noise(0.0, sigma);
+  auto jitter = [&](Eigen::Vector2d* p) { *p += Eigen::Vector2d(noise(*rng), noise(*rng)); };
+  jitter(&frame->origin);
+  jitter(&frame->up);
+  for (int i = 0; i < 3; ++i) {
+    // The axis segments start at the (noisy) origin, as an annotator draws them.
+    frame->axes[i].from = frame->origin;
+    jitter(&frame->axes[i].to);
+    for (Segment2d& line : frame->parallel[i]) {
+      jitter(&line.from);
+      jitter(&line.to);
+    }
+  }
+}
+
+double FocalError(const Camera& a, const Camera& b) { return std::abs(a.focal / b.focal - 1.0); }
+double RotationError(const Camera& a, const Camera& b) {
+  return RotationErrorDegrees(a.cam_from_world_rotation(), b.cam_from_world_rotation());
+}
+
+std::string CalibrationError(const CoordinateFrame& frame,
+                             CalibrationOptions options = CalibrationOptions()) {
+  options.source = "chair.json";
+  CalibrationSummary summary;
+  try {
+    Calibrate(options, frame, kWidth, kHeight, &summary);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Autodiff Jacobians against central differences (step 1e-6 relative), |error| within
+// 1e-5 of max(1, |J|). Reports the worst entry on failure.
+template <typename Cost>
+bool GradientsMatch(ceres::CostFunction* cost, std::vector<double*> blocks) {
+  std::unique_ptr<ceres::CostFunction> owned(cost);
+  const int m = owned->num_residuals();
+  const std::vector<int32_t>& sizes = owned->parameter_block_sizes();
+  std::vector<std::vector<double>> jacobians(blocks.size());
+  std::vector<double*> jacobian_ptrs;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    jacobians[b].resize(m * sizes[b]);
+    jacobian_ptrs.push_back(jacobians[b].data());
+  }
+  std::vector<double> residuals(m), plus(m), minus(m);
+  if (!owned->Evaluate(blocks.data(), residuals.data(), jacobian_ptrs.data())) return false;
+  double worst = 0.0;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    for (int k = 0; k < sizes[b]; ++k) {
+      const double x = blocks[b][k];
+      const double h = 1e-6 * std::max(1.0, std::abs(x));
+      blocks[b][k] = x + h;
+      owned->Evaluate(blocks.data(), plus.data(), nullptr);
+      blocks[b][k] = x - h;
+      owned->Evaluate(blocks.data(), minus.data(), nullptr);
+      blocks[b][k] = x;
+      for (int r = 0; r < m; ++r) {
+        const double numeric = (plus[r] - minus[r]) / (2.0 * h);
+        const double analytic = jacobians[b][r * sizes[b] + k];
+        worst = std::max(worst, std::abs(numeric - analytic) / std::max(1.0, std::abs(analytic)));
+      }
+    }
+  }
+  if (worst > 1e-5) MESSAGE("worst relative Jacobian error " << worst);
+  return worst <= 1e-5;
+}
+
+}  // namespace
+
+TEST_CASE("the default calibration options are valid") {
+  std::string why;
+  CHECK(CalibrationOptions().IsValid(&why));
+  CalibrationOptions options;
+  options.hold_focal = true;
+  CHECK_FALSE(options.IsValid(&why));
+  CHECK(why.find("hold_focal needs focal_prior > 0") == 0);
+  options = CalibrationOptions();
+  options.focal_prior = std::nan("");
+  CHECK_FALSE(options.IsValid(&why));
+  CHECK(why.find("focal_prior") == 0);
+}
+
+TEST_CASE("calibration cost functors agree with numeric differentiation") {
+  std::mt19937 rng(3);
+  const Camera camera = RandomCamera(&rng);
+  double focal[1] = {camera.focal};
+  double euler[3] = {camera.euler_zyx[0] + 0.01, camera.euler_zyx[1] - 0.02,
+                     camera.euler_zyx[2] + 0.03};
+  double translation[3] = {camera.translation[0] + 0.05, camera.translation[1],
+                           camera.translation[2] * 1.1};
+  const Eigen::Vector2d c = camera.principal_point();
+  const CoordinateFrame frame = RenderFrame(camera, {true, true, true});
+  CHECK(GradientsMatch<internal::PointReprojectionCost>(
+      internal::PointReprojectionCost::Create(Eigen::Vector3d::UnitZ(), frame.up, c),
+      {focal, euler, translation}));
+  for (int i = 0; i < 3; ++i) {
+    CHECK(GradientsMatch<internal::SignedAxisCost>(
+        internal::SignedAxisCost::Create(i, frame.axes[i].from, frame.axes[i].to, c, 1.0),
+        {focal, euler}));
+    CHECK(GradientsMatch<internal::ParallelLineCost>(
+        internal::ParallelLineCost::Create(i, frame.parallel[i][1].from, frame.parallel[i][1].to,
+                                           c, 1.0),
+        {focal, euler}));
+  }
+  CHECK(GradientsMatch<internal::FocalPriorCost>(internal::FocalPriorCost::Create(900.0, 0.1),
+                                                 {focal}));
+}
+
+TEST_CASE("the axis residual is sign-aware: a projected axis pointing away is not a fit") {
+  const Camera camera = LookAtCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
+  const CoordinateFrame frame = RenderFrame(camera);
+  double focal[1] = {camera.focal};
+  double euler[3] = {camera.euler_zyx[0], camera.euler_zyx[1], camera.euler_zyx[2]};
+  const Eigen::Vector2d c = camera.principal_point();
+  const Segment2d& axis = frame.axes[0];
+  const Segment2d reversed{axis.from, axis.from - axis.direction()};
+  std::unique_ptr<ceres::CostFunction> good(
+      internal::SignedAxisCost::Create(0, axis.from, axis.to, c, 1.0));
+  std::unique_ptr<ceres::CostFunction> bad(
+      internal::SignedAxisCost::Create(0, reversed.from, reversed.to, c, 1.0));
+  double r_good[2], r_bad[2];
+  const double* blocks[2] = {focal, euler};
+  good->Evaluate(blocks, r_good, nullptr);
+  bad->Evaluate(blocks, r_bad, nullptr);
+  CHECK(std::hypot(r_good[0], r_good[1]) < 1e-9);
+  // Opposite direction: |d - w| = 2, times the segment length.
+  CHECK(std::hypot(r_bad[0], r_bad[1]) == doctest::Approx(2.0 * axis.direction().norm()));
+}
+
+TEST_CASE("the closed-form rotation for the true f reproduces the camera") {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Camera truth = RandomCamera(&rng);
+    const std::vector<Camera> cameras =
+        internal::ClosedFormCameras(RenderFrame(truth), truth.focal, kWidth, kHeight);
+    REQUIRE_FALSE(cameras.empty());
+    double best = 1e9;
+    for (const Camera& camera : cameras) best = std::min(best, RotationError(camera, truth));
+    CHECK(best < 1e-6);
+  }
+}
+
+TEST_CASE("two orthogonal vanishing points give the focal length") {
+  const Camera truth = LookAtCamera(1234.0, 35 * kDeg, 25 * kDeg, 4.0, 5 * kDeg);
+  const CoordinateFrame frame = RenderFrame(truth, {true, true, false});
+  double focal = 0.0;
+  std::vector<std::string> notes;
+  REQUIRE(internal::FocalFromVanishingPoints(frame.parallel, frame, kWidth, kHeight, &focal,
+                                             &notes));
+  CHECK(focal == doctest::Approx(1234.0).epsilon(1e-9));
+}
+
+TEST_CASE("recovers random cameras from exact frames with parallel lines") {
+  std::mt19937 rng(7);
+  double worst_focal = 0.0, worst_rotation = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Camera truth = RandomCamera(&rng);
+    // Alternate: all three axes, two axes, and a single axis with parallel lines.
+    const std::array<std::array<bool, 3>, 3> patterns = {
+        {{true, true, true}, {true, true, false}, {false, true, false}}};
+    CalibrationSummary summary;
+    REQUIRE(Calibrate(CalibrationOptions(), RenderFrame(truth, patterns[trial % 3]), kWidth,
+                      kHeight, &summary));
+    CHECK(summary.focal_source == "vanishing_points");
+    CHECK(summary.focal_determined);
+    worst_focal = std::max(worst_focal, FocalError(summary.camera, truth));
+    worst_rotation = std::max(worst_rotation, RotationError(summary.camera, truth));
+    CHECK((summary.camera.translation - truth.translation).norm() <
+          1e-3 * truth.translation.norm());
+  }
+  MESSAGE("exact frames: worst focal error " << worst_focal * 100 << " %, worst rotation error "
+                                             << worst_rotation << " deg");
+  CHECK(worst_focal < 1e-3);
+  CHECK(worst_rotation < 0.01);
+}
+
+TEST_CASE("the seven equations of A.1 hold at a recovered exact solution") {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Camera truth = RandomCamera(&rng);
+    const CoordinateFrame frame = RenderFrame(truth, {true, true, true});
+    CalibrationSummary summary;
+    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    for (int k = 0; k < 7; ++k) {
+      CAPTURE(k);
+      CHECK(std::abs(summary.residuals.a1_relative[k]) < 1e-6);
+    }
+    // And they do not hold for a wrong camera (the check can fail).
+    Camera wrong = summary.camera;
+    wrong.euler_zyx[0] += 0.05;
+    std::array<double, 7> equations, relative;
+    EvaluateA1Equations(wrong, frame, &equations, &relative);
+    CHECK(std::abs(relative[0]) > 1e-4);
+    CHECK(summary.residuals.rms_px < 1e-4);  // the weak prior's pull: ~1e-5 px
+  }
+}
+
+TEST_CASE("recovers cameras from frames with 1.5 px noise within loose bounds") {
+  std::mt19937 rng(21);
+  std::vector<double> focal_errors, rotation_errors;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Camera truth = RandomCamera(&rng);
+    CoordinateFrame frame = RenderFrame(truth, {true, true, true});
+    AddNoise(1.5, &rng, &frame);
+    CalibrationSummary summary;
+    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    focal_errors.push_back(FocalError(summary.camera, truth));
+    rotation_errors.push_back(RotationError(summary.camera, truth));
+  }
+  std::sort(focal_errors.begin(), focal_errors.end());
+  std::sort(rotation_errors.begin(), rotation_errors.end());
+  MESSAGE("1.5 px noise: focal error median " << focal_errors[15] * 100 << " %, worst "
+                                              << focal_errors.back() * 100
+                                              << " %; rotation median " << rotation_errors[15]
+                                              << " deg, worst " << rotation_errors.back());
+  CHECK(focal_errors[15] < 0.06);
+  CHECK(focal_errors.back() < 0.4);
+  CHECK(rotation_errors[15] < 1.0);
+  CHECK(rotation_errors.back() < 5.0);
+}
+
+TEST_CASE("without parallel lines or prior, f is reported undetermined and the valley is flat") {
+  const Camera truth = LookAtCamera(800.0, 40 * kDeg, 20 * kDeg, 4.0, 3 * kDeg);
+  const CoordinateFrame frame = RenderFrame(truth);
+  CalibrationSummary summary;
+  REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == "prior");
+  CHECK_FALSE(summary.focal_determined);
+  CHECK(summary.camera.focal == doctest::Approx(1.2 * kWidth).epsilon(1e-6));
+  REQUIRE_FALSE(summary.warnings.empty());
+  CHECK(summary.warnings.back().find("f is not determined") == 0);
+  CHECK(summary.BriefReport().find("UNDETERMINED") != std::string::npos);
+  // The frame is still fitted exactly, and the Jacobian without the prior is rank deficient.
+  CHECK(summary.residuals.rms_px < 1e-6);
+  CHECK(summary.min_singular_value_no_prior < 1e-6 * summary.min_singular_value + 1e-9);
+  CHECK(summary.min_singular_value > 1e-3);
+
+  const std::vector<FocalValleyPoint> valley =
+      FocalValley(CalibrationOptions(), frame, kWidth, kHeight, {500, 800, 1200, 2000});
+  REQUIRE(valley.size() == 4);
+  for (const FocalValleyPoint& point : valley) {
+    CAPTURE(point.focal);
+    CHECK(point.valid);
+    CHECK(point.frame_cost < 1e-12);
+  }
+}
+
+TEST_CASE("the focal valley has its minimum at the true f when parallel lines exist") {
+  const Camera truth = LookAtCamera(1100.0, 50 * kDeg, 25 * kDeg, 4.0, 0.0);
+  const std::vector<FocalValleyPoint> valley = FocalValley(
+      CalibrationOptions(), RenderFrame(truth, {true, true, true}), kWidth, kHeight,
+      {600, 900, 1100, 1400, 2000});
+  REQUIRE(valley.size() == 5);
+  CHECK(valley[2].line_cost < 1e-12);
+  CHECK(valley[0].line_cost > 1.0);
+  CHECK(valley[4].line_cost > 1.0);
+}
+
+TEST_CASE("a given focal prior resolves the gauge; hold_focal keeps f fixed") {
+  const Camera truth = LookAtCamera(900.0, 30 * kDeg, 30 * kDeg, 5.0, 0.0);
+  CalibrationOptions options;
+  options.focal_prior = 900.0;
+  CalibrationSummary summary;
+  REQUIRE(Calibrate(options, RenderFrame(truth), kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == "prior");
+  CHECK(summary.focal_determined);
+  CHECK(FocalError(summary.camera, truth) < 1e-6);
+  CHECK(RotationError(summary.camera, truth) < 1e-4);
+
+  options.focal_prior = 1500.0;
+  options.hold_focal = true;
+  REQUIRE(Calibrate(options, RenderFrame(truth, {true, true, true}), kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == "fixed");
+  CHECK(summary.camera.focal == 1500.0);
+}
+
+TEST_CASE("extra lines from silhouettes resolve f when no parallel lines are annotated") {
+  const Camera truth = LookAtCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
+  const CoordinateFrame with_lines = RenderFrame(truth, {true, true, false});
+  CalibrationOptions options;
+  options.extra_lines = with_lines.parallel;
+  options.extra_lines_source = "silhouettes";
+  CalibrationSummary summary;
+  REQUIRE(Calibrate(options, RenderFrame(truth), kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == "silhouettes");
+  CHECK(summary.focal_determined);
+  CHECK(FocalError(summary.camera, truth) < 1e-3);
+}
+
+TEST_CASE("calibration reports every iteration to observers with named terms and blocks") {
+  const Camera truth = LookAtCamera(1000.0, 60 * kDeg, 20 * kDeg, 4.0, 0.0);
+  CoordinateFrame frame = RenderFrame(truth, {true, false, true});
+  std::mt19937 rng(1);
+  AddNoise(1.0, &rng, &frame);
+  TraceRecorder recorder;
+  CalibrationOptions options;
+  options.source = "chair.json";
+  options.observers = {&recorder};
+  CalibrationSummary summary;
+  REQUIRE(Calibrate(options, frame, kWidth, kHeight, &summary));
+  const Trace& trace = recorder.trace();
+  CHECK(trace.header.stage == "calibration");
+  CHECK(trace.header.source == "chair.json");
+  CHECK(trace.TermIndex("frame") == 0);
+  CHECK(trace.TermIndex("focal_prior") >= 0);
+  std::vector<std::string> constraints;
+  for (const ResidualBlockInfo& block : trace.header.residual_blocks) {
+    constraints.push_back(block.constraint);
+  }
+  for (const char* name : {"origin", "up", "axis_x", "axis_y", "axis_z", "vp_x", "vp_z"}) {
+    CHECK(std::count(constraints.begin(), constraints.end(), name) >= 1);
+  }
+  CHECK(std::count(constraints.begin(), constraints.end(), "vp_y") == 0);
+  REQUIRE(trace.iterations.size() >= 2);
+  CHECK(trace.iterations.back().parameters[0] == doctest::Approx(summary.camera.focal));
+  CHECK(trace.summary.termination == summary.solve.termination);
+}
+
+TEST_CASE("bad coordinate frames are rejected with a message naming the shape") {
+  const Camera truth = LookAtCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
+  const CoordinateFrame good = RenderFrame(truth, {true, false, false});
+  CHECK(CalibrationError(good).empty());
+
+  CoordinateFrame frame = good;
+  frame.origin.x() = std::numeric_limits<double>::quiet_NaN();
+  CHECK(CalibrationError(frame) == "chair.json: origin: coordinates are not finite");
+
+  frame = good;
+  frame.axes[2].to.y() = std::numeric_limits<double>::infinity();
+  CHECK(CalibrationError(frame) == "chair.json: axis_z: coordinates are not finite");
+
+  frame = good;
+  frame.parallel[0][1].from.x() = std::numeric_limits<double>::quiet_NaN();
+  CHECK(CalibrationError(frame) == "chair.json: parallel_x[1]: coordinates are not finite");
+
+  frame = good;
+  frame.axes[0].to = frame.axes[0].from;
+  CHECK(CalibrationError(frame) ==
+        "chair.json: axis_x: zero-length segment: at least 2 px needed");
+
+  frame = good;  // axis_y drawn 1 degree off axis_x
+  frame.axes[1].to = frame.axes[1].from + Eigen::Rotation2Dd(1.0 * kDeg) * frame.axes[0].direction();
+  CHECK(CalibrationError(frame).find("chair.json: axis_y: nearly parallel to axis_x in the image "
+                                     "(1.00 degrees") == 0);
+
+  frame = good;
+  frame.up = frame.origin;
+  CHECK(CalibrationError(frame).find("chair.json: up: coincides with the origin") == 0);
+
+  frame = good;
+  frame.up = frame.origin - (good.up - good.origin);
+  CHECK(CalibrationError(frame).find("chair.json: up: lies on the negative side of axis_z") == 0);
+
+  frame = good;  // 60 degrees off the z line
+  frame.up = frame.origin + Eigen::Rotation2Dd(60 * kDeg) * (good.up - good.origin);
+  CHECK(CalibrationError(frame).find("chair.json: up: far off the z axis line") == 0);
+
+  CHECK_THROWS_WITH_AS(
+      [&] {
+        CalibrationSummary summary;
+        Calibrate(CalibrationOptions(), good, 0, kHeight, &summary);
+      }(),
+      "coordinate frame: imageWidth: the image size must be positive, got 0 x 768", InputError);
+}
+
+TEST_CASE("a slightly inconsistent up point gives a warning with the reason") {
+  const Camera truth = LookAtCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
+  CoordinateFrame frame = RenderFrame(truth, {true, true, false});
+  frame.up = frame.origin + Eigen::Rotation2Dd(10 * kDeg) * (frame.up - frame.origin);
+  CalibrationSummary summary;
+  Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary);
+  REQUIRE_FALSE(summary.warnings.empty());
+  CHECK(summary.warnings.front().find("up: ") == 0);
+  CHECK(summary.warnings.front().find("off the z axis line") != std::string::npos);
+  CHECK(std::isfinite(summary.residuals.rms_px));
+}
+
+TEST_CASE("random valid-looking frames never produce non-finite outputs") {
+  // The closed-form starts only put the object in front, so the "behind the camera" failure
+  // is a guard; what every frame must give is finite numbers and a message when unusable.
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> x(0.0, kWidth), y(0.0, kHeight);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    CoordinateFrame frame;
+    frame.origin = {x(rng), y(rng)};
+    for (int i = 0; i < 3; ++i) frame.axes[i] = {frame.origin, {x(rng), y(rng)}};
+    frame.up = frame.origin + 0.8 * frame.axes[2].direction();
+    if (trial % 2 == 0) frame.parallel[0].push_back({{x(rng), y(rng)}, {x(rng), y(rng)}});
+    CalibrationSummary summary;
+    bool ok = false;
+    try {
+      ok = Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary);
+    } catch (const InputError&) {
+      continue;  // e.g. nearly parallel axes
+    }
+    ++checked;
+    CHECK(summary.camera.IsFinite());
+    CHECK(std::isfinite(summary.min_singular_value));
+    CHECK(std::isfinite(summary.min_singular_value_no_prior));
+    CHECK(std::isfinite(summary.residuals.rms_px));
+    for (double value : summary.residuals.a1_relative) CHECK(std::isfinite(value));
+    if (!ok) CHECK_FALSE(summary.solve.message.empty());
+  }
+  CHECK(checked > 20);
+}
+
+}  // namespace viewaware
