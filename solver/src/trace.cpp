@@ -12,33 +12,34 @@ namespace viewaware {
 namespace {
 
 using nlohmann::json;
+using ojson = nlohmann::ordered_json;  // writing: keys in the documented order
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Non-finite numbers become null (nlohmann would do it too, but say it where it matters).
-json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+ojson Number(double value) { return std::isfinite(value) ? ojson(value) : ojson(nullptr); }
 
-json Numbers(const std::vector<double>& values) {
-  json array = json::array();
+ojson Numbers(const std::vector<double>& values) {
+  ojson array = ojson::array();
   for (double value : values) array.push_back(Number(value));
   return array;
 }
 
-json HeaderToJson(const TraceHeader& header) {
-  json j;
+ojson HeaderToJson(const TraceHeader& header) {
+  ojson j;
   j["trace"] = "viewaware";
   j["version"] = 1;
   j["stage"] = header.stage;
   j["source"] = header.source;
-  j["terms"] = json::array();
+  j["terms"] = ojson::array();
   for (const TermInfo& term : header.terms) {
     j["terms"].push_back({{"name", term.name}, {"weight", Number(term.weight)}});
   }
-  j["parameter_blocks"] = json::array();
+  j["parameter_blocks"] = ojson::array();
   for (const ParameterBlockInfo& block : header.parameter_blocks) {
     j["parameter_blocks"].push_back({{"name", block.name}, {"labels", block.labels}});
   }
-  j["residual_blocks"] = json::array();
+  j["residual_blocks"] = ojson::array();
   for (const ResidualBlockInfo& block : header.residual_blocks) {
     j["residual_blocks"].push_back({{"id", block.id},
                                     {"term", block.term},
@@ -48,12 +49,12 @@ json HeaderToJson(const TraceHeader& header) {
   return j;
 }
 
-json IterationToJson(const TraceHeader& header, const IterationRecord& record) {
-  json j;
+ojson IterationToJson(const TraceHeader& header, const IterationRecord& record) {
+  ojson j;
   j["iteration"] = record.iteration;
   j["accepted"] = record.accepted;
   j["cost"] = Number(record.cost);
-  json terms = json::object();
+  ojson terms = ojson::object();
   for (size_t i = 0; i < header.terms.size(); ++i) {
     terms[header.terms[i].name] = Number(i < record.terms.size() ? record.terms[i] : kNaN);
   }
@@ -67,7 +68,7 @@ json IterationToJson(const TraceHeader& header, const IterationRecord& record) {
   return j;
 }
 
-json SummaryToJson(const SolveSummary& summary) {
+ojson SummaryToJson(const SolveSummary& summary) {
   return {{"summary",
            {{"termination", summary.termination},
             {"message", summary.message},

@@ -101,7 +101,7 @@ TEST_CASE("a trace survives a JSON Lines round trip, NaN as null and back") {
 TEST_CASE("the first line of a trace file is the header, the last the summary") {
   const std::string text = TraceToJsonLines(SampleTrace());
   const std::string first = text.substr(0, text.find('\n'));
-  CHECK(first.find("\"trace\":\"viewaware\"") != std::string::npos);
+  CHECK(first.find("{\"trace\":\"viewaware\",\"version\":1,") == 0);
   CHECK(first.find("\"version\":1") != std::string::npos);
   CHECK(text.rfind("{\"summary\":") == text.rfind('\n', text.size() - 2) + 1);
 }

@@ -22,5 +22,6 @@ int RunGuarded(const std::function<int()>& body);
 
 void RegisterDemo(CLI::App& app, int* exit_code);
 void RegisterInspect(CLI::App& app, int* exit_code);
+void RegisterCalibrate(CLI::App& app, int* exit_code);
 
 }  // namespace viewaware::cli

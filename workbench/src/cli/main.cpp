@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   int exit_code = viewaware::cli::kExitOk;
   viewaware::cli::RegisterDemo(app, &exit_code);
   viewaware::cli::RegisterInspect(app, &exit_code);
+  viewaware::cli::RegisterCalibrate(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
