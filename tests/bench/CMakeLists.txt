@@ -9,3 +9,8 @@ foreach(source ${BENCH_SOURCES})
   endif()
   viewaware_warnings(${name})
 endforeach()
+# The observer benchmark measures InstrumentedProblem itself (a private solver header).
+if(TARGET fit_observer_bench)
+  target_include_directories(fit_observer_bench PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
+  target_link_libraries(fit_observer_bench PRIVATE Ceres::ceres)
+endif()
