@@ -1,0 +1,77 @@
+#include "viewaware/viz/imgui_frame.h"
+
+#include "gl.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <cassert>
+
+namespace viewaware::viz {
+
+ImGuiFrame::ImGuiFrame(RenderContext* context, const ImGuiFrameOptions& options)
+    : context_(context), options_(options) {
+  assert(context_ != nullptr && "ImGuiFrame needs a render context");
+  context_->MakeCurrent();
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  imgui_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(imgui_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  if (options_.dark_style) {
+    ImGui::StyleColorsDark();
+  } else {
+    ImGui::StyleColorsLight();
+  }
+  if (!context_->offscreen() && context_->native_window() != nullptr) {
+    ImGui_ImplGlfw_InitForOpenGL(static_cast<GLFWwindow*>(context_->native_window()), true);
+    glfw_backend_ = true;
+  }
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  if (previous != nullptr) ImGui::SetCurrentContext(previous);
+}
+
+ImGuiFrame::~ImGuiFrame() {
+  context_->MakeCurrent();
+  ImGui::SetCurrentContext(imgui_);
+  ImGui_ImplOpenGL3_Shutdown();
+  if (glfw_backend_) ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext(imgui_);
+}
+
+void ImGuiFrame::BeginFrame(int width, int height, const InputState& input) {
+  assert(!in_frame_ && "ImGuiFrame::BeginFrame called twice without EndFrame");
+  context_->MakeCurrent();
+  ImGui::SetCurrentContext(imgui_);
+  ImGui_ImplOpenGL3_NewFrame();
+  if (glfw_backend_) {
+    ImGui_ImplGlfw_NewFrame();
+  } else {
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
+    io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
+    io.DeltaTime = options_.delta_time_s;
+    io.MousePos = ImVec2(input.mouse_x, input.mouse_y);
+    for (int i = 0; i < 3; ++i) io.MouseDown[i] = input.mouse_down[i];
+    io.MouseWheel = input.wheel;
+    io.KeyCtrl = input.key_ctrl;
+    io.KeyShift = input.key_shift;
+  }
+  ImGui::NewFrame();
+  in_frame_ = true;
+}
+
+void ImGuiFrame::EndFrame() {
+  assert(in_frame_ && "ImGuiFrame::EndFrame called without BeginFrame");
+  context_->MakeCurrent();
+  ImGui::SetCurrentContext(imgui_);
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  in_frame_ = false;
+}
+
+}  // namespace viewaware::viz

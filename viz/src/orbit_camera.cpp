@@ -1,0 +1,134 @@
+#include <algorithm>
+#include <cmath>
+
+#include "viewaware/viz/scene3d.h"
+
+namespace viewaware::viz {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+double Radians(double degrees) { return degrees * kPi / 180.0; }
+
+// The view's basis in world coordinates: side (right), up, forward.
+void Basis(const OrbitCamera& camera, Eigen::Vector3d* side, Eigen::Vector3d* up,
+           Eigen::Vector3d* forward) {
+  *forward = (camera.target - camera.eye()).normalized();
+  *side = forward->cross(Eigen::Vector3d::UnitZ()).normalized();
+  *up = side->cross(*forward);
+}
+
+bool ReadNumber(const nlohmann::json& json, const char* key, double* value, std::string* why) {
+  if (!json.contains(key)) return true;
+  if (!json[key].is_number()) {
+    if (why) *why = std::string("orbit_camera.") + key + ": expected a number";
+    return false;
+  }
+  *value = json[key].get<double>();
+  return true;
+}
+
+}  // namespace
+
+Eigen::Vector3d OrbitCamera::eye() const {
+  const double yaw = Radians(yaw_deg), pitch = Radians(std::clamp(pitch_deg, -89.0, 89.0));
+  return target + distance * Eigen::Vector3d(std::cos(pitch) * std::cos(yaw),
+                                             std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+}
+
+Eigen::Matrix4f OrbitCamera::ViewMatrix() const {
+  Eigen::Vector3d side, up, forward;
+  Basis(*this, &side, &up, &forward);
+  const Eigen::Vector3d e = eye();
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+  view.block<1, 3>(0, 0) = side.transpose();
+  view.block<1, 3>(1, 0) = up.transpose();
+  view.block<1, 3>(2, 0) = -forward.transpose();
+  view(0, 3) = -side.dot(e);
+  view(1, 3) = -up.dot(e);
+  view(2, 3) = forward.dot(e);
+  return view.cast<float>();
+}
+
+Eigen::Matrix4f OrbitCamera::ProjectionMatrix(double aspect) const {
+  const double f = 1.0 / std::tan(0.5 * Radians(fov_y_deg));
+  Eigen::Matrix4d projection = Eigen::Matrix4d::Zero();
+  projection(0, 0) = f / aspect;
+  projection(1, 1) = f;
+  projection(2, 2) = (far_clip + near_clip) / (near_clip - far_clip);
+  projection(2, 3) = 2.0 * far_clip * near_clip / (near_clip - far_clip);
+  projection(3, 2) = -1.0;
+  return projection.cast<float>();
+}
+
+Eigen::Vector3d OrbitCamera::RayDirection(const Eigen::Vector2d& pixel, int width,
+                                          int height) const {
+  Eigen::Vector3d side, up, forward;
+  Basis(*this, &side, &up, &forward);
+  const double t = std::tan(0.5 * Radians(fov_y_deg));
+  const double aspect = static_cast<double>(width) / std::max(1, height);
+  const double x = (2.0 * pixel.x() / width - 1.0) * t * aspect;
+  const double y = (1.0 - 2.0 * pixel.y() / height) * t;
+  return (forward + x * side + y * up).normalized();
+}
+
+void OrbitCamera::Orbit(double dx_px, double dy_px) {
+  yaw_deg -= 0.4 * dx_px;
+  pitch_deg = std::clamp(pitch_deg + 0.4 * dy_px, -89.0, 89.0);
+  yaw_deg = std::fmod(yaw_deg, 360.0);
+}
+
+void OrbitCamera::Pan(double dx_px, double dy_px, int viewport_height) {
+  Eigen::Vector3d side, up, forward;
+  Basis(*this, &side, &up, &forward);
+  const double units_per_px =
+      2.0 * distance * std::tan(0.5 * Radians(fov_y_deg)) / std::max(1, viewport_height);
+  target += units_per_px * (-dx_px * side + dy_px * up);
+}
+
+void OrbitCamera::Zoom(double wheel_steps) {
+  distance = std::clamp(distance * std::pow(0.9, wheel_steps), 1e-3, 1e4);
+}
+
+nlohmann::json ToJson(const OrbitCamera& camera) {
+  return {{"target", {camera.target.x(), camera.target.y(), camera.target.z()}},
+          {"distance", camera.distance},
+          {"yaw_deg", camera.yaw_deg},
+          {"pitch_deg", camera.pitch_deg},
+          {"fov_y_deg", camera.fov_y_deg},
+          {"near_clip", camera.near_clip},
+          {"far_clip", camera.far_clip}};
+}
+
+bool OrbitCameraFromJson(const nlohmann::json& json, OrbitCamera* camera, std::string* why) {
+  if (!json.is_object()) {
+    if (why) *why = "orbit_camera: expected an object";
+    return false;
+  }
+  OrbitCamera result = *camera;
+  if (json.contains("target")) {
+    const auto& t = json["target"];
+    if (!t.is_array() || t.size() != 3 || !t[0].is_number() || !t[1].is_number() ||
+        !t[2].is_number()) {
+      if (why) *why = "orbit_camera.target: expected 3 numbers";
+      return false;
+    }
+    result.target = {t[0].get<double>(), t[1].get<double>(), t[2].get<double>()};
+  }
+  if (!ReadNumber(json, "distance", &result.distance, why) ||
+      !ReadNumber(json, "yaw_deg", &result.yaw_deg, why) ||
+      !ReadNumber(json, "pitch_deg", &result.pitch_deg, why) ||
+      !ReadNumber(json, "fov_y_deg", &result.fov_y_deg, why) ||
+      !ReadNumber(json, "near_clip", &result.near_clip, why) ||
+      !ReadNumber(json, "far_clip", &result.far_clip, why)) {
+    return false;
+  }
+  if (!(result.distance > 0.0)) {
+    if (why) *why = "orbit_camera.distance: must be positive";
+    return false;
+  }
+  *camera = result;
+  return true;
+}
+
+}  // namespace viewaware::viz

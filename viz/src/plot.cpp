@@ -1,0 +1,614 @@
+#include "viewaware/viz/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "viewaware/viz/overlay.h"
+
+namespace viewaware::viz {
+
+namespace {
+
+constexpr float kLeftMargin = 62.0f;    // y tick labels
+constexpr float kBottomMargin = 34.0f;  // x tick labels and the x label
+constexpr float kTopMargin = 20.0f;     // legend row
+constexpr float kRightMargin = 10.0f;
+
+struct Rect {
+  ImVec2 min, max;
+  float width() const { return max.x - min.x; }
+  float height() const { return max.y - min.y; }
+  bool Contains(const ImVec2& p) const {
+    return p.x >= min.x && p.x < max.x && p.y >= min.y && p.y < max.y;
+  }
+};
+
+ImVec2 ResolveSize(const ImVec2& size) {
+  const ImVec2 available = ImGui::GetContentRegionAvail();
+  return ImVec2(size.x > 0.0f ? size.x : std::max(120.0f, available.x),
+                size.y > 0.0f ? size.y : std::max(80.0f, available.y));
+}
+
+double NiceStep(double span, int target_ticks) {
+  if (!(span > 0.0) || !std::isfinite(span)) return 1.0;
+  const double raw = span / std::max(1, target_ticks);
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double fraction = raw / magnitude;
+  const double nice = fraction < 1.5 ? 1.0 : fraction < 3.0 ? 2.0 : fraction < 7.0 ? 5.0 : 10.0;
+  return nice * magnitude;
+}
+
+std::string FormatValue(double value) {
+  char buffer[32];
+  if (std::abs(value) < 1e-12) value = 0.0;
+  std::snprintf(buffer, sizeof(buffer), "%.4g", value);
+  return buffer;
+}
+
+// Grid lines and labels of a y axis whose coordinates (after scaling) span [lo, hi].
+void DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, AxisScale scale,
+               double threshold) {
+  const ImU32 grid = ImGui::GetColorU32(ImGuiCol_Border, 0.6f);
+  const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
+  const int target = std::max(2, static_cast<int>(area.height() / 40.0f));
+  double step = NiceStep(hi - lo, target);
+  if (scale != AxisScale::kLinear) step = std::max(1.0, std::round(step));  // whole decades
+  const double first = std::ceil(lo / step) * step;
+  for (double c = first; c <= hi + 1e-9 * step; c += step) {
+    const float y = static_cast<float>(area.max.y - (c - lo) / (hi - lo) * area.height());
+    draw_list->AddLine(ImVec2(area.min.x, y), ImVec2(area.max.x, y), grid, 1.0f);
+    std::string label;
+    if (scale == AxisScale::kLog10) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof(buffer), "1e%d", static_cast<int>(std::lround(c)));
+      label = buffer;
+    } else {
+      label = FormatValue(ScaleInverse(scale, c, threshold));
+    }
+    const ImVec2 size = ImGui::CalcTextSize(label.c_str());
+    draw_list->AddText(ImVec2(area.min.x - size.x - 6.0f, std::floor(y - 0.5f * size.y)), text,
+                       label.c_str());
+  }
+}
+
+void DrawXAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, bool integers,
+               const char* label) {
+  const ImU32 grid = ImGui::GetColorU32(ImGuiCol_Border, 0.6f);
+  const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
+  const int target = std::max(2, static_cast<int>(area.width() / 90.0f));
+  double step = NiceStep(hi - lo, target);
+  if (integers) step = std::max(1.0, std::round(step));
+  const double first = std::ceil(lo / step) * step;
+  for (double c = first; c <= hi + 1e-9 * step; c += step) {
+    const float x = static_cast<float>(area.min.x + (c - lo) / (hi - lo) * area.width());
+    draw_list->AddLine(ImVec2(x, area.min.y), ImVec2(x, area.max.y), grid, 1.0f);
+    const std::string tick = FormatValue(c);
+    const ImVec2 size = ImGui::CalcTextSize(tick.c_str());
+    draw_list->AddText(ImVec2(std::floor(x - 0.5f * size.x), area.max.y + 3.0f), text,
+                       tick.c_str());
+  }
+  if (label != nullptr && label[0] != '\0') {
+    const ImVec2 size = ImGui::CalcTextSize(label);
+    draw_list->AddText(ImVec2(std::floor(area.min.x + 0.5f * (area.width() - size.x)),
+                              area.max.y + 17.0f),
+                       text, label);
+  }
+}
+
+double SeriesX(const PlotSeries& s, int i) { return s.xs ? s.xs[i] : static_cast<double>(i); }
+
+// First index with x >= value (xs sorted).
+int LowerBound(const PlotSeries& s, double value) {
+  if (s.xs == nullptr) {
+    return std::clamp(static_cast<int>(std::ceil(value)), 0, s.count);
+  }
+  return static_cast<int>(std::lower_bound(s.xs, s.xs + s.count, value) - s.xs);
+}
+
+bool Plottable(AxisScale scale, double y) {
+  return std::isfinite(y) && (scale != AxisScale::kLog10 || y > 0.0);
+}
+
+struct LegendItem {
+  Rect rect;
+  int series;
+};
+
+std::vector<LegendItem> LayoutLegend(const ImVec2& origin, float max_x,
+                                     const std::vector<std::string>& names) {
+  std::vector<LegendItem> items;
+  float x = origin.x;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const float width = 16.0f + ImGui::CalcTextSize(names[i].c_str()).x + 12.0f;
+    if (x + width > max_x && x > origin.x) break;
+    items.push_back({{ImVec2(x, origin.y), ImVec2(x + width, origin.y + 16.0f)},
+                     static_cast<int>(i)});
+    x += width;
+  }
+  return items;
+}
+
+void DrawLegend(ImDrawList* draw_list, const std::vector<LegendItem>& items,
+                const std::vector<std::string>& names, const std::vector<ImU32>& colors,
+                const std::vector<bool>& hidden) {
+  const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
+  const ImU32 dim = ImGui::GetColorU32(ImGuiCol_TextDisabled);
+  for (const LegendItem& item : items) {
+    const bool off = item.series < static_cast<int>(hidden.size()) && hidden[item.series];
+    const ImVec2 box_min(item.rect.min.x, item.rect.min.y + 3.0f);
+    const ImVec2 box_max(box_min.x + 10.0f, box_min.y + 10.0f);
+    if (off) {
+      draw_list->AddRect(box_min, box_max, colors[item.series]);
+    } else {
+      draw_list->AddRectFilled(box_min, box_max, colors[item.series]);
+    }
+    draw_list->AddText(ImVec2(item.rect.min.x + 14.0f, item.rect.min.y + 1.0f), off ? dim : text,
+                       names[item.series].c_str());
+  }
+}
+
+void DrawRejectedMarker(ImDrawList* draw_list, const ImVec2& p, float r) {
+  const ImU32 red = IM_COL32(235, 50, 50, 255);
+  draw_list->AddLine(ImVec2(p.x - r, p.y - r), ImVec2(p.x + r, p.y + r), red, 1.5f);
+  draw_list->AddLine(ImVec2(p.x - r, p.y + r), ImVec2(p.x + r, p.y - r), red, 1.5f);
+}
+
+}  // namespace
+
+const char* ToString(AxisScale scale) {
+  switch (scale) {
+    case AxisScale::kLinear: return "linear";
+    case AxisScale::kLog10: return "log10";
+    case AxisScale::kSymlog: return "symlog";
+  }
+  return "?";
+}
+
+bool AxisScaleFromString(const std::string& name, AxisScale* scale) {
+  for (AxisScale s : {AxisScale::kLinear, AxisScale::kLog10, AxisScale::kSymlog}) {
+    if (name == ToString(s)) {
+      *scale = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+double ScaleForward(AxisScale scale, double value, double linear_threshold) {
+  switch (scale) {
+    case AxisScale::kLinear: return value;
+    case AxisScale::kLog10: return std::log10(std::max(value, 1e-300));
+    case AxisScale::kSymlog:
+      return std::copysign(std::log10(1.0 + std::abs(value) / linear_threshold), value);
+  }
+  return value;
+}
+
+double ScaleInverse(AxisScale scale, double coordinate, double linear_threshold) {
+  switch (scale) {
+    case AxisScale::kLinear: return coordinate;
+    case AxisScale::kLog10: return std::pow(10.0, coordinate);
+    case AxisScale::kSymlog:
+      return std::copysign(linear_threshold * (std::pow(10.0, std::abs(coordinate)) - 1.0),
+                           coordinate);
+  }
+  return coordinate;
+}
+
+std::vector<int> DecimateMinMax(const double* xs, const double* ys, int count, double x_min,
+                                double x_max, int columns) {
+  std::vector<int> kept;
+  if (count <= 0 || columns <= 0) return kept;
+  kept.reserve(std::min<size_t>(count, static_cast<size_t>(columns) * 4));
+  const double span = x_max - x_min;
+  const auto column_of = [&](int i) {
+    const double x = xs ? xs[i] : static_cast<double>(i);
+    if (!(span > 0.0)) return 0;
+    return std::clamp(static_cast<int>(std::floor((x - x_min) / span * columns)), 0,
+                      columns - 1);
+  };
+  int i = 0;
+  while (i < count) {
+    const int column = column_of(i);
+    const int first = i;
+    int lowest = -1, highest = -1;
+    int last = i;
+    for (; i < count && column_of(i) == column; ++i) {
+      last = i;
+      if (!std::isfinite(ys[i])) continue;
+      if (lowest < 0 || ys[i] < ys[lowest]) lowest = i;
+      if (highest < 0 || ys[i] > ys[highest]) highest = i;
+    }
+    int picks[4] = {first, lowest, highest, last};
+    std::sort(picks, picks + 4);
+    for (int p : picks) {
+      if (p >= 0 && (kept.empty() || kept.back() != p)) kept.push_back(p);
+    }
+  }
+  return kept;
+}
+
+LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
+                        const LinePlotOptions& options, LinePlotState* state, int* cursor) {
+  LinePlotResult result;
+  ImGui::PushID(id);
+  const ImVec2 size = ResolveSize(options.size);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const Rect frame{origin, ImVec2(origin.x + size.x, origin.y + size.y)};
+  const Rect area{ImVec2(frame.min.x + kLeftMargin, frame.min.y + kTopMargin),
+                  ImVec2(frame.max.x - kRightMargin, frame.max.y - kBottomMargin)};
+  ImGui::InvisibleButton("plot", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  const bool hovered = ImGui::IsItemHovered();
+  const bool active = ImGui::IsItemActive();
+  ImDrawList* draw_list = ImGui::GetWindowDrawList();
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 mouse = io.MousePos;
+  result.hovered = hovered;
+
+  state->hidden.resize(series.size(), false);
+  std::vector<std::string> names;
+  std::vector<ImU32> colors;
+  for (const PlotSeries& s : series) {
+    names.push_back(s.name);
+    colors.push_back(s.color != 0 ? s.color : ColorForName(s.name));
+  }
+  const auto legend = LayoutLegend(ImVec2(area.min.x, frame.min.y + 2.0f), area.max.x, names);
+  bool legend_clicked = false;
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    for (const LegendItem& item : legend) {
+      if (item.rect.Contains(mouse)) {
+        state->hidden[item.series] = !state->hidden[item.series];
+        legend_clicked = true;
+      }
+    }
+  }
+
+  // Auto-fit: x over every visible series, y over its plottable values.
+  if (state->auto_fit) {
+    double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+    double y_lo = x_lo, y_hi = -x_lo;
+    for (size_t k = 0; k < series.size(); ++k) {
+      const PlotSeries& s = series[k];
+      if (state->hidden[k] || s.count <= 0 || s.ys == nullptr) continue;
+      x_lo = std::min(x_lo, SeriesX(s, 0));
+      x_hi = std::max(x_hi, SeriesX(s, s.count - 1));
+      for (int i = 0; i < s.count; ++i) {
+        if (!Plottable(options.y_scale, s.ys[i])) continue;
+        const double c = ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold);
+        y_lo = std::min(y_lo, c);
+        y_hi = std::max(y_hi, c);
+      }
+    }
+    if (!std::isfinite(x_lo)) x_lo = 0.0, x_hi = 1.0;
+    if (!std::isfinite(y_lo)) y_lo = 0.0, y_hi = 1.0;
+    if (x_hi - x_lo <= 0.0) x_hi = x_lo + 1.0;
+    if (y_hi - y_lo <= 1e-12) y_lo -= 0.5, y_hi += 0.5;
+    const double pad = 0.06 * (y_hi - y_lo);
+    state->x_min = x_lo;
+    state->x_max = x_hi;
+    state->y_min = y_lo - pad;
+    state->y_max = y_hi + pad;
+  }
+  const double x_span = state->x_max - state->x_min, y_span = state->y_max - state->y_min;
+  const auto screen_x = [&](double x) {
+    return static_cast<float>(area.min.x + (x - state->x_min) / x_span * area.width());
+  };
+  const auto screen_y = [&](double c) {
+    return static_cast<float>(area.max.y - (c - state->y_min) / y_span * area.height());
+  };
+  const auto data_x = [&](float sx) { return state->x_min + (sx - area.min.x) / area.width() * x_span; };
+  const auto data_y = [&](float sy) { return state->y_min + (area.max.y - sy) / area.height() * y_span; };
+
+  // Interaction: wheel zooms about the mouse, drag pans, a click (or a drag that starts on
+  // the cursor line) moves the cursor, double-click refits.
+  if (hovered && area.Contains(mouse) && io.MouseWheel != 0.0f) {
+    const double factor = std::pow(0.85, io.MouseWheel);
+    const double mx = data_x(mouse.x), my = data_y(mouse.y);
+    state->x_min = mx + (state->x_min - mx) * factor;
+    state->x_max = mx + (state->x_max - mx) * factor;
+    if (!io.KeyCtrl) {
+      state->y_min = my + (state->y_min - my) * factor;
+      state->y_max = my + (state->y_max - my) * factor;
+    }
+    state->auto_fit = false;
+  }
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) state->auto_fit = true;
+  if (ImGui::IsItemActivated() && cursor != nullptr && !legend_clicked &&
+      std::abs(mouse.x - screen_x(*cursor)) <= 5.0f && area.Contains(mouse)) {
+    state->dragging_cursor = true;
+  }
+  if (active && state->dragging_cursor && cursor != nullptr) {
+    const int moved = static_cast<int>(std::lround(data_x(mouse.x)));
+    if (moved != *cursor) {
+      *cursor = moved;
+      result.cursor_changed = true;
+    }
+  } else if (active && (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
+                        ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
+    const double dx = -io.MouseDelta.x / area.width() * x_span;
+    const double dy = io.MouseDelta.y / area.height() * y_span;
+    state->x_min += dx, state->x_max += dx;
+    state->y_min += dy, state->y_max += dy;
+    if (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f) state->auto_fit = false;
+  }
+  if (ImGui::IsItemDeactivated()) {
+    if (!state->dragging_cursor && cursor != nullptr && !legend_clicked &&
+        area.Contains(mouse) && io.MouseDragMaxDistanceSqr[0] < 9.0f &&
+        ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+      const int clicked = static_cast<int>(std::lround(data_x(mouse.x)));
+      if (clicked != *cursor) {
+        *cursor = clicked;
+        result.cursor_changed = true;
+      }
+    }
+    state->dragging_cursor = false;
+  }
+
+  // Frame, axes, grid.
+  draw_list->AddRectFilled(frame.min, frame.max, ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
+  draw_list->AddRectFilled(area.min, area.max, ImGui::GetColorU32(ImGuiCol_WindowBg));
+  DrawYAxis(draw_list, area, state->y_min, state->y_max, options.y_scale,
+            options.symlog_threshold);
+  DrawXAxis(draw_list, area, state->x_min, state->x_max, true, options.x_label);
+  if (options.y_label != nullptr && options.y_label[0] != '\0') {
+    draw_list->AddText(ImVec2(frame.min.x + 4.0f, frame.min.y + 3.0f),
+                       ImGui::GetColorU32(ImGuiCol_Text), options.y_label);
+  }
+  DrawLegend(draw_list, legend, names, colors, state->hidden);
+
+  // Series.
+  draw_list->PushClipRect(area.min, area.max, true);
+  state->drawn_points = 0;
+  std::vector<ImVec2> polyline;
+  double best_distance = 12.0;  // hover radius, pixels
+  for (size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
+    if (state->hidden[k] || s.count <= 0 || s.ys == nullptr) continue;
+    const int begin = std::max(0, LowerBound(s, state->x_min) - 1);
+    const int end = std::min(s.count, LowerBound(s, state->x_max) + 1);
+    if (end <= begin) continue;
+    const int columns = std::max(1, static_cast<int>(area.width()));
+    std::vector<int> indices;
+    if (options.decimate && end - begin > 2 * columns) {
+      indices = DecimateMinMax(s.xs ? s.xs + begin : nullptr, s.ys + begin, end - begin,
+                               state->x_min - (s.xs ? 0.0 : begin),
+                               state->x_max - (s.xs ? 0.0 : begin), columns);
+      for (int& i : indices) i += begin;
+    } else {
+      indices.resize(end - begin);
+      for (int i = begin; i < end; ++i) indices[i - begin] = i;
+    }
+    const auto flush = [&]() {
+      if (polyline.size() >= 2) {
+        draw_list->AddPolyline(polyline.data(), static_cast<int>(polyline.size()), colors[k],
+                               ImDrawFlags_None, 1.5f);
+      }
+      state->drawn_points += static_cast<int>(polyline.size());
+      polyline.clear();
+    };
+    for (int i : indices) {
+      if (!Plottable(options.y_scale, s.ys[i])) {
+        flush();
+        continue;
+      }
+      polyline.emplace_back(
+          screen_x(SeriesX(s, i)),
+          screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)));
+    }
+    flush();
+    if (options.markers && s.accepted != nullptr && end - begin <= options.max_markers) {
+      for (int i = begin; i < end; ++i) {
+        if (!Plottable(options.y_scale, s.ys[i])) continue;
+        const ImVec2 p(screen_x(SeriesX(s, i)),
+                       screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)));
+        if (s.accepted[i]) {
+          draw_list->AddCircleFilled(p, 3.0f, colors[k], 10);
+        } else {
+          DrawRejectedMarker(draw_list, p, 3.5f);
+        }
+      }
+    }
+    // Hover: the point nearest the mouse among this series' points around the mouse's x.
+    if (hovered && area.Contains(mouse)) {
+      const int centre = LowerBound(s, data_x(mouse.x));
+      for (int i = std::max(0, centre - 2); i < std::min(s.count, centre + 2); ++i) {
+        if (!Plottable(options.y_scale, s.ys[i])) continue;
+        const double dx = screen_x(SeriesX(s, i)) - mouse.x;
+        const double dy =
+            screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)) - mouse.y;
+        const double d = std::sqrt(dx * dx + dy * dy);
+        if (d < best_distance) {
+          best_distance = d;
+          result.hovered_series = static_cast<int>(k);
+          result.hovered_index = i;
+        }
+      }
+    }
+  }
+  if (cursor != nullptr) {
+    const float x = std::floor(screen_x(*cursor)) + 0.5f;
+    draw_list->AddLine(ImVec2(x, area.min.y), ImVec2(x, area.max.y),
+                       IM_COL32(255, 220, 80, 255), 1.5f);
+    draw_list->AddTriangleFilled(ImVec2(x - 5.0f, area.min.y), ImVec2(x + 5.0f, area.min.y),
+                                 ImVec2(x, area.min.y + 7.0f), IM_COL32(255, 220, 80, 255));
+  }
+  if (result.hovered_series >= 0) {
+    const PlotSeries& s = series[result.hovered_series];
+    const int i = result.hovered_index;
+    const ImVec2 p(screen_x(SeriesX(s, i)),
+                   screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)));
+    draw_list->AddCircle(p, 5.0f, IM_COL32(255, 255, 255, 255), 12, 1.5f);
+  }
+  draw_list->PopClipRect();
+  draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
+
+  if (result.hovered_series >= 0) {
+    const PlotSeries& s = series[result.hovered_series];
+    const int i = result.hovered_index;
+    ImGui::BeginTooltip();
+    ImGui::Text("%s", s.name.c_str());
+    ImGui::Text("x = %.10g", SeriesX(s, i));
+    ImGui::Text("y = %.10g", s.ys[i]);
+    if (s.accepted != nullptr) ImGui::Text("%s step", s.accepted[i] ? "accepted" : "rejected");
+    ImGui::EndTooltip();
+  }
+  ImGui::PopID();
+  return result;
+}
+
+int BarChart(const char* id, const std::vector<Bar>& bars, const BarChartOptions& options) {
+  ImGui::PushID(id);
+  const ImVec2 size = ResolveSize(options.size);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const Rect frame{origin, ImVec2(origin.x + size.x, origin.y + size.y)};
+  const Rect area{ImVec2(frame.min.x + kLeftMargin, frame.min.y + kTopMargin),
+                  ImVec2(frame.max.x - kRightMargin, frame.max.y - kBottomMargin)};
+  ImGui::InvisibleButton("bars", size);
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* draw_list = ImGui::GetWindowDrawList();
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+
+  const auto coordinate = [&](double v) {
+    return ScaleForward(options.y_scale, v, options.symlog_threshold);
+  };
+  double lo = 0.0, hi = 0.0;
+  bool any = false;
+  for (const Bar& bar : bars) {
+    if (!Plottable(options.y_scale, bar.value)) continue;
+    const double c = coordinate(bar.value);
+    if (!any) lo = hi = c;
+    lo = std::min(lo, c), hi = std::max(hi, c);
+    any = true;
+  }
+  if (options.y_scale != AxisScale::kLog10) lo = std::min(lo, 0.0), hi = std::max(hi, 0.0);
+  else lo = std::floor(lo);
+  if (hi - lo <= 1e-12) hi = lo + 1.0;
+  hi += 0.05 * (hi - lo);
+  const double base = options.y_scale == AxisScale::kLog10 ? lo : 0.0;
+  const auto screen_y = [&](double c) {
+    return static_cast<float>(area.max.y - (c - lo) / (hi - lo) * area.height());
+  };
+
+  std::vector<std::string> terms;
+  for (const Bar& bar : bars) {
+    if (std::find(terms.begin(), terms.end(), bar.term) == terms.end()) terms.push_back(bar.term);
+  }
+  std::vector<ImU32> term_colors;
+  for (const auto& term : terms) term_colors.push_back(ColorForName(term));
+
+  draw_list->AddRectFilled(frame.min, frame.max, ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
+  draw_list->AddRectFilled(area.min, area.max, ImGui::GetColorU32(ImGuiCol_WindowBg));
+  DrawYAxis(draw_list, area, lo, hi, options.y_scale, options.symlog_threshold);
+  DrawLegend(draw_list, LayoutLegend(ImVec2(area.min.x, frame.min.y + 2.0f), area.max.x, terms),
+             terms, term_colors, {});
+
+  int hovered_bar = -1;
+  const float slot = bars.empty() ? 1.0f : area.width() / static_cast<float>(bars.size());
+  if (hovered && area.Contains(mouse) && !bars.empty()) {
+    hovered_bar = std::clamp(static_cast<int>((mouse.x - area.min.x) / slot), 0,
+                             static_cast<int>(bars.size()) - 1);
+  }
+  const float gap = slot > 4.0f ? std::max(1.0f, 0.15f * slot) : 0.0f;
+  for (size_t i = 0; i < bars.size(); ++i) {
+    const Bar& bar = bars[i];
+    if (!Plottable(options.y_scale, bar.value)) continue;
+    const ImU32 color = ColorForName(bar.term);
+    const float x0 = std::floor(area.min.x + i * slot + 0.5f * gap);
+    const float x1 = std::max(x0 + 1.0f, std::floor(area.min.x + (i + 1) * slot - 0.5f * gap));
+    float y0 = screen_y(coordinate(bar.value)), y1 = screen_y(base);
+    if (y0 > y1) std::swap(y0, y1);
+    draw_list->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), color);
+    if (static_cast<int>(i) == hovered_bar) {
+      draw_list->AddRect(ImVec2(x0 - 1, y0 - 1), ImVec2(x1 + 1, y1 + 1),
+                         IM_COL32(255, 255, 255, 255), 0.0f, 0, 1.5f);
+    }
+  }
+  draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
+  {
+    const char* label = "residual block";
+    const ImVec2 text = ImGui::CalcTextSize(label);
+    draw_list->AddText(ImVec2(std::floor(area.min.x + 0.5f * (area.width() - text.x)),
+                              area.max.y + 17.0f),
+                       ImGui::GetColorU32(ImGuiCol_Text), label);
+  }
+
+  if (hovered_bar >= 0) {
+    const Bar& bar = bars[hovered_bar];
+    std::string components;
+    for (const auto& c : bar.components) components += (components.empty() ? "" : ", ") + c;
+    ImGui::BeginTooltip();
+    ImGui::Text("#%d  %s: %s", hovered_bar, bar.term.c_str(), bar.constraint.c_str());
+    if (!components.empty()) ImGui::Text("%s", components.c_str());
+    ImGui::Text("cost = %.10g", bar.value);
+    ImGui::EndTooltip();
+  }
+  ImGui::PopID();
+  return hovered_bar;
+}
+
+std::vector<int> HistogramCounts(const std::vector<double>& values, int bins, double lo,
+                                 double hi) {
+  std::vector<int> counts(std::max(0, bins), 0);
+  if (bins <= 0) return counts;
+  const double span = hi - lo;
+  for (double v : values) {
+    if (!std::isfinite(v)) continue;
+    int bin = span > 0.0 ? static_cast<int>(std::floor((v - lo) / span * bins)) : 0;
+    ++counts[std::clamp(bin, 0, bins - 1)];
+  }
+  return counts;
+}
+
+int Histogram(const char* id, const std::vector<double>& values, const HistogramOptions& options) {
+  ImGui::PushID(id);
+  const ImVec2 size = ResolveSize(options.size);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const Rect frame{origin, ImVec2(origin.x + size.x, origin.y + size.y)};
+  const Rect area{ImVec2(frame.min.x + kLeftMargin, frame.min.y + 8.0f),
+                  ImVec2(frame.max.x - kRightMargin, frame.max.y - kBottomMargin)};
+  ImGui::InvisibleButton("histogram", size);
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* draw_list = ImGui::GetWindowDrawList();
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : values) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  if (!std::isfinite(lo)) lo = 0.0, hi = 1.0;
+  if (hi - lo <= 0.0) hi = lo + 1.0;
+  const int bins = std::max(1, options.bins);
+  const std::vector<int> counts = HistogramCounts(values, bins, lo, hi);
+  const int peak = std::max(1, *std::max_element(counts.begin(), counts.end()));
+  const double top = 1.08 * peak;
+
+  draw_list->AddRectFilled(frame.min, frame.max, ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
+  draw_list->AddRectFilled(area.min, area.max, ImGui::GetColorU32(ImGuiCol_WindowBg));
+  DrawYAxis(draw_list, area, 0.0, top, AxisScale::kLinear, 1.0);
+  DrawXAxis(draw_list, area, lo, hi, false, nullptr);
+  const float slot = area.width() / bins;
+  int hovered_bin = -1;
+  if (hovered && area.Contains(mouse)) {
+    hovered_bin = std::clamp(static_cast<int>((mouse.x - area.min.x) / slot), 0, bins - 1);
+  }
+  for (int b = 0; b < bins; ++b) {
+    const float x0 = std::floor(area.min.x + b * slot), x1 = std::floor(area.min.x + (b + 1) * slot);
+    const float y0 = static_cast<float>(area.max.y - counts[b] / top * area.height());
+    draw_list->AddRectFilled(ImVec2(x0, y0), ImVec2(std::max(x0 + 1.0f, x1 - 1.0f), area.max.y),
+                             b == hovered_bin ? IM_COL32(255, 220, 80, 255) : options.color);
+  }
+  draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
+  if (hovered_bin >= 0) {
+    const double b0 = lo + (hi - lo) * hovered_bin / bins, b1 = lo + (hi - lo) * (hovered_bin + 1) / bins;
+    ImGui::BeginTooltip();
+    ImGui::Text("[%.6g, %.6g): %d", b0, b1, counts[hovered_bin]);
+    ImGui::EndTooltip();
+  }
+  ImGui::PopID();
+  return hovered_bin;
+}
+
+}  // namespace viewaware::viz
