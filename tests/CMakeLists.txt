@@ -31,6 +31,14 @@ if(TARGET viewaware::viz)
       SOURCES test_main.cpp ${VIZ_TEST_SOURCES}
       LIBS viewaware::viz)
   endif()
+  # Golden-image tests (ctest -L snapshot): one process per TEST_CASE, like the unit tests.
+  file(GLOB VIZ_SNAPSHOT_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/viz/*_snapshot.cpp")
+  if(VIZ_SNAPSHOT_SOURCES)
+    viewaware_add_test(viz_snapshot_tests
+      SOURCES test_main.cpp ${VIZ_SNAPSHOT_SOURCES}
+      LIBS viewaware::viz
+      LABELS snapshot)
+  endif()
 endif()
 
 file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/workbench/*_test.cpp")

@@ -86,7 +86,7 @@ void DrawComponentPolygons(ImDrawList* draw_list, const ImageView& view,
                            hot ? 2.0f * style.line_thickness : style.line_thickness);
     if (style.show_labels && !item.label.empty()) {
       const Eigen::Vector2d centre = Centroid(item.polygon);
-      DrawLabel(draw_list, view, centre, item.label, IM_COL32(255, 255, 255, 255));
+      DrawLabel(draw_list, view, centre, item.label, IM_COL32(255, 255, 255, 255), true);
     }
   }
 }
@@ -190,10 +190,12 @@ void DrawPoints(ImDrawList* draw_list, const ImageView& view,
 }
 
 void DrawLabel(ImDrawList* draw_list, const ImageView& view, const Eigen::Vector2d& at_in_image,
-               const std::string& text, ImU32 color) {
+               const std::string& text, ImU32 color, bool centered) {
   const ImVec2 at = ToIm(view.ScreenFromImage(at_in_image));
   const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-  const ImVec2 top_left(std::floor(at.x - 0.5f * size.x), std::floor(at.y - 0.5f * size.y));
+  const ImVec2 top_left = centered ? ImVec2(std::floor(at.x - 0.5f * size.x),
+                                            std::floor(at.y - 0.5f * size.y))
+                                   : ImVec2(std::floor(at.x), std::floor(at.y));
   draw_list->AddRectFilled(ImVec2(top_left.x - 2, top_left.y - 1),
                            ImVec2(top_left.x + size.x + 2, top_left.y + size.y + 1),
                            IM_COL32(0, 0, 0, 160), 2.0f);

@@ -255,7 +255,12 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
     names.push_back(s.name);
     colors.push_back(s.color != 0 ? s.color : ColorForName(s.name));
   }
-  const auto legend = LayoutLegend(ImVec2(area.min.x, frame.min.y + 2.0f), area.max.x, names);
+  // The y label sits in the top-left corner; the legend follows it on the same row.
+  float legend_x = area.min.x;
+  if (options.y_label != nullptr && options.y_label[0] != '\0') {
+    legend_x = std::max(legend_x, frame.min.x + 4.0f + ImGui::CalcTextSize(options.y_label).x + 16.0f);
+  }
+  const auto legend = LayoutLegend(ImVec2(legend_x, frame.min.y + 2.0f), area.max.x, names);
   bool legend_clicked = false;
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     for (const LegendItem& item : legend) {

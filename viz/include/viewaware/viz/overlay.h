@@ -74,9 +74,9 @@ void DrawProjectedCuboid(ImDrawList* draw_list, const ImageView& view, const Cam
 void DrawPoints(ImDrawList* draw_list, const ImageView& view,
                 const std::vector<Eigen::Vector2d>& points_in_image, ImU32 color,
                 const OverlayStyle& style);
-// Text with a dark backdrop, its top-left at the image point.
+// Text with a dark backdrop, its top-left (or its centre) at the image point.
 void DrawLabel(ImDrawList* draw_list, const ImageView& view, const Eigen::Vector2d& at_in_image,
-               const std::string& text, ImU32 color);
+               const std::string& text, ImU32 color, bool centered = false);
 
 // The top-most polygon (last in paint order) containing the image point, or -1.
 int PickPolygon(const std::vector<OverlayPolygon>& polygons,
