@@ -193,6 +193,8 @@ struct Rig {
     ContextOptions options;
     options.width = width;
     options.height = height;
+    options.visible = false;
+    options.vsync = false;
     context = CreateRenderContext(name, options, why);
     if (!context) return false;
     imgui = std::make_unique<ImGuiFrame>(context.get());
@@ -200,9 +202,10 @@ struct Rig {
   }
 
   // Renders `frames` frames with `draw` inside a borderless full-size window; the last
-  // frame is captured.
+  // frame is captured (before EndFrame, so a window's back buffer is still there).
   Image RenderWindow(int frames, const InputState& input, const std::function<void()>& draw) {
     const float clear[4] = {0.08f, 0.08f, 0.09f, 1.0f};
+    Image captured;
     for (int f = 0; f < frames; ++f) {
       context->BeginFrame(clear);
       imgui->BeginFrame(context->width(), context->height(), input);
@@ -215,11 +218,13 @@ struct Rig {
       draw();
       ImGui::End();
       imgui->EndFrame();
+      if (f + 1 == frames) captured = context->Capture();
       context->EndFrame();
     }
-    return context->Capture();
+    return captured;
   }
 
+#ifdef VIEWAWARE_TEST_OUTPUT_DIR
   SnapshotOptions Snapshot(bool allow_update) {
     SnapshotOptions options;
     options.golden_dir = std::string(VIEWAWARE_SOURCE_DIR) + "/captures";
@@ -228,6 +233,7 @@ struct Rig {
     options.allow_update = allow_update;
     return options;
   }
+#endif
 };
 
 }  // namespace viewaware::viz::testing

@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cstdlib>
+
 namespace viewaware::viz {
 namespace {
 
@@ -52,6 +54,51 @@ TEST_CASE("an osmesa context reports llvmpipe and captures its clear colour") {
   REQUIRE(pixels.channels == 4);
   CHECK(pixels.at(7, 3)[0] == 255);
   CHECK(pixels.at(7, 3)[1] == 0);
+}
+
+}  // namespace
+}  // namespace viewaware::viz
+
+namespace viewaware::viz {
+namespace {
+
+TEST_CASE("auto picks an offscreen context when DISPLAY is unset") {
+  setenv("LP_NUM_THREADS", "2", 1);
+  const char* display = std::getenv("DISPLAY");
+  const std::string saved = display ? display : "";
+  unsetenv("DISPLAY");
+  std::string why;
+  ContextOptions options;
+  options.width = 4;
+  options.height = 4;
+  auto context = CreateRenderContext("auto", options, &why);
+  if (!saved.empty()) setenv("DISPLAY", saved.c_str(), 1);
+  REQUIRE_MESSAGE(context != nullptr, why);
+  CHECK(context->offscreen());
+  CHECK((context->kind() == ContextKind::kEgl || context->kind() == ContextKind::kOsmesa));
+}
+
+TEST_CASE("a glfw window clears and captures (needs DISPLAY, e.g. under Xvfb)") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || display[0] == '\0') {
+    MESSAGE("skipped: DISPLAY is not set");
+    return;
+  }
+  std::string why;
+  ContextOptions options;
+  options.width = 32;
+  options.height = 16;
+  options.visible = false;
+  auto context = CreateRenderContext("glfw", options, &why);
+  REQUIRE_MESSAGE(context != nullptr, why);
+  CHECK_FALSE(context->offscreen());
+  const float clear[4] = {0.0f, 1.0f, 0.0f, 1.0f};
+  context->BeginFrame(clear);
+  const Image pixels = context->Capture();  // before EndFrame: the back buffer
+  context->EndFrame();
+  REQUIRE(pixels.width == 32);
+  CHECK(pixels.at(5, 5)[1] == 255);
+  CHECK(pixels.at(5, 5)[0] == 0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "chair_fixture.h"
 #include "viewaware/viz/image_view.h"
@@ -221,6 +222,21 @@ TEST_CASE("snapshot: residual bar chart on egl matches the osmesa golden") {
   if (!OpenEgl(&rig, 640, 420)) return;
   int hovered = -1;
   Check("bar_chart", RenderBars(&rig, &hovered), &rig, false);
+}
+
+// In a window the GLFW backend feeds real input, so this uses a scene that takes none.
+TEST_CASE("snapshot: log-axis line plot in a glfw window matches the osmesa golden") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || display[0] == '\0') {
+    MESSAGE("skipped: DISPLAY is not set (run under Xvfb to check the window path)");
+    return;
+  }
+  Rig rig;
+  std::string why;
+  REQUIRE_MESSAGE(rig.Open("glfw", 640, 360, &why), why);
+  const Image pixels = RenderPlot(&rig);
+  REQUIRE(pixels.width == 640);
+  Check("plot_log_cursor", pixels, &rig, false);
 }
 
 TEST_CASE("snapshot: two contexts in one process render the same pixels") {
