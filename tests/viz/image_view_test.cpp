@@ -2,6 +2,9 @@
 
 #include <doctest/doctest.h>
 
+#include "chair_fixture.h"
+#include "viewaware/viz/overlay.h"
+
 namespace viewaware::viz {
 namespace {
 
@@ -34,6 +37,39 @@ TEST_CASE("zooming keeps the image point under the pivot fixed, panning moves it
   CHECK(view.zoom == doctest::Approx(3.0));
   view.Pan({5.0, -2.0});
   CHECK((view.ScreenFromImage(under) - (pivot + Eigen::Vector2d(5.0, -2.0))).norm() < 1e-9);
+}
+
+}  // namespace
+}  // namespace viewaware::viz
+
+namespace viewaware::viz {
+namespace {
+
+TEST_CASE("an image panel fits, then zooms about the mouse and keeps the picked part under it") {
+  testing::Rig rig;
+  std::string why;
+  REQUIRE_MESSAGE(rig.Open("osmesa", 400, 300, &why), why);
+  const Camera camera = testing::ChairCamera();
+  const auto polygons = testing::ChairPolygons(camera, nullptr);
+  ImageTexture texture;
+  texture.Upload(testing::ChairPhoto(camera));
+  ImageViewState state;
+  InputState input;
+  // The mouse rests on the seat: find where that is once the panel has fitted the image.
+  Eigen::Vector2d under;
+  rig.RenderWindow(1, input, [&] { ImagePanel("image", texture, ImVec2(-1, -1), &state); });
+  REQUIRE(state.fitted);
+  CHECK(state.view.zoom == doctest::Approx(284.0 / 480.0));  // 300 - 2 * 8 high
+  const Eigen::Vector2d seat = state.view.ScreenFromImage(camera.Project({0.1, -0.1, 0.475}));
+  input.mouse_x = static_cast<float>(seat.x());
+  input.mouse_y = static_cast<float>(seat.y());
+  rig.RenderWindow(2, input, [&] { ImagePanel("image", texture, ImVec2(-1, -1), &state); });
+  const double before = state.view.zoom;
+  input.wheel = 2.0f;
+  rig.RenderWindow(1, input, [&] { ImagePanel("image", texture, ImVec2(-1, -1), &state, &under); });
+  CHECK(state.view.zoom == doctest::Approx(before * 1.15 * 1.15));
+  REQUIRE(PickPolygon(polygons, under) >= 0);
+  CHECK(polygons[PickPolygon(polygons, under)].label == "seat#1");
 }
 
 }  // namespace

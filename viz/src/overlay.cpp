@@ -53,6 +53,37 @@ ImU32 ColorForName(const std::string& name, int alpha) {
   return IM_COL32(rgb[0], rgb[1], rgb[2], std::clamp(alpha, 0, 255));
 }
 
+bool ImagePanel(const char* id, const ImageTexture& texture, const ImVec2& size,
+                ImageViewState* state, Eigen::Vector2d* mouse_in_image) {
+  const ImVec2 available = ImGui::GetContentRegionAvail();
+  const ImVec2 extent(size.x > 0.0f ? size.x : std::max(16.0f, available.x),
+                      size.y > 0.0f ? size.y : std::max(16.0f, available.y));
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton(id, extent,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  if (!state->fitted) {
+    state->view = ImageView::Fit(texture.width(), texture.height(), {origin.x, origin.y},
+                                 {extent.x, extent.y});
+    state->fitted = true;
+  }
+  const ImGuiIO& io = ImGui::GetIO();
+  const bool hovered = ImGui::IsItemHovered();
+  const Eigen::Vector2d mouse(io.MousePos.x, io.MousePos.y);
+  if (hovered && io.MouseWheel != 0.0f) {
+    state->view.ZoomAt(mouse, std::pow(1.15, static_cast<double>(io.MouseWheel)));
+  }
+  if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
+                                ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
+    state->view.Pan({io.MouseDelta.x, io.MouseDelta.y});
+  }
+  ImDrawList* draw_list = ImGui::GetWindowDrawList();
+  draw_list->PushClipRect(origin, ImVec2(origin.x + extent.x, origin.y + extent.y), true);
+  DrawImage(draw_list, state->view, texture);
+  draw_list->PopClipRect();
+  if (mouse_in_image != nullptr) *mouse_in_image = state->view.ImageFromScreen(mouse);
+  return hovered;
+}
+
 void DrawImage(ImDrawList* draw_list, const ImageView& view, const ImageTexture& texture) {
   const ImVec2 top_left = ToIm(view.ScreenFromImage(Eigen::Vector2d::Zero()));
   const ImVec2 bottom_right =

@@ -38,6 +38,13 @@ struct OverlayPolygon {
   std::string label;  // drawn at the centroid when not empty, e.g. "front_leg#2"
 };
 
+// An interactive image panel of `size` (-1: the available extent): fits the image on the
+// first frame (state->fitted), then wheel zooms about the mouse and left/right drag pans.
+// Draws the image; overlays drawn afterwards through state->view stay registered. Returns
+// true while hovered; `mouse_in_image` (may be null) receives the mouse in image pixels.
+bool ImagePanel(const char* id, const ImageTexture& texture, const ImVec2& size,
+                ImageViewState* state, Eigen::Vector2d* mouse_in_image = nullptr);
+
 // Draws the image texture under `view`.
 void DrawImage(ImDrawList* draw_list, const ImageView& view, const ImageTexture& texture);
 
