@@ -38,6 +38,10 @@ if(TARGET viewaware::viz)
       SOURCES test_main.cpp ${VIZ_SNAPSHOT_SOURCES}
       LIBS viewaware::viz
       LABELS snapshot)
+    # `make viz_tests` builds the snapshot tests too, so `ctest -L snapshot` finds them.
+    if(TARGET viz_tests)
+      add_dependencies(viz_tests viz_snapshot_tests)
+    endif()
   endif()
 endif()
 
