@@ -1,6 +1,7 @@
 // The `viewaware` binary end to end: exit codes, one-line errors, --json on stdout only.
 #include <doctest/doctest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -17,8 +18,14 @@ struct Run {
   std::string out, err;
 };
 
+// ctest runs each TEST_CASE in its own process, several at once: folders carry the pid.
+std::string ProcessDir(const std::string& name) {
+  return testing::FreshDir(name + "_" + std::to_string(::getpid()));
+}
+
 Run RunCli(const std::string& arguments) {
-  const std::string err_path = testing::FreshDir("cli_stderr") + "/stderr.txt";
+  static const std::string err_dir = ProcessDir("cli_stderr");
+  const std::string err_path = err_dir + "/stderr.txt";
   const std::string command = std::string(VIEWAWARE_CLI) + " " + arguments + " 2>" + err_path;
   Run run;
   FILE* pipe = ::popen(command.c_str(), "r");
@@ -35,7 +42,7 @@ Run RunCli(const std::string& arguments) {
 // The demo data is made once per test binary run.
 const std::string& DemoDir() {
   static const std::string dir = [] {
-    const std::string out = testing::FreshDir("cli_demo");
+    const std::string out = ProcessDir("cli_demo");
     const Run run = RunCli("demo --out " + out + " --category chair --count 2 --seed 3");
     REQUIRE_MESSAGE(run.exit_code == 0, run.err);
     return out;
@@ -44,7 +51,7 @@ const std::string& DemoDir() {
 }
 
 TEST_CASE("demo writes images, annotations and truth, and prints a summary table") {
-  const std::string out = testing::FreshDir("cli_demo_table");
+  const std::string out = ProcessDir("cli_demo_table");
   const Run run = RunCli("demo --out " + out + " --category cup --count 3");
   CHECK(run.exit_code == 0);
   CHECK(run.out.find("category") != std::string::npos);
@@ -74,7 +81,7 @@ TEST_CASE("inspect prints components, edges and the frame as text") {
 }
 
 TEST_CASE("bad input exits with code 2 and a one-line message naming file and field") {
-  const std::string dir = testing::FreshDir("cli_bad");
+  const std::string dir = ProcessDir("cli_bad");
   WriteFileAtomically(dir + "/broken.json", "{\"shapes\": [");
   Run run = RunCli("inspect " + dir + "/broken.json");
   CHECK(run.exit_code == 2);
@@ -99,10 +106,10 @@ TEST_CASE("bad input exits with code 2 and a one-line message naming file and fi
 }
 
 TEST_CASE("bad options and usage exit with code 2") {
-  Run run = RunCli("demo --out " + testing::FreshDir("cli_bad_opts") + " --category sofa");
+  Run run = RunCli("demo --out " + ProcessDir("cli_bad_opts") + " --category sofa");
   CHECK(run.exit_code == 2);
   CHECK(run.err.find("category") != std::string::npos);
-  run = RunCli("demo --out " + testing::FreshDir("cli_bad_opts") + " --noise -1");
+  run = RunCli("demo --out " + ProcessDir("cli_bad_opts") + " --noise -1");
   CHECK(run.exit_code == 2);
   CHECK(run.err.find("noise") != std::string::npos);
   run = RunCli("frobnicate");
