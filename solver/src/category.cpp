@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "viewaware/errors.h"
+#include "viewaware/json_text.h"
 #include "viewaware/file_io.h"
 
 namespace viewaware {
@@ -103,15 +104,7 @@ const std::vector<std::string>& BuiltinCategoryNames() {
 }
 
 CategorySpec ParseCategorySpec(const std::string& json_text, const std::string& origin) {
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const std::string what = e.what();
-    const size_t start = what.find("parse error");
-    throw InputError(origin, "",
-                     "malformed JSON: " + (start == std::string::npos ? what : what.substr(start)));
-  }
+  const json root = ParseJsonText<json>(json_text, origin);
   if (!root.is_object()) throw InputError(origin, "", "expected a JSON object");
   CategorySpec spec;
   spec.name = RequireString(root, "category", origin, "category");

@@ -12,6 +12,7 @@
 #include "demo_random.h"
 #include "demo_raster.h"
 #include "viewaware/errors.h"
+#include "viewaware/json_text.h"
 #include "viewaware/file_io.h"
 #include "viewaware/image.h"
 #include "viewaware/labelme.h"
@@ -469,15 +470,7 @@ std::string DemoTruthToJson(const DemoTruth& truth) {
 }
 
 DemoTruth ParseDemoTruth(const std::string& json_text, const std::string& origin) {
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const std::string what = e.what();
-    const size_t start = what.find("parse error");
-    throw InputError(origin, "", "malformed JSON: " +
-                                     (start == std::string::npos ? what : what.substr(start)));
-  }
+  const nlohmann::json root = ParseJsonText(json_text, origin);
   if (!root.is_object()) throw InputError(origin, "", "expected a JSON object at the top level");
   DemoTruth truth;
   truth.camera = ParseTruthCamera(Member(root, "camera", "camera", origin), origin);

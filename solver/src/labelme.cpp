@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "viewaware/errors.h"
+#include "viewaware/json_text.h"
 #include "viewaware/file_io.h"
 #include "viewaware/image.h"
 
@@ -105,16 +106,7 @@ std::string LabelMeDocument::ResolvedImagePath() const {
 }
 
 LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& origin) {
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann's message: "[json.exception.parse_error.101] parse error at line 3, ..."
-    std::string what = e.what();
-    const size_t start = what.find("parse error");
-    throw InputError(origin, "",
-                     "malformed JSON: " + (start == std::string::npos ? what : what.substr(start)));
-  }
+  const json root = ParseJsonText<json>(json_text, origin);
   if (!root.is_object()) throw InputError(origin, "", "expected a JSON object at the top level");
   LabelMeDocument document;
   document.path = origin;

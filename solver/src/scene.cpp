@@ -12,6 +12,7 @@
 #include <opencv2/photo.hpp>
 
 #include "viewaware/errors.h"
+#include "viewaware/json_text.h"
 #include "viewaware/file_io.h"
 
 namespace viewaware {
@@ -461,12 +462,7 @@ CategorySpec ResolveCategory(const std::string& labelme_path, const std::string&
                      "unknown category: no category.json beside the file and no --category");
   }
   const std::string text = ReadFileToString(spec_path.string());
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    throw InputError(spec_path.string(), "", "malformed JSON");
-  }
+  const nlohmann::json root = ParseJsonText(text, spec_path.string());
   if (root.is_object() && root.size() == 1 && root.contains("category") &&
       root["category"].is_string()) {
     try {

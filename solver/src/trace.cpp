@@ -7,6 +7,7 @@
 
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
+#include "viewaware/json_text.h"
 
 namespace viewaware {
 namespace {
@@ -288,7 +289,7 @@ std::vector<Trace> ParseTraces(const std::string& text, const std::string& origi
     try {
       j = json::parse(line);
     } catch (const json::parse_error& e) {
-      in.Fail("json", e.what());
+      in.Fail("json", "malformed JSON: " + DescribeJsonParseError(e));
     }
     if (!j.is_object()) in.Fail("json", "expected one JSON object per line");
     if (j.contains("trace")) {
