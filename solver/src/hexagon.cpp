@@ -1,0 +1,174 @@
+#include "hexagon.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace viewaware::internal {
+namespace {
+
+double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Intersection of the lines through (p, p + r) and (q, q + s); false when parallel.
+bool IntersectLines(const Eigen::Vector2d& p, const Eigen::Vector2d& r, const Eigen::Vector2d& q,
+                    const Eigen::Vector2d& s, Eigen::Vector2d* x) {
+  const double denom = r.x() * s.y() - r.y() * s.x();
+  if (std::abs(denom) < 1e-12 * r.norm() * s.norm()) return false;
+  const Eigen::Vector2d qp = q - p;
+  const double t = (qp.x() * s.y() - qp.y() * s.x()) / denom;
+  *x = p + t * r;
+  return true;
+}
+
+}  // namespace
+
+Polygon2d ConvexHull(const Polygon2d& points) {
+  Polygon2d sorted = points;
+  std::sort(sorted.begin(), sorted.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  if (sorted.size() < 3) return sorted;
+  Polygon2d hull(2 * sorted.size());
+  size_t k = 0;
+  for (size_t i = 0; i < sorted.size(); ++i) {
+    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], sorted[i]) <= 0) --k;
+    hull[k++] = sorted[i];
+  }
+  for (size_t i = sorted.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && Cross(hull[k - 2], hull[k - 1], sorted[i]) <= 0) --k;
+    hull[k++] = sorted[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+Polygon2d ApproximatePolygon(const Polygon2d& polygon, int max_sides) {
+  max_sides = std::max(3, max_sides);
+  Polygon2d hull = ConvexHull(polygon);
+  while (static_cast<int>(hull.size()) > max_sides) {
+    const int n = static_cast<int>(hull.size());
+    // Candidate 1: remove edge (i, i+1) by extending edges (i-1, i) and (i+1, i+2).
+    double best_added = std::numeric_limits<double>::infinity();
+    int best_edge = -1;
+    Eigen::Vector2d best_point = Eigen::Vector2d::Zero();
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d& prev = hull[(i + n - 1) % n];
+      const Eigen::Vector2d& a = hull[i];
+      const Eigen::Vector2d& b = hull[(i + 1) % n];
+      const Eigen::Vector2d& next = hull[(i + 2) % n];
+      Eigen::Vector2d x;
+      if (!IntersectLines(prev, a - prev, next, b - next, &x)) continue;
+      // The meeting point must lie beyond a (along prev->a) and beyond b (along next->b).
+      if ((x - a).dot(a - prev) < 0.0 || (x - b).dot(b - next) < 0.0) continue;
+      const double added = std::abs(Cross(a, x, b)) * 0.5;
+      if (added < best_added) {
+        best_added = added;
+        best_edge = i;
+        best_point = x;
+      }
+    }
+    // Candidate 2: drop vertex i (loses area, the polygon no longer encloses): only when no
+    // edge can be removed, or when it is much cheaper.
+    double best_lost = std::numeric_limits<double>::infinity();
+    int best_vertex = -1;
+    for (int i = 0; i < n; ++i) {
+      const double lost = std::abs(Cross(hull[(i + n - 1) % n], hull[i], hull[(i + 1) % n])) * 0.5;
+      if (lost < best_lost) {
+        best_lost = lost;
+        best_vertex = i;
+      }
+    }
+    if (best_edge >= 0 && best_lost >= 0.25 * best_added) {
+      const int j = (best_edge + 1) % n;
+      hull[best_edge] = best_point;
+      hull.erase(hull.begin() + j);
+    } else {
+      hull.erase(hull.begin() + best_vertex);
+    }
+  }
+  return hull;
+}
+
+std::array<Eigen::Vector3d, 3> VanishingPointsInImage(const Camera& camera) {
+  const Eigen::Matrix3d kr = camera.K() * camera.cam_from_world_rotation();
+  return {kr.col(0), kr.col(1), kr.col(2)};
+}
+
+Eigen::Vector2d DirectionTowards(const Eigen::Vector3d& vanishing, const Eigen::Vector2d& pixel) {
+  Eigen::Vector2d d(vanishing.x() - vanishing.z() * pixel.x(),
+                    vanishing.y() - vanishing.z() * pixel.y());
+  const double n = d.norm();
+  return n > 0.0 ? Eigen::Vector2d(d / n) : Eigen::Vector2d(1.0, 0.0);
+}
+
+std::vector<GroupedEdge> GroupEdgesByVanishingPoint(const Polygon2d& convex_polygon,
+                                                    const Camera& camera,
+                                                    double tolerance_rad) {
+  std::vector<GroupedEdge> edges;
+  const auto vanishing = VanishingPointsInImage(camera);
+  const int n = static_cast<int>(convex_polygon.size());
+  const double orientation = SignedArea(convex_polygon) >= 0.0 ? 1.0 : -1.0;
+  for (int i = 0; i < n && n >= 2; ++i) {
+    GroupedEdge edge;
+    edge.from = convex_polygon[i];
+    edge.to = convex_polygon[(i + 1) % n];
+    const Eigen::Vector2d d = edge.to - edge.from;
+    const double length = d.norm();
+    if (length <= 0.0) continue;
+    edge.outward_normal = orientation * Eigen::Vector2d(d.y(), -d.x()) / length;
+    edge.offset = edge.outward_normal.dot(edge.from);
+    const Eigen::Vector2d mid = 0.5 * (edge.from + edge.to);
+    double best = std::numeric_limits<double>::infinity();
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector2d towards = DirectionTowards(vanishing[axis], mid);
+      const double cosine = std::min(1.0, std::abs(towards.dot(d / length)));
+      const double angle = std::acos(cosine);
+      if (angle < best) {
+        best = angle;
+        edge.axis = axis;
+      }
+    }
+    edge.angle_error_rad = best;
+    if (best > tolerance_rad) edge.axis = -1;
+    edges.push_back(edge);
+  }
+  return edges;
+}
+
+void PrincipalAxis(const Polygon2d& polygon, Eigen::Vector2d* major_axis, double* elongation) {
+  // Area moments by Green's theorem.
+  double a = 0.0, cx = 0.0, cy = 0.0, xx = 0.0, yy = 0.0, xy = 0.0;
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& p = polygon[i];
+    const Eigen::Vector2d& q = polygon[(i + 1) % n];
+    const double c = p.x() * q.y() - q.x() * p.y();
+    a += c;
+    cx += (p.x() + q.x()) * c;
+    cy += (p.y() + q.y()) * c;
+    xx += (p.x() * p.x() + p.x() * q.x() + q.x() * q.x()) * c;
+    yy += (p.y() * p.y() + p.y() * q.y() + q.y() * q.y()) * c;
+    xy += (p.x() * q.y() + 2 * p.x() * p.y() + 2 * q.x() * q.y() + q.x() * p.y()) * c;
+  }
+  *major_axis = Eigen::Vector2d(1.0, 0.0);
+  *elongation = 1.0;
+  if (std::abs(a) < 1e-12) return;
+  a *= 0.5;
+  cx /= 6.0 * a;
+  cy /= 6.0 * a;
+  Eigen::Matrix2d cov;
+  cov(0, 0) = xx / (12.0 * a) - cx * cx;
+  cov(1, 1) = yy / (12.0 * a) - cy * cy;
+  cov(0, 1) = cov(1, 0) = xy / (24.0 * a) - cx * cy;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
+  const Eigen::Vector2d values = solver.eigenvalues().cwiseMax(0.0);
+  *major_axis = solver.eigenvectors().col(1);
+  *elongation = values(0) > 0.0 ? std::sqrt(values(1) / values(0))
+                                : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace viewaware::internal

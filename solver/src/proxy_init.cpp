@@ -1,0 +1,452 @@
+// Initial cuboids (§3.2, after Zheng et al. 2012).
+//
+// Each silhouette is approximated by an enclosing hexagon (fewer sides for thin or edge-on
+// parts) whose edges are grouped by the three vanishing points of the calibrated camera. The
+// lifting itself is a small least-squares fit: the box (centre, log sizes) whose projected
+// outline has the same support lines as the hexagon, i.e. every hexagon edge is touched by
+// the projected box, which is what the grouped edges mean in Zheng et al.'s construction,
+// plus a few evenly spaced support directions that keep a box from poking out between them.
+//
+// A single view leaves one ambiguity per box: scaling it about the camera centre changes
+// nothing in the image. It is fixed by one plane the category spec gives the part, chosen in
+// this order among those that are well conditioned (the plane must cut the scaling direction
+// at a fair angle): OnGround (bottom at z = 0), GlobReflection (centre on x = 0), On (bottom
+// on the supports' top faces, supports first), Side (the facing side face on the partner's),
+// else the plane through the world origin that is best conditioned ("origin_depth").
+//
+// The paper is silent on thin and edge-on parts. Thin parts (ComponentType::thin, or an
+// elongated silhouette) are fitted with a square cross-section (the two short sizes tied), so
+// the width seen in the image fixes both ("thin_fallback"). When the silhouette's edges point
+// at only two vanishing points, the third size is unobservable; a weak prior ties it to the
+// larger of the other two ("edge_on_fallback").
+#include <ceres/ceres.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "hexagon.h"
+#include "proxy_costs.h"
+#include "proxy_internal.h"
+#include "viewaware/errors.h"
+#include "viewaware/proxies.h"
+
+namespace viewaware {
+namespace {
+
+using internal::ComponentName;
+using internal::LiftGauge;
+using internal::SupportLine;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kUniformDirections = 16;
+constexpr double kUniformWeight = 0.3;    // relative to a hexagon edge
+constexpr double kThinTieWeight = 5.0;    // pixels per unit log-size difference
+constexpr double kEdgeOnPriorWeight = 0.5;
+constexpr double kMinGaugeConditioning = 0.25;
+
+struct GaugeCandidate {
+  LiftGauge gauge;
+  std::string name;
+};
+
+// Cosine between the gauge's plane normal and the direction in which the box would slide
+// along the ray (camera centre -> point): 0 means the plane does not fix the depth.
+double GaugeConditioning(const LiftGauge& gauge, const Eigen::Vector3d& camera_center,
+                         const Eigen::Vector3d& point) {
+  const Eigen::Vector3d ray = point - camera_center;
+  const double n = ray.norm();
+  return n > 0.0 ? std::abs(ray[gauge.axis]) / n : 0.0;
+}
+
+// Intersection of the ray through `pixel` with the plane x[axis] = value; false when it lies
+// behind the camera or the ray is parallel to the plane.
+bool IntersectRayPlane(const Camera& camera, const Eigen::Vector2d& pixel, int axis, double value,
+                       Eigen::Vector3d* point) {
+  const Eigen::Vector3d origin = camera.camera_center_in_world();
+  const Eigen::Vector3d direction = camera.RayDirectionInWorld(pixel);
+  if (std::abs(direction[axis]) < 1e-9) return false;
+  const double t = (value - origin[axis]) / direction[axis];
+  if (t <= 0.0) return false;
+  *point = origin + t * direction;
+  return true;
+}
+
+Eigen::Vector2d Centroid(const Polygon2d& polygon) {
+  double a = 0.0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& p = polygon[i];
+    const Eigen::Vector2d& q = polygon[(i + 1) % polygon.size()];
+    const double cross = p.x() * q.y() - q.x() * p.y();
+    a += cross;
+    c += (p + q) * cross;
+  }
+  if (std::abs(a) < 1e-12) {
+    for (const auto& p : polygon) c += p;
+    return c / std::max<size_t>(1, polygon.size());
+  }
+  return c / (3.0 * a);
+}
+
+// Components in an order where On and Side partners come before the parts that rest on or
+// stand beside them (Kahn's algorithm, component order breaking ties; cycles in order).
+std::vector<int> ProcessingOrder(const CategorySpec& spec, const ImageObject& object) {
+  const int n = static_cast<int>(object.components.size());
+  std::vector<std::vector<int>> after(n);
+  std::vector<int> pending(n, 0);
+  for (const PairwiseConstraint& pair : spec.pairwise) {
+    if (pair.constraint != ConstraintType::kOn && pair.constraint != ConstraintType::kSide) {
+      continue;
+    }
+    for (int a : internal::ComponentsOfType(object, pair.a)) {
+      for (int b : internal::ComponentsOfType(object, pair.b)) {
+        if (a == b) continue;
+        after[b].push_back(a);
+        ++pending[a];
+      }
+    }
+  }
+  std::vector<int> order;
+  std::vector<bool> done(n, false);
+  while (static_cast<int>(order.size()) < n) {
+    int next = -1;
+    for (int i = 0; i < n && next < 0; ++i) {
+      if (!done[i] && pending[i] == 0) next = i;
+    }
+    if (next < 0) {  // a cycle: take the first remaining part
+      for (int i = 0; i < n && next < 0; ++i) {
+        if (!done[i]) next = i;
+      }
+    }
+    done[next] = true;
+    order.push_back(next);
+    for (int a : after[next]) --pending[a];
+  }
+  return order;
+}
+
+struct LiftProblem {
+  Eigen::Matrix<double, 3, 4> m;
+  std::vector<SupportLine> lines;
+  int hexagon_lines = 0;
+  LiftGauge gauge;
+  int thin_axis = -1;     // >= 0: tie the other two sizes
+  int unseen_axis = -1;   // >= 0: weak prior to the larger other size
+  int unseen_reference = -1;
+};
+
+// Fits the box; returns the RMS of the hexagon-line residuals (pixels).
+double SolveLift(const LiftProblem& lift, int max_iterations, double* p) {
+  ceres::Problem problem;
+  problem.AddParameterBlock(p, internal::kCuboidParameters);
+  problem.SetManifold(p, new ceres::SubsetManifold(internal::kCuboidParameters,
+                                                  {lift.gauge.axis}));
+  problem.AddResidualBlock(internal::LiftSupportCost::Create(lift.m, lift.lines, lift.gauge),
+                           nullptr, p);
+  if (lift.thin_axis >= 0) {
+    const int b = (lift.thin_axis + 1) % 3, c = (lift.thin_axis + 2) % 3;
+    problem.AddResidualBlock(internal::LogSizePriorCost::Create(b, c, 0.0, kThinTieWeight),
+                             nullptr, p);
+  }
+  if (lift.unseen_axis >= 0) {
+    problem.AddResidualBlock(internal::LogSizePriorCost::Create(
+                                 lift.unseen_axis, lift.unseen_reference, 0.0, kEdgeOnPriorWeight),
+                             nullptr, p);
+  }
+  ceres::Solver::Options options;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = max_iterations;
+  options.function_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-12;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  // Write the gauge coordinate.
+  const double size = std::exp(p[3 + lift.gauge.axis]);
+  p[lift.gauge.axis] = lift.gauge.value + 0.5 * lift.gauge.sign * size;
+  std::vector<double> residuals(lift.lines.size());
+  internal::LiftSupportCost cost(lift.m, lift.lines, lift.gauge);
+  cost.Evaluate(p, residuals.data());
+  double sum = 0.0;
+  for (int e = 0; e < lift.hexagon_lines; ++e) sum += residuals[e] * residuals[e];
+  return lift.hexagon_lines > 0 ? std::sqrt(sum / lift.hexagon_lines) : 0.0;
+}
+
+// Image length of a unit world step along `axis` at `point`, and its image direction.
+Eigen::Vector2d AxisImageStep(const Camera& camera, const Eigen::Vector3d& point, int axis,
+                              double step) {
+  Eigen::Vector3d moved = point;
+  moved[axis] += step;
+  return (camera.Project(moved) - camera.Project(point)) / step;
+}
+
+}  // namespace
+
+bool ProxyInitOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  if (max_sides < 4 || max_sides > 12) return fail("init.max_sides must be in 4..12");
+  if (!(vp_tolerance_deg > 0.0 && vp_tolerance_deg < 45.0)) {
+    return fail("init.vp_tolerance_deg must be in (0, 45)");
+  }
+  if (!(thin_elongation > 1.0)) return fail("init.thin_elongation must be > 1");
+  if (!(min_polygon_area_px >= 0.0)) return fail("init.min_polygon_area_px must be >= 0");
+  if (max_iterations < 1) return fail("init.max_iterations must be >= 1");
+  return true;
+}
+
+std::vector<ProxyInit> InitialCuboids(const ProxyInitOptions& options, const Camera& camera,
+                                      const CategorySpec& spec, const ImageObject& object) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError(object.source_path, "ProxyInitOptions", why);
+  if (!camera.IsFinite() || camera.focal <= 0.0) {
+    throw InputError(object.source_path, "camera", "not calibrated (non-finite or focal <= 0)");
+  }
+  const int n = static_cast<int>(object.components.size());
+  std::vector<ProxyInit> results(n);
+  std::vector<bool> done(n, false);
+  const Eigen::Matrix<double, 3, 4> m = camera.ProjectionMatrix();
+  const Eigen::Vector3d camera_center = camera.camera_center_in_world();
+  const double origin_depth = camera.Depth(Eigen::Vector3d::Zero());
+
+  for (int index : ProcessingOrder(spec, object)) {
+    const Component& component = object.components[index];
+    ProxyInit& result = results[index];
+    result.component = ComponentName(component);
+    const std::string field = "components[" + result.component + "]";
+    const double area = std::abs(SignedArea(component.silhouette));
+    if (component.silhouette.size() < 3 || !(area >= options.min_polygon_area_px) ||
+        area <= 0.0) {
+      std::ostringstream reason;
+      reason << "silhouette too small to fit a cuboid: area " << area << " px^2 with "
+             << component.silhouette.size() << " points (needs >= "
+             << options.min_polygon_area_px << " px^2, min_polygon_area_px)";
+      throw InputError(object.source_path, field, reason.str());
+    }
+
+    // The silhouette approximation and its vanishing-point groups.
+    const Polygon2d polygon = internal::ApproximatePolygon(component.silhouette,
+                                                           options.max_sides);
+    const auto edges = internal::GroupEdgesByVanishingPoint(
+        polygon, camera, options.vp_tolerance_deg * kPi / 180.0);
+    result.sides = static_cast<int>(polygon.size());
+    for (const auto& edge : edges) {
+      if (edge.axis >= 0) ++result.edges_per_axis[edge.axis];
+    }
+    Eigen::Vector2d major_axis;
+    double elongation = 1.0;
+    internal::PrincipalAxis(component.silhouette, &major_axis, &elongation);
+    const ComponentType* type = internal::FindComponentType(spec, component.type);
+    const bool thin = (type && type->thin) || elongation > options.thin_elongation;
+
+    // A point on the centroid's ray, at the world origin's depth, stands for the box until
+    // the gauge plane gives a better one.
+    const Eigen::Vector2d centroid = Centroid(component.silhouette);
+    const Eigen::Vector3d ray = camera.RayDirectionInWorld(centroid);
+    const Eigen::Vector3d cam_axis = camera.cam_from_world_rotation().row(2).transpose();
+    const double along = std::max(1e-6, ray.dot(cam_axis));
+    Eigen::Vector3d provisional = camera_center + ray * (origin_depth / along);
+
+    // Gauge candidates, in the spec's order of preference.
+    std::vector<GaugeCandidate> candidates;
+    if (internal::HasUnary(spec, component.type, ConstraintType::kOnGround)) {
+      candidates.push_back({{2, 0.0, 1}, "ground"});
+    }
+    if (internal::HasUnary(spec, component.type, ConstraintType::kGlobReflection)) {
+      candidates.push_back({{0, 0.0, 0}, "reflection"});
+    }
+    for (const PairwiseConstraint& pair : spec.pairwise) {
+      if (pair.a != component.type) continue;
+      if (pair.constraint != ConstraintType::kOn && pair.constraint != ConstraintType::kSide) {
+        continue;
+      }
+      std::vector<int> partners;
+      for (int b : internal::ComponentsOfType(object, pair.b)) {
+        if (b != index && done[b]) partners.push_back(b);
+      }
+      if (partners.empty()) continue;
+      if (pair.constraint == ConstraintType::kOn) {
+        double top = 0.0;
+        for (int b : partners) top += results[b].cuboid.max_corner().z();
+        std::string name = "support:" + results[partners[0]].component;
+        candidates.push_back({{2, top / partners.size(), 1}, name});
+      } else {
+        // Side: the partner nearest in the image; its facing face is chosen after a
+        // provisional fit (below), so record the partner's centre plane for now.
+        candidates.push_back({{-1, static_cast<double>(partners[0]), 0},
+                              "side:" + results[partners[0]].component});
+      }
+    }
+
+    auto make_problem = [&](const LiftGauge& gauge) {
+      LiftProblem lift;
+      lift.m = m;
+      lift.gauge = gauge;
+      for (const auto& edge : edges) {
+        lift.lines.push_back({edge.outward_normal, edge.offset, 1.0});
+      }
+      lift.hexagon_lines = static_cast<int>(lift.lines.size());
+      for (int d = 0; d < kUniformDirections; ++d) {
+        const double angle = 2.0 * kPi * d / kUniformDirections;
+        const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
+        double support = -std::numeric_limits<double>::infinity();
+        for (const auto& v : polygon) support = std::max(support, normal.dot(v));
+        lift.lines.push_back({normal, support, kUniformWeight});
+      }
+      return lift;
+    };
+
+    auto initial_parameters = [&](const LiftGauge& gauge, double* p) {
+      Eigen::Vector3d center = provisional;
+      Eigen::Vector3d on_plane;
+      if (GaugeConditioning(gauge, camera_center, provisional) > kMinGaugeConditioning &&
+          IntersectRayPlane(camera, centroid, gauge.axis, gauge.value, &on_plane)) {
+        center = on_plane;
+      }
+      // Size: the silhouette's extent along each axis's image direction, over the image
+      // length of a unit step, halved (each extent also holds the other axes' share).
+      for (int a = 0; a < 3; ++a) {
+        const Eigen::Vector2d step = AxisImageStep(camera, center, a, 1e-3);
+        const double length = step.norm();
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const auto& v : polygon) {
+          const double t = step.dot(v) / std::max(length, 1e-12);
+          lo = std::min(lo, t);
+          hi = std::max(hi, t);
+        }
+        const double extent = length > 1e-9 ? 0.5 * (hi - lo) / length : 0.1;
+        p[a] = center[a];
+        p[3 + a] = std::log(std::max(extent, 1e-4));
+      }
+    };
+
+    auto configure_priors = [&](LiftProblem* lift, const double* p) {
+      const Eigen::Vector3d center(p[0], p[1], p[2]);
+      std::array<double, 3> image_length;
+      for (int a = 0; a < 3; ++a) {
+        image_length[a] = AxisImageStep(camera, center, a, 1e-3).norm() * std::exp(p[3 + a]);
+      }
+      if (thin) {
+        // The long axis: the one whose image direction follows the silhouette's major axis.
+        double best = -1.0;
+        for (int a = 0; a < 3; ++a) {
+          const Eigen::Vector2d step = AxisImageStep(camera, center, a, 1e-3);
+          const double score = std::abs(step.normalized().dot(major_axis)) * step.norm();
+          if (score > best) {
+            best = score;
+            lift->thin_axis = a;
+          }
+        }
+        return;
+      }
+      int seen = 0, unseen = -1;
+      for (int a = 0; a < 3; ++a) {
+        if (result.edges_per_axis[a] > 0) {
+          ++seen;
+        } else if (unseen < 0 || image_length[a] < image_length[unseen]) {
+          unseen = a;
+        }
+      }
+      if (seen < 3 && unseen >= 0) {
+        lift->unseen_axis = unseen;
+        const int b = (unseen + 1) % 3, c = (unseen + 2) % 3;
+        lift->unseen_reference = image_length[b] >= image_length[c] ? b : c;
+      }
+    };
+
+    auto lift_with = [&](const LiftGauge& gauge, double* p) {
+      initial_parameters(gauge, p);
+      LiftProblem lift = make_problem(gauge);
+      configure_priors(&lift, p);
+      const double rms = SolveLift(lift, options.max_iterations, p);
+      result.init_method = lift.thin_axis >= 0     ? "thin_fallback"
+                           : lift.unseen_axis >= 0 ? "edge_on_fallback"
+                                                   : "hexagon";
+      return rms;
+    };
+
+    // Resolve Side candidates into concrete planes; pick the first well-conditioned gauge.
+    double p[internal::kCuboidParameters];
+    bool lifted = false;
+    for (GaugeCandidate& candidate : candidates) {
+      if (candidate.gauge.axis == -1) {
+        const Cuboid& partner = results[static_cast<int>(candidate.gauge.value)].cuboid;
+        // Provisional: the partner's centre plane that best fixes the depth.
+        LiftGauge centre_plane{0, partner.center.x(), 0};
+        double best = -1.0;
+        for (int a = 0; a < 3; ++a) {
+          const LiftGauge g{a, partner.center[a], 0};
+          const double cond = GaugeConditioning(g, camera_center, partner.center);
+          if (cond > best) {
+            best = cond;
+            centre_plane = g;
+          }
+        }
+        double q[internal::kCuboidParameters];
+        lift_with(centre_plane, q);
+        const Cuboid guess = internal::CuboidFromParameters(q);
+        // The facing faces: the horizontal axis along which the boxes are most separated.
+        int axis = 0;
+        double separation = -std::numeric_limits<double>::infinity();
+        for (int a = 0; a < 2; ++a) {
+          const double s = std::abs(guess.center[a] - partner.center[a]) -
+                           0.5 * (guess.size[a] + partner.size[a]);
+          if (s > separation) {
+            separation = s;
+            axis = a;
+          }
+        }
+        const int sign = guess.center[axis] >= partner.center[axis] ? 1 : -1;
+        candidate.gauge = {axis, partner.center[axis] + sign * 0.5 * partner.size[axis], sign};
+        provisional = guess.center;
+      }
+      if (GaugeConditioning(candidate.gauge, camera_center, provisional) <
+          kMinGaugeConditioning) {
+        continue;
+      }
+      result.fit_rms_px = lift_with(candidate.gauge, p);
+      result.gauge = candidate.name;
+      lifted = true;
+      break;
+    }
+    if (!lifted) {
+      // The coordinate plane through the world origin that best fixes the depth.
+      LiftGauge best_gauge{0, 0.0, 0};
+      double best = -1.0;
+      for (int a = 0; a < 3; ++a) {
+        const LiftGauge g{a, 0.0, 0};
+        const double cond = GaugeConditioning(g, camera_center, provisional);
+        if (cond > best) {
+          best = cond;
+          best_gauge = g;
+        }
+      }
+      // A spec candidate that is merely ill-conditioned still beats an arbitrary plane.
+      if (!candidates.empty() && candidates.front().gauge.axis >= 0 &&
+          GaugeConditioning(candidates.front().gauge, camera_center, provisional) > 0.05) {
+        best_gauge = candidates.front().gauge;
+        result.gauge = candidates.front().name;
+      } else {
+        result.gauge = "origin_depth";
+      }
+      result.fit_rms_px = lift_with(best_gauge, p);
+    }
+    result.cuboid = internal::CuboidFromParameters(p);
+    if (!result.cuboid.center.allFinite() || !result.cuboid.size.allFinite()) {
+      throw InputError(object.source_path, field,
+                       "the cuboid lifted from the silhouette is not finite (is the part "
+                       "behind the camera?)");
+    }
+    done[index] = true;
+  }
+  return results;
+}
+
+}  // namespace viewaware
