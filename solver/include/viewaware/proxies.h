@@ -62,6 +62,7 @@ struct ProxyFitOptions {
   bool side = true;
   int max_iterations = 200;                   // LM iterations
   double function_tolerance = 1e-12;          // Ceres relative cost change
+  double initial_trust_region_radius = 1e4;   // Ceres's default; larger = bolder first steps
   ProxyInitOptions init;                      // for the initial cuboids
   const CategorySpec* spec = nullptr;         // null: LoadCategorySpec(object->category)
   const std::vector<Cuboid>* initial = nullptr;  // null: InitialCuboids(init, ...); else one

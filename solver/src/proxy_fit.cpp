@@ -1,0 +1,307 @@
+// Structure-aware 3D proxy fitting (§3.2):
+//   E(P_1..P_N) = wf Efitting + wu Eunary + wp Epair, minimised by Levenberg-Marquardt.
+//
+// Where the paper is silent or ambiguous, and what this implementation chose:
+// - Units. Efitting sums squared pixel distances ("normalised homogeneous coordinates" read as
+//   dehomogenised image points, x = (M X)_{1,2} / (M X)_3, in pixels); Eunary and Epair are
+//   squared distances in world units (the annotation's unit, world (0,0,1) = the "up" point).
+//   The weights wf = 0.03, wu = 10, wp = 3 are what balance them; they are kept as given.
+//   Efitting alone leaves each box free to scale about the camera centre (its image does
+//   not change), so the structure terms are what fix each box's depth, however small wu, wp.
+// - Parametrisation: [cx, cy, cz, log sx, log sy, log sz] per cuboid (sizes positive without
+//   bounds; LM steps are relative size changes).
+// - OnGround sums the 4 bottom corners' squared heights (all equal for an axis-aligned box).
+// - GlobReflection uses the yz plane (x = 0), as the paper's chair example does.
+// - Symmetry between instances of one type: each instance is paired with the other instance
+//   whose mirrored centre (initial cuboids) is nearest; each unordered pair once. Between two
+//   types: each a-instance with its nearest mirrored b-instance.
+// - On(a, b) with several b instances (a seat on four legs): one residual per (a, b_instance).
+// - Side(a, b): the facing side faces (x or y, never z) are chosen once from the initial
+//   cuboids: the horizontal axis along which the two boxes are most separated (gap minus
+//   half sizes), and which side a lies on.
+// - Energies in the summary are the paper's E (no factor 1/2); traces carry Ceres's 0.5 |r|^2.
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "instrumented_problem.h"
+#include "proxy_costs.h"
+#include "proxy_internal.h"
+#include "viewaware/errors.h"
+#include "viewaware/proxies.h"
+
+namespace viewaware {
+namespace {
+
+using internal::ComponentName;
+using internal::kCuboidParameters;
+
+constexpr int kFitTerm = 0, kUnaryTerm = 1, kPairTerm = 2;
+
+ProxyEnergies Energies(const internal::InstrumentedProblem& problem) {
+  std::vector<double> terms;
+  problem.EvaluateBlocks(nullptr, &terms, nullptr);
+  ProxyEnergies e;
+  e.fit = 2.0 * terms[kFitTerm];
+  e.unary = 2.0 * terms[kUnaryTerm];
+  e.pair = 2.0 * terms[kPairTerm];
+  return e;
+}
+
+// The horizontal axis (0 = x, 1 = y) along which a stands beside b, and the side: +1 when a
+// lies on b's + side.
+void FacingSides(const Cuboid& a, const Cuboid& b, int* axis, int* sign) {
+  double best = -std::numeric_limits<double>::infinity();
+  *axis = 0;
+  for (int k = 0; k < 2; ++k) {
+    const double gap = std::abs(a.center[k] - b.center[k]) - 0.5 * (a.size[k] + b.size[k]);
+    if (gap > best) {
+      best = gap;
+      *axis = k;
+    }
+  }
+  *sign = a.center[*axis] >= b.center[*axis] ? 1 : -1;
+}
+
+}  // namespace
+
+bool ProxyFitOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  for (const auto& [name, w] : {std::pair<const char*, double>{"fit_weight", fit_weight},
+                                {"unary_weight", unary_weight},
+                                {"pair_weight", pair_weight}}) {
+    if (!(std::isfinite(w) && w >= 0.0)) return fail(std::string(name) + " must be >= 0");
+  }
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(function_tolerance > 0.0)) return fail("function_tolerance must be > 0");
+  if (!(initial_trust_region_radius > 0.0)) {
+    return fail("initial_trust_region_radius must be > 0");
+  }
+  for (SolverObserver* observer : observers) {
+    if (observer == nullptr) return fail("observers must not hold null pointers");
+  }
+  return init.IsValid(why);
+}
+
+std::string ProxyFitSummary::BriefReport() const {
+  if (!message.empty()) return "proxy_fit: not run: " + message;
+  char energies[160];
+  std::snprintf(energies, sizeof(energies),
+                "; E %.4g -> %.4g (fit %.3g, unary %.3g, pair %.3g); %d residual blocks",
+                before.total(), after.total(), after.fit, after.unary, after.pair,
+                residual_blocks);
+  return solve.BriefReport("proxy_fit") + energies;
+}
+
+bool ParseProxyWeights(const std::string& text, ProxyFitOptions* options, std::string* why) {
+  std::stringstream stream(text);
+  std::string item;
+  ProxyFitOptions parsed = *options;
+  while (std::getline(stream, item, ',')) {
+    if (item.empty()) continue;
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      if (why) *why = "'" + item + "': expected NAME=VALUE (names: fit, unary, pair)";
+      return false;
+    }
+    const std::string name = item.substr(0, eq), value_text = item.substr(eq + 1);
+    char* end = nullptr;
+    const double value = std::strtod(value_text.c_str(), &end);
+    if (value_text.empty() || *end != '\0' || !std::isfinite(value) || value < 0.0) {
+      if (why) *why = "'" + item + "': the weight must be a number >= 0";
+      return false;
+    }
+    if (name == "fit") {
+      parsed.fit_weight = value;
+    } else if (name == "unary") {
+      parsed.unary_weight = value;
+    } else if (name == "pair") {
+      parsed.pair_weight = value;
+    } else {
+      if (why) *why = "'" + name + "': unknown weight (names: fit, unary, pair)";
+      return false;
+    }
+  }
+  *options = parsed;
+  return true;
+}
+
+bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
+                ProxyFitSummary* summary) {
+  assert(object != nullptr && summary != nullptr && "FitProxies needs an object and a summary");
+  *summary = ProxyFitSummary();
+  std::string why;
+  if (!options.IsValid(&why)) {
+    summary->message = "ProxyFitOptions: " + why;
+    return false;
+  }
+  const int n = static_cast<int>(object->components.size());
+  if (n == 0) {
+    summary->message = object->source_path + ": no components to fit";
+    return false;
+  }
+  CategorySpec loaded;
+  const CategorySpec* spec = options.spec;
+  std::vector<Cuboid> initial;
+  try {
+    if (spec == nullptr) {
+      loaded = LoadCategorySpec(object->category);
+      spec = &loaded;
+    }
+    if (options.initial != nullptr) {
+      if (static_cast<int>(options.initial->size()) != n) {
+        summary->message = "ProxyFitOptions: initial holds " +
+                           std::to_string(options.initial->size()) + " cuboids for " +
+                           std::to_string(n) + " components";
+        return false;
+      }
+      initial = *options.initial;
+      for (int i = 0; i < n; ++i) {
+        ProxyInit given;
+        given.component = ComponentName(object->components[i]);
+        given.init_method = "given";
+        given.gauge = "given";
+        given.cuboid = initial[i];
+        summary->init.push_back(given);
+      }
+    } else {
+      summary->init = InitialCuboids(options.init, camera, *spec, *object);
+      for (const ProxyInit& init : summary->init) initial.push_back(init.cuboid);
+    }
+  } catch (const InputError& e) {
+    summary->message = e.what();
+    return false;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(initial[i].size.minCoeff() > 0.0) || !initial[i].center.allFinite()) {
+      summary->message = "initial cuboid of " + ComponentName(object->components[i]) +
+                         " has a non-positive or non-finite size";
+      return false;
+    }
+  }
+
+  // Parameter blocks: one per cuboid.
+  std::vector<std::array<double, kCuboidParameters>> parameters(n);
+  internal::InstrumentedProblem problem;
+  problem.AddTerm("fit", options.fit_weight);
+  problem.AddTerm("unary", options.unary_weight);
+  problem.AddTerm("pair", options.pair_weight);
+  std::vector<std::string> names(n);
+  for (int i = 0; i < n; ++i) {
+    names[i] = ComponentName(object->components[i]);
+    internal::CuboidToParameters(initial[i], parameters[i].data());
+    problem.AddParameterBlock(parameters[i].data(), kCuboidParameters, names[i],
+                              {"cx", "cy", "cz", "log_sx", "log_sy", "log_sz"});
+  }
+  const double sqrt_wf = std::sqrt(options.fit_weight);
+  const double sqrt_wu = std::sqrt(options.unary_weight);
+  const double sqrt_wp = std::sqrt(options.pair_weight);
+  const Eigen::Matrix<double, 3, 4> m = camera.ProjectionMatrix();
+
+  // Efitting: projected corners against the initial cuboids' projected corners.
+  for (int i = 0; i < n; ++i) {
+    std::array<Eigen::Vector2d, 8> corners_px;
+    for (int k = 0; k < 8; ++k) corners_px[k] = camera.Project(initial[i].Corner(k));
+    problem.AddResidualBlock(internal::CornerFittingCost::Create(m, corners_px, sqrt_wf),
+                             nullptr, {parameters[i].data()}, kFitTerm, "fit", {names[i]});
+  }
+
+  // Eunary.
+  for (const UnaryConstraint& unary : spec->unary) {
+    for (int i : internal::ComponentsOfType(*object, unary.type)) {
+      if (unary.constraint == ConstraintType::kGlobReflection && options.glob_reflection) {
+        problem.AddResidualBlock(
+            internal::GlobReflectionCost::Create(PlaneNormalAxis(Plane::kYZ), sqrt_wu), nullptr,
+            {parameters[i].data()}, kUnaryTerm, "GlobReflection", {names[i]});
+      } else if (unary.constraint == ConstraintType::kOnGround && options.on_ground) {
+        problem.AddResidualBlock(internal::OnGroundCost::Create(sqrt_wu), nullptr,
+                                 {parameters[i].data()}, kUnaryTerm, "OnGround", {names[i]});
+      }
+    }
+  }
+
+  // Epair.
+  for (const PairwiseConstraint& pair : spec->pairwise) {
+    const std::vector<int> as = internal::ComponentsOfType(*object, pair.a);
+    const std::vector<int> bs = internal::ComponentsOfType(*object, pair.b);
+    if (pair.constraint == ConstraintType::kSymmetry && options.symmetry) {
+      const int axis = PlaneNormalAxis(pair.plane);
+      std::vector<std::pair<int, int>> added;
+      for (int i : as) {
+        int best = -1;
+        double best_distance = std::numeric_limits<double>::infinity();
+        Eigen::Vector3d mirrored = initial[i].center;
+        mirrored[axis] = -mirrored[axis];
+        for (int j : bs) {
+          if (j == i) continue;
+          const double d = (mirrored - initial[j].center).norm();
+          if (d < best_distance) {
+            best_distance = d;
+            best = j;
+          }
+        }
+        if (best < 0) continue;
+        const std::pair<int, int> key{std::min(i, best), std::max(i, best)};
+        if (pair.a == pair.b &&
+            std::find(added.begin(), added.end(), key) != added.end()) {
+          continue;
+        }
+        added.push_back(key);
+        problem.AddResidualBlock(internal::SymmetryCost::Create(axis, sqrt_wp), nullptr,
+                                 {parameters[i].data(), parameters[best].data()}, kPairTerm,
+                                 "Symmetry", {names[i], names[best]});
+      }
+    } else if (pair.constraint == ConstraintType::kOn && options.on) {
+      for (int i : as) {
+        for (int j : bs) {
+          if (i == j) continue;
+          problem.AddResidualBlock(internal::OnCost::Create(sqrt_wp), nullptr,
+                                   {parameters[i].data(), parameters[j].data()}, kPairTerm,
+                                   "On", {names[i], names[j]});
+        }
+      }
+    } else if (pair.constraint == ConstraintType::kSide && options.side) {
+      for (int i : as) {
+        for (int j : bs) {
+          if (i == j) continue;
+          int axis = 0, sign = 1;
+          FacingSides(initial[i], initial[j], &axis, &sign);
+          problem.AddResidualBlock(internal::SideCost::Create(axis, sign, sqrt_wp), nullptr,
+                                   {parameters[i].data(), parameters[j].data()}, kPairTerm,
+                                   "Side", {names[i], names[j]});
+        }
+      }
+    }
+  }
+  summary->residual_blocks = static_cast<int>(problem.header().residual_blocks.size());
+  summary->before = Energies(problem);
+
+  ceres::Solver::Options solver_options;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.initial_trust_region_radius = options.initial_trust_region_radius;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.parameter_tolerance = 1e-12;
+  solver_options.logging_type = ceres::SILENT;
+  summary->solve = problem.Solve(solver_options, "proxy_fit",
+                                 options.source.empty() ? object->source_path : options.source,
+                                 options.observers);
+  summary->after = Energies(problem);
+  if (!summary->solve.IsSolutionUsable()) return false;
+  for (int i = 0; i < n; ++i) {
+    object->components[i].proxy = internal::CuboidFromParameters(parameters[i].data());
+  }
+  return true;
+}
+
+}  // namespace viewaware
