@@ -55,7 +55,8 @@ void ProjectPoint(const Eigen::Matrix<double, 3, 4>& m, const T* point, T* pixel
   pixel[1] = h[1] / h[2];
 }
 
-// Efitting of one cuboid: sqrt(wf) (M v_k - M v̄_k) for its 8 corners (16 residuals, pixels).
+// Efitting of one cuboid: sqrt(wf) (M v_k - M v̄_k) for its 8 corners (16 residuals, in the
+// image units of M: pixels for K [R | t], normalised coordinates for [R | t]).
 struct CornerFittingCost {
   CornerFittingCost(const Eigen::Matrix<double, 3, 4>& m,
                     const std::array<Eigen::Vector2d, 8>& initial_corners_px, double sqrt_weight)

@@ -2,12 +2,18 @@
 //   E(P_1..P_N) = wf Efitting + wu Eunary + wp Epair, minimised by Levenberg-Marquardt.
 //
 // Where the paper is silent or ambiguous, and what this implementation chose:
-// - Units. Efitting sums squared pixel distances ("normalised homogeneous coordinates" read as
-//   dehomogenised image points, x = (M X)_{1,2} / (M X)_3, in pixels); Eunary and Epair are
-//   squared distances in world units (the annotation's unit, world (0,0,1) = the "up" point).
-//   The weights wf = 0.03, wu = 10, wp = 3 are what balance them; they are kept as given.
+// - Units. Eunary and Epair are squared distances in world units (the annotation's unit,
+//   world (0,0,1) = the "up" point). Efitting compares the dehomogenised projections of the
+//   corners; "normalised homogeneous coordinates" is read as normalised image coordinates,
+//   K^-1 x = (pixels - principal point) / f, by default (FitCoordinates::kNormalized), and in
+//   pixels as the alternative (kPixels). Why: with pixels and the paper's weights, 1 px of
+//   corner motion costs as much as ~1 % of the object height of On gap, so the fit could not
+//   close gaps of a few % (measured on the demo set: On 2 %, Symmetry 2.4 % of the height
+//   after the fit, centre error worse than the initial cuboids). In normalised coordinates
+//   (1 unit = f pixels) the structure terms dominate, as the paper's results show them met,
+//   while Efitting still holds each box to its silhouette. The weights are kept as given.
 //   Efitting alone leaves each box free to scale about the camera centre (its image does
-//   not change), so the structure terms are what fix each box's depth, however small wu, wp.
+//   not change), so the structure terms are what fix each box's depth.
 // - Parametrisation: [cx, cy, cz, log sx, log sy, log sz] per cuboid (sizes positive without
 //   bounds; LM steps are relative size changes).
 // - OnGround sums the 4 bottom corners' squared heights (all equal for an axis-aligned box).
@@ -69,6 +75,10 @@ void FacingSides(const Cuboid& a, const Cuboid& b, int* axis, int* sign) {
 }
 
 }  // namespace
+
+const char* ToString(FitCoordinates coordinates) {
+  return coordinates == FitCoordinates::kPixels ? "pixels" : "normalized";
+}
 
 bool ProxyFitOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& reason) {
@@ -204,12 +214,18 @@ bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObjec
   const double sqrt_wf = std::sqrt(options.fit_weight);
   const double sqrt_wu = std::sqrt(options.unary_weight);
   const double sqrt_wp = std::sqrt(options.pair_weight);
-  const Eigen::Matrix<double, 3, 4> m = camera.ProjectionMatrix();
+  // Normalised coordinates: K^-1 M = [R | t].
+  const Eigen::Matrix<double, 3, 4> m = options.fit_coordinates == FitCoordinates::kPixels
+                                            ? camera.ProjectionMatrix()
+                                            : camera.K().inverse() * camera.ProjectionMatrix();
 
   // Efitting: projected corners against the initial cuboids' projected corners.
   for (int i = 0; i < n; ++i) {
-    std::array<Eigen::Vector2d, 8> corners_px;
-    for (int k = 0; k < 8; ++k) corners_px[k] = camera.Project(initial[i].Corner(k));
+    std::array<Eigen::Vector2d, 8> corners_px;  // in the units of m
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d h = m * initial[i].Corner(k).homogeneous();
+      corners_px[k] = h.hnormalized();
+    }
     problem.AddResidualBlock(internal::CornerFittingCost::Create(m, corners_px, sqrt_wf),
                              nullptr, {parameters[i].data()}, kFitTerm, "fit", {names[i]});
   }

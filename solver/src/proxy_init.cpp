@@ -22,6 +22,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,6 +48,7 @@ constexpr double kUniformWeight = 0.3;    // relative to a hexagon edge
 constexpr double kThinTieWeight = 5.0;    // pixels per unit log-size difference
 constexpr double kEdgeOnPriorWeight = 0.5;
 constexpr double kMinGaugeConditioning = 0.25;
+constexpr double kStartDepthFactors[] = {1.0, 0.85, 1.15, 0.7, 1.35};
 
 struct GaugeCandidate {
   LiftGauge gauge;
@@ -140,11 +142,16 @@ struct LiftProblem {
 };
 
 // Fits the box; returns the RMS of the hexagon-line residuals (pixels).
-double SolveLift(const LiftProblem& lift, int max_iterations, double* p) {
+// The gauge coordinate of p is ignored by the costs (its Jacobian column is zero, so LM
+// leaves it alone) and written from the gauge at the end. Sizes are bounded below by
+// `min_log_size` so that a thin box cannot collapse to zero in a local minimum.
+double SolveLift(const LiftProblem& lift, int max_iterations, double min_log_size, double* p) {
   ceres::Problem problem;
   problem.AddParameterBlock(p, internal::kCuboidParameters);
-  problem.SetManifold(p, new ceres::SubsetManifold(internal::kCuboidParameters,
-                                                  {lift.gauge.axis}));
+  for (int a = 0; a < 3; ++a) {
+    p[3 + a] = std::max(p[3 + a], min_log_size + 1e-6);
+    problem.SetParameterLowerBound(p, 3 + a, min_log_size);
+  }
   problem.AddResidualBlock(internal::LiftSupportCost::Create(lift.m, lift.lines, lift.gauge),
                            nullptr, p);
   if (lift.thin_axis >= 0) {
@@ -183,6 +190,66 @@ Eigen::Vector2d AxisImageStep(const Camera& camera, const Eigen::Vector3d& point
   Eigen::Vector3d moved = point;
   moved[axis] += step;
   return (camera.Project(moved) - camera.Project(point)) / step;
+}
+
+// Parts of a Symmetry pair whose depth came from a weak gauge (a Side partner or the origin's
+// depth) are rescaled about the camera centre, which leaves their images unchanged, by the
+// factors (l_i, l_j) that make them mirror images: min |rf(C + l_i (c_i - C)) - (C + l_j
+// (c_j - C))|^2, a 3 x 2 linear least-squares problem. Skipped when ill-conditioned.
+void MirrorWeaklyGaugedPairs(const CategorySpec& spec, const ImageObject& object,
+                             const Eigen::Vector3d& camera_center,
+                             std::vector<ProxyInit>* results) {
+  auto weak = [&](int i) {
+    const std::string& g = (*results)[i].gauge;
+    return g.rfind("side:", 0) == 0 || g == "origin_depth";
+  };
+  std::vector<bool> moved(results->size(), false);
+  for (const PairwiseConstraint& pair : spec.pairwise) {
+    if (pair.constraint != ConstraintType::kSymmetry) continue;
+    const int axis = PlaneNormalAxis(pair.plane);
+    for (int i : internal::ComponentsOfType(object, pair.a)) {
+      if (!weak(i) || moved[i]) continue;
+      int best = -1;
+      double best_distance = std::numeric_limits<double>::infinity();
+      Eigen::Vector3d mirrored = (*results)[i].cuboid.center;
+      mirrored[axis] = -mirrored[axis];
+      for (int j : internal::ComponentsOfType(object, pair.b)) {
+        if (j == i || moved[j]) continue;
+        const double d = (mirrored - (*results)[j].cuboid.center).norm();
+        if (d < best_distance) {
+          best_distance = d;
+          best = j;
+        }
+      }
+      if (best < 0) continue;
+      Eigen::Vector3d reflected_camera = camera_center;
+      reflected_camera[axis] = -reflected_camera[axis];
+      Eigen::Vector3d di = (*results)[i].cuboid.center - camera_center;
+      di[axis] = -di[axis];
+      const Eigen::Vector3d dj = (*results)[best].cuboid.center - camera_center;
+      // rf(C) + l_i rf(d_i) - C - l_j d_j = 0.
+      Eigen::Matrix<double, 3, 2> a;
+      a.col(0) = di;
+      a.col(1) = -dj;
+      const Eigen::Vector3d b = camera_center - reflected_camera;
+      Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(a, Eigen::ComputeFullU |
+                                                               Eigen::ComputeFullV);
+      if (svd.singularValues()(1) < 0.05 * svd.singularValues()(0)) continue;
+      const Eigen::Vector2d scale = svd.solve(b);
+      const bool j_weak = weak(best);
+      // A strongly gauged partner keeps its depth: solve for l_i alone.
+      const double li = j_weak ? scale(0) : di.dot(b + dj) / di.squaredNorm();
+      const double lj = j_weak ? scale(1) : 1.0;
+      if (!(li > 0.3 && li < 3.0 && lj > 0.3 && lj < 3.0)) continue;
+      for (auto [k, l] : {std::pair<int, double>{i, li}, {best, lj}}) {
+        Cuboid& box = (*results)[k].cuboid;
+        box.center = camera_center + l * (box.center - camera_center);
+        box.size *= l;
+        (*results)[k].gauge = "symmetry:" + (*results)[k == i ? best : i].component;
+        moved[k] = true;
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -361,15 +428,36 @@ std::vector<ProxyInit> InitialCuboids(const ProxyInitOptions& options, const Cam
       }
     };
 
+    // Several starts along the centroid's ray (the max in the support residuals makes the
+    // fit piecewise smooth, with local minima); the lowest support-line RMS wins.
     auto lift_with = [&](const LiftGauge& gauge, double* p) {
-      initial_parameters(gauge, p);
+      double start[internal::kCuboidParameters];
+      initial_parameters(gauge, start);
       LiftProblem lift = make_problem(gauge);
-      configure_priors(&lift, p);
-      const double rms = SolveLift(lift, options.max_iterations, p);
+      configure_priors(&lift, start);
+      const Eigen::Vector3d first(start[0], start[1], start[2]);
+      const double depth = std::max(1e-6, camera.Depth(first));
+      // Sizes of at least half a pixel at the part's depth.
+      const double min_log_size = std::log(0.5 * depth / camera.focal);
+      double best = std::numeric_limits<double>::infinity();
+      for (double factor : kStartDepthFactors) {
+        double q[internal::kCuboidParameters];
+        std::copy(start, start + internal::kCuboidParameters, q);
+        const Eigen::Vector3d center = camera_center + factor * (first - camera_center);
+        for (int a = 0; a < 3; ++a) {
+          q[a] = center[a];
+          q[3 + a] += std::log(factor);
+        }
+        const double rms = SolveLift(lift, options.max_iterations, min_log_size, q);
+        if (rms < best && std::all_of(q, q + 6, [](double v) { return std::isfinite(v); })) {
+          best = rms;
+          std::copy(q, q + internal::kCuboidParameters, p);
+        }
+      }
       result.init_method = lift.thin_axis >= 0     ? "thin_fallback"
                            : lift.unseen_axis >= 0 ? "edge_on_fallback"
                                                    : "hexagon";
-      return rms;
+      return best;
     };
 
     // Resolve Side candidates into concrete planes; pick the first well-conditioned gauge.
@@ -446,6 +534,7 @@ std::vector<ProxyInit> InitialCuboids(const ProxyInitOptions& options, const Cam
     }
     done[index] = true;
   }
+  MirrorWeaklyGaugedPairs(spec, object, camera_center, &results);
   return results;
 }
 

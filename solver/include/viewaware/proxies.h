@@ -2,9 +2,11 @@
 // silhouette (hexagon + vanishing-point edge grouping, after Zheng et al. 2012), then the
 // structure-aware fit  E = wf * Efitting + wu * Eunary + wp * Epair  (Levenberg-Marquardt).
 //
-// Units: Efitting is in pixels^2 (projected corners, dehomogenised); Eunary and Epair are in
-// world units^2 (the annotation's unit: world (0,0,1) is the "up" point). The weights balance
-// them; the paper's wf = 0.03, wu = 10, wp = 3 are the defaults.
+// Units: Efitting compares projected corners in normalised image coordinates by default
+// (K^-1 x: pixels / focal, one reading of the paper's "normalised homogeneous coordinates"),
+// or in pixels (FitCoordinates::kPixels); Eunary and Epair are in world units^2 (the
+// annotation's unit: world (0,0,1) is the "up" point). The weights balance them; the paper's
+// wf = 0.03, wu = 10, wp = 3 are the defaults. See proxy_fit.cpp for why normalised.
 // Parametrisation: six numbers per cuboid, [cx, cy, cz, log sx, log sy, log sz] (world frame):
 // sizes stay positive without bounds, and LM works in relative size changes.
 #pragma once
@@ -37,7 +39,7 @@ struct ProxyInit {
   std::string component;    // "type#instance"
   std::string init_method;  // "hexagon", "thin_fallback", "edge_on_fallback"
   std::string gauge;        // what fixed its depth: "ground", "reflection", "support:<name>",
-                            // "side:<name>", "origin_depth"
+                            // "side:<name>", "origin_depth", "symmetry:<partner>"
   int sides = 0;            // sides of the silhouette approximation
   std::array<int, 3> edges_per_axis = {0, 0, 0};  // its edges grouped by vanishing point
   double fit_rms_px = 0.0;  // RMS support-line mismatch of the lifted box, pixels
@@ -50,10 +52,14 @@ struct ProxyInit {
 std::vector<ProxyInit> InitialCuboids(const ProxyInitOptions& options, const Camera& camera,
                                       const CategorySpec& spec, const ImageObject& object);
 
+enum class FitCoordinates { kNormalized, kPixels };
+const char* ToString(FitCoordinates coordinates);  // "normalized", "pixels"
+
 struct ProxyFitOptions {
-  double fit_weight = 0.03;    // wf, per pixel^2
+  double fit_weight = 0.03;    // wf, per normalised-image unit^2 (or per pixel^2)
   double unary_weight = 10.0;  // wu, per world unit^2
   double pair_weight = 3.0;    // wp, per world unit^2
+  FitCoordinates fit_coordinates = FitCoordinates::kNormalized;  // Efitting's image units
   // Per-constraint toggles: a disabled constraint adds no residual blocks.
   bool glob_reflection = true;
   bool on_ground = true;

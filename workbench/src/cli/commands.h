@@ -23,5 +23,7 @@ int RunGuarded(const std::function<int()>& body);
 void RegisterDemo(CLI::App& app, int* exit_code);
 void RegisterInspect(CLI::App& app, int* exit_code);
 void RegisterCalibrate(CLI::App& app, int* exit_code);
+void RegisterFit(CLI::App& app, int* exit_code);
+void RegisterEvaluate(CLI::App& app, int* exit_code);
 
 }  // namespace viewaware::cli

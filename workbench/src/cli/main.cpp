@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   viewaware::cli::RegisterDemo(app, &exit_code);
   viewaware::cli::RegisterInspect(app, &exit_code);
   viewaware::cli::RegisterCalibrate(app, &exit_code);
+  viewaware::cli::RegisterFit(app, &exit_code);
+  viewaware::cli::RegisterEvaluate(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

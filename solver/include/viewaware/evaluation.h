@@ -1,0 +1,98 @@
+// Errors of the calibration and of the cuboid proxies against generated ground truth
+// (<stem>.truth.json, viewaware/demo.h), for the initial and the structure-aware cuboids.
+//
+// Lengths are reported as % of the object height (the largest z of the true boxes); the
+// projected-cuboid IoU is the convex hull of the 8 projected corners against the component's
+// annotated polygon, both in pixels.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "viewaware/camera.h"
+#include "viewaware/category.h"
+#include "viewaware/demo.h"
+#include "viewaware/geometry.h"
+#include "viewaware/proxies.h"
+
+namespace viewaware {
+
+// Area of the intersection of any simple polygon with a convex polygon (Sutherland-Hodgman,
+// whose clipped area is exact even when the subject is not convex), pixels^2.
+double ConvexClipArea(const Polygon2d& subject, const Polygon2d& convex_clip);
+// IoU of a convex polygon and a simple polygon; 0 when either has no area.
+double ConvexPolygonIoU(const Polygon2d& convex, const Polygon2d& polygon);
+// IoU of the projected cuboid's convex hull and the polygon.
+double ProjectedCuboidIoU(const Camera& camera, const Cuboid& cuboid, const Polygon2d& polygon);
+
+// Structure residuals of a set of cuboids (one per component), the largest of each kind,
+// world units: On |bottom_a - top_b| per (a, b_instance); OnGround |min z|; Symmetry
+// |rf(c_a) - c_b| with the nearest mirrored partner. -1 when the spec has none present.
+struct StructureResiduals {
+  double on = -1.0, on_ground = -1.0, symmetry = -1.0;
+};
+StructureResiduals MeasureStructure(const CategorySpec& spec, const ImageObject& object,
+                                    const std::vector<Cuboid>& cuboids);
+
+struct CuboidSetErrors {
+  double median_iou = 0.0;               // over components
+  double median_center_error_pct = -1;   // over components with a true box; -1 when none
+  double on_pct = -1, on_ground_pct = -1, symmetry_pct = -1;  // StructureResiduals / height
+};
+
+struct ComponentErrors {
+  std::string component;
+  std::string init_method;
+  double iou_initial = 0.0, iou_fitted = 0.0;
+  double center_error_initial_pct = -1, center_error_fitted_pct = -1;  // -1: no truth
+};
+
+struct ImageEvaluation {
+  std::string annotation;  // the LabelMe path
+  std::string category;
+  bool ok = false;         // false: `error` says why (calibration or fit failed, bad input)
+  std::string error;
+  double focal_error_pct = 0.0;
+  double rotation_error_deg = 0.0;
+  double origin_px = 0.0, up_px = 0.0;  // |estimated - true| projections of (0,0,0), (0,0,1)
+  double object_height = 0.0;           // world units
+  std::string focal_source;
+  CuboidSetErrors initial, fitted;
+  std::vector<ComponentErrors> components;
+  std::string fit_report;               // ProxyFitSummary::BriefReport()
+};
+
+// Errors of an already calibrated and fitted object (`object` holds the fitted proxies;
+// `initial` one cuboid per component) against the truth.
+ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& truth,
+                                     const CategorySpec& spec, const ImageObject& object,
+                                     const std::vector<Cuboid>& initial);
+
+struct EvaluationOptions {
+  ProxyFitOptions fit;         // spec and initial are ignored (taken per image)
+  double focal_override = 0;   // > 0: hold the focal length at this value (pixels)
+};
+
+// Loads, calibrates (Calibrate), fits (FitProxies) and evaluates one annotation.
+ImageEvaluation EvaluateAnnotation(const std::string& annotation_path,
+                                   const std::string& truth_path,
+                                   const EvaluationOptions& options);
+
+struct EvaluationMedians {
+  std::string category;  // "" for all images
+  int images = 0, failed = 0;
+  double focal_error_pct = 0, rotation_error_deg = 0, origin_px = 0, up_px = 0;
+  CuboidSetErrors initial, fitted;  // medians of the per-image figures
+};
+
+struct DatasetEvaluation {
+  std::vector<ImageEvaluation> images;
+  std::vector<EvaluationMedians> per_category;
+  EvaluationMedians overall;
+};
+
+// Every *.json annotation under `dir` (recursively) with a <stem>.truth.json beside it.
+// Throws InputError when `dir` is not a folder or holds no such pair.
+DatasetEvaluation EvaluateDirectory(const std::string& dir, const EvaluationOptions& options);
+
+}  // namespace viewaware

@@ -1,0 +1,107 @@
+// The structure-aware fit of a demo chair: without observers, and with a TraceRecorder (the
+// instrumentation's overhead, target < 10 %). Figures are printed, never asserted.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "viewaware/calibration.h"
+#include "viewaware/demo.h"
+#include "viewaware/proxies.h"
+#include "viewaware/scene.h"
+#include "viewaware/trace.h"
+
+namespace {
+
+using namespace viewaware;
+
+struct DemoChair {
+  CategorySpec spec;
+  ImageObject object;
+  Camera camera;
+  std::vector<Cuboid> initial;
+};
+
+const DemoChair& Chair() {
+  static const DemoChair chair = [] {
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "viewaware_proxy_fit_bench").string();
+    DemoOptions options;
+    options.category = "chair";
+    options.count = 1;
+    const auto files = GenerateDemoDataset(options, dir);
+    const std::string path = dir + "/chair/" + files.at(0).stem + ".json";
+    DemoChair c;
+    c.spec = ResolveCategory(path, "");
+    c.object = LoadImageObject(path, c.spec, SceneOptions(), nullptr);
+    c.camera = ReadDemoTruth(dir + "/chair/" + files.at(0).stem + ".truth.json").camera;
+    for (const ProxyInit& init : InitialCuboids(ProxyInitOptions(), c.camera, c.spec, c.object)) {
+      c.initial.push_back(init.cuboid);
+    }
+    return c;
+  }();
+  return chair;
+}
+
+void Fit(bool record) {
+  const DemoChair& chair = Chair();
+  ImageObject object = chair.object;
+  ProxyFitOptions options;
+  options.spec = &chair.spec;
+  options.initial = &chair.initial;
+  TraceRecorder recorder;
+  if (record) options.observers = {&recorder};
+  ProxyFitSummary summary;
+  FitProxies(options, chair.camera, &object, &summary);
+  benchmark::DoNotOptimize(summary.after.fit);
+}
+
+void BM_FitProxies_NoObserver(benchmark::State& state) {
+  for (auto _ : state) Fit(false);
+}
+BENCHMARK(BM_FitProxies_NoObserver)->Unit(benchmark::kMicrosecond);
+
+void BM_FitProxies_TraceRecorder(benchmark::State& state) {
+  for (auto _ : state) Fit(true);
+}
+BENCHMARK(BM_FitProxies_TraceRecorder)->Unit(benchmark::kMicrosecond);
+
+void BM_InitialCuboidsAndFit(benchmark::State& state) {
+  const DemoChair& chair = Chair();
+  for (auto _ : state) {
+    ImageObject object = chair.object;
+    ProxyFitOptions options;
+    options.spec = &chair.spec;
+    ProxyFitSummary summary;
+    FitProxies(options, chair.camera, &object, &summary);
+    benchmark::DoNotOptimize(summary.after.fit);
+  }
+}
+BENCHMARK(BM_InitialCuboidsAndFit)->Unit(benchmark::kMicrosecond);
+
+double SecondsPerFit(bool record, int repeats) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < repeats; ++i) Fit(record);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+         repeats;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  // Interleaved repeats: the overhead ratio of recording a trace.
+  double plain = 0.0, recorded = 0.0;
+  for (int round = 0; round < 5; ++round) {
+    plain += SecondsPerFit(false, 50);
+    recorded += SecondsPerFit(true, 50);
+  }
+  std::printf("proxy_fit: %.1f us per fit without observers, %.1f us with a TraceRecorder: "
+              "overhead %.1f %%\n", 1e6 * plain / 5, 1e6 * recorded / 5,
+              100.0 * (recorded / plain - 1.0));
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,138 @@
+// viewaware evaluate DIR [--json] [--focal F] [--weights ...]
+// Every annotation with a <stem>.truth.json beside it: calibration errors and, for the
+// initial and the structure-aware cuboids, projected IoU, centre error and structure
+// residuals (% of object height); a row per image, then medians per category and overall.
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/commands.h"
+#include "viewaware/evaluation.h"
+
+namespace viewaware::cli {
+namespace {
+
+struct EvaluateArgs {
+  std::string dir, weights;
+  double focal = 0.0;
+  bool json = false;
+};
+
+nlohmann::json SetToJson(const CuboidSetErrors& e) {
+  return {{"median_iou", e.median_iou},
+          {"median_center_error_pct", e.median_center_error_pct},
+          {"on_pct", e.on_pct},
+          {"on_ground_pct", e.on_ground_pct},
+          {"symmetry_pct", e.symmetry_pct}};
+}
+
+nlohmann::json MediansToJson(const EvaluationMedians& m) {
+  return {{"category", m.category},      {"images", m.images},
+          {"failed", m.failed},          {"focal_error_pct", m.focal_error_pct},
+          {"rotation_error_deg", m.rotation_error_deg}, {"origin_px", m.origin_px},
+          {"up_px", m.up_px},            {"initial", SetToJson(m.initial)},
+          {"fitted", SetToJson(m.fitted)}};
+}
+
+nlohmann::json ImageToJson(const ImageEvaluation& e) {
+  nlohmann::json components = nlohmann::json::array();
+  for (const ComponentErrors& c : e.components) {
+    components.push_back({{"component", c.component},
+                          {"init_method", c.init_method},
+                          {"iou_initial", c.iou_initial},
+                          {"iou_fitted", c.iou_fitted},
+                          {"center_error_initial_pct", c.center_error_initial_pct},
+                          {"center_error_fitted_pct", c.center_error_fitted_pct}});
+  }
+  return {{"annotation", e.annotation},       {"category", e.category},
+          {"ok", e.ok},                       {"error", e.error},
+          {"focal_error_pct", e.focal_error_pct}, {"rotation_error_deg", e.rotation_error_deg},
+          {"origin_px", e.origin_px},         {"up_px", e.up_px},
+          {"object_height", e.object_height}, {"focal_source", e.focal_source},
+          {"initial", SetToJson(e.initial)},  {"fitted", SetToJson(e.fitted)},
+          {"components", components},         {"fit_report", e.fit_report}};
+}
+
+std::string Cell(double value, const char* format = "%6.2f") {
+  if (value < 0.0) return "     -";
+  char text[32];
+  std::snprintf(text, sizeof(text), format, value);
+  return text;
+}
+
+void PrintRow(const std::string& name, double focal, double rotation, double origin, double up,
+              const CuboidSetErrors& a, const CuboidSetErrors& b) {
+  std::printf("%-26s %s %s %s %s | %s %s %s %s %s | %s %s %s %s %s\n", name.substr(0, 26).c_str(),
+              Cell(focal).c_str(), Cell(rotation).c_str(), Cell(origin).c_str(), Cell(up).c_str(),
+              Cell(a.median_iou, "%6.3f").c_str(), Cell(a.median_center_error_pct).c_str(),
+              Cell(a.on_pct).c_str(), Cell(a.on_ground_pct).c_str(), Cell(a.symmetry_pct).c_str(),
+              Cell(b.median_iou, "%6.3f").c_str(), Cell(b.median_center_error_pct).c_str(),
+              Cell(b.on_pct).c_str(), Cell(b.on_ground_pct).c_str(), Cell(b.symmetry_pct).c_str());
+}
+
+int RunEvaluate(const EvaluateArgs& args) {
+  EvaluationOptions options;
+  options.focal_override = args.focal;
+  std::string why;
+  if (!args.weights.empty() && !ParseProxyWeights(args.weights, &options.fit, &why)) {
+    std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
+    return kExitBadInput;
+  }
+  const DatasetEvaluation result = EvaluateDirectory(args.dir, options);
+  for (const ImageEvaluation& image : result.images) {
+    if (!image.ok) std::fprintf(stderr, "failed: %s: %s\n", image.annotation.c_str(),
+                                image.error.c_str());
+  }
+  if (args.json) {
+    nlohmann::json images = nlohmann::json::array(), categories = nlohmann::json::array();
+    for (const ImageEvaluation& image : result.images) images.push_back(ImageToJson(image));
+    for (const EvaluationMedians& m : result.per_category) categories.push_back(MediansToJson(m));
+    const nlohmann::json out = {{"dir", args.dir},
+                                {"images", images},
+                                {"per_category", categories},
+                                {"overall", MediansToJson(result.overall)}};
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    std::printf("%-26s %6s %6s %6s %6s | %-34s | %-34s\n", "", "", "", "", "",
+                "initial cuboids", "structure-aware cuboids");
+    std::printf("%-26s %6s %6s %6s %6s | %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s\n", "image",
+                "f%", "rot°", "orig", "up", "IoU", "ctr%", "On%", "Gnd%", "Sym%", "IoU", "ctr%",
+                "On%", "Gnd%", "Sym%");
+    for (const ImageEvaluation& e : result.images) {
+      const std::string name = e.annotation.substr(e.annotation.find_last_of('/') + 1);
+      if (!e.ok) {
+        std::printf("%-26s failed\n", name.c_str());
+        continue;
+      }
+      PrintRow(name, e.focal_error_pct, e.rotation_error_deg, e.origin_px, e.up_px, e.initial,
+               e.fitted);
+    }
+    std::printf("medians\n");
+    for (const EvaluationMedians& m : result.per_category) {
+      PrintRow(m.category + " (" + std::to_string(m.images) + ")", m.focal_error_pct,
+               m.rotation_error_deg, m.origin_px, m.up_px, m.initial, m.fitted);
+    }
+    const EvaluationMedians& m = result.overall;
+    PrintRow("all (" + std::to_string(m.images) + ", " + std::to_string(m.failed) + " failed)",
+             m.focal_error_pct, m.rotation_error_deg, m.origin_px, m.up_px, m.initial, m.fitted);
+  }
+  return result.overall.failed == 0 ? kExitOk : kExitUnusable;
+}
+
+}  // namespace
+
+void RegisterEvaluate(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* evaluate =
+      app.add_subcommand("evaluate", "errors of calibration and cuboids against *.truth.json");
+  evaluate->add_option("dir", args->dir, "folder of annotations (searched recursively)")
+      ->required();
+  evaluate->add_flag("--json", args->json, "print one JSON object on stdout");
+  evaluate->add_option("--focal", args->focal, "hold the focal length at F pixels");
+  evaluate->add_option("--weights", args->weights, "proxy-fit weights, e.g. fit=0.03,pair=3");
+  evaluate->callback(
+      [args, exit_code] { *exit_code = RunGuarded([&] { return RunEvaluate(*args); }); });
+}
+
+}  // namespace viewaware::cli

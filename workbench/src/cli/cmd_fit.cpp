@@ -1,0 +1,158 @@
+// viewaware fit FILE.json [--category NAME] [--focal F] [--weights fit=0.03,unary=10,pair=3]
+//                         [--trace T.jsonl] [--json] [--out FITTED.json]
+// Calibrates the coordinate frame, then fits the structure-aware cuboid proxies (§3.2).
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "viewaware/calibration.h"
+#include "viewaware/labelme.h"
+#include "viewaware/proxies.h"
+#include "viewaware/scene.h"
+#include "viewaware/trace.h"
+
+namespace viewaware::cli {
+namespace {
+
+nlohmann::json Vector3ToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json EnergiesToJson(const ProxyEnergies& e) {
+  return {{"fit", e.fit}, {"unary", e.unary}, {"pair", e.pair}, {"total", e.total()}};
+}
+
+struct FitArgs {
+  std::string file, category, weights, trace, out;
+  double focal = 0.0;
+  bool json = false;
+};
+
+int RunFit(const FitArgs& args) {
+  const CategorySpec spec = ResolveCategory(args.file, args.category);
+  std::vector<std::string> warnings;
+  ImageObject object = LoadImageObject(args.file, spec, SceneOptions(), &warnings);
+  for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+
+  ProxyFitOptions fit;
+  std::string why;
+  if (!args.weights.empty() && !ParseProxyWeights(args.weights, &fit, &why)) {
+    std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
+    return kExitBadInput;
+  }
+  CalibrationOptions calibration;
+  calibration.source = args.file;
+  if (args.focal > 0.0) {
+    calibration.focal_prior = args.focal;
+    calibration.hold_focal = true;
+  }
+  TraceRecorder calibration_trace, fit_trace;
+  if (!args.trace.empty()) calibration.observers.push_back(&calibration_trace);
+  CalibrationSummary calibrated;
+  const bool calibrated_ok = Calibrate(calibration, object.frame, object.image.width,
+                                       object.image.height, &calibrated);
+  std::fprintf(stderr, "%s\n", calibrated.BriefReport().c_str());
+  if (!calibrated_ok) {
+    if (!args.trace.empty()) WriteTraces(args.trace, {calibration_trace.TakeTrace()});
+    std::fprintf(stderr, "error: %s: calibration failed; no cuboids fitted\n", args.file.c_str());
+    return kExitUnusable;
+  }
+  object.camera = calibrated.camera;
+
+  fit.spec = &spec;
+  fit.source = args.file;
+  if (!args.trace.empty()) fit.observers.push_back(&fit_trace);
+  ProxyFitSummary summary;
+  const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
+  std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
+  if (!args.trace.empty()) {
+    WriteTraces(args.trace, {calibration_trace.TakeTrace(), fit_trace.TakeTrace()});
+  }
+  if (!summary.message.empty()) {
+    std::fprintf(stderr, "error: %s\n", summary.message.c_str());
+    return kExitBadInput;
+  }
+
+  const Camera& camera = calibrated.camera;
+  nlohmann::json camera_json = {{"focal", camera.focal},
+                                {"euler_zyx", Vector3ToJson(camera.euler_zyx)},
+                                {"translation", Vector3ToJson(camera.translation)},
+                                {"width", camera.width},
+                                {"height", camera.height}};
+  nlohmann::json cuboids = nlohmann::json::array();
+  for (size_t i = 0; i < object.components.size(); ++i) {
+    const Component& component = object.components[i];
+    const Cuboid box = component.proxy.value_or(summary.init[i].cuboid);
+    cuboids.push_back({{"component", component.name()},
+                       {"center", Vector3ToJson(box.center)},
+                       {"size", Vector3ToJson(box.size)},
+                       {"init_method", summary.init[i].init_method},
+                       {"gauge", summary.init[i].gauge},
+                       {"initial_center", Vector3ToJson(summary.init[i].cuboid.center)},
+                       {"initial_size", Vector3ToJson(summary.init[i].cuboid.size)}});
+  }
+  if (!args.out.empty()) {
+    LabelMeDocument document = ReadLabelMe(args.file);
+    document.extra["viewaware_camera"] = camera_json;
+    document.extra["viewaware_focal_source"] = calibrated.focal_source;
+    document.extra["viewaware_cuboids"] = cuboids;
+    WriteLabelMe(args.out, document);
+    std::fprintf(stderr, "wrote %s\n", args.out.c_str());
+  }
+  if (args.json) {
+    const nlohmann::json out = {
+        {"file", args.file},
+        {"category", spec.name},
+        {"camera", camera_json},
+        {"focal_source", calibrated.focal_source},
+        {"cuboids", cuboids},
+        {"energies", {{"before", EnergiesToJson(summary.before)},
+                      {"after", EnergiesToJson(summary.after)}}},
+        {"summary",
+         {{"termination", summary.solve.termination},
+          {"message", summary.solve.message},
+          {"iterations", summary.solve.iterations},
+          {"initial_cost", summary.solve.initial_cost},
+          {"final_cost", summary.solve.final_cost},
+          {"time_s", summary.solve.time_s},
+          {"residual_blocks", summary.residual_blocks},
+          {"usable", summary.IsSolutionUsable()}}}};
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    std::printf("%-16s %-17s %-14s %28s %24s\n", "component", "init_method", "gauge",
+                "center (x, y, z)", "size (x, y, z)");
+    for (const auto& c : cuboids) {
+      const auto& p = c["center"];
+      const auto& s = c["size"];
+      std::printf("%-16s %-17s %-14s %9.4f %9.4f %9.4f %7.4f %7.4f %7.4f\n",
+                  c["component"].get<std::string>().c_str(),
+                  c["init_method"].get<std::string>().c_str(),
+                  c["gauge"].get<std::string>().substr(0, 14).c_str(), p[0].get<double>(),
+                  p[1].get<double>(), p[2].get<double>(), s[0].get<double>(), s[1].get<double>(),
+                  s[2].get<double>());
+    }
+    std::printf("energy      fit %.4g -> %.4g, unary %.4g -> %.4g, pair %.4g -> %.4g\n",
+                summary.before.fit, summary.after.fit, summary.before.unary, summary.after.unary,
+                summary.before.pair, summary.after.pair);
+  }
+  return fitted ? kExitOk : kExitUnusable;
+}
+
+}  // namespace
+
+void RegisterFit(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<FitArgs>();
+  CLI::App* fit = app.add_subcommand("fit", "calibrate, then fit the structure-aware cuboids");
+  fit->add_option("file", args->file, "LabelMe annotation (.json)")->required();
+  fit->add_option("--category", args->category, "category name or spec file (default: "
+                                                "category.json beside the annotation)");
+  fit->add_option("--focal", args->focal, "hold the focal length at F pixels");
+  fit->add_option("--weights", args->weights, "e.g. fit=0.03,unary=10,pair=3 (any subset)");
+  fit->add_option("--trace", args->trace, "write the calibration and proxy_fit traces (JSONL)");
+  fit->add_flag("--json", args->json, "print one JSON object on stdout");
+  fit->add_option("--out", args->out, "write the annotation with camera and cuboids");
+  fit->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunFit(*args); }); });
+}
+
+}  // namespace viewaware::cli
