@@ -92,6 +92,7 @@ double SecondsPerFit(bool record, int repeats) {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  Chair();  // generate and load the demo chair before timing anything
   benchmark::RunSpecifiedBenchmarks();
   // Interleaved repeats: the overhead ratio of recording a trace.
   double plain = 0.0, recorded = 0.0;
