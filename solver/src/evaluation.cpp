@@ -53,7 +53,7 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
                             const std::string& category) {
   EvaluationMedians m;
   m.category = category;
-  std::vector<double> focal, rotation, origin, up;
+  std::vector<double> focal, rotation, origin, up, true_box_iou;
   std::vector<double> iou[2], center[2], on[2], ground[2], sym[2];
   for (const ImageEvaluation* image : images) {
     ++m.images;
@@ -65,6 +65,7 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
     rotation.push_back(image->rotation_error_deg);
     origin.push_back(image->origin_px);
     up.push_back(image->up_px);
+    true_box_iou.push_back(image->true_box_iou);
     const CuboidSetErrors* sets[2] = {&image->initial, &image->fitted};
     for (int s = 0; s < 2; ++s) {
       iou[s].push_back(sets[s]->median_iou);
@@ -78,6 +79,7 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
   m.rotation_error_deg = Median(rotation);
   m.origin_px = Median(origin);
   m.up_px = Median(up);
+  m.true_box_iou = Median(true_box_iou);
   CuboidSetErrors* sets[2] = {&m.initial, &m.fitted};
   for (int s = 0; s < 2; ++s) {
     sets[s]->median_iou = Median(iou[s]);
@@ -183,7 +185,7 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
   }
   const int n = static_cast<int>(object.components.size());
   std::vector<Cuboid> fitted(n);
-  std::vector<double> iou[2], center[2];
+  std::vector<double> iou[2], center[2], true_iou;
   for (int i = 0; i < n; ++i) {
     const Component& component = object.components[i];
     fitted[i] = component.proxy.value_or(initial[i]);
@@ -197,6 +199,7 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
           Percent((initial[i].center - part.box.center).norm(), e.object_height);
       c.center_error_fitted_pct =
           Percent((fitted[i].center - part.box.center).norm(), e.object_height);
+      true_iou.push_back(ProjectedCuboidIoU(true_camera, part.box, component.silhouette));
     }
     iou[0].push_back(c.iou_initial);
     iou[1].push_back(c.iou_fitted);
@@ -204,6 +207,7 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
     center[1].push_back(c.center_error_fitted_pct);
     e.components.push_back(c);
   }
+  e.true_box_iou = Median(true_iou);
   e.initial = SetErrors(iou[0], center[0], MeasureStructure(spec, object, initial),
                         e.object_height);
   e.fitted = SetErrors(iou[1], center[1], MeasureStructure(spec, object, fitted),

@@ -57,6 +57,10 @@ struct ImageEvaluation {
   double origin_px = 0.0, up_px = 0.0;  // |estimated - true| projections of (0,0,0), (0,0,1)
   double object_height = 0.0;           // world units
   std::string focal_source;
+  // The IoU ceiling: median IoU of the TRUE boxes, projected with the true camera, against
+  // the polygons. Parts that are not boxes (cylinders, turned legs) keep it below 1, and no
+  // cuboid proxy can be expected to beat it by much.
+  double true_box_iou = 0.0;
   CuboidSetErrors initial, fitted;
   std::vector<ComponentErrors> components;
   std::string fit_report;               // ProxyFitSummary::BriefReport()
@@ -82,6 +86,7 @@ struct EvaluationMedians {
   std::string category;  // "" for all images
   int images = 0, failed = 0;
   double focal_error_pct = 0, rotation_error_deg = 0, origin_px = 0, up_px = 0;
+  double true_box_iou = 0;          // median of ImageEvaluation::true_box_iou
   CuboidSetErrors initial, fitted;  // medians of the per-image figures
 };
 

@@ -31,7 +31,8 @@ nlohmann::json MediansToJson(const EvaluationMedians& m) {
   return {{"category", m.category},      {"images", m.images},
           {"failed", m.failed},          {"focal_error_pct", m.focal_error_pct},
           {"rotation_error_deg", m.rotation_error_deg}, {"origin_px", m.origin_px},
-          {"up_px", m.up_px},            {"initial", SetToJson(m.initial)},
+          {"up_px", m.up_px},            {"true_box_iou", m.true_box_iou},
+          {"initial", SetToJson(m.initial)},
           {"fitted", SetToJson(m.fitted)}};
 }
 
@@ -50,6 +51,7 @@ nlohmann::json ImageToJson(const ImageEvaluation& e) {
           {"focal_error_pct", e.focal_error_pct}, {"rotation_error_deg", e.rotation_error_deg},
           {"origin_px", e.origin_px},         {"up_px", e.up_px},
           {"object_height", e.object_height}, {"focal_source", e.focal_source},
+          {"true_box_iou", e.true_box_iou},
           {"initial", SetToJson(e.initial)},  {"fitted", SetToJson(e.fitted)},
           {"components", components},         {"fit_report", e.fit_report}};
 }
@@ -62,9 +64,10 @@ std::string Cell(double value, const char* format = "%6.2f") {
 }
 
 void PrintRow(const std::string& name, double focal, double rotation, double origin, double up,
-              const CuboidSetErrors& a, const CuboidSetErrors& b) {
-  std::printf("%-26s %s %s %s %s | %s %s %s %s %s | %s %s %s %s %s\n", name.substr(0, 26).c_str(),
-              Cell(focal).c_str(), Cell(rotation).c_str(), Cell(origin).c_str(), Cell(up).c_str(),
+              double true_box_iou, const CuboidSetErrors& a, const CuboidSetErrors& b) {
+  std::printf("%-26s %s %s %s %s %s | %s %s %s %s %s | %s %s %s %s %s\n",
+              name.substr(0, 26).c_str(), Cell(focal).c_str(), Cell(rotation).c_str(),
+              Cell(origin).c_str(), Cell(up).c_str(), Cell(true_box_iou, "%6.3f").c_str(),
               Cell(a.median_iou, "%6.3f").c_str(), Cell(a.median_center_error_pct).c_str(),
               Cell(a.on_pct).c_str(), Cell(a.on_ground_pct).c_str(), Cell(a.symmetry_pct).c_str(),
               Cell(b.median_iou, "%6.3f").c_str(), Cell(b.median_center_error_pct).c_str(),
@@ -94,10 +97,10 @@ int RunEvaluate(const EvaluateArgs& args) {
                                 {"overall", MediansToJson(result.overall)}};
     std::printf("%s\n", out.dump(2).c_str());
   } else {
-    std::printf("%-26s %6s %6s %6s %6s | %-34s | %-34s\n", "", "", "", "", "",
+    std::printf("%-26s %6s %6s %6s %6s %6s | %-34s | %-34s\n", "", "", "", "", "", "truth",
                 "initial cuboids", "structure-aware cuboids");
-    std::printf("%-26s %6s %6s %6s %6s | %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s\n", "image",
-                "f%", "rot°", "orig", "up", "IoU", "ctr%", "On%", "Gnd%", "Sym%", "IoU", "ctr%",
+    std::printf("%-26s %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s\n",
+                "image", "f%", "rot°", "orig", "up", "IoU", "IoU", "ctr%", "On%", "Gnd%", "Sym%", "IoU", "ctr%",
                 "On%", "Gnd%", "Sym%");
     for (const ImageEvaluation& e : result.images) {
       const std::string name = e.annotation.substr(e.annotation.find_last_of('/') + 1);
@@ -105,17 +108,18 @@ int RunEvaluate(const EvaluateArgs& args) {
         std::printf("%-26s failed\n", name.c_str());
         continue;
       }
-      PrintRow(name, e.focal_error_pct, e.rotation_error_deg, e.origin_px, e.up_px, e.initial,
-               e.fitted);
+      PrintRow(name, e.focal_error_pct, e.rotation_error_deg, e.origin_px, e.up_px,
+               e.true_box_iou, e.initial, e.fitted);
     }
     std::printf("medians\n");
     for (const EvaluationMedians& m : result.per_category) {
       PrintRow(m.category + " (" + std::to_string(m.images) + ")", m.focal_error_pct,
-               m.rotation_error_deg, m.origin_px, m.up_px, m.initial, m.fitted);
+               m.rotation_error_deg, m.origin_px, m.up_px, m.true_box_iou, m.initial, m.fitted);
     }
     const EvaluationMedians& m = result.overall;
     PrintRow("all (" + std::to_string(m.images) + ", " + std::to_string(m.failed) + " failed)",
-             m.focal_error_pct, m.rotation_error_deg, m.origin_px, m.up_px, m.initial, m.fitted);
+             m.focal_error_pct, m.rotation_error_deg, m.origin_px, m.up_px, m.true_box_iou,
+             m.initial, m.fitted);
   }
   return result.overall.failed == 0 ? kExitOk : kExitUnusable;
 }
