@@ -8,6 +8,7 @@
 
 #include "hexagon.h"
 #include "proxy_internal.h"
+
 #include "viewaware/calibration.h"
 #include "viewaware/errors.h"
 #include "viewaware/scene.h"
@@ -38,10 +39,12 @@ double Percent(double value, double height) {
   return value < 0.0 || height <= 0.0 ? -1.0 : 100.0 * value / height;
 }
 
-CuboidSetErrors SetErrors(const std::vector<double>& ious, const std::vector<double>& centers,
-                          const StructureResiduals& structure, double height) {
+CuboidSetErrors SetErrors(const std::vector<double>& ious, const std::vector<double>& box_like_ious,
+                          const std::vector<double>& centers, const StructureResiduals& structure,
+                          double height) {
   CuboidSetErrors errors;
   errors.median_iou = Median(ious);
+  errors.median_iou_box_like = Median(box_like_ious);
   errors.median_center_error_pct = Median(centers);
   errors.on_pct = Percent(structure.on, height);
   errors.on_ground_pct = Percent(structure.on_ground, height);
@@ -54,7 +57,7 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
   EvaluationMedians m;
   m.category = category;
   std::vector<double> focal, rotation, origin, up, true_box_iou;
-  std::vector<double> iou[2], center[2], on[2], ground[2], sym[2];
+  std::vector<double> iou[2], box_like[2], center[2], on[2], ground[2], sym[2];
   for (const ImageEvaluation* image : images) {
     ++m.images;
     if (!image->ok) {
@@ -69,6 +72,7 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
     const CuboidSetErrors* sets[2] = {&image->initial, &image->fitted};
     for (int s = 0; s < 2; ++s) {
       iou[s].push_back(sets[s]->median_iou);
+      box_like[s].push_back(sets[s]->median_iou_box_like);
       center[s].push_back(sets[s]->median_center_error_pct);
       on[s].push_back(sets[s]->on_pct);
       ground[s].push_back(sets[s]->on_ground_pct);
@@ -83,6 +87,7 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
   CuboidSetErrors* sets[2] = {&m.initial, &m.fitted};
   for (int s = 0; s < 2; ++s) {
     sets[s]->median_iou = Median(iou[s]);
+    sets[s]->median_iou_box_like = Median(box_like[s]);
     sets[s]->median_center_error_pct = Median(center[s]);
     sets[s]->on_pct = Median(on[s]);
     sets[s]->on_ground_pct = Median(ground[s]);
@@ -146,8 +151,8 @@ StructureResiduals MeasureStructure(const CategorySpec& spec, const ImageObject&
       for (int i : as) {
         for (int j : bs) {
           if (i == j) continue;
-          r.on = std::max(r.on,
-                          std::abs(cuboids[i].min_corner().z() - cuboids[j].max_corner().z()));
+          r.on =
+              std::max(r.on, std::abs(cuboids[i].min_corner().z() - cuboids[j].max_corner().z()));
         }
       }
     } else if (pair.constraint == ConstraintType::kSymmetry) {
@@ -174,18 +179,20 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
   e.category = spec.name;
   const Camera& true_camera = truth.camera;
   e.focal_error_pct = 100.0 * std::abs(camera.focal - true_camera.focal) / true_camera.focal;
-  e.rotation_error_deg = RotationErrorDegrees(camera.cam_from_world_rotation(),
-                                              true_camera.cam_from_world_rotation());
-  e.origin_px = (camera.Project(Eigen::Vector3d::Zero()) -
-                 true_camera.Project(Eigen::Vector3d::Zero())).norm();
-  e.up_px = (camera.Project(Eigen::Vector3d::UnitZ()) -
-             true_camera.Project(Eigen::Vector3d::UnitZ())).norm();
+  e.rotation_error_deg =
+      RotationErrorDegrees(camera.cam_from_world_rotation(), true_camera.cam_from_world_rotation());
+  e.origin_px =
+      (camera.Project(Eigen::Vector3d::Zero()) - true_camera.Project(Eigen::Vector3d::Zero()))
+          .norm();
+  e.up_px =
+      (camera.Project(Eigen::Vector3d::UnitZ()) - true_camera.Project(Eigen::Vector3d::UnitZ()))
+          .norm();
   for (const DemoPartTruth& part : truth.parts) {
     e.object_height = std::max(e.object_height, part.box.max_corner().z());
   }
   const int n = static_cast<int>(object.components.size());
   std::vector<Cuboid> fitted(n);
-  std::vector<double> iou[2], center[2], true_iou;
+  std::vector<double> iou[2], box_like[2], center[2], true_iou;
   for (int i = 0; i < n; ++i) {
     const Component& component = object.components[i];
     fitted[i] = component.proxy.value_or(initial[i]);
@@ -200,6 +207,10 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
       c.center_error_fitted_pct =
           Percent((fitted[i].center - part.box.center).norm(), e.object_height);
       true_iou.push_back(ProjectedCuboidIoU(true_camera, part.box, component.silhouette));
+      if (true_iou.back() >= kBoxLikeTrueIoU) {
+        box_like[0].push_back(c.iou_initial);
+        box_like[1].push_back(c.iou_fitted);
+      }
     }
     iou[0].push_back(c.iou_initial);
     iou[1].push_back(c.iou_fitted);
@@ -208,9 +219,9 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
     e.components.push_back(c);
   }
   e.true_box_iou = Median(true_iou);
-  e.initial = SetErrors(iou[0], center[0], MeasureStructure(spec, object, initial),
+  e.initial = SetErrors(iou[0], box_like[0], center[0], MeasureStructure(spec, object, initial),
                         e.object_height);
-  e.fitted = SetErrors(iou[1], center[1], MeasureStructure(spec, object, fitted),
+  e.fitted = SetErrors(iou[1], box_like[1], center[1], MeasureStructure(spec, object, fitted),
                        e.object_height);
   e.ok = true;
   return e;

@@ -34,8 +34,15 @@ struct StructureResiduals {
 StructureResiduals MeasureStructure(const CategorySpec& spec, const ImageObject& object,
                                     const std::vector<Cuboid>& cuboids);
 
+// A component counts as box-like when its true box's projection has at least this IoU with
+// its polygon: the parts a cuboid proxy can represent (not tori, swept wings, star bases).
+constexpr double kBoxLikeTrueIoU = 0.9;
+
 struct CuboidSetErrors {
   double median_iou = 0.0;               // over components
+  // Over the box-like components only: those whose true box, projected with the true camera,
+  // explains their polygon (IoU >= kBoxLikeTrueIoU). -1 when there are none.
+  double median_iou_box_like = -1.0;
   double median_center_error_pct = -1;   // over components with a true box; -1 when none
   double on_pct = -1, on_ground_pct = -1, symmetry_pct = -1;  // StructureResiduals / height
 };

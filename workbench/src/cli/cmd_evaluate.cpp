@@ -4,10 +4,11 @@
 // residuals (% of object height); a row per image, then medians per category and overall.
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli/commands.h"
+#include <nlohmann/json.hpp>
+
 #include "viewaware/evaluation.h"
 
 namespace viewaware::cli {
@@ -21,6 +22,7 @@ struct EvaluateArgs {
 
 nlohmann::json SetToJson(const CuboidSetErrors& e) {
   return {{"median_iou", e.median_iou},
+          {"median_iou_box_like", e.median_iou_box_like},
           {"median_center_error_pct", e.median_center_error_pct},
           {"on_pct", e.on_pct},
           {"on_ground_pct", e.on_ground_pct},
@@ -28,10 +30,14 @@ nlohmann::json SetToJson(const CuboidSetErrors& e) {
 }
 
 nlohmann::json MediansToJson(const EvaluationMedians& m) {
-  return {{"category", m.category},      {"images", m.images},
-          {"failed", m.failed},          {"focal_error_pct", m.focal_error_pct},
-          {"rotation_error_deg", m.rotation_error_deg}, {"origin_px", m.origin_px},
-          {"up_px", m.up_px},            {"true_box_iou", m.true_box_iou},
+  return {{"category", m.category},
+          {"images", m.images},
+          {"failed", m.failed},
+          {"focal_error_pct", m.focal_error_pct},
+          {"rotation_error_deg", m.rotation_error_deg},
+          {"origin_px", m.origin_px},
+          {"up_px", m.up_px},
+          {"true_box_iou", m.true_box_iou},
           {"initial", SetToJson(m.initial)},
           {"fitted", SetToJson(m.fitted)}};
 }
@@ -46,14 +52,21 @@ nlohmann::json ImageToJson(const ImageEvaluation& e) {
                           {"center_error_initial_pct", c.center_error_initial_pct},
                           {"center_error_fitted_pct", c.center_error_fitted_pct}});
   }
-  return {{"annotation", e.annotation},       {"category", e.category},
-          {"ok", e.ok},                       {"error", e.error},
-          {"focal_error_pct", e.focal_error_pct}, {"rotation_error_deg", e.rotation_error_deg},
-          {"origin_px", e.origin_px},         {"up_px", e.up_px},
-          {"object_height", e.object_height}, {"focal_source", e.focal_source},
+  return {{"annotation", e.annotation},
+          {"category", e.category},
+          {"ok", e.ok},
+          {"error", e.error},
+          {"focal_error_pct", e.focal_error_pct},
+          {"rotation_error_deg", e.rotation_error_deg},
+          {"origin_px", e.origin_px},
+          {"up_px", e.up_px},
+          {"object_height", e.object_height},
+          {"focal_source", e.focal_source},
           {"true_box_iou", e.true_box_iou},
-          {"initial", SetToJson(e.initial)},  {"fitted", SetToJson(e.fitted)},
-          {"components", components},         {"fit_report", e.fit_report}};
+          {"initial", SetToJson(e.initial)},
+          {"fitted", SetToJson(e.fitted)},
+          {"components", components},
+          {"fit_report", e.fit_report}};
 }
 
 std::string Cell(double value, const char* format = "%6.2f") {
@@ -65,13 +78,15 @@ std::string Cell(double value, const char* format = "%6.2f") {
 
 void PrintRow(const std::string& name, double focal, double rotation, double origin, double up,
               double true_box_iou, const CuboidSetErrors& a, const CuboidSetErrors& b) {
-  std::printf("%-26s %s %s %s %s %s | %s %s %s %s %s | %s %s %s %s %s\n",
+  std::printf("%-26s %s %s %s %s %s | %s %s %s %s %s %s | %s %s %s %s %s %s\n",
               name.substr(0, 26).c_str(), Cell(focal).c_str(), Cell(rotation).c_str(),
               Cell(origin).c_str(), Cell(up).c_str(), Cell(true_box_iou, "%6.3f").c_str(),
-              Cell(a.median_iou, "%6.3f").c_str(), Cell(a.median_center_error_pct).c_str(),
-              Cell(a.on_pct).c_str(), Cell(a.on_ground_pct).c_str(), Cell(a.symmetry_pct).c_str(),
-              Cell(b.median_iou, "%6.3f").c_str(), Cell(b.median_center_error_pct).c_str(),
-              Cell(b.on_pct).c_str(), Cell(b.on_ground_pct).c_str(), Cell(b.symmetry_pct).c_str());
+              Cell(a.median_iou, "%6.3f").c_str(), Cell(a.median_iou_box_like, "%6.3f").c_str(),
+              Cell(a.median_center_error_pct).c_str(), Cell(a.on_pct).c_str(),
+              Cell(a.on_ground_pct).c_str(), Cell(a.symmetry_pct).c_str(),
+              Cell(b.median_iou, "%6.3f").c_str(), Cell(b.median_iou_box_like, "%6.3f").c_str(),
+              Cell(b.median_center_error_pct).c_str(), Cell(b.on_pct).c_str(),
+              Cell(b.on_ground_pct).c_str(), Cell(b.symmetry_pct).c_str());
 }
 
 int RunEvaluate(const EvaluateArgs& args) {
@@ -84,8 +99,8 @@ int RunEvaluate(const EvaluateArgs& args) {
   }
   const DatasetEvaluation result = EvaluateDirectory(args.dir, options);
   for (const ImageEvaluation& image : result.images) {
-    if (!image.ok) std::fprintf(stderr, "failed: %s: %s\n", image.annotation.c_str(),
-                                image.error.c_str());
+    if (!image.ok)
+      std::fprintf(stderr, "failed: %s: %s\n", image.annotation.c_str(), image.error.c_str());
   }
   if (args.json) {
     nlohmann::json images = nlohmann::json::array(), categories = nlohmann::json::array();
@@ -97,19 +112,19 @@ int RunEvaluate(const EvaluateArgs& args) {
                                 {"overall", MediansToJson(result.overall)}};
     std::printf("%s\n", out.dump(2).c_str());
   } else {
-    std::printf("%-26s %6s %6s %6s %6s %6s | %-34s | %-34s\n", "", "", "", "", "", "truth",
+    std::printf("%-26s %6s %6s %6s %6s %6s | %-41s | %-41s\n", "", "", "", "", "", "truth",
                 "initial cuboids", "structure-aware cuboids");
-    std::printf("%-26s %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s\n",
-                "image", "f%", "rot°", "orig", "up", "IoU", "IoU", "ctr%", "On%", "Gnd%", "Sym%", "IoU", "ctr%",
-                "On%", "Gnd%", "Sym%");
+    std::printf("%-26s %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s %6s | %6s %6s %6s %6s %6s %6s\n",
+                "image", "f%", "rot°", "orig", "up", "IoU", "IoU", "IoUbox", "ctr%", "On%", "Gnd%",
+                "Sym%", "IoU", "IoUbox", "ctr%", "On%", "Gnd%", "Sym%");
     for (const ImageEvaluation& e : result.images) {
       const std::string name = e.annotation.substr(e.annotation.find_last_of('/') + 1);
       if (!e.ok) {
         std::printf("%-26s failed\n", name.c_str());
         continue;
       }
-      PrintRow(name, e.focal_error_pct, e.rotation_error_deg, e.origin_px, e.up_px,
-               e.true_box_iou, e.initial, e.fitted);
+      PrintRow(name, e.focal_error_pct, e.rotation_error_deg, e.origin_px, e.up_px, e.true_box_iou,
+               e.initial, e.fitted);
     }
     std::printf("medians\n");
     for (const EvaluationMedians& m : result.per_category) {
