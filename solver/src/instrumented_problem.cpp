@@ -44,10 +44,10 @@ class InstrumentedProblem::Callback : public ceres::IterationCallback {
       : problem_(problem), observers_(observers), start_(start) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
-    IterationRecord record = problem_->MakeRecord(summary);
-    record.time_s = SecondsSince(start_);
+    problem_->MakeRecord(summary, &record_);
+    record_.time_s = SecondsSince(start_);
     last_iteration_ = summary.iteration;
-    if (NotifyIteration(*observers_, record) == ObserverAction::kStop) {
+    if (NotifyIteration(*observers_, record_) == ObserverAction::kStop) {
       stopped_ = true;
       // TERMINATE_SUCCESSFULLY keeps the current state (ABORT would roll it back).
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
@@ -57,11 +57,15 @@ class InstrumentedProblem::Callback : public ceres::IterationCallback {
 
   int last_iteration() const { return last_iteration_; }
   bool stopped() const { return stopped_; }
+  // The one record every report is made in: its vectors keep their storage between
+  // iterations, so reporting allocates nothing after the first record.
+  IterationRecord* record() { return &record_; }
 
  private:
   const InstrumentedProblem* problem_;
   const std::vector<SolverObserver*>* observers_;
   Clock::time_point start_;
+  IterationRecord record_;
   int last_iteration_ = -1;
   bool stopped_ = false;
 };
@@ -129,22 +133,28 @@ ceres::ResidualBlockId InstrumentedProblem::AddResidualBlock(
 }
 
 void InstrumentedProblem::EvaluateBlocks(std::vector<double>* block_costs,
-                                         std::vector<double>* term_costs,
-                                         double* total) const {
+                                         std::vector<double>* term_costs, double* total) const {
   if (block_costs != nullptr) block_costs->assign(blocks_.size(), 0.0);
   if (term_costs != nullptr) term_costs->assign(header_.terms.size(), 0.0);
-  residual_scratch_.resize(max_residuals_);
+  const double sum = EvaluateInto(block_costs != nullptr ? block_costs->data() : nullptr,
+                                  term_costs != nullptr ? term_costs->data() : nullptr);
+  if (total != nullptr) *total = sum;
+}
+
+double InstrumentedProblem::EvaluateInto(double* block_costs, double* term_costs) const {
+  residual_scratch_.resize(max_residuals_);  // no allocation after the first call
+  double* residuals = residual_scratch_.data();
   double sum = 0.0;
   for (size_t i = 0; i < blocks_.size(); ++i) {
     const Block& block = blocks_[i];
     double cost = 0.0;
-    if (!block.cost->Evaluate(block.parameters.data(), residual_scratch_.data(), nullptr)) {
+    // Cost only: jacobians = nullptr (AutoDiffCostFunction then runs the functor on doubles).
+    if (!block.cost->Evaluate(block.parameters.data(), residuals, nullptr)) {
       cost = std::numeric_limits<double>::quiet_NaN();
     } else {
+      const int count = block.cost->num_residuals();
       double squared = 0.0;
-      for (int k = 0; k < block.cost->num_residuals(); ++k) {
-        squared += residual_scratch_[k] * residual_scratch_[k];
-      }
+      for (int k = 0; k < count; ++k) squared += residuals[k] * residuals[k];
       if (block.loss != nullptr) {
         double rho[3];
         block.loss->Evaluate(squared, rho);
@@ -152,20 +162,24 @@ void InstrumentedProblem::EvaluateBlocks(std::vector<double>* block_costs,
       }
       cost = 0.5 * squared;
     }
-    if (block_costs != nullptr) (*block_costs)[i] = cost;
-    if (term_costs != nullptr) (*term_costs)[block.term] += cost;
+    if (block_costs != nullptr) block_costs[i] = cost;
+    if (term_costs != nullptr) term_costs[block.term] += cost;
     sum += cost;
   }
-  if (total != nullptr) *total = sum;
+  return sum;
 }
 
 std::vector<double> InstrumentedProblem::ParameterSnapshot() const {
   std::vector<double> values;
-  values.reserve(parameter_count());
-  for (const Parameters& block : parameters_) {
-    values.insert(values.end(), block.values, block.values + block.size);
-  }
+  SnapshotInto(&values);
   return values;
+}
+
+void InstrumentedProblem::SnapshotInto(std::vector<double>* values) const {
+  values->resize(parameter_count());  // keeps the storage of a reused record
+  double* out = values->data();
+  for (const Parameters& block : parameters_)
+    out = std::copy(block.values, block.values + block.size, out);
 }
 
 int InstrumentedProblem::parameter_count() const {
@@ -174,21 +188,23 @@ int InstrumentedProblem::parameter_count() const {
   return count;
 }
 
-IterationRecord InstrumentedProblem::MakeRecord(const ceres::IterationSummary& summary) const {
-  IterationRecord record;
-  record.iteration = summary.iteration;
+void InstrumentedProblem::MakeRecord(const ceres::IterationSummary& summary,
+                                     IterationRecord* record) const {
+  record->iteration = summary.iteration;
   // Iteration 0 is the initial state: Ceres marks it unsuccessful, but it is the state kept.
-  record.accepted = summary.iteration == 0 || summary.step_is_successful;
-  record.gradient_norm = summary.gradient_norm;
-  record.step_norm = summary.step_norm;
-  record.trust_region_radius = summary.trust_region_radius;
-  double total = 0.0;
-  EvaluateBlocks(&record.residuals, &record.terms, &total);
+  record->accepted = summary.iteration == 0 || summary.step_is_successful;
+  record->gradient_norm = summary.gradient_norm;
+  record->step_norm = summary.step_norm;
+  record->trust_region_radius = summary.trust_region_radius;
+  // Every element of both is written (terms accumulate from zero); sizes are fixed per
+  // problem, so a reused record keeps its storage.
+  record->residuals.resize(blocks_.size());
+  record->terms.assign(header_.terms.size(), 0.0);
+  const double total = EvaluateInto(record->residuals.data(), record->terms.data());
   // Accepted: the evaluated state is the one Ceres reports. Rejected: Ceres's cost is the
   // candidate's, while parameters/residuals/terms are those of the state that was kept.
-  record.cost = record.accepted ? total : summary.cost;
-  record.parameters = ParameterSnapshot();
-  return record;
+  record->cost = record->accepted ? total : summary.cost;
+  SnapshotInto(&record->parameters);
 }
 
 SolveSummary InstrumentedProblem::Solve(ceres::Solver::Options options, const std::string& stage,
@@ -220,11 +236,11 @@ SolveSummary InstrumentedProblem::Solve(ceres::Solver::Options options, const st
 
   if (callback != nullptr) {
     // One more record of the final state: on convergence Ceres returns before reporting it.
-    IterationRecord record;
+    IterationRecord& record = *callback->record();
     const ceres::IterationSummary* last =
         ceres_out.iterations.empty() ? nullptr : &ceres_out.iterations.back();
     if (last != nullptr && last->iteration > callback->last_iteration()) {
-      record = MakeRecord(*last);
+      MakeRecord(*last, &record);
     } else {
       ceres::IterationSummary repeat;
       repeat.iteration = callback->last_iteration() + 1;
@@ -233,7 +249,7 @@ SolveSummary InstrumentedProblem::Solve(ceres::Solver::Options options, const st
         repeat.gradient_norm = last->gradient_norm;
         repeat.trust_region_radius = last->trust_region_radius;
       }
-      record = MakeRecord(repeat);
+      MakeRecord(repeat, &record);
     }
     record.accepted = true;
     double total = 0.0;

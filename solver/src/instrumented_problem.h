@@ -10,6 +10,11 @@
 // and the parameters/residuals of the state that was kept. After Solve() one more record is
 // made of the final state (Ceres returns on convergence before reporting the last step).
 // Without observers, Solve() is a plain ceres::Solve: no snapshots are computed.
+//
+// Cost with observers (tests/bench/fit_observer_bench.cpp): per record, one cost-only call of
+// every CostFunction (jacobians = nullptr) and a copy of the parameters, into one record whose
+// buffers are reused from iteration to iteration (no allocation after the first); observers
+// receive it by const reference (a TraceRecorder makes its own copy).
 #pragma once
 
 #include <string>
@@ -71,13 +76,18 @@ class InstrumentedProblem {
   };
   class Callback;
 
-  IterationRecord MakeRecord(const ceres::IterationSummary& summary) const;
+  // Fills `record` (its vectors' storage reused) for the state after `summary`.
+  void MakeRecord(const ceres::IterationSummary& summary, IterationRecord* record) const;
+  // Evaluates every block into `block_costs` / `term_costs`, which must already have
+  // blocks_.size() / header_.terms.size() elements; returns the total.
+  double EvaluateInto(double* block_costs, double* term_costs) const;
+  void SnapshotInto(std::vector<double>* values) const;
 
   ceres::Problem problem_;
   TraceHeader header_;
   std::vector<Block> blocks_;
   std::vector<Parameters> parameters_;
-  int max_residuals_ = 0;                       // largest residual block, for the scratch
+  int max_residuals_ = 0;                         // largest residual block, for the scratch
   mutable std::vector<double> residual_scratch_;  // EvaluateBlocks' residual buffer
 };
 

@@ -16,15 +16,12 @@
 //       medians of interleaved rounds (no observer / TraceRecorder alternate, each round
 //       times both) and the median of the per-round ratios.
 //   build/tests/bench/fit_observer_bench --rounds=N    (default 15) for the interleaved part
-//   valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file=/tmp/cg.%p
+//   valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=/tmp/cg.%p
 //       build/tests/bench/fit_observer_bench --callgrind=CASE:MODE[:SOLVES]
 //       MODE = plain | traced: instruments SOLVES (default 3) solves only (one warm-up solve
 //       runs first, uninstrumented) and prints the solve count; compare the "summary:" /
 //       "totals:" lines of the two output files (callgrind_annotate) for the instruction
 //       ratio. Instruction counts are deterministic; wall clock on a shared machine is not.
-#include <benchmark/benchmark.h>
-#include <valgrind/callgrind.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -38,6 +35,9 @@
 
 #include "instrumented_problem.h"
 #include "proxy_costs.h"
+#include <benchmark/benchmark.h>
+#include <valgrind/callgrind.h>
+
 #include "viewaware/trace.h"
 
 namespace {
@@ -65,10 +65,9 @@ Cuboid Box(double cx, double cy, double cz, double sx, double sy, double sz) {
 // Looking at the scene from the front-left, above; K with f = 800, centre (320, 240).
 Eigen::Matrix<double, 3, 4> Projection(int chairs) {
   const double yaw = 0.6, pitch = -1.9;
-  const Eigen::Matrix3d r =
-      (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
-       Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
+                                .toRotationMatrix();
   const Eigen::Vector3d look_at(0.0, 1.0 * (chairs - 1), 0.4);
   const Eigen::Vector3d t = Eigen::Vector3d(0.0, 0.0, 3.0 + 2.0 * chairs) - r * look_at;
   Eigen::Matrix3d k;
@@ -89,13 +88,12 @@ struct CuboidFit {
     std::vector<Cuboid> boxes;
     for (int c = 0; c < chairs; ++c) {
       const double y = 2.0 * c;
-      boxes.push_back(Box(0, y, 0.45, 0.5, 0.5, 0.06));               // 0 seat
-      boxes.push_back(Box(0, y + 0.22, 0.755, 0.5, 0.06, 0.55));      // 1 back
-      for (int l = 0; l < 4; ++l) {                                   // 2..5 legs
-        boxes.push_back(Box(l & 1 ? 0.2 : -0.2, y + (l & 2 ? 0.2 : -0.2), 0.21, 0.05, 0.05,
-                            0.42));
+      boxes.push_back(Box(0, y, 0.45, 0.5, 0.5, 0.06));           // 0 seat
+      boxes.push_back(Box(0, y + 0.22, 0.755, 0.5, 0.06, 0.55));  // 1 back
+      for (int l = 0; l < 4; ++l) {                               // 2..5 legs
+        boxes.push_back(Box(l & 1 ? 0.2 : -0.2, y + (l & 2 ? 0.2 : -0.2), 0.21, 0.05, 0.05, 0.42));
       }
-      boxes.push_back(Box(-0.27, y, 0.62, 0.04, 0.45, 0.04));         // 6, 7 arms
+      boxes.push_back(Box(-0.27, y, 0.62, 0.04, 0.45, 0.04));  // 6, 7 arms
       boxes.push_back(Box(0.27, y, 0.62, 0.04, 0.45, 0.04));
     }
     const int n = static_cast<int>(boxes.size());
@@ -178,19 +176,24 @@ struct Outcome {
 
 // One solve from the initial state; with `record`, through a TraceRecorder (created and
 // destroyed inside, as a caller would).
-Outcome SolveOnce(CuboidFit* fit, const ceres::Solver::Options& options, bool record) {
+// `outcome` (may be null) is filled outside of what a caller would pay for.
+void SolveOnce(CuboidFit* fit, const ceres::Solver::Options& options, bool record,
+               Outcome* outcome = nullptr) {
   fit->Reset();
-  Outcome outcome;
   if (record) {
     viewaware::TraceRecorder recorder;
-    outcome.iterations = fit->problem.Solve(options, "bench", "", {&recorder}).iterations;
-    outcome.records = recorder.trace().iterations.size();
-    for (const auto& r : recorder.trace().iterations) outcome.rejected += r.accepted ? 0 : 1;
+    const int iterations = fit->problem.Solve(options, "bench", "", {&recorder}).iterations;
+    benchmark::DoNotOptimize(recorder.trace().iterations.size());
+    if (outcome != nullptr) {
+      outcome->iterations = iterations;
+      outcome->records = recorder.trace().iterations.size();
+      for (const auto& r : recorder.trace().iterations) outcome->rejected += r.accepted ? 0 : 1;
+    }
   } else {
-    outcome.iterations = fit->problem.Solve(options, "bench", "", {}).iterations;
+    const int iterations = fit->problem.Solve(options, "bench", "", {}).iterations;
+    if (outcome != nullptr) outcome->iterations = iterations;
   }
   benchmark::DoNotOptimize(fit->parameters[0][0]);
-  return outcome;
 }
 
 void BM_Fit(benchmark::State& state, const Case& c, bool record) {
@@ -234,15 +237,15 @@ void Interleaved(const Case& c, int rounds) {
     traced.push_back(t);
     ratio.push_back(t / p);
   }
-  const Outcome o = SolveOnce(&fit, options, true);
-  std::printf("observer overhead %-16s: no observer %.3f ms, TraceRecorder %.3f ms (medians of "
-              "%d rounds x %d solves), ratio of medians %.3f, median ratio %.3f "
-              "[min %.3f, max %.3f] (%d iterations, %zu records, %d rejected; target < 1.10)\n",
-              c.name, Median(plain), Median(traced), rounds, solves,
-              Median(traced) / Median(plain), Median(ratio),
-              *std::min_element(ratio.begin(), ratio.end()),
-              *std::max_element(ratio.begin(), ratio.end()), o.iterations, o.records,
-              o.rejected);
+  Outcome o;
+  SolveOnce(&fit, options, true, &o);
+  std::printf(
+      "observer overhead %-16s: no observer %.3f ms, TraceRecorder %.3f ms (medians of "
+      "%d rounds x %d solves), ratio of medians %.3f, median ratio %.3f "
+      "[min %.3f, max %.3f] (%d iterations, %zu records, %d rejected; target < 1.10)\n",
+      c.name, Median(plain), Median(traced), rounds, solves, Median(traced) / Median(plain),
+      Median(ratio), *std::min_element(ratio.begin(), ratio.end()),
+      *std::max_element(ratio.begin(), ratio.end()), o.iterations, o.records, o.rejected);
   std::fflush(stdout);
 }
 
@@ -256,8 +259,9 @@ int RunCallgrind(const std::string& spec) {
   const Case* c = nullptr;
   for (const Case& k : kCases) c = name == k.name ? &k : c;
   if (c == nullptr || (mode != "plain" && mode != "traced") || solves < 1) {
-    std::fprintf(stderr, "--callgrind=CASE:MODE[:SOLVES], CASE one of chair8, cuboids40, "
-                         "cuboids40_sparse; MODE plain or traced\n");
+    std::fprintf(stderr,
+                 "--callgrind=CASE:MODE[:SOLVES], CASE one of chair8, cuboids40, "
+                 "cuboids40_sparse; MODE plain or traced\n");
     return 2;
   }
   const bool record = mode == "traced";
@@ -267,9 +271,10 @@ int RunCallgrind(const std::string& spec) {
   Outcome o;
   CALLGRIND_ZERO_STATS;
   CALLGRIND_START_INSTRUMENTATION;
-  for (int i = 0; i < solves; ++i) o = SolveOnce(&fit, options, record);
+  for (int i = 0; i < solves; ++i) SolveOnce(&fit, options, record);
   CALLGRIND_STOP_INSTRUMENTATION;
   CALLGRIND_DUMP_STATS_AT(("fit_observer_bench " + spec).c_str());
+  SolveOnce(&fit, options, record, &o);  // the same solve again, for the printed counts
   std::printf("callgrind %s %s: %d solves, %d iterations, %zu records each\n", c->name,
               mode.c_str(), solves, o.iterations, o.records);
   return 0;
@@ -289,8 +294,8 @@ int main(int argc, char** argv) {
     }
   }
   for (const Case& c : kCases) {
-    benchmark::RegisterBenchmark((std::string("BM_Fit/") + c.name + "/no_observer").c_str(),
-                                 BM_Fit, c, false)
+    benchmark::RegisterBenchmark((std::string("BM_Fit/") + c.name + "/no_observer").c_str(), BM_Fit,
+                                 c, false)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((std::string("BM_Fit/") + c.name + "/trace_recorder").c_str(),
                                  BM_Fit, c, true)

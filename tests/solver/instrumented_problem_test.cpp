@@ -205,6 +205,62 @@ TEST_CASE("without observers Solve computes no snapshots") {
         plain_calls + 2 * static_cast<int>(recorder.trace().iterations.size()));
 }
 
+// Remembers where each record's vectors live, and what they held.
+class BufferWatcher : public SolverObserver {
+ public:
+  ObserverAction OnIteration(const IterationRecord& record) override {
+    residual_data.push_back(record.residuals.data());
+    parameter_data.push_back(record.parameters.data());
+    term_data.push_back(record.terms.data());
+    return ObserverAction::kContinue;
+  }
+  std::vector<const double*> residual_data, parameter_data, term_data;
+};
+
+TEST_CASE("records are made in reused buffers and repeat exactly across solves") {
+  Rosenbrock r;
+  BufferWatcher watcher;
+  TraceRecorder first;
+  r.problem.Solve(Options(), "test", "rosenbrock", {&watcher, &first});
+  REQUIRE(watcher.residual_data.size() == first.trace().iterations.size());
+  REQUIRE(watcher.residual_data.size() >= 3);
+  for (size_t i = 1; i < watcher.residual_data.size(); ++i) {
+    // One record for the whole solve: no allocation per iteration.
+    CHECK(watcher.residual_data[i] == watcher.residual_data[0]);
+    CHECK(watcher.parameter_data[i] == watcher.parameter_data[0]);
+    CHECK(watcher.term_data[i] == watcher.term_data[0]);
+  }
+  // The recorder's copies are its own, and each holds its own iteration's state.
+  const std::vector<IterationRecord>& records = first.trace().iterations;
+  CHECK(records.front().parameters == std::vector<double>{-1.2, 1.0});
+  CHECK(records.back().parameters == r.problem.ParameterSnapshot());
+  std::vector<double> blocks, terms;
+  double total = 0.0;
+  r.problem.EvaluateBlocks(&blocks, &terms, &total);
+  CHECK(records.back().residuals == blocks);
+  CHECK(records.back().terms == terms);
+  CHECK(records.back().cost == doctest::Approx(total).epsilon(1e-15));
+
+  // Solving again from the same start reports the same records, bit for bit.
+  r.xy[0] = -1.2;
+  r.xy[1] = 1.0;
+  TraceRecorder second;
+  r.problem.Solve(Options(), "test", "rosenbrock", {&second});
+  REQUIRE(second.trace().iterations.size() == records.size());
+  for (size_t i = 0; i < records.size(); ++i) {
+    const IterationRecord& a = records[i];
+    const IterationRecord& b = second.trace().iterations[i];
+    CHECK(a.iteration == b.iteration);
+    CHECK(a.accepted == b.accepted);
+    CHECK(a.cost == b.cost);
+    CHECK(a.terms == b.terms);
+    CHECK(a.parameters == b.parameters);
+    CHECK(a.residuals == b.residuals);
+    CHECK(a.gradient_norm == b.gradient_norm);
+    CHECK(a.step_norm == b.step_norm);
+  }
+}
+
 TEST_CASE("EvaluateBlocks applies the loss function") {
   double x[1] = {3.0};
   InstrumentedProblem problem;
