@@ -2,10 +2,12 @@
 // instrumentation's overhead, target < 10 %). Figures are printed, never asserted.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "viewaware/calibration.h"
 #include "viewaware/demo.h"
@@ -94,15 +96,27 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   Chair();  // generate and load the demo chair before timing anything
   benchmark::RunSpecifiedBenchmarks();
-  // Interleaved repeats: the overhead ratio of recording a trace.
-  double plain = 0.0, recorded = 0.0;
-  for (int round = 0; round < 5; ++round) {
-    plain += SecondsPerFit(false, 50);
-    recorded += SecondsPerFit(true, 50);
+  // Interleaved rounds, alternating which variant goes first (the first of a pair runs on a
+  // colder cache), then the median of the per-round ratios: robust on a loaded machine.
+  // Instruction counts (valgrind --tool=callgrind) are the steadier figure: see
+  // fit_observer_bench.cpp.
+  std::vector<double> plain, recorded, ratios;
+  for (int round = 0; round < 21; ++round) {
+    const bool plain_first = round % 2 == 0;
+    const double first = SecondsPerFit(!plain_first, 20);
+    const double second = SecondsPerFit(plain_first, 20);
+    plain.push_back(plain_first ? first : second);
+    recorded.push_back(plain_first ? second : first);
+    ratios.push_back(recorded.back() / plain.back());
   }
-  std::printf("proxy_fit: %.1f us per fit without observers, %.1f us with a TraceRecorder: "
-              "overhead %.1f %%\n", 1e6 * plain / 5, 1e6 * recorded / 5,
-              100.0 * (recorded / plain - 1.0));
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::printf("proxy_fit: median %.1f us per fit without observers, %.1f us with a "
+              "TraceRecorder; median per-round ratio %.3f (overhead %.1f %%)\n",
+              1e6 * median(plain), 1e6 * median(recorded), median(ratios),
+              100.0 * (median(ratios) - 1.0));
   benchmark::Shutdown();
   return 0;
 }
