@@ -8,9 +8,42 @@ viewaware_warnings(viewaware)
 if(TARGET viewaware::viz)
   file(GLOB APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/app/*.cpp")
   if(APP_SOURCES)
-    add_executable(workbench ${APP_SOURCES})
-    target_include_directories(workbench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
-    target_link_libraries(workbench PRIVATE viewaware::viz viewaware::solver CLI11::CLI11)
+    # The app's code (all but main.cpp) is a library, so tests and benchmarks drive the same
+    # UI code path as the executable.
+    list(FILTER APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+    add_library(workbench_app STATIC ${APP_SOURCES})
+    add_library(viewaware::workbench_app ALIAS workbench_app)
+    target_include_directories(workbench_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
+    target_link_libraries(workbench_app PUBLIC viewaware::viz viewaware::solver Threads::Threads)
+    target_compile_features(workbench_app PUBLIC cxx_std_17)
+    # Solver stages still on other branches: the app carries stand-ins until they land
+    # (workbench/src/app/fallback_*.cpp), detected from the solver's sources.
+    file(GLOB SOLVER_SRC "${PROJECT_SOURCE_DIR}/solver/src/*.cpp")
+    foreach(probe Calibrate FitProxies GenerateDemoDataset)
+      set(found 0)
+      foreach(source ${SOLVER_SRC})
+        file(STRINGS "${source}" hits REGEX "^[a-zA-Z].* ${probe}\\(")
+        if(hits)
+          set(found 1)
+        endif()
+      endforeach()
+      string(TOUPPER "${probe}" macro)
+      target_compile_definitions(workbench_app PUBLIC VIEWAWARE_SOLVER_HAS_${macro}=${found})
+    endforeach()
+    # The shipped tour script, compiled in.
+    set(TOUR_JSON "${CMAKE_CURRENT_SOURCE_DIR}/tours/tour.json")
+    set(TOUR_CPP "${CMAKE_CURRENT_BINARY_DIR}/embedded_tour.cpp")
+    add_custom_command(
+      OUTPUT "${TOUR_CPP}"
+      COMMAND ${CMAKE_COMMAND} -DIN=${TOUR_JSON} -DOUT=${TOUR_CPP}
+              -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_tour.cmake"
+      DEPENDS "${TOUR_JSON}" "${CMAKE_CURRENT_SOURCE_DIR}/embed_tour.cmake"
+      VERBATIM)
+    target_sources(workbench_app PRIVATE "${TOUR_CPP}")
+    viewaware_warnings(workbench_app)
+
+    add_executable(workbench "${CMAKE_CURRENT_SOURCE_DIR}/src/app/main.cpp")
+    target_link_libraries(workbench PRIVATE viewaware::workbench_app CLI11::CLI11)
     viewaware_warnings(workbench)
   endif()
 endif()

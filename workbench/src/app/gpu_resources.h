@@ -1,0 +1,22 @@
+// GL-side resources of the workbench: the image texture, dataset thumbnails and the 3D
+// renderer. Created, used and destroyed with the workbench's render context current.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "viewaware/viz/image_view.h"
+#include "viewaware/viz/scene3d.h"
+
+namespace viewaware::app {
+
+struct GpuResources {
+  viz::ImageTexture image;
+  std::string image_source;  // annotation path of the uploaded image
+  std::map<std::string, std::unique_ptr<viz::ImageTexture>> thumbnails;  // by annotation path
+  std::map<std::string, std::string> thumbnail_errors;
+  viz::Scene3dRenderer scene;
+};
+
+}  // namespace viewaware::app

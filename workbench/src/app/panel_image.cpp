@@ -1,0 +1,241 @@
+// The image view: the photo with component polygons, the coordinate frame (with draggable
+// handles), the contact graph and the projected cuboids of the current iteration; picking.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/panels.h"
+#include "app/session.h"
+#include "viewaware/viz/overlay.h"
+
+namespace viewaware::app {
+namespace {
+
+constexpr float kHandleRadius = 6.0f;
+
+ImVec2 ToImVec(const Eigen::Vector2d& p) {
+  return ImVec2(static_cast<float>(p.x()), static_cast<float>(p.y()));
+}
+
+Eigen::Vector2d* HandlePoint(CoordinateFrame* frame, FrameHandle handle) {
+  switch (handle) {
+    case FrameHandle::kOrigin: return &frame->origin;
+    case FrameHandle::kUp: return &frame->up;
+    case FrameHandle::kAxisX: return &frame->axes[0].to;
+    case FrameHandle::kAxisY: return &frame->axes[1].to;
+    case FrameHandle::kAxisZ: return &frame->axes[2].to;
+    case FrameHandle::kNone: break;
+  }
+  return nullptr;
+}
+
+constexpr FrameHandle kHandles[5] = {FrameHandle::kOrigin, FrameHandle::kUp, FrameHandle::kAxisX,
+                                     FrameHandle::kAxisY, FrameHandle::kAxisZ};
+
+// The frame handles: drawn, hit-tested, dragged. Returns true while one is hovered or held.
+bool FrameHandles(AppState* state, const viz::ImageView& view, ImDrawList* draw, bool canvas_hovered) {
+  CalibrationPanelState& panel = state->calibration_panel;
+  CoordinateFrame& frame = state->object->frame;
+  const ImGuiIO& io = ImGui::GetIO();
+  const Eigen::Vector2d mouse(io.MousePos.x, io.MousePos.y);
+  FrameHandle hovered = FrameHandle::kNone;
+  for (FrameHandle handle : kHandles) {
+    const Eigen::Vector2d screen = view.ScreenFromImage(*HandlePoint(&frame, handle));
+    if ((screen - mouse).norm() <= kHandleRadius + 2.0f) hovered = handle;
+  }
+  if (panel.dragging == FrameHandle::kNone && canvas_hovered && hovered != FrameHandle::kNone &&
+      ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    panel.dragging = hovered;
+  }
+  if (panel.dragging != FrameHandle::kNone) {
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      const Eigen::Vector2d delta = Eigen::Vector2d(io.MouseDelta.x, io.MouseDelta.y) / view.zoom;
+      Eigen::Vector2d* point = HandlePoint(&frame, panel.dragging);
+      if (panel.dragging == FrameHandle::kOrigin) {
+        for (Segment2d& axis : frame.axes) {
+          if ((axis.from - *point).norm() < 0.5) axis.from += delta;
+        }
+      }
+      *point += delta;
+    } else {
+      // Released: re-calibrate (and re-fit after it) with the moved handle.
+      panel.dragging = FrameHandle::kNone;
+      panel.valley_dirty = true;
+      if (state->live_resolve) RequestResolve(state, StageKind::kCalibration);
+    }
+  }
+  for (FrameHandle handle : kHandles) {
+    const ImVec2 at = ToImVec(view.ScreenFromImage(*HandlePoint(&frame, handle)));
+    const bool active = handle == panel.dragging || handle == hovered;
+    draw->AddCircleFilled(at, kHandleRadius, active ? IM_COL32(255, 230, 80, 255)
+                                                     : IM_COL32(255, 255, 255, 200));
+    draw->AddCircle(at, kHandleRadius, IM_COL32(20, 20, 20, 255), 0, 1.5f);
+  }
+  return hovered != FrameHandle::kNone || panel.dragging != FrameHandle::kNone;
+}
+
+}  // namespace
+
+int HighlightedBar(const AppState& state) {
+  return state.hovered_bar >= 0 ? state.hovered_bar : state.forced_hovered_bar;
+}
+
+std::vector<int> HighlightedComponents(const AppState& state) {
+  std::vector<int> out;
+  const int bar = HighlightedBar(state);
+  const StageSlot& slot = state.slot(state.active_stage);
+  if (bar >= 0 && bar < static_cast<int>(slot.trace.header.residual_blocks.size())) {
+    for (const std::string& name : slot.trace.header.residual_blocks[bar].components) {
+      const int index = FindComponentByName(state, name);
+      if (index >= 0) out.push_back(index);
+    }
+    return out;
+  }
+  if (state.hovered_component >= 0) return {state.hovered_component};
+  if (state.selected_component >= 0) return {state.selected_component};
+  return out;
+}
+
+void DrawImagePanel(AppState* state, GpuResources* gpu) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+
+  ImGui::Checkbox("polygons", &state->show_polygons);
+  ImGui::SameLine();
+  ImGui::Checkbox("frame", &state->show_frame);
+  ImGui::SameLine();
+  ImGui::Checkbox("contacts", &state->show_contacts);
+  ImGui::SameLine();
+  ImGui::Checkbox("cuboids", &state->show_cuboids);
+  ImGui::SameLine();
+  ImGui::Checkbox("handles", &state->calibration_panel.edit_handles);
+  const ImVec2 image_min = ImGui::GetCursorScreenPos();
+  ImVec2 canvas_size = ImGui::GetContentRegionAvail();
+  canvas_size.x = std::max(canvas_size.x, 32.0f);
+  canvas_size.y = std::max(canvas_size.y, 32.0f);
+
+  if (!state->object) {
+    ImGui::InvisibleButton("canvas", canvas_size);
+    draw->AddRectFilled(image_min, ImVec2(image_min.x + canvas_size.x, image_min.y + canvas_size.y),
+                        IM_COL32(30, 30, 34, 255));
+    const char* text = state->trace_path.empty()
+                           ? "No annotation open"
+                           : "No source image: the trace's source annotation was not found";
+    draw->AddText(ImVec2(image_min.x + 12, image_min.y + 12), IM_COL32(200, 200, 200, 255), text);
+    return;
+  }
+  const ImageObject& object = *state->object;
+  if (gpu->image_source != state->annotation_path) {
+    gpu->image.Upload(object.image);
+    gpu->image_source = state->annotation_path;
+  }
+  ImGui::InvisibleButton("canvas", canvas_size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  const bool hovered = ImGui::IsItemHovered();
+  const Eigen::Vector2d rect_min(image_min.x, image_min.y), rect_size(canvas_size.x, canvas_size.y);
+  viz::ImageViewState& view_state = state->image_view;
+  if (!view_state.fitted) {
+    view_state.view = viz::ImageView::Fit(object.image.width, object.image.height, rect_min, rect_size);
+    view_state.fitted = true;
+  }
+  const ImGuiIO& io = ImGui::GetIO();
+  if (hovered && io.MouseWheel != 0.0f) {
+    view_state.view.ZoomAt(Eigen::Vector2d(io.MousePos.x, io.MousePos.y),
+                           std::pow(1.1, io.MouseWheel));
+  }
+  if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
+    view_state.view.Pan(Eigen::Vector2d(io.MouseDelta.x, io.MouseDelta.y));
+  }
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view_state.fitted = false;
+  const viz::ImageView& view = view_state.view;
+
+  draw->PushClipRect(image_min, ImVec2(image_min.x + canvas_size.x, image_min.y + canvas_size.y), true);
+  draw->AddRectFilled(image_min, ImVec2(image_min.x + canvas_size.x, image_min.y + canvas_size.y),
+                      IM_COL32(30, 30, 34, 255));
+  viz::DrawImage(draw, view, gpu->image);
+  viz::OverlayStyle style;
+  style.show_labels = false;
+
+  std::vector<viz::OverlayPolygon> polygons;
+  for (const Component& component : object.components) {
+    polygons.push_back({component.silhouette, component.type, component.name()});
+  }
+  const std::vector<int> highlighted = HighlightedComponents(*state);
+  if (state->show_polygons) {
+    viz::DrawComponentPolygons(draw, view, polygons, style,
+                               highlighted.size() == 1 ? highlighted[0] : -1);
+  }
+  if (state->show_contacts) {
+    for (const ContactEdge& edge : object.edges) {
+      const auto centroid = [&](int i) {
+        Eigen::Vector2d c = Eigen::Vector2d::Zero();
+        for (const auto& p : object.components[i].silhouette) c += p;
+        return c / std::max<size_t>(1, object.components[i].silhouette.size());
+      };
+      draw->AddLine(ToImVec(view.ScreenFromImage(centroid(edge.a))),
+                    ToImVec(view.ScreenFromImage(centroid(edge.b))), IM_COL32(255, 255, 255, 150),
+                    1.5f);
+      viz::DrawPoints(draw, view, edge.contact_points, IM_COL32(255, 80, 200, 230), style);
+    }
+  }
+  const std::optional<Camera> camera = DisplayCamera(*state);
+  if (state->show_cuboids && camera) {
+    const std::vector<Cuboid> cuboids = DisplayCuboids(*state);
+    for (size_t i = 0; i < cuboids.size() && i < object.components.size(); ++i) {
+      const bool lit = std::find(highlighted.begin(), highlighted.end(), static_cast<int>(i)) !=
+                       highlighted.end();
+      viz::OverlayStyle cuboid_style = style;
+      cuboid_style.line_thickness = lit ? 3.5f : 1.5f;
+      viz::DrawProjectedCuboid(draw, view, *camera, cuboids[i],
+                               lit ? IM_COL32(255, 255, 255, 255)
+                                   : viz::ColorForName(object.components[i].type),
+                               cuboid_style);
+    }
+  }
+  // Several highlighted components (a pairwise residual block): white outlines.
+  if (highlighted.size() > 1) {
+    for (int i : highlighted) {
+      const Polygon2d& polygon = object.components[i].silhouette;
+      std::vector<ImVec2> points;
+      for (const auto& p : polygon) points.push_back(ToImVec(view.ScreenFromImage(p)));
+      draw->AddPolyline(points.data(), static_cast<int>(points.size()), IM_COL32(255, 255, 255, 255),
+                        ImDrawFlags_Closed, 3.0f);
+    }
+  }
+  bool on_handle = false;
+  if (state->show_frame) {
+    const CoordinateFrame& frame = object.frame;
+    viz::DrawCoordinateFrame(draw, view, frame.origin,
+                             {frame.axes[0].to, frame.axes[1].to, frame.axes[2].to}, style);
+    if (camera) {
+      // The calibrated camera's frame: projected origin, up and unit axes, dashed.
+      const Eigen::Vector2d o = camera->Project(Eigen::Vector3d::Zero());
+      const ImU32 colors[3] = {IM_COL32(255, 120, 120, 220), IM_COL32(120, 255, 120, 220),
+                               IM_COL32(120, 160, 255, 220)};
+      for (int i = 0; i < 3; ++i) {
+        const double length = (frame.axes[i].to - frame.axes[i].from).norm();
+        const Eigen::Vector3d unit = Eigen::Vector3d::Unit(i);
+        Eigen::Vector2d tip = camera->Project(0.35 * unit);
+        if (tip.allFinite() && (tip - o).norm() > 1e-6) tip = o + (tip - o).normalized() * length;
+        viz::DrawDashedLine(draw, ToImVec(view.ScreenFromImage(o)), ToImVec(view.ScreenFromImage(tip)),
+                            colors[i], 1.5f, 5.0f, 4.0f);
+      }
+      draw->AddCircle(ToImVec(view.ScreenFromImage(camera->Project(Eigen::Vector3d::UnitZ()))), 5.0f,
+                      IM_COL32(255, 255, 0, 255), 0, 1.5f);
+    }
+    if (state->calibration_panel.edit_handles) on_handle = FrameHandles(state, view, draw, hovered);
+  }
+  draw->PopClipRect();
+
+  // Picking.
+  if (hovered && !on_handle) {
+    const Eigen::Vector2d pixel = view.ImageFromScreen(Eigen::Vector2d(io.MousePos.x, io.MousePos.y));
+    state->hovered_component = viz::PickPolygon(polygons, pixel);
+    if (state->hovered_component >= 0) {
+      ImGui::SetTooltip("%s", polygons[state->hovered_component].label.c_str());
+    }
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) state->selected_component = state->hovered_component;
+  }
+}
+
+}  // namespace viewaware::app

@@ -1,0 +1,52 @@
+// The 3D view: the cuboids of the current iteration, constraint links between them, the
+// symmetry plane and the source camera's frustum with its image.
+#include <imgui.h>
+
+#include <algorithm>
+
+#include "app/panels.h"
+#include "app/session.h"
+#include "viewaware/viz/overlay.h"
+
+namespace viewaware::app {
+
+void DrawScenePanel(AppState* state, GpuResources* gpu) {
+  viz::Scene3d scene;
+  const std::vector<Cuboid> cuboids = DisplayCuboids(*state);
+  const std::vector<std::string> names = ComponentNames(*state);
+  const std::vector<int> highlighted = HighlightedComponents(*state);
+  for (size_t i = 0; i < cuboids.size(); ++i) {
+    const std::string type = i < names.size() ? names[i].substr(0, names[i].find('#')) : "";
+    const bool lit = std::find(highlighted.begin(), highlighted.end(), static_cast<int>(i)) !=
+                     highlighted.end();
+    viz::SceneCuboid cuboid;
+    cuboid.cuboid = cuboids[i];
+    cuboid.color = lit ? IM_COL32(255, 255, 255, 255) : viz::ColorForName(type);
+    cuboid.style = !highlighted.empty() && !lit ? viz::CuboidStyle::kGhost
+                                                : viz::CuboidStyle::kSolidWireframe;
+    scene.cuboids.push_back(cuboid);
+  }
+  // Links: the pairwise residual blocks of the proxy fit.
+  const Trace& fit = state->slot(StageKind::kProxyFit).trace;
+  for (const ResidualBlockInfo& block : fit.header.residual_blocks) {
+    if (block.components.size() != 2) continue;
+    viz::LinkKind kind;
+    if (!viz::LinkKindFromString(block.constraint, &kind)) continue;
+    const auto a = std::find(names.begin(), names.end(), block.components[0]);
+    const auto b = std::find(names.begin(), names.end(), block.components[1]);
+    const size_t ia = a - names.begin(), ib = b - names.begin();
+    if (ia >= cuboids.size() || ib >= cuboids.size()) continue;
+    scene.links.push_back({cuboids[ia].center, cuboids[ib].center, kind});
+    if (kind == viz::LinkKind::kSymmetry) scene.symmetry_plane = Plane::kYZ;
+  }
+  if (state->camera) scene.source_camera = state->camera;
+  if (state->object && state->camera) scene.source_image = &state->object->image;
+  const int hovered = viz::Scene3dWidget("scene", &gpu->scene, scene, &state->orbit, ImVec2(-1, -1));
+  if (hovered >= 0 && static_cast<size_t>(hovered) < names.size()) {
+    state->hovered_component = hovered;
+    ImGui::SetTooltip("%s", names[hovered].c_str());
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) state->selected_component = hovered;
+  }
+}
+
+}  // namespace viewaware::app

@@ -1,0 +1,79 @@
+// Scripts: JSON files of UI actions, run by the headless mode, the window test and the tour.
+//
+//   {"actions": [ {"action": "open", "path": "chairs/chair_01.json"}, ... ]}
+//
+// Actions (fields in brackets are optional):
+//   open        path (relative to the script's folder) | demo: true   open file / folder / trace
+//   select      image: stem or index | component: name or null
+//   run         stage: calibration | proxy_fit                    runs it (to the end, headless)
+//   stage       name: calibration | proxy_fit                     makes it the active stage
+//   iteration   value: integer | "first" | "last"  [stage]        moves the cursor
+//   play        [rate]: iterations per second                     starts Play
+//   weights     [fit] [unary] [pair] [constraints: {On: false, ...}]   re-solves when live
+//   calibration [focal_prior] [focal_prior_weight] [hold_focal]   re-calibrates when live
+//   handle      name: origin | up | axis_x | axis_y | axis_z, to: [x, y] (image pixels)
+//               moves a frame handle as a drag-and-release would
+//   camera3d    camera: {target, distance, yaw_deg, pitch_deg, fov_y_deg}
+//   show, hide  panels: [names]  (dataset, image, scene3d, solver, energy, residuals,
+//               parameters, calibration, tour); showing a tab selects it
+//   hover       bar: index | constraint: name [involving: component] | component: name
+//               | x, y (screen pixels) | {} to clear
+//   frames      count: frames to render before the next action
+//   tour_step   index                                             shows that tour step
+//   capture     name: relative .png path inside --out  [view: "ui" or a panel name]
+// A malformed script fails before anything runs, naming the action and the field:
+//   "tour.json: actions[3].name: capture name must be relative".
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/app_state.h"
+#include "viewaware/viz/imgui_frame.h"
+
+namespace viewaware::app {
+
+struct Script {
+  std::string origin;    // the file name, for messages
+  std::string base_dir;  // relative "open" paths resolve against it
+  std::vector<nlohmann::json> actions;
+};
+
+// Parses and validates. Throws InputError(origin, "actions[i].field", reason).
+Script ParseScript(const std::string& json_text, const std::string& origin,
+                   const std::string& base_dir);
+Script LoadScript(const std::string& path);
+// Validates one action; `field_prefix` is e.g. "actions[3]". Throws InputError.
+void ValidateAction(const nlohmann::json& action, const std::string& origin,
+                    const std::string& field_prefix);
+
+// A capture file name must be relative, inside the output folder (no ".."), and a .png.
+bool ValidCaptureName(const std::string& name, std::string* why);
+
+// Queues the script's actions on the state (the frame loop applies them in order, waiting
+// for running solves first).
+void EnqueueScript(const Script& script, AppState* state);
+
+// What the frame loop must do after an action.
+struct ActionEffect {
+  int frames = 1;                        // frames to render before the next action
+  std::optional<std::string> capture;    // file name (relative to --out)
+  std::optional<Panel> capture_panel;    // crop to a panel; none = the whole UI
+};
+
+// Script-driven input (hover), applied to each offscreen frame.
+struct ScriptInput {
+  viz::InputState input;
+  int hover_bar = -1;  // keep the mouse over this bar of the residual chart
+};
+
+// Applies one validated action. Runtime failures (a missing file) go to state->errors.
+ActionEffect ApplyAction(const nlohmann::json& action, const std::string& base_dir,
+                         AppState* state, ScriptInput* input);
+
+// Moves the mouse of `input` over bar `hover_bar` of the last frame's bar chart.
+void UpdateScriptInput(const AppState& state, ScriptInput* input);
+
+}  // namespace viewaware::app

@@ -1,0 +1,73 @@
+// What the workbench does to its state, apart from drawing: opening annotations, dataset
+// folders and traces, the built-in demo dataset, running and resetting stages, following
+// solves each frame, and reading cuboids and cameras out of a trace at an iteration.
+// No GL, no ImGui: scripts, tests and benchmarks call these directly.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/app_state.h"
+
+namespace viewaware::app {
+
+// $XDG_CACHE_HOME/viewaware/demo, else ~/.cache/viewaware/demo, else ./viewaware-demo.
+std::string DefaultDemoDir();
+// True when `dir` holds a complete generated demo dataset.
+bool DemoDatasetReady(const std::string& dir);
+// Generates the demo into state->demo_dir when missing. Synchronous in headless mode; else on
+// a thread with progress in state->demo_progress (the UI shows a progress bar and opens the
+// dataset when done: see PollDemo).
+void EnsureDemoDataset(AppState* state);
+void PollDemo(AppState* state);
+
+// Opens by kind: a folder (dataset), a .jsonl (trace) or a .json (annotation). Errors become
+// state->errors entries (InputError messages); returns false on error.
+bool OpenPath(AppState* state, const std::string& path);
+bool OpenDataset(AppState* state, const std::string& dir);
+bool OpenAnnotation(AppState* state, const std::string& path);
+bool OpenTrace(AppState* state, const std::string& path);
+// Selects entry `index` of the dataset and opens it; then calibrates it.
+bool SelectEntry(AppState* state, int index);
+int FindEntry(const AppState& state, const std::string& stem_or_path);  // -1 when absent
+
+// Starts a stage on the open annotation (synchronously in headless mode). Errors (e.g. no
+// camera yet) go to state->errors. Cancels a solve of the same stage first.
+void RunStage(AppState* state, StageKind kind);
+// Re-runs the stage now when idle, or once the running solve has stopped.
+void RequestResolve(AppState* state, StageKind kind);
+void ResetStage(AppState* state, StageKind kind);
+// One iteration forward: moves the cursor, or runs the stage when it has no trace yet.
+void StepStage(AppState* state, StageKind kind);
+
+// Per frame: copies live traces, collects finished outputs (calibration -> camera -> proxy
+// fit when fit_after_calibration), advances Play by `dt_s`, updates the status line.
+void PollStages(AppState* state, double dt_s);
+// Headless: waits for every solve and collects the outputs.
+void FinishStages(AppState* state);
+
+// The cuboids of a proxy_fit trace at an iteration (parameters decoded by the labels
+// "cx".."log_sz"); empty when the trace holds none.
+std::vector<Cuboid> CuboidsAt(const Trace& trace, int iteration);
+// The camera of a calibration trace at an iteration (blocks focal, rotation, translation).
+std::optional<Camera> CameraAt(const Trace& trace, int iteration, int width, int height);
+// The record under the slot's cursor, or null.
+const IterationRecord* CurrentRecord(const StageSlot& slot);
+// The camera the image view projects with: the calibration at its cursor when that stage is
+// active, else the latest usable camera.
+std::optional<Camera> DisplayCamera(const AppState& state);
+// The cuboids the views show: the proxy fit at its cursor, else the initial cuboids.
+std::vector<Cuboid> DisplayCuboids(const AppState& state);
+// Component names of a trace's parameter blocks, or of the open object.
+std::vector<std::string> ComponentNames(const AppState& state);
+
+// Index of a component by name in the open object, or -1.
+int FindComponentByName(const AppState& state, const std::string& name);
+
+// Recomputes the focal valley for the current frame annotation.
+void UpdateFocalValley(AppState* state);
+
+void SetIteration(AppState* state, StageKind kind, int iteration);  // clamped, stops follow
+
+}  // namespace viewaware::app

@@ -1,0 +1,125 @@
+#include "app/tour.h"
+
+#include <imgui.h>
+
+#include "app/panels.h"
+#include "viewaware/errors.h"
+
+namespace viewaware::app {
+using nlohmann::json;
+
+std::vector<TourStep> ParseTour(const std::string& json_text, const std::string& origin) {
+  json document;
+  try {
+    document = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw InputError(origin, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!document.contains("steps") || !document["steps"].is_array()) {
+    throw InputError(origin, "steps", "missing: expected {\"steps\": [ ... ]}");
+  }
+  std::vector<TourStep> steps;
+  for (size_t i = 0; i < document["steps"].size(); ++i) {
+    const json& s = document["steps"][i];
+    const std::string prefix = "steps[" + std::to_string(i) + "]";
+    TourStep step;
+    for (const char* field : {"title", "text", "reference", "capture"}) {
+      if (!s.contains(field) || !s[field].is_string()) {
+        throw InputError(origin, prefix + "." + field, "missing: expected a string");
+      }
+    }
+    step.title = s["title"], step.text = s["text"], step.reference = s["reference"];
+    step.capture = s["capture"];
+    std::string why;
+    if (!ValidCaptureName(step.capture, &why)) throw InputError(origin, prefix + ".capture", why);
+    const json actions = s.value("actions", json::array());
+    for (size_t k = 0; k < actions.size(); ++k) {
+      ValidateAction(actions[k], origin, prefix + ".actions[" + std::to_string(k) + "]");
+      step.actions_json.push_back(actions[k].dump());
+    }
+    steps.push_back(step);
+  }
+  return steps;
+}
+
+namespace {
+
+void LoadTour(AppState* state) {
+  if (state->tour.steps.empty()) state->tour.steps = ParseTour(EmbeddedTourJson(), "tour.json");
+}
+
+}  // namespace
+
+void StartTour(AppState* state) {
+  LoadTour(state);
+  state->tour.active = true;
+  state->tour.step = 0;
+  state->tour.applied_step = -1;
+  state->shown[static_cast<int>(Panel::kTour)] = true;
+}
+
+void ShowTourStep(AppState* state, int index) {
+  LoadTour(state);
+  state->tour.active = true;
+  state->tour.step = std::clamp(index, 0, static_cast<int>(state->tour.steps.size()) - 1);
+  state->tour.applied_step = state->tour.step;
+  state->shown[static_cast<int>(Panel::kTour)] = true;
+}
+
+void PollTour(AppState* state) {
+  TourState& tour = state->tour;
+  if (!tour.active || tour.step == tour.applied_step || tour.steps.empty()) return;
+  tour.applied_step = tour.step;
+  state->pending_actions.clear();
+  const TourStep& step = tour.steps[tour.step];
+  for (size_t k = 0; k < step.actions_json.size(); ++k) {
+    state->pending_actions.push_back({json::parse(step.actions_json[k]),
+                                      "tour.json: steps[" + std::to_string(tour.step) + "]"});
+  }
+}
+
+Script TourScript() {
+  const std::vector<TourStep> steps = ParseTour(EmbeddedTourJson(), "tour.json");
+  Script script;
+  script.origin = "tour.json";
+  for (size_t i = 0; i < steps.size(); ++i) {
+    script.actions.push_back({{"action", "tour_step"}, {"index", static_cast<int>(i)}});
+    for (const std::string& action : steps[i].actions_json) script.actions.push_back(json::parse(action));
+    script.actions.push_back({{"action", "capture"}, {"name", steps[i].capture}});
+  }
+  return script;
+}
+
+void DrawTourPanel(AppState* state) {
+  TourState& tour = state->tour;
+  if (tour.steps.empty()) {
+    ImGui::TextDisabled("No tour loaded.");
+    return;
+  }
+  const TourStep& step = tour.steps[tour.step];
+  ImGui::TextDisabled("Step %d of %d", tour.step + 1, static_cast<int>(tour.steps.size()));
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.85f, 0.4f, 1.0f));
+  ImGui::TextWrapped("%s", step.title.c_str());
+  ImGui::PopStyleColor();
+  ImGui::Separator();
+  ImGui::TextWrapped("%s", step.text.c_str());
+  ImGui::Spacing();
+  ImGui::TextDisabled("Paper: %s", step.reference.c_str());
+  ImGui::Spacing();
+  if (!state->headless) {
+    ImGui::BeginDisabled(tour.step == 0);
+    if (ImGui::Button("< Back")) --tour.step;
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(tour.step + 1 >= static_cast<int>(tour.steps.size()));
+    if (ImGui::Button("Next >")) ++tour.step;
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (ImGui::Button("End tour")) {
+      tour.active = false;
+      state->shown[static_cast<int>(Panel::kTour)] = false;
+    }
+  }
+}
+
+}  // namespace viewaware::app

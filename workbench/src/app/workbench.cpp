@@ -1,0 +1,177 @@
+#include "app/workbench.h"
+
+#include <imgui.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "app/panels.h"
+#include "app/session.h"
+#include "app/tour.h"
+#include "viewaware/errors.h"
+
+namespace viewaware::app {
+namespace fs = std::filesystem;
+
+std::unique_ptr<Workbench> Workbench::Create(const WorkbenchOptions& options, std::string* why) {
+  std::unique_ptr<Workbench> wb(new Workbench());
+  viz::ContextOptions context_options;
+  context_options.width = options.width;
+  context_options.height = options.height;
+  context_options.vsync = !options.headless;
+  wb->context_ = viz::CreateRenderContext(options.backend, context_options, why);
+  if (!wb->context_) return nullptr;
+  if (options.headless && !wb->context_->offscreen()) {
+    *why = "--headless needs an offscreen backend (osmesa or egl), not '" + options.backend + "'";
+    return nullptr;
+  }
+  wb->imgui_ = std::make_unique<viz::ImGuiFrame>(wb->context_.get());
+  wb->gpu_ = std::make_unique<GpuResources>();
+  wb->state_ = std::make_unique<AppState>();
+  AppState& state = *wb->state_;
+  state.headless = options.headless || wb->context_->offscreen();
+  state.demo_dir = options.demo_dir.empty() ? DefaultDemoDir() : options.demo_dir;
+  state.capture_dir = options.capture_dir;
+  return wb;
+}
+
+Workbench::~Workbench() {
+  if (context_) context_->MakeCurrent();
+  gpu_.reset();  // GL objects go with the context current
+  imgui_.reset();
+  state_.reset();
+}
+
+bool Workbench::Idle() const {
+  bool running = false;
+  for (const StageSlot& slot : state_->stages) running = running || slot.runner.running();
+  return state_->pending_actions.empty() && !pending_capture_ && state_->wait_frames == 0 &&
+         !running && !(state_->demo_progress && state_->demo_progress->running);
+}
+
+void Workbench::ApplyDueActions() {
+  AppState& state = *state_;
+  if (state.wait_frames > 0 || pending_capture_) return;
+  // Wait for solves and the demo generator before the next action (window mode).
+  for (const StageSlot& slot : state.stages) {
+    if (slot.runner.running() || slot.rerun_pending) return;
+  }
+  if (state.demo_progress) return;
+  while (!state.pending_actions.empty()) {
+    AppState::PendingAction pending = std::move(state.pending_actions.front());
+    state.pending_actions.pop_front();
+    const std::string base_dir = pending.action.value("__base_dir", std::string());
+    const ActionEffect effect = ApplyAction(pending.action, base_dir, &state, &input_);
+    if (state.headless) FinishStages(&state);
+    if (effect.capture) pending_capture_ = effect;
+    state.wait_frames = effect.frames;
+    if (effect.frames > 0 || effect.capture) break;
+  }
+}
+
+void Workbench::Frame(bool capture) {
+  AppState& state = *state_;
+  // Headless frames advance by the fixed delta time; a window's by its real frame time.
+  const double dt = state.headless ? 1.0 / 60.0 : 0.0;
+  PollDemo(&state);
+  PollTour(&state);
+  ApplyDueActions();
+  PollStages(&state, dt);
+  UpdateScriptInput(state, &input_);
+
+  const float clear[4] = {0.08f, 0.08f, 0.09f, 1.0f};
+  context_->BeginFrame(clear);
+  imgui_->BeginFrame(context_->width(), context_->height(), input_.input);
+  if (!state.headless) {
+    // A window's real frame time drives Play.
+    PollStages(&state, ImGui::GetIO().DeltaTime);
+  }
+  DrawWorkbench(&state, gpu_.get());
+  imgui_->EndFrame();
+  const bool take = capture || (pending_capture_ && state.wait_frames <= 1) ||
+                    state.save_capture_requested;
+  if (take) last_capture_ = context_->Capture();
+  context_->EndFrame();
+  if (state.wait_frames > 0) --state.wait_frames;
+
+  if (pending_capture_ && state.wait_frames == 0 && take) {
+    const Image image = CropToPanel(last_capture_, pending_capture_->capture_panel);
+    std::string why;
+    if (WriteCapture(out_dir_.empty() ? (state.capture_dir.empty() ? "." : state.capture_dir) : out_dir_,
+                     *pending_capture_->capture, image, &why)) {
+      ++captures_written_;
+    } else {
+      capture_error_ = why;
+    }
+    pending_capture_.reset();
+  }
+  if (state.save_capture_requested) {
+    state.save_capture_requested = false;
+    const std::string name = "workbench_capture_" + std::to_string(++state.saved_captures) + ".png";
+    std::string why;
+    if (!WriteCapture(state.capture_dir.empty() ? "." : state.capture_dir, name, last_capture_, &why)) {
+      state.errors.push_back(why);
+    } else {
+      state.status = "saved " + name;
+    }
+  }
+}
+
+Image Workbench::CropToPanel(const Image& frame, std::optional<Panel> panel) const {
+  if (!panel) return frame;
+  const Rect& r = state_->panel_rects[static_cast<int>(*panel)];
+  if (!r.valid()) return frame;
+  const int x0 = std::clamp(static_cast<int>(r.x), 0, frame.width);
+  const int y0 = std::clamp(static_cast<int>(r.y), 0, frame.height);
+  const int x1 = std::clamp(static_cast<int>(r.x + r.w), x0, frame.width);
+  const int y1 = std::clamp(static_cast<int>(r.y + r.h), y0, frame.height);
+  Image out(x1 - x0, y1 - y0, frame.channels);
+  for (int y = y0; y < y1; ++y) {
+    std::copy(frame.at(x0, y), frame.at(x0, y) + (x1 - x0) * frame.channels, out.at(0, y - y0));
+  }
+  return out;
+}
+
+int Workbench::RunQueuedActions(const std::string& out_dir, std::string* why, int max_frames) {
+  out_dir_ = out_dir;
+  captures_written_ = 0;
+  capture_error_.clear();
+  for (int frame = 0; frame < max_frames; ++frame) {
+    if (Idle() && frame > 0) break;
+    Frame();
+    // Errors stay in the popup (and in the captures); each is reported once on stderr.
+    for (; reported_errors_ < state_->errors.size(); ++reported_errors_) {
+      std::cerr << "workbench: " << state_->errors[reported_errors_] << "\n";
+    }
+    if (!capture_error_.empty()) {
+      *why = capture_error_;
+      return -1;
+    }
+  }
+  return captures_written_;
+}
+
+bool Workbench::ShouldClose() {
+  return state_->quit_requested || context_->PollEvents();
+}
+
+bool WriteCapture(const std::string& out_dir, const std::string& name, const Image& image,
+                  std::string* why) {
+  std::string reason;
+  if (!ValidCaptureName(name, &reason)) {
+    *why = name + ": " + reason;
+    return false;
+  }
+  const fs::path path = fs::path(out_dir) / name;
+  std::error_code error;
+  fs::create_directories(path.parent_path(), error);
+  try {
+    WritePng(path.string(), image);
+  } catch (const InputError& e) {
+    *why = e.what();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace viewaware::app

@@ -1,0 +1,73 @@
+// The workbench: render context + Dear ImGui + GL resources + AppState, and the one frame
+// function both modes share. A window (glfw) takes input from GLFW; offscreen contexts
+// (osmesa, egl) take the script's input and a fixed delta time, so a headless run renders
+// the same UI code path deterministically.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/app_state.h"
+#include "app/gpu_resources.h"
+#include "app/script.h"
+#include "viewaware/image.h"
+#include "viewaware/viz/imgui_frame.h"
+#include "viewaware/viz/render_context.h"
+
+namespace viewaware::app {
+
+struct WorkbenchOptions {
+  std::string backend = "auto";  // glfw, osmesa, egl, auto (viz::ContextNames())
+  int width = 1280;              // framebuffer size, pixels
+  int height = 800;
+  bool headless = false;         // synchronous solves; backend must be offscreen
+  std::string demo_dir;          // "" = DefaultDemoDir()
+  std::string capture_dir;       // Save capture target ("" = working folder)
+};
+
+class Workbench {
+ public:
+  // nullptr with `why` when the context cannot be created.
+  static std::unique_ptr<Workbench> Create(const WorkbenchOptions& options, std::string* why);
+  ~Workbench();
+
+  AppState& state() { return *state_; }
+  viz::RenderContext& context() { return *context_; }
+
+  // One frame: polls solves, applies the next queued action when due, draws the UI and
+  // renders it. `capture`: also read the frame back (before a window swaps).
+  void Frame(bool capture = false);
+  const Image& last_capture() const { return last_capture_; }
+  // The last captured frame cropped to a panel's rectangle (whole frame when none).
+  Image CropToPanel(const Image& frame, std::optional<Panel> panel) const;
+
+  // Runs every queued action to the end (headless), writing captures into out_dir.
+  // Returns the number of captures written; errors (a bad capture path) go to `why`.
+  int RunQueuedActions(const std::string& out_dir, std::string* why, int max_frames = 100000);
+  bool Idle() const;  // no queued action, no running solve, no pending capture
+
+  bool ShouldClose();  // window closed or File > Quit
+
+ private:
+  Workbench() = default;
+  void ApplyDueActions();
+
+  std::unique_ptr<viz::RenderContext> context_;
+  std::unique_ptr<viz::ImGuiFrame> imgui_;
+  std::unique_ptr<GpuResources> gpu_;
+  std::unique_ptr<AppState> state_;
+  ScriptInput input_;
+  std::optional<ActionEffect> pending_capture_;
+  std::string out_dir_;
+  Image last_capture_;
+  int captures_written_ = 0;
+  std::string capture_error_;
+  size_t reported_errors_ = 0;
+};
+
+// Writes `image` to out_dir/name (folders created). False with `why` on failure.
+bool WriteCapture(const std::string& out_dir, const std::string& name, const Image& image,
+                  std::string* why);
+
+}  // namespace viewaware::app
