@@ -26,6 +26,20 @@ struct Part {
   int instance = 1;
   Cuboid box;
   Eigen::Vector3d rgb;
+  // Deviation from a box, so the lifted cuboids are not exact: splayed legs (bottom corners
+  // pushed outwards) and a reclined back (top corners pushed to +y), world units.
+  double splay = 0.0;
+  double recline = 0.0;
+
+  Eigen::Vector3d Corner(int k) const {
+    Eigen::Vector3d c = box.Corner(k);
+    if (!(k & 4)) {
+      c.x() += (box.center.x() >= 0 ? splay : -splay);
+      c.y() += (box.center.y() >= 0 ? splay : -splay);
+    }
+    if (k & 4) c.y() += recline;
+    return c;
+  }
 };
 
 Cuboid Box(double cx, double cy, double cz, double sx, double sy, double sz) {
@@ -44,6 +58,7 @@ std::vector<Part> MakeChair(std::mt19937_64* rng) {
   const Eigen::Vector3d cloth(40 + 180 * u(*rng), 60 + 120 * u(*rng), 60 + 160 * u(*rng));
   const double lx = 0.5 * width - 0.5 * thick, ly = 0.5 * depth - 0.5 * thick;
   std::vector<Part> parts;
+  const double splay = 0.015 + 0.03 * u(*rng), recline = 0.03 + 0.08 * u(*rng);
   parts.push_back({"seat", 1, Box(0, 0, leg + 0.5 * seat, width, depth, seat), cloth});
   parts.push_back({"back", 1,
                    Box(0, ly, leg + seat + 0.5 * back, width, thick, back), cloth});
@@ -51,6 +66,8 @@ std::vector<Part> MakeChair(std::mt19937_64* rng) {
   parts.push_back({"front_leg", 2, Box(lx, -ly, 0.5 * leg, thick, thick, leg), wood});
   parts.push_back({"back_leg", 1, Box(-lx, ly, 0.5 * leg, thick, thick, leg), wood});
   parts.push_back({"back_leg", 2, Box(lx, ly, 0.5 * leg, thick, thick, leg), wood});
+  for (size_t i = 2; i < parts.size(); ++i) parts[i].splay = splay;
+  parts[1].recline = recline;
   return parts;
 }
 
@@ -127,7 +144,8 @@ void RenderBox(const Camera& camera, const Part& part, Image* image, std::vector
                                       -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY(),
                                       -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};
   const Eigen::Vector3d light = Eigen::Vector3d(0.3, -0.5, 1.0).normalized();
-  const auto corners = part.box.Corners();
+  std::array<Eigen::Vector3d, 8> corners;
+  for (int k = 0; k < 8; ++k) corners[k] = part.Corner(k);
   for (int f = 0; f < 6; ++f) {
     const double shade = 0.45 + 0.55 * std::max(0.0, normals[f].dot(light));
     std::array<Eigen::Vector3d, 4> q;
@@ -185,7 +203,7 @@ std::vector<DemoFileSummary> GenerateDemoDataset(const DemoOptions& options,
 
   std::mt19937_64 rng(options.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> noise(0.0, options.noise_px);
+  std::normal_distribution<double> noise(0.0, std::max(options.noise_px, 1e-12));
   std::vector<DemoFileSummary> written;
   for (int index = 0; index < count; ++index) {
     const std::vector<Part> parts = MakeChair(&rng);
@@ -221,7 +239,7 @@ std::vector<DemoFileSummary> GenerateDemoDataset(const DemoOptions& options,
     });
     for (int i : order) {
       std::vector<Eigen::Vector2d> corners;
-      for (const auto& corner : parts[i].box.Corners()) corners.push_back(camera.Project(corner));
+      for (int k = 0; k < 8; ++k) corners.push_back(camera.Project(parts[i].Corner(k)));
       document.shapes.push_back(Shape(parts[i].type, "polygon", Hull(corners), parts[i].instance));
     }
     const auto jitter = [&](Eigen::Vector2d p) {

@@ -102,6 +102,7 @@ DemoOptions AppDemoOptions() {
   options.category = "all";
   options.count = 6;  // per category: enough to browse, quick to generate on first use
   options.seed = 1;
+  options.noise_px = 1.0;  // hand-annotation-like frame noise: the residuals are not all zero
   return options;
 }
 
@@ -414,7 +415,10 @@ void PollStages(AppState* state, double dt_s) {
   } else if (active.output) {
     state->status = active.output->brief_report;
   } else if (!active.trace.iterations.empty()) {
-    state->status = active.trace.summary.BriefReport(active.trace.header.stage);
+    const SolveSummary& s = active.trace.summary;
+    state->status = active.trace.header.stage + ": " + s.termination + " after " +
+                    std::to_string(s.iterations) + " iterations" +
+                    (s.message.empty() ? "" : ": " + s.message);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "app/stage.h"
 
+#include <cstdio>
+
 #include "viewaware/errors.h"
 
 namespace viewaware::app {
@@ -24,6 +26,15 @@ bool StageKindFromString(const std::string& name, StageKind* kind) {
 
 namespace {
 
+// SolveSummary::BriefReport without the wall-clock time (captures must be deterministic).
+std::string ClockFreeReport(const std::string& stage, const SolveSummary& s) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer), "%s: %s after %d iterations, cost %.4g -> %.4g%s%s",
+                stage.c_str(), s.termination.c_str(), s.iterations, s.initial_cost,
+                s.final_cost, s.message.empty() ? "" : ": ", s.message.c_str());
+  return buffer;
+}
+
 class CalibrationStage : public Stage {
  public:
   StageKind kind() const override { return StageKind::kCalibration; }
@@ -43,7 +54,7 @@ class CalibrationStage : public Stage {
     try {
       out.usable = Calibrate(options, input.object.frame, input.object.image.width,
                              input.object.image.height, &out.calibration);
-      out.brief_report = out.calibration.solve.BriefReport("calibration") + "; f = " +
+      out.brief_report = ClockFreeReport("calibration", out.calibration.solve) + "; f = " +
                          std::to_string(static_cast<int>(out.calibration.camera.focal)) +
                          " px (" + out.calibration.focal_source + ")";
       if (out.usable) out.camera = out.calibration.camera;
@@ -83,8 +94,15 @@ class ProxyFitStage : public Stage {
     } catch (const InputError& e) {
       summary.message = e.what();
     }
-    out.brief_report = summary.BriefReport();
-    if (!summary.message.empty()) out.error = summary.message;
+    if (!summary.message.empty()) {
+      out.error = summary.message;
+      out.brief_report = "proxy_fit: " + summary.message;
+    } else {
+      char energies[128];
+      std::snprintf(energies, sizeof(energies), "; E %.4g -> %.4g", summary.before.total(),
+                    summary.after.total());
+      out.brief_report = ClockFreeReport("proxy_fit", summary.solve) + energies;
+    }
     for (const ProxyInit& init : summary.init) out.initial.push_back(init.cuboid);
     if (out.usable) {
       for (const Component& component : object.components) {
