@@ -37,12 +37,29 @@ if(TARGET viewaware::viz)
 endif()
 
 file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/workbench/*_test.cpp")
+list(FILTER CLI_TEST_SOURCES EXCLUDE REGEX ".*/app_[^/]*_test\\.cpp$")
 if(CLI_TEST_SOURCES)
   viewaware_add_test(cli_tests
     SOURCES test_main.cpp ${CLI_TEST_SOURCES}
     LIBS viewaware::solver)
   target_compile_definitions(cli_tests PRIVATE VIEWAWARE_CLI="$<TARGET_FILE:viewaware>")
   add_dependencies(cli_tests viewaware)
+endif()
+
+# The workbench app: unit tests (scripts, tour, stages), snapshot goldens rendered headless
+# (label snapshot), and a real GLFW window under Xvfb (label window).
+if(TARGET viewaware::workbench_app)
+  viewaware_add_test(app_unit_tests
+    SOURCES test_main.cpp workbench/app_script_test.cpp workbench/app_session_test.cpp
+    LIBS viewaware::workbench_app)
+  viewaware_add_test(app_snapshot_tests
+    SOURCES test_main.cpp workbench/app_snapshot_test.cpp
+    LIBS viewaware::workbench_app LABELS snapshot)
+  viewaware_add_test(app_window_tests
+    SOURCES test_main.cpp workbench/app_window_test.cpp
+    LIBS viewaware::workbench_app LABELS window)
+  target_compile_definitions(app_window_tests PRIVATE WORKBENCH_BIN="$<TARGET_FILE:workbench>")
+  add_dependencies(app_window_tests workbench)
 endif()
 
 if(VIEWAWARE_BUILD_BENCHMARKS)

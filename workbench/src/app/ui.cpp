@@ -186,12 +186,17 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
     if (BeginPanel(state, Panel::kDataset, "Dataset", dataset)) DrawDatasetPanel(state, gpu);
     ImGui::End();
   }
-  if (shown(Panel::kTour) && state->tour.active) {
-    if (BeginPanel(state, Panel::kTour, "Tour", dataset)) DrawTourPanel(state);
+  const bool touring = shown(Panel::kTour) && state->tour.active;
+  if (touring) {
+    // The tour's text takes the dataset's place and a little of the solver's.
+    const Rect tour{dataset.x, dataset.y, dataset.w, dataset.h + 0.12f * body_h};
+    if (BeginPanel(state, Panel::kTour, "Tour", tour)) DrawTourPanel(state);
     ImGui::End();
   }
   if (shown(Panel::kSolver)) {
-    if (BeginPanel(state, Panel::kSolver, "Solver", solver)) DrawSolverPanel(state);
+    Rect solver_rect = solver;
+    if (touring) solver_rect.y += 0.12f * body_h, solver_rect.h -= 0.12f * body_h;
+    if (BeginPanel(state, Panel::kSolver, "Solver", solver_rect)) DrawSolverPanel(state);
     ImGui::End();
   }
   if (shown(Panel::kImage)) {

@@ -1,0 +1,85 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+
+#include "app/session.h"
+#include "app_test_util.h"
+#include "viewaware/file_io.h"
+
+namespace viewaware::app {
+namespace {
+
+// A state in headless mode (synchronous solves) on the test demo dataset.
+void OpenDemoChair(AppState* state) {
+  state->headless = true;
+  state->demo_dir = testing::AppDemoDir();
+  EnsureDemoDataset(state);
+  REQUIRE(!state->dataset.empty());
+  REQUIRE(SelectEntry(state, 0));
+  FinishStages(state);
+  REQUIRE(state->errors.empty());
+}
+
+TEST_CASE("selecting a demo chair calibrates it and fits its proxies") {
+  AppState state;
+  OpenDemoChair(&state);
+  REQUIRE(state.camera);
+  const StageSlot& fit = state.slot(StageKind::kProxyFit);
+  REQUIRE(!fit.trace.iterations.empty());
+  CHECK(fit.output->usable);
+  CHECK(CuboidsAt(fit.trace, 0).size() == state.object->components.size());
+  CHECK(fit.trace.header.residual_blocks.size() > state.object->components.size());
+}
+
+TEST_CASE("a weight change re-solves and the trace carries the new weight") {
+  AppState state;
+  OpenDemoChair(&state);
+  state.proxy_fit_options.pair_weight = 30.0;
+  RequestResolve(&state, StageKind::kProxyFit);
+  FinishStages(&state);
+  const Trace& trace = state.slot(StageKind::kProxyFit).trace;
+  CHECK(trace.header.terms[trace.TermIndex("pair")].weight == doctest::Approx(30.0));
+}
+
+TEST_CASE("a solve on the runner thread can be cancelled and the UI state stays usable") {
+  AppState state;
+  OpenDemoChair(&state);
+  state.headless = false;  // the real thread path
+  RunStage(&state, StageKind::kProxyFit);
+  state.slot(StageKind::kProxyFit).runner.Cancel();
+  FinishStages(&state);
+  CHECK_FALSE(state.slot(StageKind::kProxyFit).runner.running());
+}
+
+TEST_CASE("a trace opened without its image keeps every panel that needs no image") {
+  AppState state;
+  OpenDemoChair(&state);
+  Trace trace = state.slot(StageKind::kProxyFit).trace;
+  trace.header.source = "elsewhere/missing_chair.json";
+  const std::string dir = testing::FreshDir("app_trace_no_image");
+  const std::string path = dir + "/fit.jsonl";
+  WriteTraces(path, {trace});
+  AppState replay;
+  replay.headless = true;
+  REQUIRE(OpenTrace(&replay, path));
+  CHECK_FALSE(replay.object);
+  CHECK(replay.slot(StageKind::kProxyFit).trace.iterations.size() == trace.iterations.size());
+  CHECK(DisplayCuboids(replay).size() == CuboidsAt(trace, 0).size());
+  CHECK(ComponentNames(replay).size() == trace.header.parameter_blocks.size());
+}
+
+TEST_CASE("a bad file becomes an error message, not a crash") {
+  AppState state;
+  state.headless = true;
+  const std::string dir = testing::FreshDir("app_bad_files");
+  WriteFileAtomically(dir + "/broken.json", "{\"shapes\": [");
+  WriteFileAtomically(dir + "/broken.jsonl", "{\"trace\": \"viewaware\"}\nnot json\n");
+  CHECK_FALSE(OpenPath(&state, dir + "/broken.json"));
+  CHECK_FALSE(OpenPath(&state, dir + "/broken.jsonl"));
+  CHECK_FALSE(OpenPath(&state, dir + "/absent.json"));
+  REQUIRE(state.errors.size() == 3);
+  for (const std::string& error : state.errors) CHECK(error.find(dir) != std::string::npos);
+}
+
+}  // namespace
+}  // namespace viewaware::app

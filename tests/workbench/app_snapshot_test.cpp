@@ -1,0 +1,85 @@
+// Snapshot goldens of the workbench UI, rendered headless (captures/workbench/*.png).
+// UPDATE_SNAPSHOTS=1 regenerates them.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+
+#include "app/script.h"
+#include "app_test_util.h"
+#include "viewaware/viz/capture.h"
+
+namespace viewaware::app {
+namespace {
+
+// Runs `actions` (JSON) headless and checks each named capture against its golden.
+void CheckScript(const std::string& actions, const std::vector<std::string>& captures,
+                 const std::string& out_name) {
+  auto workbench = testing::HeadlessWorkbench();
+  REQUIRE(workbench);
+  const std::string out = testing::FreshDir(out_name);
+  const Script script = ParseScript("{\"actions\": " + actions + "}", "snapshot.json", "");
+  EnqueueScript(script, &workbench->state());
+  std::string why;
+  REQUIRE(workbench->RunQueuedActions(out, &why) == static_cast<int>(captures.size()));
+  viz::SnapshotOptions options;
+  options.golden_dir = testing::SourcePath("captures/workbench");
+  options.output_dir = out;
+  options.renderer = workbench->context().RendererString();
+  options.compare.channel_threshold = 16;
+  options.compare.max_fraction = 0.004;
+  for (const std::string& name : captures) {
+    const Image actual = ReadImage(out + "/" + name + ".png", true);
+    const viz::CompareResult result = viz::CheckSnapshot(name, actual, options);
+    INFO(name << ": " << result.message);
+    CHECK(result.passed);
+  }
+}
+
+std::string OpenChair() {
+  return R"({"action": "open", "path": ")" + testing::AppDemoDir() +
+         R"("}, {"action": "select", "image": 0}, {"action": "stage", "name": "proxy_fit"})";
+}
+
+TEST_CASE("whole UI on a demo chair at iteration 0 and at convergence") {
+  CheckScript("[" + OpenChair() + R"(,
+      {"action": "iteration", "value": "first"}, {"action": "capture", "name": "ui_iteration0.png"},
+      {"action": "iteration", "value": "last"}, {"action": "capture", "name": "ui_converged.png"}])",
+              {"ui_iteration0", "ui_converged"}, "app_snapshot_ui");
+}
+
+TEST_CASE("the calibration panel with its focal valley") {
+  CheckScript("[" + OpenChair() + R"(,
+      {"action": "stage", "name": "calibration"}, {"action": "iteration", "value": "last"},
+      {"action": "show", "panels": ["calibration"]},
+      {"action": "capture", "name": "calibration_panel.png", "view": "calibration"}])",
+              {"calibration_panel"}, "app_snapshot_calibration");
+}
+
+TEST_CASE("the residual bar chart with one bar hovered") {
+  CheckScript("[" + OpenChair() + R"(,
+      {"action": "iteration", "value": "first"}, {"action": "show", "panels": ["residuals"]},
+      {"action": "hover", "constraint": "On", "involving": "front_leg#1"},
+      {"action": "capture", "name": "residuals_hovered.png", "view": "residuals"}])",
+              {"residuals_hovered"}, "app_snapshot_residuals");
+}
+
+TEST_CASE("a trace opened without its image") {
+  // Record a fit, write it with a source that does not exist, open the file.
+  AppState state;
+  state.headless = true;
+  state.demo_dir = testing::AppDemoDir();
+  EnsureDemoDataset(&state);
+  REQUIRE(SelectEntry(&state, 0));
+  FinishStages(&state);
+  Trace trace = state.slot(StageKind::kProxyFit).trace;
+  trace.header.source = "server/data/chair_01.json";
+  const std::string dir = testing::FreshDir("app_snapshot_trace_input");
+  WriteTraces(dir + "/fit.jsonl", {trace});
+  CheckScript(R"([{"action": "open", "path": ")" + dir + R"(/fit.jsonl"},
+      {"action": "iteration", "value": 1},
+      {"action": "capture", "name": "trace_without_image.png"}])",
+              {"trace_without_image"}, "app_snapshot_trace");
+}
+
+}  // namespace
+}  // namespace viewaware::app

@@ -1,0 +1,35 @@
+// Helpers for the workbench app tests: a headless workbench on the demo dataset.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "app/session.h"
+#include "app/workbench.h"
+#include "test_util.h"
+
+namespace viewaware::testing {
+
+// The demo dataset of the tests, generated once into the test output folder.
+inline std::string AppDemoDir() {
+  return (std::filesystem::path(VIEWAWARE_TEST_OUTPUT_DIR) / "app_demo").string();
+}
+
+// A headless workbench (egl, else osmesa) of 1280 x 800 on the test demo dataset.
+inline std::unique_ptr<app::Workbench> HeadlessWorkbench(int width = 1280, int height = 800) {
+  app::WorkbenchOptions options;
+  options.headless = true;
+  options.width = width;
+  options.height = height;
+  options.demo_dir = AppDemoDir();
+  std::string why;
+  for (const char* backend : {"egl", "osmesa"}) {
+    options.backend = backend;
+    if (auto workbench = app::Workbench::Create(options, &why)) return workbench;
+  }
+  FAIL("no offscreen context: " << why);
+  return nullptr;
+}
+
+}  // namespace viewaware::testing

@@ -1,0 +1,84 @@
+// The workbench in a real GLFW window under Xvfb: a scripted session for a fixed number of
+// frames, its framebuffer read back (--screenshot) and the X screen grabbed from outside
+// (ImageMagick's import -window root). DISPLAY is set only inside xvfb-run's child.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "app_test_util.h"
+#include "viewaware/file_io.h"
+#include "viewaware/viz/capture.h"
+
+namespace viewaware::app {
+namespace {
+
+// Standard deviation of the grey level inside a rectangle: a drawn panel is not flat.
+double RegionStddev(const Image& image, int x0, int y0, int x1, int y1) {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int y = y0; y < y1 && y < image.height; ++y) {
+    for (int x = x0; x < x1 && x < image.width; ++x) {
+      const std::uint8_t* p = image.at(x, y);
+      const double g = (p[0] + p[1] + p[2]) / 3.0;
+      sum += g, sum2 += g * g, ++n;
+    }
+  }
+  if (n == 0) return 0.0;
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+
+TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
+  if (std::system("command -v xvfb-run > /dev/null && command -v import > /dev/null") != 0) {
+    MESSAGE("xvfb-run or ImageMagick import missing: skipped");
+    return;
+  }
+  // The demo dataset, generated headless first so the window session only reads it.
+  {
+    AppState state;
+    state.headless = true;
+    state.demo_dir = testing::AppDemoDir();
+    EnsureDemoDataset(&state);
+    REQUIRE(!state.dataset.empty());
+  }
+  const std::string dir = testing::FreshDir("app_window");
+  WriteFileAtomically(dir + "/session.json", R"({"actions": [
+      {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
+      {"action": "select", "image": 0}, {"action": "stage", "name": "proxy_fit"},
+      {"action": "iteration", "value": "last"}]})");
+  const std::string command =
+      "cd '" + dir + "' && env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -a -s '-screen 0 1280x800x24' "
+      "sh -c '\"" WORKBENCH_BIN "\" --backend glfw --size 1280x800 --script session.json "
+      "--frames 240 --screenshot framebuffer.png > workbench.log 2>&1 & pid=$!; sleep 4; "
+      "import -window root root.png; wait $pid'";
+  REQUIRE(std::system(command.c_str()) == 0);
+
+  const Image framebuffer = ReadImage(dir + "/framebuffer.png", true);
+  CHECK(framebuffer.width == 1280);
+  CHECK(framebuffer.height == 800);
+  const Image root = ReadImage(dir + "/root.png");
+  CHECK(root.width == 1280);
+  // The image, 3D, energy and inspector panels hold drawn content, in both grabs.
+  const int regions[4][4] = {{260, 80, 770, 420}, {805, 45, 1270, 350},
+                             {260, 480, 770, 760}, {805, 420, 1270, 760}};
+  for (const auto& r : regions) {
+    INFO("region " << r[0] << "," << r[1] << " - " << r[2] << "," << r[3]);
+    CHECK(RegionStddev(framebuffer, r[0], r[1], r[2], r[3]) > 8.0);
+    CHECK(RegionStddev(root, r[0], r[1], r[2], r[3]) > 8.0);
+  }
+  // And the framebuffer matches the window golden within a loose tolerance.
+  viz::SnapshotOptions options;
+  options.golden_dir = testing::SourcePath("captures/workbench");
+  options.output_dir = dir;
+  options.renderer = "llvmpipe (GLX, Xvfb)";
+  options.compare.channel_threshold = 24;
+  options.compare.max_fraction = 0.02;
+  const viz::CompareResult result = viz::CheckSnapshot("window_ui", framebuffer, options);
+  INFO(result.message);
+  CHECK(result.passed);
+}
+
+}  // namespace
+}  // namespace viewaware::app
