@@ -167,10 +167,10 @@ void DrawImagePanel(AppState* state, GpuResources* gpu) {
   }
   if (state->show_contacts) {
     for (const ContactEdge& edge : object.edges) {
-      const auto centroid = [&](int i) {
+      const auto centroid = [&](int i) -> Eigen::Vector2d {
         Eigen::Vector2d c = Eigen::Vector2d::Zero();
         for (const auto& p : object.components[i].silhouette) c += p;
-        return c / std::max<size_t>(1, object.components[i].silhouette.size());
+        return c / static_cast<double>(std::max<size_t>(1, object.components[i].silhouette.size()));
       };
       draw->AddLine(ToImVec(view.ScreenFromImage(centroid(edge.a))),
                     ToImVec(view.ScreenFromImage(centroid(edge.b))), IM_COL32(255, 255, 255, 150),
