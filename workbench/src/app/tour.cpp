@@ -104,7 +104,9 @@ void DrawTourPanel(AppState* state) {
   ImGui::Separator();
   ImGui::TextWrapped("%s", step.text.c_str());
   ImGui::Spacing();
-  ImGui::TextDisabled("Paper: %s", step.reference.c_str());
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("Paper: %s", step.reference.c_str());
+  ImGui::PopStyleColor();
   ImGui::Spacing();
   if (!state->headless) {
     ImGui::BeginDisabled(tour.step == 0);
