@@ -16,7 +16,9 @@ std::string BenchDemoDir() {
   return (std::filesystem::temp_directory_path() / "viewaware_bench_demo").string();
 }
 
-std::unique_ptr<Workbench> ChairWorkbench() {
+// A headless workbench on the demo's first chair, fitted; null (and the benchmark skipped)
+// without an offscreen context.
+std::unique_ptr<Workbench> ChairWorkbench(benchmark::State* bench) {
   WorkbenchOptions options;
   options.headless = true;
   options.demo_dir = BenchDemoDir();
@@ -26,8 +28,12 @@ std::unique_ptr<Workbench> ChairWorkbench() {
     options.backend = backend;
     if ((workbench = Workbench::Create(options, &why))) break;
   }
-  if (!workbench) return nullptr;
+  if (!workbench) {
+    bench->SkipWithError("no offscreen context");
+    return nullptr;
+  }
   AppState& state = workbench->state();
+  state.demo_options = AppDemoOptions("chair", 1);
   EnsureDemoDataset(&state);
   SelectEntry(&state, 0);
   FinishStages(&state);
@@ -37,22 +43,16 @@ std::unique_ptr<Workbench> ChairWorkbench() {
 }
 
 void BM_HeadlessFrame1280x800(benchmark::State& bench) {
-  auto workbench = ChairWorkbench();
-  if (!workbench) {
-    bench.SkipWithError("no offscreen context");
-    return;
-  }
+  auto workbench = ChairWorkbench(&bench);
+  if (!workbench) return;
   for (auto _ : bench) workbench->Frame();
 }
 BENCHMARK(BM_HeadlessFrame1280x800)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Scrubbing: the cursor moves, the next frame draws cuboids, bars and table from the trace.
 void BM_ScrubToFrame(benchmark::State& bench) {
-  auto workbench = ChairWorkbench();
-  if (!workbench) {
-    bench.SkipWithError("no offscreen context");
-    return;
-  }
+  auto workbench = ChairWorkbench(&bench);
+  if (!workbench) return;
   AppState& state = workbench->state();
   const int count = static_cast<int>(state.slot(StageKind::kProxyFit).trace.iterations.size());
   int iteration = 0;
@@ -65,20 +65,22 @@ void BM_ScrubToFrame(benchmark::State& bench) {
 BENCHMARK(BM_ScrubToFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A weight change on a demo chair: the proxy fit re-runs to convergence.
+// Changes wp (3 <-> 4) and waits for the re-solve.
+void ChangeWeightAndResolve(AppState* state) {
+  state->proxy_fit_options.pair_weight = state->proxy_fit_options.pair_weight == 3.0 ? 4.0 : 3.0;
+  RequestResolve(state, StageKind::kProxyFit);
+  FinishStages(state);
+}
+
 void BM_LiveResolveAfterWeightChange(benchmark::State& bench) {
   AppState state;
   state.headless = true;
   state.demo_dir = BenchDemoDir();
+  state.demo_options = AppDemoOptions("chair", 1);
   EnsureDemoDataset(&state);
   SelectEntry(&state, 0);
   FinishStages(&state);
-  double weight = 3.0;
-  for (auto _ : bench) {
-    weight = weight == 3.0 ? 4.0 : 3.0;
-    state.proxy_fit_options.pair_weight = weight;
-    RequestResolve(&state, StageKind::kProxyFit);
-    FinishStages(&state);
-  }
+  for (auto _ : bench) ChangeWeightAndResolve(&state);
   bench.counters["iterations"] =
       static_cast<double>(state.slot(StageKind::kProxyFit).trace.iterations.size());
 }
@@ -86,18 +88,10 @@ BENCHMARK(BM_LiveResolveAfterWeightChange)->Unit(benchmark::kMillisecond)->UseRe
 
 // The same with one UI frame drawn after it (what the user waits for).
 void BM_LiveResolveToFrame(benchmark::State& bench) {
-  auto workbench = ChairWorkbench();
-  if (!workbench) {
-    bench.SkipWithError("no offscreen context");
-    return;
-  }
-  AppState& state = workbench->state();
-  double weight = 3.0;
+  auto workbench = ChairWorkbench(&bench);
+  if (!workbench) return;
   for (auto _ : bench) {
-    weight = weight == 3.0 ? 4.0 : 3.0;
-    state.proxy_fit_options.pair_weight = weight;
-    RequestResolve(&state, StageKind::kProxyFit);
-    FinishStages(&state);
+    ChangeWeightAndResolve(&workbench->state());
     workbench->Frame();
   }
 }

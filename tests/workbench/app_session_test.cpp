@@ -12,8 +12,7 @@ namespace {
 // A state in headless mode (synchronous solves) on the test demo dataset.
 void OpenDemoChair(AppState* state) {
   state->headless = true;
-  state->demo_dir = testing::AppDemoDir();
-  EnsureDemoDataset(state);
+  testing::OpenTestDemo(state);
   REQUIRE(!state->dataset.empty());
   REQUIRE(SelectEntry(state, 0));
   FinishStages(state);

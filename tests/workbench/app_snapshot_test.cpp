@@ -16,6 +16,10 @@ void CheckScript(const std::string& actions, const std::vector<std::string>& cap
                  const std::string& out_name) {
   auto workbench = testing::HeadlessWorkbench();
   REQUIRE(workbench);
+  {
+    AppState demo;
+    testing::OpenTestDemo(&demo);  // the script opens its folder
+  }
   const std::string out = testing::FreshDir(out_name);
   const Script script = ParseScript("{\"actions\": " + actions + "}", "snapshot.json", "");
   EnqueueScript(script, &workbench->state());
@@ -67,8 +71,7 @@ TEST_CASE("a trace opened without its image") {
   // Record a fit, write it with a source that does not exist, open the file.
   AppState state;
   state.headless = true;
-  state.demo_dir = testing::AppDemoDir();
-  EnsureDemoDataset(&state);
+  testing::OpenTestDemo(&state);
   REQUIRE(SelectEntry(&state, 0));
   FinishStages(&state);
   Trace trace = state.slot(StageKind::kProxyFit).trace;

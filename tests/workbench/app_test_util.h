@@ -16,6 +16,19 @@ inline std::string AppDemoDir() {
   return (std::filesystem::path(VIEWAWARE_TEST_OUTPUT_DIR) / "app_demo").string();
 }
 
+// The tests' part of the demo: two images of each of the five categories.
+inline DemoOptions AppTestDemoOptions() { return app::AppDemoOptions("all", 2); }
+
+// Points `state` at the test demo dataset, generates it when missing (headless) and opens it.
+inline void OpenTestDemo(app::AppState* state) {
+  state->demo_dir = AppDemoDir();
+  state->demo_options = AppTestDemoOptions();
+  const bool headless = state->headless;
+  state->headless = true;
+  app::EnsureDemoDataset(state);
+  state->headless = headless;
+}
+
 // A headless workbench (egl, else osmesa) of 1280 x 800 on the test demo dataset.
 inline std::unique_ptr<app::Workbench> HeadlessWorkbench(int width = 1280, int height = 800) {
   app::WorkbenchOptions options;
@@ -26,7 +39,10 @@ inline std::unique_ptr<app::Workbench> HeadlessWorkbench(int width = 1280, int h
   std::string why;
   for (const char* backend : {"egl", "osmesa"}) {
     options.backend = backend;
-    if (auto workbench = app::Workbench::Create(options, &why)) return workbench;
+    if (auto workbench = app::Workbench::Create(options, &why)) {
+      workbench->state().demo_options = AppTestDemoOptions();
+      return workbench;
+    }
   }
   FAIL("no offscreen context: " << why);
   return nullptr;

@@ -39,8 +39,7 @@ TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
   {
     AppState state;
     state.headless = true;
-    state.demo_dir = testing::AppDemoDir();
-    EnsureDemoDataset(&state);
+    testing::OpenTestDemo(&state);
     REQUIRE(!state.dataset.empty());
   }
   const std::string dir = testing::FreshDir("app_window");

@@ -1,5 +1,7 @@
 #include "app/app_state.h"
 
+#include "app/session.h"
+
 namespace viewaware::app {
 namespace {
 
@@ -27,7 +29,7 @@ std::string PanelNames() {
   return names;
 }
 
-AppState::AppState() {
+AppState::AppState() : demo_options(AppDemoOptions()) {
   stages[0].kind = StageKind::kCalibration;
   stages[1].kind = StageKind::kProxyFit;
 }

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/stage.h"
+#include "viewaware/demo.h"
 #include "viewaware/viz/image_view.h"
 #include "viewaware/viz/plot.h"
 #include "viewaware/viz/scene3d.h"
@@ -107,6 +108,7 @@ struct AppState {
   // Mode.
   bool headless = false;       // synchronous solves, fixed delta time, no clock text
   std::string demo_dir;        // where the built-in demo dataset lives (or is generated)
+  DemoOptions demo_options;    // what "Open built-in demo" generates (see AppDemoOptions)
   std::string capture_dir;     // where "Save capture" writes ("" = the working folder)
 
   // The open data.
@@ -169,7 +171,7 @@ struct AppState {
   // Demo generation progress (GUI: on a thread).
   struct DemoProgressState {
     std::atomic<int> done{0}, total{0};
-    std::atomic<bool> running{false}, finished{false};
+    std::atomic<bool> running{false}, finished{false}, cancel{false};
     std::string error;
     std::thread thread;
   };

@@ -68,11 +68,17 @@ void DrawParametersTab(AppState* state) {
     const std::vector<Cuboid> before =
         previous ? CuboidsAt(slot.trace, slot.iteration - 1) : std::vector<Cuboid>();
     const auto& blocks = slot.trace.header.parameter_blocks;
+    // How each initial cuboid was lifted (absent when replaying a trace file).
+    const std::vector<ProxyInit>* init = slot.output ? &slot.output->init : nullptr;
     const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
                                   ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
-    if (ImGui::BeginTable("cuboids", 7, flags)) {
+    if (ImGui::BeginTable("cuboids", 8, flags)) {
       ImGui::TableSetupScrollFreeze(0, 1);
-      for (const char* h : {"component", "cx", "cy", "cz", "sx", "sy", "sz"}) ImGui::TableSetupColumn(h);
+      ImGui::TableSetupColumn("component", ImGuiTableColumnFlags_WidthFixed);
+      ImGui::TableSetupColumn("init", ImGuiTableColumnFlags_WidthFixed);
+      for (const char* h : {"cx", "cy", "cz", "sx", "sy", "sz"}) {
+        ImGui::TableSetupColumn(h, ImGuiTableColumnFlags_WidthStretch);
+      }
       ImGui::TableHeadersRow();
       for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {
         ImGui::TableNextRow();
@@ -81,15 +87,27 @@ void DrawParametersTab(AppState* state) {
         }
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(blocks[i].name.c_str());
+        ImGui::TableNextColumn();
+        if (init != nullptr && i < init->size()) {
+          ImGui::TextUnformatted((*init)[i].init_method.c_str());
+          if (ImGui::IsItemHovered()) {
+            // hexagon (edges grouped by vanishing point), thin_fallback or edge_on_fallback.
+            ImGui::SetTooltip("%s: %d sides, depth gauge %s, support-line RMS %.2f px",
+                              (*init)[i].init_method.c_str(), (*init)[i].sides,
+                              (*init)[i].gauge.c_str(), (*init)[i].fit_rms_px);
+          }
+        } else {
+          ImGui::TextDisabled("-");
+        }
         for (int k = 0; k < 6; ++k) {
           ImGui::TableNextColumn();
           const double v = k < 3 ? now[i].center[k] : now[i].size[k - 3];
           const bool changed = i < before.size() &&
                                std::abs(v - (k < 3 ? before[i].center[k] : before[i].size[k - 3])) > 1e-6;
           if (changed) {
-            ImGui::TextColored(changed_color, "%.4f", v);
+            ImGui::TextColored(changed_color, "%.3f", v);
           } else {
-            ImGui::Text("%.4f", v);
+            ImGui::Text("%.3f", v);
           }
         }
       }
@@ -129,36 +147,61 @@ void DrawCalibrationTab(AppState* state) {
   }
   const StageSlot& slot = state->slot(StageKind::kCalibration);
   const std::optional<Camera> camera = DisplayCamera(*state);
+  const CalibrationSummary* summary = nullptr;
   if (slot.output && !slot.output->calibration.focal_source.empty()) {
-    const CalibrationSummary& summary = slot.output->calibration;
-    ImGui::Text("focal source: %s%s", summary.focal_source.c_str(),
-                summary.focal_determined ? "" : "  (the frame alone leaves f free)");
+    summary = &slot.output->calibration;
+    ImGui::Text("focal source: %s%s", summary->focal_source.c_str(),
+                summary->focal_determined ? "" : "  (only the default prior: f is free)");
     HelpMarker("App. A.1's seven equations are dependent: origin, up and the three axis lines "
-               "leave a one-parameter family (f, R(f)). f comes from parallel lines (vanishing "
-               "points), else from the weak focal prior.");
+               "leave a one-parameter family (f, R(f)). f comes from parallel lines "
+               "(vanishing_points), box edges (silhouettes), the focal prior (prior) or is "
+               "held (fixed). The smallest singular value of the residual Jacobian without the "
+               "prior is ~0 when the frame alone leaves f free.");
+    ImGui::TextDisabled("min singular value %.3g (without the prior %.3g)",
+                        summary->min_singular_value, summary->min_singular_value_no_prior);
   }
   if (camera) {
     ImGui::Text("f %.1f px  euler (%.3f, %.3f, %.3f)  t (%.3f, %.3f, %.3f)", camera->focal,
                 camera->euler_zyx[0], camera->euler_zyx[1], camera->euler_zyx[2],
                 camera->translation[0], camera->translation[1], camera->translation[2]);
     // The seven A.1 equations for the displayed camera and the current (maybe dragged) frame.
+    // The seven A.1 equations: at the solution (CalibrationSummary::residuals) and, while
+    // scrubbing or dragging a handle, for the displayed camera and the current frame.
     std::array<double, 7> equations{}, relative{};
     EvaluateA1Equations(*camera, state->object->frame, &equations, &relative);
-    static constexpr const char* kNames[7] = {"x axis", "y axis", "z axis", "origin u",
-                                              "origin v", "up u", "up v"};
-    if (ImGui::BeginTable("a1", 7, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
+    static constexpr const char* kNames[8] = {"", "x axis", "y axis", "z axis", "orig u",
+                                              "orig v", "up u", "up v"};
+    const auto cell = [](double value) {
+      ImGui::TableNextColumn();
+      const bool large = std::abs(value) > 1e-3;
+      ImGui::TextColored(large ? ImVec4(1.0f, 0.5f, 0.4f, 1.0f) : ImVec4(0.6f, 0.9f, 0.6f, 1.0f),
+                         "%.1e", value);
+    };
+    if (ImGui::BeginTable("a1", 8, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
       for (const char* name : kNames) ImGui::TableSetupColumn(name);
       ImGui::TableHeadersRow();
-      ImGui::TableNextRow();
-      for (int i = 0; i < 7; ++i) {
+      if (summary != nullptr) {
+        ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        const bool large = std::abs(relative[i]) > 1e-3;
-        ImGui::TextColored(large ? ImVec4(1.0f, 0.5f, 0.4f, 1.0f) : ImVec4(0.6f, 0.9f, 0.6f, 1.0f),
-                           "%.1e", relative[i]);
+        ImGui::TextUnformatted("solution");
+        for (double value : summary->residuals.a1_relative) cell(value);
       }
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted("cursor");
+      for (double value : relative) cell(value);
       ImGui::EndTable();
     }
-    ImGui::TextDisabled("A.1 residuals, each relative to the sum of |its terms|");
+    ImGui::TextDisabled("A.1 equations, each relative to the sum of |its terms|");
+    if (summary != nullptr) {
+      const CalibrationResiduals& r = summary->residuals;
+      ImGui::Text("px: origin %.2f  up %.2f  axes %.2f %.2f %.2f  lines %.2f %.2f %.2f  rms %.2f",
+                  r.origin_px, r.up_px, r.axis_px[0], r.axis_px[1], r.axis_px[2],
+                  r.line_rms_px[0], r.line_rms_px[1], r.line_rms_px[2], r.rms_px);
+      for (const std::string& warning : summary->warnings) {
+        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "warning: %s", warning.c_str());
+      }
+    }
   } else {
     ImGui::TextDisabled("Not calibrated yet.");
   }
@@ -170,19 +213,27 @@ void DrawCalibrationTab(AppState* state) {
     if (std::isfinite(c)) lo = std::min(lo, c), hi = std::max(hi, c);
   }
   ImGui::Text("best residual against f (focal valley): min %.3g, max %.3g", lo, hi);
-  HelpMarker("For each f: the closed-form R(f) and t, refined with f held. A flat valley means "
-             "the frame does not fix f: the gauge the focal source resolves.");
-  std::vector<double> floored(panel.valley_costs);
+  HelpMarker("For each f: the closed-form R(f) and t, refined with f held (FocalValley). The "
+             "frame alone is flat in f: it does not fix f. The parallel / box-edge lines give "
+             "the valley its minimum.");
+  // The frame alone (origin, up, axes) against the frame plus the lines that fix f.
+  std::vector<double> floored(panel.valley_costs), frame_only;
   for (double& c : floored) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
-  viz::PlotSeries series{"frame + lines cost", panel.valley_focals.data(), floored.data(), n,
-                         IM_COL32(255, 200, 80, 255), nullptr};
+  for (const FocalValleyPoint& point : panel.valley) {
+    frame_only.push_back(point.valid ? std::max(point.frame_cost, 1e-12) : NAN);
+  }
+  const std::vector<viz::PlotSeries> series = {
+      {"frame + lines", panel.valley_focals.data(), floored.data(), n,
+       IM_COL32(255, 200, 80, 255), nullptr},
+      {"frame only", panel.valley_focals.data(), frame_only.data(), n,
+       IM_COL32(90, 190, 255, 255), nullptr}};
   viz::LinePlotOptions options;
   options.size = ImVec2(-1.0f, std::max(60.0f, ImGui::GetContentRegionAvail().y));
   options.y_scale = viz::AxisScale::kLog10;
   options.x_label = "focal length (px)";
   options.markers = false;
   int cursor = camera ? static_cast<int>(std::lround(camera->focal)) : 0;
-  viz::LinePlot("valley", {series}, options, &panel.valley_plot, camera ? &cursor : nullptr);
+  viz::LinePlot("valley", series, options, &panel.valley_plot, camera ? &cursor : nullptr);
 }
 
 }  // namespace viewaware::app

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "app/panels.h"
@@ -21,7 +22,7 @@ void ProxyFitOptionsUi(AppState* state) {
   ImGui::PushItemWidth(-70.0f);
   changed |= ImGui::SliderFloat("wf", &wf, 0.001f, 10.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
   HelpMarker("Weight of Efitting (§3.2): projected corners against the initial cuboids', "
-             "per pixel^2. Paper: 0.03.");
+             "per normalised-image unit^2 (pixels / f). Paper: 0.03.");
   changed |= ImGui::SliderFloat("wu", &wu, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
   HelpMarker("Weight of Eunary (§3.2): GlobReflection and OnGround, per world unit^2. "
              "Paper: 10.");
@@ -47,7 +48,7 @@ void CalibrationOptionsUi(AppState* state) {
   bool changed = false;
   float prior = static_cast<float>(o.focal_prior);
   float weight = static_cast<float>(o.focal_prior_weight);
-  ImGui::PushItemWidth(-90.0f);
+  ImGui::PushItemWidth(-118.0f);
   changed |= ImGui::DragFloat("focal prior", &prior, 5.0f, 0.0f, 10000.0f, "%.0f px");
   HelpMarker("The weak focal prior (pixels); 0 = 1.2 x the larger image side. Used when no "
              "parallel lines fix f.");
@@ -145,6 +146,16 @@ void DrawEnergyPanel(AppState* state) {
     accepted[i] = record.accepted ? 1 : 0;
     for (size_t t = 0; t < terms.size(); ++t) {
       terms[t][i] = t < record.terms.size() ? record.terms[t] : NAN;
+    }
+  }
+  // Log y: values far below the largest (an exact 0 at the start, 1e-33 round-off) would
+  // stretch the axis over dozens of decades; draw them at a floor 12 decades down.
+  double largest = 0.0;
+  for (double v : total) largest = std::max(largest, std::isfinite(v) ? v : 0.0);
+  const double floor = largest > 0.0 ? largest * 1e-12 : 1e-12;
+  for (auto& values : terms) {
+    for (double& v : values) {
+      if (std::isfinite(v) && v > 0.0) v = std::max(v, floor);
     }
   }
   std::vector<viz::PlotSeries> series;

@@ -118,6 +118,11 @@ void ValidateAction(const json& action, const std::string& origin, const std::st
     check.String("path");
     check.Boolean("demo");
     if (!check.Has("path") && !check.Has("demo")) check.Fail("path", "missing: a path or demo: true");
+    check.String("category");
+    check.Number("count");
+    if (check.Has("count") && (!action["count"].is_number_integer() || action["count"] < 0)) {
+      check.Fail("count", "expected an image count >= 0 (0 = the Table 2 sizes)");
+    }
   } else if (kind == "select") {
     if (check.Has("image")) {
       if (!action["image"].is_string() && !action["image"].is_number_integer()) {
@@ -264,7 +269,10 @@ ActionEffect ApplyAction(const json& action, const std::string& base_dir, AppSta
   };
   if (kind == "open") {
     if (action.value("demo", false)) {
-      EnsureDemoDataset(state);
+      DemoOptions options = state->demo_options;
+      options.category = action.value("category", options.category);
+      options.count = action.value("count", options.count);
+      EnsureDemoDataset(state, options);
     } else {
       const std::string path = resolve(action["path"].get<std::string>());
       std::error_code error;

@@ -4,6 +4,7 @@
 //
 // Actions (fields in brackets are optional):
 //   open        path (relative to the script's folder) | demo: true   open file / folder / trace
+//               [category, count]: with demo, only that part of the demo dataset
 //   select      image: stem or index | component: name or null
 //   run         stage: calibration | proxy_fit                    runs it (to the end, headless)
 //   stage       name: calibration | proxy_fit                     makes it the active stage

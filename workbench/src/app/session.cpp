@@ -44,22 +44,7 @@ bool MakeInput(AppState* state, StageInput* input, std::string* why) {
 }
 
 void ClearStages(AppState* state) {
-  for (StageSlot& slot : state->stages) {
-    slot.runner.Cancel();
-    slot.runner.Join();
-    slot.runner.TakeOutput();
-    slot.seen_version = slot.runner.version();
-    slot.trace = Trace();
-    slot.from_file = false;
-    slot.iteration = 0;
-    slot.follow = true;
-    slot.playing = false;
-    slot.output.reset();
-    slot.energy_plot = viz::LinePlotState();
-    slot.rerun_pending = false;
-  }
-  state->camera.reset();
-  state->initial_cuboids.clear();
+  for (StageSlot& slot : state->stages) ResetStage(state, slot.kind);
   state->calibration_panel.valley_dirty = true;
   state->hovered_bar = state->forced_hovered_bar = -1;
 }
@@ -90,53 +75,65 @@ std::string DefaultDemoDir() {
   return "viewaware-demo";
 }
 
-bool DemoDatasetReady(const std::string& dir) {
-  std::error_code error;
-  return fs::exists(fs::path(dir) / kDemoMarker, error);
-}
-
 namespace {
 
-DemoOptions AppDemoOptions() {
-  DemoOptions options;
-  options.category = "all";
-  options.count = 6;  // per category: enough to browse, quick to generate on first use
-  options.seed = 1;
-  options.noise_px = 1.0;  // hand-annotation-like frame noise: the residuals are not all zero
-  return options;
+// ".complete" for the full demo, ".complete_chair_2" for a subset.
+fs::path DemoMarker(const std::string& dir, const DemoOptions& options) {
+  const bool full = options.category == "all" && options.count == 0;
+  return fs::path(dir) / (full ? std::string(kDemoMarker)
+                               : std::string(kDemoMarker) + "_" + options.category + "_" +
+                                     std::to_string(options.count));
 }
 
 }  // namespace
 
-void EnsureDemoDataset(AppState* state) {
-  if (DemoDatasetReady(state->demo_dir)) {
+DemoOptions AppDemoOptions(const std::string& category, int count) {
+  DemoOptions options;
+  options.category = category;
+  options.count = count;
+  options.seed = 1;
+  options.noise_px = 1.0;
+  return options;
+}
+
+bool DemoDatasetReady(const std::string& dir, const DemoOptions& options) {
+  std::error_code error;
+  return fs::exists(DemoMarker(dir, AppDemoOptions()), error) ||
+         fs::exists(DemoMarker(dir, options), error);
+}
+
+void EnsureDemoDataset(AppState* state) { EnsureDemoDataset(state, state->demo_options); }
+
+void EnsureDemoDataset(AppState* state, const DemoOptions& options) {
+  if (DemoDatasetReady(state->demo_dir, options)) {
     OpenDataset(state, state->demo_dir);
     return;
   }
+  const std::string dir = state->demo_dir;
+  const fs::path marker = DemoMarker(dir, options);
   if (state->headless) {
     try {
-      GenerateDemoDataset(AppDemoOptions(), state->demo_dir);
-      WriteFileAtomically((fs::path(state->demo_dir) / kDemoMarker).string(), "ok\n");
+      GenerateDemoDataset(options, dir);
+      WriteFileAtomically(marker.string(), "ok\n");
     } catch (const InputError& e) {
       AddError(state, e.what());
       return;
     }
-    OpenDataset(state, state->demo_dir);
+    OpenDataset(state, dir);
     return;
   }
-  if (state->demo_progress && state->demo_progress->running) return;
+  if (state->demo_progress) return;  // already generating
   state->demo_progress = std::make_unique<AppState::DemoProgressState>();
   AppState::DemoProgressState* progress = state->demo_progress.get();
   progress->running = true;
-  const std::string dir = state->demo_dir;
-  progress->thread = std::thread([progress, dir] {
+  progress->thread = std::thread([progress, options, dir, marker] {
     try {
-      GenerateDemoDataset(AppDemoOptions(), dir, [progress](int done, int total) {
+      GenerateDemoDataset(options, dir, [progress](int done, int total) {
         progress->done = done;
         progress->total = total;
-        return true;
+        return !progress->cancel;
       });
-      WriteFileAtomically((fs::path(dir) / kDemoMarker).string(), "ok\n");
+      if (!progress->cancel) WriteFileAtomically(marker.string(), "ok\n");
     } catch (const InputError& e) {
       progress->error = e.what();
     }
@@ -145,15 +142,24 @@ void EnsureDemoDataset(AppState* state) {
   });
 }
 
+void CancelDemo(AppState* state) {
+  if (state->demo_progress) state->demo_progress->cancel = true;
+}
+
 void PollDemo(AppState* state) {
   if (!state->demo_progress || !state->demo_progress->finished) return;
   state->demo_progress->thread.join();
   const std::string error = state->demo_progress->error;
+  const bool cancelled = state->demo_progress->cancel;
+  const int done = state->demo_progress->done;
   state->demo_progress.reset();
   if (!error.empty()) {
     AddError(state, error);
-  } else {
-    OpenDataset(state, state->demo_dir);
+  } else if (!cancelled || done > 0) {
+    OpenDataset(state, state->demo_dir);  // cancelled: the images written so far
+    if (cancelled) {
+      state->status = "demo generation cancelled after " + std::to_string(done) + " images";
+    }
   }
 }
 
@@ -355,8 +361,10 @@ void ResetStage(AppState* state, StageKind kind) {
   slot.seen_version = slot.runner.version();
   slot.trace = Trace();
   slot.iteration = 0;
+  slot.follow = true;
   slot.playing = false;
   slot.output.reset();
+  slot.energy_plot = viz::LinePlotState();
   slot.rerun_pending = false;
   slot.from_file = false;
   if (kind == StageKind::kCalibration) state->camera.reset();
@@ -382,17 +390,16 @@ void SetIteration(AppState* state, StageKind kind, int iteration) {
 
 void PollStages(AppState* state, double dt_s) {
   for (StageSlot& slot : state->stages) {
-    if (slot.runner.version() != slot.seen_version) {
+    // The live trace: the cursor follows it, or stays inside it.
+    const auto copy_trace = [&slot] {
       slot.seen_version = slot.runner.version();
       slot.trace = slot.runner.Snapshot();
-      if (slot.follow) slot.iteration = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
-      slot.iteration = std::min(slot.iteration,
-                                std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1));
-    }
+      const int last = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
+      slot.iteration = slot.follow ? last : std::min(slot.iteration, last);
+    };
+    if (slot.runner.version() != slot.seen_version) copy_trace();
     if (std::optional<StageOutput> output = slot.runner.TakeOutput()) {
-      slot.seen_version = slot.runner.version();
-      slot.trace = slot.runner.Snapshot();
-      if (slot.follow) slot.iteration = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
+      copy_trace();
       const bool rerun = slot.rerun_pending;
       CollectOutput(state, &slot, std::move(*output));
       if (rerun) RunStage(state, slot.kind);

@@ -9,17 +9,25 @@
 #include <vector>
 
 #include "app/app_state.h"
+#include "viewaware/demo.h"
 
 namespace viewaware::app {
 
 // $XDG_CACHE_HOME/viewaware/demo, else ~/.cache/viewaware/demo, else ./viewaware-demo.
 std::string DefaultDemoDir();
-// True when `dir` holds a complete generated demo dataset.
-bool DemoDatasetReady(const std::string& dir);
-// Generates the demo into state->demo_dir when missing. Synchronous in headless mode; else on
-// a thread with progress in state->demo_progress (the UI shows a progress bar and opens the
-// dataset when done: see PollDemo).
+// The built-in demo the app generates: seed 1, 1 px of frame-annotation noise (so the
+// residuals are not all zero), `category` ("all" or one name) and `count` images per category
+// (0 = the Table 2 sizes: 132 images). A subset's files are those of the full dataset.
+DemoOptions AppDemoOptions(const std::string& category = "all", int count = 0);
+// True when `dir` holds the generated demo of `options` (or the full demo).
+bool DemoDatasetReady(const std::string& dir, const DemoOptions& options = AppDemoOptions());
+// Generates the demo of `options` (default: state->demo_options) into state->demo_dir when
+// missing, then opens the folder. Synchronous in headless mode; else on a thread with
+// progress in state->demo_progress (the status bar shows a progress bar with Cancel, and the
+// dataset opens when done: see PollDemo).
 void EnsureDemoDataset(AppState* state);
+void EnsureDemoDataset(AppState* state, const DemoOptions& options);
+void CancelDemo(AppState* state);  // stops after the image being written; keeps what exists
 void PollDemo(AppState* state);
 
 // Opens by kind: a folder (dataset), a .jsonl (trace) or a .json (annotation). Errors become

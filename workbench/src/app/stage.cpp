@@ -27,11 +27,15 @@ bool StageKindFromString(const std::string& name, StageKind* kind) {
 namespace {
 
 // SolveSummary::BriefReport without the wall-clock time (captures must be deterministic).
+// The message's first sentence only ("Function tolerance reached."; Ceres goes on with the
+// numbers), so the status bar fits.
 std::string ClockFreeReport(const std::string& stage, const SolveSummary& s) {
+  const size_t end = s.message.find(". ");
+  const std::string message = end == std::string::npos ? s.message : s.message.substr(0, end + 1);
   char buffer[256];
   std::snprintf(buffer, sizeof(buffer), "%s: %s after %d iterations, cost %.4g -> %.4g%s%s",
                 stage.c_str(), s.termination.c_str(), s.iterations, s.initial_cost,
-                s.final_cost, s.message.empty() ? "" : ": ", s.message.c_str());
+                s.final_cost, message.empty() ? "" : ": ", message.c_str());
   return buffer;
 }
 
@@ -104,6 +108,7 @@ class ProxyFitStage : public Stage {
       out.brief_report = ClockFreeReport("proxy_fit", summary.solve) + energies;
     }
     for (const ProxyInit& init : summary.init) out.initial.push_back(init.cuboid);
+    out.init = summary.init;
     if (out.usable) {
       for (const Component& component : object.components) {
         out.proxies.push_back(component.proxy.value_or(Cuboid()));

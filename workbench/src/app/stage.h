@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/calibration_api.h"
+#include "viewaware/calibration.h"
 #include "viewaware/camera.h"
 #include "viewaware/category.h"
 #include "viewaware/geometry.h"
@@ -46,6 +46,7 @@ struct StageOutput {
   std::string error;               // an InputError message: shown in a popup
   std::optional<Camera> camera;    // calibration
   CalibrationSummary calibration;  // calibration
+  std::vector<ProxyInit> init;     // proxy fitting: how each initial cuboid was lifted
   std::vector<Cuboid> initial;     // proxy fitting: the initial cuboids
   std::vector<Cuboid> proxies;     // proxy fitting: the result
 };

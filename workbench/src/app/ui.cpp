@@ -76,9 +76,15 @@ void DrawStatusBar(AppState* state, const Rect& rect) {
   if (state->demo_progress && state->demo_progress->running) {
     const int total = std::max(1, state->demo_progress->total.load());
     const float fraction = static_cast<float>(state->demo_progress->done) / total;
+    const std::string overlay = std::to_string(state->demo_progress->done.load()) + " / " +
+                                std::to_string(total) + " images";
     ImGui::TextUnformatted("Generating the built-in demo dataset");
     ImGui::SameLine();
-    ImGui::ProgressBar(fraction, ImVec2(240, 0));
+    ImGui::ProgressBar(fraction, ImVec2(240, 0), overlay.c_str());
+    ImGui::SameLine();
+    ImGui::BeginDisabled(state->demo_progress->cancel);
+    if (ImGui::SmallButton("Cancel")) CancelDemo(state);
+    ImGui::EndDisabled();
   } else {
     const std::string text = state->status.empty() ? std::string("ready") : state->status;
     ImGui::TextUnformatted(text.c_str());
