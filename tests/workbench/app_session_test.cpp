@@ -1,6 +1,9 @@
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <set>
+#include <thread>
 
 #include "app/session.h"
 #include "app_test_util.h"
@@ -65,6 +68,39 @@ TEST_CASE("a trace opened without its image keeps every panel that needs no imag
   CHECK(replay.slot(StageKind::kProxyFit).trace.iterations.size() == trace.iterations.size());
   CHECK(DisplayCuboids(replay).size() == CuboidsAt(trace, 0).size());
   CHECK(ComponentNames(replay).size() == trace.header.parameter_blocks.size());
+}
+
+TEST_CASE("the demo generates on a thread with progress, and Cancel stops it") {
+  AppState state;
+  state.demo_dir = testing::FreshDir("app_demo_cancel");
+  state.demo_options = AppDemoOptions("cup", 3);
+  EnsureDemoDataset(&state);  // not headless: on a thread
+  REQUIRE(state.demo_progress);
+  CancelDemo(&state);
+  while (!state.demo_progress->finished) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  PollDemo(&state);
+  CHECK_FALSE(state.demo_progress);
+  CHECK_FALSE(DemoDatasetReady(state.demo_dir, state.demo_options));
+  CHECK(state.errors.empty());
+  // Uncancelled, the same subset completes and opens.
+  EnsureDemoDataset(&state);
+  REQUIRE(state.demo_progress);
+  while (!state.demo_progress->finished) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  CHECK(state.demo_progress->done == 3);
+  CHECK(state.demo_progress->total == 3);
+  PollDemo(&state);
+  CHECK(DemoDatasetReady(state.demo_dir, state.demo_options));
+  CHECK(state.dataset.size() == 3);
+  CHECK(state.dataset[0].category == "cup");
+}
+
+TEST_CASE("the test demo holds all five categories") {
+  AppState state;
+  state.headless = true;
+  testing::OpenTestDemo(&state);
+  std::set<std::string> categories;
+  for (const DatasetEntry& entry : state.dataset) categories.insert(entry.category);
+  CHECK(categories == std::set<std::string>{"chair", "cup", "lamp", "robot", "toy_plane"});
 }
 
 TEST_CASE("a bad file becomes an error message, not a crash") {

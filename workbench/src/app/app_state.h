@@ -72,6 +72,7 @@ struct CalibrationPanelState {
   std::vector<FocalValleyPoint> valley;  // best residual against f
   std::vector<double> valley_focals;
   std::vector<double> valley_costs;  // frame + line cost per focal, for the plot
+  std::vector<double> valley_frame_costs;  // the frame alone (parallel lines dropped)
   viz::LinePlotState valley_plot;
   bool valley_dirty = true;
 };

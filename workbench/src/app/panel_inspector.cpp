@@ -178,7 +178,8 @@ void DrawCalibrationTab(AppState* state) {
                          "%.1e", value);
     };
     if (ImGui::BeginTable("a1", 8, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
-      for (const char* name : kNames) ImGui::TableSetupColumn(name);
+      ImGui::TableSetupColumn(kNames[0], ImGuiTableColumnFlags_WidthFixed);
+      for (int i = 1; i < 8; ++i) ImGui::TableSetupColumn(kNames[i]);
       ImGui::TableHeadersRow();
       if (summary != nullptr) {
         ImGui::TableNextRow();
@@ -216,16 +217,15 @@ void DrawCalibrationTab(AppState* state) {
   HelpMarker("For each f: the closed-form R(f) and t, refined with f held (FocalValley). The "
              "frame alone is flat in f: it does not fix f. The parallel / box-edge lines give "
              "the valley its minimum.");
-  // The frame alone (origin, up, axes) against the frame plus the lines that fix f.
-  std::vector<double> floored(panel.valley_costs), frame_only;
+  // The frame plus the lines that fix f, against the frame alone (parallel lines dropped).
+  std::vector<double> floored(panel.valley_costs), frame_only(panel.valley_frame_costs);
   for (double& c : floored) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
-  for (const FocalValleyPoint& point : panel.valley) {
-    frame_only.push_back(point.valid ? std::max(point.frame_cost, 1e-12) : NAN);
-  }
+  for (double& c : frame_only) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
+  frame_only.resize(n, NAN);
   const std::vector<viz::PlotSeries> series = {
       {"frame + lines", panel.valley_focals.data(), floored.data(), n,
        IM_COL32(255, 200, 80, 255), nullptr},
-      {"frame only", panel.valley_focals.data(), frame_only.data(), n,
+      {"frame alone", panel.valley_focals.data(), frame_only.data(), n,
        IM_COL32(90, 190, 255, 255), nullptr}};
   viz::LinePlotOptions options;
   options.size = ImVec2(-1.0f, std::max(60.0f, ImGui::GetContentRegionAvail().y));

@@ -537,20 +537,29 @@ void UpdateFocalValley(AppState* state) {
   panel.valley.clear();
   panel.valley_focals.clear();
   panel.valley_costs.clear();
+  panel.valley_frame_costs.clear();
   if (!state->object) return;
   const int w = state->object->image.width, h = state->object->image.height;
   const double center = state->camera ? state->camera->focal : 1.2 * std::max(w, h);
   std::vector<double> focals;
   for (int i = 0; i <= 48; ++i) focals.push_back(center * std::pow(10.0, -0.6 + 1.2 * i / 48.0));
+  // The frame alone (origin, up, axes: App. A.1) leaves f free; the lines fix it.
+  CoordinateFrame frame_only = state->object->frame;
+  for (auto& lines : frame_only.parallel) lines.clear();
+  std::vector<FocalValleyPoint> frame_valley;
   try {
     panel.valley = FocalValley(state->calibration_options, state->object->frame, w, h, focals);
+    frame_valley = FocalValley(state->calibration_options, frame_only, w, h, focals);
   } catch (const InputError& e) {
     AddError(state, e.what());
     return;
   }
-  for (const FocalValleyPoint& point : panel.valley) {
+  for (size_t i = 0; i < panel.valley.size(); ++i) {
+    const FocalValleyPoint& point = panel.valley[i];
     panel.valley_focals.push_back(point.focal);
     panel.valley_costs.push_back(point.valid ? point.frame_cost + point.line_cost : NAN);
+    const bool alone = i < frame_valley.size() && frame_valley[i].valid;
+    panel.valley_frame_costs.push_back(alone ? frame_valley[i].frame_cost : NAN);
   }
   panel.valley_plot.auto_fit = true;
 }

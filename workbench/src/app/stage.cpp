@@ -31,7 +31,7 @@ namespace {
 // numbers), so the status bar fits.
 std::string ClockFreeReport(const std::string& stage, const SolveSummary& s) {
   const size_t end = s.message.find(". ");
-  const std::string message = end == std::string::npos ? s.message : s.message.substr(0, end + 1);
+  const std::string message = end == std::string::npos ? s.message : s.message.substr(0, end);
   char buffer[256];
   std::snprintf(buffer, sizeof(buffer), "%s: %s after %d iterations, cost %.4g -> %.4g%s%s",
                 stage.c_str(), s.termination.c_str(), s.iterations, s.initial_cost,
