@@ -156,7 +156,10 @@ void PollDemo(AppState* state) {
   if (!error.empty()) {
     AddError(state, error);
   } else if (!cancelled || done > 0) {
-    OpenDataset(state, state->demo_dir);  // cancelled: the images written so far
+    // Cancelled: the images written so far. Done: the first image opens when nothing is.
+    if (OpenDataset(state, state->demo_dir) && !cancelled && !state->object) {
+      SelectEntry(state, 0);
+    }
     if (cancelled) {
       state->status = "demo generation cancelled after " + std::to_string(done) + " images";
     }

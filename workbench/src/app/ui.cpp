@@ -199,32 +199,21 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
     if (BeginPanel(state, Panel::kTour, "Tour", tour)) DrawTourPanel(state);
     ImGui::End();
   }
-  if (shown(Panel::kSolver)) {
-    Rect solver_rect = solver;
-    if (touring) solver_rect.y += 0.12f * body_h, solver_rect.h -= 0.12f * body_h;
-    if (BeginPanel(state, Panel::kSolver, "Solver", solver_rect)) DrawSolverPanel(state);
+  // One fixed window per shown panel.
+  const auto panel = [&](Panel p, const char* title, const Rect& rect, ImGuiWindowFlags flags,
+                         const auto& draw) {
+    if (!shown(p)) return;
+    if (BeginPanel(state, p, title, rect, flags)) draw();
     ImGui::End();
-  }
-  if (shown(Panel::kImage)) {
-    if (BeginPanel(state, Panel::kImage, "Image", image,
-                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) {
-      DrawImagePanel(state, gpu);
-    }
-    ImGui::End();
-  }
-  if (shown(Panel::kEnergy)) {
-    if (BeginPanel(state, Panel::kEnergy, "Energy", energy, ImGuiWindowFlags_NoScrollbar)) {
-      DrawEnergyPanel(state);
-    }
-    ImGui::End();
-  }
-  if (shown(Panel::kScene3d)) {
-    if (BeginPanel(state, Panel::kScene3d, "3D view", scene,
-                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) {
-      DrawScenePanel(state, gpu);
-    }
-    ImGui::End();
-  }
+  };
+  constexpr ImGuiWindowFlags kCanvas = ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse;
+  Rect solver_rect = solver;
+  if (touring) solver_rect.y += 0.12f * body_h, solver_rect.h -= 0.12f * body_h;
+  panel(Panel::kSolver, "Solver", solver_rect, 0, [&] { DrawSolverPanel(state); });
+  panel(Panel::kImage, "Image", image, kCanvas, [&] { DrawImagePanel(state, gpu); });
+  panel(Panel::kEnergy, "Energy", energy, ImGuiWindowFlags_NoScrollbar,
+        [&] { DrawEnergyPanel(state); });
+  panel(Panel::kScene3d, "3D view", scene, kCanvas, [&] { DrawScenePanel(state, gpu); });
   const bool any_tab = shown(Panel::kResiduals) || shown(Panel::kParameters) ||
                        shown(Panel::kCalibration);
   state->hovered_bar = -1;
