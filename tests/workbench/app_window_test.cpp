@@ -46,12 +46,16 @@ TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
   WriteFileAtomically(dir + "/session.json", R"({"actions": [
       {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
       {"action": "select", "image": 0}, {"action": "stage", "name": "proxy_fit"},
-      {"action": "iteration", "value": "last"}]})");
+      {"action": "iteration", "value": "last"},
+      {"action": "capture", "name": "ready.png"}]})");
+  // The root window is grabbed once the script has run (its last action writes ready.png),
+  // not after a fixed sleep: on a loaded machine the session may take longer to get there.
   const std::string command =
       "cd '" + dir + "' && env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -a -s '-screen 0 1280x800x24' "
       "sh -c '\"" WORKBENCH_BIN "\" --backend glfw --size 1280x800 --script session.json "
-      "--frames 240 --screenshot framebuffer.png > workbench.log 2>&1 & pid=$!; sleep 4; "
-      "import -window root root.png; wait $pid'";
+      "--out . --frames 400 --screenshot framebuffer.png > workbench.log 2>&1 & pid=$!; "
+      "i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done; "
+      "sleep 0.5; import -window root root.png; wait $pid'";
   REQUIRE(std::system(command.c_str()) == 0);
 
   const Image framebuffer = ReadImage(dir + "/framebuffer.png", true);
