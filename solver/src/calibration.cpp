@@ -12,6 +12,7 @@
 
 #include "calibration_costs.h"
 #include "calibration_internal.h"
+#include "hexagon.h"
 #include "instrumented_problem.h"
 #include "vanishing_points.h"
 #include "viewaware/errors.h"
@@ -150,9 +151,9 @@ struct CalibrationProblem {
   std::vector<ceres::ResidualBlockId> prior_blocks, data_blocks;
 
   CalibrationProblem(const CalibrationOptions& options, const CoordinateFrame& frame,
-                     const std::array<std::vector<Segment2d>, 3>& lines,
-                     const std::string& lines_name, int image_width, int image_height,
-                     double focal_prior, bool with_prior)
+                     const std::array<std::vector<Segment2d>, 3>& parallel,
+                     const std::array<std::vector<Segment2d>, 3>& extra, int image_width,
+                     int image_height, double focal_prior, bool with_prior)
       : width(image_width), height(image_height) {
     const Eigen::Vector2d c(0.5 * width, 0.5 * height);
     frame_term = problem.AddTerm("frame", 1.0);
@@ -176,17 +177,20 @@ struct CalibrationProblem {
                                            options.axis_weight),
           nullptr, {focal, euler}, frame_term, kAxisNames[i], {kAxisNames[i]}));
     }
-    for (int i = 0; i < 3; ++i) {
-      for (size_t k = 0; k < lines[i].size(); ++k) {
-        const std::string shape =
-            lines_name + "_" + kAxisLetters[i] + "#" + std::to_string(k + 1);
-        const std::string constraint =
-            (lines_name == "parallel" ? std::string("vp_") : std::string("edge_")) +
-            kAxisLetters[i];
-        data_blocks.push_back(problem.AddResidualBlock(
-            internal::ParallelLineCost::Create(i, lines[i][k].from, lines[i][k].to, c,
-                                               options.line_weight),
-            nullptr, {focal, euler}, lines_term, constraint, {shape}));
+    for (const bool is_parallel : {true, false}) {
+      const auto& lines = is_parallel ? parallel : extra;
+      const std::string lines_name = is_parallel ? "parallel" : "extra";
+      for (int i = 0; i < 3; ++i) {
+        for (size_t k = 0; k < lines[i].size(); ++k) {
+          const std::string shape =
+              lines_name + "_" + kAxisLetters[i] + "#" + std::to_string(k + 1);
+          const std::string constraint =
+              (is_parallel ? std::string("vp_") : std::string("edge_")) + kAxisLetters[i];
+          data_blocks.push_back(problem.AddResidualBlock(
+              internal::ParallelLineCost::Create(i, lines[i][k].from, lines[i][k].to, c,
+                                                 options.line_weight),
+              nullptr, {focal, euler}, lines_term, constraint, {shape}));
+        }
       }
     }
     if (with_prior) {
@@ -315,29 +319,32 @@ void FillResiduals(const Camera& camera, const CoordinateFrame& frame,
   out->up_px = up_error.norm();
   sum_squares += origin_error.squaredNorm() + up_error.squaredNorm();
   count += 4;
+  // Distance of each end point from the projected line through the segment's midpoint (the
+  // residual of calibration_costs.h); sign-aware for the axes: a reversed axis counts its full
+  // length.
+  auto end_point_distance = [&](int axis, const Segment2d& segment) {
+    const Eigen::Vector2d mid = 0.5 * (segment.from + segment.to);
+    const Eigen::Vector2d d = AxisImageDirection(camera, axis, mid).normalized();
+    const Eigen::Vector2d half = 0.5 * segment.direction();
+    return std::abs(d.x() * half.y() - d.y() * half.x());
+  };
   auto off_line = [&](int axis, const Segment2d& segment) {
-    // Distance of `to` from the projected line through `from` (sign-aware: a reversed axis
-    // counts its full length).
-    const Eigen::Vector2d d = AxisImageDirection(camera, axis, segment.from).normalized();
-    const Eigen::Vector2d w = segment.direction();
-    const double along = d.dot(w);
-    const double across = std::abs(d.x() * w.y() - d.y() * w.x());
-    return along >= 0.0 ? across : w.norm();
+    const Eigen::Vector2d mid = 0.5 * (segment.from + segment.to);
+    const bool along = AxisImageDirection(camera, axis, mid).dot(segment.direction()) >= 0.0;
+    return along ? end_point_distance(axis, segment) : segment.direction().norm();
   };
   for (int i = 0; i < 3; ++i) {
     out->axis_px[i] = Finite(off_line(i, frame.axes[i]) * options.axis_weight);
-    sum_squares += out->axis_px[i] * out->axis_px[i];
-    count += 1;
+    sum_squares += 2.0 * out->axis_px[i] * out->axis_px[i];
+    count += 2;
     double line_sum = 0.0;
     for (const Segment2d& segment : lines[i]) {
-      const Eigen::Vector2d d = AxisImageDirection(camera, i, segment.from).normalized();
-      const Eigen::Vector2d w = segment.direction();
-      const double r = (d.x() * w.y() - d.y() * w.x()) * options.line_weight;
-      line_sum += r * r;
+      const double r = end_point_distance(i, segment) * options.line_weight;
+      line_sum += r * r;  // per end point (both end points are at this distance)
     }
     out->line_rms_px[i] = lines[i].empty() ? 0.0 : Finite(std::sqrt(line_sum / lines[i].size()));
-    sum_squares += line_sum;
-    count += static_cast<int>(lines[i].size());
+    sum_squares += 2.0 * line_sum;
+    count += 2 * static_cast<int>(lines[i].size());
   }
   out->rms_px = Finite(std::sqrt(sum_squares / count));
   out->origin_px = Finite(out->origin_px);
@@ -376,6 +383,12 @@ bool CalibrationOptions::IsValid(std::string* why) const {
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (max_starts < 1) return fail("max_starts must be >= 1");
   if (extra_lines_source.empty()) return fail("extra_lines_source must name the source");
+  if (!(silhouette_min_edge_px >= 0.0) || !(silhouette_max_fit_px > 0.0) ||
+      !(silhouette_min_coverage >= 0.0 && silhouette_min_coverage <= 1.0) ||
+      !(silhouette_box_like >= 0.0 && silhouette_box_like <= 1.0) || silhouette_rounds < 0) {
+    return fail("silhouette_* options: lengths >= 0, fit distance > 0, fractions in [0, 1], "
+                "rounds >= 0");
+  }
   for (const SolverObserver* observer : observers) {
     if (observer == nullptr) return fail("observers must not hold null pointers");
   }
@@ -455,16 +468,23 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   auto has_lines = [](const std::array<std::vector<Segment2d>, 3>& lines) {
     return !lines[0].empty() || !lines[1].empty() || !lines[2].empty();
   };
-  const std::array<std::vector<Segment2d>, 3>* lines = &input.parallel;
-  std::string lines_name = "parallel";
+  // Extra lines complete the axes with fewer than two parallel lines (one line and the axis
+  // segment give a poor vanishing point; none gives none).
+  std::array<std::vector<Segment2d>, 3> extra;
+  for (int i = 0; i < 3; ++i) {
+    if (input.parallel[i].size() < 2) extra[i] = input.extra[i];
+  }
+  std::array<std::vector<Segment2d>, 3> merged = input.parallel;
+  for (int i = 0; i < 3; ++i) merged[i].insert(merged[i].end(), extra[i].begin(), extra[i].end());
+  const std::array<std::vector<Segment2d>, 3>* lines = &merged;
   if (options.hold_focal) {
     summary->focal_source = "fixed";
+  } else if (has_lines(input.parallel) && has_lines(extra)) {
+    summary->focal_source = "vanishing_points+" + options.extra_lines_source;
   } else if (has_lines(input.parallel)) {
     summary->focal_source = "vanishing_points";
-  } else if (has_lines(input.extra)) {
+  } else if (has_lines(extra)) {
     summary->focal_source = options.extra_lines_source;
-    lines = &input.extra;
-    lines_name = "extra";
   } else {
     summary->focal_source = "prior";
   }
@@ -472,7 +492,7 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
     summary->warnings.push_back("f is held fixed: the parallel lines only refine the rotation");
   }
 
-  CalibrationProblem p(options, frame, *lines, lines_name, width, height, focal_prior,
+  CalibrationProblem p(options, frame, input.parallel, extra, width, height, focal_prior,
                        !options.hold_focal);
   p.HoldFocal(options.hold_focal);
 
@@ -579,15 +599,114 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   return summary->solve.IsSolutionUsable();
 }
 
+std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& options,
+                                                      const std::vector<Polygon2d>& silhouettes,
+                                                      const Camera& camera,
+                                                      double tolerance_rad) {
+  std::array<std::vector<Segment2d>, 3> lines;
+  for (const Polygon2d& silhouette : silhouettes) {
+    if (silhouette.size() < 3) continue;
+    const Polygon2d hexagon = internal::ApproximatePolygon(silhouette, 6);
+    const double hexagon_area = std::abs(SignedArea(hexagon));
+    if (!(hexagon_area > 0.0) ||
+        std::abs(SignedArea(silhouette)) < options.silhouette_box_like * hexagon_area) {
+      continue;  // not box-like
+    }
+    // The outline, sampled about every pixel.
+    std::vector<Eigen::Vector2d> outline;
+    for (size_t k = 0; k < silhouette.size(); ++k) {
+      const Eigen::Vector2d a = silhouette[k], b = silhouette[(k + 1) % silhouette.size()];
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
+      for (int s = 0; s < steps; ++s) outline.push_back(a + (b - a) * (double(s) / steps));
+    }
+    for (const internal::GroupedEdge& edge :
+         internal::GroupEdgesByVanishingPoint(hexagon, camera, tolerance_rad)) {
+      const Eigen::Vector2d d = edge.to - edge.from;
+      const double length = d.norm();
+      if (edge.axis < 0 || length < options.silhouette_min_edge_px) continue;
+      // Support: 1 px bins along the edge holding an outline point close to its line.
+      const Eigen::Vector2d unit = d / length;
+      const int bins = static_cast<int>(std::ceil(length));
+      std::vector<char> supported(bins, 0);
+      for (const Eigen::Vector2d& p : outline) {
+        const Eigen::Vector2d q = p - edge.from;
+        const double along = q.dot(unit);
+        const double across = std::abs(q.x() * unit.y() - q.y() * unit.x());
+        if (along < 0.0 || along >= length || across > options.silhouette_max_fit_px) continue;
+        supported[std::min(bins - 1, static_cast<int>(along))] = 1;
+      }
+      const int count = static_cast<int>(std::count(supported.begin(), supported.end(), 1));
+      if (count < options.silhouette_min_coverage * bins) continue;
+      lines[edge.axis].push_back({edge.from, edge.to});
+    }
+  }
+  return lines;
+}
+
+bool CalibrateWithSilhouettes(const CalibrationOptions& options, const CoordinateFrame& frame,
+                              const std::vector<Polygon2d>& silhouettes, int width, int height,
+                              CalibrationSummary* summary) {
+  const bool plain = Calibrate(options, frame, width, height, summary);
+  if (!plain || options.hold_focal || !options.use_silhouettes || silhouettes.empty()) {
+    return plain;
+  }
+  std::array<bool, 3> needed{};
+  bool any_needed = false;
+  for (int i = 0; i < 3; ++i) {
+    needed[i] = frame.parallel[i].size() < 2;
+    any_needed |= needed[i];
+  }
+  if (!any_needed) return plain;
+  CalibrationSummary best = *summary;
+  std::array<int, 3> used{};
+  bool improved = false;
+  for (int round = 0; round < options.silhouette_rounds; ++round) {
+    // The first grouping starts from a camera whose f may be the prior's: a loose tolerance;
+    // then tighter ones as the camera improves.
+    const double tolerance = (round == 0 ? 6.0 : round == 1 ? 3.0 : 2.0) * M_PI / 180.0;
+    std::array<std::vector<Segment2d>, 3> lines =
+        SilhouetteLines(options, silhouettes, best.camera, tolerance);
+    for (int i = 0; i < 3; ++i) {
+      if (!needed[i]) lines[i].clear();
+    }
+    if (lines[0].empty() && lines[1].empty() && lines[2].empty()) break;
+    CalibrationOptions with_lines = options;
+    with_lines.extra_lines = lines;
+    with_lines.extra_lines_source = "silhouettes";
+    CalibrationSummary attempt;
+    if (!Calibrate(with_lines, frame, width, height, &attempt)) break;
+    best = attempt;
+    improved = true;
+    for (int i = 0; i < 3; ++i) used[i] = static_cast<int>(lines[i].size());
+  }
+  if (!improved) return plain;
+  best.warnings.push_back("silhouettes: " + std::to_string(used[0]) + " x, " +
+                          std::to_string(used[1]) + " y, " + std::to_string(used[2]) +
+                          " z edges of box-like silhouettes used as lines");
+  *summary = best;
+  return true;
+}
+
+bool CalibrateImageObject(const CalibrationOptions& options, const ImageObject& object,
+                          CalibrationSummary* summary) {
+  std::vector<Polygon2d> silhouettes;
+  for (const Component& component : object.components) {
+    silhouettes.push_back(component.silhouette);
+  }
+  return CalibrateWithSilhouettes(options, object.frame, silhouettes, object.image.width,
+                                  object.image.height, summary);
+}
+
 std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
                                           const CoordinateFrame& frame, int width, int height,
                                           const std::vector<double>& focals) {
   std::vector<std::string> warnings;
   const CheckedInput input = CheckFrame(options, frame, width, height, &warnings);
-  const bool parallel = !input.parallel[0].empty() || !input.parallel[1].empty() ||
-                        !input.parallel[2].empty();
-  CalibrationProblem p(options, frame, parallel ? input.parallel : input.extra,
-                       parallel ? "parallel" : "extra", width, height, 1.0, false);
+  std::array<std::vector<Segment2d>, 3> extra;
+  for (int i = 0; i < 3; ++i) {
+    if (input.parallel[i].size() < 2) extra[i] = input.extra[i];
+  }
+  CalibrationProblem p(options, frame, input.parallel, extra, width, height, 1.0, false);
   p.HoldFocal(true);
   const ceres::Solver::Options solver_options = SolverOptions(20);
   std::vector<FocalValleyPoint> valley;
@@ -706,7 +825,10 @@ bool FocalFromVanishingPoints(const std::array<std::vector<Segment2d>, 3>& lines
         focals.push_back(f);
       } else if (have[i] && have[j]) {
         notes->push_back(std::string("vanishing points of ") + kAxisLetters[i] + " and " +
-                         kAxisLetters[j] + " give no real f (inconsistent lines?); pair ignored");
+                         kAxisLetters[j] +
+                         " give no real f or are badly conditioned (a vanishing point beyond " +
+                         Format("%.0f f", internal::kMaxVanishingDistanceRatio) +
+                         " from the centre); pair ignored for the start");
       }
     }
   }

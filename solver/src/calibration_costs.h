@@ -71,19 +71,25 @@ struct PointReprojectionCost {
   Eigen::Vector2d principal_point_;
 };
 
-// A segment from -> to that is the image of a line parallel to world axis `axis`.
-// signed_direction = true (the axis segments): residual = |to - from| * (unit d_i(from) -
-// unit drawn direction), 2 residuals, zero only when the projected axis points the drawn way;
-// about the pixel distance of `to` from the projected axis. signed_direction = false
-// (parallel lines, whose drawing direction means nothing): 1 residual, |to - from| times the
-// sine of the angle between them (the distance of `to` from the line through `from` and the
-// vanishing point). Both are scaled by `weight`.
+// A segment a -> b that is the image of a line parallel to world axis `axis`, with midpoint
+// m = (a + b) / 2 and u the unit image direction d_i(m) (towards the vanishing point K r_i,
+// finite or at infinity). The statistically sound (ML-style) residual of a segment whose two
+// end points carry the same isotropic noise is the perpendicular distance of BOTH end points
+// from the line through m and the vanishing point: r_a = u x (a - m), r_b = u x (b - m)
+// (2 residuals, pixels; = -/+ (L/2) sin(angle)). The older form, the distance of b from the
+// line through a, ignored the noise of a.
+// kSigned = true (the axis segments, whose drawn direction matters): residual =
+// (L / sqrt 2) (u - unit(b - a)), 2 residuals. Its squared norm is L^2 (1 - cos angle), which
+// equals r_a^2 + r_b^2 = (L^2 / 2) sin^2(angle) to second order, but it is zero only when the
+// projected axis points the drawn way (a reversed axis costs 2 L^2). kSigned = false (parallel
+// lines, whose drawing direction means nothing): (r_a, r_b). Both are scaled by `weight`.
 template <bool kSigned>
 struct AxisDirectionCost {
   AxisDirectionCost(int axis, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                     const Eigen::Vector2d& principal_point, double weight)
-      : axis_(axis), from_(from), principal_point_(principal_point) {
+      : axis_(axis), mid_(0.5 * (from + to)), principal_point_(principal_point) {
     const Eigen::Vector2d drawn = to - from;
+    half_ = 0.5 * drawn * weight;  // b - m (scaled); a - m = -half_
     length_ = drawn.norm() * weight;
     drawn_unit_ = drawn.normalized();
   }
@@ -93,17 +99,20 @@ struct AxisDirectionCost {
     T r[3][3];
     RotationFromEuler(euler, r);
     const T rx = r[0][axis_], ry = r[1][axis_], rz = r[2][axis_];
-    // (K r_i)_xy - from * (r_i)_z with K's principal point.
-    const T dx = focal[0] * rx + (principal_point_.x() - from_.x()) * rz;
-    const T dy = focal[0] * ry + (principal_point_.y() - from_.y()) * rz;
-    // Guarded norm: d = 0 only when the vanishing point sits on `from` (degenerate).
+    // (K r_i)_xy - mid * (r_i)_z with K's principal point.
+    const T dx = focal[0] * rx + (principal_point_.x() - mid_.x()) * rz;
+    const T dy = focal[0] * ry + (principal_point_.y() - mid_.y()) * rz;
+    // Guarded norm: d = 0 only when the vanishing point sits on the midpoint (degenerate).
     const T norm = ceres::sqrt(dx * dx + dy * dy + T(1e-24));
     const T ux = dx / norm, uy = dy / norm;
     if constexpr (kSigned) {
-      residual[0] = length_ * (ux - drawn_unit_.x());
-      residual[1] = length_ * (uy - drawn_unit_.y());
+      const double scale = length_ / std::sqrt(2.0);
+      residual[0] = scale * (ux - drawn_unit_.x());
+      residual[1] = scale * (uy - drawn_unit_.y());
     } else {
-      residual[0] = length_ * (ux * drawn_unit_.y() - uy * drawn_unit_.x());
+      const T across = ux * half_.y() - uy * half_.x();  // u x (b - m)
+      residual[0] = -across;                             // u x (a - m)
+      residual[1] = across;
     }
     return true;
   }
@@ -111,13 +120,14 @@ struct AxisDirectionCost {
   static ceres::CostFunction* Create(int axis, const Eigen::Vector2d& from,
                                      const Eigen::Vector2d& to,
                                      const Eigen::Vector2d& principal_point, double weight) {
-    return new ceres::AutoDiffCostFunction<AxisDirectionCost, kSigned ? 2 : 1, 1, 3>(
+    return new ceres::AutoDiffCostFunction<AxisDirectionCost, 2, 1, 3>(
         new AxisDirectionCost(axis, from, to, principal_point, weight));
   }
 
   int axis_;
-  Eigen::Vector2d from_;
+  Eigen::Vector2d mid_;
   Eigen::Vector2d principal_point_;
+  Eigen::Vector2d half_;
   Eigen::Vector2d drawn_unit_;
   double length_ = 0.0;
 };

@@ -244,8 +244,7 @@ ImageEvaluation EvaluateAnnotation(const std::string& annotation_path,
       calibration.hold_focal = true;
     }
     CalibrationSummary calibrated;
-    if (!Calibrate(calibration, object.frame, object.image.width, object.image.height,
-                   &calibrated)) {
+    if (!CalibrateImageObject(calibration, object, &calibrated)) {
       failed.error = "calibration failed: " + calibrated.solve.message;
       return failed;
     }

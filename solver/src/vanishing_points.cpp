@@ -56,10 +56,20 @@ bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen:
 }
 
 bool FocalFromOrthogonalPair(const Eigen::Vector2d& v_i, const Eigen::Vector2d& v_j,
-                             const Eigen::Vector2d& principal_point, double* focal) {
+                             const Eigen::Vector2d& principal_point, double* focal,
+                             double max_distance_ratio) {
   const double product = -(v_i - principal_point).dot(v_j - principal_point);
   if (!(product > 0.0) || !std::isfinite(product)) return false;
-  *focal = std::sqrt(product);
+  const double f = std::sqrt(product);
+  // |v - c| / f = cot of the direction's angle to the image plane: a VP far out belongs to a
+  // direction nearly parallel to the image plane, where a small line error moves it far and
+  // f^2 (linear in its position) by as much. Such pairs are badly conditioned: reject them.
+  if (max_distance_ratio > 0.0 &&
+      std::max((v_i - principal_point).norm(), (v_j - principal_point).norm()) >
+          max_distance_ratio * f) {
+    return false;
+  }
+  *focal = f;
   return true;
 }
 

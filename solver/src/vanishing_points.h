@@ -9,6 +9,9 @@
 
 namespace viewaware::internal {
 
+// Vanishing points farther than this times f from the centre are badly conditioned.
+constexpr double kMaxVanishingDistanceRatio = 5.0;
+
 // Homogeneous line through a segment's two points, scaled so that (l0, l1) is a unit normal:
 // l . (x, y, 1) is then the signed distance in pixels.
 Eigen::Vector3d LineThrough(const Segment2d& segment);
@@ -27,8 +30,12 @@ bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen:
                             double scale, VanishingPoint* vanishing_point);
 
 // f^2 = -(v_i - c) . (v_j - c) for two finite vanishing points of orthogonal directions.
-// Returns false when the product is not negative (no real f: inconsistent or degenerate).
+// Returns false when the product is not negative (no real f: inconsistent or degenerate), or
+// when the pair is badly conditioned: a vanishing point farther than max_distance_ratio * f
+// from the principal point (its direction within atan(1 / ratio) of the image plane, e.g.
+// 11 degrees for 5; <= 0 disables the check).
 bool FocalFromOrthogonalPair(const Eigen::Vector2d& v_i, const Eigen::Vector2d& v_j,
-                             const Eigen::Vector2d& principal_point, double* focal);
+                             const Eigen::Vector2d& principal_point, double* focal,
+                             double max_distance_ratio = kMaxVanishingDistanceRatio);
 
 }  // namespace viewaware::internal

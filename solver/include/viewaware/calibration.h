@@ -5,7 +5,9 @@
 // A.1 leave a one-parameter family (f, R(f)). Calibrate resolves f, in this order, and reports
 // the source: "vanishing_points" (parallel_* lines, an axis with at least one parallel line
 // gives a vanishing point), "silhouettes" (extra_lines, e.g. box edges from hexagon fitting),
-// "prior" (focal_prior, else 1.2 * max(width, height)), or "fixed" (hold_focal).
+// "prior" (focal_prior, else 1.2 * max(width, height)), or "fixed" (hold_focal). Extra lines
+// are used on the axes with fewer than two parallel lines ("vanishing_points+silhouettes"
+// when both contribute).
 // Deviation from the paper: the paper initialises R by aligning a front-view box by hand; we
 // use the closed form R(f) per candidate f and pick the start with the lowest cost.
 #pragma once
@@ -35,6 +37,14 @@ struct CalibrationOptions {
   double up_off_axis_warning = 0.05;   // warn when up is this far off the z line (/ |up - o|)
   int max_iterations = 100;            // Levenberg-Marquardt iterations per start
   int max_starts = 3;                  // starts refined (closed-form candidates, lowest cost)
+  // Silhouette lines (CalibrateWithSilhouettes / CalibrateImageObject): edges of box-like
+  // component silhouettes, grouped by the current camera's vanishing points.
+  bool use_silhouettes = true;
+  double silhouette_min_edge_px = 30.0;   // shorter hexagon edges are not used
+  double silhouette_max_fit_px = 1.0;     // outline points this close to an edge support it
+  double silhouette_min_coverage = 0.85;  // fraction of the edge supported by the outline
+  double silhouette_box_like = 0.85;      // area(silhouette) / area(hexagon) at least this
+  int silhouette_rounds = 3;              // group -> calibrate rounds after the first camera
   std::string source;                  // the annotation's path: trace header, error messages
   std::vector<SolverObserver*> observers;  // non-owning; see the final solve only
 
@@ -48,8 +58,8 @@ struct CalibrationResiduals {
   std::array<double, 7> a1_relative{};   // each divided by the sum of |its terms|
   double origin_px = 0.0;                // |projected origin - annotated origin|
   double up_px = 0.0;                    // |projected up - annotated up|
-  std::array<double, 3> axis_px{};       // per axis: off-line distance of the drawn end point
-  std::array<double, 3> line_rms_px{};   // per axis: RMS of the parallel / extra line residuals
+  std::array<double, 3> axis_px{};       // per axis: end points' distance from the projected line
+  std::array<double, 3> line_rms_px{};   // per axis: RMS end-point distance of parallel / extra lines
   double rms_px = 0.0;                   // RMS over every pixel residual
 };
 
@@ -74,6 +84,31 @@ struct CalibrationSummary {
 // summary->solve.message says why. Never returns non-finite numbers.
 bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
                int height, CalibrationSummary* summary);
+
+// Edges of box-like silhouettes as lines per axis (x, y, z): each silhouette whose area is at
+// least options.silhouette_box_like of its hexagon's (hexagon.h) gives the hexagon edges that
+// are long (silhouette_min_edge_px), straight (at least silhouette_min_coverage of the edge
+// within silhouette_max_fit_px of the outline) and point, within tolerance_rad, at the
+// vanishing point of an axis under `camera`.
+std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& options,
+                                                      const std::vector<Polygon2d>& silhouettes,
+                                                      const Camera& camera,
+                                                      double tolerance_rad);
+
+// Calibrate, completed by silhouette lines for the axes with fewer than two parallel lines:
+// calibrate without them, group the silhouette edges by that camera's vanishing points,
+// calibrate with them as extra_lines (focal_source "silhouettes", or
+// "vanishing_points+silhouettes" when parallel lines exist too), regroup with a tighter
+// tolerance, and so on for options.silhouette_rounds rounds. Falls back to the plain result
+// when no edge qualifies or a round fails. summary->warnings says how many edges were used.
+bool CalibrateWithSilhouettes(const CalibrationOptions& options, const CoordinateFrame& frame,
+                              const std::vector<Polygon2d>& silhouettes, int width, int height,
+                              CalibrationSummary* summary);
+
+// The one entry point of `viewaware calibrate`, `viewaware fit` and the evaluation: the
+// object's frame and its components' silhouettes.
+bool CalibrateImageObject(const CalibrationOptions& options, const ImageObject& object,
+                          CalibrationSummary* summary);
 
 // The focal valley: for each f, the best residual with f held (closed-form R and t, then a
 // short refine). Flat in frame_cost when the frame alone leaves f free.

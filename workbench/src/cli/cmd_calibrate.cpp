@@ -71,8 +71,16 @@ int RunCalibrate(const CalibrateArgs& args) {
   TraceRecorder recorder;
   if (!args.trace_path.empty()) options.observers.push_back(&recorder);
   CalibrationSummary summary;
-  const bool usable =
-      Calibrate(options, frame, document.image_width, document.image_height, &summary);
+  // The component polygons: their box-like outlines are a focal source (silhouettes), the
+  // same as in `viewaware fit` and the evaluation (CalibrateImageObject).
+  std::vector<Polygon2d> silhouettes;
+  for (const LabelMeShape& shape : document.shapes) {
+    if (shape.shape_type == "polygon" && shape.points.size() >= 3) {
+      silhouettes.push_back(shape.points);
+    }
+  }
+  const bool usable = CalibrateWithSilhouettes(options, frame, silhouettes, document.image_width,
+                                               document.image_height, &summary);
   if (!args.trace_path.empty()) WriteTraces(args.trace_path, {recorder.trace()});
   std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
   if (args.json) std::printf("%s\n", CalibrationToJson(summary).dump(2).c_str());

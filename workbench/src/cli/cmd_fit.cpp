@@ -50,8 +50,7 @@ int RunFit(const FitArgs& args) {
   TraceRecorder calibration_trace, fit_trace;
   if (!args.trace.empty()) calibration.observers.push_back(&calibration_trace);
   CalibrationSummary calibrated;
-  const bool calibrated_ok = Calibrate(calibration, object.frame, object.image.width,
-                                       object.image.height, &calibrated);
+  const bool calibrated_ok = CalibrateImageObject(calibration, object, &calibrated);
   std::fprintf(stderr, "%s\n", calibrated.BriefReport().c_str());
   if (!calibrated_ok) {
     if (!args.trace.empty()) WriteTraces(args.trace, {calibration_trace.TakeTrace()});
