@@ -619,6 +619,7 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
       const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
       for (int s = 0; s < steps; ++s) outline.push_back(a + (b - a) * (double(s) / steps));
     }
+    std::array<std::vector<Segment2d>, 3> own;
     for (const internal::GroupedEdge& edge :
          internal::GroupEdgesByVanishingPoint(hexagon, camera, tolerance_rad)) {
       const Eigen::Vector2d d = edge.to - edge.from;
@@ -637,8 +638,15 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
       }
       const int count = static_cast<int>(std::count(supported.begin(), supported.end(), 1));
       if (count < options.silhouette_min_coverage * bins) continue;
-      lines[edge.axis].push_back({edge.from, edge.to});
+      own[edge.axis].push_back({edge.from, edge.to});
     }
+    // A box's outline shows straight edges of at least two axes; a lone pair of straight
+    // sides (a pole, a cup, a tapered cylinder whose sides meet at its apex, not at a
+    // vanishing point) is not evidence of a box.
+    int axes = 0;
+    for (int i = 0; i < 3; ++i) axes += own[i].empty() ? 0 : 1;
+    if (axes < 2) continue;
+    for (int i = 0; i < 3; ++i) lines[i].insert(lines[i].end(), own[i].begin(), own[i].end());
   }
   return lines;
 }
@@ -666,8 +674,11 @@ bool CalibrateWithSilhouettes(const CalibrationOptions& options, const Coordinat
     const double tolerance = (round == 0 ? 6.0 : round == 1 ? 3.0 : 2.0) * M_PI / 180.0;
     std::array<std::vector<Segment2d>, 3> lines =
         SilhouetteLines(options, silhouettes, best.camera, tolerance);
+    // An axis's silhouette lines count only in twos or more: with the axis segment they are
+    // then three lines through one vanishing point, one more than it needs, so a wrong edge
+    // shows in the residuals instead of bending the camera silently.
     for (int i = 0; i < 3; ++i) {
-      if (!needed[i]) lines[i].clear();
+      if (!needed[i] || lines[i].size() < 2) lines[i].clear();
     }
     if (lines[0].empty() && lines[1].empty() && lines[2].empty()) break;
     CalibrationOptions with_lines = options;
@@ -675,11 +686,28 @@ bool CalibrateWithSilhouettes(const CalibrationOptions& options, const Coordinat
     with_lines.extra_lines_source = "silhouettes";
     CalibrationSummary attempt;
     if (!Calibrate(with_lines, frame, width, height, &attempt)) break;
+    // Silhouette edges are guesses: accept the result only when they determine f, fit it
+    // (the box edges are straight lines through the vanishing points) and leave the object
+    // at a sane depth.
+    double worst = 0.0;
+    for (double rms : attempt.residuals.line_rms_px) worst = std::max(worst, rms);
+    const double depth = attempt.camera.Depth(Eigen::Vector3d::Zero());
+    if (!attempt.focal_determined || worst > 2.0 * options.silhouette_max_fit_px ||
+        !(depth > 1e-6 * attempt.camera.translation.norm()) ||
+        !(depth > 0.0) || attempt.camera.focal < 0.25 * std::max(width, height) ||
+        attempt.camera.focal > 4.0 * std::max(width, height)) {
+      best.warnings.push_back("silhouettes: edges rejected (they do not determine f or do not "
+                              "fit a common vanishing point)");
+      break;
+    }
     best = attempt;
     improved = true;
     for (int i = 0; i < 3; ++i) used[i] = static_cast<int>(lines[i].size());
   }
-  if (!improved) return plain;
+  if (!improved) {
+    summary->warnings = best.warnings;
+    return plain;
+  }
   best.warnings.push_back("silhouettes: " + std::to_string(used[0]) + " x, " +
                           std::to_string(used[1]) + " y, " + std::to_string(used[2]) +
                           " z edges of box-like silhouettes used as lines");

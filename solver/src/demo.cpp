@@ -30,7 +30,6 @@ using nlohmann::ordered_json;
 constexpr char kOptionsOrigin[] = "demo options";
 constexpr int kMinSilhouettePixels = 30;     // parts with fewer (visible) pixels: not annotated
 constexpr double kMinParallelLinePx = 25.0;  // shortest parallel-line annotation
-constexpr int kMaxParallelLinesPerAxis = 4;
 constexpr double kFrameMarginPx = 6.0;       // everything annotated stays this far inside
 // Independent random streams of one image.
 constexpr std::uint64_t kSceneStream = 1, kNoiseStream = 2;
@@ -234,8 +233,7 @@ void AddParallelLineShapes(const std::array<std::vector<internal::ImageSegment>,
   const char* const names[3] = {"parallel_x", "parallel_y", "parallel_z"};
   for (int axis = 0; axis < 3; ++axis) {
     if (edges[axis].size() < 2) continue;  // one line gives no vanishing point
-    const int count = std::min<int>(edges[axis].size(), kMaxParallelLinesPerAxis);
-    for (int i = 0; i < count; ++i) {
+    for (size_t i = 0; i < edges[axis].size(); ++i) {
       const Vector2d from = Noisy(edges[axis][i].from, sigma, noise);
       const Vector2d to = Noisy(edges[axis][i].to, sigma, noise);
       document->shapes.push_back(MakeShape(names[axis], "line", {from, to}));
@@ -299,7 +297,7 @@ GeneratedImage GenerateImage(const DemoOptions& options, const std::string& cate
   }
   AddFrameShapes(camera, axis_length, options.noise_px, &noise, &document);
   if (options.parallel_lines) {
-    AddParallelLineShapes(internal::VisibleBoxEdges(camera, object, render, kMinParallelLinePx),
+    AddParallelLineShapes(internal::VisibleAxisLines(camera, object, render, kMinParallelLinePx),
                           options.noise_px, &noise, &document);
   }
   return image;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <tuple>
+#include <utility>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -48,32 +51,178 @@ bool EdgePointVisible(const Camera& camera, const DemoRender& render, int primit
   return false;
 }
 
-// The longest visible stretch of one box edge, as an image segment (length 0 if none).
-ImageSegment LongestVisibleStretch(const Camera& camera, const DemoRender& render, int primitive,
-                                   const Cuboid& box, int corner_a, int corner_b) {
+// The visible runs of a 3D segment a -> b sampled about every 2 px: [first, last] sample
+// positions in (0, 1) of each run of at least 2 visible samples.
+template <typename Visible>
+std::vector<std::pair<double, double>> VisibleRuns(const Camera& camera, const Vector3d& a,
+                                                   const Vector3d& b, Visible visible) {
+  const double image_length = (camera.Project(a) - camera.Project(b)).norm();
+  const int samples = std::clamp(static_cast<int>(image_length / 2.0), 8, 400);
+  std::vector<std::pair<double, double>> runs;
+  int run_start = 0, run_count = 0;
+  for (int i = 0; i <= samples; ++i) {
+    const double t = (i + 0.5) / samples;
+    if (i < samples && visible(t)) {
+      if (run_count++ == 0) run_start = i;
+      continue;
+    }
+    if (run_count >= 2) {
+      runs.emplace_back((run_start + 0.5) / samples, (run_start + run_count - 0.5) / samples);
+    }
+    run_count = 0;
+  }
+  return runs;
+}
+
+// The visible stretches of one box edge, as image segments.
+std::vector<ImageSegment> VisibleStretches(const Camera& camera, const DemoRender& render,
+                                           int primitive, const Cuboid& box, int corner_a,
+                                           int corner_b) {
   const Vector3d a = box.Corner(corner_a), b = box.Corner(corner_b);
   const int edge_axis = (corner_a ^ corner_b) == 1 ? 0 : (corner_a ^ corner_b) == 2 ? 1 : 2;
   const std::array<int, 3> bits = {corner_a & 1, (corner_a >> 1) & 1, (corner_a >> 2) & 1};
-  const double image_length = (camera.Project(a) - camera.Project(b)).norm();
-  const int samples = std::clamp(static_cast<int>(image_length / 2.0), 8, 400);
-  int best_start = 0, best_count = 0, run_start = 0, run_count = 0;
-  for (int i = 0; i < samples; ++i) {
-    const Vector3d point = a + (i + 0.5) / samples * (b - a);
-    if (EdgePointVisible(camera, render, primitive, box, edge_axis, bits, point)) {
-      if (run_count == 0) run_start = i;
-      if (++run_count > best_count) {
-        best_count = run_count;
-        best_start = run_start;
-      }
-    } else {
-      run_count = 0;
+  std::vector<ImageSegment> segments;
+  for (const auto& [t0, t1] : VisibleRuns(camera, a, b, [&](double t) {
+         return EdgePointVisible(camera, render, primitive, box, edge_axis, bits,
+                                 a + t * (b - a));
+       })) {
+    segments.push_back({camera.Project(a + t0 * (b - a)), camera.Project(a + t1 * (b - a))});
+  }
+  return segments;
+}
+
+// ---- Axis-parallel feature lines of any mesh (extrusions, lathes).
+
+// A mesh edge parallel to a world axis that a person would see as a line: a crease (the two
+// faces meet at more than kCreaseDeg) or a contour (both faces on the same side of the edge
+// in the image: the silhouette generator of a cylinder, for one).
+constexpr double kCreaseDeg = 30.0;
+
+struct MeshEdge {
+  int axis = -1;
+  Vector3d a, b;                 // a[axis] < b[axis]
+  std::vector<Vector3d> thirds;  // the adjacent triangles' third vertices
+};
+
+std::vector<MeshEdge> AxisParallelMeshEdges(const DemoPrimitive& primitive) {
+  // Adjacency by position (extrusions repeat vertices per face).
+  auto key = [](const Vector3d& p) {
+    return std::array<long long, 3>{std::llround(p.x() * 1e6), std::llround(p.y() * 1e6),
+                                    std::llround(p.z() * 1e6)};
+  };
+  std::map<std::pair<std::array<long long, 3>, std::array<long long, 3>>, MeshEdge> edges;
+  for (const std::array<int, 3>& triangle : primitive.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      Vector3d p = primitive.positions[triangle[k]];
+      Vector3d q = primitive.positions[triangle[(k + 1) % 3]];
+      const Vector3d third = primitive.positions[triangle[(k + 2) % 3]];
+      const Vector3d d = q - p;
+      const double length = d.norm();
+      if (!(length > 0.0)) continue;
+      int axis = 0;
+      d.cwiseAbs().maxCoeff(&axis);
+      if (std::abs(d[axis]) < (1.0 - 1e-9) * length) continue;  // not axis-parallel
+      if (p[axis] > q[axis]) std::swap(p, q);
+      MeshEdge& edge = edges[{key(p), key(q)}];
+      edge.axis = axis;
+      edge.a = p;
+      edge.b = q;
+      edge.thirds.push_back(third);
     }
   }
-  ImageSegment segment;
-  if (best_count < 2) return segment;
-  segment.from = camera.Project(a + (best_start + 0.5) / samples * (b - a));
-  segment.to = camera.Project(a + (best_start + best_count - 0.5) / samples * (b - a));
-  return segment;
+  std::vector<MeshEdge> out;
+  for (auto& [unused, edge] : edges) out.push_back(edge);
+  return out;
+}
+
+bool IsFeatureEdge(const Camera& camera, const MeshEdge& edge) {
+  if (edge.thirds.size() != 2) return false;
+  const Vector3d n0 = (edge.b - edge.a).cross(edge.thirds[0] - edge.a).normalized();
+  const Vector3d n1 = (edge.b - edge.a).cross(edge.thirds[1] - edge.a).normalized();
+  // The bend between the faces, orientation-free: 0 when they continue each other in one
+  // plane (the third vertices on opposite sides), 90 degrees at a box-like crease.
+  const double bend = std::acos(std::clamp(n0.dot(-n1), -1.0, 1.0)) * 180.0 / M_PI;
+  if (bend > kCreaseDeg) return true;
+  const Vector2d pa = camera.Project(edge.a), pb = camera.Project(edge.b);
+  const Vector2d d = pb - pa;
+  auto side = [&](const Vector3d& x) {
+    const Vector2d w = camera.Project(x) - pa;
+    return d.x() * w.y() - d.y() * w.x();
+  };
+  return side(edge.thirds[0]) * side(edge.thirds[1]) > 0.0;  // contour
+}
+
+// A point of a feature edge is visible when, about 2 px into one of its faces, the depth
+// buffer shows this primitive at that face's depth.
+bool FeaturePointVisible(const Camera& camera, const DemoRender& render, int primitive,
+                         const MeshEdge& edge, const Vector3d& point) {
+  for (const Vector3d& third : edge.thirds) {
+    const Vector3d along = (edge.b - edge.a).normalized();
+    Vector3d inward = third - edge.a;
+    inward -= inward.dot(along) * along;  // perpendicular to the edge, in the face
+    const double pixels = (camera.Project(point + 1e-3 * inward) - camera.Project(point)).norm();
+    if (!(pixels > 1e-9)) continue;
+    const double step = std::min(2.0 / (pixels / 1e-3), 0.45);
+    const Vector3d inside = point + step * inward;
+    const Vector2d pixel = camera.Project(inside);
+    if ((pixel - camera.Project(point)).norm() < 0.7) continue;
+    if (!InsideImage(pixel, camera.width, camera.height)) continue;
+    const size_t index = static_cast<size_t>(pixel.y()) * camera.width +
+                         static_cast<size_t>(pixel.x());
+    if (render.primitive_at_pixel[index] != primitive) continue;
+    const double depth = camera.Depth(inside);
+    const double tolerance =
+        0.5 * std::abs(depth - camera.Depth(point)) + 0.002 * depth;
+    if (std::abs(render.depth[index] - depth) <= tolerance) return true;
+  }
+  return false;
+}
+
+// Visible stretches of the axis-parallel feature lines of a non-box primitive: collinear
+// feature edges are joined into lines, then sampled like box edges.
+std::array<std::vector<ImageSegment>, 3> FeatureLineStretches(const Camera& camera,
+                                                              const DemoRender& render,
+                                                              int primitive_index,
+                                                              const DemoPrimitive& primitive) {
+  std::array<std::vector<ImageSegment>, 3> by_axis;
+  std::vector<MeshEdge> edges;
+  for (MeshEdge& edge : AxisParallelMeshEdges(primitive)) {
+    if (IsFeatureEdge(camera, edge)) edges.push_back(std::move(edge));
+  }
+  // Collinear chains: same axis and the same other two coordinates, touching end to start.
+  std::sort(edges.begin(), edges.end(), [](const MeshEdge& l, const MeshEdge& r) {
+    const int u = (l.axis + 1) % 3, v = (l.axis + 2) % 3;
+    return std::make_tuple(l.axis, std::llround(l.a[u] * 1e6), std::llround(l.a[v] * 1e6),
+                           l.a[l.axis]) <
+           std::make_tuple(r.axis, std::llround(r.a[(r.axis + 1) % 3] * 1e6),
+                           std::llround(r.a[(r.axis + 2) % 3] * 1e6), r.a[r.axis]);
+  });
+  for (size_t first = 0; first < edges.size();) {
+    size_t last = first;
+    while (last + 1 < edges.size() && edges[last + 1].axis == edges[first].axis &&
+           (edges[last + 1].a - edges[last].b).norm() < 1e-6) {
+      ++last;
+    }
+    const int axis = edges[first].axis;
+    const Vector3d a = edges[first].a, b = edges[last].b;
+    const double total = b[axis] - a[axis];
+    auto visible = [&](double t) {
+      const double coordinate = a[axis] + t * total;
+      for (size_t k = first; k <= last; ++k) {
+        if (coordinate >= edges[k].a[axis] && coordinate <= edges[k].b[axis]) {
+          return FeaturePointVisible(camera, render, primitive_index, edges[k],
+                                     a + t * (b - a));
+        }
+      }
+      return false;
+    };
+    for (const auto& [t0, t1] : VisibleRuns(camera, a, b, visible)) {
+      by_axis[axis].push_back(
+          {camera.Project(a + t0 * (b - a)), camera.Project(a + t1 * (b - a))});
+    }
+    first = last + 1;
+  }
+  return by_axis;
 }
 
 }  // namespace
@@ -139,21 +288,30 @@ std::vector<int> BackToFrontOrder(const Camera& camera, const DemoObject& object
   return order;
 }
 
-std::array<std::vector<ImageSegment>, 3> VisibleBoxEdges(const Camera& camera,
-                                                         const DemoObject& object,
-                                                         const DemoRender& render,
-                                                         double min_length_px) {
+std::array<std::vector<ImageSegment>, 3> VisibleAxisLines(const Camera& camera,
+                                                          const DemoObject& object,
+                                                          const DemoRender& render,
+                                                          double min_length_px) {
   std::array<std::vector<ImageSegment>, 3> by_axis;
   int primitive_index = 0;
   for (const DemoPart& part : object.parts) {
     for (const DemoPrimitive& primitive : part.primitives) {
       const int index = primitive_index++;
-      if (!primitive.is_box) continue;
+      if (!primitive.is_box) {
+        const auto lines = FeatureLineStretches(camera, render, index, primitive);
+        for (int axis = 0; axis < 3; ++axis) {
+          for (const ImageSegment& segment : lines[axis]) {
+            if (segment.Length() >= min_length_px) by_axis[axis].push_back(segment);
+          }
+        }
+        continue;
+      }
       for (const std::array<int, 2>& edge : Cuboid::Edges()) {
         const int axis = (edge[0] ^ edge[1]) == 1 ? 0 : (edge[0] ^ edge[1]) == 2 ? 1 : 2;
-        const ImageSegment segment =
-            LongestVisibleStretch(camera, render, index, primitive.box, edge[0], edge[1]);
-        if (segment.Length() >= min_length_px) by_axis[axis].push_back(segment);
+        for (const ImageSegment& segment :
+             VisibleStretches(camera, render, index, primitive.box, edge[0], edge[1])) {
+          if (segment.Length() >= min_length_px) by_axis[axis].push_back(segment);
+        }
       }
     }
   }

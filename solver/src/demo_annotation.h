@@ -32,11 +32,14 @@ Polygon2d TraceSilhouette(const std::vector<std::uint8_t>& mask, int width, int 
 std::vector<int> BackToFrontOrder(const Camera& camera, const DemoObject& object,
                                   const DemoRender& render);
 
-// Image segments of the visible stretches of box-primitive edges parallel to world x, y, z,
-// at least `min_length_px` long, longest first.
-std::array<std::vector<ImageSegment>, 3> VisibleBoxEdges(const Camera& camera,
-                                                         const DemoObject& object,
-                                                         const DemoRender& render,
-                                                         double min_length_px);
+// Image segments of the visible stretches of 3D lines parallel to world x, y, z that a careful
+// annotator would draw: every box-primitive edge, and the axis-parallel feature lines of the
+// other primitives (creases of extrusions, e.g. a straight wing's leading and trailing edges;
+// contour generators of upright cylinders, e.g. a cup's or a pole's vertical outline). Each
+// stretch at least `min_length_px` long; longest first.
+std::array<std::vector<ImageSegment>, 3> VisibleAxisLines(const Camera& camera,
+                                                          const DemoObject& object,
+                                                          const DemoRender& render,
+                                                          double min_length_px);
 
 }  // namespace viewaware::internal

@@ -96,7 +96,10 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
                                                       double tolerance_rad);
 
 // Calibrate, completed by silhouette lines for the axes with fewer than two parallel lines:
-// calibrate without them, group the silhouette edges by that camera's vanishing points,
+// calibrate without them, group the silhouette edges by that camera's vanishing points (an
+// axis needs two edges or more: with its axis segment, one line more than its vanishing
+// point needs), accept the result only when f is determined by them, within [0.25, 4] *
+// max(width, height), and the edges fit (RMS <= 2 * silhouette_max_fit_px), then
 // calibrate with them as extra_lines (focal_source "silhouettes", or
 // "vanishing_points+silhouettes" when parallel lines exist too), regroup with a tighter
 // tolerance, and so on for options.silhouette_rounds rounds. Falls back to the plain result
