@@ -102,6 +102,7 @@ struct MeshEdge {
   int axis = -1;
   Vector3d a, b;                 // a[axis] < b[axis]
   std::vector<Vector3d> thirds;  // the adjacent triangles' third vertices
+  bool contour = false;          // set by IsFeatureEdge
 };
 
 std::vector<MeshEdge> AxisParallelMeshEdges(const DemoPrimitive& primitive) {
@@ -135,7 +136,9 @@ std::vector<MeshEdge> AxisParallelMeshEdges(const DemoPrimitive& primitive) {
   return out;
 }
 
-bool IsFeatureEdge(const Camera& camera, const MeshEdge& edge) {
+bool IsFeatureEdge(const Camera& camera, MeshEdge* edge_in_out) {
+  MeshEdge& edge = *edge_in_out;
+  edge.contour = false;
   if (edge.thirds.size() != 2) return false;
   const Vector3d n0 = (edge.b - edge.a).cross(edge.thirds[0] - edge.a).normalized();
   const Vector3d n1 = (edge.b - edge.a).cross(edge.thirds[1] - edge.a).normalized();
@@ -149,13 +152,32 @@ bool IsFeatureEdge(const Camera& camera, const MeshEdge& edge) {
     const Vector2d w = camera.Project(x) - pa;
     return d.x() * w.y() - d.y() * w.x();
   };
-  return side(edge.thirds[0]) * side(edge.thirds[1]) > 0.0;  // contour
+  edge.contour = side(edge.thirds[0]) * side(edge.thirds[1]) > 0.0;
+  return edge.contour;
 }
 
 // A point of a feature edge is visible when, about 2 px into one of its faces, the depth
 // buffer shows this primitive at that face's depth.
 bool FeaturePointVisible(const Camera& camera, const DemoRender& render, int primitive,
                          const MeshEdge& edge, const Vector3d& point) {
+  if (edge.contour) {
+    // Both faces are seen (nearly) edge-on: probe 2 px into the silhouette, across the
+    // projected edge towards the faces, for this primitive at about the point's depth (a
+    // curved surface 2 px inside its contour is a little nearer).
+    const Vector2d pa = camera.Project(edge.a), pb = camera.Project(edge.b);
+    Vector2d normal(-(pb - pa).y(), (pb - pa).x());
+    if (!(normal.norm() > 0.0)) return false;
+    normal.normalize();
+    const Vector2d centre = camera.Project(point);
+    if (normal.dot(camera.Project(edge.thirds[0]) - pa) < 0.0) normal = -normal;
+    const Vector2d pixel = centre + 2.0 * normal;
+    if (!InsideImage(pixel, camera.width, camera.height)) return false;
+    const size_t index = static_cast<size_t>(pixel.y()) * camera.width +
+                         static_cast<size_t>(pixel.x());
+    const double depth = camera.Depth(point);
+    return render.primitive_at_pixel[index] == primitive &&
+           std::abs(render.depth[index] - depth) <= 0.03 * depth;
+  }
   for (const Vector3d& third : edge.thirds) {
     const Vector3d along = (edge.b - edge.a).normalized();
     Vector3d inward = third - edge.a;
@@ -187,7 +209,7 @@ std::array<std::vector<ImageSegment>, 3> FeatureLineStretches(const Camera& came
   std::array<std::vector<ImageSegment>, 3> by_axis;
   std::vector<MeshEdge> edges;
   for (MeshEdge& edge : AxisParallelMeshEdges(primitive)) {
-    if (IsFeatureEdge(camera, edge)) edges.push_back(std::move(edge));
+    if (IsFeatureEdge(camera, &edge)) edges.push_back(std::move(edge));
   }
   // Collinear chains: same axis and the same other two coordinates, touching end to start.
   std::sort(edges.begin(), edges.end(), [](const MeshEdge& l, const MeshEdge& r) {

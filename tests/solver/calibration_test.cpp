@@ -3,6 +3,7 @@
 
 #include "calibration_costs.h"
 #include "calibration_internal.h"
+#include "hexagon.h"
 #include "vanishing_points.h"
 #include "viewaware/calibration.h"
 
@@ -205,8 +206,64 @@ TEST_CASE("the axis residual is sign-aware: a projected axis pointing away is no
   good->Evaluate(blocks, r_good, nullptr);
   bad->Evaluate(blocks, r_bad, nullptr);
   CHECK(std::hypot(r_good[0], r_good[1]) < 1e-9);
-  // Opposite direction: |d - w| = 2, times the segment length.
-  CHECK(std::hypot(r_bad[0], r_bad[1]) == doctest::Approx(2.0 * axis.direction().norm()));
+  // Opposite direction: |u - w| = 2, times L / sqrt(2).
+  CHECK(std::hypot(r_bad[0], r_bad[1]) ==
+        doctest::Approx(std::sqrt(2.0) * axis.direction().norm()));
+}
+
+TEST_CASE("the line residual is both end points' distance from the line through the midpoint") {
+  // R = I, f = 1000: world x has its vanishing point at infinity along image +x, world z at
+  // the principal point.
+  double focal[1] = {1000.0};
+  double euler[3] = {0.0, 0.0, 0.0};
+  const double* blocks[2] = {focal, euler};
+  const Eigen::Vector2d c(512.0, 384.0);
+  double r[2];
+  // x: a = (100, 200), b = (300, 210), m = (200, 205); the line through m along +x leaves a
+  // 5 px below and b 5 px above it. (The old residual, b's distance from the line through a,
+  // was 10 px, and a's noise did not count.)
+  std::unique_ptr<ceres::CostFunction> x_line(internal::ParallelLineCost::Create(
+      0, Eigen::Vector2d(100, 200), Eigen::Vector2d(300, 210), c, 1.0));
+  REQUIRE(x_line->num_residuals() == 2);
+  x_line->Evaluate(blocks, r, nullptr);
+  CHECK(r[0] == doctest::Approx(-5.0));
+  CHECK(r[1] == doctest::Approx(5.0));
+  std::unique_ptr<ceres::CostFunction> weighted(internal::ParallelLineCost::Create(
+      0, Eigen::Vector2d(100, 200), Eigen::Vector2d(300, 210), c, 2.0));
+  weighted->Evaluate(blocks, r, nullptr);
+  CHECK(r[1] == doctest::Approx(10.0));
+  // z, a finite vanishing point at c: a = c + (100, 0), b = c + (300, 20), m = c + (200, 10);
+  // u = (-200, -10) / |.|, b - m = (100, 10): u x (b - m) = (-2000 + 1000) / sqrt(40100).
+  std::unique_ptr<ceres::CostFunction> z_line(internal::ParallelLineCost::Create(
+      2, c + Eigen::Vector2d(100, 0), c + Eigen::Vector2d(300, 20), c, 1.0));
+  z_line->Evaluate(blocks, r, nullptr);
+  const double expected = -1000.0 / std::sqrt(40100.0);
+  CHECK(r[1] == doctest::Approx(expected));
+  CHECK(r[0] == doctest::Approx(-expected));
+  // A segment on a line through the vanishing point: zero, whichever way it is drawn.
+  std::unique_ptr<ceres::CostFunction> through(internal::ParallelLineCost::Create(
+      2, c + Eigen::Vector2d(300, 30), c + Eigen::Vector2d(100, 10), c, 1.0));
+  through->Evaluate(blocks, r, nullptr);
+  CHECK(std::abs(r[0]) < 1e-9);
+  CHECK(std::abs(r[1]) < 1e-9);
+}
+
+TEST_CASE("a badly conditioned vanishing point pair is rejected for the focal start") {
+  const Eigen::Vector2d c(0.0, 0.0);
+  double focal = 0.0;
+  // Well conditioned: both VPs at f from the centre, f^2 = 1000 * 1000.
+  REQUIRE(internal::FocalFromOrthogonalPair({1000.0, 0.0}, {-1000.0, 0.0}, c, &focal));
+  CHECK(focal == doctest::Approx(1000.0));
+  // The same f, but one VP 10 f out (its direction 5.7 degrees from the image plane): a 1 %
+  // error of that VP's position is a 1 % error of f^2 and it moves by 100 px per pixel of line
+  // error: rejected by default, accepted when the check is disabled.
+  focal = -1.0;
+  CHECK_FALSE(internal::FocalFromOrthogonalPair({10000.0, 0.0}, {-100.0, 0.0}, c, &focal));
+  CHECK(focal == -1.0);
+  REQUIRE(internal::FocalFromOrthogonalPair({10000.0, 0.0}, {-100.0, 0.0}, c, &focal, 0.0));
+  CHECK(focal == doctest::Approx(1000.0));
+  // Same side of the centre: no real f.
+  CHECK_FALSE(internal::FocalFromOrthogonalPair({1000.0, 0.0}, {500.0, 0.0}, c, &focal));
 }
 
 TEST_CASE("the closed-form rotation for the true f reproduces the camera") {
@@ -367,6 +424,53 @@ TEST_CASE("extra lines from silhouettes resolve f when no parallel lines are ann
   CHECK(summary.focal_source == "silhouettes");
   CHECK(summary.focal_determined);
   CHECK(FocalError(summary.camera, truth) < 1e-3);
+}
+
+TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated") {
+  const Camera truth = LookAtCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
+  // Two box-like components (their projected outlines) and a cylinder-like one (two straight
+  // sides only: not box-like, must not count).
+  std::vector<Polygon2d> silhouettes;
+  for (const Cuboid& box : {Cuboid{Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d(1, 1, 1)},
+                            Cuboid{Eigen::Vector3d(0.3, -0.2, 1.2), Eigen::Vector3d(0.6, 0.4, 0.4)}}) {
+    Polygon2d corners;
+    for (const Eigen::Vector3d& corner : box.Corners()) corners.push_back(truth.Project(corner));
+    silhouettes.push_back(internal::ConvexHull(corners));
+  }
+  CalibrationOptions options;
+  CalibrationSummary plain;
+  REQUIRE(Calibrate(options, RenderFrame(truth), kWidth, kHeight, &plain));
+  REQUIRE(plain.focal_source == "prior");
+  REQUIRE(FocalError(plain.camera, truth) > 0.02);  // the prior alone is off
+  CalibrationSummary summary;
+  REQUIRE(CalibrateWithSilhouettes(options, RenderFrame(truth), silhouettes, kWidth, kHeight,
+                                   &summary));
+  CHECK(summary.focal_source == "silhouettes");
+  CHECK(summary.focal_determined);
+  CHECK(FocalError(summary.camera, truth) < 0.02);
+  CHECK(RotationError(summary.camera, truth) < 0.5);
+  // The lines it used: box edges, each through its axis' true vanishing point.
+  const auto lines = SilhouetteLines(options, silhouettes, truth, 2.0 * kDeg);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(lines[i].size() >= 2);
+    for (const Segment2d& line : lines[i]) {
+      const Eigen::Vector3d l = internal::LineThrough(line);
+      const Eigen::Vector3d v = truth.K() * truth.cam_from_world_rotation().col(i);
+      CHECK(std::abs(l.dot(v)) < 1e-6 * v.norm() * std::max(kWidth, kHeight));
+    }
+  }
+  // With silhouettes off, or only a tall thin strip (two straight sides), it is the prior.
+  options.use_silhouettes = false;
+  CHECK(CalibrateWithSilhouettes(options, RenderFrame(truth), silhouettes, kWidth, kHeight,
+                                 &summary));
+  CHECK(summary.focal_source == "prior");
+  options.use_silhouettes = true;
+  const Eigen::Vector2d o = truth.Project(Eigen::Vector3d::Zero());
+  const Polygon2d strip = {o + Eigen::Vector2d(-20, -300), o + Eigen::Vector2d(20, -300),
+                           o + Eigen::Vector2d(25, 0), o + Eigen::Vector2d(-25, 0)};
+  CHECK(CalibrateWithSilhouettes(options, RenderFrame(truth), {strip}, kWidth, kHeight,
+                                 &summary));
+  CHECK(summary.focal_source == "prior");
 }
 
 TEST_CASE("calibration reports every iteration to observers with named terms and blocks") {

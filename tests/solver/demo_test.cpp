@@ -1,4 +1,5 @@
 #include "viewaware/demo.h"
+#include "viewaware/evaluation.h"
 
 #include <doctest/doctest.h>
 
@@ -476,4 +477,28 @@ TEST_CASE("a demo output folder that cannot be created gives an InputError namin
 }
 
 }  // namespace
+TEST_CASE("calibration on a small noisy demo subset stays within the focal and rotation bound") {
+  // 3 chairs (box parts: parallel lines on every axis) and 3 cups (no boxes: the vertical
+  // outline of the body, when straight, is the only line source) at the issue's 1.5 px noise.
+  // Bounds: median focal error 5 % / rotation 2 degrees, the issue's targets for the noisy
+  // dataset.
+  const std::string dir = FreshDir("demo_noisy_regression");
+  for (const std::string category : {"chair", "cup"}) {
+    DemoOptions options;
+    options.category = category;
+    options.count = 3;
+    options.noise_px = 1.5;
+    GenerateDemoDataset(options, dir);
+  }
+  const DatasetEvaluation evaluation = EvaluateDirectory(dir, EvaluationOptions());
+  REQUIRE(evaluation.overall.images == 6);
+  CHECK(evaluation.overall.failed == 0);
+  for (const ImageEvaluation& image : evaluation.images) {
+    MESSAGE(image.annotation, ": f ", image.focal_error_pct, " %, rotation ",
+            image.rotation_error_deg, " deg, from ", image.focal_source);
+  }
+  CHECK(evaluation.overall.focal_error_pct < 5.0);
+  CHECK(evaluation.overall.rotation_error_deg < 2.0);
+}
+
 }  // namespace viewaware
