@@ -347,6 +347,7 @@ void FillResiduals(const Camera& camera, const CoordinateFrame& frame,
     count += 2 * static_cast<int>(lines[i].size());
   }
   out->rms_px = Finite(std::sqrt(sum_squares / count));
+  out->count = count;
   out->origin_px = Finite(out->origin_px);
   out->up_px = Finite(out->up_px);
   for (double& value : out->a1_equations) value = Finite(value);
@@ -380,6 +381,7 @@ bool CalibrationOptions::IsValid(std::string* why) const {
     return fail("min_axis_angle_deg must be in [0, 45) degrees");
   }
   if (!(up_off_axis_warning > 0.0)) return fail("up_off_axis_warning must be > 0");
+  if (!std::isfinite(focal_prior_sigma)) return fail("focal_prior_sigma must be finite");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (max_starts < 1) return fail("max_starts must be >= 1");
   if (extra_lines_source.empty()) return fail("extra_lines_source must name the source");
@@ -459,6 +461,32 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   std::string why;
   if (!options.IsValid(&why)) {
     throw InputError(options.source.empty() ? "calibration" : options.source, "options", why);
+  }
+  if (!options.hold_focal && options.focal_prior_sigma > 0.0) {
+    // MAP prior: a first quiet solve estimates the noise from the data residuals, which sets
+    // the prior's weight for the solve the observers see.
+    CalibrationOptions quiet = options;
+    quiet.observers.clear();
+    quiet.focal_prior_sigma = 0.0;
+    CalibrationSummary first;
+    const bool first_ok = Calibrate(quiet, frame, width, height, &first);
+    CalibrationOptions map = options;
+    map.focal_prior_sigma = 0.0;
+    const int dof = first.residuals.count - 7;
+    const double sigma =
+        dof > 0 ? first.residuals.rms_px * std::sqrt(double(first.residuals.count) / dof) : 0.0;
+    const double weight = sigma / options.focal_prior_sigma;
+    const bool raise = first_ok && first.focal_source != "prior" && std::isfinite(weight) &&
+                       weight > options.focal_prior_weight;
+    if (raise) map.focal_prior_weight = weight;
+    const bool ok = Calibrate(map, frame, width, height, summary);
+    if (raise) {
+      summary->warnings.push_back(
+          Format("focal prior weight %.3g: noise estimate %.2f px over %.0f degrees of freedom",
+                 weight, sigma, dof) +
+          Format(", prior sigma %.0f %% of f", 100.0 * options.focal_prior_sigma));
+    }
+    return ok;
   }
   const CheckedInput input = CheckFrame(options, frame, width, height, &summary->warnings);
 

@@ -25,6 +25,13 @@ namespace viewaware {
 struct CalibrationOptions {
   double focal_prior = 0.0;         // f prior (pixels); <= 0: 1.2 * max(width, height)
   double focal_prior_weight = 0.1;  // residual = weight * (f - prior) / prior (pixel-equivalent)
+  // The prior as a MAP term: after a first solve, the noise is estimated from the data
+  // residuals (sigma = RMS per residual, degrees of freedom counted) and the prior weight
+  // raised to sigma / focal_prior_sigma, i.e. a prior of relative standard deviation
+  // focal_prior_sigma on f in the same pixel units as the data. Exact data (sigma ~ 0) keep
+  // the weak weight; noisy data whose lines barely fix f are held near the prior instead of
+  // drifting (e.g. to 4 f along a flat valley). <= 0: off.
+  double focal_prior_sigma = 0.3;
   bool hold_focal = false;          // keep f = focal_prior fixed (needs focal_prior > 0)
   double axis_weight = 1.0;         // weight of the axis-direction residuals (pixels)
   double line_weight = 1.0;         // weight of parallel / extra line residuals (pixels)
@@ -61,6 +68,7 @@ struct CalibrationResiduals {
   std::array<double, 3> axis_px{};       // per axis: end points' distance from the projected line
   std::array<double, 3> line_rms_px{};   // per axis: RMS end-point distance of parallel / extra lines
   double rms_px = 0.0;                   // RMS over every pixel residual
+  int count = 0;                         // the number of pixel residuals in rms_px
 };
 
 struct CalibrationSummary {
