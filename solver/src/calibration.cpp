@@ -500,7 +500,7 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   // segment give a poor vanishing point; none gives none).
   std::array<std::vector<Segment2d>, 3> extra;
   for (int i = 0; i < 3; ++i) {
-    if (input.parallel[i].size() < 2) extra[i] = input.extra[i];
+    if (input.parallel[i].size() < 2 || options.extra_lines_all_axes) extra[i] = input.extra[i];
   }
   std::array<std::vector<Segment2d>, 3> merged = input.parallel;
   for (int i = 0; i < 3; ++i) merged[i].insert(merged[i].end(), extra[i].begin(), extra[i].end());
@@ -689,7 +689,7 @@ bool CalibrateWithSilhouettes(const CalibrationOptions& options, const Coordinat
   std::array<bool, 3> needed{};
   bool any_needed = false;
   for (int i = 0; i < 3; ++i) {
-    needed[i] = frame.parallel[i].size() < 2;
+    needed[i] = frame.parallel[i].size() < 2 || options.extra_lines_all_axes;
     any_needed |= needed[i];
   }
   if (!any_needed) return plain;
@@ -760,7 +760,7 @@ std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
   const CheckedInput input = CheckFrame(options, frame, width, height, &warnings);
   std::array<std::vector<Segment2d>, 3> extra;
   for (int i = 0; i < 3; ++i) {
-    if (input.parallel[i].size() < 2) extra[i] = input.extra[i];
+    if (input.parallel[i].size() < 2 || options.extra_lines_all_axes) extra[i] = input.extra[i];
   }
   CalibrationProblem p(options, frame, input.parallel, extra, width, height, 1.0, false);
   p.HoldFocal(true);

@@ -47,6 +47,9 @@ struct CalibrationOptions {
   // Silhouette lines (CalibrateWithSilhouettes / CalibrateImageObject): edges of box-like
   // component silhouettes, grouped by the current camera's vanishing points.
   bool use_silhouettes = true;
+  // Extra (silhouette) lines on every axis, not only on those with fewer than two parallel
+  // lines.
+  bool extra_lines_all_axes = false;
   double silhouette_min_edge_px = 30.0;   // shorter hexagon edges are not used
   double silhouette_max_fit_px = 1.0;     // outline points this close to an edge support it
   double silhouette_min_coverage = 0.85;  // fraction of the edge supported by the outline
