@@ -9,8 +9,9 @@
 
 namespace viewaware::internal {
 
-// Vanishing points farther than this times f from the centre are badly conditioned.
-constexpr double kMaxVanishingDistanceRatio = 5.0;
+// Vanishing points farther than this times f from the centre are badly conditioned (a
+// real circle grid gave f -42 % / +46 % from views below 7 degrees of elevation).
+constexpr double kMaxVanishingDistanceRatio = 8.0;
 
 // Homogeneous line through a segment's two points, scaled so that (l0, l1) is a unit normal:
 // l . (x, y, 1) is then the signed distance in pixels.
@@ -33,7 +34,8 @@ bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen:
 // Returns false when the product is not negative (no real f: inconsistent or degenerate), or
 // when the pair is badly conditioned: a vanishing point farther than max_distance_ratio * f
 // from the principal point (its direction within atan(1 / ratio) of the image plane, e.g.
-// 11 degrees for 5; <= 0 disables the check).
+// 7.1 degrees for 8, the elevation cut the real circle-grid test found usable; <= 0
+// disables the check).
 bool FocalFromOrthogonalPair(const Eigen::Vector2d& v_i, const Eigen::Vector2d& v_j,
                              const Eigen::Vector2d& principal_point, double* focal,
                              double max_distance_ratio = kMaxVanishingDistanceRatio);
