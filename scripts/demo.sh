@@ -1,10 +1,19 @@
 #!/usr/bin/env bash
 # The main job on the built-in demo data: install what is missing, build, generate the demo
-# dataset into out/demo, load and inspect every file, print a summary table per category.
+# dataset into out/demo, load and inspect every file (a summary table per category), evaluate
+# calibration and cuboid fitting against the generated truth, and render the workbench's
+# guided tour headlessly into out/tour (one PNG per step).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/scripts/build.sh"
 build="${VIEWAWARE_BUILD_DIR:-$here/build}"
-out="${VIEWAWARE_DEMO_OUT:-$here/out/demo}"
-"$build/workbench/viewaware" demo --out "$out"
-echo "demo dataset: $out" >&2
+out="${VIEWAWARE_DEMO_OUT:-$here/out}"
+"$build/workbench/viewaware" demo --out "$out/demo"
+echo >&2
+echo "calibration and cuboids against the truth (medians; the full table: viewaware evaluate $out/demo):" >&2
+"$build/workbench/viewaware" evaluate "$out/demo" | sed -n '1,2p;/^medians/,$p'
+# The tour: DISPLAY unset so it never needs a screen; EGL, else OSMesa.
+env -u DISPLAY LP_NUM_THREADS=2 "$build/workbench/workbench" --headless --tour \
+  --demo-dir "$out/workbench-demo" --out "$out/tour"
+echo "demo dataset: $out/demo" >&2
+echo "tour (one PNG per step): $out/tour" >&2
