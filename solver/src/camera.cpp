@@ -26,6 +26,26 @@ Eigen::Vector3d EulerZYXFromRotation(const Eigen::Matrix3d& r) {
   return {a, b, c};
 }
 
+Camera LookAtCamera(const Eigen::Vector3d& center_in_world, const Eigen::Vector3d& target_in_world,
+                    double focal, int width, int height, double roll) {
+  const Eigen::Vector3d forward = (target_in_world - center_in_world).normalized();
+  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d down = forward.cross(right);
+  Eigen::Matrix3d cam_from_world;
+  cam_from_world.row(0) = right.transpose();
+  cam_from_world.row(1) = down.transpose();
+  cam_from_world.row(2) = forward.transpose();
+  cam_from_world = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                   cam_from_world;
+  Camera camera;
+  camera.focal = focal;
+  camera.width = width;
+  camera.height = height;
+  camera.euler_zyx = EulerZYXFromRotation(cam_from_world);
+  camera.translation = -RotationFromEulerZYX(camera.euler_zyx) * center_in_world;
+  return camera;
+}
+
 double RotationErrorDegrees(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   const Eigen::AngleAxisd delta(a.transpose() * b);
   return std::abs(delta.angle()) * 180.0 / M_PI;

@@ -99,23 +99,7 @@ Camera LookAt(const Vector3d& target, double azimuth, double elevation, double d
               double roll, double focal, int width, int height) {
   const Vector3d direction(std::sin(azimuth) * std::cos(elevation),
                            -std::cos(azimuth) * std::cos(elevation), std::sin(elevation));
-  const Vector3d center_in_world = target + distance * direction;
-  const Vector3d forward = -direction;
-  const Vector3d right = forward.cross(Vector3d::UnitZ()).normalized();
-  const Vector3d down = forward.cross(right);
-  Eigen::Matrix3d cam_from_world;
-  cam_from_world.row(0) = right;
-  cam_from_world.row(1) = down;
-  cam_from_world.row(2) = forward;
-  cam_from_world = Eigen::AngleAxisd(roll, Vector3d::UnitZ()).toRotationMatrix() * cam_from_world;
-  Camera camera;
-  camera.focal = focal;
-  camera.width = width;
-  camera.height = height;
-  camera.euler_zyx = EulerZYXFromRotation(cam_from_world);
-  // The stored angles are the truth: derive t from them, not from the matrix above.
-  camera.translation = -RotationFromEulerZYX(camera.euler_zyx) * center_in_world;
-  return camera;
+  return LookAtCamera(target + distance * direction, target, focal, width, height, roll);
 }
 
 bool AllInFrame(const Camera& camera, const std::vector<Vector3d>& points) {

@@ -25,34 +25,20 @@ constexpr int kWidth = 1024;
 constexpr int kHeight = 768;
 
 // A camera looking at (0, 0, 0.5) from azimuth/elevation/distance, with a roll.
-Camera LookAtCamera(double focal, double azimuth, double elevation, double distance,
+Camera OrbitCamera(double focal, double azimuth, double elevation, double distance,
                     double roll) {
   const Eigen::Vector3d target(0.0, 0.0, 0.5);
   const Eigen::Vector3d center_in_world =
       target + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
                                           std::cos(elevation) * std::sin(azimuth),
                                           std::sin(elevation));
-  const Eigen::Vector3d forward = (target - center_in_world).normalized();
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d down = forward.cross(right);
-  Eigen::Matrix3d cam_from_world;
-  cam_from_world.row(0) = right;
-  cam_from_world.row(1) = down;
-  cam_from_world.row(2) = forward;
-  cam_from_world = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()) * cam_from_world;
-  Camera camera;
-  camera.focal = focal;
-  camera.width = kWidth;
-  camera.height = kHeight;
-  camera.euler_zyx = EulerZYXFromRotation(cam_from_world);
-  camera.translation = -cam_from_world * center_in_world;
-  return camera;
+  return viewaware::LookAtCamera(center_in_world, target, focal, kWidth, kHeight, roll);
 }
 
 Camera RandomCamera(std::mt19937* rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double quadrant = std::floor(4.0 * unit(*rng)) * 90.0;
-  return LookAtCamera(600.0 + 1200.0 * unit(*rng), (quadrant + 25.0 + 40.0 * unit(*rng)) * kDeg,
+  return OrbitCamera(600.0 + 1200.0 * unit(*rng), (quadrant + 25.0 + 40.0 * unit(*rng)) * kDeg,
                       (10.0 + 30.0 * unit(*rng)) * kDeg, 3.0 + 3.0 * unit(*rng),
                       (-10.0 + 20.0 * unit(*rng)) * kDeg);
 }
@@ -190,7 +176,7 @@ TEST_CASE("calibration cost functors agree with numeric differentiation") {
 }
 
 TEST_CASE("the axis residual is sign-aware: a projected axis pointing away is not a fit") {
-  const Camera camera = LookAtCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
+  const Camera camera = OrbitCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
   const CoordinateFrame frame = RenderFrame(camera);
   double focal[1] = {camera.focal};
   double euler[3] = {camera.euler_zyx[0], camera.euler_zyx[1], camera.euler_zyx[2]};
@@ -280,7 +266,7 @@ TEST_CASE("the closed-form rotation for the true f reproduces the camera") {
 }
 
 TEST_CASE("two orthogonal vanishing points give the focal length") {
-  const Camera truth = LookAtCamera(1234.0, 35 * kDeg, 25 * kDeg, 4.0, 5 * kDeg);
+  const Camera truth = OrbitCamera(1234.0, 35 * kDeg, 25 * kDeg, 4.0, 5 * kDeg);
   const CoordinateFrame frame = RenderFrame(truth, {true, true, false});
   double focal = 0.0;
   std::vector<std::string> notes;
@@ -359,7 +345,7 @@ TEST_CASE("recovers cameras from frames with 1.5 px noise within loose bounds") 
 }
 
 TEST_CASE("without parallel lines or prior, f is reported undetermined and the valley is flat") {
-  const Camera truth = LookAtCamera(800.0, 40 * kDeg, 20 * kDeg, 4.0, 3 * kDeg);
+  const Camera truth = OrbitCamera(800.0, 40 * kDeg, 20 * kDeg, 4.0, 3 * kDeg);
   const CoordinateFrame frame = RenderFrame(truth);
   CalibrationSummary summary;
   REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
@@ -385,7 +371,7 @@ TEST_CASE("without parallel lines or prior, f is reported undetermined and the v
 }
 
 TEST_CASE("the focal valley has its minimum at the true f when parallel lines exist") {
-  const Camera truth = LookAtCamera(1100.0, 50 * kDeg, 25 * kDeg, 4.0, 0.0);
+  const Camera truth = OrbitCamera(1100.0, 50 * kDeg, 25 * kDeg, 4.0, 0.0);
   const std::vector<FocalValleyPoint> valley = FocalValley(
       CalibrationOptions(), RenderFrame(truth, {true, true, true}), kWidth, kHeight,
       {600, 900, 1100, 1400, 2000});
@@ -396,7 +382,7 @@ TEST_CASE("the focal valley has its minimum at the true f when parallel lines ex
 }
 
 TEST_CASE("a given focal prior resolves the gauge; hold_focal keeps f fixed") {
-  const Camera truth = LookAtCamera(900.0, 30 * kDeg, 30 * kDeg, 5.0, 0.0);
+  const Camera truth = OrbitCamera(900.0, 30 * kDeg, 30 * kDeg, 5.0, 0.0);
   CalibrationOptions options;
   options.focal_prior = 900.0;
   CalibrationSummary summary;
@@ -414,7 +400,7 @@ TEST_CASE("a given focal prior resolves the gauge; hold_focal keeps f fixed") {
 }
 
 TEST_CASE("extra lines from silhouettes resolve f when no parallel lines are annotated") {
-  const Camera truth = LookAtCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
+  const Camera truth = OrbitCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
   const CoordinateFrame with_lines = RenderFrame(truth, {true, true, false});
   CalibrationOptions options;
   options.extra_lines = with_lines.parallel;
@@ -427,7 +413,7 @@ TEST_CASE("extra lines from silhouettes resolve f when no parallel lines are ann
 }
 
 TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated") {
-  const Camera truth = LookAtCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
+  const Camera truth = OrbitCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
   // Two box-like components (their projected outlines) and a cylinder-like one (two straight
   // sides only: not box-like, must not count).
   std::vector<Polygon2d> silhouettes;
@@ -474,7 +460,7 @@ TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated")
 }
 
 TEST_CASE("calibration reports every iteration to observers with named terms and blocks") {
-  const Camera truth = LookAtCamera(1000.0, 60 * kDeg, 20 * kDeg, 4.0, 0.0);
+  const Camera truth = OrbitCamera(1000.0, 60 * kDeg, 20 * kDeg, 4.0, 0.0);
   CoordinateFrame frame = RenderFrame(truth, {true, false, true});
   std::mt19937 rng(1);
   AddNoise(1.0, &rng, &frame);
@@ -503,7 +489,7 @@ TEST_CASE("calibration reports every iteration to observers with named terms and
 }
 
 TEST_CASE("bad coordinate frames are rejected with a message naming the shape") {
-  const Camera truth = LookAtCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
+  const Camera truth = OrbitCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
   const CoordinateFrame good = RenderFrame(truth, {true, false, false});
   CHECK(CalibrationError(good).empty());
 
@@ -550,7 +536,7 @@ TEST_CASE("bad coordinate frames are rejected with a message naming the shape") 
 }
 
 TEST_CASE("a slightly inconsistent up point gives a warning with the reason") {
-  const Camera truth = LookAtCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
+  const Camera truth = OrbitCamera(1000.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
   CoordinateFrame frame = RenderFrame(truth, {true, true, false});
   frame.up = frame.origin + Eigen::Rotation2Dd(10 * kDeg) * (frame.up - frame.origin);
   CalibrationSummary summary;

@@ -13,25 +13,9 @@
 
 namespace viewaware::testing {
 
-inline Camera LookAtCamera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                           double focal = 800.0, int width = 640, int height = 480) {
-  const Eigen::Vector3d forward = (target - eye).normalized();
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d down = forward.cross(right);
-  Eigen::Matrix3d r;
-  r.row(0) = right.transpose();
-  r.row(1) = down.transpose();
-  r.row(2) = forward.transpose();
-  Camera camera;
-  camera.focal = focal;
-  camera.width = width;
-  camera.height = height;
-  camera.euler_zyx = EulerZYXFromRotation(r);
-  camera.translation = -r * eye;
-  return camera;
+inline Camera ChairCamera() {
+  return LookAtCamera({1.5, -2.6, 1.6}, {0.0, 0.0, 0.5}, 800.0, 640, 480);
 }
-
-inline Camera ChairCamera() { return LookAtCamera({1.5, -2.6, 1.6}, {0.0, 0.0, 0.5}); }
 
 struct TruePart {
   std::string type;

@@ -52,25 +52,6 @@ inline std::vector<ChairPart> MakeChair() {
   return parts;
 }
 
-// A camera at `eye` looking at `target`, x right and y down in the image.
-inline Camera LookAtCamera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                           double focal, int width, int height) {
-  const Eigen::Vector3d forward = (target - eye).normalized();
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d down = forward.cross(right);
-  Eigen::Matrix3d cam_from_world;
-  cam_from_world.row(0) = right.transpose();
-  cam_from_world.row(1) = down.transpose();
-  cam_from_world.row(2) = forward.transpose();
-  Camera camera;
-  camera.focal = focal;
-  camera.width = width;
-  camera.height = height;
-  camera.euler_zyx = EulerZYXFromRotation(cam_from_world);
-  camera.translation = -RotationFromEulerZYX(camera.euler_zyx) * eye;
-  return camera;
-}
-
 inline Camera ChairCamera() {
   return LookAtCamera({1.3, -2.0, 1.35}, {0.0, 0.0, 0.45}, 820.0, 640, 480);
 }

@@ -34,7 +34,7 @@ TEST_CASE("the palette is stable per name and tells the chair's types apart") {
 
 TEST_CASE("the edges hidden from a camera in a corner octant are the three at the far corner") {
   const Cuboid cube = testing::Box(0, 0, 0, 1, 1, 1);
-  const Camera camera = testing::LookAtCamera({4, 5, 6}, {0, 0, 0}, 500, 640, 480);
+  const Camera camera = LookAtCamera({4, 5, 6}, {0, 0, 0}, 500, 640, 480);
   const auto hidden = HiddenCuboidEdges(camera, cube);
   int count = 0;
   for (int e = 0; e < 12; ++e) {
@@ -48,7 +48,7 @@ TEST_CASE("the edges hidden from a camera in a corner octant are the three at th
 
 TEST_CASE("a camera in front of and above a cube sees the edges of two faces") {
   const Cuboid cube = testing::Box(0, 0, 0, 1, 1, 1);
-  const Camera camera = testing::LookAtCamera({0.01, -5, 2}, {0, 0, 0}, 500, 640, 480);
+  const Camera camera = LookAtCamera({0.01, -5, 2}, {0, 0, 0}, 500, 640, 480);
   const auto hidden = HiddenCuboidEdges(camera, cube);
   int count = 0;
   for (bool h : hidden) count += h;

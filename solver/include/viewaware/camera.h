@@ -39,6 +39,12 @@ struct Camera {
   bool IsFinite() const;
 };
 
+// A camera at `center_in_world` looking at `target_in_world`, world z up in the image (x_cam
+// right, y_cam down), then rolled by `roll` radians about its optical axis. The returned Euler
+// angles are the truth: t is derived from them. Undefined when looking straight up or down.
+Camera LookAtCamera(const Eigen::Vector3d& center_in_world, const Eigen::Vector3d& target_in_world,
+                    double focal, int width, int height, double roll = 0.0);
+
 // R = Rz(a) Ry(b) Rx(c) and back (b in [-pi/2, pi/2]).
 Eigen::Matrix3d RotationFromEulerZYX(const Eigen::Vector3d& euler_zyx);
 Eigen::Vector3d EulerZYXFromRotation(const Eigen::Matrix3d& rotation);

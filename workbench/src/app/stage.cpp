@@ -203,6 +203,11 @@ Trace StageRunner::Snapshot() const {
   return trace_;
 }
 
+bool StageRunner::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return running_ || output_.has_value();
+}
+
 std::optional<StageOutput> StageRunner::TakeOutput() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (running_ || !output_) return std::nullopt;

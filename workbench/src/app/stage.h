@@ -78,6 +78,8 @@ class StageRunner {
   void Cancel();  // asks the running solve to stop at its next iteration
   void Join();
   bool running() const { return running_; }
+  // Running, or finished with an output not yet taken: the UI has not seen the result yet.
+  bool busy() const;
 
   // Increments whenever the trace changes; Snapshot() copies it under the lock.
   int version() const { return version_; }

@@ -52,12 +52,15 @@ bool Workbench::Idle() const {
 void Workbench::ApplyDueActions() {
   AppState& state = *state_;
   if (state.wait_frames > 0 || pending_capture_) return;
-  // Wait for solves and the demo generator before the next action (window mode).
-  for (const StageSlot& slot : state.stages) {
-    if (slot.runner.running() || slot.rerun_pending) return;
-  }
-  if (state.demo_progress) return;
-  while (!state.pending_actions.empty()) {
+  // Window mode: a solve or the demo generator runs on a thread; the next action waits for it
+  // (an action may start one, e.g. `select` runs the stages: re-check after each action).
+  auto busy = [&state] {
+    for (const StageSlot& slot : state.stages) {
+      if (slot.runner.busy() || slot.rerun_pending) return true;
+    }
+    return state.demo_progress != nullptr;
+  };
+  while (!state.pending_actions.empty() && !busy()) {
     AppState::PendingAction pending = std::move(state.pending_actions.front());
     state.pending_actions.pop_front();
     const std::string base_dir = pending.action.value("__base_dir", std::string());
