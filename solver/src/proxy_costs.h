@@ -14,7 +14,15 @@
 
 #include "viewaware/geometry.h"
 
+namespace viewaware {
+struct ProxyFitOptions;
+}  // namespace viewaware
+
 namespace viewaware::internal {
+
+// The Ceres settings of FitProxies (LM, dense QR, tolerances from the options); the observer
+// benchmark solves with the same ones.
+ceres::Solver::Options ProxyFitSolverOptions(const ProxyFitOptions& options);
 
 constexpr int kCuboidParameters = 6;
 

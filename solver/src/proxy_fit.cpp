@@ -144,6 +144,23 @@ bool ParseProxyWeights(const std::string& text, ProxyFitOptions* options, std::s
   return true;
 }
 
+namespace internal {
+
+ceres::Solver::Options ProxyFitSolverOptions(const ProxyFitOptions& options) {
+  ceres::Solver::Options solver_options;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.initial_trust_region_radius = options.initial_trust_region_radius;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.parameter_tolerance = 1e-12;
+  solver_options.logging_type = ceres::SILENT;
+  return solver_options;
+}
+
+}  // namespace internal
+
 bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
                 ProxyFitSummary* summary) {
   assert(object != nullptr && summary != nullptr && "FitProxies needs an object and a summary");
@@ -300,16 +317,7 @@ bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObjec
   summary->residual_blocks = static_cast<int>(problem.header().residual_blocks.size());
   summary->before = Energies(problem);
 
-  ceres::Solver::Options solver_options;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.initial_trust_region_radius = options.initial_trust_region_radius;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.gradient_tolerance = 1e-14;
-  solver_options.parameter_tolerance = 1e-12;
-  solver_options.logging_type = ceres::SILENT;
-  summary->solve = problem.Solve(solver_options, "proxy_fit",
+  summary->solve = problem.Solve(internal::ProxyFitSolverOptions(options), "proxy_fit",
                                  options.source.empty() ? object->source_path : options.source,
                                  options.observers);
   summary->after = Energies(problem);

@@ -38,6 +38,7 @@
 #include <benchmark/benchmark.h>
 #include <valgrind/callgrind.h>
 
+#include "viewaware/proxies.h"
 #include "viewaware/trace.h"
 
 namespace {
@@ -154,17 +155,10 @@ struct CuboidFit {
 };
 
 ceres::Solver::Options Options(ceres::LinearSolverType linear_solver) {
-  // FitProxies's settings.
-  ceres::Solver::Options options;
-  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // FitProxies's settings, with the linear solver of the case.
+  ceres::Solver::Options options =
+      viewaware::internal::ProxyFitSolverOptions(viewaware::ProxyFitOptions());
   options.linear_solver_type = linear_solver;
-  options.max_num_iterations = 200;
-  options.initial_trust_region_radius = 1e4;
-  options.function_tolerance = 1e-12;
-  options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-12;
-  options.logging_type = ceres::SILENT;
-  options.num_threads = 1;
   return options;
 }
 
