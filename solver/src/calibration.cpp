@@ -1,11 +1,14 @@
 #include "viewaware/calibration.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -51,10 +54,29 @@ Eigen::Vector2d AxisImageDirection(const Camera& camera, int axis, const Eigen::
 // ---------------------------------------------------------------------------------------
 // Input checks: InputError naming the shape, or a warning.
 
+using CircleArcs = std::array<std::vector<std::vector<Eigen::Vector2d>>, 3>;
+
 struct CheckedInput {
   std::array<std::vector<Segment2d>, 3> parallel;  // usable parallel lines per axis
   std::array<std::vector<Segment2d>, 3> extra;     // usable extra lines per axis
+  CircleArcs circles;                              // usable circle arcs per axis
 };
+
+bool HasCircles(const CircleArcs& circles) {
+  return !circles[0].empty() || !circles[1].empty() || !circles[2].empty();
+}
+
+// The width of a point set across its principal direction (pixels): ~0 for an arc that is a
+// line in the image (a circle seen edge-on).
+double ArcWidth(const std::vector<Eigen::Vector2d>& points) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::Vector2d eigen = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvalues();
+  return 4.0 * std::sqrt(std::max(0.0, eigen.minCoeff()) / points.size());  // ~ full width
+}
 
 CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame& frame,
                         int width, int height, std::vector<std::string>* warnings) {
@@ -135,6 +157,24 @@ CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame
   };
   take_lines(frame.parallel, "parallel_", &checked.parallel);
   take_lines(options.extra_lines, "extra_lines_", &checked.extra);
+  for (int i = 0; i < 3; ++i) {
+    for (size_t k = 0; k < frame.circles[i].size(); ++k) {
+      const std::vector<Eigen::Vector2d>& arc = frame.circles[i][k];
+      const std::string field = std::string("circle_") + kAxisLetters[i] + "[" + std::to_string(k) + "]";
+      for (const Eigen::Vector2d& point : arc) {
+        if (!point.allFinite()) fail(field, "coordinates are not finite");
+      }
+      if (arc.size() < 5) fail(field, Format("needs at least 5 points on the circle, got %.0f", arc.size()));
+      const double width = ArcWidth(arc);
+      if (width < options.min_circle_width_px) {
+        warnings->push_back(field + Format(": ignored, its points lie on a line (%.2f px wide; at "
+                                           "least %.3g needed): a circle seen edge-on fixes nothing",
+                                           width, options.min_circle_width_px));
+        continue;
+      }
+      checked.circles[i].push_back(arc);
+    }
+  }
   return checked;
 }
 
@@ -147,17 +187,33 @@ struct CalibrationProblem {
   double translation[3] = {0.0, 0.0, 1.0};
   int width = 0, height = 0;
   InstrumentedProblem problem;
-  int frame_term = -1, lines_term = -1, prior_term = -1;
+  int frame_term = -1, lines_term = -1, circles_term = -1, prior_term = -1;
   std::vector<ceres::ResidualBlockId> prior_blocks, data_blocks;
+  std::vector<ceres::ResidualBlockId> extra_blocks;  // the extra lines' (also in data_blocks)
+  double extra_weight = 1.0;                        // their weight, line_weight included
+  // One (centre_u, centre_v, radius) block per circle arc (calibration_costs.h,
+  // CirclePointCost); a deque so the blocks' addresses stay put.
+  struct Circle {
+    int axis = 2;
+    std::vector<Eigen::Vector2d> points;
+    std::array<double, 3> parameters{};
+  };
+  std::deque<Circle> circles;
+  double circle_weight = 1.0;
 
   CalibrationProblem(const CalibrationOptions& options, const CoordinateFrame& frame,
                      const std::array<std::vector<Segment2d>, 3>& parallel,
-                     const std::array<std::vector<Segment2d>, 3>& extra, int image_width,
-                     int image_height, double focal_prior, bool with_prior)
-      : width(image_width), height(image_height) {
+                     const std::array<std::vector<Segment2d>, 3>& extra,
+                     const CircleArcs& circle_arcs, int image_width, int image_height,
+                     double focal_prior, bool with_prior)
+      : width(image_width),
+        height(image_height),
+        extra_weight(options.line_weight * options.extra_line_weight),
+        circle_weight(options.circle_weight) {
     const Eigen::Vector2d c(0.5 * width, 0.5 * height);
     frame_term = problem.AddTerm("frame", 1.0);
     lines_term = problem.AddTerm("lines", options.line_weight);
+    circles_term = problem.AddTerm("circles", options.circle_weight);
     prior_term = problem.AddTerm("focal_prior", options.focal_prior_weight);
     problem.AddParameterBlock(focal, 1, "focal", {"f"});
     problem.AddParameterBlock(euler, 3, "rotation", {"a", "b", "c"});
@@ -187,9 +243,29 @@ struct CalibrationProblem {
           const std::string constraint =
               (is_parallel ? std::string("vp_") : std::string("edge_")) + kAxisLetters[i];
           data_blocks.push_back(problem.AddResidualBlock(
-              internal::ParallelLineCost::Create(i, lines[i][k].from, lines[i][k].to, c,
-                                                 options.line_weight),
+              internal::ParallelLineCost::Create(
+                  i, lines[i][k].from, lines[i][k].to, c,
+                  is_parallel ? options.line_weight : extra_weight),
               nullptr, {focal, euler}, lines_term, constraint, {shape}));
+          if (!is_parallel) extra_blocks.push_back(data_blocks.back());
+        }
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (size_t k = 0; k < circle_arcs[i].size(); ++k) {
+        const std::string shape = std::string("circle_") + kAxisLetters[i] + "#" + std::to_string(k + 1);
+        Circle& circle = circles.emplace_back();
+        circle.axis = i;
+        circle.points = circle_arcs[i][k];
+        circle.parameters = {0.0, 0.0, 1.0};
+        problem.AddParameterBlock(circle.parameters.data(), 3, shape, {"cu", "cv", "radius"});
+        // The radius stays positive; the centre is free.
+        problem.problem().SetParameterLowerBound(circle.parameters.data(), 2, 1e-9);
+        for (const Eigen::Vector2d& point : circle.points) {
+          data_blocks.push_back(problem.AddResidualBlock(
+              internal::CirclePointCost::Create(i, point, c, options.circle_weight), nullptr,
+              {focal, euler, circle.parameters.data()}, circles_term,
+              std::string("circle_") + kAxisLetters[i], {shape}));
         }
       }
     }
@@ -206,6 +282,52 @@ struct CalibrationProblem {
       euler[k] = camera.euler_zyx[k];
       translation[k] = camera.translation[k];
     }
+  }
+
+  // A start: the camera, and each circle fitted to its points' back-projections (an
+  // algebraic circle fit on the plane w = 1 of CirclePointCost).
+  void SetStart(const Camera& camera) {
+    Set(camera);
+    for (Circle& circle : circles) circle.parameters = InitialCircle(camera, circle);
+  }
+
+  static std::array<double, 3> InitialCircle(const Camera& camera, const Circle& circle) {
+    const Eigen::Matrix3d world_from_cam = camera.cam_from_world_rotation().transpose();
+    const Eigen::Matrix3d k_inv = camera.K().inverse();
+    const int w = circle.axis, u = (w + 1) % 3, v = (w + 2) % 3;
+    // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in least squares.
+    Eigen::MatrixXd a(circle.points.size(), 3);
+    Eigen::VectorXd b(circle.points.size());
+    for (size_t k = 0; k < circle.points.size(); ++k) {
+      const Eigen::Vector3d d =
+          world_from_cam * k_inv * Eigen::Vector3d(circle.points[k].x(), circle.points[k].y(), 1.0);
+      const Eigen::Vector2d p(d[u] / d[w], d[v] / d[w]);
+      a.row(k) << p.x(), p.y(), 1.0;
+      b[k] = -p.squaredNorm();
+    }
+    const Eigen::Vector3d def = a.colPivHouseholderQr().solve(b);
+    const Eigen::Vector2d centre = -0.5 * def.head<2>();
+    const double radius_squared = centre.squaredNorm() - def[2];
+    if (!def.allFinite() || !(radius_squared > 0.0)) return {0.0, 0.0, 1.0};
+    return {centre.x(), centre.y(), std::sqrt(radius_squared)};
+  }
+
+  // Sampson distance (pixels, weighted) of every circle point at the current parameters.
+  std::vector<double> CircleResiduals(std::array<std::vector<double>, 3>* per_axis) const {
+    const Eigen::Vector2d c(0.5 * width, 0.5 * height);
+    std::vector<double> all;
+    for (const Circle& circle : circles) {
+      for (const Eigen::Vector2d& point : circle.points) {
+        double r = 0.0;
+        if (!internal::CirclePointCost(circle.axis, point, c, circle_weight)(
+                focal, euler, circle.parameters.data(), &r)) {
+          r = 0.0;
+        }
+        all.push_back(Finite(r));
+        if (per_axis != nullptr) (*per_axis)[circle.axis].push_back(Finite(r));
+      }
+    }
+    return all;
   }
 
   Camera Get() const {
@@ -235,29 +357,86 @@ struct CalibrationProblem {
     }
   }
 
-  // Smallest singular value of the Jacobian of `blocks` in scaled parameters: log f, radians,
-  // t / |t| (so the value does not depend on the units of f and t).
-  double MinSingularValue(const std::vector<ceres::ResidualBlockId>& blocks, bool focal_free,
-                          double* max_singular_value = nullptr) {
+  // Noise of the annotation's clicks and of the extra lines (pixels; 0 when a group is
+  // empty), by variance-component estimation (Foerstner): each group's weighted sum of
+  // squared residuals over its redundancy, the sum of 1 - h_ii over its residuals, h the hat
+  // matrix J (J^T J)^-1 J^T of all residuals (the focal prior's row included: it resolves
+  // the gauge of f, as in the solve). Unlike a plain RMS, this is not fooled by a group that
+  // its own parameters absorb (two silhouette edges fit any vanishing point exactly).
+  void EstimateNoise(double* annotation_px, double* extra_px) {
+    *annotation_px = *extra_px = 0.0;
+    std::vector<ceres::ResidualBlockId> blocks = data_blocks;
+    blocks.insert(blocks.end(), prior_blocks.begin(), prior_blocks.end());
+    Eigen::VectorXd residuals;
+    Eigen::MatrixXd jacobian;
+    if (!DenseJacobian(blocks, /*focal_free=*/true, &residuals, &jacobian)) return;
+    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> inverse(normal);
+    double sum[2] = {0.0, 0.0}, redundancy[2] = {0.0, 0.0};
+    int row = 0;
+    for (size_t b = 0; b < data_blocks.size(); ++b) {
+      const bool extra =
+          std::find(extra_blocks.begin(), extra_blocks.end(), data_blocks[b]) != extra_blocks.end();
+      const double unweight = extra ? 1.0 / extra_weight : 1.0;
+      const int rows = problem.problem().GetCostFunctionForResidualBlock(data_blocks[b])
+                           ->num_residuals();
+      for (int k = 0; k < rows; ++k, ++row) {
+        const Eigen::VectorXd j = jacobian.row(row).transpose();
+        const double leverage = j.dot(inverse.solve(j));
+        sum[extra] += std::pow(residuals[row] * unweight, 2);
+        redundancy[extra] += std::clamp(1.0 - leverage, 0.0, 1.0);
+      }
+    }
+    // Measured on the demo dataset: shrinking the extra lines' estimate towards the
+    // annotation's (an inverse-gamma prior of 2 to 16 pseudo-observations) made the noisy
+    // focal error worse on all three seeds tried, so the plain estimate stands.
+    for (int g = 0; g < 2; ++g) {
+      const double sigma = redundancy[g] > 1e-6 ? std::sqrt(sum[g] / redundancy[g]) : 0.0;
+      (g == 0 ? *annotation_px : *extra_px) = Finite(sigma);
+    }
+  }
+
+  // The residuals and the dense Jacobian of `blocks` in scaled parameters (MinSingularValue).
+  bool DenseJacobian(const std::vector<ceres::ResidualBlockId>& blocks, bool focal_free,
+                     Eigen::VectorXd* residuals, Eigen::MatrixXd* jacobian) {
     ceres::Problem::EvaluateOptions evaluate;
     evaluate.residual_blocks = blocks;
     if (focal_free) evaluate.parameter_blocks.push_back(focal);
     evaluate.parameter_blocks.push_back(euler);
     evaluate.parameter_blocks.push_back(translation);
+    for (Circle& circle : circles) evaluate.parameter_blocks.push_back(circle.parameters.data());
     ceres::CRSMatrix crs;
     double cost = 0.0;
-    if (!problem.problem().Evaluate(evaluate, &cost, nullptr, nullptr, &crs)) return 0.0;
-    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    std::vector<double> values;
+    if (!problem.problem().Evaluate(evaluate, &cost, &values, nullptr, &crs)) return false;
+    *residuals = Eigen::Map<const Eigen::VectorXd>(values.data(), values.size());
+    *jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int row = 0; row < crs.num_rows; ++row) {
       for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) {
-        jacobian(row, crs.cols[k]) = crs.values[k];
+        (*jacobian)(row, crs.cols[k]) = crs.values[k];
       }
     }
     const int offset = focal_free ? 1 : 0;
-    if (focal_free) jacobian.col(0) *= focal[0];
+    if (focal_free) jacobian->col(0) *= focal[0];
     const double t_norm = Eigen::Vector3d(translation[0], translation[1], translation[2]).norm();
-    for (int k = 0; k < 3; ++k) jacobian.col(offset + 3 + k) *= t_norm;
-    if (!jacobian.allFinite() || jacobian.rows() < jacobian.cols()) return 0.0;
+    for (int k = 0; k < 3; ++k) jacobian->col(offset + 3 + k) *= t_norm;
+    int column = offset + 6;
+    for (const Circle& circle : circles) {
+      for (int k = 0; k < 3; ++k) jacobian->col(column++) *= circle.parameters[2];
+    }
+    return residuals->allFinite() && jacobian->allFinite();
+  }
+
+  // Smallest singular value of the Jacobian of `blocks` in scaled parameters: log f, radians,
+  // t / |t| (so the value does not depend on the units of f and t).
+  double MinSingularValue(const std::vector<ceres::ResidualBlockId>& blocks, bool focal_free,
+                          double* max_singular_value = nullptr) {
+    // The circles' own parameters are nuisance parameters: their columns are in, so that a
+    // direction of f they can absorb counts as undetermined (scaled by the radius, like t).
+    Eigen::VectorXd residuals;
+    Eigen::MatrixXd jacobian;
+    if (!DenseJacobian(blocks, focal_free, &residuals, &jacobian)) return 0.0;
+    if (jacobian.rows() < jacobian.cols()) return 0.0;
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
     if (max_singular_value != nullptr) *max_singular_value = svd.singularValues().maxCoeff();
     return svd.singularValues().minCoeff();
@@ -297,7 +476,7 @@ std::vector<Start> RankStarts(CalibrationProblem* p, const std::vector<double>& 
   std::vector<Start> starts;
   for (double f : focals) {
     for (const Camera& camera : internal::ClosedFormCameras(frame, f, p->width, p->height)) {
-      p->Set(camera);
+      p->SetStart(camera);
       const double cost = p->Cost();
       if (std::isfinite(cost)) starts.push_back({camera, cost});
     }
@@ -307,8 +486,29 @@ std::vector<Start> RankStarts(CalibrationProblem* p, const std::vector<double>& 
   return starts;
 }
 
+// The total-least-squares line through `points`, as the segment `ends` projected onto it;
+// `ends` itself when the points are too few to fit.
+Segment2d FitSegment(const std::vector<Eigen::Vector2d>& points, const Segment2d& ends) {
+  if (points.size() < 3) return ends;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
+  Eigen::Vector2d direction = eigen.eigenvectors().col(1);  // the largest eigenvalue's
+  if (direction.dot(ends.direction()) < 0.0) direction = -direction;
+  auto project = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d(mean + (p - mean).dot(direction) * direction);
+  };
+  const Segment2d fitted{project(ends.from), project(ends.to)};
+  return fitted.from.allFinite() && fitted.to.allFinite() ? fitted : ends;
+}
+
 void FillResiduals(const Camera& camera, const CoordinateFrame& frame,
-                   const std::array<std::vector<Segment2d>, 3>& lines,
+                   const std::array<std::vector<Segment2d>, 3>& parallel,
+                   const std::array<std::vector<Segment2d>, 3>& extra,
+                   const std::array<std::vector<double>, 3>& circle_residuals,
                    const CalibrationOptions& options, CalibrationResiduals* out) {
   EvaluateA1Equations(camera, frame, &out->a1_equations, &out->a1_relative);
   double sum_squares = 0.0;
@@ -337,14 +537,26 @@ void FillResiduals(const Camera& camera, const CoordinateFrame& frame,
     out->axis_px[i] = Finite(off_line(i, frame.axes[i]) * options.axis_weight);
     sum_squares += 2.0 * out->axis_px[i] * out->axis_px[i];
     count += 2;
-    double line_sum = 0.0;
-    for (const Segment2d& segment : lines[i]) {
+    double line_sum = 0.0, parallel_sum = 0.0;
+    for (const Segment2d& segment : parallel[i]) {
       const double r = end_point_distance(i, segment) * options.line_weight;
-      line_sum += r * r;  // per end point (both end points are at this distance)
+      parallel_sum += r * r;  // per end point (both end points are at this distance)
     }
-    out->line_rms_px[i] = lines[i].empty() ? 0.0 : Finite(std::sqrt(line_sum / lines[i].size()));
+    for (const Segment2d& segment : extra[i]) {
+      const double r = end_point_distance(i, segment) * options.line_weight;
+      line_sum += r * r;
+    }
+    line_sum += parallel_sum;
+    const size_t lines = parallel[i].size() + extra[i].size();
+    out->line_rms_px[i] = lines == 0 ? 0.0 : Finite(std::sqrt(line_sum / lines));
     sum_squares += 2.0 * line_sum;
-    count += 2 * static_cast<int>(lines[i].size());
+    count += 2 * static_cast<int>(lines);
+    double circle_sum = 0.0;
+    for (double r : circle_residuals[i]) circle_sum += r * r;
+    out->circle_rms_px[i] =
+        circle_residuals[i].empty() ? 0.0 : Finite(std::sqrt(circle_sum / circle_residuals[i].size()));
+    sum_squares += circle_sum;
+    count += static_cast<int>(circle_residuals[i].size());
   }
   out->rms_px = Finite(std::sqrt(sum_squares / count));
   out->count = count;
@@ -384,6 +596,7 @@ bool CalibrationOptions::IsValid(std::string* why) const {
   if (!std::isfinite(focal_prior_sigma)) return fail("focal_prior_sigma must be finite");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (max_starts < 1) return fail("max_starts must be >= 1");
+  if (noise_rounds < 1) return fail("noise_rounds must be >= 1");
   if (extra_lines_source.empty()) return fail("extra_lines_source must name the source");
   if (!(silhouette_min_edge_px >= 0.0) || !(silhouette_max_fit_px > 0.0) ||
       !(silhouette_min_coverage >= 0.0 && silhouette_min_coverage <= 1.0) ||
@@ -463,29 +676,48 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
     throw InputError(options.source.empty() ? "calibration" : options.source, "options", why);
   }
   if (!options.hold_focal && options.focal_prior_sigma > 0.0) {
-    // MAP prior: a first quiet solve estimates the noise from the data residuals, which sets
-    // the prior's weight for the solve the observers see.
-    CalibrationOptions quiet = options;
-    quiet.observers.clear();
-    quiet.focal_prior_sigma = 0.0;
-    CalibrationSummary first;
-    const bool first_ok = Calibrate(quiet, frame, width, height, &first);
+    // MAP prior and noise weights: a first quiet solve estimates the annotation's noise from
+    // its residuals, which sets the prior's weight (and the extra lines' weight) for the next
+    // solve; the last of options.noise_rounds such solves is the one the observers see.
     CalibrationOptions map = options;
+    map.observers.clear();
     map.focal_prior_sigma = 0.0;
-    const int dof = first.residuals.count - 7;
-    const double sigma =
-        dof > 0 ? first.residuals.rms_px * std::sqrt(double(first.residuals.count) / dof) : 0.0;
-    const double weight = sigma / options.focal_prior_sigma;
-    const bool raise = first_ok && first.focal_source != "prior" && std::isfinite(weight) &&
-                       weight > options.focal_prior_weight;
-    if (raise) map.focal_prior_weight = weight;
-    const bool ok = Calibrate(map, frame, width, height, summary);
-    if (raise) {
-      summary->warnings.push_back(
-          Format("focal prior weight %.3g: noise estimate %.2f px over %.0f degrees of freedom",
-                 weight, sigma, dof) +
-          Format(", prior sigma %.0f %% of f", 100.0 * options.focal_prior_sigma));
+    CalibrationSummary current;
+    bool ok = Calibrate(map, frame, width, height, &current);
+    std::vector<std::string> notes;
+    for (int round = 0; round < options.noise_rounds; ++round) {
+      const CalibrationResiduals& r = current.residuals;
+      const double sigma = r.annotation_noise_px;
+      const double weight = sigma / options.focal_prior_sigma;
+      const bool raise = ok && current.focal_source != "prior" && std::isfinite(weight) &&
+                         weight > options.focal_prior_weight;
+      map.focal_prior_weight = raise ? weight : options.focal_prior_weight;
+      // Extra lines (silhouette edges traced from masks) carry other noise than the clicks:
+      // weighted by the ratio of the two noise estimates (variance-component estimation),
+      // each floored at kNoiseFloorPx so that exact data stay finite.
+      constexpr double kNoiseFloorPx = 0.01;
+      const bool reweigh = ok && r.extra_noise_px > 0.0 && std::isfinite(sigma);
+      map.extra_line_weight =
+          reweigh ? options.extra_line_weight * std::max(sigma, kNoiseFloorPx) /
+                        std::max(r.extra_noise_px, kNoiseFloorPx)
+                  : options.extra_line_weight;
+      notes.clear();
+      if (raise) {
+        notes.push_back(
+            Format("focal prior weight %.3g: the annotation's noise estimate is %.2f px", weight,
+                   sigma) +
+            Format(", prior sigma %.0f %% of f", 100.0 * options.focal_prior_sigma));
+      }
+      if (reweigh) {
+        notes.push_back(Format("extra lines weighted %.3g: their noise estimate %.2f px against "
+                               "the annotation's %.2f px",
+                               map.extra_line_weight, r.extra_noise_px, sigma));
+      }
+      if (round + 1 == options.noise_rounds) map.observers = options.observers;
+      ok = Calibrate(map, frame, width, height, &current);
     }
+    *summary = current;
+    for (const std::string& note : notes) summary->warnings.push_back(note);
     return ok;
   }
   const CheckedInput input = CheckFrame(options, frame, width, height, &summary->warnings);
@@ -507,21 +739,24 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   const std::array<std::vector<Segment2d>, 3>* lines = &merged;
   if (options.hold_focal) {
     summary->focal_source = "fixed";
-  } else if (has_lines(input.parallel) && has_lines(extra)) {
-    summary->focal_source = "vanishing_points+" + options.extra_lines_source;
-  } else if (has_lines(input.parallel)) {
-    summary->focal_source = "vanishing_points";
-  } else if (has_lines(extra)) {
-    summary->focal_source = options.extra_lines_source;
   } else {
-    summary->focal_source = "prior";
+    // The cues that fix f, joined by '+': "vanishing_points+circles+silhouettes".
+    std::vector<std::string> cues;
+    if (has_lines(input.parallel)) cues.push_back("vanishing_points");
+    if (HasCircles(input.circles)) cues.push_back("circles");
+    if (has_lines(extra)) cues.push_back(options.extra_lines_source);
+    for (const std::string& cue : cues) {
+      summary->focal_source += (summary->focal_source.empty() ? "" : "+") + cue;
+    }
+    if (cues.empty()) summary->focal_source = "prior";
   }
-  if (options.hold_focal && has_lines(input.parallel)) {
-    summary->warnings.push_back("f is held fixed: the parallel lines only refine the rotation");
+  if (options.hold_focal && (has_lines(input.parallel) || HasCircles(input.circles))) {
+    summary->warnings.push_back(
+        "f is held fixed: the parallel lines and circles only refine the rotation");
   }
 
-  CalibrationProblem p(options, frame, input.parallel, extra, width, height, focal_prior,
-                       !options.hold_focal);
+  CalibrationProblem p(options, frame, input.parallel, extra, input.circles, width, height,
+                       focal_prior, !options.hold_focal);
   p.HoldFocal(options.hold_focal);
 
   std::vector<double> focals;
@@ -557,7 +792,7 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   double best_cost = std::numeric_limits<double>::infinity();
   const int count = std::min<int>(options.max_starts, starts.size());
   for (int k = 0; k < count; ++k) {
-    p.Set(starts[k].camera);
+    p.SetStart(starts[k].camera);
     const SolveSummary solve = p.problem.Solve(solver_options, "calibration", options.source, {});
     const double cost = p.Cost();
     const Camera camera = p.Get();
@@ -567,7 +802,7 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
       best_cost = cost;
     }
   }
-  p.Set(starts[best >= 0 ? best : 0].camera);
+  p.SetStart(starts[best >= 0 ? best : 0].camera);
   summary->solve =
       p.problem.Solve(solver_options, "calibration", options.source, options.observers);
   Camera camera = p.Get();
@@ -587,7 +822,11 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   summary->min_singular_value_no_prior =
       Finite(p.MinSingularValue(p.data_blocks, !options.hold_focal, &max_singular_value));
 
-  FillResiduals(camera, frame, *lines, options, &summary->residuals);
+  std::array<std::vector<double>, 3> circle_residuals;
+  p.CircleResiduals(&circle_residuals);
+  FillResiduals(camera, frame, input.parallel, extra, circle_residuals, options,
+                &summary->residuals);
+  p.EstimateNoise(&summary->residuals.annotation_noise_px, &summary->residuals.extra_noise_px);
 
   // Is f determined? By the user (fixed, --focal), or by lines that constrain it.
   if (summary->focal_source == "fixed") {
@@ -596,7 +835,8 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
     summary->focal_determined = user_prior;
     summary->warnings.push_back(
         std::string("f is not determined by the coordinate frame (a one-parameter family "
-                    "(f, R(f)) fits it equally well); no parallel_* lines or silhouette edges: ") +
+                    "(f, R(f)) fits it equally well); no parallel_* lines, circle_* arcs or "
+                    "silhouette edges: ") +
         (user_prior ? Format("used the given focal prior f = %.1f px", focal_prior)
                     : Format("used the default prior f = 1.2 * max(width, height) = %.1f px; "
                              "pass --focal or annotate parallel lines",
@@ -608,7 +848,8 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
         summary->min_singular_value_no_prior > 1e-6 * std::max(1e-300, max_singular_value);
     if (!summary->focal_determined) {
       summary->warnings.push_back(summary->focal_source +
-                                  ": the lines do not determine f (degenerate configuration); "
+                                  ": the lines and circles do not determine f (degenerate "
+                                  "configuration); "
                                   "the focal prior resolved it");
     }
   }
@@ -657,16 +898,21 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
       const Eigen::Vector2d unit = d / length;
       const int bins = static_cast<int>(std::ceil(length));
       std::vector<char> supported(bins, 0);
+      std::vector<Eigen::Vector2d> support;  // away from the corners: for the line fit
       for (const Eigen::Vector2d& p : outline) {
         const Eigen::Vector2d q = p - edge.from;
         const double along = q.dot(unit);
         const double across = std::abs(q.x() * unit.y() - q.y() * unit.x());
         if (along < 0.0 || along >= length || across > options.silhouette_max_fit_px) continue;
         supported[std::min(bins - 1, static_cast<int>(along))] = 1;
+        if (along > 0.1 * length && along < 0.9 * length) support.push_back(p);
       }
       const int count = static_cast<int>(std::count(supported.begin(), supported.end(), 1));
       if (count < options.silhouette_min_coverage * bins) continue;
-      own[edge.axis].push_back({edge.from, edge.to});
+      // The hexagon's corners are outline vertices, off the true edge by the outline's own
+      // error: the line is the total-least-squares fit of the supporting outline points,
+      // its ends the hexagon corners projected onto it.
+      own[edge.axis].push_back(FitSegment(support, {edge.from, edge.to}));
     }
     // A box's outline shows straight edges of at least two axes; a lone pair of straight
     // sides (a pole, a cup, a tapered cylinder whose sides meet at its apex, not at a
@@ -762,7 +1008,8 @@ std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
   for (int i = 0; i < 3; ++i) {
     if (input.parallel[i].size() < 2 || options.extra_lines_all_axes) extra[i] = input.extra[i];
   }
-  CalibrationProblem p(options, frame, input.parallel, extra, width, height, 1.0, false);
+  CalibrationProblem p(options, frame, input.parallel, extra, input.circles, width, height, 1.0,
+                       false);
   p.HoldFocal(true);
   const ceres::Solver::Options solver_options = SolverOptions(20);
   std::vector<FocalValleyPoint> valley;
@@ -773,14 +1020,15 @@ std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
     if (f > 0.0 && std::isfinite(f)) {
       const std::vector<Start> starts = RankStarts(&p, {f}, frame);
       for (int k = 0; k < std::min<int>(2, starts.size()); ++k) {
-        p.Set(starts[k].camera);
+        p.SetStart(starts[k].camera);
         p.problem.Solve(solver_options, "focal_valley", options.source, {});
         std::vector<double> terms;
         const double cost = p.Cost(&terms);
+        const double cue_cost = terms[p.lines_term] + terms[p.circles_term];
         if (std::isfinite(cost) && p.Get().Depth(Eigen::Vector3d::Zero()) > 0.0 &&
-            terms[p.frame_term] + terms[p.lines_term] < point.frame_cost + point.line_cost) {
+            terms[p.frame_term] + cue_cost < point.frame_cost + point.line_cost) {
           point.frame_cost = terms[p.frame_term];
-          point.line_cost = terms[p.lines_term];
+          point.line_cost = cue_cost;
           point.valid = true;
         }
       }

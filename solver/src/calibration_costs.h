@@ -1,6 +1,7 @@
 // Private: the cost functors of coordinate-frame calibration. Parameter blocks: focal[1]
 // (pixels), euler_zyx[3] (radians, R = Rz(a) Ry(b) Rx(c)), translation[3]. The principal point
-// (u, v) is a constant. Every residual is in pixels.
+// (u, v) is a constant. Every residual is in pixels. Circle points (CirclePointCost) add a
+// circle[3] block per annotated circle.
 //
 // Axis and line residuals use the image direction of world axis i at an image point p:
 //   d_i(p) = (K r_i)_xy - p (r_i)_z,
@@ -134,6 +135,65 @@ struct AxisDirectionCost {
 
 using SignedAxisCost = AxisDirectionCost<true>;
 using ParallelLineCost = AxisDirectionCost<false>;
+
+// A point annotated on the image of a scene circle that lies in a plane perpendicular to
+// world axis `axis` (a cup's rim: axis z). The circle's own parameters live on the plane
+// w = 1 of the camera-centred, world-aligned frame (w the axis coordinate, (u, v) the next
+// two axes in cyclic order): a pixel x back-projects to the world direction d = R^T K^-1 x,
+// which meets that plane at P(x) = (d_u, d_v) / d_w. Every circle of the scene plane maps to
+// a circle there (scaling about the camera centre, and the point reflection through it when
+// the circle lies at w < 0, keep circles circles), so circle[3] = (centre_u, centre_v,
+// radius) has no gauge, no sign and no depth; t plays no part. The residual is the Sampson
+// (first-order geometric) distance in pixels of x from the imaged circle:
+//   (|P(x) - centre| - radius) / |grad_x |P(x) - centre||,
+// exact to first order in the point's offset, so the noise of a clicked rim point enters as
+// it would for a point-to-ellipse distance. Fails (step rejected) when the ray is parallel
+// to the plane: a circle seen edge-on, which images to a line and carries no information.
+struct CirclePointCost {
+  CirclePointCost(int axis, const Eigen::Vector2d& pixel, const Eigen::Vector2d& principal_point,
+                  double weight)
+      : axis_(axis), pixel_(pixel), principal_point_(principal_point), weight_(weight) {}
+
+  template <typename T>
+  bool operator()(const T* focal, const T* euler, const T* circle, T* residual) const {
+    T r[3][3];
+    RotationFromEuler(euler, r);
+    const int w = axis_, u = (axis_ + 1) % 3, v = (axis_ + 2) % 3;
+    const T qx = (pixel_.x() - principal_point_.x()) / focal[0];
+    const T qy = (pixel_.y() - principal_point_.y()) / focal[0];
+    // d = R^T (qx, qy, 1); its derivatives along the pixel axes are rows 0 and 1 of R / f.
+    T d[3];
+    for (int k = 0; k < 3; ++k) d[k] = r[0][k] * qx + r[1][k] * qy + r[2][k];
+    using std::abs;
+    if (!(abs(d[w]) > T(1e-9))) return false;
+    const T pu = d[u] / d[w], pv = d[v] / d[w];
+    const T eu = pu - circle[0], ev = pv - circle[1];
+    const T distance = ceres::sqrt(eu * eu + ev * ev + T(1e-30));
+    T gradient[2];
+    for (int j = 0; j < 2; ++j) {
+      // dP/dx_j = (dd_u d_w - d_u dd_w) / d_w^2, with dd = R[j][.] / f.
+      const T ddu = r[j][u] / focal[0], ddv = r[j][v] / focal[0], ddw = r[j][w] / focal[0];
+      const T dpu = (ddu * d[w] - d[u] * ddw) / (d[w] * d[w]);
+      const T dpv = (ddv * d[w] - d[v] * ddw) / (d[w] * d[w]);
+      gradient[j] = (eu * dpu + ev * dpv) / distance;
+    }
+    const T gradient_norm =
+        ceres::sqrt(gradient[0] * gradient[0] + gradient[1] * gradient[1] + T(1e-30));
+    residual[0] = weight_ * (distance - circle[2]) / gradient_norm;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(int axis, const Eigen::Vector2d& pixel,
+                                     const Eigen::Vector2d& principal_point, double weight) {
+    return new ceres::AutoDiffCostFunction<CirclePointCost, 1, 1, 3, 3>(
+        new CirclePointCost(axis, pixel, principal_point, weight));
+  }
+
+  int axis_;
+  Eigen::Vector2d pixel_;
+  Eigen::Vector2d principal_point_;
+  double weight_;
+};
 
 // The weak focal prior: weight * (f - prior) / prior. Only resolves the gauge of f.
 struct FocalPriorCost {

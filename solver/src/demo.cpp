@@ -30,6 +30,8 @@ using nlohmann::ordered_json;
 constexpr char kOptionsOrigin[] = "demo options";
 constexpr int kMinSilhouettePixels = 30;     // parts with fewer (visible) pixels: not annotated
 constexpr double kMinParallelLinePx = 25.0;  // shortest parallel-line annotation
+constexpr double kMinCircleRadiusPx = 15.0;  // smallest rim circle annotated (image radius)
+constexpr int kMinCirclePoints = 6;          // fewest points of a rim arc annotation
 constexpr double kFrameMarginPx = 6.0;       // everything annotated stays this far inside
 // Independent random streams of one image.
 constexpr std::uint64_t kSceneStream = 1, kNoiseStream = 2;
@@ -225,6 +227,16 @@ void AddParallelLineShapes(const std::array<std::vector<internal::ImageSegment>,
   }
 }
 
+void AddCircleArcShapes(const std::vector<internal::ImageCircleArc>& arcs, double sigma,
+                        DemoRandom* noise, LabelMeDocument* document) {
+  const char* const names[3] = {"circle_x", "circle_y", "circle_z"};
+  for (const internal::ImageCircleArc& arc : arcs) {
+    Polygon2d points;
+    for (const Vector2d& point : arc.points) points.push_back(Noisy(point, sigma, noise));
+    document->shapes.push_back(MakeShape(names[arc.axis], "linestrip", std::move(points)));
+  }
+}
+
 int VisiblePixelCount(const internal::DemoRender& render, int part_index) {
   int count = 0;
   for (int y = 0; y < render.color.height; ++y) {
@@ -283,6 +295,11 @@ GeneratedImage GenerateImage(const DemoOptions& options, const std::string& cate
   if (options.parallel_lines) {
     AddParallelLineShapes(internal::VisibleAxisLines(camera, object, render, kMinParallelLinePx),
                           options.noise_px, &noise, &document);
+  }
+  if (options.circle_arcs) {
+    AddCircleArcShapes(internal::VisibleCircleArcs(camera, object, render, kMinCircleRadiusPx,
+                                                   kMinCirclePoints),
+                       options.noise_px, &noise, &document);
   }
   return image;
 }

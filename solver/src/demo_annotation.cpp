@@ -346,4 +346,62 @@ std::array<std::vector<ImageSegment>, 3> VisibleAxisLines(const Camera& camera,
   return by_axis;
 }
 
+std::vector<ImageCircleArc> VisibleCircleArcs(const Camera& camera, const DemoObject& object,
+                                              const DemoRender& render, double min_radius_px,
+                                              int min_points) {
+  constexpr int kSamples = 32;
+  std::vector<ImageCircleArc> arcs;
+  for (const DemoPart& part : object.parts) {
+    std::vector<DemoCircle> seen;
+    for (const DemoPrimitive& primitive : part.primitives) {
+      for (const DemoCircle& circle : primitive.circles) {
+        const bool duplicate = std::any_of(seen.begin(), seen.end(), [&](const DemoCircle& c) {
+          return c.axis == circle.axis && (c.center - circle.center).norm() < 1e-6 &&
+                 std::abs(c.radius - circle.radius) < 1e-6;
+        });
+        if (duplicate) continue;
+        seen.push_back(circle);
+        const double depth = camera.Depth(circle.center);
+        if (!(depth > 0.0) || circle.radius * camera.focal / depth < min_radius_px) continue;
+        const Vector3d u = Vector3d::Unit((circle.axis + 1) % 3);
+        const Vector3d v = Vector3d::Unit((circle.axis + 2) % 3);
+        std::array<Vector2d, kSamples> pixels;
+        std::array<bool, kSamples> visible{};
+        for (int k = 0; k < kSamples; ++k) {
+          const double q = 2.0 * M_PI * k / kSamples;
+          const Vector3d point =
+              circle.center + circle.radius * (std::cos(q) * u + std::sin(q) * v);
+          pixels[k] = camera.Project(point);
+          const double point_depth = camera.Depth(point);
+          if (!(point_depth > 0.0) || !InsideImage(pixels[k], camera.width, camera.height)) {
+            continue;
+          }
+          const size_t index = static_cast<size_t>(pixels[k].y()) * camera.width +
+                               static_cast<size_t>(pixels[k].x());
+          visible[k] = render.depth[index] >= point_depth * (1.0 - 0.01);
+        }
+        // Runs of visible samples, cyclically; a fully visible circle is one closed run.
+        int start = 0;
+        while (start < kSamples && visible[start]) ++start;
+        if (start == kSamples) {
+          ImageCircleArc arc{circle.axis, {pixels.begin(), pixels.end()}};
+          arcs.push_back(std::move(arc));
+          continue;
+        }
+        ImageCircleArc run{circle.axis, {}};
+        for (int step = 1; step <= kSamples; ++step) {
+          const int k = (start + step) % kSamples;
+          if (visible[k]) {
+            run.points.push_back(pixels[k]);
+            continue;
+          }
+          if (static_cast<int>(run.points.size()) >= min_points) arcs.push_back(run);
+          run.points.clear();
+        }
+      }
+    }
+  }
+  return arcs;
+}
+
 }  // namespace viewaware::internal

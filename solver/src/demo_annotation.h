@@ -42,4 +42,17 @@ std::array<std::vector<ImageSegment>, 3> VisibleAxisLines(const Camera& camera,
                                                           const DemoRender& render,
                                                           double min_length_px);
 
+// The visible arcs of the primitives' rim circles (DemoPrimitive::circles) that a careful
+// annotator would click along: each circle sampled every 11.25 degrees, a sample visible when
+// nothing in the depth buffer lies in front of it; every run of at least `min_points` visible
+// samples is one arc. Circles whose image is smaller than `min_radius_px` (poles, knobs) are
+// skipped; a circle shared by several primitives of a part (a cup's rim) is used once.
+struct ImageCircleArc {
+  int axis = 2;
+  std::vector<Eigen::Vector2d> points;
+};
+std::vector<ImageCircleArc> VisibleCircleArcs(const Camera& camera, const DemoObject& object,
+                                              const DemoRender& render, double min_radius_px,
+                                              int min_points);
+
 }  // namespace viewaware::internal

@@ -86,6 +86,41 @@ DemoPrimitive MakeBox(const Eigen::Vector3d& min_corner, const Eigen::Vector3d& 
   return box;
 }
 
+namespace {
+
+// The rims of a lathe (MakeLathe's contract): end rings and profile creases over 30 degrees.
+void RecordRimCircles(const LatheFrame& frame, const std::vector<LatheRing>& rings,
+                      DemoPrimitive* lathe) {
+  int axis = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(std::abs(frame.axis[k]) - 1.0) < 1e-12) axis = k;
+  }
+  if (axis < 0 || std::abs(frame.scale_u - frame.scale_v) > 1e-12) return;
+  const int ring_count = static_cast<int>(rings.size());
+  auto profile_direction = [&](int from, int to) {
+    return Eigen::Vector2d(rings[to].t - rings[from].t, rings[to].radius - rings[from].radius)
+        .normalized();
+  };
+  for (int i = 0; i < ring_count; ++i) {
+    const LatheRing& ring = rings[i];
+    if (!(ring.radius > 0.0)) continue;
+    bool rim = i == 0 || i == ring_count - 1;
+    if (!rim) {
+      const double cosine = profile_direction(i - 1, i).dot(profile_direction(i, i + 1));
+      rim = cosine < std::cos(30.0 * M_PI / 180.0);
+    }
+    if (!rim) continue;
+    DemoCircle circle;
+    circle.axis = axis;
+    circle.center = frame.origin + ring.t * frame.axis + ring.offset.x() * frame.u +
+                    ring.offset.y() * frame.v;
+    circle.radius = ring.radius * frame.scale_u;
+    lathe->circles.push_back(circle);
+  }
+}
+
+}  // namespace
+
 DemoPrimitive MakeLathe(const LatheFrame& frame, const std::vector<LatheRing>& rings,
                         int segments, bool cap_ends, const DemoMaterial& material) {
   assert(rings.size() >= 2 && segments % 4 == 0 && "a lathe needs 2 rings, 4k segments");
@@ -119,6 +154,7 @@ DemoPrimitive MakeLathe(const LatheFrame& frame, const std::vector<LatheRing>& r
               (i + 1) * segments + k);
     }
   }
+  RecordRimCircles(frame, rings, &lathe);
   if (cap_ends) {
     for (int end : {0, ring_count - 1}) {
       if (rings[end].radius <= 0.0) continue;
@@ -231,6 +267,7 @@ DemoPrimitive MirroredInX(const DemoPrimitive& primitive) {
   for (Eigen::Vector3d& n : mirrored.normals) n.x() = -n.x();
   for (std::array<int, 3>& triangle : mirrored.triangles) std::swap(triangle[1], triangle[2]);
   mirrored.box.center.x() = -mirrored.box.center.x();
+  for (DemoCircle& circle : mirrored.circles) circle.center.x() = -circle.center.x();
   mirrored.material.pattern_axis.x() = -mirrored.material.pattern_axis.x();
   return mirrored;
 }

@@ -24,6 +24,14 @@ struct DemoMaterial {
   Eigen::Vector3d pattern_axis = Eigen::Vector3d::UnitZ();  // stripes / grain direction
 };
 
+// A circle of a primitive that a person would see as a rim: an end ring or a crease ring of
+// a circular lathe whose axis is a world axis (circle_x|y|z annotations).
+struct DemoCircle {
+  int axis = 2;  // the world axis the circle's plane is perpendicular to
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
 struct DemoPrimitive {
   std::vector<Eigen::Vector3d> positions;  // world frame
   std::vector<Eigen::Vector3d> normals;    // per vertex, unit (sign does not matter)
@@ -31,6 +39,7 @@ struct DemoPrimitive {
   DemoMaterial material;
   bool is_box = false;  // an axis-aligned box: its edges may serve as parallel lines
   Cuboid box;           // when is_box
+  std::vector<DemoCircle> circles;  // rims (MakeLathe)
 };
 
 struct DemoPart {
@@ -71,7 +80,9 @@ DemoPrimitive MakeBox(const Eigen::Vector3d& min_corner, const Eigen::Vector3d& 
                       const DemoMaterial& material);
 
 // Smooth surface of revolution through the rings (at least 2); closes the first and last ring
-// with flat caps when `cap_ends` and their radius is > 0. `segments` is a multiple of 4, so
+// with flat caps when `cap_ends` and their radius is > 0. Records as `circles` the end rings
+// and the rings where the profile bends by more than 30 degrees, when the lathe is circular
+// (scale_u == scale_v) about a world axis. `segments` is a multiple of 4, so
 // the extremes along u and v are vertices.
 DemoPrimitive MakeLathe(const LatheFrame& frame, const std::vector<LatheRing>& rings,
                         int segments, bool cap_ends, const DemoMaterial& material);

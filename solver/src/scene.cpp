@@ -25,7 +25,7 @@ std::string ShapeField(int index) { return "shapes[" + std::to_string(index) + "
 
 bool IsFrameLabel(const std::string& label) {
   return label == "origin" || label == "up" || label.rfind("axis_", 0) == 0 ||
-         label.rfind("parallel_", 0) == 0;
+         label.rfind("parallel_", 0) == 0 || label.rfind("circle_", 0) == 0;
 }
 
 // Axis index of "axis_x" / "parallel_y" style labels, or -1.
@@ -51,6 +51,23 @@ Segment2d ReadSegment(const LabelMeShape& shape, int index, const std::string& o
                      "'" + shape.label + "' has zero length");
   }
   return segment;
+}
+
+// Points of a circle arc: a linestrip (or polygon, for a whole rim) of at least 5 points, the
+// fewest that fix a conic.
+std::vector<Eigen::Vector2d> ReadCircleArc(const LabelMeShape& shape, int index,
+                                           const std::string& origin) {
+  if (shape.shape_type != "linestrip" && shape.shape_type != "polygon") {
+    throw InputError(origin, ShapeField(index) + ".shape_type",
+                     "'" + shape.label + "' must be a linestrip of points along the circle, got '" +
+                         shape.shape_type + "'");
+  }
+  if (shape.points.size() < 5) {
+    throw InputError(origin, ShapeField(index) + ".points",
+                     "'" + shape.label + "' needs at least 5 points on the circle, got " +
+                         std::to_string(shape.points.size()));
+  }
+  return shape.points;
 }
 
 // The polygon of a shape: polygons as they are, rectangles as their four corners.
@@ -310,6 +327,8 @@ CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document) {
       frame.axes[axis] = ReadSegment(shape, i, origin_name);
     } else if (const int parallel = AxisOfLabel(shape.label, "parallel_"); parallel >= 0) {
       frame.parallel[parallel].push_back(ReadSegment(shape, i, origin_name));
+    } else if (const int circle = AxisOfLabel(shape.label, "circle_"); circle >= 0) {
+      frame.circles[circle].push_back(ReadCircleArc(shape, i, origin_name));
     }
   }
   const char* const kMissing =

@@ -81,6 +81,30 @@ void AddNoise(double sigma, std::mt19937* rng, CoordinateFrame* frame) {
   }
 }
 
+// Points on the images of two z circles of a cup (a rim of radius 0.35 at height 0.9 and a
+// base of radius 0.3 at 0), `count` points each over the arc [q0, q1] (radians).
+void AddCupCircles(const Camera& camera, CoordinateFrame* frame, int count = 16,
+                   double q0 = 0.0, double q1 = 2.0 * M_PI) {
+  for (const auto& [height, radius] : {std::pair{0.9, 0.35}, std::pair{0.0, 0.3}}) {
+    std::vector<Eigen::Vector2d> arc;
+    for (int k = 0; k < count; ++k) {
+      const double q = q0 + (q1 - q0) * k / count;
+      arc.push_back(camera.Project(Eigen::Vector3d(radius * std::cos(q), radius * std::sin(q),
+                                                   height)));
+    }
+    frame->circles[2].push_back(arc);
+  }
+}
+
+void AddCircleNoise(double sigma, std::mt19937* rng, CoordinateFrame* frame) {
+  std::normal_distribution<double> noise(0.0, sigma);
+  for (auto& arcs : frame->circles) {
+    for (auto& arc : arcs) {
+      for (Eigen::Vector2d& p : arc) p += Eigen::Vector2d(noise(*rng), noise(*rng));
+    }
+  }
+}
+
 double FocalError(const Camera& a, const Camera& b) { return std::abs(a.focal / b.focal - 1.0); }
 double RotationError(const Camera& a, const Camera& b) {
   return RotationErrorDegrees(a.cam_from_world_rotation(), b.cam_from_world_rotation());
@@ -173,6 +197,55 @@ TEST_CASE("calibration cost functors agree with numeric differentiation") {
   }
   CHECK(GradientsMatch<internal::FocalPriorCost>(internal::FocalPriorCost::Create(900.0, 0.1),
                                                  {focal}));
+  CoordinateFrame with_circles = frame;
+  AddCupCircles(camera, &with_circles, 8);
+  for (int axis = 0; axis < 3; ++axis) {
+    // Any axis: the functor's plane is w = 1 along it (a circle off the data is fine here).
+    double circle[3] = {0.1, -0.2, 0.4};
+    for (const Eigen::Vector2d& point : with_circles.circles[2][0]) {
+      CAPTURE(axis);
+      CHECK(GradientsMatch<internal::CirclePointCost>(
+          internal::CirclePointCost::Create(axis, point, c, 1.0), {focal, euler, circle}));
+    }
+  }
+}
+
+TEST_CASE("the circle residual is the point's distance from the imaged circle, in pixels") {
+  const Camera camera = OrbitCamera(900.0, 35 * kDeg, 25 * kDeg, 4.0, 2 * kDeg);
+  const Eigen::Vector2d c = camera.principal_point();
+  // The rim (radius 0.35 at z = 0.9) on the plane w = 1 of the camera-centred frame: the
+  // camera is above it, so the plane z = C_z - 1 scaled by 1 / (C_z - 0.9), then reflected
+  // through the camera centre (d / d_w with d_w < 0).
+  const Eigen::Vector3d centre = camera.camera_center_in_world();
+  const double scale = 1.0 / (centre.z() - 0.9);
+  double circle[3] = {(0.0 - centre.x()) * scale * -1.0, (0.0 - centre.y()) * scale * -1.0,
+                      0.35 * scale};
+  double focal[1] = {camera.focal};
+  double euler[3] = {camera.euler_zyx[0], camera.euler_zyx[1], camera.euler_zyx[2]};
+  std::vector<double> on, off;
+  for (int k = 0; k < 12; ++k) {
+    const double q = 2.0 * M_PI * k / 12;
+    const Eigen::Vector3d point(0.35 * std::cos(q), 0.35 * std::sin(q), 0.9);
+    const Eigen::Vector2d pixel = camera.Project(point);
+    // 1 px off along the ellipse's normal (from the projected tangent; the image of the
+    // radial direction is not the normal in general).
+    const Eigen::Vector2d tangent =
+        camera.Project(point + 1e-4 * Eigen::Vector3d(-std::sin(q), std::cos(q), 0.0)) - pixel;
+    Eigen::Vector2d normal(-tangent.y(), tangent.x());
+    normal.normalize();
+    double r_on = 0.0, r_off = 0.0;
+    REQUIRE(internal::CirclePointCost(2, pixel, c, 1.0)(focal, euler, circle, &r_on));
+    REQUIRE(internal::CirclePointCost(2, pixel + normal, c, 1.0)(focal, euler, circle, &r_off));
+    on.push_back(r_on);
+    off.push_back(r_off);
+  }
+  for (size_t k = 0; k < on.size(); ++k) {
+    CAPTURE(k);
+    CHECK(std::abs(on[k]) < 1e-9);
+    // First order: the error grows with the offset squared over the ellipse's curvature
+    // radius (0.067 px at 2 px on this rim's flattest view, 0.02 at 1 px).
+    CHECK(std::abs(std::abs(off[k]) - 1.0) < 0.03);
+  }
 }
 
 TEST_CASE("the axis residual is sign-aware: a projected axis pointing away is not a fit") {
@@ -457,6 +530,85 @@ TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated")
   CHECK(CalibrateWithSilhouettes(options, RenderFrame(truth), {strip}, kWidth, kHeight,
                                  &summary));
   CHECK(summary.focal_source == "prior");
+}
+
+TEST_CASE("circle arcs resolve f without parallel lines: exact, and 1.5 px noise") {
+  std::mt19937 rng(11);
+  std::vector<double> exact_errors, noisy_errors;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Camera truth = RandomCamera(&rng);
+    CoordinateFrame frame = RenderFrame(truth);  // no parallel lines
+    AddCupCircles(truth, &frame, 24);
+    CalibrationSummary summary;
+    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    CHECK(summary.focal_source == "circles");
+    CHECK(summary.focal_determined);
+    CHECK(summary.residuals.circle_rms_px[2] < 1e-3);
+    exact_errors.push_back(FocalError(summary.camera, truth));
+    AddNoise(1.5, &rng, &frame);
+    AddCircleNoise(1.5, &rng, &frame);
+    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    noisy_errors.push_back(FocalError(summary.camera, truth));
+    // The noise estimate sees the 1.5 px it was given (variance components, dof counted).
+    CHECK(summary.residuals.annotation_noise_px > 0.9);
+    CHECK(summary.residuals.annotation_noise_px < 2.1);
+  }
+  std::sort(exact_errors.begin(), exact_errors.end());
+  std::sort(noisy_errors.begin(), noisy_errors.end());
+  MESSAGE("circles: exact worst " << exact_errors.back() * 100 << " %; 1.5 px median "
+                                  << noisy_errors[6] * 100 << " %, worst "
+                                  << noisy_errors.back() * 100 << " %");
+  CHECK(exact_errors.back() < 1e-4);
+  CHECK(noisy_errors[6] < 0.1);
+}
+
+TEST_CASE("circles that break the two-fold focal ambiguity of a single vanishing point") {
+  // One vanishing point (z lines only) and the frame admit two (f, R) solutions for some
+  // views; the rim picks the true one. Found on the demo's cup_22 (true f 1046, the z lines
+  // alone gave 647).
+  std::mt19937 rng(4);
+  int with_lines_wrong = 0, with_circles_wrong = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Camera truth = RandomCamera(&rng);
+    CoordinateFrame frame = RenderFrame(truth, {false, false, true});
+    CalibrationSummary summary;
+    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    with_lines_wrong += FocalError(summary.camera, truth) > 0.01;
+    AddCupCircles(truth, &frame, 16);
+    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    CHECK(summary.focal_source == "vanishing_points+circles");
+    with_circles_wrong += FocalError(summary.camera, truth) > 0.01;
+  }
+  MESSAGE("single vanishing point: " << with_lines_wrong << " of 20 off by > 1 %; with circles "
+                                     << with_circles_wrong);
+  CHECK(with_circles_wrong == 0);
+}
+
+TEST_CASE("bad circle arcs: too few points, non-finite, edge-on") {
+  const Camera truth = OrbitCamera(900.0, 35 * kDeg, 25 * kDeg, 4.0, 0.0);
+  CoordinateFrame frame = RenderFrame(truth);
+  AddCupCircles(truth, &frame, 16);
+  frame.circles[2][0].resize(4);
+  CHECK(CalibrationError(frame) ==
+        "chair.json: circle_z[0]: needs at least 5 points on the circle, got 4");
+  frame = RenderFrame(truth);
+  AddCupCircles(truth, &frame, 16);
+  frame.circles[2][1][3].x() = std::nan("");
+  CHECK(CalibrationError(frame) == "chair.json: circle_z[1]: coordinates are not finite");
+  // Points on a line: a circle seen edge-on is ignored with a warning, f falls to the prior.
+  frame = RenderFrame(truth);
+  std::vector<Eigen::Vector2d> line;
+  for (int k = 0; k < 8; ++k) line.emplace_back(300.0 + 10.0 * k, 400.0 + 0.01 * k);
+  frame.circles[2].push_back(line);
+  CalibrationSummary summary;
+  REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == "prior");
+  const bool warned = std::any_of(summary.warnings.begin(), summary.warnings.end(),
+                                  [](const std::string& w) {
+                                    return w.find("circle_z[0]: ignored, its points lie on a "
+                                                  "line") == 0;
+                                  });
+  CHECK(warned);
 }
 
 TEST_CASE("calibration reports every iteration to observers with named terms and blocks") {

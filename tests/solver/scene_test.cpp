@@ -183,6 +183,25 @@ TEST_CASE("the coordinate frame is read from points and lines") {
   doc.shapes.push_back(Line("parallel_y", {0, 0}, {10, 3}));
   doc.shapes.push_back(Line("parallel_y", {0, 9}, {10, 11}));
   CHECK(ExtractCoordinateFrame(doc).parallel[1].size() == 2);
+  // Circle arcs: linestrips of at least 5 points; the wrong type or too few named.
+  LabelMeShape arc = Line("circle_z", {0, 0}, {10, 3});
+  arc.shape_type = "linestrip";
+  arc.points = {{0, 0}, {5, 2}, {10, 3}, {15, 2}, {20, 0}};
+  doc.shapes.push_back(arc);
+  const CoordinateFrame with_arc = ExtractCoordinateFrame(doc);
+  REQUIRE(with_arc.circles[2].size() == 1);
+  CHECK(with_arc.circles[2][0].size() == 5);
+  CHECK(with_arc.circles[0].empty());
+  const int index = static_cast<int>(doc.shapes.size()) - 1;
+  doc.shapes.back().points.resize(4);
+  CHECK(InputErrorMessage([&] { ExtractCoordinateFrame(doc); }) ==
+        "chair.json: shapes[" + std::to_string(index) +
+            "].points: 'circle_z' needs at least 5 points on the circle, got 4");
+  doc.shapes.back().shape_type = "point";
+  CHECK(InputErrorMessage([&] { ExtractCoordinateFrame(doc); }) ==
+        "chair.json: shapes[" + std::to_string(index) +
+            "].shape_type: 'circle_z' must be a linestrip of points along the circle, got "
+            "'point'");
 }
 
 TEST_CASE("labels outside the category are warned about and only occlude") {

@@ -2,12 +2,18 @@
 // t of x ~ K [R | t] X from the annotated origin, up point and three axis segments.
 //
 // The frame alone does not fix f (DESIGN.md, "Known pitfalls"): the axis-line equations of
-// A.1 leave a one-parameter family (f, R(f)). Calibrate resolves f, in this order, and reports
-// the source: "vanishing_points" (parallel_* lines, an axis with at least one parallel line
-// gives a vanishing point), "silhouettes" (extra_lines, e.g. box edges from hexagon fitting),
-// "prior" (focal_prior, else 1.2 * max(width, height)), or "fixed" (hold_focal). Extra lines
-// are used on the axes with fewer than two parallel lines ("vanishing_points+silhouettes"
-// when both contribute).
+// A.1 leave a one-parameter family (f, R(f)). Calibrate resolves f from these cues and
+// reports them, joined by '+', as the source: "vanishing_points" (parallel_* lines, an axis
+// with at least one parallel line gives a vanishing point), "circles" (circle_* arcs, see
+// below), "silhouettes" (extra_lines, e.g. box edges from hexagon fitting); with none of
+// them, "prior" (focal_prior, else 1.2 * max(width, height)); or "fixed" (hold_focal). Extra
+// lines are used on the axes with fewer than two parallel lines.
+// Extension beyond the paper: circle arcs. Points clicked along the image of a scene circle
+// in a plane perpendicular to an axis (a cup's rim, a lamp's base) fit an ellipse whose shape
+// depends on the camera's orientation to that plane; with R(f) from the frame, each circle
+// adds two equations on f (its five conic parameters less its centre and radius up to the
+// depth scale). Turned objects (cups, lamps) have no straight 3D lines to give vanishing
+// points, but rims everywhere.
 // Deviation from the paper: the paper initialises R by aligning a front-view box by hand; we
 // use the closed form R(f) per candidate f and pick the start with the lowest cost.
 #pragma once
@@ -32,13 +38,17 @@ struct CalibrationOptions {
   // the weak weight; noisy data whose lines barely fix f are held near the prior instead of
   // drifting (e.g. to 4 f along a flat valley). <= 0: off.
   double focal_prior_sigma = 0.3;
+  int noise_rounds = 2;  // noise-estimate -> reweighted solve rounds (with focal_prior_sigma)
   bool hold_focal = false;          // keep f = focal_prior fixed (needs focal_prior > 0)
   double axis_weight = 1.0;         // weight of the axis-direction residuals (pixels)
   double line_weight = 1.0;         // weight of parallel / extra line residuals (pixels)
+  double circle_weight = 1.0;       // weight of circle point residuals (pixels)
+  double min_circle_width_px = 3.0; // circle arcs thinner than this (edge-on) are ignored
   // Extra lines per axis (x, y, z), images of scene lines parallel to it, from another
   // source than the annotation; used when the annotation has no parallel lines.
   std::array<std::vector<Segment2d>, 3> extra_lines;
   std::string extra_lines_source = "silhouettes";  // the focal_source tag of extra_lines
+  double extra_line_weight = 1.0;  // extra lines' weight relative to line_weight
   double min_segment_length_px = 2.0;  // shorter axis / line segments are an error (pixels)
   double min_axis_angle_deg = 2.0;     // axis images closer than this in angle: error (degrees)
   double up_off_axis_warning = 0.05;   // warn when up is this far off the z line (/ |up - o|)
@@ -49,7 +59,7 @@ struct CalibrationOptions {
   bool use_silhouettes = true;
   // Extra (silhouette) lines on every axis, not only on those with fewer than two parallel
   // lines.
-  bool extra_lines_all_axes = false;
+  bool extra_lines_all_axes = true;
   double silhouette_min_edge_px = 30.0;   // shorter hexagon edges are not used
   double silhouette_max_fit_px = 1.0;     // outline points this close to an edge support it
   double silhouette_min_coverage = 0.85;  // fraction of the edge supported by the outline
@@ -70,8 +80,13 @@ struct CalibrationResiduals {
   double up_px = 0.0;                    // |projected up - annotated up|
   std::array<double, 3> axis_px{};       // per axis: end points' distance from the projected line
   std::array<double, 3> line_rms_px{};   // per axis: RMS end-point distance of parallel / extra lines
+  std::array<double, 3> circle_rms_px{}; // per axis: RMS distance of circle points from their ellipse
   double rms_px = 0.0;                   // RMS over every pixel residual
   int count = 0;                         // the number of pixel residuals in rms_px
+  // Noise estimates (pixels, one standard deviation; variance-component estimation): of the
+  // annotation's clicks (frame, parallel lines, circles) and of the extra lines (0: none).
+  double annotation_noise_px = 0.0;
+  double extra_noise_px = 0.0;
 };
 
 struct CalibrationSummary {
@@ -129,7 +144,7 @@ bool CalibrateImageObject(const CalibrationOptions& options, const ImageObject& 
 struct FocalValleyPoint {
   double focal = 0.0;       // pixels
   double frame_cost = 0.0;  // origin + up + axis residuals, 0.5 * sum of squares (pixels^2)
-  double line_cost = 0.0;   // parallel / extra line residuals, same convention
+  double line_cost = 0.0;   // parallel / extra line and circle residuals, same convention
   bool valid = false;       // false: no rotation with the object in front at this f
 };
 std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,

@@ -13,6 +13,10 @@
 
 namespace viewaware {
 
+// Bumped whenever the generator's output changes for the same options (2: circle_* rim
+// arcs), so that caches of generated datasets (the workbench's demo folder) are remade.
+constexpr int kDemoGeneratorVersion = 2;
+
 struct DemoOptions {
   std::string category = "all";  // a built-in category name, or "all"
   int count = 0;                 // images per category; 0 = the sizes of Table 2
@@ -21,6 +25,7 @@ struct DemoOptions {
   int width = 640;        // image size, pixels
   int height = 480;
   bool parallel_lines = true;  // write parallel_x|y|z line annotations from box-like parts
+  bool circle_arcs = true;     // write circle_x|y|z linestrips along visible rims
 
   bool IsValid(std::string* why) const;
 };

@@ -4,8 +4,10 @@
 // Conventions (DESIGN.md): `polygon` shapes are component silhouettes (label = component
 // type, group_id = instance, null = 1; later shapes occlude earlier ones). The coordinate
 // frame: `point` shapes `origin` and `up`, `line` shapes `axis_x|y|z` (first point to second
-// = positive direction), optional `line` shapes `parallel_x|y|z`. Coordinates follow the pixel
-// convention of camera.h.
+// = positive direction), optional `line` shapes `parallel_x|y|z` and optional `linestrip`
+// shapes `circle_x|y|z` (points on the image of a circle in a plane perpendicular to that
+// axis, e.g. a cup's rim; an extension of this project, see calibration.h). Coordinates follow
+// the pixel convention of camera.h.
 #pragma once
 
 #include <optional>

@@ -26,12 +26,16 @@ struct Segment2d {
   Eigen::Vector2d direction() const { return to - from; }
 };
 
-// The annotated coordinate frame (App. A.1 inputs) and the optional parallel lines.
+// The annotated coordinate frame (App. A.1 inputs), the optional parallel lines and the
+// optional circle arcs.
 struct CoordinateFrame {
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // image of world (0, 0, 0)
   Eigen::Vector2d up = Eigen::Vector2d::Zero();      // image of world (0, 0, 1)
   std::array<Segment2d, 3> axes;                     // x, y, z: from -> to = positive
   std::array<std::vector<Segment2d>, 3> parallel;    // images of lines parallel to x, y, z
+  // Points on the image of one scene circle each (a rim, a base), the circle in a plane
+  // perpendicular to x, y, z (`circle_x|y|z` linestrips, at least 5 points).
+  std::array<std::vector<std::vector<Eigen::Vector2d>>, 3> circles;
 };
 
 struct Component {

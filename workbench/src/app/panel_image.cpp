@@ -205,6 +205,21 @@ void DrawImagePanel(AppState* state, GpuResources* gpu) {
   bool on_handle = false;
   if (state->show_frame) {
     const CoordinateFrame& frame = object.frame;
+    // The focal cues under the frame: parallel lines and circle arcs in their axis colours.
+    const ImU32 cue_colors[3] = {IM_COL32(255, 90, 90, 200), IM_COL32(90, 230, 90, 200),
+                                 IM_COL32(110, 150, 255, 200)};
+    for (int i = 0; i < 3; ++i) {
+      for (const Segment2d& line : frame.parallel[i]) {
+        draw->AddLine(ToImVec(view.ScreenFromImage(line.from)), ToImVec(view.ScreenFromImage(line.to)),
+                      cue_colors[i], 1.5f);
+      }
+      for (const std::vector<Eigen::Vector2d>& arc : frame.circles[i]) {
+        std::vector<ImVec2> points;
+        for (const Eigen::Vector2d& p : arc) points.push_back(ToImVec(view.ScreenFromImage(p)));
+        draw->AddPolyline(points.data(), static_cast<int>(points.size()), cue_colors[i], 0, 1.5f);
+        for (const ImVec2& p : points) draw->AddCircleFilled(p, 2.5f, cue_colors[i]);
+      }
+    }
     viz::DrawCoordinateFrame(draw, view, frame.origin,
                              {frame.axes[0].to, frame.axes[1].to, frame.axes[2].to}, style);
     if (camera) {

@@ -199,9 +199,16 @@ void DrawCalibrationTab(AppState* state) {
       ImGui::Text("px: origin %.2f  up %.2f  axes %.2f %.2f %.2f  lines %.2f %.2f %.2f  rms %.2f",
                   r.origin_px, r.up_px, r.axis_px[0], r.axis_px[1], r.axis_px[2],
                   r.line_rms_px[0], r.line_rms_px[1], r.line_rms_px[2], r.rms_px);
-      for (const std::string& warning : summary->warnings) {
-        ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "warning: %s", warning.c_str());
+      if (r.circle_rms_px[0] > 0.0 || r.circle_rms_px[1] > 0.0 || r.circle_rms_px[2] > 0.0) {
+        ImGui::Text("px: circles %.2f %.2f %.2f", r.circle_rms_px[0], r.circle_rms_px[1],
+                    r.circle_rms_px[2]);
       }
+      // Wrapped: a warning names its numbers and reason in a sentence wider than the panel.
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
+      for (const std::string& warning : summary->warnings) {
+        ImGui::TextWrapped("warning: %s", warning.c_str());
+      }
+      ImGui::PopStyleColor();
     }
   } else {
     ImGui::TextDisabled("Not calibrated yet.");
@@ -215,15 +222,15 @@ void DrawCalibrationTab(AppState* state) {
   }
   ImGui::Text("best residual against f (focal valley): min %.3g, max %.3g", lo, hi);
   HelpMarker("For each f: the closed-form R(f) and t, refined with f held (FocalValley). The "
-             "frame alone is flat in f: it does not fix f. The parallel / box-edge lines give "
-             "the valley its minimum.");
-  // The frame plus the lines that fix f, against the frame alone (parallel lines dropped).
+             "frame alone is flat in f: it does not fix f. The parallel / box-edge lines and "
+             "the circle arcs give the valley its minimum.");
+  // The frame plus the cues that fix f, against the frame alone (lines and circles dropped).
   std::vector<double> floored(panel.valley_costs), frame_only(panel.valley_frame_costs);
   for (double& c : floored) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
   for (double& c : frame_only) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
   frame_only.resize(n, NAN);
   const std::vector<viz::PlotSeries> series = {
-      {"frame + lines", panel.valley_focals.data(), floored.data(), n,
+      {"frame + lines + circles", panel.valley_focals.data(), floored.data(), n,
        IM_COL32(255, 200, 80, 255), nullptr},
       {"frame alone", panel.valley_focals.data(), frame_only.data(), n,
        IM_COL32(90, 190, 255, 255), nullptr}};

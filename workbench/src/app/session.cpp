@@ -77,11 +77,14 @@ std::string DefaultDemoDir() {
 
 namespace {
 
-// ".complete" for the full demo, ".complete_chair_2" for a subset.
+// ".complete_v2" for the full demo, ".complete_v2_chair_2" for a subset (v: the generator's
+// version, so that an older cache is regenerated).
 fs::path DemoMarker(const std::string& dir, const DemoOptions& options) {
   const bool full = options.category == "all" && options.count == 0;
-  return fs::path(dir) / (full ? std::string(kDemoMarker)
-                               : std::string(kDemoMarker) + "_" + options.category + "_" +
+  const std::string versioned =
+      std::string(kDemoMarker) + "_v" + std::to_string(kDemoGeneratorVersion);
+  return fs::path(dir) / (full ? versioned
+                               : versioned + "_" + options.category + "_" +
                                      std::to_string(options.count));
 }
 
@@ -546,9 +549,10 @@ void UpdateFocalValley(AppState* state) {
   const double center = state->camera ? state->camera->focal : 1.2 * std::max(w, h);
   std::vector<double> focals;
   for (int i = 0; i <= 48; ++i) focals.push_back(center * std::pow(10.0, -0.6 + 1.2 * i / 48.0));
-  // The frame alone (origin, up, axes: App. A.1) leaves f free; the lines fix it.
+  // The frame alone (origin, up, axes: App. A.1) leaves f free; the lines and circles fix it.
   CoordinateFrame frame_only = state->object->frame;
   for (auto& lines : frame_only.parallel) lines.clear();
+  for (auto& arcs : frame_only.circles) arcs.clear();
   std::vector<FocalValleyPoint> frame_valley;
   try {
     panel.valley = FocalValley(state->calibration_options, state->object->frame, w, h, focals);

@@ -52,6 +52,7 @@ nlohmann::ordered_json CalibrationToJson(const CalibrationSummary& summary) {
                       {"up_px", r.up_px},
                       {"axis_px", Array(r.axis_px)},
                       {"line_rms_px", Array(r.line_rms_px)},
+                      {"circle_rms_px", Array(r.circle_rms_px)},
                       {"rms_px", r.rms_px}};
   const SolveSummary& s = summary.solve;
   out["summary"] = {{"termination", s.termination}, {"message", s.message},

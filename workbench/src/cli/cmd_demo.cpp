@@ -1,5 +1,5 @@
 // viewaware demo --out DIR [--category NAME|all] [--count N] [--seed S] [--noise PX]
-//                [--no-parallel-lines] [--no-inspect] [--json]
+//                [--no-parallel-lines] [--no-circles] [--no-inspect] [--json]
 // Generates the built-in demo dataset, then loads every file it wrote as an image object
 // (what `inspect` does) and prints a summary table per category.
 #include <cstdio>
@@ -23,6 +23,7 @@ struct DemoArgs {
   DemoOptions options;
   std::string out;
   bool no_parallel = false;
+  bool no_circles = false;
   bool no_inspect = false;
   bool json = false;
 };
@@ -30,6 +31,7 @@ struct DemoArgs {
 int RunDemo(const DemoArgs& args) {
   DemoOptions options = args.options;
   options.parallel_lines = !args.no_parallel;
+  options.circle_arcs = !args.no_circles;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("viewaware demo", "options", why);
 
@@ -102,6 +104,8 @@ void RegisterDemo(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   command->add_flag("--no-parallel-lines", args->no_parallel,
                     "write no parallel_x|y|z annotations");
+  command->add_flag("--no-circles", args->no_circles,
+                    "write no circle_x|y|z annotations (rim arcs)");
   command->add_flag("--no-inspect", args->no_inspect, "skip loading and summarising the files");
   command->add_flag("--json", args->json, "print one JSON object on stdout");
   command->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunDemo(*args); }); });

@@ -50,6 +50,17 @@ json ObjectReportJson(const ImageObject& object, const std::vector<std::string>&
     parallel[axis_names[axis]] = lines;
   }
   frame["parallel"] = parallel;
+  json circles = json::object();
+  for (int axis = 0; axis < 3; ++axis) {
+    json arcs = json::array();
+    for (const std::vector<Eigen::Vector2d>& arc : object.frame.circles[axis]) {
+      json points = json::array();
+      for (const Eigen::Vector2d& p : arc) points.push_back(PointJson(p));
+      arcs.push_back(points);
+    }
+    circles[axis_names[axis]] = arcs;
+  }
+  frame["circles"] = circles;
   report["frame"] = frame;
   json components = json::array();
   for (const Component& c : object.components) {
@@ -82,9 +93,11 @@ std::string ObjectReportText(const ImageObject& object, const std::vector<std::s
   std::string text = Format("%s: category %s, image %dx%d\n", object.source_path.c_str(),
                             object.category.c_str(), object.image.width, object.image.height);
   const CoordinateFrame& f = object.frame;
-  text += Format("frame: origin (%.1f, %.1f), up (%.1f, %.1f); parallel lines x %zu, y %zu, z %zu\n",
+  text += Format("frame: origin (%.1f, %.1f), up (%.1f, %.1f); parallel lines x %zu, y %zu, z %zu",
                  f.origin.x(), f.origin.y(), f.up.x(), f.up.y(), f.parallel[0].size(),
                  f.parallel[1].size(), f.parallel[2].size());
+  text += Format("; circle arcs x %zu, y %zu, z %zu\n", f.circles[0].size(), f.circles[1].size(),
+                 f.circles[2].size());
   text += Format("components (%zu):\n", object.components.size());
   text += Format("  %-3s %-16s %8s %8s %8s  %s\n", "#", "name", "pixels", "visible", "colour",
                  "touches");
