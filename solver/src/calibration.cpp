@@ -261,12 +261,10 @@ struct CalibrationProblem {
         problem.AddParameterBlock(circle.parameters.data(), 3, shape, {"cu", "cv", "radius"});
         // The radius stays positive; the centre is free.
         problem.problem().SetParameterLowerBound(circle.parameters.data(), 2, 1e-9);
-        for (const Eigen::Vector2d& point : circle.points) {
-          data_blocks.push_back(problem.AddResidualBlock(
-              internal::CirclePointCost::Create(i, point, c, options.circle_weight), nullptr,
-              {focal, euler, circle.parameters.data()}, circles_term,
-              std::string("circle_") + kAxisLetters[i], {shape}));
-        }
+        data_blocks.push_back(problem.AddResidualBlock(
+            internal::CircleArcCost::Create(i, circle.points, c, options.circle_weight), nullptr,
+            {focal, euler, circle.parameters.data()}, circles_term,
+            std::string("circle_") + kAxisLetters[i], {shape}));
       }
     }
     if (with_prior) {
@@ -714,6 +712,8 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
                                map.extra_line_weight, r.extra_noise_px, sigma));
       }
       if (round + 1 == options.noise_rounds) map.observers = options.observers;
+      // Reweighting moves the solution a little: start from the last one.
+      if (ok) map.start_camera = current.camera;
       ok = Calibrate(map, frame, width, height, &current);
     }
     *summary = current;
@@ -772,7 +772,14 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
     }
     for (const std::string& note : notes) summary->warnings.push_back(note);
   }
-  const std::vector<Start> starts = RankStarts(&p, focals, frame);
+  std::vector<Start> starts;
+  if (options.start_camera.has_value() && options.start_camera->IsFinite()) {
+    // A warm start (the reweighting rounds): the previous solution alone.
+    p.SetStart(*options.start_camera);
+    const double cost = p.Cost();
+    if (std::isfinite(cost)) starts.push_back({*options.start_camera, cost});
+  }
+  if (starts.empty()) starts = RankStarts(&p, focals, frame);
   if (starts.empty()) {
     summary->camera.focal = focal_prior;
     summary->camera.width = width;
@@ -790,7 +797,15 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   const ceres::Solver::Options solver_options = SolverOptions(options.max_iterations);
   int best = -1;
   double best_cost = std::numeric_limits<double>::infinity();
-  const int count = std::min<int>(options.max_starts, starts.size());
+  // One start: nothing to choose, the observed solve is the only one.
+  const int count = starts.size() == 1 ? 0 : std::min<int>(options.max_starts, starts.size());
+  // Without observers the best refined start is kept as it is, not solved again.
+  struct Refined {
+    Camera camera;
+    std::vector<std::array<double, 3>> circles;
+    SolveSummary solve;
+  };
+  std::optional<Refined> kept;
   for (int k = 0; k < count; ++k) {
     p.SetStart(starts[k].camera);
     const SolveSummary solve = p.problem.Solve(solver_options, "calibration", options.source, {});
@@ -800,11 +815,21 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
         camera.Depth(Eigen::Vector3d::Zero()) > 0.0 && cost < best_cost) {
       best = k;
       best_cost = cost;
+      if (options.observers.empty()) {
+        kept = Refined{camera, {}, solve};
+        for (const auto& circle : p.circles) kept->circles.push_back(circle.parameters);
+      }
     }
   }
-  p.SetStart(starts[best >= 0 ? best : 0].camera);
-  summary->solve =
-      p.problem.Solve(solver_options, "calibration", options.source, options.observers);
+  if (kept.has_value()) {
+    p.Set(kept->camera);
+    for (size_t c = 0; c < p.circles.size(); ++c) p.circles[c].parameters = kept->circles[c];
+    summary->solve = kept->solve;
+  } else {
+    p.SetStart(starts[best >= 0 ? best : 0].camera);
+    summary->solve =
+        p.problem.Solve(solver_options, "calibration", options.source, options.observers);
+  }
   Camera camera = p.Get();
   if (!camera.IsFinite()) {
     camera = starts[best >= 0 ? best : 0].camera;
@@ -928,19 +953,27 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
 bool CalibrateWithSilhouettes(const CalibrationOptions& options, const CoordinateFrame& frame,
                               const std::vector<Polygon2d>& silhouettes, int width, int height,
                               CalibrationSummary* summary) {
-  const bool plain = Calibrate(options, frame, width, height, summary);
-  if (!plain || options.hold_focal || !options.use_silhouettes || silhouettes.empty()) {
-    return plain;
-  }
   std::array<bool, 3> needed{};
   bool any_needed = false;
   for (int i = 0; i < 3; ++i) {
     needed[i] = frame.parallel[i].size() < 2 || options.extra_lines_all_axes;
     any_needed |= needed[i];
   }
-  if (!any_needed) return plain;
-  CalibrationSummary best = *summary;
-  std::array<int, 3> used{};
+  if (options.hold_focal || !options.use_silhouettes || silhouettes.empty() || !any_needed) {
+    return Calibrate(options, frame, width, height, summary);
+  }
+  // The rounds that group edges are quiet and plain (no observers, no noise reweighting);
+  // the final calibration, with the edges found or without, is the full one.
+  CalibrationOptions quiet = options;
+  quiet.observers.clear();
+  quiet.focal_prior_sigma = 0.0;
+  CalibrationSummary best;
+  if (!Calibrate(quiet, frame, width, height, &best)) {
+    return Calibrate(options, frame, width, height, summary);
+  }
+  const Camera plain_camera = best.camera;
+  std::vector<std::string> notes;
+  std::array<std::vector<Segment2d>, 3> best_lines;
   bool improved = false;
   for (int round = 0; round < options.silhouette_rounds; ++round) {
     // The first grouping starts from a camera whose f may be the prior's: a loose tolerance;
@@ -955,9 +988,12 @@ bool CalibrateWithSilhouettes(const CalibrationOptions& options, const Coordinat
       if (!needed[i] || lines[i].size() < 2) lines[i].clear();
     }
     if (lines[0].empty() && lines[1].empty() && lines[2].empty()) break;
-    CalibrationOptions with_lines = options;
+    CalibrationOptions with_lines = quiet;
     with_lines.extra_lines = lines;
     with_lines.extra_lines_source = "silhouettes";
+    // The first round searches from scratch (the edges may move f to another basin); later
+    // rounds only regroup, and start from the last camera.
+    if (round > 0) with_lines.start_camera = best.camera;
     CalibrationSummary attempt;
     if (!Calibrate(with_lines, frame, width, height, &attempt)) break;
     // Silhouette edges are guesses: accept the result only when they determine f, fit it
@@ -970,23 +1006,37 @@ bool CalibrateWithSilhouettes(const CalibrationOptions& options, const Coordinat
         !(depth > 1e-6 * attempt.camera.translation.norm()) ||
         !(depth > 0.0) || attempt.camera.focal < 0.25 * std::max(width, height) ||
         attempt.camera.focal > 4.0 * std::max(width, height)) {
-      best.warnings.push_back("silhouettes: edges rejected (they do not determine f or do not "
-                              "fit a common vanishing point)");
+      notes.push_back("silhouettes: edges rejected (they do not determine f or do not fit a "
+                      "common vanishing point)");
       break;
     }
     best = attempt;
+    best_lines = lines;
     improved = true;
-    for (int i = 0; i < 3; ++i) used[i] = static_cast<int>(lines[i].size());
   }
-  if (!improved) {
-    summary->warnings = best.warnings;
-    return plain;
+  CalibrationOptions final_options = options;
+  final_options.start_camera = improved ? best.camera : plain_camera;
+  if (improved) {
+    final_options.extra_lines = best_lines;
+    final_options.extra_lines_source = "silhouettes";
   }
-  best.warnings.push_back("silhouettes: " + std::to_string(used[0]) + " x, " +
-                          std::to_string(used[1]) + " y, " + std::to_string(used[2]) +
-                          " z edges of box-like silhouettes used as lines");
-  *summary = best;
-  return true;
+  bool ok = Calibrate(final_options, frame, width, height, summary);
+  if (!ok && improved) {
+    // The edges' full calibration failed where their quiet one did not: without them.
+    notes.push_back("silhouettes: the final calibration with the edges failed; without them");
+    final_options = options;
+    final_options.start_camera = plain_camera;
+    improved = false;
+    ok = Calibrate(final_options, frame, width, height, summary);
+  }
+  for (const std::string& note : notes) summary->warnings.push_back(note);
+  if (improved) {
+    summary->warnings.push_back(
+        "silhouettes: " + std::to_string(best_lines[0].size()) + " x, " +
+        std::to_string(best_lines[1].size()) + " y, " + std::to_string(best_lines[2].size()) +
+        " z edges of box-like silhouettes used as lines");
+  }
+  return ok;
 }
 
 bool CalibrateImageObject(const CalibrationOptions& options, const ImageObject& object,

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,11 @@ struct CalibrationOptions {
   double min_axis_angle_deg = 2.0;     // axis images closer than this in angle: error (degrees)
   double up_off_axis_warning = 0.05;   // warn when up is this far off the z line (/ |up - o|)
   int max_iterations = 100;            // Levenberg-Marquardt iterations per start
-  int max_starts = 3;                  // starts refined (closed-form candidates, lowest cost)
+  int max_starts = 2;                  // starts refined (closed-form candidates, lowest cost)
+  // When set: the solve starts from this camera alone instead of the closed-form scan (the
+  // noise-reweighting rounds start from the previous solution). Falls back to the scan when
+  // the camera does not evaluate.
+  std::optional<Camera> start_camera;
   // Silhouette lines (CalibrateWithSilhouettes / CalibrateImageObject): edges of box-like
   // component silhouettes, grouped by the current camera's vanishing points.
   bool use_silhouettes = true;
