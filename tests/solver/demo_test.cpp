@@ -359,6 +359,23 @@ TEST_CASE("every demo polygon has 3 or more points, an area and lies inside the 
   }
 }
 
+// Calls visit(file, shape) for every shape whose label starts with `prefix` in the files
+// generated with `options`; returns how many.
+template <typename Visit>
+int ForEachLabelled(const DemoOptions& options, const std::string& dir, const std::string& prefix,
+                    Visit visit) {
+  int count = 0;
+  for (const GeneratedFile& file : Generate(options, FreshDir(dir))) {
+    for (const LabelMeShape& shape : file.annotation.shapes) {
+      if (shape.label.rfind(prefix, 0) != 0) continue;
+      INFO(file.summary.stem, " ", shape.label);
+      visit(file, shape);
+      ++count;
+    }
+  }
+  return count;
+}
+
 TEST_CASE("demo parallel-line annotations are images of box edges parallel to their axis") {
   DemoOptions options;
   options.count = 4;
@@ -387,58 +404,45 @@ TEST_CASE("demo parallel-line annotations are images of box edges parallel to th
   }
   CHECK(lines > 0);
   options.parallel_lines = false;
-  for (const GeneratedFile& file : Generate(options, FreshDir("demo_no_parallel"))) {
-    for (const LabelMeShape& shape : file.annotation.shapes) {
-      CHECK(shape.label.rfind("parallel_", 0) != 0);
-    }
-  }
+  CHECK(ForEachLabelled(options, "demo_no_parallel", "parallel_", [](auto&, auto&) {}) == 0);
 }
 
 TEST_CASE("demo circle arcs are images of rim circles perpendicular to their axis") {
-  // Every arc is a conic whose back-projection onto the plane z = const is a circle: with the
-  // true camera, the points' rays meet some horizontal plane on one circle. Checked as the
-  // circle residual of the calibration (CirclePointCost after an algebraic fit) ~ 0.
+  // Back-projected with the true camera onto the plane w = 1 of calibration_costs.h (the
+  // world-aligned plane one unit from the camera centre along the arc's axis), the points of
+  // an arc lie on one circle: fitted exactly through three of them, every other point is on
+  // it to 1e-3 of the radius.
   DemoOptions options;
   options.count = 3;
   options.category = "cup";
-  int arcs = 0;
-  for (const GeneratedFile& file : Generate(options, FreshDir("demo_circles"))) {
-    const Camera& camera = file.truth.camera;
-    for (const LabelMeShape& shape : file.annotation.shapes) {
-      if (shape.label.rfind("circle_", 0) != 0) continue;
-      INFO(file.summary.stem, " ", shape.label);
-      CHECK(shape.shape_type == "linestrip");
-      REQUIRE(shape.points.size() >= 6);
-      const int axis = shape.label.back() - 'x';
-      REQUIRE(axis == 2);  // the cups' rims are horizontal
-      // Back-project onto the plane w = 1 (calibration_costs.h) and fit a circle exactly
-      // through three of the points; every other point must lie on it.
-      const Eigen::Matrix3d world_from_cam = camera.cam_from_world_rotation().transpose();
-      const Eigen::Matrix3d k_inv = camera.K().inverse();
-      std::vector<Eigen::Vector2d> plane;
-      for (const Eigen::Vector2d& p : shape.points) {
-        const Eigen::Vector3d d = world_from_cam * k_inv * p.homogeneous();
-        plane.emplace_back(d.x() / d.z(), d.y() / d.z());
-      }
-      const size_t n = plane.size();
-      const Eigen::Vector2d a = plane[0], b = plane[n / 2], c = plane[n - 1];
-      Eigen::Matrix2d m;
-      m << 2 * (b - a).transpose(), 2 * (c - a).transpose();
-      const Eigen::Vector2d centre =
-          m.inverse() * Eigen::Vector2d(b.squaredNorm() - a.squaredNorm(),
-                                        c.squaredNorm() - a.squaredNorm());
-      const double radius = (a - centre).norm();
-      for (const Eigen::Vector2d& p : plane) CHECK(std::abs((p - centre).norm() / radius - 1) < 1e-3);
-      ++arcs;
-    }
-  }
+  const int arcs = ForEachLabelled(
+      options, "demo_circles", "circle_", [](const GeneratedFile& file, const LabelMeShape& shape) {
+        CHECK(shape.shape_type == "linestrip");
+        REQUIRE(shape.points.size() >= 6);
+        REQUIRE(shape.label == "circle_z");  // the cups' rims are horizontal
+        const Camera& camera = file.truth.camera;
+        const Eigen::Matrix3d world_from_cam = camera.cam_from_world_rotation().transpose();
+        const Eigen::Matrix3d k_inv = camera.K().inverse();
+        std::vector<Eigen::Vector2d> plane;
+        for (const Eigen::Vector2d& p : shape.points) {
+          const Eigen::Vector3d d = world_from_cam * k_inv * p.homogeneous();
+          plane.emplace_back(d.x() / d.z(), d.y() / d.z());
+        }
+        const size_t n = plane.size();
+        const Eigen::Vector2d a = plane[0], b = plane[n / 2], c = plane[n - 1];
+        Eigen::Matrix2d m;
+        m << 2 * (b - a).transpose(), 2 * (c - a).transpose();
+        const Eigen::Vector2d centre =
+            m.inverse() * Eigen::Vector2d(b.squaredNorm() - a.squaredNorm(),
+                                          c.squaredNorm() - a.squaredNorm());
+        const double radius = (a - centre).norm();
+        for (const Eigen::Vector2d& p : plane) {
+          CHECK(std::abs((p - centre).norm() / radius - 1.0) < 1e-3);
+        }
+      });
   CHECK(arcs >= 6);
   options.circle_arcs = false;
-  for (const GeneratedFile& file : Generate(options, FreshDir("demo_no_circles"))) {
-    for (const LabelMeShape& shape : file.annotation.shapes) {
-      CHECK(shape.label.rfind("circle_", 0) != 0);
-    }
-  }
+  CHECK(ForEachLabelled(options, "demo_no_circles", "circle_", [](auto&, auto&) {}) == 0);
 }
 
 TEST_CASE("the demo truth JSON round-trips and names the field it cannot read") {
