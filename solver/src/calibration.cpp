@@ -608,6 +608,25 @@ bool CalibrationOptions::IsValid(std::string* why) const {
   return true;
 }
 
+std::vector<Eigen::Vector2d> ImagedCircle(const Camera& camera, const FittedCircle& circle,
+                                          int samples) {
+  // A direction d of the camera-centred world frame images at pi(K R d), whatever its sign
+  // or length (t cancels for a ray from the camera centre).
+  const int w = circle.axis, u = (w + 1) % 3, v = (w + 2) % 3;
+  const Eigen::Matrix3d kr = camera.K() * camera.cam_from_world_rotation();
+  std::vector<Eigen::Vector2d> pixels;
+  for (int k = 0; k < samples; ++k) {
+    const double q = 2.0 * M_PI * k / samples;
+    Eigen::Vector3d d;
+    d[w] = 1.0;
+    d[u] = circle.centre_u + circle.radius * std::cos(q);
+    d[v] = circle.centre_v + circle.radius * std::sin(q);
+    const Eigen::Vector3d x = kr * d;
+    if (std::abs(x.z()) > 1e-12) pixels.emplace_back(x.x() / x.z(), x.y() / x.z());
+  }
+  return pixels;
+}
+
 void EvaluateA1Equations(const Camera& camera, const CoordinateFrame& frame,
                          std::array<double, 7>* equations, std::array<double, 7>* relative) {
   const double f = camera.focal, u = 0.5 * camera.width, v = 0.5 * camera.height;
@@ -849,6 +868,23 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
 
   std::array<std::vector<double>, 3> circle_residuals;
   p.CircleResiduals(&circle_residuals);
+  for (const CalibrationProblem::Circle& circle : p.circles) {
+    FittedCircle fitted;
+    fitted.axis = circle.axis;
+    fitted.centre_u = Finite(circle.parameters[0]);
+    fitted.centre_v = Finite(circle.parameters[1]);
+    fitted.radius = Finite(circle.parameters[2]);
+    double sum = 0.0;
+    for (const Eigen::Vector2d& point : circle.points) {
+      double r = 0.0;
+      if (internal::CirclePointCost(circle.axis, point, camera.principal_point(), 1.0)(
+              p.focal, p.euler, circle.parameters.data(), &r)) {
+        sum += r * r;
+      }
+    }
+    fitted.rms_px = Finite(std::sqrt(sum / circle.points.size()));
+    summary->circles.push_back(fitted);
+  }
   FillResiduals(camera, frame, input.parallel, extra, circle_residuals, options,
                 &summary->residuals);
   p.EstimateNoise(&summary->residuals.annotation_noise_px, &summary->residuals.extra_noise_px);

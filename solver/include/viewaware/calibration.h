@@ -94,6 +94,20 @@ struct CalibrationResiduals {
   double extra_noise_px = 0.0;
 };
 
+// A circle arc's fitted circle, in the frame of CirclePointCost (calibration_costs.h): on the
+// plane w = 1 of the camera-centred, world-aligned axes (w the circle's axis, (u, v) the next
+// two in cyclic order), centre (centre_u, centre_v) and radius. ImagedCircle draws it.
+struct FittedCircle {
+  int axis = 2;
+  double centre_u = 0.0, centre_v = 0.0, radius = 0.0;
+  double rms_px = 0.0;  // RMS distance of the arc's points from the imaged circle
+};
+
+// `samples` pixels around the image of `circle` under `camera` (the ellipse the arc's points
+// were fitted to).
+std::vector<Eigen::Vector2d> ImagedCircle(const Camera& camera, const FittedCircle& circle,
+                                          int samples = 64);
+
 struct CalibrationSummary {
   Camera camera;
   std::string focal_source;       // "vanishing_points", "silhouettes" (tag), "prior", "fixed"
@@ -101,6 +115,7 @@ struct CalibrationSummary {
   double min_singular_value = 0.0;           // of the residual Jacobian, focal prior included
   double min_singular_value_no_prior = 0.0;  // the same without the focal prior residual
   CalibrationResiduals residuals;
+  std::vector<FittedCircle> circles;  // one per usable circle arc: x arcs, then y, then z
   SolveSummary solve;             // the final Levenberg-Marquardt solve
   std::vector<std::string> warnings;
 

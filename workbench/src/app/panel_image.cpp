@@ -220,6 +220,20 @@ void DrawImagePanel(AppState* state, GpuResources* gpu) {
         for (const ImVec2& p : points) draw->AddCircleFilled(p, 2.5f, cue_colors[i]);
       }
     }
+    // The ellipses the calibration fitted to the arcs (white, dashed): a point off its
+    // ellipse is a click the camera cannot explain.
+    const StageSlot& calibration = state->slot(StageKind::kCalibration);
+    if (camera && calibration.output) {
+      for (const FittedCircle& circle : calibration.output->calibration.circles) {
+        const std::vector<Eigen::Vector2d> ellipse = ImagedCircle(*camera, circle);
+        for (size_t k = 0; k < ellipse.size(); k += 2) {
+          const Eigen::Vector2d& a = ellipse[k];
+          const Eigen::Vector2d& b = ellipse[(k + 1) % ellipse.size()];
+          draw->AddLine(ToImVec(view.ScreenFromImage(a)), ToImVec(view.ScreenFromImage(b)),
+                        IM_COL32(255, 255, 255, 200), 1.0f);
+        }
+      }
+    }
     viz::DrawCoordinateFrame(draw, view, frame.origin,
                              {frame.axes[0].to, frame.axes[1].to, frame.axes[2].to}, style);
     if (camera) {
