@@ -544,6 +544,23 @@ TEST_CASE("circle arcs resolve f without parallel lines: exact, and 1.5 px noise
     CHECK(summary.focal_source == "circles");
     CHECK(summary.focal_determined);
     CHECK(summary.residuals.circle_rms_px[2] < 1e-3);
+    // The fitted circles image onto the true rims (dense samples of the truth, 0.05 px).
+    REQUIRE(summary.circles.size() == 2);
+    for (size_t c = 0; c < 2; ++c) {
+      CHECK(summary.circles[c].rms_px < 1e-3);
+      const double height = c == 0 ? 0.9 : 0.0, radius = c == 0 ? 0.35 : 0.3;
+      for (const Eigen::Vector2d& pixel : ImagedCircle(summary.camera, summary.circles[c], 16)) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < 4000; ++k) {
+          const double q = 2.0 * M_PI * k / 4000;
+          nearest = std::min(nearest, (truth.Project(Eigen::Vector3d(radius * std::cos(q),
+                                                                     radius * std::sin(q),
+                                                                     height)) -
+                                       pixel).norm());
+        }
+        CHECK(nearest < 0.05);
+      }
+    }
     exact_errors.push_back(FocalError(summary.camera, truth));
     AddNoise(1.5, &rng, &frame);
     AddCircleNoise(1.5, &rng, &frame);
