@@ -32,21 +32,25 @@ namespace viewaware {
 struct CalibrationOptions {
   double focal_prior = 0.0;         // f prior (pixels); <= 0: 1.2 * max(width, height)
   double focal_prior_weight = 0.1;  // residual = weight * (f - prior) / prior (pixel-equivalent)
-  // The prior as a MAP term: after a first solve, the noise is estimated from the data
-  // residuals (sigma = RMS per residual, degrees of freedom counted) and the prior weight
-  // raised to sigma / focal_prior_sigma, i.e. a prior of relative standard deviation
-  // focal_prior_sigma on f in the same pixel units as the data. Exact data (sigma ~ 0) keep
-  // the weak weight; noisy data whose lines barely fix f are held near the prior instead of
-  // drifting (e.g. to 4 f along a flat valley). <= 0: off.
+  // The prior as a MAP term, and the cues weighted by their noise: after a first solve, the
+  // noise of the annotation's clicks (sigma) and of the extra lines is estimated by
+  // variance-component estimation (CalibrationResiduals::*_noise_px), the prior weight raised
+  // to sigma / focal_prior_sigma (a prior of relative standard deviation focal_prior_sigma
+  // on f, in the same pixel units as the data) and the extra lines weighted by the ratio of
+  // the two noise levels; then solved again, noise_rounds times, each from the last
+  // solution. Exact data (sigma ~ 0) keep the weak weight; noisy data whose cues barely fix f
+  // are held near the prior instead of drifting (e.g. to 4 f along a flat valley). <= 0:
+  // off (one plain solve, the weights as given).
   double focal_prior_sigma = 0.3;
-  int noise_rounds = 2;  // noise-estimate -> reweighted solve rounds (with focal_prior_sigma)
+  int noise_rounds = 2;  // estimate -> reweighted solve rounds (with focal_prior_sigma > 0)
   bool hold_focal = false;          // keep f = focal_prior fixed (needs focal_prior > 0)
   double axis_weight = 1.0;         // weight of the axis-direction residuals (pixels)
   double line_weight = 1.0;         // weight of parallel / extra line residuals (pixels)
   double circle_weight = 1.0;       // weight of circle point residuals (pixels)
   double min_circle_width_px = 3.0; // circle arcs thinner than this (edge-on) are ignored
   // Extra lines per axis (x, y, z), images of scene lines parallel to it, from another
-  // source than the annotation; used when the annotation has no parallel lines.
+  // source than the annotation (silhouette edges); used on the axes with fewer than two
+  // parallel lines, or on every axis with extra_lines_all_axes.
   std::array<std::vector<Segment2d>, 3> extra_lines;
   std::string extra_lines_source = "silhouettes";  // the focal_source tag of extra_lines
   double extra_line_weight = 1.0;  // extra lines' weight relative to line_weight
@@ -63,7 +67,8 @@ struct CalibrationOptions {
   // component silhouettes, grouped by the current camera's vanishing points.
   bool use_silhouettes = true;
   // Extra (silhouette) lines on every axis, not only on those with fewer than two parallel
-  // lines.
+  // lines. On by default since they are weighted by their own noise estimate: measured on
+  // the demo at 1.5 px, the focal median went from 5.8 to 4.6 % (exact data stay at 0.00 %).
   bool extra_lines_all_axes = true;
   double silhouette_min_edge_px = 30.0;   // shorter hexagon edges are not used
   double silhouette_max_fit_px = 1.0;     // outline points this close to an edge support it
@@ -141,15 +146,17 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
                                                       const Camera& camera,
                                                       double tolerance_rad);
 
-// Calibrate, completed by silhouette lines for the axes with fewer than two parallel lines:
-// calibrate without them, group the silhouette edges by that camera's vanishing points (an
-// axis needs two edges or more: with its axis segment, one line more than its vanishing
-// point needs), accept the result only when f is determined by them, within [0.25, 4] *
-// max(width, height), and the edges fit (RMS <= 2 * silhouette_max_fit_px), then
-// calibrate with them as extra_lines (focal_source "silhouettes", or
-// "vanishing_points+silhouettes" when parallel lines exist too), regroup with a tighter
-// tolerance, and so on for options.silhouette_rounds rounds. Falls back to the plain result
-// when no edge qualifies or a round fails. summary->warnings says how many edges were used.
+// Calibrate, completed by silhouette lines (on every axis with extra_lines_all_axes, else
+// on the axes with fewer than two parallel lines). Quiet rounds (no observers, no noise
+// reweighting) find the edges: calibrate without them, group the silhouette edges by that
+// camera's vanishing points (an axis needs two edges or more: with its axis segment, one
+// line more than its vanishing point needs), calibrate with them as extra_lines, and accept
+// the round only when f is determined, within [0.25, 4] * max(width, height), and the lines
+// fit (RMS <= 2 * silhouette_max_fit_px); regroup with a tighter tolerance, for
+// options.silhouette_rounds rounds. Then one full Calibrate (observers, noise reweighting)
+// with the accepted edges (focal_source "...+silhouettes"), or without any when none
+// qualified, starting from the last quiet camera. summary->warnings says how many edges
+// were used.
 bool CalibrateWithSilhouettes(const CalibrationOptions& options, const CoordinateFrame& frame,
                               const std::vector<Polygon2d>& silhouettes, int width, int height,
                               CalibrationSummary* summary);
