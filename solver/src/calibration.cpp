@@ -66,16 +66,28 @@ bool HasCircles(const CircleArcs& circles) {
   return !circles[0].empty() || !circles[1].empty() || !circles[2].empty();
 }
 
+// The mean of a (non-empty) point set and the eigen decomposition of its scatter matrix
+// (eigenvalues ascending: column 1 is the principal direction).
+struct PointScatter {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen;
+};
+
+PointScatter ScatterOf(const std::vector<Eigen::Vector2d>& points) {
+  PointScatter out;
+  for (const Eigen::Vector2d& p : points) out.mean += p;
+  out.mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : points) scatter += (p - out.mean) * (p - out.mean).transpose();
+  out.eigen.compute(scatter);
+  return out;
+}
+
 // The width of a point set across its principal direction (pixels): ~0 for an arc that is a
 // line in the image (a circle seen edge-on).
 double ArcWidth(const std::vector<Eigen::Vector2d>& points) {
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (const Eigen::Vector2d& p : points) scatter += (p - mean) * (p - mean).transpose();
-  const Eigen::Vector2d eigen = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvalues();
-  return 4.0 * std::sqrt(std::max(0.0, eigen.minCoeff()) / points.size());  // ~ full width
+  const double minor = ScatterOf(points).eigen.eigenvalues().minCoeff();
+  return 4.0 * std::sqrt(std::max(0.0, minor) / points.size());  // ~ full width
 }
 
 CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame& frame,
@@ -199,7 +211,6 @@ struct CalibrationProblem {
     std::array<double, 3> parameters{};
   };
   std::deque<Circle> circles;
-  double circle_weight = 1.0;
 
   CalibrationProblem(const CalibrationOptions& options, const CoordinateFrame& frame,
                      const std::array<std::vector<Segment2d>, 3>& parallel,
@@ -208,8 +219,7 @@ struct CalibrationProblem {
                      double focal_prior, bool with_prior)
       : width(image_width),
         height(image_height),
-        extra_weight(options.line_weight * options.extra_line_weight),
-        circle_weight(options.circle_weight) {
+        extra_weight(options.line_weight * options.extra_line_weight) {
     const Eigen::Vector2d c(0.5 * width, 0.5 * height);
     frame_term = problem.AddTerm("frame", 1.0);
     lines_term = problem.AddTerm("lines", options.line_weight);
@@ -310,22 +320,23 @@ struct CalibrationProblem {
     return {centre.x(), centre.y(), std::sqrt(radius_squared)};
   }
 
-  // Sampson distance (pixels, weighted) of every circle point at the current parameters.
-  std::vector<double> CircleResiduals(std::array<std::vector<double>, 3>* per_axis) const {
+  // Per circle, the Sampson distance (pixels, unweighted) of each of its points at the
+  // current parameters; 0 where the ray is parallel to the circle's plane.
+  std::vector<std::vector<double>> CircleDistances() const {
     const Eigen::Vector2d c(0.5 * width, 0.5 * height);
-    std::vector<double> all;
+    std::vector<std::vector<double>> distances;
     for (const Circle& circle : circles) {
+      std::vector<double>& own = distances.emplace_back();
       for (const Eigen::Vector2d& point : circle.points) {
         double r = 0.0;
-        if (!internal::CirclePointCost(circle.axis, point, c, circle_weight)(
-                focal, euler, circle.parameters.data(), &r)) {
+        if (!internal::CirclePointCost(circle.axis, point, c, 1.0)(focal, euler,
+                                                                    circle.parameters.data(), &r)) {
           r = 0.0;
         }
-        all.push_back(Finite(r));
-        if (per_axis != nullptr) (*per_axis)[circle.axis].push_back(Finite(r));
+        own.push_back(Finite(r));
       }
     }
-    return all;
+    return distances;
   }
 
   Camera Get() const {
@@ -488,24 +499,18 @@ std::vector<Start> RankStarts(CalibrationProblem* p, const std::vector<double>& 
 // `ends` itself when the points are too few to fit.
 Segment2d FitSegment(const std::vector<Eigen::Vector2d>& points, const Segment2d& ends) {
   if (points.size() < 3) return ends;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& p : points) mean += p;
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (const Eigen::Vector2d& p : points) scatter += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
-  Eigen::Vector2d direction = eigen.eigenvectors().col(1);  // the largest eigenvalue's
+  const PointScatter scatter = ScatterOf(points);
+  Eigen::Vector2d direction = scatter.eigen.eigenvectors().col(1);
   if (direction.dot(ends.direction()) < 0.0) direction = -direction;
   auto project = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2d(mean + (p - mean).dot(direction) * direction);
+    return Eigen::Vector2d(scatter.mean + (p - scatter.mean).dot(direction) * direction);
   };
   const Segment2d fitted{project(ends.from), project(ends.to)};
   return fitted.from.allFinite() && fitted.to.allFinite() ? fitted : ends;
 }
 
 void FillResiduals(const Camera& camera, const CoordinateFrame& frame,
-                   const std::array<std::vector<Segment2d>, 3>& parallel,
-                   const std::array<std::vector<Segment2d>, 3>& extra,
+                   const std::array<std::vector<Segment2d>, 3>& lines,
                    const std::array<std::vector<double>, 3>& circle_residuals,
                    const CalibrationOptions& options, CalibrationResiduals* out) {
   EvaluateA1Equations(camera, frame, &out->a1_equations, &out->a1_relative);
@@ -535,20 +540,14 @@ void FillResiduals(const Camera& camera, const CoordinateFrame& frame,
     out->axis_px[i] = Finite(off_line(i, frame.axes[i]) * options.axis_weight);
     sum_squares += 2.0 * out->axis_px[i] * out->axis_px[i];
     count += 2;
-    double line_sum = 0.0, parallel_sum = 0.0;
-    for (const Segment2d& segment : parallel[i]) {
+    double line_sum = 0.0;
+    for (const Segment2d& segment : lines[i]) {
       const double r = end_point_distance(i, segment) * options.line_weight;
-      parallel_sum += r * r;  // per end point (both end points are at this distance)
+      line_sum += r * r;  // per end point (both end points are at this distance)
     }
-    for (const Segment2d& segment : extra[i]) {
-      const double r = end_point_distance(i, segment) * options.line_weight;
-      line_sum += r * r;
-    }
-    line_sum += parallel_sum;
-    const size_t lines = parallel[i].size() + extra[i].size();
-    out->line_rms_px[i] = lines == 0 ? 0.0 : Finite(std::sqrt(line_sum / lines));
+    out->line_rms_px[i] = lines[i].empty() ? 0.0 : Finite(std::sqrt(line_sum / lines[i].size()));
     sum_squares += 2.0 * line_sum;
-    count += 2 * static_cast<int>(lines);
+    count += 2 * static_cast<int>(lines[i].size());
     double circle_sum = 0.0;
     for (double r : circle_residuals[i]) circle_sum += r * r;
     out->circle_rms_px[i] =
@@ -866,27 +865,24 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   summary->min_singular_value_no_prior =
       Finite(p.MinSingularValue(p.data_blocks, !options.hold_focal, &max_singular_value));
 
-  std::array<std::vector<double>, 3> circle_residuals;
-  p.CircleResiduals(&circle_residuals);
-  for (const CalibrationProblem::Circle& circle : p.circles) {
+  const std::vector<std::vector<double>> distances = p.CircleDistances();
+  std::array<std::vector<double>, 3> circle_residuals;  // per axis, weighted
+  for (size_t c = 0; c < p.circles.size(); ++c) {
+    const CalibrationProblem::Circle& circle = p.circles[c];
     FittedCircle fitted;
     fitted.axis = circle.axis;
     fitted.centre_u = Finite(circle.parameters[0]);
     fitted.centre_v = Finite(circle.parameters[1]);
     fitted.radius = Finite(circle.parameters[2]);
     double sum = 0.0;
-    for (const Eigen::Vector2d& point : circle.points) {
-      double r = 0.0;
-      if (internal::CirclePointCost(circle.axis, point, camera.principal_point(), 1.0)(
-              p.focal, p.euler, circle.parameters.data(), &r)) {
-        sum += r * r;
-      }
+    for (double r : distances[c]) {
+      sum += r * r;
+      circle_residuals[circle.axis].push_back(r * options.circle_weight);
     }
-    fitted.rms_px = Finite(std::sqrt(sum / circle.points.size()));
+    fitted.rms_px = Finite(std::sqrt(sum / distances[c].size()));
     summary->circles.push_back(fitted);
   }
-  FillResiduals(camera, frame, input.parallel, extra, circle_residuals, options,
-                &summary->residuals);
+  FillResiduals(camera, frame, *lines, circle_residuals, options, &summary->residuals);
   p.EstimateNoise(&summary->residuals.annotation_noise_px, &summary->residuals.extra_noise_px);
 
   // Is f determined? By the user (fixed, --focal), or by lines that constrain it.

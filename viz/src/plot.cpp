@@ -31,6 +31,23 @@ ImVec2 ResolveSize(const ImVec2& size) {
                 size.y > 0.0f ? size.y : std::max(80.0f, available.y));
 }
 
+// A widget's rectangle at the cursor (size resolved against the space available) and the
+// plotting area inside its margins.
+struct WidgetLayout {
+  ImVec2 size;
+  Rect frame, area;
+};
+
+WidgetLayout LayoutAtCursor(const ImVec2& requested_size, float top_margin) {
+  WidgetLayout layout;
+  layout.size = ResolveSize(requested_size);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  layout.frame = {origin, ImVec2(origin.x + layout.size.x, origin.y + layout.size.y)};
+  layout.area = {ImVec2(layout.frame.min.x + kLeftMargin, layout.frame.min.y + top_margin),
+                 ImVec2(layout.frame.max.x - kRightMargin, layout.frame.max.y - kBottomMargin)};
+  return layout;
+}
+
 double NiceStep(double span, int target_ticks) {
   if (!(span > 0.0) || !std::isfinite(span)) return 1.0;
   const double raw = span / std::max(1, target_ticks);
@@ -234,11 +251,10 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
                         const LinePlotOptions& options, LinePlotState* state, int* cursor) {
   LinePlotResult result;
   ImGui::PushID(id);
-  const ImVec2 size = ResolveSize(options.size);
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const Rect frame{origin, ImVec2(origin.x + size.x, origin.y + size.y)};
-  const Rect area{ImVec2(frame.min.x + kLeftMargin, frame.min.y + kTopMargin),
-                  ImVec2(frame.max.x - kRightMargin, frame.max.y - kBottomMargin)};
+  const WidgetLayout layout = LayoutAtCursor(options.size, kTopMargin);
+  const ImVec2 size = layout.size;
+  const Rect& frame = layout.frame;
+  const Rect& area = layout.area;
   ImGui::InvisibleButton("plot", size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   const bool hovered = ImGui::IsItemHovered();
@@ -466,11 +482,10 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
 
 int BarChart(const char* id, const std::vector<Bar>& bars, const BarChartOptions& options) {
   ImGui::PushID(id);
-  const ImVec2 size = ResolveSize(options.size);
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const Rect frame{origin, ImVec2(origin.x + size.x, origin.y + size.y)};
-  const Rect area{ImVec2(frame.min.x + kLeftMargin, frame.min.y + kTopMargin),
-                  ImVec2(frame.max.x - kRightMargin, frame.max.y - kBottomMargin)};
+  const WidgetLayout layout = LayoutAtCursor(options.size, kTopMargin);
+  const ImVec2 size = layout.size;
+  const Rect& frame = layout.frame;
+  const Rect& area = layout.area;
   ImGui::InvisibleButton("bars", size);
   const bool hovered = ImGui::IsItemHovered();
   ImDrawList* draw_list = ImGui::GetWindowDrawList();
@@ -569,11 +584,10 @@ std::vector<int> HistogramCounts(const std::vector<double>& values, int bins, do
 
 int Histogram(const char* id, const std::vector<double>& values, const HistogramOptions& options) {
   ImGui::PushID(id);
-  const ImVec2 size = ResolveSize(options.size);
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const Rect frame{origin, ImVec2(origin.x + size.x, origin.y + size.y)};
-  const Rect area{ImVec2(frame.min.x + kLeftMargin, frame.min.y + 8.0f),
-                  ImVec2(frame.max.x - kRightMargin, frame.max.y - kBottomMargin)};
+  const WidgetLayout layout = LayoutAtCursor(options.size, 8.0f);
+  const ImVec2 size = layout.size;
+  const Rect& frame = layout.frame;
+  const Rect& area = layout.area;
   ImGui::InvisibleButton("histogram", size);
   const bool hovered = ImGui::IsItemHovered();
   ImDrawList* draw_list = ImGui::GetWindowDrawList();

@@ -155,8 +155,8 @@ void DrawCalibrationTab(AppState* state) {
     HelpMarker("App. A.1's seven equations are dependent: origin, up and the three axis lines "
                "leave a one-parameter family (f, R(f)). f comes from parallel lines "
                "(vanishing_points), rim ellipses (circles), box edges (silhouettes), the focal "
-               "prior (prior) or is held (fixed). The smallest singular value of the residual Jacobian without the "
-               "prior is ~0 when the frame alone leaves f free.");
+               "prior (prior) or is held (fixed). The smallest singular value of the residual "
+               "Jacobian without the prior is ~0 when the frame alone leaves f free.");
     ImGui::TextDisabled("min singular value %.3g (without the prior %.3g)",
                         summary->min_singular_value, summary->min_singular_value_no_prior);
   }
