@@ -56,8 +56,9 @@ class CalibrationStage : public Stage {
     options.observers = observers;
     if (options.source.empty()) options.source = input.object.source_path;
     try {
-      out.usable = Calibrate(options, input.object.frame, input.object.image.width,
-                             input.object.image.height, &out.calibration);
+      // The CLI's entry point (`viewaware calibrate` / `fit`): silhouette edges included, so
+      // the workbench steps through the same solve the command line runs.
+      out.usable = CalibrateImageObject(options, input.object, &out.calibration);
       out.brief_report = ClockFreeReport("calibration", out.calibration.solve) + "; f = " +
                          std::to_string(static_cast<int>(out.calibration.camera.focal)) +
                          " px (" + out.calibration.focal_source + ")";
