@@ -1,6 +1,21 @@
 # solver: the paper's algorithms. No OpenGL, no ImGui. Public headers expose Eigen, plain
 # structs and nlohmann::json; OpenCV and Ceres stay in src/.
-file(GLOB SOLVER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+#
+# src/ has one folder per stage, in the order data flows:
+#   core/         LabelMe, category specs, the scene model (§3.1), images, geometry, cameras
+#   trace/        observers, traces, the instrumented Ceres problem
+#   calibration/  coordinate-frame calibration (App. A.1)
+#   proxies/      initial and structure-aware cuboids (§3.2)
+#   demo/         the built-in demo generator and the evaluation against its truth: a target
+#                 of its own (viewaware::demo), so the solver library does not carry it
+# Private headers are included by their folder ("core/hexagon.h"); public ones as
+# "viewaware/<stage>.h".
+set(SOLVER_STAGES core trace calibration proxies)
+set(SOLVER_SOURCES "")
+foreach(stage ${SOLVER_STAGES})
+  file(GLOB stage_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp")
+  list(APPEND SOLVER_SOURCES ${stage_sources})
+endforeach()
 file(GLOB CATEGORY_SPECS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/categories/*.json")
 
 # The built-in category specs are compiled in, so the binaries need no data folder.
@@ -22,3 +37,12 @@ target_link_libraries(solver
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE Ceres::ceres viewaware::opencv)
 viewaware_warnings(solver)
+
+# The demo generator (procedural models, rasteriser, annotator) and the evaluation against
+# its truth. Links the solver; the evaluation also reads the proxies' private helpers.
+file(GLOB DEMO_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/demo/*.cpp")
+add_library(demo STATIC ${DEMO_SOURCES})
+add_library(viewaware::demo ALIAS demo)
+target_include_directories(demo PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(demo PUBLIC solver PRIVATE viewaware::opencv)
+viewaware_warnings(demo)

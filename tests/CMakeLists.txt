@@ -19,13 +19,21 @@ function(viewaware_add_test name)
     PROPERTIES LABELS "${labels}" ENVIRONMENT "LP_NUM_THREADS=2")
 endfunction()
 
-file(GLOB SOLVER_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/solver/*_test.cpp")
+# tests/solver/<stage>/ mirrors solver/src/<stage>/.
+file(GLOB_RECURSE SOLVER_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/solver/*_test.cpp")
 viewaware_add_test(solver_tests
   SOURCES test_main.cpp ${SOLVER_TEST_SOURCES}
   LIBS viewaware::solver)
 # Solver tests also exercise private pieces (instrumented_problem.h, cost functors).
 target_include_directories(solver_tests PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
 target_link_libraries(solver_tests PRIVATE Ceres::ceres)
+
+# The demo generator and the evaluation against its truth (solver/src/demo/).
+file(GLOB DEMO_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/demo/*_test.cpp")
+viewaware_add_test(demo_tests
+  SOURCES test_main.cpp ${DEMO_TEST_SOURCES}
+  LIBS viewaware::demo)
+target_include_directories(demo_tests PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
 
 if(TARGET viewaware::viz)
   file(GLOB VIZ_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/viz/*_test.cpp")

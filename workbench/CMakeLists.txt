@@ -2,7 +2,7 @@
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
 add_executable(viewaware ${CLI_SOURCES})
 target_include_directories(viewaware PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
-target_link_libraries(viewaware PRIVATE viewaware::solver CLI11::CLI11)
+target_link_libraries(viewaware PRIVATE viewaware::solver viewaware::demo CLI11::CLI11)
 viewaware_warnings(viewaware)
 
 if(TARGET viewaware::viz)
@@ -14,7 +14,7 @@ if(TARGET viewaware::viz)
     add_library(workbench_app STATIC ${APP_SOURCES})
     add_library(viewaware::workbench_app ALIAS workbench_app)
     target_include_directories(workbench_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
-    target_link_libraries(workbench_app PUBLIC viewaware::viz viewaware::solver Threads::Threads)
+    target_link_libraries(workbench_app PUBLIC viewaware::viz viewaware::solver viewaware::demo Threads::Threads)
     target_compile_features(workbench_app PUBLIC cxx_std_17)
     # The shipped tour script, compiled in.
     set(TOUR_JSON "${CMAKE_CURRENT_SOURCE_DIR}/tours/tour.json")

@@ -3,7 +3,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.c
 foreach(source ${BENCH_SOURCES})
   get_filename_component(name "${source}" NAME_WE)
   add_executable(${name} "${source}")
-  target_link_libraries(${name} PRIVATE benchmark::benchmark viewaware::solver)
+  target_link_libraries(${name} PRIVATE benchmark::benchmark viewaware::solver viewaware::demo)
   if(TARGET viewaware::viz)
     target_link_libraries(${name} PRIVATE viewaware::viz)
   endif()

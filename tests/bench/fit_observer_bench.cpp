@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "instrumented_problem.h"
-#include "proxy_costs.h"
+#include "trace/instrumented_problem.h"
+#include "proxies/proxy_costs.h"
 #include <benchmark/benchmark.h>
 #include <valgrind/callgrind.h>
 

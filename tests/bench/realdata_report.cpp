@@ -1,11 +1,11 @@
 // Prints how the calibration fares on real photographs (../shared/realdata): the cookie tin's
 // focal length, residuals, focal valley and proportions; the circle grid's per-view f from two
 // vanishing points against the author's OpenCV calibration. An accuracy report, not a timing
-// benchmark: a plain main(). The measurements are the ones tests/solver/realdata_test.cpp
+// benchmark: a plain main(). The measurements are the ones tests/solver/calibration/realdata_test.cpp
 // asserts on (that file is included with its test cases compiled out).
 //   ./build/tests/bench/realdata_report
 #define DOCTEST_CONFIG_DISABLE
-#include "../solver/realdata_test.cpp"
+#include "../solver/calibration/realdata_test.cpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>

@@ -35,9 +35,9 @@
 #include <limits>
 #include <sstream>
 
-#include "instrumented_problem.h"
-#include "proxy_costs.h"
-#include "proxy_internal.h"
+#include "trace/instrumented_problem.h"
+#include "proxies/proxy_costs.h"
+#include "proxies/proxy_internal.h"
 #include "viewaware/errors.h"
 #include "viewaware/proxies.h"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "../../solver/src/hexagon.h"
+#include "core/hexagon.h"
 #include "viewaware/camera.h"
 #include "viewaware/category.h"
 #include "viewaware/scene.h"

@@ -1,4 +1,4 @@
-#include "demo_raster.h"
+#include "demo/demo_raster.h"
 
 #include <algorithm>
 #include <cassert>

@@ -1,6 +1,6 @@
 #include "viewaware/image.h"
 
-#include "cv_bridge.h"
+#include "core/cv_bridge.h"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 

@@ -1,10 +1,10 @@
 // Ceres (through glog) defines CHECK: include it before doctest.
 #include <ceres/ceres.h>
 
-#include "calibration_costs.h"
-#include "calibration_internal.h"
-#include "hexagon.h"
-#include "vanishing_points.h"
+#include "calibration/calibration_costs.h"
+#include "calibration/calibration_internal.h"
+#include "core/hexagon.h"
+#include "calibration/vanishing_points.h"
 #include "viewaware/calibration.h"
 
 #include <doctest/doctest.h>

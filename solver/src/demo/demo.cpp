@@ -6,11 +6,11 @@
 #include <optional>
 #include <utility>
 
-#include "demo_annotation.h"
-#include "demo_mesh.h"
-#include "demo_models.h"
-#include "demo_random.h"
-#include "demo_raster.h"
+#include "demo/demo_annotation.h"
+#include "demo/demo_mesh.h"
+#include "demo/demo_models.h"
+#include "demo/demo_random.h"
+#include "demo/demo_raster.h"
 #include "viewaware/errors.h"
 #include "viewaware/json_text.h"
 #include "viewaware/file_io.h"

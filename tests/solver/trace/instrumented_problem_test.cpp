@@ -1,4 +1,4 @@
-#include "instrumented_problem.h"
+#include "trace/instrumented_problem.h"
 
 #include <doctest/doctest.h>
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <map>
 
-#include "hexagon.h"
-#include "proxy_internal.h"
+#include "core/hexagon.h"
+#include "proxies/proxy_internal.h"
 
 #include "viewaware/calibration.h"
 #include "viewaware/errors.h"

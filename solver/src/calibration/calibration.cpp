@@ -13,11 +13,11 @@
 #include <memory>
 #include <numeric>
 
-#include "calibration_costs.h"
-#include "calibration_internal.h"
-#include "hexagon.h"
-#include "instrumented_problem.h"
-#include "vanishing_points.h"
+#include "calibration/calibration_costs.h"
+#include "calibration/calibration_internal.h"
+#include "core/hexagon.h"
+#include "trace/instrumented_problem.h"
+#include "calibration/vanishing_points.h"
 #include "viewaware/errors.h"
 
 namespace viewaware {

@@ -29,9 +29,9 @@
 #include <map>
 #include <sstream>
 
-#include "hexagon.h"
-#include "proxy_costs.h"
-#include "proxy_internal.h"
+#include "core/hexagon.h"
+#include "proxies/proxy_costs.h"
+#include "proxies/proxy_internal.h"
 #include "viewaware/errors.h"
 #include "viewaware/proxies.h"
 

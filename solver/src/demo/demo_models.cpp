@@ -1,4 +1,4 @@
-#include "demo_models.h"
+#include "demo/demo_models.h"
 
 #include <cassert>
 #include <cmath>

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <map>
 
-#include "cv_bridge.h"
+#include "core/cv_bridge.h"
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>

@@ -2,7 +2,7 @@
 
 #include <doctest/doctest.h>
 
-#include "proxy_test_scenes.h"
+#include "solver/proxies/proxy_test_scenes.h"
 
 namespace viewaware {
 namespace {

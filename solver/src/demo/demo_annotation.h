@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "demo_mesh.h"
-#include "demo_raster.h"
+#include "demo/demo_mesh.h"
+#include "demo/demo_raster.h"
 #include "viewaware/camera.h"
 #include "viewaware/geometry.h"
 

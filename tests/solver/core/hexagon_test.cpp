@@ -1,10 +1,10 @@
-#include "../../solver/src/hexagon.h"
+#include "core/hexagon.h"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 
-#include "proxy_test_scenes.h"
+#include "solver/proxies/proxy_test_scenes.h"
 
 namespace viewaware {
 namespace {

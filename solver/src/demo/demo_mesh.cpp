@@ -1,4 +1,4 @@
-#include "demo_mesh.h"
+#include "demo/demo_mesh.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "vanishing_points.h"
+#include "calibration/vanishing_points.h"
 
 #include <Eigen/SVD>
 #include <cmath>

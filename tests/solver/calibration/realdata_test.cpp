@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "test_util.h"
-#include "vanishing_points.h"
+#include "calibration/vanishing_points.h"
 #include "viewaware/calibration.h"
 #include "viewaware/scene.h"
 

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "demo_mesh.h"
+#include "demo/demo_mesh.h"
 #include "viewaware/camera.h"
 #include "viewaware/image.h"
 

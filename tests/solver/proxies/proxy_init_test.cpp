@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "proxy_test_scenes.h"
+#include "solver/proxies/proxy_test_scenes.h"
 #include "viewaware/errors.h"
 #include "viewaware/proxies.h"
 

@@ -1,4 +1,4 @@
-#include "demo_annotation.h"
+#include "demo/demo_annotation.h"
 
 #include <algorithm>
 #include <cmath>

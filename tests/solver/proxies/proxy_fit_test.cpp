@@ -1,5 +1,5 @@
 // Ceres (through glog) defines CHECK too: include it before doctest so doctest's wins.
-#include "../../solver/src/proxy_costs.h"
+#include "proxies/proxy_costs.h"
 
 #include <doctest/doctest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "proxy_test_scenes.h"
+#include "solver/proxies/proxy_test_scenes.h"
 #include "viewaware/proxies.h"
 #include "viewaware/trace.h"
 

@@ -1,4 +1,4 @@
-#include "hexagon.h"
+#include "core/hexagon.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

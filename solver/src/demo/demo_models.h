@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "demo_mesh.h"
-#include "demo_random.h"
+#include "demo/demo_mesh.h"
+#include "demo/demo_random.h"
 
 namespace viewaware::internal {
 
