@@ -41,6 +41,9 @@ if(TARGET viewaware::viz)
     viewaware_add_test(viz_tests
       SOURCES test_main.cpp ${VIZ_TEST_SOURCES}
       LIBS viewaware::viz)
+    # The GL-side camera math is private (viz/src/gl_camera.h, GLM); its tests include it.
+    target_include_directories(viz_tests PRIVATE "${PROJECT_SOURCE_DIR}/viz/src")
+    target_link_libraries(viz_tests PRIVATE glm::glm)
   endif()
   # Golden-image tests (ctest -L snapshot): one process per TEST_CASE, like the unit tests.
   file(GLOB VIZ_SNAPSHOT_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/viz/*_snapshot.cpp")

@@ -2,6 +2,9 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "chair_fixture.h"
 
 namespace viewaware::viz {
@@ -43,14 +46,23 @@ TEST_CASE("a malformed OrbitCamera field is named and the camera left as it was"
 TEST_CASE("the ray through a pixel lands on that pixel under the view and projection") {
   const OrbitCamera camera = testing::ChairOrbit();
   const int width = 640, height = 480;
-  const Eigen::Vector2d pixel(123.0, 321.0);
-  const Eigen::Vector3d point = camera.eye() + 2.5 * camera.RayDirection(pixel, width, height);
-  const Eigen::Vector4f clip = camera.ProjectionMatrix(double(width) / height) *
-                               camera.ViewMatrix() * point.cast<float>().homogeneous();
-  const double x = (clip.x() / clip.w() + 1.0) * 0.5 * width;
-  const double y = (1.0 - clip.y() / clip.w()) * 0.5 * height;
-  CHECK(x == doctest::Approx(pixel.x()).epsilon(1e-4));
-  CHECK(y == doctest::Approx(pixel.y()).epsilon(1e-4));
+  for (const Eigen::Vector2d& pixel : {Eigen::Vector2d(123.0, 321.0), Eigen::Vector2d(0.0, 0.0),
+                                       Eigen::Vector2d(639.5, 12.25)}) {
+    const Eigen::Vector3d point = camera.eye() + 2.5 * camera.RayDirection(pixel, width, height);
+    const Eigen::Vector2d drawn = camera.PixelFromWorld(point, width, height);
+    CHECK(drawn.x() == doctest::Approx(pixel.x()).epsilon(1e-9));
+    CHECK(drawn.y() == doctest::Approx(pixel.y()).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("the ray through the viewport's centre is the orbit camera's line of sight") {
+  const OrbitCamera camera = testing::ChairOrbit();
+  const Eigen::Vector3d forward = (camera.target - camera.eye()).normalized();
+  CHECK((camera.RayDirection({320.0, 240.0}, 640, 480) - forward).norm() < 1e-12);
+  // Half the viewport up is half the vertical field of view up.
+  const Eigen::Vector3d top = camera.RayDirection({320.0, 0.0}, 640, 480);
+  CHECK(std::acos(top.dot(forward)) * 180.0 / M_PI == doctest::Approx(0.5 * camera.fov_y_deg));
+  CHECK(top.z() > forward.z());
 }
 
 TEST_CASE("3D picking returns the nearest cuboid along the ray") {
@@ -74,6 +86,102 @@ TEST_CASE("3D picking through the chair's seat from the source camera finds the 
                                 camera.RayDirectionInWorld(seat_pixel));
   REQUIRE(picked >= 0);
   CHECK(parts[picked].name() == "seat#1");
+}
+
+// The chair moved off the world axes (which the renderer always draws), solid white: lit
+// faces come out grey, on a black background.
+struct ChairOffTheAxes {
+  std::vector<Cuboid> parts;
+  Camera camera = LookAtCamera({2.3, -2.0, 1.35}, {1.0, 0.0, 0.45}, 820.0, 640, 480);
+  Scene3d scene;
+  ChairOffTheAxes() {
+    for (const auto& part : testing::MakeChair()) {
+      Cuboid moved = part.cuboid;
+      moved.center.x() += 1.0;
+      parts.push_back(moved);
+      scene.cuboids.push_back({moved, IM_COL32(255, 255, 255, 255), CuboidStyle::kSolid});
+    }
+  }
+};
+
+bool Grey(const std::uint8_t* p) { return p[0] == p[1] && p[1] == p[2] && p[0] >= 40; }
+
+Scene3dOptions BlackWithoutGrid() {
+  Scene3dOptions options;
+  for (float& c : options.clear_rgba) c = 0.0f;
+  options.clear_rgba[3] = 1.0f;
+  options.show_grid = false;
+  return options;
+}
+
+TEST_CASE("rendered from the source camera, the cuboids cover the pixels the solver says") {
+  testing::Rig rig;
+  std::string why;
+  REQUIRE_MESSAGE(rig.Open("osmesa", 64, 64, &why), why);
+  const ChairOffTheAxes chair;
+  Scene3dRenderer renderer;
+  renderer.RenderFromCamera(chair.scene, chair.camera, BlackWithoutGrid());
+  const Image image = renderer.Capture();
+  REQUIRE(image.width == chair.camera.width);
+  REQUIRE(image.height == chair.camera.height);
+  std::vector<Polygon2d> silhouettes;
+  for (const Cuboid& part : chair.parts) {
+    silhouettes.push_back(testing::Silhouette(chair.camera, part));
+  }
+  const auto inside = [&](const Eigen::Vector2d& point) {
+    return std::any_of(silhouettes.begin(), silhouettes.end(),
+                       [&](const Polygon2d& s) { return PolygonContains(s, point); });
+  };
+  // GL covers a pixel when its centre is inside a triangle; camera.h puts the centre of
+  // pixel (c, r) at (c + 0.5, r + 0.5). Only centres within rounding of an edge may
+  // disagree; with the centre taken at (c, r) instead, pixels along every edge would.
+  long covered = 0, disagree = 0, disagree_half_pixel_off = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const bool drawn = Grey(image.at(x, y));
+      covered += drawn;
+      disagree += drawn != inside({x + 0.5, y + 0.5});
+      disagree_half_pixel_off += drawn != inside({x, y});
+    }
+  }
+  MESSAGE(covered << " pixels covered; " << disagree << " disagree with the solver's "
+                  << "projection, " << disagree_half_pixel_off << " with the centres off by half");
+  CHECK(covered > 10000);
+  CHECK(disagree <= 4);
+  CHECK(disagree_half_pixel_off > 500);
+}
+
+TEST_CASE("rendered from the source camera, its own frustum and photograph are left out") {
+  testing::Rig rig;
+  std::string why;
+  REQUIRE_MESSAGE(rig.Open("osmesa", 64, 64, &why), why);
+  ChairOffTheAxes chair;
+  Image green(chair.camera.width, chair.camera.height, 3);
+  for (int y = 0; y < green.height; ++y) {
+    for (int x = 0; x < green.width; ++x) green.at(x, y)[1] = 255;
+  }
+  chair.scene.source_camera = chair.camera;
+  chair.scene.source_image = &green;
+  Scene3dRenderer renderer;
+  const auto greenish = [](const Image& image) {  // the photograph's pure green
+    long count = 0;
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const std::uint8_t* p = image.at(x, y);
+        count += p[0] == 0 && p[1] == 255 && p[2] == 0;
+      }
+    }
+    return count;
+  };
+  renderer.RenderFromCamera(chair.scene, chair.camera, BlackWithoutGrid());
+  CHECK(greenish(renderer.Capture()) == 0);
+  // The orbit view of the same scene does show the photograph on the frustum.
+  OrbitCamera orbit;
+  orbit.target = {1.0, -0.8, 0.6};
+  orbit.yaw_deg = -60.0;
+  orbit.distance = 5.0;
+  renderer.Render(chair.scene, orbit, 640, 480, BlackWithoutGrid());
+  CHECK(greenish(renderer.Capture()) > 1000);
 }
 
 TEST_CASE("cuboid styles and link kinds round-trip through their names") {

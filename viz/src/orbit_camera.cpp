@@ -1,6 +1,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gl_camera.h"
+#include <glm/gtc/matrix_access.hpp>
+
 #include "viewaware/viz/scene3d.h"
 
 namespace viewaware::viz {
@@ -9,14 +12,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 double Radians(double degrees) { return degrees * kPi / 180.0; }
-
-// The view's basis in world coordinates: side (right), up, forward.
-void Basis(const OrbitCamera& camera, Eigen::Vector3d* side, Eigen::Vector3d* up,
-           Eigen::Vector3d* forward) {
-  *forward = (camera.target - camera.eye()).normalized();
-  *side = forward->cross(Eigen::Vector3d::UnitZ()).normalized();
-  *up = side->cross(*forward);
-}
 
 bool ReadNumber(const nlohmann::json& json, const char* key, double* value, std::string* why) {
   if (!json.contains(key)) return true;
@@ -36,40 +31,18 @@ Eigen::Vector3d OrbitCamera::eye() const {
                                              std::cos(pitch) * std::sin(yaw), std::sin(pitch));
 }
 
-Eigen::Matrix4f OrbitCamera::ViewMatrix() const {
-  Eigen::Vector3d side, up, forward;
-  Basis(*this, &side, &up, &forward);
-  const Eigen::Vector3d e = eye();
-  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
-  view.block<1, 3>(0, 0) = side.transpose();
-  view.block<1, 3>(1, 0) = up.transpose();
-  view.block<1, 3>(2, 0) = -forward.transpose();
-  view(0, 3) = -side.dot(e);
-  view(1, 3) = -up.dot(e);
-  view(2, 3) = forward.dot(e);
-  return view.cast<float>();
-}
-
-Eigen::Matrix4f OrbitCamera::ProjectionMatrix(double aspect) const {
-  const double f = 1.0 / std::tan(0.5 * Radians(fov_y_deg));
-  Eigen::Matrix4d projection = Eigen::Matrix4d::Zero();
-  projection(0, 0) = f / aspect;
-  projection(1, 1) = f;
-  projection(2, 2) = (far_clip + near_clip) / (near_clip - far_clip);
-  projection(2, 3) = 2.0 * far_clip * near_clip / (near_clip - far_clip);
-  projection(3, 2) = -1.0;
-  return projection.cast<float>();
+Eigen::Vector2d OrbitCamera::PixelFromWorld(const Eigen::Vector3d& point_in_world, int width,
+                                            int height) const {
+  return internal::PixelFromWorld(internal::ClipFromWorld(*this, width, height), point_in_world,
+                                  std::max(1, width), std::max(1, height));
 }
 
 Eigen::Vector3d OrbitCamera::RayDirection(const Eigen::Vector2d& pixel, int width,
                                           int height) const {
-  Eigen::Vector3d side, up, forward;
-  Basis(*this, &side, &up, &forward);
-  const double t = std::tan(0.5 * Radians(fov_y_deg));
-  const double aspect = static_cast<double>(width) / std::max(1, height);
-  const double x = (2.0 * pixel.x() / width - 1.0) * t * aspect;
-  const double y = (1.0 - 2.0 * pixel.y() / height) * t;
-  return (forward + x * side + y * up).normalized();
+  const Eigen::Vector3d on_far_plane =
+      internal::WorldFromPixel(internal::ClipFromWorld(*this, width, height), pixel, 1.0,
+                               std::max(1, width), std::max(1, height));
+  return (on_far_plane - eye()).normalized();
 }
 
 void OrbitCamera::Orbit(double dx_px, double dy_px) {
@@ -79,11 +52,12 @@ void OrbitCamera::Orbit(double dx_px, double dy_px) {
 }
 
 void OrbitCamera::Pan(double dx_px, double dy_px, int viewport_height) {
-  Eigen::Vector3d side, up, forward;
-  Basis(*this, &side, &up, &forward);
+  // The view's rows are the camera's side (right) and up directions in world coordinates.
+  const glm::dmat4 view = internal::ViewFromWorld(*this);
+  const glm::dvec3 side(glm::row(view, 0)), up(glm::row(view, 1));
   const double units_per_px =
       2.0 * distance * std::tan(0.5 * Radians(fov_y_deg)) / std::max(1, viewport_height);
-  target += units_per_px * (-dx_px * side + dy_px * up);
+  target += internal::ToEigen(units_per_px * (-dx_px * side + dy_px * up));
 }
 
 void OrbitCamera::Zoom(double wheel_steps) {

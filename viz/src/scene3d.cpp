@@ -1,12 +1,16 @@
 #include "viewaware/viz/scene3d.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 
+#include <glm/gtc/type_ptr.hpp>
+
 #include "gl.h"
+#include "gl_camera.h"
 #include "viewaware/viz/image_view.h"
 
 namespace viewaware::viz {
@@ -134,6 +138,168 @@ void main() {
 }
 )";
 
+// The GL state Render changes and gives back: framebuffer, viewport, program, vertex array
+// and 2D texture binding, restored when it goes out of scope.
+class SavedGlState {
+ public:
+  SavedGlState() {
+    glGetIntegerv(GL_FRAMEBUFFER_BINDING, &framebuffer_);
+    glGetIntegerv(GL_VIEWPORT, viewport_);
+    glGetIntegerv(GL_CURRENT_PROGRAM, &program_);
+    glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vao_);
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &texture_);
+  }
+  ~SavedGlState() {
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(static_cast<GLuint>(program_));
+    glBindVertexArray(static_cast<GLuint>(vao_));
+    glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(texture_));
+    glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(framebuffer_));
+    glViewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);
+  }
+  SavedGlState(const SavedGlState&) = delete;
+  SavedGlState& operator=(const SavedGlState&) = delete;
+
+ private:
+  GLint framebuffer_ = 0, program_ = 0, vao_ = 0, texture_ = 0;
+  GLint viewport_[4] = {0, 0, 0, 0};
+};
+
+// Binds the target, clears it and sets the depth, blend and polygon-offset state.
+void BeginScene(const internal::FramebufferTarget& target, const Scene3dOptions& options) {
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+  glViewport(0, 0, target.width, target.height);
+  glDisable(GL_SCISSOR_TEST);
+  glClearColor(options.clear_rgba[0], options.clear_rgba[1], options.clear_rgba[2],
+               options.clear_rgba[3]);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 1.0f);  // lines drawn on faces win the depth test
+}
+
+// The opaque geometry of a frame, by how it is shaded, and the ghosts drawn after it.
+struct OpaqueBatches {
+  std::vector<Vertex> lines, lit, flat, billboard;
+  std::vector<int> ghosts;  // indices into Scene3d::cuboids
+};
+
+// The ground grid, every fifth line brighter, then the world axes drawn over it.
+void AddGroundGrid(const Scene3dOptions& options, std::vector<Vertex>* lines) {
+  if (options.show_grid && options.grid_step > 0.0) {
+    const int n = static_cast<int>(std::floor(options.grid_extent / options.grid_step + 1e-9));
+    const double e = n * options.grid_step;
+    for (int i = -n; i <= n; ++i) {
+      const double s = i * options.grid_step;
+      const Rgba c = (i % 5 == 0) ? Rgba{0.42f, 0.44f, 0.48f, 1.0f}
+                                  : Rgba{0.27f, 0.28f, 0.31f, 1.0f};
+      AddLine(lines, {s, -e, 0.0}, {s, e, 0.0}, c);
+      AddLine(lines, {-e, s, 0.0}, {e, s, 0.0}, c);
+    }
+  }
+  AddLine(lines, {0, 0, 0.001}, {0.3, 0, 0.001}, {0.9f, 0.2f, 0.2f, 1.0f});
+  AddLine(lines, {0, 0, 0.001}, {0, 0.3, 0.001}, {0.2f, 0.8f, 0.25f, 1.0f});
+  AddLine(lines, {0, 0, 0.001}, {0, 0, 0.3}, {0.25f, 0.45f, 1.0f, 1.0f});
+}
+
+// Proxies in their styles (ghosts are only listed), then the slots as small red boxes.
+void AddCuboidsAndSlots(const Scene3d& scene, OpaqueBatches* batches) {
+  for (size_t i = 0; i < scene.cuboids.size(); ++i) {
+    const SceneCuboid& item = scene.cuboids[i];
+    const Rgba color = FromImColor(item.color);
+    switch (item.style) {
+      case CuboidStyle::kSolid: AddBoxFaces(&batches->lit, item.cuboid, color); break;
+      case CuboidStyle::kWireframe: AddBoxEdges(&batches->lines, item.cuboid, color); break;
+      case CuboidStyle::kSolidWireframe:
+        AddBoxFaces(&batches->lit, item.cuboid, color);
+        AddBoxEdges(&batches->lines, item.cuboid, Darker(color, 0.45f));
+        break;
+      case CuboidStyle::kGhost: batches->ghosts.push_back(static_cast<int>(i)); break;
+    }
+  }
+  for (const Cuboid& slot : scene.slots) {
+    AddBoxFaces(&batches->lit, slot, {0.9f, 0.12f, 0.1f, 1.0f});
+    AddBoxEdges(&batches->lines, slot, {0.4f, 0.05f, 0.05f, 1.0f});
+  }
+}
+
+// Each contact point as a yellow disc of `radius` on the ground-parallel plane.
+void AddContactDiscs(const std::vector<Eigen::Vector3d>& contacts, double radius,
+                     std::vector<Vertex>* flat) {
+  const int segments = 20;
+  const Rgba c{1.0f, 0.9f, 0.15f, 1.0f};
+  for (const Eigen::Vector3d& contact : contacts) {
+    for (int k = 0; k < segments; ++k) {
+      const double a0 = 2.0 * kPi * k / segments, a1 = 2.0 * kPi * (k + 1) / segments;
+      const Eigen::Vector3d p0 =
+          contact + radius * Eigen::Vector3d(std::cos(a0), std::sin(a0), 0.0);
+      const Eigen::Vector3d p1 =
+          contact + radius * Eigen::Vector3d(std::cos(a1), std::sin(a1), 0.0);
+      for (const Eigen::Vector3d* p : {&contact, &p0, &p1}) {
+        flat->push_back(MakeVertex(*p, Eigen::Vector3d::UnitZ(), c));
+      }
+    }
+  }
+}
+
+// The source camera's frustum: edges from its centre to the image corners, cut `depth`
+// along the optical axis, and the image rectangle there. Returns the four corners (image
+// corners (0, 0), (w, 0), (w, h), (0, h)) for the billboard.
+std::array<Eigen::Vector3d, 4> AddSourceFrustum(const Camera& source, double depth,
+                                                std::vector<Vertex>* lines) {
+  const Eigen::Vector3d apex = source.camera_center_in_world();
+  const Eigen::Vector3d axis = source.cam_from_world_rotation().transpose().col(2);
+  const double w = source.width, h = source.height;
+  const Eigen::Vector2d pixels[4] = {{0, 0}, {w, 0}, {w, h}, {0, h}};
+  std::array<Eigen::Vector3d, 4> corners;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d ray = source.RayDirectionInWorld(pixels[k]);
+    corners[k] = apex + ray * (depth / ray.dot(axis));
+  }
+  const Rgba c{0.95f, 0.95f, 0.6f, 1.0f};
+  for (int k = 0; k < 4; ++k) {
+    AddLine(lines, apex, corners[k], c);
+    AddLine(lines, corners[k], corners[(k + 1) % 4], c);
+  }
+  return corners;
+}
+
+// Two textured triangles spanning the frustum's far rectangle, the image upright on it.
+void AddBillboard(const std::array<Eigen::Vector3d, 4>& corners, const Eigen::Vector3d& normal,
+                  std::vector<Vertex>* billboard) {
+  const Rgba white{1.0f, 1.0f, 1.0f, 1.0f};
+  const float uvs[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (int k : {0, 1, 2, 0, 2, 3}) {
+    billboard->push_back(MakeVertex(corners[k], normal, white, uvs[k][0], uvs[k][1]));
+  }
+}
+
+// A translucent square of half size `extent` on the symmetry plane, standing on the ground
+// (lying on it for kXY).
+std::vector<Vertex> SymmetryPlaneQuad(Plane plane, double extent) {
+  const double e = extent;
+  std::vector<Vertex> quad;
+  const Rgba c{0.95f, 0.3f, 0.9f, 0.18f};
+  switch (plane) {
+    case Plane::kYZ:
+      AddQuad(&quad, {0, -e, 0}, {0, e, 0}, {0, e, 2 * e}, {0, -e, 2 * e}, {1, 0, 0}, c);
+      break;
+    case Plane::kXZ:
+      AddQuad(&quad, {-e, 0, 0}, {e, 0, 0}, {e, 0, 2 * e}, {-e, 0, 2 * e}, {0, 1, 0}, c);
+      break;
+    case Plane::kXY:
+      AddQuad(&quad, {-e, -e, 0}, {e, -e, 0}, {e, e, 0}, {-e, e, 0}, {0, 0, 1}, c);
+      break;
+  }
+  return quad;
+}
+
 }  // namespace
 
 const char* ToString(CuboidStyle style) {
@@ -194,6 +360,17 @@ struct Scene3dRenderer::Impl {
     glUniform1i(mode, shading);
     glDrawArrays(primitive, 0, static_cast<GLsizei>(vertices.size()));
   }
+
+  void RenderView(const Scene3d& scene, const internal::GlView& view, bool show_source_camera,
+                  const Scene3dOptions& options);
+  void UseProgram(const internal::GlView& view, const Scene3dOptions& options);
+  OpaqueBatches CollectOpaque(const Scene3d& scene, bool show_source_camera,
+                              const Scene3dOptions& options);
+  void UploadBillboard(const Image& image);
+  void DrawOpaque(const OpaqueBatches& batches);
+  void DrawLinksOnTop(const std::vector<Scene3d::Link>& links);
+  void DrawTranslucent(const Scene3d& scene, std::vector<int> ghosts,
+                       const Eigen::Vector3d& eye, const Scene3dOptions& options);
 };
 
 Scene3dRenderer::Scene3dRenderer() : impl_(std::make_unique<Impl>()) {
@@ -225,147 +402,84 @@ Scene3dRenderer::~Scene3dRenderer() {
   glDeleteProgram(impl_->program);
 }
 
-void Scene3dRenderer::Render(const Scene3d& scene, const OrbitCamera& camera, int width,
-                             int height, const Scene3dOptions& options) {
-  Impl& impl = *impl_;
-  GLint previous_framebuffer = 0;
-  GLint previous_viewport[4] = {0, 0, 0, 0};
-  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous_framebuffer);
-  glGetIntegerv(GL_VIEWPORT, previous_viewport);
-  GLint previous_program = 0, previous_vao = 0, previous_texture = 0;
-  glGetIntegerv(GL_CURRENT_PROGRAM, &previous_program);
-  glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &previous_vao);
-  glGetIntegerv(GL_TEXTURE_BINDING_2D, &previous_texture);
+// Opaque geometry, then the constraint links over it, then the translucent ghosts and
+// symmetry plane, into the target resized to the view.
+void Scene3dRenderer::Impl::RenderView(const Scene3d& scene, const internal::GlView& view,
+                                       bool show_source_camera, const Scene3dOptions& options) {
+  const SavedGlState saved;
+  target.Resize(view.width, view.height);
+  BeginScene(target, options);
+  UseProgram(view, options);
+  const OpaqueBatches batches = CollectOpaque(scene, show_source_camera, options);
+  DrawOpaque(batches);
+  DrawLinksOnTop(scene.links);
+  DrawTranslucent(scene, batches.ghosts, view.eye_in_world, options);
+}
 
-  impl.target.Resize(std::max(1, width), std::max(1, height));
-  glBindFramebuffer(GL_FRAMEBUFFER, impl.target.framebuffer);
-  glViewport(0, 0, impl.target.width, impl.target.height);
-  glDisable(GL_SCISSOR_TEST);
-  glClearColor(options.clear_rgba[0], options.clear_rgba[1], options.clear_rgba[2],
-               options.clear_rgba[3]);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);
-  glEnable(GL_BLEND);
-  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.0f, 1.0f);  // lines drawn on faces win the depth test
+void Scene3dRenderer::Impl::UseProgram(const internal::GlView& view,
+                                       const Scene3dOptions& options) {
+  glUseProgram(program);
+  glUniformMatrix4fv(clip_from_world, 1, GL_FALSE, glm::value_ptr(view.clip_from_world));
+  const glm::vec3 towards_light(glm::normalize(internal::ToGlm(options.light_direction)));
+  glUniform3fv(light, 1, glm::value_ptr(towards_light));
+  glUniform1i(texture_unit, 0);
+  glBindVertexArray(vao);
+}
 
-  const double aspect = static_cast<double>(impl.target.width) / impl.target.height;
-  const Eigen::Matrix4f clip_from_world = camera.ProjectionMatrix(aspect) * camera.ViewMatrix();
-  glUseProgram(impl.program);
-  glUniformMatrix4fv(impl.clip_from_world, 1, GL_FALSE, clip_from_world.data());
-  const Eigen::Vector3f light = options.light_direction.normalized().cast<float>();
-  glUniform3f(impl.light, light.x(), light.y(), light.z());
-  glUniform1i(impl.texture_unit, 0);
-  glBindVertexArray(impl.vao);
-
-  std::vector<Vertex> lines, lit, flat;
-  // Ground grid, with the world axes drawn over it.
-  if (options.show_grid && options.grid_step > 0.0) {
-    const int n = static_cast<int>(std::floor(options.grid_extent / options.grid_step + 1e-9));
-    const double e = n * options.grid_step;
-    for (int i = -n; i <= n; ++i) {
-      const double s = i * options.grid_step;
-      const Rgba c = (i % 5 == 0) ? Rgba{0.42f, 0.44f, 0.48f, 1.0f}
-                                  : Rgba{0.27f, 0.28f, 0.31f, 1.0f};
-      AddLine(&lines, {s, -e, 0.0}, {s, e, 0.0}, c);
-      AddLine(&lines, {-e, s, 0.0}, {e, s, 0.0}, c);
-    }
-  }
-  AddLine(&lines, {0, 0, 0.001}, {0.3, 0, 0.001}, {0.9f, 0.2f, 0.2f, 1.0f});
-  AddLine(&lines, {0, 0, 0.001}, {0, 0.3, 0.001}, {0.2f, 0.8f, 0.25f, 1.0f});
-  AddLine(&lines, {0, 0, 0.001}, {0, 0, 0.3}, {0.25f, 0.45f, 1.0f, 1.0f});
-
-  std::vector<int> ghosts;
-  for (size_t i = 0; i < scene.cuboids.size(); ++i) {
-    const SceneCuboid& item = scene.cuboids[i];
-    const Rgba color = FromImColor(item.color);
-    switch (item.style) {
-      case CuboidStyle::kSolid: AddBoxFaces(&lit, item.cuboid, color); break;
-      case CuboidStyle::kWireframe: AddBoxEdges(&lines, item.cuboid, color); break;
-      case CuboidStyle::kSolidWireframe:
-        AddBoxFaces(&lit, item.cuboid, color);
-        AddBoxEdges(&lines, item.cuboid, Darker(color, 0.45f));
-        break;
-      case CuboidStyle::kGhost: ghosts.push_back(static_cast<int>(i)); break;
-    }
-  }
-  for (const Cuboid& slot : scene.slots) {
-    AddBoxFaces(&lit, slot, {0.9f, 0.12f, 0.1f, 1.0f});
-    AddBoxEdges(&lines, slot, {0.4f, 0.05f, 0.05f, 1.0f});
-  }
-  for (const Eigen::Vector3d& contact : scene.contacts) {
-    const int segments = 20;
-    const Rgba c{1.0f, 0.9f, 0.15f, 1.0f};
-    for (int k = 0; k < segments; ++k) {
-      const double a0 = 2.0 * kPi * k / segments, a1 = 2.0 * kPi * (k + 1) / segments;
-      const Eigen::Vector3d p0 =
-          contact + options.contact_radius * Eigen::Vector3d(std::cos(a0), std::sin(a0), 0.0);
-      const Eigen::Vector3d p1 =
-          contact + options.contact_radius * Eigen::Vector3d(std::cos(a1), std::sin(a1), 0.0);
-      for (const Eigen::Vector3d* p : {&contact, &p0, &p1}) {
-        flat.push_back(MakeVertex(*p, Eigen::Vector3d::UnitZ(), c));
-      }
-    }
-  }
-
-  // The source camera's frustum and its image.
-  std::vector<Vertex> billboard;
-  if (scene.source_camera && scene.source_camera->IsFinite() && scene.source_camera->width > 0) {
-    const Camera& source = *scene.source_camera;
-    const Eigen::Vector3d apex = source.camera_center_in_world();
-    const Eigen::Vector3d axis = source.cam_from_world_rotation().transpose().col(2);
-    const double w = source.width, h = source.height;
-    const Eigen::Vector2d pixels[4] = {{0, 0}, {w, 0}, {w, h}, {0, h}};
-    Eigen::Vector3d corners[4];
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d ray = source.RayDirectionInWorld(pixels[k]);
-      corners[k] = apex + ray * (options.frustum_depth / ray.dot(axis));
-    }
-    const Rgba c{0.95f, 0.95f, 0.6f, 1.0f};
-    for (int k = 0; k < 4; ++k) {
-      AddLine(&lines, apex, corners[k], c);
-      AddLine(&lines, corners[k], corners[(k + 1) % 4], c);
-    }
+OpaqueBatches Scene3dRenderer::Impl::CollectOpaque(const Scene3d& scene, bool show_source_camera,
+                                                   const Scene3dOptions& options) {
+  OpaqueBatches batches;
+  AddGroundGrid(options, &batches.lines);
+  AddCuboidsAndSlots(scene, &batches);
+  AddContactDiscs(scene.contacts, options.contact_radius, &batches.flat);
+  const std::optional<Camera>& source = scene.source_camera;
+  if (show_source_camera && source && source->IsFinite() && source->width > 0) {
+    const auto corners = AddSourceFrustum(*source, options.frustum_depth, &batches.lines);
     if (scene.source_image != nullptr && !scene.source_image->empty()) {
-      const Image* image = scene.source_image;
-      if (image != impl.billboard_source || image->width != impl.billboard_width ||
-          image->height != impl.billboard_height) {
-        impl.billboard.Upload(*image);
-        impl.billboard_source = image;
-        impl.billboard_width = image->width;
-        impl.billboard_height = image->height;
-      }
-      const Rgba white{1.0f, 1.0f, 1.0f, 1.0f};
-      const float uvs[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-      for (int k : {0, 1, 2, 0, 2, 3}) {
-        billboard.push_back(MakeVertex(corners[k], axis, white, uvs[k][0], uvs[k][1]));
-      }
+      UploadBillboard(*scene.source_image);
+      AddBillboard(corners, source->cam_from_world_rotation().transpose().col(2),
+                   &batches.billboard);
     }
   }
+  return batches;
+}
 
-  impl.Draw(lit, GL_TRIANGLES, 1);
-  impl.Draw(flat, GL_TRIANGLES, 0);
-  impl.Draw(lines, GL_LINES, 0);
-  if (!billboard.empty()) {
+// Uploads the source image unless it is the one uploaded last.
+void Scene3dRenderer::Impl::UploadBillboard(const Image& image) {
+  if (&image == billboard_source && image.width == billboard_width &&
+      image.height == billboard_height) {
+    return;
+  }
+  billboard.Upload(image);
+  billboard_source = &image;
+  billboard_width = image.width;
+  billboard_height = image.height;
+}
+
+void Scene3dRenderer::Impl::DrawOpaque(const OpaqueBatches& batches) {
+  Draw(batches.lit, GL_TRIANGLES, 1);
+  Draw(batches.flat, GL_TRIANGLES, 0);
+  Draw(batches.lines, GL_LINES, 0);
+  if (!batches.billboard.empty()) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D,
-                  static_cast<GLuint>(reinterpret_cast<std::uintptr_t>(impl.billboard.imgui_id())));
-    impl.Draw(billboard, GL_TRIANGLES, 2);
+                  static_cast<GLuint>(reinterpret_cast<std::uintptr_t>(billboard.imgui_id())));
+    Draw(batches.billboard, GL_TRIANGLES, 2);
   }
+}
 
-  // Constraint links over everything.
-  std::vector<Vertex> links;
-  for (const auto& link : scene.links) AddLine(&links, link.from, link.to, LinkColor(link.kind));
+void Scene3dRenderer::Impl::DrawLinksOnTop(const std::vector<Scene3d::Link>& links) {
+  std::vector<Vertex> lines;
+  for (const auto& link : links) AddLine(&lines, link.from, link.to, LinkColor(link.kind));
   glDisable(GL_DEPTH_TEST);
-  impl.Draw(links, GL_LINES, 0);
+  Draw(lines, GL_LINES, 0);
   glEnable(GL_DEPTH_TEST);
+}
 
-  // Translucent things last, far to near, without writing depth.
-  const Eigen::Vector3d eye = camera.eye();
+// Ghost cuboids far to near, then the symmetry plane, without writing depth.
+void Scene3dRenderer::Impl::DrawTranslucent(const Scene3d& scene, std::vector<int> ghosts,
+                                            const Eigen::Vector3d& eye,
+                                            const Scene3dOptions& options) {
   std::sort(ghosts.begin(), ghosts.end(), [&](int a, int b) {
     return (scene.cuboids[a].cuboid.center - eye).squaredNorm() >
            (scene.cuboids[b].cuboid.center - eye).squaredNorm();
@@ -373,40 +487,29 @@ void Scene3dRenderer::Render(const Scene3d& scene, const OrbitCamera& camera, in
   glDepthMask(GL_FALSE);
   for (int i : ghosts) {
     std::vector<Vertex> faces, edges;
-    const Rgba color = FromImColor(scene.cuboids[i].color, options.ghost_alpha);
-    AddBoxFaces(&faces, scene.cuboids[i].cuboid, color);
-    AddBoxEdges(&edges, scene.cuboids[i].cuboid,
-                FromImColor(scene.cuboids[i].color, std::min(1.0f, 3.0f * options.ghost_alpha)));
-    impl.Draw(faces, GL_TRIANGLES, 1);
-    impl.Draw(edges, GL_LINES, 0);
+    const SceneCuboid& ghost = scene.cuboids[i];
+    AddBoxFaces(&faces, ghost.cuboid, FromImColor(ghost.color, options.ghost_alpha));
+    AddBoxEdges(&edges, ghost.cuboid,
+                FromImColor(ghost.color, std::min(1.0f, 3.0f * options.ghost_alpha)));
+    Draw(faces, GL_TRIANGLES, 1);
+    Draw(edges, GL_LINES, 0);
   }
   if (scene.symmetry_plane) {
-    const double e = options.plane_extent;
-    std::vector<Vertex> quad;
-    const Rgba c{0.95f, 0.3f, 0.9f, 0.18f};
-    switch (*scene.symmetry_plane) {
-      case Plane::kYZ:
-        AddQuad(&quad, {0, -e, 0}, {0, e, 0}, {0, e, 2 * e}, {0, -e, 2 * e}, {1, 0, 0}, c);
-        break;
-      case Plane::kXZ:
-        AddQuad(&quad, {-e, 0, 0}, {e, 0, 0}, {e, 0, 2 * e}, {-e, 0, 2 * e}, {0, 1, 0}, c);
-        break;
-      case Plane::kXY:
-        AddQuad(&quad, {-e, -e, 0}, {e, -e, 0}, {e, e, 0}, {-e, e, 0}, {0, 0, 1}, c);
-        break;
-    }
-    impl.Draw(quad, GL_TRIANGLES, 0);
+    Draw(SymmetryPlaneQuad(*scene.symmetry_plane, options.plane_extent), GL_TRIANGLES, 0);
   }
   glDepthMask(GL_TRUE);
+}
 
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glDisable(GL_DEPTH_TEST);
-  glUseProgram(static_cast<GLuint>(previous_program));
-  glBindVertexArray(static_cast<GLuint>(previous_vao));
-  glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(previous_texture));
-  glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
-  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2],
-             previous_viewport[3]);
+void Scene3dRenderer::Render(const Scene3d& scene, const OrbitCamera& camera, int width,
+                             int height, const Scene3dOptions& options) {
+  impl_->RenderView(scene, internal::OrbitView(camera, width, height), true, options);
+}
+
+void Scene3dRenderer::RenderFromCamera(const Scene3d& scene, const Camera& camera,
+                                       const Scene3dOptions& options, double near_clip,
+                                       double far_clip) {
+  impl_->RenderView(scene, internal::SourceCameraView(camera, near_clip, far_clip), false,
+                    options);
 }
 
 void* Scene3dRenderer::imgui_id() const {
@@ -482,7 +585,9 @@ int Scene3dWidget(const char* id, Scene3dRenderer* renderer, const Scene3d& scen
   const ImGuiIO& io = ImGui::GetIO();
   int hovered = -1;
   if (ImGui::IsItemActive()) {
-    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) camera->Orbit(io.MouseDelta.x, io.MouseDelta.y);
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
+      camera->Orbit(io.MouseDelta.x, io.MouseDelta.y);
+    }
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
         ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
       camera->Pan(io.MouseDelta.x, io.MouseDelta.y, height);

@@ -31,9 +31,11 @@ struct OrbitCamera {
   double far_clip = 100.0;
 
   Eigen::Vector3d eye() const;
-  Eigen::Matrix4f ViewMatrix() const;                        // view_from_world
-  Eigen::Matrix4f ProjectionMatrix(double aspect) const;     // OpenGL clip_from_view
-  // The world ray through a pixel of a width x height viewport (y down): origin = eye.
+  // Where the 3D view draws a world point on a width x height viewport, in pixels (y down,
+  // camera.h's convention), and the world ray through a pixel (origin = eye). The matrices
+  // behind both are the renderer's (GLM, src/gl_camera.h).
+  Eigen::Vector2d PixelFromWorld(const Eigen::Vector3d& point_in_world, int width,
+                                 int height) const;
   Eigen::Vector3d RayDirection(const Eigen::Vector2d& pixel, int width, int height) const;
 
   void Orbit(double dx_px, double dy_px);                    // 0.4 degree per pixel
@@ -97,6 +99,13 @@ class Scene3dRenderer {
   // and viewport.
   void Render(const Scene3d& scene, const OrbitCamera& camera, int width, int height,
               const Scene3dOptions& options = {});
+  // The scene as the solver's camera sees it: a camera.width x camera.height picture in which
+  // a world point X is drawn on the pixel camera.Project(X). The camera's own frustum and
+  // photograph (scene.source_camera, scene.source_image) are left out. Clip planes in world
+  // units along the optical axis.
+  void RenderFromCamera(const Scene3d& scene, const Camera& camera,
+                        const Scene3dOptions& options = {}, double near_clip = 0.01,
+                        double far_clip = 100.0);
   void* imgui_id() const;  // ImGui::Image(id, size, ImVec2(0, 1), ImVec2(1, 0)): GL is y-up
   Image Capture() const;   // the last render, RGBA, top row first
 
