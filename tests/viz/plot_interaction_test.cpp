@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 #include <imgui.h>
 
+#include <cmath>
 #include <functional>
 
 #include "viewaware/viz/plot.h"
@@ -90,6 +91,35 @@ TEST_CASE("a click in the plot sets the cursor; a click on the legend toggles a 
   CHECK(state.hidden[0]);
   CHECK_FALSE(state.hidden[1]);
   CHECK(cursor == 55);  // the legend click did not move the cursor
+}
+
+TEST_CASE("a wheel zoom keeps the point under the mouse there, in that very frame") {
+  HeadlessImGui imgui;
+  std::vector<double> ys(101);
+  for (int i = 0; i <= 100; ++i) ys[i] = i;
+  const std::vector<PlotSeries> series = {{"cost", nullptr, ys.data(), 101, 0, nullptr}};
+  LinePlotState state;
+  LinePlotOptions options;
+  options.size = ImVec2(-1, 300);
+  LinePlotResult result;
+  // Fitted: x 0..100 over the area's 712 px from x = 70, y -6..106 over its 246 px up from
+  // y = 274; point 40 is at (354.8, 172.96).
+  const ImVec2 point_40(70.0f + 0.40f * 712.0f, 274.0f - 46.0f / 112.0f * 246.0f);
+  for (int f = 0; f < 2; ++f) {
+    imgui.Frame(point_40.x, point_40.y, false,
+                [&] { result = LinePlot("p", series, options, &state, nullptr); });
+  }
+  REQUIRE(result.hovered_index == 40);
+  ImGui::GetIO().MouseWheel = 3.0f;
+  imgui.Frame(point_40.x, point_40.y, false,
+              [&] { result = LinePlot("p", series, options, &state, nullptr); });
+  CHECK_FALSE(state.auto_fit);
+  // ImGui floors the mouse position: the zoom is about x = 100 * (354 - 70) / 712.
+  const double fraction = (std::floor(point_40.x) - 70.0) / 712.0;
+  CHECK(state.x_max - state.x_min == doctest::Approx(100.0 * std::pow(0.85, 3.0)));
+  CHECK(state.x_min + fraction * (state.x_max - state.x_min) == doctest::Approx(100.0 * fraction));
+  CHECK(result.hovered_series == 0);
+  CHECK(result.hovered_index == 40);
 }
 
 TEST_CASE("hovering a bar returns its index") {

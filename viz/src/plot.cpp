@@ -247,87 +247,114 @@ std::vector<int> DecimateMinMax(const double* xs, const double* ys, int count, d
   return kept;
 }
 
-LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
-                        const LinePlotOptions& options, LinePlotState* state, int* cursor) {
-  LinePlotResult result;
-  ImGui::PushID(id);
-  const WidgetLayout layout = LayoutAtCursor(options.size, kTopMargin);
-  const ImVec2 size = layout.size;
-  const Rect& frame = layout.frame;
-  const Rect& area = layout.area;
-  ImGui::InvisibleButton("plot", size,
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
-  const bool hovered = ImGui::IsItemHovered();
-  const bool active = ImGui::IsItemActive();
-  ImDrawList* draw_list = ImGui::GetWindowDrawList();
-  const ImGuiIO& io = ImGui::GetIO();
-  const ImVec2 mouse = io.MousePos;
-  result.hovered = hovered;
+namespace {
 
-  state->hidden.resize(series.size(), false);
-  std::vector<std::string> names;
-  std::vector<ImU32> colors;
-  for (const PlotSeries& s : series) {
-    names.push_back(s.name);
-    colors.push_back(s.color != 0 ? s.color : ColorForName(s.name));
+// The plot area's mapping between data (x, and y as an axis coordinate after scaling) and
+// screen pixels, for the visible range of a LinePlotState.
+struct PlotMapping {
+  Rect area;
+  double x_min = 0.0, x_max = 1.0, y_min = 0.0, y_max = 1.0;
+  double x_span = 1.0, y_span = 1.0;  // max - min
+
+  float ScreenX(double x) const {
+    return static_cast<float>(area.min.x + (x - x_min) / x_span * area.width());
   }
-  // The y label sits in the top-left corner; the legend follows it on the same row.
-  float legend_x = area.min.x;
+  float ScreenY(double c) const {
+    return static_cast<float>(area.max.y - (c - y_min) / y_span * area.height());
+  }
+  double DataX(float sx) const { return x_min + (sx - area.min.x) / area.width() * x_span; }
+  double DataY(float sy) const { return y_min + (area.max.y - sy) / area.height() * y_span; }
+};
+
+PlotMapping MapVisibleRange(const Rect& area, const LinePlotState& state) {
+  PlotMapping map;
+  map.area = area;
+  map.x_min = state.x_min, map.x_max = state.x_max;
+  map.y_min = state.y_min, map.y_max = state.y_max;
+  map.x_span = state.x_max - state.x_min;
+  map.y_span = state.y_max - state.y_min;
+  return map;
+}
+
+// Point i of a series on the screen (call only for plottable points).
+ImVec2 ScreenPoint(const PlotMapping& map, const PlotSeries& s, int i,
+                   const LinePlotOptions& options) {
+  return ImVec2(map.ScreenX(SeriesX(s, i)),
+                map.ScreenY(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)));
+}
+
+bool Visible(const PlotSeries& s, const LinePlotState& state, size_t k) {
+  return !state.hidden[k] && s.count > 0 && s.ys != nullptr;
+}
+
+// The legend row: the y label sits in the top-left corner and the legend follows it.
+std::vector<LegendItem> LayoutLinePlotLegend(const WidgetLayout& layout,
+                                             const LinePlotOptions& options,
+                                             const std::vector<std::string>& names) {
+  float legend_x = layout.area.min.x;
   if (options.y_label != nullptr && options.y_label[0] != '\0') {
-    legend_x = std::max(legend_x, frame.min.x + 4.0f + ImGui::CalcTextSize(options.y_label).x + 16.0f);
+    legend_x = std::max(legend_x,
+                        layout.frame.min.x + 4.0f + ImGui::CalcTextSize(options.y_label).x + 16.0f);
   }
-  const auto legend = LayoutLegend(ImVec2(legend_x, frame.min.y + 2.0f), area.max.x, names);
-  bool legend_clicked = false;
+  return LayoutLegend(ImVec2(legend_x, layout.frame.min.y + 2.0f), layout.area.max.x, names);
+}
+
+// A click on a legend entry shows or hides its series; true when one was clicked.
+bool ToggleClickedSeries(const std::vector<LegendItem>& legend, bool hovered, const ImVec2& mouse,
+                         LinePlotState* state) {
+  bool clicked = false;
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     for (const LegendItem& item : legend) {
       if (item.rect.Contains(mouse)) {
         state->hidden[item.series] = !state->hidden[item.series];
-        legend_clicked = true;
+        clicked = true;
       }
     }
   }
+  return clicked;
+}
 
-  // Auto-fit: x over every visible series, y over its plottable values.
-  if (state->auto_fit) {
-    double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
-    double y_lo = x_lo, y_hi = -x_lo;
-    for (size_t k = 0; k < series.size(); ++k) {
-      const PlotSeries& s = series[k];
-      if (state->hidden[k] || s.count <= 0 || s.ys == nullptr) continue;
-      x_lo = std::min(x_lo, SeriesX(s, 0));
-      x_hi = std::max(x_hi, SeriesX(s, s.count - 1));
-      for (int i = 0; i < s.count; ++i) {
-        if (!Plottable(options.y_scale, s.ys[i])) continue;
-        const double c = ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold);
-        y_lo = std::min(y_lo, c);
-        y_hi = std::max(y_hi, c);
-      }
+// Auto-fit: x over every visible series, y over its plottable values with a 6 % margin.
+void FitToData(const std::vector<PlotSeries>& series, const LinePlotOptions& options,
+               LinePlotState* state) {
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+  double y_lo = x_lo, y_hi = -x_lo;
+  for (size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
+    if (!Visible(s, *state, k)) continue;
+    x_lo = std::min(x_lo, SeriesX(s, 0));
+    x_hi = std::max(x_hi, SeriesX(s, s.count - 1));
+    for (int i = 0; i < s.count; ++i) {
+      if (!Plottable(options.y_scale, s.ys[i])) continue;
+      const double c = ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold);
+      y_lo = std::min(y_lo, c);
+      y_hi = std::max(y_hi, c);
     }
-    if (!std::isfinite(x_lo)) x_lo = 0.0, x_hi = 1.0;
-    if (!std::isfinite(y_lo)) y_lo = 0.0, y_hi = 1.0;
-    if (x_hi - x_lo <= 0.0) x_hi = x_lo + 1.0;
-    if (y_hi - y_lo <= 1e-12) y_lo -= 0.5, y_hi += 0.5;
-    const double pad = 0.06 * (y_hi - y_lo);
-    state->x_min = x_lo;
-    state->x_max = x_hi;
-    state->y_min = y_lo - pad;
-    state->y_max = y_hi + pad;
   }
-  const double x_span = state->x_max - state->x_min, y_span = state->y_max - state->y_min;
-  const auto screen_x = [&](double x) {
-    return static_cast<float>(area.min.x + (x - state->x_min) / x_span * area.width());
-  };
-  const auto screen_y = [&](double c) {
-    return static_cast<float>(area.max.y - (c - state->y_min) / y_span * area.height());
-  };
-  const auto data_x = [&](float sx) { return state->x_min + (sx - area.min.x) / area.width() * x_span; };
-  const auto data_y = [&](float sy) { return state->y_min + (area.max.y - sy) / area.height() * y_span; };
+  if (!std::isfinite(x_lo)) x_lo = 0.0, x_hi = 1.0;
+  if (!std::isfinite(y_lo)) y_lo = 0.0, y_hi = 1.0;
+  if (x_hi - x_lo <= 0.0) x_hi = x_lo + 1.0;
+  if (y_hi - y_lo <= 1e-12) y_lo -= 0.5, y_hi += 0.5;
+  const double pad = 0.06 * (y_hi - y_lo);
+  state->x_min = x_lo;
+  state->x_max = x_hi;
+  state->y_min = y_lo - pad;
+  state->y_max = y_hi + pad;
+}
 
-  // Interaction: wheel zooms about the mouse, drag pans, a click (or a drag that starts on
-  // the cursor line) moves the cursor, double-click refits.
-  if (hovered && area.Contains(mouse) && io.MouseWheel != 0.0f) {
+// What the mouse does to a line plot this frame, measured against the mapping it was drawn
+// with last frame.
+struct PlotInput {
+  bool hovered = false, active = false, legend_clicked = false;
+  ImVec2 mouse;
+};
+
+// The wheel zooms about the mouse (Ctrl: x only); a double-click returns to auto-fit.
+void ZoomAboutMouse(const PlotInput& input, const PlotMapping& map, LinePlotState* state) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (input.hovered && map.area.Contains(input.mouse) && io.MouseWheel != 0.0f) {
     const double factor = std::pow(0.85, io.MouseWheel);
-    const double mx = data_x(mouse.x), my = data_y(mouse.y);
+    const double mx = map.DataX(input.mouse.x), my = map.DataY(input.mouse.y);
     state->x_min = mx + (state->x_min - mx) * factor;
     state->x_max = mx + (state->x_max - mx) * factor;
     if (!io.KeyCtrl) {
@@ -336,146 +363,212 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
     }
     state->auto_fit = false;
   }
-  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) state->auto_fit = true;
-  if (ImGui::IsItemActivated() && cursor != nullptr && !legend_clicked &&
-      std::abs(mouse.x - screen_x(*cursor)) <= 5.0f && area.Contains(mouse)) {
+  if (input.hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) state->auto_fit = true;
+}
+
+void SetCursor(int value, int* cursor, LinePlotResult* result) {
+  if (value == *cursor) return;
+  *cursor = value;
+  result->cursor_changed = true;
+}
+
+// A drag that starts on the cursor line moves the cursor, any other drag pans, a click sets
+// the cursor.
+void DragCursorOrPan(const PlotInput& input, const PlotMapping& map, LinePlotState* state,
+                     int* cursor, LinePlotResult* result) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const bool in_area = map.area.Contains(input.mouse);
+  const int mouse_iteration = static_cast<int>(std::lround(map.DataX(input.mouse.x)));
+  if (ImGui::IsItemActivated() && cursor != nullptr && !input.legend_clicked && in_area &&
+      std::abs(input.mouse.x - map.ScreenX(*cursor)) <= 5.0f) {
     state->dragging_cursor = true;
   }
-  if (active && state->dragging_cursor && cursor != nullptr) {
-    const int moved = static_cast<int>(std::lround(data_x(mouse.x)));
-    if (moved != *cursor) {
-      *cursor = moved;
-      result.cursor_changed = true;
-    }
-  } else if (active && (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
-                        ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
-    const double dx = -io.MouseDelta.x / area.width() * x_span;
-    const double dy = io.MouseDelta.y / area.height() * y_span;
+  if (input.active && state->dragging_cursor && cursor != nullptr) {
+    SetCursor(mouse_iteration, cursor, result);
+  } else if (input.active && (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
+                              ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
+    const double dx = -io.MouseDelta.x / map.area.width() * map.x_span;
+    const double dy = io.MouseDelta.y / map.area.height() * map.y_span;
     state->x_min += dx, state->x_max += dx;
     state->y_min += dy, state->y_max += dy;
     if (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f) state->auto_fit = false;
   }
   if (ImGui::IsItemDeactivated()) {
-    if (!state->dragging_cursor && cursor != nullptr && !legend_clicked &&
-        area.Contains(mouse) && io.MouseDragMaxDistanceSqr[0] < 9.0f &&
-        ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
-      const int clicked = static_cast<int>(std::lround(data_x(mouse.x)));
-      if (clicked != *cursor) {
-        *cursor = clicked;
-        result.cursor_changed = true;
-      }
+    if (!state->dragging_cursor && cursor != nullptr && !input.legend_clicked && in_area &&
+        io.MouseDragMaxDistanceSqr[0] < 9.0f && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+      SetCursor(mouse_iteration, cursor, result);
     }
     state->dragging_cursor = false;
   }
+}
 
-  // Frame, axes, grid.
+// The background, the axes with their grids and labels, and the legend.
+void DrawPlotFrame(ImDrawList* draw_list, const WidgetLayout& layout, const LinePlotState& state,
+                   const LinePlotOptions& options, const std::vector<LegendItem>& legend,
+                   const std::vector<std::string>& names, const std::vector<ImU32>& colors) {
+  const Rect& frame = layout.frame;
+  const Rect& area = layout.area;
   draw_list->AddRectFilled(frame.min, frame.max, ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
   draw_list->AddRectFilled(area.min, area.max, ImGui::GetColorU32(ImGuiCol_WindowBg));
-  DrawYAxis(draw_list, area, state->y_min, state->y_max, options.y_scale,
-            options.symlog_threshold);
-  DrawXAxis(draw_list, area, state->x_min, state->x_max, true, options.x_label);
+  DrawYAxis(draw_list, area, state.y_min, state.y_max, options.y_scale, options.symlog_threshold);
+  DrawXAxis(draw_list, area, state.x_min, state.x_max, true, options.x_label);
   if (options.y_label != nullptr && options.y_label[0] != '\0') {
     draw_list->AddText(ImVec2(frame.min.x + 4.0f, frame.min.y + 3.0f),
                        ImGui::GetColorU32(ImGuiCol_Text), options.y_label);
   }
-  DrawLegend(draw_list, legend, names, colors, state->hidden);
+  DrawLegend(draw_list, legend, names, colors, state.hidden);
+}
 
-  // Series.
-  draw_list->PushClipRect(area.min, area.max, true);
-  state->drawn_points = 0;
+// The indices of series points in [begin, end) to draw: min/max-decimated per pixel column
+// when there are more than two per column.
+std::vector<int> PointsToDraw(const PlotSeries& s, int begin, int end, const PlotMapping& map,
+                              const LinePlotOptions& options) {
+  const int columns = std::max(1, static_cast<int>(map.area.width()));
+  std::vector<int> indices;
+  if (options.decimate && end - begin > 2 * columns) {
+    const double offset = s.xs ? 0.0 : begin;
+    indices = DecimateMinMax(s.xs ? s.xs + begin : nullptr, s.ys + begin, end - begin,
+                             map.x_min - offset, map.x_max - offset, columns);
+    for (int& i : indices) i += begin;
+  } else {
+    indices.resize(end - begin);
+    for (int i = begin; i < end; ++i) indices[i - begin] = i;
+  }
+  return indices;
+}
+
+// One series' line (broken at unplottable points) and, when few enough points are visible,
+// its accepted / rejected step markers. Returns the number of line vertices.
+int DrawSeries(ImDrawList* draw_list, const PlotSeries& s, ImU32 color, const PlotMapping& map,
+               const LinePlotOptions& options) {
+  const int begin = std::max(0, LowerBound(s, map.x_min) - 1);
+  const int end = std::min(s.count, LowerBound(s, map.x_max) + 1);
+  if (end <= begin) return 0;
+  int drawn = 0;
   std::vector<ImVec2> polyline;
-  double best_distance = 12.0;  // hover radius, pixels
+  const auto flush = [&]() {
+    if (polyline.size() >= 2) {
+      draw_list->AddPolyline(polyline.data(), static_cast<int>(polyline.size()), color,
+                             ImDrawFlags_None, 1.5f);
+    }
+    drawn += static_cast<int>(polyline.size());
+    polyline.clear();
+  };
+  for (int i : PointsToDraw(s, begin, end, map, options)) {
+    if (Plottable(options.y_scale, s.ys[i])) {
+      polyline.push_back(ScreenPoint(map, s, i, options));
+    } else {
+      flush();
+    }
+  }
+  flush();
+  if (options.markers && s.accepted != nullptr && end - begin <= options.max_markers) {
+    for (int i = begin; i < end; ++i) {
+      if (!Plottable(options.y_scale, s.ys[i])) continue;
+      const ImVec2 p = ScreenPoint(map, s, i, options);
+      if (s.accepted[i]) {
+        draw_list->AddCircleFilled(p, 3.0f, color, 10);
+      } else {
+        DrawRejectedMarker(draw_list, p, 3.5f);
+      }
+    }
+  }
+  return drawn;
+}
+
+// The point nearest the mouse (within 12 px) among each visible series' points around the
+// mouse's x, as (series, index) in the result.
+void FindHoveredPoint(const std::vector<PlotSeries>& series, const LinePlotState& state,
+                      const PlotMapping& map, const LinePlotOptions& options, const ImVec2& mouse,
+                      LinePlotResult* result) {
+  double best_distance = 12.0;
   for (size_t k = 0; k < series.size(); ++k) {
     const PlotSeries& s = series[k];
-    if (state->hidden[k] || s.count <= 0 || s.ys == nullptr) continue;
-    const int begin = std::max(0, LowerBound(s, state->x_min) - 1);
-    const int end = std::min(s.count, LowerBound(s, state->x_max) + 1);
-    if (end <= begin) continue;
-    const int columns = std::max(1, static_cast<int>(area.width()));
-    std::vector<int> indices;
-    if (options.decimate && end - begin > 2 * columns) {
-      indices = DecimateMinMax(s.xs ? s.xs + begin : nullptr, s.ys + begin, end - begin,
-                               state->x_min - (s.xs ? 0.0 : begin),
-                               state->x_max - (s.xs ? 0.0 : begin), columns);
-      for (int& i : indices) i += begin;
-    } else {
-      indices.resize(end - begin);
-      for (int i = begin; i < end; ++i) indices[i - begin] = i;
-    }
-    const auto flush = [&]() {
-      if (polyline.size() >= 2) {
-        draw_list->AddPolyline(polyline.data(), static_cast<int>(polyline.size()), colors[k],
-                               ImDrawFlags_None, 1.5f);
-      }
-      state->drawn_points += static_cast<int>(polyline.size());
-      polyline.clear();
-    };
-    for (int i : indices) {
-      if (!Plottable(options.y_scale, s.ys[i])) {
-        flush();
-        continue;
-      }
-      polyline.emplace_back(
-          screen_x(SeriesX(s, i)),
-          screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)));
-    }
-    flush();
-    if (options.markers && s.accepted != nullptr && end - begin <= options.max_markers) {
-      for (int i = begin; i < end; ++i) {
-        if (!Plottable(options.y_scale, s.ys[i])) continue;
-        const ImVec2 p(screen_x(SeriesX(s, i)),
-                       screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)));
-        if (s.accepted[i]) {
-          draw_list->AddCircleFilled(p, 3.0f, colors[k], 10);
-        } else {
-          DrawRejectedMarker(draw_list, p, 3.5f);
-        }
-      }
-    }
-    // Hover: the point nearest the mouse among this series' points around the mouse's x.
-    if (hovered && area.Contains(mouse)) {
-      const int centre = LowerBound(s, data_x(mouse.x));
-      for (int i = std::max(0, centre - 2); i < std::min(s.count, centre + 2); ++i) {
-        if (!Plottable(options.y_scale, s.ys[i])) continue;
-        const double dx = screen_x(SeriesX(s, i)) - mouse.x;
-        const double dy =
-            screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)) - mouse.y;
-        const double d = std::sqrt(dx * dx + dy * dy);
-        if (d < best_distance) {
-          best_distance = d;
-          result.hovered_series = static_cast<int>(k);
-          result.hovered_index = i;
-        }
+    if (!Visible(s, state, k)) continue;
+    const int centre = LowerBound(s, map.DataX(mouse.x));
+    for (int i = std::max(0, centre - 2); i < std::min(s.count, centre + 2); ++i) {
+      if (!Plottable(options.y_scale, s.ys[i])) continue;
+      const ImVec2 p = ScreenPoint(map, s, i, options);
+      const double dx = p.x - mouse.x, dy = p.y - mouse.y;
+      const double d = std::sqrt(dx * dx + dy * dy);
+      if (d < best_distance) {
+        best_distance = d;
+        result->hovered_series = static_cast<int>(k);
+        result->hovered_index = i;
       }
     }
   }
-  if (cursor != nullptr) {
-    const float x = std::floor(screen_x(*cursor)) + 0.5f;
-    draw_list->AddLine(ImVec2(x, area.min.y), ImVec2(x, area.max.y),
-                       IM_COL32(255, 220, 80, 255), 1.5f);
-    draw_list->AddTriangleFilled(ImVec2(x - 5.0f, area.min.y), ImVec2(x + 5.0f, area.min.y),
-                                 ImVec2(x, area.min.y + 7.0f), IM_COL32(255, 220, 80, 255));
+}
+
+// The iteration cursor: a vertical line with a triangle at the top.
+void DrawCursor(ImDrawList* draw_list, const PlotMapping& map, int cursor) {
+  const ImU32 yellow = IM_COL32(255, 220, 80, 255);
+  const float x = std::floor(map.ScreenX(cursor)) + 0.5f;
+  draw_list->AddLine(ImVec2(x, map.area.min.y), ImVec2(x, map.area.max.y), yellow, 1.5f);
+  draw_list->AddTriangleFilled(ImVec2(x - 5.0f, map.area.min.y), ImVec2(x + 5.0f, map.area.min.y),
+                               ImVec2(x, map.area.min.y + 7.0f), yellow);
+}
+
+void ShowPointTooltip(const PlotSeries& s, int i) {
+  ImGui::BeginTooltip();
+  ImGui::Text("%s", s.name.c_str());
+  ImGui::Text("x = %.10g", SeriesX(s, i));
+  ImGui::Text("y = %.10g", s.ys[i]);
+  if (s.accepted != nullptr) ImGui::Text("%s step", s.accepted[i] ? "accepted" : "rejected");
+  ImGui::EndTooltip();
+}
+
+}  // namespace
+
+LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
+                        const LinePlotOptions& options, LinePlotState* state, int* cursor) {
+  LinePlotResult result;
+  ImGui::PushID(id);
+  const WidgetLayout layout = LayoutAtCursor(options.size, kTopMargin);
+  ImGui::InvisibleButton("plot", layout.size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  PlotInput input;
+  input.hovered = result.hovered = ImGui::IsItemHovered();
+  input.active = ImGui::IsItemActive();
+  input.mouse = ImGui::GetIO().MousePos;
+  ImDrawList* draw_list = ImGui::GetWindowDrawList();
+
+  state->hidden.resize(series.size(), false);
+  std::vector<std::string> names;
+  std::vector<ImU32> colors;
+  for (const PlotSeries& s : series) {
+    names.push_back(s.name);
+    colors.push_back(s.color != 0 ? s.color : ColorForName(s.name));
   }
-  if (result.hovered_series >= 0) {
-    const PlotSeries& s = series[result.hovered_series];
-    const int i = result.hovered_index;
-    const ImVec2 p(screen_x(SeriesX(s, i)),
-                   screen_y(ScaleForward(options.y_scale, s.ys[i], options.symlog_threshold)));
-    draw_list->AddCircle(p, 5.0f, IM_COL32(255, 255, 255, 255), 12, 1.5f);
+  const auto legend = LayoutLinePlotLegend(layout, options, names);
+  input.legend_clicked = ToggleClickedSeries(legend, input.hovered, input.mouse, state);
+  if (state->auto_fit) FitToData(series, options, state);
+  const PlotMapping before_input = MapVisibleRange(layout.area, *state);
+  ZoomAboutMouse(input, before_input, state);
+  DragCursorOrPan(input, before_input, state, cursor, &result);
+
+  const PlotMapping map = MapVisibleRange(layout.area, *state);
+  DrawPlotFrame(draw_list, layout, *state, options, legend, names, colors);
+  draw_list->PushClipRect(layout.area.min, layout.area.max, true);
+  state->drawn_points = 0;
+  for (size_t k = 0; k < series.size(); ++k) {
+    if (Visible(series[k], *state, k)) {
+      state->drawn_points += DrawSeries(draw_list, series[k], colors[k], map, options);
+    }
+  }
+  if (input.hovered && layout.area.Contains(input.mouse)) {
+    FindHoveredPoint(series, *state, map, options, input.mouse, &result);
+  }
+  if (cursor != nullptr) DrawCursor(draw_list, map, *cursor);
+  const PlotSeries* hovered_series =
+      result.hovered_series >= 0 ? &series[result.hovered_series] : nullptr;
+  if (hovered_series != nullptr) {
+    draw_list->AddCircle(ScreenPoint(map, *hovered_series, result.hovered_index, options), 5.0f,
+                         IM_COL32(255, 255, 255, 255), 12, 1.5f);
   }
   draw_list->PopClipRect();
-  draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
-
-  if (result.hovered_series >= 0) {
-    const PlotSeries& s = series[result.hovered_series];
-    const int i = result.hovered_index;
-    ImGui::BeginTooltip();
-    ImGui::Text("%s", s.name.c_str());
-    ImGui::Text("x = %.10g", SeriesX(s, i));
-    ImGui::Text("y = %.10g", s.ys[i]);
-    if (s.accepted != nullptr) ImGui::Text("%s step", s.accepted[i] ? "accepted" : "rejected");
-    ImGui::EndTooltip();
-  }
+  draw_list->AddRect(layout.area.min, layout.area.max, ImGui::GetColorU32(ImGuiCol_Border));
+  if (hovered_series != nullptr) ShowPointTooltip(*hovered_series, result.hovered_index);
   ImGui::PopID();
   return result;
 }
@@ -614,14 +707,16 @@ int Histogram(const char* id, const std::vector<double>& values, const Histogram
     hovered_bin = std::clamp(static_cast<int>((mouse.x - area.min.x) / slot), 0, bins - 1);
   }
   for (int b = 0; b < bins; ++b) {
-    const float x0 = std::floor(area.min.x + b * slot), x1 = std::floor(area.min.x + (b + 1) * slot);
+    const float x0 = std::floor(area.min.x + b * slot);
+    const float x1 = std::floor(area.min.x + (b + 1) * slot);
     const float y0 = static_cast<float>(area.max.y - counts[b] / top * area.height());
     draw_list->AddRectFilled(ImVec2(x0, y0), ImVec2(std::max(x0 + 1.0f, x1 - 1.0f), area.max.y),
                              b == hovered_bin ? IM_COL32(255, 220, 80, 255) : options.color);
   }
   draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
   if (hovered_bin >= 0) {
-    const double b0 = lo + (hi - lo) * hovered_bin / bins, b1 = lo + (hi - lo) * (hovered_bin + 1) / bins;
+    const double b0 = lo + (hi - lo) * hovered_bin / bins;
+    const double b1 = lo + (hi - lo) * (hovered_bin + 1) / bins;
     ImGui::BeginTooltip();
     ImGui::Text("[%.6g, %.6g): %d", b0, b1, counts[hovered_bin]);
     ImGui::EndTooltip();
