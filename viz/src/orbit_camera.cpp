@@ -64,6 +64,33 @@ void OrbitCamera::Zoom(double wheel_steps) {
   distance = std::clamp(distance * std::pow(0.9, wheel_steps), 1e-3, 1e4);
 }
 
+bool OrbitCamera::FitView(const Eigen::AlignedBox3d& box, double aspect, double margin) {
+  if (box.isEmpty() || !box.min().allFinite() || !box.max().allFinite() || !(aspect > 0.0)) {
+    return false;
+  }
+  // The box's bounding sphere, seen at the narrower half-angle of the view (less the margin),
+  // is inside the view's pyramid, and so are the box's corners.
+  const double half_height = 0.5 * Radians(fov_y_deg);
+  const double half_width = std::atan(std::tan(half_height) * aspect);
+  const double half_angle =
+      (1.0 - std::clamp(margin, 0.0, 0.9)) * std::min(half_height, half_width);
+  const double radius = std::max(0.5 * box.diagonal().norm(), 1e-3);
+  target = box.center();
+  distance = radius / std::sin(half_angle);
+  near_clip = 0.1 * (distance - radius);
+  far_clip = 10.0 * (distance + radius);
+  return true;
+}
+
+bool OrbitCamera::ResetView(const Eigen::AlignedBox3d& box, double aspect) {
+  OrbitCamera reset = *this;
+  reset.yaw_deg = OrbitCamera{}.yaw_deg;
+  reset.pitch_deg = OrbitCamera{}.pitch_deg;
+  if (!reset.FitView(box, aspect)) return false;
+  *this = reset;
+  return true;
+}
+
 nlohmann::json ToJson(const OrbitCamera& camera) {
   return {{"target", {camera.target.x(), camera.target.y(), camera.target.z()}},
           {"distance", camera.distance},

@@ -535,6 +535,18 @@ Image Scene3dRenderer::Capture() const {
   return image;
 }
 
+Eigen::AlignedBox3d SceneBounds(const Scene3d& scene) {
+  Eigen::AlignedBox3d box;  // empty
+  for (const SceneCuboid& item : scene.cuboids) {
+    for (const Eigen::Vector3d& corner : item.cuboid.Corners()) box.extend(corner);
+  }
+  for (const Cuboid& slot : scene.slots) {
+    for (const Eigen::Vector3d& corner : slot.Corners()) box.extend(corner);
+  }
+  for (const Eigen::Vector3d& contact : scene.contacts) box.extend(contact);
+  return box;
+}
+
 int PickCuboid(const std::vector<SceneCuboid>& cuboids, const Eigen::Vector3d& ray_origin,
                const Eigen::Vector3d& ray_direction) {
   int best = -1;

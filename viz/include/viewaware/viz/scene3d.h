@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -40,7 +41,15 @@ struct OrbitCamera {
 
   void Orbit(double dx_px, double dy_px);                    // 0.4 degree per pixel
   void Pan(double dx_px, double dy_px, int viewport_height);  // moves the target
-  void Zoom(double wheel_steps);                             // 10% per step
+  void Zoom(double wheel_steps);                             // 10% of the distance a step
+
+  // Looks at the centre of `box` from just far enough that all of it is inside a viewport
+  // of `aspect` (width / height), `margin` of the narrower half-angle to spare; keeps yaw,
+  // pitch and the field of view, and sets the clip planes from the distance. False, and
+  // nothing changed, for an empty or non-finite box or a non-positive aspect.
+  bool FitView(const Eigen::AlignedBox3d& box, double aspect, double margin = 0.1);
+  // The reset-view action: the default yaw and pitch, then FitView.
+  bool ResetView(const Eigen::AlignedBox3d& box, double aspect);
 };
 nlohmann::json ToJson(const OrbitCamera& camera);
 // Missing fields keep their defaults; a wrong type sets `why` ("orbit_camera.distance: ...").
@@ -85,6 +94,10 @@ struct Scene3dOptions {
   float ghost_alpha = 0.25f;        // opacity of kGhost cuboids
   Eigen::Vector3d light_direction = Eigen::Vector3d(0.4, 0.3, 1.0);  // towards the light
 };
+
+// What FitView frames: the corners of the cuboids and slots and the contact points (not the
+// source camera, whose frustum may reach far beyond the object). Empty for an empty scene.
+Eigen::AlignedBox3d SceneBounds(const Scene3d& scene);
 
 // Renders a Scene3d into its own framebuffer-object texture. Create, use and destroy it
 // with the same render context current.
