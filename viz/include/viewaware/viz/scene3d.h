@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -31,14 +32,24 @@ struct OrbitCamera {
   double far_clip = 100.0;
 
   Eigen::Vector3d eye() const;
-  Eigen::Matrix4f ViewMatrix() const;                        // view_from_world
-  Eigen::Matrix4f ProjectionMatrix(double aspect) const;     // OpenGL clip_from_view
-  // The world ray through a pixel of a width x height viewport (y down): origin = eye.
+  // Where the 3D view draws a world point on a width x height viewport, in pixels (y down,
+  // camera.h's convention), and the world ray through a pixel (origin = eye). The matrices
+  // behind both are the renderer's (GLM, src/gl_camera.h).
+  Eigen::Vector2d PixelFromWorld(const Eigen::Vector3d& point_in_world, int width,
+                                 int height) const;
   Eigen::Vector3d RayDirection(const Eigen::Vector2d& pixel, int width, int height) const;
 
   void Orbit(double dx_px, double dy_px);                    // 0.4 degree per pixel
   void Pan(double dx_px, double dy_px, int viewport_height);  // moves the target
-  void Zoom(double wheel_steps);                             // 10% per step
+  void Zoom(double wheel_steps);                             // 10% of the distance a step
+
+  // Looks at the centre of `box` from just far enough that all of it is inside a viewport
+  // of `aspect` (width / height), `margin` of the narrower half-angle to spare; keeps yaw,
+  // pitch and the field of view, and sets the clip planes from the distance. False, and
+  // nothing changed, for an empty or non-finite box or a non-positive aspect.
+  bool FitView(const Eigen::AlignedBox3d& box, double aspect, double margin = 0.1);
+  // The reset-view action: the default yaw and pitch, then FitView.
+  bool ResetView(const Eigen::AlignedBox3d& box, double aspect);
 };
 nlohmann::json ToJson(const OrbitCamera& camera);
 // Missing fields keep their defaults; a wrong type sets `why` ("orbit_camera.distance: ...").
@@ -84,6 +95,10 @@ struct Scene3dOptions {
   Eigen::Vector3d light_direction = Eigen::Vector3d(0.4, 0.3, 1.0);  // towards the light
 };
 
+// What FitView frames: the corners of the cuboids and slots and the contact points (not the
+// source camera, whose frustum may reach far beyond the object). Empty for an empty scene.
+Eigen::AlignedBox3d SceneBounds(const Scene3d& scene);
+
 // Renders a Scene3d into its own framebuffer-object texture. Create, use and destroy it
 // with the same render context current.
 class Scene3dRenderer {
@@ -97,6 +112,13 @@ class Scene3dRenderer {
   // and viewport.
   void Render(const Scene3d& scene, const OrbitCamera& camera, int width, int height,
               const Scene3dOptions& options = {});
+  // The scene as the solver's camera sees it: a camera.width x camera.height picture in which
+  // a world point X is drawn on the pixel camera.Project(X). The camera's own frustum and
+  // photograph (scene.source_camera, scene.source_image) are left out. Clip planes in world
+  // units along the optical axis.
+  void RenderFromCamera(const Scene3d& scene, const Camera& camera,
+                        const Scene3dOptions& options = {}, double near_clip = 0.01,
+                        double far_clip = 100.0);
   void* imgui_id() const;  // ImGui::Image(id, size, ImVec2(0, 1), ImVec2(1, 0)): GL is y-up
   Image Capture() const;   // the last render, RGBA, top row first
 
