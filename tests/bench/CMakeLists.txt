@@ -17,6 +17,8 @@ if(TARGET fit_observer_bench)
   target_include_directories(fit_observer_bench PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
   target_link_libraries(fit_observer_bench PRIVATE Ceres::ceres)
 endif()
+# The proxy-fit benchmark lifts its initial cuboids once (internal::InitialCuboids).
+target_include_directories(proxy_fit_bench PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
 # The real-photograph accuracy report (a plain main that prints tables; ../shared/realdata).
 add_executable(realdata_report realdata_report.cpp)
 target_link_libraries(realdata_report PRIVATE viewaware::solver viewaware::opencv doctest::doctest)

@@ -3,11 +3,11 @@
 // folder under /tmp and removed at the end. Figures are printed, never asserted.
 //
 // The per-image path is `viewaware fit` / `viewaware evaluate` (EvaluateAnnotation):
-// CalibrateImageObject with default CalibrationOptions (source = the annotation), then, when
-// it succeeds, FitProxies with default ProxyFitOptions (spec and source set, initial cuboids
-// computed inside) and the calibrated camera. Single-threaded, as `viewaware evaluate`:
-// EvaluateDirectory loops over the images and both solvers run Ceres on one thread
-// (LP_NUM_THREADS only sets llvmpipe's threads: nothing here renders).
+// Calibrate (CalibrationInputOf the object) with default CalibrationOptions (source = the
+// annotation), then, when it succeeds, FitProxies with default ProxyFitOptions (spec and
+// source set, initial cuboids computed inside) and the calibrated camera. Single-threaded,
+// as `viewaware evaluate`: EvaluateDirectory loops over the images and both solvers run
+// Ceres on one thread (LP_NUM_THREADS only sets llvmpipe's threads: nothing here renders).
 //
 //   BM_Calibrate/all           calibration, target <= 5 ms per image: an iteration calibrates
 //                              every image; per_image = time / 132
@@ -98,7 +98,7 @@ std::vector<DemoImage*> Select(const std::string& category) {
 bool CalibrateImage(const DemoImage& image, CalibrationSummary* calibrated) {
   CalibrationOptions calibration;
   calibration.source = image.path;
-  return CalibrateImageObject(calibration, image.object, calibrated);
+  return Calibrate(calibration, CalibrationInputOf(image.object), calibrated);
 }
 
 struct Outcome {

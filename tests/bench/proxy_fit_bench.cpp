@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "proxies/proxy_init.h"
 #include "viewaware/calibration.h"
 #include "viewaware/demo.h"
 #include "viewaware/proxies.h"
@@ -39,9 +40,12 @@ const DemoChair& Chair() {
     c.spec = ResolveCategory(path, "");
     c.object = LoadImageObject(path, c.spec, SceneOptions(), nullptr);
     c.camera = ReadDemoTruth(dir + "/chair/" + files.at(0).stem + ".truth.json").camera;
-    for (const ProxyInit& init : InitialCuboids(ProxyInitOptions(), c.camera, c.spec, c.object)) {
-      c.initial.push_back(init.cuboid);
+    std::vector<ProxyInit> init;
+    std::string why;
+    if (!internal::InitialCuboids(ProxyInitOptions(), c.camera, c.spec, c.object, &init, &why)) {
+      std::fprintf(stderr, "%s\n", why.c_str());
     }
+    for (const ProxyInit& box : init) c.initial.push_back(box.cuboid);
     return c;
   }();
   return chair;

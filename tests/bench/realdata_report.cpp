@@ -21,11 +21,12 @@ void ReportTin(const char* name, const char* path) {
   const CalibrationSummary& s = m.summary;
   std::printf("\n== Cookie tin, %s (%s)\n", name, path);
   std::printf("%s\n", s.BriefReport().c_str());
-  std::printf("  f = %.1f px from %s (determined: %s); rms %.2f px; origin %.2f px, up %.2f px; "
-              "line rms x/y/z %.2f / %.2f / %.2f px\n",
-              s.camera.focal, s.focal_source.c_str(), s.focal_determined ? "yes" : "no",
-              s.residuals.rms_px, s.residuals.origin_px, s.residuals.up_px,
-              s.residuals.line_rms_px[0], s.residuals.line_rms_px[1], s.residuals.line_rms_px[2]);
+  std::printf(
+      "  f = %.1f px from %s (determined: %s); rms %.2f px; origin %.2f px, up %.2f px; "
+      "line rms x/y/z %.2f / %.2f / %.2f px\n",
+      s.camera.focal, ToString(s.focal_source).c_str(), s.focal_determined ? "yes" : "no",
+      s.residuals.rms_px, s.residuals.origin_px, s.residuals.up_px, s.residuals.line_rms_px[0],
+      s.residuals.line_rms_px[1], s.residuals.line_rms_px[2]);
   std::printf("  lengths in tin heights (truth: long 25.8/7.5 = %.3f, short 18.9/7.5 = %.3f)\n",
               kTinLong, kTinShort);
   std::printf("    x edge: ground %.3f, side face y=0 %.3f, top z=1 %.3f -> mean %.3f (%+.1f %% "

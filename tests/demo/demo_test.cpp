@@ -547,11 +547,11 @@ TEST_CASE("calibration on a small noisy demo subset: circles fix the cups, no bl
   REQUIRE(evaluation.overall.images == 6);
   CHECK(evaluation.overall.failed == 0);
   for (const ImageEvaluation& image : evaluation.images) {
-    INFO(image.annotation, ": f ", image.focal_error_pct, " %, rotation ",
-         image.rotation_error_deg, " deg, from ", image.focal_source);
+    INFO(image.annotation, ": f ", image.focal_error_pct, " %, rotation ", image.rotation_error_deg,
+         " deg, from ", ToString(image.focal_source));
     CHECK(image.focal_error_pct < 20.0);
     CHECK(image.rotation_error_deg < 3.0);
-    if (image.category == "cup") CHECK(image.focal_source.find("circles") != std::string::npos);
+    if (image.category == "cup") CHECK(HasCue(image.focal_source, FocalSource::kCircles));
   }
   CHECK(evaluation.overall.focal_error_pct < 10.0);
   CHECK(evaluation.overall.rotation_error_deg < 2.0);

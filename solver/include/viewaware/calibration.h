@@ -1,13 +1,15 @@
 // Coordinate-frame camera calibration (§3.2, App. A.1): the seven parameters f, (a, b, c),
-// t of x ~ K [R | t] X from the annotated origin, up point and three axis segments.
+// t of x ~ K [R | t] X from the annotated origin, up point and three axis segments, completed
+// by the focal cues below. Callers use one entry point, Calibrate(options, input, &summary).
 //
 // The frame alone does not fix f (DESIGN.md, "Known pitfalls"): the axis-line equations of
 // A.1 leave a one-parameter family (f, R(f)). Calibrate resolves f from these cues and
-// reports them, joined by '+', as the source: "vanishing_points" (parallel_* lines, an axis
-// with at least one parallel line gives a vanishing point), "circles" (circle_* arcs, see
-// below), "silhouettes" (extra_lines, e.g. box edges from hexagon fitting); with none of
-// them, "prior" (focal_prior, else 1.2 * max(width, height)); or "fixed" (hold_focal). Extra
-// lines are used on the axes with fewer than two parallel lines.
+// reports them as the FocalSource: vanishing points (parallel_* lines, an axis with at least
+// one parallel line gives a vanishing point), circles (circle_* arcs, see below),
+// silhouettes (edges of box-like component silhouettes, or CalibrationOptions::extra_lines);
+// with none of them, the prior (focal_prior, else 1.2 * max(width, height)); or fixed
+// (hold_focal). Extra lines are used on the axes with fewer than two parallel lines, or on
+// every axis with extra_lines_all_axes.
 // Extension beyond the paper: circle arcs. Points clicked along the image of a scene circle
 // in a plane perpendicular to an axis (a cup's rim, a lamp's base) fit an ellipse whose shape
 // depends on the camera's orientation to that plane; with R(f) from the frame, each circle
@@ -29,6 +31,29 @@
 
 namespace viewaware {
 
+// The cues that fixed f: a set of flags (vanishing points, circles, silhouettes), none of
+// them (kPrior), or f held (kFixed, alone).
+enum class FocalSource : unsigned {
+  kPrior = 0,
+  kVanishingPoints = 1 << 0,
+  kCircles = 1 << 1,
+  kSilhouettes = 1 << 2,
+  kFixed = 1 << 3,
+};
+constexpr FocalSource operator|(FocalSource a, FocalSource b) {
+  return static_cast<FocalSource>(static_cast<unsigned>(a) | static_cast<unsigned>(b));
+}
+// Whether `source` holds `cue` (one flag); kPrior holds only kPrior.
+constexpr bool HasCue(FocalSource source, FocalSource cue) {
+  return cue == FocalSource::kPrior
+             ? source == FocalSource::kPrior
+             : (static_cast<unsigned>(source) & static_cast<unsigned>(cue)) != 0;
+}
+// "prior", "fixed", or the cues joined by '+' in flag order, e.g. "vanishing_points+circles"
+// (the JSON and report spelling).
+std::string ToString(FocalSource source);
+bool FocalSourceFromString(const std::string& name, FocalSource* source);
+
 struct CalibrationOptions {
   double focal_prior = 0.0;         // f prior (pixels); <= 0: 1.2 * max(width, height)
   double focal_prior_weight = 0.1;  // residual = weight * (f - prior) / prior (pixel-equivalent)
@@ -49,10 +74,10 @@ struct CalibrationOptions {
   double circle_weight = 1.0;       // weight of circle point residuals (pixels)
   double min_circle_width_px = 3.0; // circle arcs thinner than this (edge-on) are ignored
   // Extra lines per axis (x, y, z), images of scene lines parallel to it, from another
-  // source than the annotation (silhouette edges); used on the axes with fewer than two
-  // parallel lines, or on every axis with extra_lines_all_axes.
+  // source than the annotation (silhouette edges: FocalSource::kSilhouettes); used on the
+  // axes with fewer than two parallel lines, or on every axis with extra_lines_all_axes.
+  // Calibrate fills them from the input's silhouettes when use_silhouettes is set.
   std::array<std::vector<Segment2d>, 3> extra_lines;
-  std::string extra_lines_source = "silhouettes";  // the focal_source tag of extra_lines
   double extra_line_weight = 1.0;  // extra lines' weight relative to line_weight
   double min_segment_length_px = 2.0;  // shorter axis / line segments are an error (pixels)
   double min_axis_angle_deg = 2.0;     // axis images closer than this in angle: error (degrees)
@@ -63,8 +88,8 @@ struct CalibrationOptions {
   // noise-reweighting rounds start from the previous solution). Falls back to the scan when
   // the camera does not evaluate.
   std::optional<Camera> start_camera;
-  // Silhouette lines (CalibrateWithSilhouettes / CalibrateImageObject): edges of box-like
-  // component silhouettes, grouped by the current camera's vanishing points.
+  // Silhouette lines (CalibrationInput::silhouettes): edges of box-like component
+  // silhouettes, grouped by the current camera's vanishing points.
   bool use_silhouettes = true;
   // Extra (silhouette) lines on every axis, not only on those with fewer than two parallel
   // lines. On by default since they are weighted by their own noise estimate: measured on
@@ -78,6 +103,7 @@ struct CalibrationOptions {
   std::string source;                  // the annotation's path: trace header, error messages
   std::vector<SolverObserver*> observers;  // non-owning; see the final solve only
 
+  // False with the reason (naming the option) for a value out of its range.
   bool IsValid(std::string* why) const;
 };
 
@@ -115,7 +141,7 @@ std::vector<Eigen::Vector2d> ImagedCircle(const Camera& camera, const FittedCirc
 
 struct CalibrationSummary {
   Camera camera;
-  std::string focal_source;       // "vanishing_points", "silhouettes" (tag), "prior", "fixed"
+  FocalSource focal_source = FocalSource::kPrior;
   bool focal_determined = false;  // f fixed by data or the user; false: only the default prior
   double min_singular_value = 0.0;           // of the residual Jacobian, focal prior included
   double min_singular_value_no_prior = 0.0;  // the same without the focal prior residual
@@ -128,43 +154,36 @@ struct CalibrationSummary {
   std::string BriefReport() const;
 };
 
-// Calibrates from a coordinate frame annotated on a width x height image. Throws InputError
-// (file = options.source, field = the shape, e.g. "axis_z") for bad input: non-finite or
-// zero-length shapes, nearly parallel axis images, up on the origin or behind it. Returns
-// false when the solve fails or the result is unusable (e.g. the object behind the camera);
-// summary->solve.message says why. Never returns non-finite numbers.
-bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
-               int height, CalibrationSummary* summary);
+// What calibration reads: the annotated frame on a width x height image, and the outlines
+// of the object's components (box-like ones give silhouette edges; may be empty).
+struct CalibrationInput {
+  CoordinateFrame frame;
+  std::vector<Polygon2d> silhouettes;
+  int width = 0, height = 0;
+};
+// The object's frame, its components' silhouettes and its image size.
+CalibrationInput CalibrationInputOf(const ImageObject& object);
 
-// Edges of box-like silhouettes as lines per axis (x, y, z): each silhouette whose area is at
-// least options.silhouette_box_like of its hexagon's (hexagon.h) gives the hexagon edges that
-// are long (silhouette_min_edge_px), straight (at least silhouette_min_coverage of the edge
-// within silhouette_max_fit_px of the outline) and point, within tolerance_rad, at the
-// vanishing point of an axis under `camera`.
-std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& options,
-                                                      const std::vector<Polygon2d>& silhouettes,
-                                                      const Camera& camera,
-                                                      double tolerance_rad);
-
-// Calibrate, completed by silhouette lines (on every axis with extra_lines_all_axes, else
-// on the axes with fewer than two parallel lines). Quiet rounds (no observers, no noise
-// reweighting) find the edges: calibrate without them, group the silhouette edges by that
-// camera's vanishing points (an axis needs two edges or more: with its axis segment, one
-// line more than its vanishing point needs), calibrate with them as extra_lines, and accept
-// the round only when f is determined, within [0.25, 4] * max(width, height), and the lines
-// fit (RMS <= 2 * silhouette_max_fit_px); regroup with a tighter tolerance, for
-// options.silhouette_rounds rounds. Then one full Calibrate (observers, noise reweighting)
-// with the accepted edges (focal_source "...+silhouettes"), or without any when none
-// qualified, starting from the last quiet camera. summary->warnings says how many edges
-// were used.
-bool CalibrateWithSilhouettes(const CalibrationOptions& options, const CoordinateFrame& frame,
-                              const std::vector<Polygon2d>& silhouettes, int width, int height,
-                              CalibrationSummary* summary);
-
-// The one entry point of `viewaware calibrate`, `viewaware fit` and the evaluation: the
-// object's frame and its components' silhouettes.
-bool CalibrateImageObject(const CalibrationOptions& options, const ImageObject& object,
-                          CalibrationSummary* summary);
+// The one calibration entry point (`viewaware calibrate`, `viewaware fit`, the workbench, the
+// evaluation). Bad options: returns false with termination kFailure and the reason in
+// summary->solve.message ("CalibrationOptions: ..."). Bad input throws InputError (file =
+// options.source, field = the shape, e.g. "axis_z"): non-finite or zero-length shapes,
+// nearly parallel axis images, up on the origin or behind it. Returns false when the solve
+// fails or the result is unusable (e.g. the object behind the camera); summary->solve.message
+// says why. Never returns non-finite numbers.
+//
+// The steps: with silhouettes (use_silhouettes, not hold_focal, an axis that takes extra
+// lines), quiet rounds (no observers, no noise reweighting) find the edges: calibrate
+// without them, group the box-like silhouettes' edges by that camera's vanishing points (an
+// axis needs two edges or more: with its axis segment, one line more than its vanishing
+// point needs), calibrate with them as extra_lines, and accept the round only when f is
+// determined, within [0.25, 4] * max(width, height), and the lines fit (RMS <= 2 *
+// silhouette_max_fit_px); regroup with a tighter tolerance, for silhouette_rounds rounds.
+// Then the full solve (observers, noise reweighting) with the accepted edges, or without any
+// when none qualified, starting from the last quiet camera; summary->warnings says how many
+// edges were used.
+bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
+               CalibrationSummary* summary);
 
 // The focal valley: for each f, the best residual with f held (closed-form R and t, then a
 // short refine). Flat in frame_cost when the frame alone leaves f free.
@@ -179,6 +198,7 @@ std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
                                           const std::vector<double>& focals);
 
 // The seven A.1 equations (printed form) for a camera and a frame; see CalibrationResiduals.
+// For a camera other than the solution (the workbench evaluates them while scrubbing).
 void EvaluateA1Equations(const Camera& camera, const CoordinateFrame& frame,
                          std::array<double, 7>* equations, std::array<double, 7>* relative);
 

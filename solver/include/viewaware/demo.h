@@ -1,6 +1,8 @@
-// The built-in demo dataset: procedural part-based objects of the five categories, rendered
-// by a CPU rasteriser with a depth buffer, written as PNG + LabelMe JSON + <stem>.truth.json
-// (DESIGN.md). Same options and seed: byte-identical files.
+// The built-in demo dataset: procedural part-based objects of the five categories of §5
+// (chair, cup, lamp, robot, toy plane), rendered by a CPU rasteriser with a depth buffer,
+// written as PNG + LabelMe JSON + <stem>.truth.json (DESIGN.md). Same options and seed:
+// byte-identical files. Not part of the paper (it used ~150 Internet photographs): test data
+// with known cameras and boxes for §3.1, §3.2 and App. A.1.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,6 @@
 // Errors for bad input: every message names the file, the field (or shape index) and the
-// reason, on one line, as "FILE: FIELD: REASON".
+// reason, on one line, as "FILE: FIELD: REASON". Infrastructure of every stage (no section
+// of the paper).
 //
 // Two tiers (STYLE.md): programmer misuse asserts; bad data or options throw InputError from
 // the readers and builders below, which the CLI turns into exit code 2 and the workbench into

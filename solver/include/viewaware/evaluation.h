@@ -1,5 +1,6 @@
-// Errors of the calibration and of the cuboid proxies against generated ground truth
-// (<stem>.truth.json, viewaware/demo.h), for the initial and the structure-aware cuboids.
+// Errors of the calibration (App. A.1) and of the cuboid proxies (§3.2) against generated
+// ground truth (<stem>.truth.json, viewaware/demo.h), for the initial and the
+// structure-aware cuboids. The paper reports no such figures; this is our measurement.
 //
 // Lengths are reported as % of the object height (the largest z of the true boxes); the
 // projected-cuboid IoU is the convex hull of the 8 projected corners against the component's
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "viewaware/calibration.h"
 #include "viewaware/camera.h"
 #include "viewaware/category.h"
 #include "viewaware/demo.h"
@@ -49,7 +51,7 @@ struct CuboidSetErrors {
 
 struct ComponentErrors {
   std::string component;
-  std::string init_method;
+  InitMethod init_method = InitMethod::kHexagon;
   double iou_initial = 0.0, iou_fitted = 0.0;
   double center_error_initial_pct = -1, center_error_fitted_pct = -1;  // -1: no truth
 };
@@ -63,7 +65,7 @@ struct ImageEvaluation {
   double rotation_error_deg = 0.0;
   double origin_px = 0.0, up_px = 0.0;  // |estimated - true| projections of (0,0,0), (0,0,1)
   double object_height = 0.0;           // world units
-  std::string focal_source;
+  FocalSource focal_source = FocalSource::kPrior;  // the calibration's
   // The IoU ceiling: median IoU of the TRUE boxes, projected with the true camera, against
   // the polygons. Parts that are not boxes (cylinders, turned legs) keep it below 1, and no
   // cuboid proxy can be expected to beat it by much.

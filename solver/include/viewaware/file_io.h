@@ -1,6 +1,7 @@
-// Whole-file reads and atomic writes. Every output file of the project goes through
-// WriteFileAtomically: the bytes land in a temporary file beside the target, which is then
-// renamed over it, so a crash or an error never leaves a half-written file.
+// Whole-file reads and atomic writes (infrastructure, no section of the paper). Every output
+// file of the project goes through WriteFileAtomically: the bytes land in a temporary file
+// beside the target, which is then renamed over it, so a crash or an error never leaves a
+// half-written file.
 #pragma once
 
 #include <string>

@@ -1,5 +1,6 @@
-// Plain geometric types shared by every stage: polygons in the image, axis-aligned cuboids
-// in the world (object) frame, the three coordinate planes.
+// Plain geometric types shared by every stage: polygons in the image (the silhouettes S_i
+// of §3.1), axis-aligned cuboids in the world (object) frame (the proxies P_i of §3.2), the
+// three coordinate planes (the reflection planes of §3.2's constraints).
 #pragma once
 
 #include <array>

@@ -1,4 +1,5 @@
-// A plain 8-bit image: the solver's public headers use this instead of cv::Mat.
+// A plain 8-bit image (the image object's pixels X_i and masks of §3.1): the solver's public
+// headers use this instead of cv::Mat.
 //
 // Pixel (x, y) is pixels[(y * width + x) * channels + c]; rows top to bottom, channels in
 // R, G, B(, A) order (never OpenCV's BGR). Masks are 1-channel, 0 or 255.

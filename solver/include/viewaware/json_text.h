@@ -1,5 +1,6 @@
 // Parsing JSON text with errors in the project's one-line form: "FILE: malformed JSON: parse
 // error at line 3, column 7: syntax error while parsing value - unexpected ']'".
+// Infrastructure (no section of the paper); the writers are in json_writers.h.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,5 +1,6 @@
 // LabelMe JSON, as written by the `labelme` tool, read and written losslessly: fields this
-// project does not use (at the top level and in each shape) are kept and written back.
+// project does not use (at the top level and in each shape) are kept and written back. The
+// annotations of §3.1 (component silhouettes) and App. A.1 (the coordinate frame) live here.
 //
 // Conventions (DESIGN.md): `polygon` shapes are component silhouettes (label = component
 // type, group_id = instance, null = 1; later shapes occlude earlier ones). The coordinate

@@ -1,5 +1,6 @@
 // The one observer shape of every iterative solver in the project: coordinate-frame
-// calibration, proxy fitting, proxy conjoining and the Bayesian network's EM.
+// calibration (App. A.1), proxy fitting (§3.2), proxy conjoining (§3.3) and the Bayesian
+// network's EM (§4.1, App. A.2); and how a solve ended (Termination, SolveSummary).
 //
 // A solver announces its problem once (OnStart with the trace header: terms, parameter
 // blocks, residual blocks), then reports each iteration (OnIteration), then its summary
@@ -51,18 +52,27 @@ struct IterationRecord {
   std::vector<double> residuals;   // per residual block: its cost (0.5 * |r|^2, weighted)
 };
 
+// How a solve ended: Ceres's termination types, and kNotRun before (or instead of) a solve.
+enum class Termination { kNotRun, kConvergence, kNoConvergence, kUserStop, kFailure };
+// "NOT_RUN", "CONVERGENCE", "NO_CONVERGENCE", "USER_STOP", "FAILURE" (traces, --json).
+const char* ToString(Termination termination);
+bool TerminationFromString(const std::string& name, Termination* termination);
+
 struct SolveSummary {
-  std::string termination = "NOT_RUN";  // CONVERGENCE, NO_CONVERGENCE, USER_STOP, FAILURE
+  Termination termination = Termination::kNotRun;
   std::string message;
   int iterations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double time_s = 0.0;
 
-  // CONVERGENCE or NO_CONVERGENCE with a finite cost.
+  // kConvergence or kNoConvergence with a finite cost.
   bool IsSolutionUsable() const;
-  // One line, e.g. "proxy_fit: CONVERGENCE after 12 iterations, cost 3.1e+02 -> 4.5e+00".
-  std::string BriefReport(const std::string& stage) const;
+  // One line, e.g. "proxy_fit: CONVERGENCE after 12 iterations, cost 3.1e+02 -> 4.5e+00
+  // (0.012 s): Function tolerance reached. ...". kClockFree: without the wall-clock time and
+  // with the message's first sentence only (deterministic, short: the workbench status bar).
+  enum class ReportStyle { kFull, kClockFree };
+  std::string BriefReport(const std::string& stage, ReportStyle style = ReportStyle::kFull) const;
 };
 
 enum class ObserverAction { kContinue, kStop };

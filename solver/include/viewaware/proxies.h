@@ -1,6 +1,7 @@
-// Cuboid proxies of §3.2: initial axis-aligned cuboids lifted from each component's
-// silhouette (hexagon + vanishing-point edge grouping, after Zheng et al. 2012), then the
-// structure-aware fit  E = wf * Efitting + wu * Eunary + wp * Epair  (Levenberg-Marquardt).
+// Cuboid proxies of §3.2: FitProxies lifts initial axis-aligned cuboids from each
+// component's silhouette (hexagon + vanishing-point edge grouping, after Zheng et al. 2012),
+// then fits the structure-aware energy  E = wf * Efitting + wu * Eunary + wp * Epair
+// (Levenberg-Marquardt), which gives each component its proxy P_i.
 //
 // Units: Efitting compares projected corners in normalised image coordinates by default
 // (K^-1 x: pixels / focal, one reading of the paper's "normalised homogeneous coordinates"),
@@ -34,23 +35,24 @@ struct ProxyInitOptions {
   bool IsValid(std::string* why) const;
 };
 
+// How a component's initial cuboid was obtained: lifted from its hexagon, with a square
+// cross-section (a thin part), with a prior on its unseen size (an edge-on part), or given
+// (ProxyFitOptions::initial).
+enum class InitMethod { kHexagon, kThinFallback, kEdgeOnFallback, kGiven };
+const char* ToString(InitMethod method);  // "hexagon", "thin_fallback", "edge_on_fallback", "given"
+bool InitMethodFromString(const std::string& name, InitMethod* method);
+
 // How one component's initial cuboid was obtained.
 struct ProxyInit {
   std::string component;    // "type#instance"
-  std::string init_method;  // "hexagon", "thin_fallback", "edge_on_fallback"
+  InitMethod init_method = InitMethod::kHexagon;
   std::string gauge;        // what fixed its depth: "ground", "reflection", "support:<name>",
-                            // "side:<name>", "origin_depth", "symmetry:<partner>"
+                            // "side:<name>", "origin_depth", "symmetry:<partner>", "given"
   int sides = 0;            // sides of the silhouette approximation
   std::array<int, 3> edges_per_axis = {0, 0, 0};  // its edges grouped by vanishing point
   double fit_rms_px = 0.0;  // RMS support-line mismatch of the lifted box, pixels
   Cuboid cuboid;
 };
-
-// Lifts one cuboid per component (in component order). Parts are processed so that supports
-// (On partners) and Side partners come first. Throws InputError naming the component for a
-// silhouette that is too small or degenerate, or invalid options.
-std::vector<ProxyInit> InitialCuboids(const ProxyInitOptions& options, const Camera& camera,
-                                      const CategorySpec& spec, const ImageObject& object);
 
 enum class FitCoordinates { kNormalized, kPixels };
 const char* ToString(FitCoordinates coordinates);  // "normalized", "pixels"
@@ -71,11 +73,12 @@ struct ProxyFitOptions {
   double initial_trust_region_radius = 1e4;   // Ceres's default; larger = bolder first steps
   ProxyInitOptions init;                      // for the initial cuboids
   const CategorySpec* spec = nullptr;         // null: LoadCategorySpec(object->category)
-  const std::vector<Cuboid>* initial = nullptr;  // null: InitialCuboids(init, ...); else one
-                                                 // per component, used as given
+  const std::vector<Cuboid>* initial = nullptr;  // null: lifted with `init`; else one per
+                                                 // component, used as given
   std::vector<SolverObserver*> observers;     // not owned; may be empty
   std::string source;                         // names the trace's source ("" = object path)
 
+  // False with the reason (naming the option, init.* for init's) for a value out of range.
   bool IsValid(std::string* why) const;
 };
 
@@ -97,8 +100,9 @@ struct ProxyFitSummary {
 };
 
 // Fills Component::proxy of every component of *object with its structure-aware cuboid.
-// Bad options or input (too small a silhouette, an unknown category) leave the proxies
-// untouched and explain in summary->message; returns IsSolutionUsable().
+// Bad options ("ProxyFitOptions: ...") or input (too small a silhouette, an unknown category)
+// leave the proxies untouched, run no solve and explain in summary->message; returns
+// IsSolutionUsable().
 bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
                 ProxyFitSummary* summary);
 

@@ -1,4 +1,5 @@
-// Traces: the recorded history of one solve, and its JSON Lines file (DESIGN.md):
+// Traces: the recorded history of one solve of any stage (observer.h; no section of the
+// paper: what the workbench replays), and its JSON Lines file (DESIGN.md):
 //   line 1    {"trace":"viewaware","version":1,"stage":..,"source":..,"terms":[..],
 //              "parameter_blocks":[..],"residual_blocks":[..]}
 //   then      one line per iteration (IterationRecord)

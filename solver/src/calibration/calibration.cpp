@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <sstream>
 
 #include "calibration/calibration_costs.h"
 #include "calibration/calibration_internal.h"
@@ -90,93 +91,120 @@ double ArcWidth(const std::vector<Eigen::Vector2d>& points) {
   return 4.0 * std::sqrt(std::max(0.0, minor) / points.size());  // ~ full width
 }
 
-CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame& frame,
-                        int width, int height, std::vector<std::string>* warnings) {
-  const std::string file = options.source.empty() ? "coordinate frame" : options.source;
-  auto fail = [&](const std::string& field, const std::string& reason) {
-    throw InputError(file, field, reason);
-  };
+// Throws InputError(file, field, reason); file = options.source or "coordinate frame".
+[[noreturn]] void FailOn(const CalibrationOptions& options, const std::string& field,
+                         const std::string& reason) {
+  throw InputError(options.source.empty() ? "coordinate frame" : options.source, field, reason);
+}
+
+// The image size, and the three axis segments: finite, long enough, not nearly parallel in
+// the image (a degenerate frame).
+void CheckAxes(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
+               int height) {
   if (width <= 0 || height <= 0) {
-    fail("imageWidth", "the image size must be positive, got " + std::to_string(width) + " x " +
-                           std::to_string(height));
+    FailOn(options, "imageWidth",
+           "the image size must be positive, got " + std::to_string(width) + " x " +
+               std::to_string(height));
   }
-  if (!frame.origin.allFinite()) fail("origin", "coordinates are not finite");
-  if (!frame.up.allFinite()) fail("up", "coordinates are not finite");
+  if (!frame.origin.allFinite()) FailOn(options, "origin", "coordinates are not finite");
+  if (!frame.up.allFinite()) FailOn(options, "up", "coordinates are not finite");
   const double min_length = options.min_segment_length_px;
   for (int i = 0; i < 3; ++i) {
-    if (!SegmentFinite(frame.axes[i])) fail(kAxisNames[i], "coordinates are not finite");
+    if (!SegmentFinite(frame.axes[i])) FailOn(options, kAxisNames[i], "coordinates are not finite");
     const double length = frame.axes[i].direction().norm();
     if (length < min_length) {
-      fail(kAxisNames[i], (length < 1e-9 ? std::string("zero-length segment")
-                                         : Format("segment too short (%.3g px)", length)) +
-                              Format(": at least %.3g px needed", min_length));
+      FailOn(options, kAxisNames[i],
+             (length < 1e-9 ? std::string("zero-length segment")
+                            : Format("segment too short (%.3g px)", length)) +
+                 Format(": at least %.3g px needed", min_length));
     }
   }
-  // Axis images nearly parallel: the frame is degenerate.
   for (int i = 0; i < 3; ++i) {
     for (int j = i + 1; j < 3; ++j) {
       const Eigen::Vector2d a = frame.axes[i].direction().normalized();
       const Eigen::Vector2d b = frame.axes[j].direction().normalized();
       const double angle = std::asin(std::min(1.0, std::abs(a.x() * b.y() - a.y() * b.x())));
       if (angle * kDegrees < options.min_axis_angle_deg) {
-        fail(kAxisNames[j], std::string("nearly parallel to ") + kAxisNames[i] +
-                                Format(" in the image (%.2f degrees; at least %.3g needed): "
-                                       "the coordinate frame is degenerate",
-                                       angle * kDegrees, options.min_axis_angle_deg));
+        FailOn(options, kAxisNames[j],
+               std::string("nearly parallel to ") + kAxisNames[i] +
+                   Format(" in the image (%.2f degrees; at least %.3g needed): "
+                          "the coordinate frame is degenerate",
+                          angle * kDegrees, options.min_axis_angle_deg));
       }
     }
   }
-  // The up point: not on the origin, along +z, close to the z axis line.
+}
+
+// The up point: not on the origin, along +z, close to the z axis line (a warning when it is
+// off by more than up_off_axis_warning).
+void CheckUp(const CalibrationOptions& options, const CoordinateFrame& frame,
+             std::vector<std::string>* warnings) {
   const Eigen::Vector2d up_offset = frame.up - frame.origin;
-  if (up_offset.norm() < std::max(min_length, 1e-9)) {
-    fail("up", Format("coincides with the origin (%.3g px apart): it must be the image of "
-                      "(0, 0, 1)",
-                      up_offset.norm()));
+  if (up_offset.norm() < std::max(options.min_segment_length_px, 1e-9)) {
+    FailOn(options, "up",
+           Format("coincides with the origin (%.3g px apart): it must be the image of "
+                  "(0, 0, 1)",
+                  up_offset.norm()));
   }
   const Eigen::Vector2d z_dir = frame.axes[2].direction().normalized();
   const double along = up_offset.dot(z_dir);
   const double off = std::abs(up_offset.x() * z_dir.y() - up_offset.y() * z_dir.x());
   if (along <= 0.0) {
-    fail("up", "lies on the negative side of axis_z: the image of (0, 0, 1) must be along the "
-               "drawn +z direction from the origin");
+    FailOn(options, "up",
+           "lies on the negative side of axis_z: the image of (0, 0, 1) must be along the "
+           "drawn +z direction from the origin");
   }
   if (off > 0.5 * up_offset.norm()) {
-    fail("up", Format("far off the z axis line (%.1f px, %.0f degrees): it must be the image "
-                      "of (0, 0, 1) on axis_z",
-                      off, std::atan2(off, along) * kDegrees));
+    FailOn(options, "up",
+           Format("far off the z axis line (%.1f px, %.0f degrees): it must be the image "
+                  "of (0, 0, 1) on axis_z",
+                  off, std::atan2(off, along) * kDegrees));
   }
   if (off > options.up_off_axis_warning * up_offset.norm()) {
     warnings->push_back(Format("up: %.1f px off the z axis line (%.1f %% of its distance to the "
                                "origin); the frame is not consistent",
                                off, 100.0 * off / up_offset.norm()));
   }
+}
 
-  CheckedInput checked;
-  auto take_lines = [&](const std::array<std::vector<Segment2d>, 3>& source,
-                        const std::string& name, std::array<std::vector<Segment2d>, 3>* out) {
-    for (int i = 0; i < 3; ++i) {
-      for (size_t k = 0; k < source[i].size(); ++k) {
-        const std::string field = name + kAxisLetters[i] + "[" + std::to_string(k) + "]";
-        if (!SegmentFinite(source[i][k])) fail(field, "coordinates are not finite");
-        const double length = source[i][k].direction().norm();
-        if (length < min_length) {
-          warnings->push_back(field + Format(": segment too short (%.3g px), ignored", length));
-          continue;
-        }
-        (*out)[i].push_back(source[i][k]);
+// The usable lines of `source` (named name + axis letter + [k]): non-finite ones are an
+// error, too short ones a warning.
+std::array<std::vector<Segment2d>, 3> UsableLines(
+    const CalibrationOptions& options, const std::array<std::vector<Segment2d>, 3>& source,
+    const std::string& name, std::vector<std::string>* warnings) {
+  std::array<std::vector<Segment2d>, 3> out;
+  for (int i = 0; i < 3; ++i) {
+    for (size_t k = 0; k < source[i].size(); ++k) {
+      const std::string field = name + kAxisLetters[i] + "[" + std::to_string(k) + "]";
+      if (!SegmentFinite(source[i][k])) FailOn(options, field, "coordinates are not finite");
+      const double length = source[i][k].direction().norm();
+      if (length < options.min_segment_length_px) {
+        warnings->push_back(field + Format(": segment too short (%.3g px), ignored", length));
+        continue;
       }
+      out[i].push_back(source[i][k]);
     }
-  };
-  take_lines(frame.parallel, "parallel_", &checked.parallel);
-  take_lines(options.extra_lines, "extra_lines_", &checked.extra);
+  }
+  return out;
+}
+
+// The usable circle arcs: at least 5 finite points (an error otherwise), not seen edge-on
+// (a warning: thinner than min_circle_width_px fixes nothing).
+CircleArcs UsableCircles(const CalibrationOptions& options, const CoordinateFrame& frame,
+                         std::vector<std::string>* warnings) {
+  CircleArcs out;
   for (int i = 0; i < 3; ++i) {
     for (size_t k = 0; k < frame.circles[i].size(); ++k) {
       const std::vector<Eigen::Vector2d>& arc = frame.circles[i][k];
-      const std::string field = std::string("circle_") + kAxisLetters[i] + "[" + std::to_string(k) + "]";
+      const std::string field =
+          std::string("circle_") + kAxisLetters[i] + "[" + std::to_string(k) + "]";
       for (const Eigen::Vector2d& point : arc) {
-        if (!point.allFinite()) fail(field, "coordinates are not finite");
+        if (!point.allFinite()) FailOn(options, field, "coordinates are not finite");
       }
-      if (arc.size() < 5) fail(field, Format("needs at least 5 points on the circle, got %.0f", arc.size()));
+      if (arc.size() < 5) {
+        FailOn(options, field,
+               Format("needs at least 5 points on the circle, got %.0f", arc.size()));
+      }
       const double width = ArcWidth(arc);
       if (width < options.min_circle_width_px) {
         warnings->push_back(field + Format(": ignored, its points lie on a line (%.2f px wide; at "
@@ -184,9 +212,20 @@ CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame
                                            width, options.min_circle_width_px));
         continue;
       }
-      checked.circles[i].push_back(arc);
+      out[i].push_back(arc);
     }
   }
+  return out;
+}
+
+CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
+                        int height, std::vector<std::string>* warnings) {
+  CheckAxes(options, frame, width, height);
+  CheckUp(options, frame, warnings);
+  CheckedInput checked;
+  checked.parallel = UsableLines(options, frame.parallel, "parallel_", warnings);
+  checked.extra = UsableLines(options, options.extra_lines, "extra_lines_", warnings);
+  checked.circles = UsableCircles(options, frame, warnings);
   return checked;
 }
 
@@ -594,7 +633,6 @@ bool CalibrationOptions::IsValid(std::string* why) const {
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (max_starts < 1) return fail("max_starts must be >= 1");
   if (noise_rounds < 1) return fail("noise_rounds must be >= 1");
-  if (extra_lines_source.empty()) return fail("extra_lines_source must name the source");
   if (!(silhouette_min_edge_px >= 0.0) || !(silhouette_max_fit_px > 0.0) ||
       !(silhouette_min_coverage >= 0.0 && silhouette_min_coverage <= 1.0) ||
       !(silhouette_box_like >= 0.0 && silhouette_box_like <= 1.0) || silhouette_rounds < 0) {
@@ -669,7 +707,8 @@ void EvaluateA1Equations(const Camera& camera, const CoordinateFrame& frame,
 
 std::string CalibrationSummary::BriefReport() const {
   std::string report = "calibration: f = " + Format("%.2f px", camera.focal) + " from " +
-                       focal_source + (focal_determined ? "" : " (f UNDETERMINED by the data)");
+                       ToString(focal_source) +
+                       (focal_determined ? "" : " (f UNDETERMINED by the data)");
   report += Format(", euler_zyx = (%.3f, %.3f, %.3f) deg", camera.euler_zyx[0] * kDegrees,
                    camera.euler_zyx[1] * kDegrees, camera.euler_zyx[2] * kDegrees);
   report += Format(", t = (%.4g, %.4g, %.4g)\n", camera.translation[0], camera.translation[1],
@@ -683,141 +722,102 @@ std::string CalibrationSummary::BriefReport() const {
   return report;
 }
 
-bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
-               int height, CalibrationSummary* summary) {
-  assert(summary != nullptr && "Calibrate needs a summary to write to");
-  *summary = CalibrationSummary();
-  std::string why;
-  if (!options.IsValid(&why)) {
-    throw InputError(options.source.empty() ? "calibration" : options.source, "options", why);
-  }
-  if (!options.hold_focal && options.focal_prior_sigma > 0.0) {
-    // MAP prior and noise weights: a first quiet solve estimates the annotation's noise from
-    // its residuals, which sets the prior's weight (and the extra lines' weight) for the next
-    // solve; the last of options.noise_rounds such solves is the one the observers see.
-    CalibrationOptions map = options;
-    map.observers.clear();
-    map.focal_prior_sigma = 0.0;
-    CalibrationSummary current;
-    bool ok = Calibrate(map, frame, width, height, &current);
-    std::vector<std::string> notes;
-    for (int round = 0; round < options.noise_rounds; ++round) {
-      const CalibrationResiduals& r = current.residuals;
-      const double sigma = r.annotation_noise_px;
-      const double weight = sigma / options.focal_prior_sigma;
-      const bool raise = ok && current.focal_source != "prior" && std::isfinite(weight) &&
-                         weight > options.focal_prior_weight;
-      map.focal_prior_weight = raise ? weight : options.focal_prior_weight;
-      // Extra lines (silhouette edges traced from masks) carry other noise than the clicks:
-      // weighted by the ratio of the two noise estimates (variance-component estimation),
-      // each floored at kNoiseFloorPx so that exact data stay finite.
-      constexpr double kNoiseFloorPx = 0.01;
-      const bool reweigh = ok && r.extra_noise_px > 0.0 && std::isfinite(sigma);
-      map.extra_line_weight =
-          reweigh ? options.extra_line_weight * std::max(sigma, kNoiseFloorPx) /
-                        std::max(r.extra_noise_px, kNoiseFloorPx)
-                  : options.extra_line_weight;
-      notes.clear();
-      if (raise) {
-        notes.push_back(
-            Format("focal prior weight %.3g: the annotation's noise estimate is %.2f px", weight,
-                   sigma) +
-            Format(", prior sigma %.0f %% of f", 100.0 * options.focal_prior_sigma));
-      }
-      if (reweigh) {
-        notes.push_back(Format("extra lines weighted %.3g: their noise estimate %.2f px against "
-                               "the annotation's %.2f px",
-                               map.extra_line_weight, r.extra_noise_px, sigma));
-      }
-      if (round + 1 == options.noise_rounds) map.observers = options.observers;
-      // Reweighting moves the solution a little: start from the last one.
-      if (ok) map.start_camera = current.camera;
-      ok = Calibrate(map, frame, width, height, &current);
-    }
-    *summary = current;
-    for (const std::string& note : notes) summary->warnings.push_back(note);
-    return ok;
-  }
-  const CheckedInput input = CheckFrame(options, frame, width, height, &summary->warnings);
+// ---------------------------------------------------------------------------------------
+// The steps of one solve (App. A.1 with the focal cues), then the noise rounds and the
+// silhouette rounds around it.
 
-  // The source of f, in the order (a) vanishing points, (b) extra lines, (c) prior; or fixed.
-  const bool user_prior = options.focal_prior > 0.0;
-  const double focal_prior = user_prior ? options.focal_prior : DefaultFocal(width, height);
-  auto has_lines = [](const std::array<std::vector<Segment2d>, 3>& lines) {
-    return !lines[0].empty() || !lines[1].empty() || !lines[2].empty();
-  };
-  // Extra lines complete the axes with fewer than two parallel lines (one line and the axis
-  // segment give a poor vanishing point; none gives none).
-  std::array<std::vector<Segment2d>, 3> extra;
+namespace {
+
+using Lines = std::array<std::vector<Segment2d>, 3>;
+
+// Bad options, the one path of every solver: no solve, the reason in the summary.
+bool FailOnOptions(const std::string& why, CalibrationSummary* summary) {
+  *summary = CalibrationSummary();
+  summary->solve.termination = Termination::kFailure;
+  summary->solve.message = "CalibrationOptions: " + why;
+  return false;
+}
+
+bool HasLines(const Lines& lines) {
+  return !lines[0].empty() || !lines[1].empty() || !lines[2].empty();
+}
+
+// The extra lines in use: they complete the axes with fewer than two parallel lines (one
+// line and the axis segment give a poor vanishing point; none gives none), or every axis.
+Lines UsedExtraLines(const CalibrationOptions& options, const CheckedInput& input) {
+  Lines extra;
   for (int i = 0; i < 3; ++i) {
     if (input.parallel[i].size() < 2 || options.extra_lines_all_axes) extra[i] = input.extra[i];
   }
-  std::array<std::vector<Segment2d>, 3> merged = input.parallel;
-  for (int i = 0; i < 3; ++i) merged[i].insert(merged[i].end(), extra[i].begin(), extra[i].end());
-  const std::array<std::vector<Segment2d>, 3>* lines = &merged;
-  if (options.hold_focal) {
-    summary->focal_source = "fixed";
-  } else {
-    // The cues that fix f, joined by '+': "vanishing_points+circles+silhouettes".
-    std::vector<std::string> cues;
-    if (has_lines(input.parallel)) cues.push_back("vanishing_points");
-    if (HasCircles(input.circles)) cues.push_back("circles");
-    if (has_lines(extra)) cues.push_back(options.extra_lines_source);
-    for (const std::string& cue : cues) {
-      summary->focal_source += (summary->focal_source.empty() ? "" : "+") + cue;
-    }
-    if (cues.empty()) summary->focal_source = "prior";
-  }
-  if (options.hold_focal && (has_lines(input.parallel) || HasCircles(input.circles))) {
-    summary->warnings.push_back(
-        "f is held fixed: the parallel lines and circles only refine the rotation");
-  }
+  return extra;
+}
 
-  CalibrationProblem p(options, frame, input.parallel, extra, input.circles, width, height,
-                       focal_prior, !options.hold_focal);
-  p.HoldFocal(options.hold_focal);
+// The cues that fix f: (a) vanishing points, (b) circles, (c) extra lines; or fixed / prior.
+FocalSource FocalSourceOf(const CalibrationOptions& options, const CheckedInput& input,
+                          const Lines& extra) {
+  if (options.hold_focal) return FocalSource::kFixed;
+  FocalSource source = FocalSource::kPrior;
+  if (HasLines(input.parallel)) source = source | FocalSource::kVanishingPoints;
+  if (HasCircles(input.circles)) source = source | FocalSource::kCircles;
+  if (HasLines(extra)) source = source | FocalSource::kSilhouettes;
+  return source;
+}
 
-  std::vector<double> focals;
-  if (options.hold_focal) {
-    focals = {focal_prior};
-  } else {
-    focals = ScanFocals(width, height);
-    focals.push_back(focal_prior);
-    double vp_focal = 0.0;
-    std::vector<std::string> notes;
-    if (internal::FocalFromVanishingPoints(*lines, frame, width, height, &vp_focal, &notes)) {
-      focals.push_back(vp_focal);
-    }
-    for (const std::string& note : notes) summary->warnings.push_back(note);
+// Focal candidates of the start scan: the log-spaced scan, the prior, and the f of the
+// vanishing points when they give one (its notes become warnings); the prior alone when held.
+std::vector<double> CandidateFocals(const CalibrationOptions& options, const CoordinateFrame& frame,
+                                    const Lines& lines, int width, int height, double focal_prior,
+                                    std::vector<std::string>* warnings) {
+  if (options.hold_focal) return {focal_prior};
+  std::vector<double> focals = ScanFocals(width, height);
+  focals.push_back(focal_prior);
+  double vp_focal = 0.0;
+  std::vector<std::string> notes;
+  if (internal::FocalFromVanishingPoints(lines, frame, width, height, &vp_focal, &notes)) {
+    focals.push_back(vp_focal);
   }
+  for (const std::string& note : notes) warnings->push_back(note);
+  return focals;
+}
+
+// The starts: a warm start alone (options.start_camera, the reweighting rounds) when it
+// evaluates; else the closed-form cameras of every candidate f, lowest cost first.
+std::vector<Start> StartsOf(const CalibrationOptions& options, const CoordinateFrame& frame,
+                            const std::vector<double>& focals, CalibrationProblem* p) {
   std::vector<Start> starts;
   if (options.start_camera.has_value() && options.start_camera->IsFinite()) {
-    // A warm start (the reweighting rounds): the previous solution alone.
-    p.SetStart(*options.start_camera);
-    const double cost = p.Cost();
+    p->SetStart(*options.start_camera);
+    const double cost = p->Cost();
     if (std::isfinite(cost)) starts.push_back({*options.start_camera, cost});
   }
-  if (starts.empty()) starts = RankStarts(&p, focals, frame);
-  if (starts.empty()) {
-    summary->camera.focal = focal_prior;
-    summary->camera.width = width;
-    summary->camera.height = height;
-    summary->camera.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
-    summary->solve.termination = "FAILURE";
-    summary->solve.message =
-        "no camera with the object in front matches the drawn axis directions (a left-handed "
-        "frame? the best solution puts the object behind the camera): check the axis "
-        "directions and the up point";
-    return false;
-  }
+  if (starts.empty()) starts = RankStarts(p, focals, frame);
+  return starts;
+}
 
-  // Refine a few starts quietly; replay the best with the observers so they see that solve.
+// No start: a finite placeholder camera and the reason.
+bool FailWithoutStart(double focal_prior, int width, int height, CalibrationSummary* summary) {
+  summary->camera.focal = focal_prior;
+  summary->camera.width = width;
+  summary->camera.height = height;
+  summary->camera.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+  summary->solve.termination = Termination::kFailure;
+  summary->solve.message =
+      "no camera with the object in front matches the drawn axis directions (a left-handed "
+      "frame? the best solution puts the object behind the camera): check the axis "
+      "directions and the up point";
+  return false;
+}
+
+// Levenberg-Marquardt from up to max_starts starts, quietly; the best (usable, finite, the
+// object in front, lowest cost) is left in *p with its solve. Without observers it is kept as
+// refined; with them it is solved again so that they see that solve. Returns the start used.
+int RefineBestStart(const CalibrationOptions& options, const std::vector<Start>& starts,
+                    CalibrationProblem* p, SolveSummary* solve) {
   const ceres::Solver::Options solver_options = SolverOptions(options.max_iterations);
   int best = -1;
   double best_cost = std::numeric_limits<double>::infinity();
   // One start: nothing to choose, the observed solve is the only one.
   const int count = starts.size() == 1 ? 0 : std::min<int>(options.max_starts, starts.size());
-  // Without observers the best refined start is kept as it is, not solved again.
   struct Refined {
     Camera camera;
     std::vector<std::array<double, 3>> circles;
@@ -825,48 +825,39 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   };
   std::optional<Refined> kept;
   for (int k = 0; k < count; ++k) {
-    p.SetStart(starts[k].camera);
-    const SolveSummary solve = p.problem.Solve(solver_options, "calibration", options.source, {});
-    const double cost = p.Cost();
-    const Camera camera = p.Get();
-    if (solve.IsSolutionUsable() && std::isfinite(cost) && camera.IsFinite() &&
+    p->SetStart(starts[k].camera);
+    const SolveSummary attempt =
+        p->problem.Solve(solver_options, "calibration", options.source, {});
+    const double cost = p->Cost();
+    const Camera camera = p->Get();
+    if (attempt.IsSolutionUsable() && std::isfinite(cost) && camera.IsFinite() &&
         camera.Depth(Eigen::Vector3d::Zero()) > 0.0 && cost < best_cost) {
       best = k;
       best_cost = cost;
       if (options.observers.empty()) {
-        kept = Refined{camera, {}, solve};
-        for (const auto& circle : p.circles) kept->circles.push_back(circle.parameters);
+        kept = Refined{camera, {}, attempt};
+        for (const auto& circle : p->circles) kept->circles.push_back(circle.parameters);
       }
     }
   }
+  const int used = best >= 0 ? best : 0;
   if (kept.has_value()) {
-    p.Set(kept->camera);
-    for (size_t c = 0; c < p.circles.size(); ++c) p.circles[c].parameters = kept->circles[c];
-    summary->solve = kept->solve;
+    p->Set(kept->camera);
+    for (size_t c = 0; c < p->circles.size(); ++c) p->circles[c].parameters = kept->circles[c];
+    *solve = kept->solve;
   } else {
-    p.SetStart(starts[best >= 0 ? best : 0].camera);
-    summary->solve =
-        p.problem.Solve(solver_options, "calibration", options.source, options.observers);
+    p->SetStart(starts[used].camera);
+    *solve = p->problem.Solve(solver_options, "calibration", options.source, options.observers);
   }
-  Camera camera = p.Get();
-  if (!camera.IsFinite()) {
-    camera = starts[best >= 0 ? best : 0].camera;
-    summary->solve.termination = "FAILURE";
-    summary->solve.message = "the solve produced non-finite parameters";
-  }
-  summary->camera = camera;
-  p.Set(camera);
+  return used;
+}
 
-  // Sensitivity: with and without the focal prior.
-  std::vector<ceres::ResidualBlockId> all = p.data_blocks;
-  all.insert(all.end(), p.prior_blocks.begin(), p.prior_blocks.end());
-  summary->min_singular_value = Finite(p.MinSingularValue(all, !options.hold_focal));
-  double max_singular_value = 0.0;
-  summary->min_singular_value_no_prior =
-      Finite(p.MinSingularValue(p.data_blocks, !options.hold_focal, &max_singular_value));
-
+// The fitted circles at the solution, and per axis their points' weighted distances.
+std::array<std::vector<double>, 3> FitCircles(const CalibrationOptions& options,
+                                              const CalibrationProblem& p,
+                                              std::vector<FittedCircle>* fitted_circles) {
   const std::vector<std::vector<double>> distances = p.CircleDistances();
-  std::array<std::vector<double>, 3> circle_residuals;  // per axis, weighted
+  std::array<std::vector<double>, 3> circle_residuals;
   for (size_t c = 0; c < p.circles.size(); ++c) {
     const CalibrationProblem::Circle& circle = p.circles[c];
     FittedCircle fitted;
@@ -880,15 +871,19 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
       circle_residuals[circle.axis].push_back(r * options.circle_weight);
     }
     fitted.rms_px = Finite(std::sqrt(sum / distances[c].size()));
-    summary->circles.push_back(fitted);
+    fitted_circles->push_back(fitted);
   }
-  FillResiduals(camera, frame, *lines, circle_residuals, options, &summary->residuals);
-  p.EstimateNoise(&summary->residuals.annotation_noise_px, &summary->residuals.extra_noise_px);
+  return circle_residuals;
+}
 
-  // Is f determined? By the user (fixed, --focal), or by lines that constrain it.
-  if (summary->focal_source == "fixed") {
+// Is f determined? By the user (fixed, --focal), or by cues whose Jacobian has no (near-)null
+// direction without the prior, relative to the largest singular value (the scaled
+// Jacobian's conditioning).
+void JudgeFocal(bool user_prior, double focal_prior, double max_singular_value,
+                CalibrationSummary* summary) {
+  if (summary->focal_source == FocalSource::kFixed) {
     summary->focal_determined = true;
-  } else if (summary->focal_source == "prior") {
+  } else if (summary->focal_source == FocalSource::kPrior) {
     summary->focal_determined = user_prior;
     summary->warnings.push_back(
         std::string("f is not determined by the coordinate frame (a one-parameter family "
@@ -899,21 +894,74 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
                              "pass --focal or annotate parallel lines",
                              focal_prior)));
   } else {
-    // Lines were there, but do they fix f? A (near-)null direction says no.
-    // Relative to the largest singular value: the scaled Jacobian's conditioning.
     summary->focal_determined =
         summary->min_singular_value_no_prior > 1e-6 * std::max(1e-300, max_singular_value);
     if (!summary->focal_determined) {
-      summary->warnings.push_back(summary->focal_source +
+      summary->warnings.push_back(ToString(summary->focal_source) +
                                   ": the lines and circles do not determine f (degenerate "
                                   "configuration); "
                                   "the focal prior resolved it");
     }
   }
+}
+
+// What the solution says about itself: sensitivity with and without the focal prior, the
+// fitted circles, the residuals, the noise estimates, whether f is determined.
+void Summarize(const CalibrationOptions& options, const CoordinateFrame& frame, const Lines& lines,
+               bool user_prior, double focal_prior, CalibrationProblem* p,
+               CalibrationSummary* summary) {
+  std::vector<ceres::ResidualBlockId> all = p->data_blocks;
+  all.insert(all.end(), p->prior_blocks.begin(), p->prior_blocks.end());
+  summary->min_singular_value = Finite(p->MinSingularValue(all, !options.hold_focal));
+  double max_singular_value = 0.0;
+  summary->min_singular_value_no_prior =
+      Finite(p->MinSingularValue(p->data_blocks, !options.hold_focal, &max_singular_value));
+  const std::array<std::vector<double>, 3> circle_residuals =
+      FitCircles(options, *p, &summary->circles);
+  FillResiduals(summary->camera, frame, lines, circle_residuals, options, &summary->residuals);
+  p->EstimateNoise(&summary->residuals.annotation_noise_px, &summary->residuals.extra_noise_px);
+  JudgeFocal(user_prior, focal_prior, max_singular_value, summary);
+}
+
+// One plain solve (no reweighting): check the input, choose the cues and the starts, refine,
+// summarise. Options are valid.
+bool SolveFrame(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
+                int height, CalibrationSummary* summary) {
+  *summary = CalibrationSummary();
+  const CheckedInput input = CheckFrame(options, frame, width, height, &summary->warnings);
+  const bool user_prior = options.focal_prior > 0.0;
+  const double focal_prior = user_prior ? options.focal_prior : DefaultFocal(width, height);
+  const Lines extra = UsedExtraLines(options, input);
+  Lines lines = input.parallel;
+  for (int i = 0; i < 3; ++i) lines[i].insert(lines[i].end(), extra[i].begin(), extra[i].end());
+  summary->focal_source = FocalSourceOf(options, input, extra);
+  if (options.hold_focal && (HasLines(input.parallel) || HasCircles(input.circles))) {
+    summary->warnings.push_back(
+        "f is held fixed: the parallel lines and circles only refine the rotation");
+  }
+
+  CalibrationProblem p(options, frame, input.parallel, extra, input.circles, width, height,
+                       focal_prior, !options.hold_focal);
+  p.HoldFocal(options.hold_focal);
+  const std::vector<Start> starts = StartsOf(
+      options, frame,
+      CandidateFocals(options, frame, lines, width, height, focal_prior, &summary->warnings), &p);
+  if (starts.empty()) return FailWithoutStart(focal_prior, width, height, summary);
+
+  const int used = RefineBestStart(options, starts, &p, &summary->solve);
+  Camera camera = p.Get();
+  if (!camera.IsFinite()) {
+    camera = starts[used].camera;
+    summary->solve.termination = Termination::kFailure;
+    summary->solve.message = "the solve produced non-finite parameters";
+  }
+  summary->camera = camera;
+  p.Set(camera);
+  Summarize(options, frame, lines, user_prior, focal_prior, &p, summary);
 
   if (camera.Depth(Eigen::Vector3d::Zero()) <= 0.0 ||
       camera.Depth(Eigen::Vector3d::UnitZ()) <= 0.0) {
-    summary->solve.termination = "FAILURE";
+    summary->solve.termination = Termination::kFailure;
     summary->solve.message = "the best solution puts the object behind the camera";
     return false;
   }
@@ -925,51 +973,233 @@ bool Calibrate(const CalibrationOptions& options, const CoordinateFrame& frame, 
   return summary->solve.IsSolutionUsable();
 }
 
+// The next noise round's options (CalibrationOptions::focal_prior_sigma): the prior's weight
+// raised to sigma / focal_prior_sigma, and the extra lines weighted by the ratio of the two
+// noise estimates, each floored at kNoiseFloorPx so that exact data stay finite; *notes says
+// what changed.
+CalibrationOptions NoiseWeighted(const CalibrationOptions& options, CalibrationOptions round,
+                                 const CalibrationSummary& current, bool ok,
+                                 std::vector<std::string>* notes) {
+  constexpr double kNoiseFloorPx = 0.01;
+  const CalibrationResiduals& r = current.residuals;
+  const double sigma = r.annotation_noise_px;
+  const double weight = sigma / options.focal_prior_sigma;
+  const bool raise = ok && current.focal_source != FocalSource::kPrior && std::isfinite(weight) &&
+                     weight > options.focal_prior_weight;
+  round.focal_prior_weight = raise ? weight : options.focal_prior_weight;
+  // Extra lines (silhouette edges traced from masks) carry other noise than the clicks.
+  const bool reweigh = ok && r.extra_noise_px > 0.0 && std::isfinite(sigma);
+  round.extra_line_weight = reweigh ? options.extra_line_weight * std::max(sigma, kNoiseFloorPx) /
+                                          std::max(r.extra_noise_px, kNoiseFloorPx)
+                                    : options.extra_line_weight;
+  notes->clear();
+  if (raise) {
+    notes->push_back(Format("focal prior weight %.3g: the annotation's noise estimate is %.2f px",
+                            weight, sigma) +
+                     Format(", prior sigma %.0f %% of f", 100.0 * options.focal_prior_sigma));
+  }
+  if (reweigh) {
+    notes->push_back(
+        Format("extra lines weighted %.3g: their noise estimate %.2f px against "
+               "the annotation's %.2f px",
+               round.extra_line_weight, r.extra_noise_px, sigma));
+  }
+  // Reweighting moves the solution a little: start from the last one.
+  if (ok) round.start_camera = current.camera;
+  return round;
+}
+
+// The MAP prior and the noise weights: a first quiet solve estimates the annotation's noise
+// from its residuals, which sets the prior's weight (and the extra lines') for the next
+// solve; the last of options.noise_rounds such solves is the one the observers see.
+bool SolveWithNoiseWeights(const CalibrationOptions& options, const CoordinateFrame& frame,
+                           int width, int height, CalibrationSummary* summary) {
+  CalibrationOptions round = options;
+  round.observers.clear();
+  round.focal_prior_sigma = 0.0;
+  CalibrationSummary current;
+  bool ok = SolveFrame(round, frame, width, height, &current);
+  std::vector<std::string> notes;
+  for (int k = 0; k < options.noise_rounds; ++k) {
+    round = NoiseWeighted(options, round, current, ok, &notes);
+    if (k + 1 == options.noise_rounds) round.observers = options.observers;
+    ok = SolveFrame(round, frame, width, height, &current);
+  }
+  *summary = current;
+  for (const std::string& note : notes) summary->warnings.push_back(note);
+  return ok;
+}
+
+// The outline of a polygon sampled about every pixel.
+std::vector<Eigen::Vector2d> SampledOutline(const Polygon2d& polygon) {
+  std::vector<Eigen::Vector2d> outline;
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    const Eigen::Vector2d a = polygon[k], b = polygon[(k + 1) % polygon.size()];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
+    for (int s = 0; s < steps; ++s) outline.push_back(a + (b - a) * (double(s) / steps));
+  }
+  return outline;
+}
+
+// A grouped hexagon edge as a line when the outline supports it: at least
+// silhouette_min_coverage of its 1 px bins hold an outline point within
+// silhouette_max_fit_px of its line. The hexagon's corners are outline vertices, off the true
+// edge by the outline's own error: the line is the total-least-squares fit of the supporting
+// outline points (away from the corners), its ends the corners projected onto it.
+std::optional<Segment2d> SupportedEdge(const CalibrationOptions& options,
+                                       const internal::GroupedEdge& edge,
+                                       const std::vector<Eigen::Vector2d>& outline) {
+  const Eigen::Vector2d d = edge.to - edge.from;
+  const double length = d.norm();
+  if (edge.axis < 0 || length < options.silhouette_min_edge_px) return std::nullopt;
+  const Eigen::Vector2d unit = d / length;
+  const int bins = static_cast<int>(std::ceil(length));
+  std::vector<char> supported(bins, 0);
+  std::vector<Eigen::Vector2d> support;
+  for (const Eigen::Vector2d& p : outline) {
+    const Eigen::Vector2d q = p - edge.from;
+    const double along = q.dot(unit);
+    const double across = std::abs(q.x() * unit.y() - q.y() * unit.x());
+    if (along < 0.0 || along >= length || across > options.silhouette_max_fit_px) continue;
+    supported[std::min(bins - 1, static_cast<int>(along))] = 1;
+    if (along > 0.1 * length && along < 0.9 * length) support.push_back(p);
+  }
+  const int count = static_cast<int>(std::count(supported.begin(), supported.end(), 1));
+  if (count < options.silhouette_min_coverage * bins) return std::nullopt;
+  return FitSegment(support, {edge.from, edge.to});
+}
+
+// Whether a quiet round's result with silhouette edges stands. Silhouette edges are guesses:
+// only when they determine f, fit it (the box edges are straight lines through the vanishing
+// points) and leave the object at a sane depth and f in [0.25, 4] * max(width, height).
+bool AcceptSilhouetteRound(const CalibrationOptions& options, const CalibrationSummary& attempt,
+                           int width, int height) {
+  double worst = 0.0;
+  for (double rms : attempt.residuals.line_rms_px) worst = std::max(worst, rms);
+  const double depth = attempt.camera.Depth(Eigen::Vector3d::Zero());
+  return attempt.focal_determined && worst <= 2.0 * options.silhouette_max_fit_px &&
+         depth > 1e-6 * attempt.camera.translation.norm() && depth > 0.0 &&
+         attempt.camera.focal >= 0.25 * std::max(width, height) &&
+         attempt.camera.focal <= 4.0 * std::max(width, height);
+}
+
+// What the quiet silhouette rounds found: the last accepted camera and its edges.
+struct SilhouetteSearch {
+  Camera camera;  // the last accepted quiet camera (the plain one when none was)
+  Lines lines;    // the accepted edges (empty when none)
+  bool found = false;
+  std::vector<std::string> notes;
+};
+
+// The quiet rounds, from the plain quiet solution: group the silhouette edges by the current
+// camera's vanishing points (a loose tolerance first, as f may be the prior's; tighter as the
+// camera improves), calibrate with them, accept or stop.
+SilhouetteSearch FindSilhouetteEdges(const CalibrationOptions& quiet, const CalibrationInput& input,
+                                     const std::array<bool, 3>& needed,
+                                     const CalibrationSummary& plain) {
+  SilhouetteSearch search;
+  search.camera = plain.camera;
+  for (int round = 0; round < quiet.silhouette_rounds; ++round) {
+    const double tolerance = (round == 0 ? 6.0 : round == 1 ? 3.0 : 2.0) * M_PI / 180.0;
+    Lines lines = internal::SilhouetteLines(quiet, input.silhouettes, search.camera, tolerance);
+    // An axis's silhouette lines count only in twos or more: with the axis segment they are
+    // then three lines through one vanishing point, one more than it needs, so a wrong edge
+    // shows in the residuals instead of bending the camera silently.
+    for (int i = 0; i < 3; ++i) {
+      if (!needed[i] || lines[i].size() < 2) lines[i].clear();
+    }
+    if (!HasLines(lines)) break;
+    CalibrationOptions with_lines = quiet;
+    with_lines.extra_lines = lines;
+    // The first round searches from scratch (the edges may move f to another basin); later
+    // rounds only regroup, and start from the last camera.
+    if (round > 0) with_lines.start_camera = search.camera;
+    CalibrationSummary attempt;
+    if (!internal::CalibrateFrame(with_lines, input.frame, input.width, input.height, &attempt)) {
+      break;
+    }
+    if (!AcceptSilhouetteRound(quiet, attempt, input.width, input.height)) {
+      search.notes.push_back(
+          "silhouettes: edges rejected (they do not determine f or do not "
+          "fit a common vanishing point)");
+      break;
+    }
+    search.camera = attempt.camera;
+    search.lines = lines;
+    search.found = true;
+  }
+  return search;
+}
+
+}  // namespace
+
+std::string ToString(FocalSource source) {
+  if (source == FocalSource::kPrior) return "prior";
+  std::string text;
+  for (auto [cue, name] :
+       {std::pair<FocalSource, const char*>{FocalSource::kVanishingPoints, "vanishing_points"},
+        {FocalSource::kCircles, "circles"},
+        {FocalSource::kSilhouettes, "silhouettes"},
+        {FocalSource::kFixed, "fixed"}}) {
+    if (HasCue(source, cue)) text += (text.empty() ? "" : "+") + std::string(name);
+  }
+  return text;
+}
+
+bool FocalSourceFromString(const std::string& name, FocalSource* source) {
+  FocalSource parsed = FocalSource::kPrior;
+  if (name != "prior") {
+    std::stringstream stream(name);
+    std::string cue;
+    while (std::getline(stream, cue, '+')) {
+      bool known = false;
+      for (FocalSource flag : {FocalSource::kVanishingPoints, FocalSource::kCircles,
+                               FocalSource::kSilhouettes, FocalSource::kFixed}) {
+        if (cue == ToString(flag)) {
+          parsed = parsed | flag;
+          known = true;
+        }
+      }
+      if (!known) return false;
+    }
+    if (parsed == FocalSource::kPrior) return false;  // "" or "+"
+  }
+  *source = parsed;
+  return true;
+}
+
+namespace internal {
+
+bool CalibrateFrame(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
+                    int height, CalibrationSummary* summary) {
+  assert(summary != nullptr && "CalibrateFrame needs a summary to write to");
+  std::string why;
+  if (!options.IsValid(&why)) return FailOnOptions(why, summary);
+  if (!options.hold_focal && options.focal_prior_sigma > 0.0) {
+    return SolveWithNoiseWeights(options, frame, width, height, summary);
+  }
+  return SolveFrame(options, frame, width, height, summary);
+}
+
 std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& options,
                                                       const std::vector<Polygon2d>& silhouettes,
                                                       const Camera& camera,
                                                       double tolerance_rad) {
-  std::array<std::vector<Segment2d>, 3> lines;
+  Lines lines;
   for (const Polygon2d& silhouette : silhouettes) {
     if (silhouette.size() < 3) continue;
-    const Polygon2d hexagon = internal::ApproximatePolygon(silhouette, 6);
+    const Polygon2d hexagon = ApproximatePolygon(silhouette, 6);
     const double hexagon_area = std::abs(SignedArea(hexagon));
     if (!(hexagon_area > 0.0) ||
         std::abs(SignedArea(silhouette)) < options.silhouette_box_like * hexagon_area) {
       continue;  // not box-like
     }
-    // The outline, sampled about every pixel.
-    std::vector<Eigen::Vector2d> outline;
-    for (size_t k = 0; k < silhouette.size(); ++k) {
-      const Eigen::Vector2d a = silhouette[k], b = silhouette[(k + 1) % silhouette.size()];
-      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
-      for (int s = 0; s < steps; ++s) outline.push_back(a + (b - a) * (double(s) / steps));
-    }
-    std::array<std::vector<Segment2d>, 3> own;
-    for (const internal::GroupedEdge& edge :
-         internal::GroupEdgesByVanishingPoint(hexagon, camera, tolerance_rad)) {
-      const Eigen::Vector2d d = edge.to - edge.from;
-      const double length = d.norm();
-      if (edge.axis < 0 || length < options.silhouette_min_edge_px) continue;
-      // Support: 1 px bins along the edge holding an outline point close to its line.
-      const Eigen::Vector2d unit = d / length;
-      const int bins = static_cast<int>(std::ceil(length));
-      std::vector<char> supported(bins, 0);
-      std::vector<Eigen::Vector2d> support;  // away from the corners: for the line fit
-      for (const Eigen::Vector2d& p : outline) {
-        const Eigen::Vector2d q = p - edge.from;
-        const double along = q.dot(unit);
-        const double across = std::abs(q.x() * unit.y() - q.y() * unit.x());
-        if (along < 0.0 || along >= length || across > options.silhouette_max_fit_px) continue;
-        supported[std::min(bins - 1, static_cast<int>(along))] = 1;
-        if (along > 0.1 * length && along < 0.9 * length) support.push_back(p);
+    const std::vector<Eigen::Vector2d> outline = SampledOutline(silhouette);
+    Lines own;
+    for (const GroupedEdge& edge : GroupEdgesByVanishingPoint(hexagon, camera, tolerance_rad)) {
+      if (const std::optional<Segment2d> line = SupportedEdge(options, edge, outline)) {
+        own[edge.axis].push_back(*line);
       }
-      const int count = static_cast<int>(std::count(supported.begin(), supported.end(), 1));
-      if (count < options.silhouette_min_coverage * bins) continue;
-      // The hexagon's corners are outline vertices, off the true edge by the outline's own
-      // error: the line is the total-least-squares fit of the supporting outline points,
-      // its ends the hexagon corners projected onto it.
-      own[edge.axis].push_back(FitSegment(support, {edge.from, edge.to}));
     }
     // A box's outline shows straight edges of at least two axes; a lone pair of straight
     // sides (a pole, a cup, a tapered cylinder whose sides meet at its apex, not at a
@@ -982,103 +1212,64 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
   return lines;
 }
 
-bool CalibrateWithSilhouettes(const CalibrationOptions& options, const CoordinateFrame& frame,
-                              const std::vector<Polygon2d>& silhouettes, int width, int height,
-                              CalibrationSummary* summary) {
-  std::array<bool, 3> needed{};
-  bool any_needed = false;
-  for (int i = 0; i < 3; ++i) {
-    needed[i] = frame.parallel[i].size() < 2 || options.extra_lines_all_axes;
-    any_needed |= needed[i];
+}  // namespace internal
+
+CalibrationInput CalibrationInputOf(const ImageObject& object) {
+  CalibrationInput input;
+  input.frame = object.frame;
+  for (const Component& component : object.components) {
+    input.silhouettes.push_back(component.silhouette);
   }
-  if (options.hold_focal || !options.use_silhouettes || silhouettes.empty() || !any_needed) {
-    return Calibrate(options, frame, width, height, summary);
+  input.width = object.image.width;
+  input.height = object.image.height;
+  return input;
+}
+
+bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
+               CalibrationSummary* summary) {
+  assert(summary != nullptr && "Calibrate needs a summary to write to");
+  std::string why;
+  if (!options.IsValid(&why)) return FailOnOptions(why, summary);
+  const CoordinateFrame& frame = input.frame;
+  std::array<bool, 3> needed{};
+  for (int i = 0; i < 3; ++i)
+    needed[i] = frame.parallel[i].size() < 2 || options.extra_lines_all_axes;
+  const bool any_needed = needed[0] || needed[1] || needed[2];
+  if (options.hold_focal || !options.use_silhouettes || input.silhouettes.empty() || !any_needed) {
+    return internal::CalibrateFrame(options, frame, input.width, input.height, summary);
   }
   // The rounds that group edges are quiet and plain (no observers, no noise reweighting);
   // the final calibration, with the edges found or without, is the full one.
   CalibrationOptions quiet = options;
   quiet.observers.clear();
   quiet.focal_prior_sigma = 0.0;
-  CalibrationSummary best;
-  if (!Calibrate(quiet, frame, width, height, &best)) {
-    return Calibrate(options, frame, width, height, summary);
+  CalibrationSummary plain;
+  if (!internal::CalibrateFrame(quiet, frame, input.width, input.height, &plain)) {
+    return internal::CalibrateFrame(options, frame, input.width, input.height, summary);
   }
-  const Camera plain_camera = best.camera;
-  std::vector<std::string> notes;
-  std::array<std::vector<Segment2d>, 3> best_lines;
-  bool improved = false;
-  for (int round = 0; round < options.silhouette_rounds; ++round) {
-    // The first grouping starts from a camera whose f may be the prior's: a loose tolerance;
-    // then tighter ones as the camera improves.
-    const double tolerance = (round == 0 ? 6.0 : round == 1 ? 3.0 : 2.0) * M_PI / 180.0;
-    std::array<std::vector<Segment2d>, 3> lines =
-        SilhouetteLines(options, silhouettes, best.camera, tolerance);
-    // An axis's silhouette lines count only in twos or more: with the axis segment they are
-    // then three lines through one vanishing point, one more than it needs, so a wrong edge
-    // shows in the residuals instead of bending the camera silently.
-    for (int i = 0; i < 3; ++i) {
-      if (!needed[i] || lines[i].size() < 2) lines[i].clear();
-    }
-    if (lines[0].empty() && lines[1].empty() && lines[2].empty()) break;
-    CalibrationOptions with_lines = quiet;
-    with_lines.extra_lines = lines;
-    with_lines.extra_lines_source = "silhouettes";
-    // The first round searches from scratch (the edges may move f to another basin); later
-    // rounds only regroup, and start from the last camera.
-    if (round > 0) with_lines.start_camera = best.camera;
-    CalibrationSummary attempt;
-    if (!Calibrate(with_lines, frame, width, height, &attempt)) break;
-    // Silhouette edges are guesses: accept the result only when they determine f, fit it
-    // (the box edges are straight lines through the vanishing points) and leave the object
-    // at a sane depth.
-    double worst = 0.0;
-    for (double rms : attempt.residuals.line_rms_px) worst = std::max(worst, rms);
-    const double depth = attempt.camera.Depth(Eigen::Vector3d::Zero());
-    if (!attempt.focal_determined || worst > 2.0 * options.silhouette_max_fit_px ||
-        !(depth > 1e-6 * attempt.camera.translation.norm()) ||
-        !(depth > 0.0) || attempt.camera.focal < 0.25 * std::max(width, height) ||
-        attempt.camera.focal > 4.0 * std::max(width, height)) {
-      notes.push_back("silhouettes: edges rejected (they do not determine f or do not fit a "
-                      "common vanishing point)");
-      break;
-    }
-    best = attempt;
-    best_lines = lines;
-    improved = true;
-  }
+  SilhouetteSearch search = FindSilhouetteEdges(quiet, input, needed, plain);
   CalibrationOptions final_options = options;
-  final_options.start_camera = improved ? best.camera : plain_camera;
-  if (improved) {
-    final_options.extra_lines = best_lines;
-    final_options.extra_lines_source = "silhouettes";
-  }
-  bool ok = Calibrate(final_options, frame, width, height, summary);
-  if (!ok && improved) {
+  final_options.start_camera = search.camera;
+  if (search.found) final_options.extra_lines = search.lines;
+  bool ok = internal::CalibrateFrame(final_options, frame, input.width, input.height, summary);
+  if (!ok && search.found) {
     // The edges' full calibration failed where their quiet one did not: without them.
-    notes.push_back("silhouettes: the final calibration with the edges failed; without them");
+    search.notes.push_back(
+        "silhouettes: the final calibration with the edges failed; without "
+        "them");
     final_options = options;
-    final_options.start_camera = plain_camera;
-    improved = false;
-    ok = Calibrate(final_options, frame, width, height, summary);
+    final_options.start_camera = plain.camera;
+    search.found = false;
+    ok = internal::CalibrateFrame(final_options, frame, input.width, input.height, summary);
   }
-  for (const std::string& note : notes) summary->warnings.push_back(note);
-  if (improved) {
-    summary->warnings.push_back(
-        "silhouettes: " + std::to_string(best_lines[0].size()) + " x, " +
-        std::to_string(best_lines[1].size()) + " y, " + std::to_string(best_lines[2].size()) +
-        " z edges of box-like silhouettes used as lines");
+  for (const std::string& note : search.notes) summary->warnings.push_back(note);
+  if (search.found) {
+    summary->warnings.push_back("silhouettes: " + std::to_string(search.lines[0].size()) + " x, " +
+                                std::to_string(search.lines[1].size()) + " y, " +
+                                std::to_string(search.lines[2].size()) +
+                                " z edges of box-like silhouettes used as lines");
   }
   return ok;
-}
-
-bool CalibrateImageObject(const CalibrationOptions& options, const ImageObject& object,
-                          CalibrationSummary* summary) {
-  std::vector<Polygon2d> silhouettes;
-  for (const Component& component : object.components) {
-    silhouettes.push_back(component.silhouette);
-  }
-  return CalibrateWithSilhouettes(options, object.frame, silhouettes, object.image.width,
-                                  object.image.height, summary);
 }
 
 std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
@@ -1086,10 +1277,7 @@ std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,
                                           const std::vector<double>& focals) {
   std::vector<std::string> warnings;
   const CheckedInput input = CheckFrame(options, frame, width, height, &warnings);
-  std::array<std::vector<Segment2d>, 3> extra;
-  for (int i = 0; i < 3; ++i) {
-    if (input.parallel[i].size() < 2 || options.extra_lines_all_axes) extra[i] = input.extra[i];
-  }
+  const Lines extra = UsedExtraLines(options, input);
   CalibrationProblem p(options, frame, input.parallel, extra, input.circles, width, height, 1.0,
                        false);
   p.HoldFocal(true);

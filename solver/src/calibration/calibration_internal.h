@@ -1,12 +1,33 @@
-// Private pieces of calibration, exposed for the tests: the closed-form camera for a given f
-// (DESIGN.md, "Known pitfalls") and the focal candidates from vanishing points.
+// Private pieces of calibration, exposed for the tests: the frame-only solve that Calibrate
+// runs (its silhouette rounds and the final solve), the silhouette edges, the closed-form
+// camera for a given f (DESIGN.md, "Known pitfalls") and the focal candidates from vanishing
+// points.
 #pragma once
 
+#include <array>
+#include <string>
 #include <vector>
 
 #include "viewaware/calibration.h"
 
 namespace viewaware::internal {
+
+// Calibrate without silhouettes: the frame, its parallel lines and circles, and
+// options.extra_lines. With focal_prior_sigma > 0 (and not hold_focal), the MAP rounds of
+// CalibrationOptions::focal_prior_sigma: a quiet solve estimates the noise, which sets the
+// prior's and the extra lines' weights for the next, noise_rounds times; the observers see
+// the last. The contract of Calibrate (bad options in the summary, InputError for bad input).
+bool CalibrateFrame(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
+                    int height, CalibrationSummary* summary);
+
+// Edges of box-like silhouettes as lines per axis (x, y, z): each silhouette whose area is at
+// least options.silhouette_box_like of its hexagon's (hexagon.h) gives the hexagon edges that
+// are long (silhouette_min_edge_px), straight (at least silhouette_min_coverage of the edge
+// within silhouette_max_fit_px of the outline) and point, within tolerance_rad, at the
+// vanishing point of an axis under `camera`.
+std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& options,
+                                                      const std::vector<Polygon2d>& silhouettes,
+                                                      const Camera& camera, double tolerance_rad);
 
 // Every camera with focal length f whose rotation satisfies r_i . n_i = 0 for the three axis
 // lines (n_i = normalize(K^T l_i)), whose projected axes point along the drawn directions,

@@ -121,8 +121,8 @@ Image RasterisePolygon(const Polygon2d& polygon, int width, int height) {
 }
 
 // Dominant colour by k-means with k = 2 (§3.1) in CIE L*a*b*, a perceptual space.
-void ComputeMajorColour(const Image& image, const Image& visible, const SceneOptions& options,
-                        Component* component) {
+void ComputeMajorColor(const Image& image, const Image& visible, const SceneOptions& options,
+                       Component* component) {
   constexpr int kMaxSamples = 20000;
   std::vector<cv::Vec3b> rgb;
   const int count = component->visible_pixel_count;
@@ -457,7 +457,7 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
   }
 
   for (Component& component : object.components) {
-    ComputeMajorColour(image, component.visible_mask, options, &component);
+    ComputeMajorColor(image, component.visible_mask, options, &component);
     BuildTexture(image, options, &component);
   }
   BuildContactGraph(options, &object);

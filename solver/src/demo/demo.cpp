@@ -13,6 +13,7 @@
 #include "demo/demo_raster.h"
 #include "viewaware/errors.h"
 #include "viewaware/json_text.h"
+#include "viewaware/json_writers.h"
 #include "viewaware/file_io.h"
 #include "viewaware/image.h"
 #include "viewaware/labelme.h"
@@ -449,13 +450,8 @@ std::vector<DemoFileSummary> GenerateDemoDataset(const DemoOptions& options,
 }
 
 std::string DemoTruthToJson(const DemoTruth& truth) {
-  const Camera& camera = truth.camera;
   ordered_json root;
-  root["camera"] = ordered_json{{"focal", camera.focal},
-                                {"euler_zyx", VectorJson(camera.euler_zyx)},
-                                {"translation", VectorJson(camera.translation)},
-                                {"width", camera.width},
-                                {"height", camera.height}};
+  root["camera"] = CameraToJson(truth.camera);
   ordered_json components = ordered_json::array();
   for (const DemoPartTruth& part : truth.parts) {
     components.push_back(ordered_json{{"component", part.component},

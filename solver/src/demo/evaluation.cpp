@@ -244,7 +244,7 @@ ImageEvaluation EvaluateAnnotation(const std::string& annotation_path,
       calibration.hold_focal = true;
     }
     CalibrationSummary calibrated;
-    if (!CalibrateImageObject(calibration, object, &calibrated)) {
+    if (!Calibrate(calibration, CalibrationInputOf(object), &calibrated)) {
       failed.error = "calibration failed: " + calibrated.solve.message;
       return failed;
     }

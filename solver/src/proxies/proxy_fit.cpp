@@ -37,6 +37,7 @@
 
 #include "trace/instrumented_problem.h"
 #include "proxies/proxy_costs.h"
+#include "proxies/proxy_init.h"
 #include "proxies/proxy_internal.h"
 #include "viewaware/errors.h"
 #include "viewaware/proxies.h"
@@ -161,6 +162,188 @@ ceres::Solver::Options ProxyFitSolverOptions(const ProxyFitOptions& options) {
 
 }  // namespace internal
 
+// ---------------------------------------------------------------------------------------
+// The structure-aware fit, step by step: the initial cuboids, then E's three terms.
+
+namespace {
+
+// The category spec: options.spec, else the built-in or file spec of the object's category
+// (into *loaded). False with the reason in *why.
+const CategorySpec* SpecOf(const ProxyFitOptions& options, const ImageObject& object,
+                           CategorySpec* loaded, std::string* why) {
+  if (options.spec != nullptr) return options.spec;
+  try {
+    *loaded = LoadCategorySpec(object.category);
+  } catch (const InputError& e) {
+    *why = e.what();
+    return nullptr;
+  }
+  return loaded;
+}
+
+// The initial cuboids: options.initial as given (InitMethod::kGiven), else lifted from the
+// silhouettes (§3.2). False with the reason in summary->message.
+bool InitialBoxes(const ProxyFitOptions& options, const Camera& camera, const CategorySpec& spec,
+                  const ImageObject& object, ProxyFitSummary* summary,
+                  std::vector<Cuboid>* initial) {
+  const int n = static_cast<int>(object.components.size());
+  if (options.initial == nullptr) {
+    if (!internal::InitialCuboids(options.init, camera, spec, object, &summary->init,
+                                  &summary->message)) {
+      return false;
+    }
+    for (const ProxyInit& init : summary->init) initial->push_back(init.cuboid);
+  } else {
+    if (static_cast<int>(options.initial->size()) != n) {
+      summary->message = "ProxyFitOptions: initial holds " +
+                         std::to_string(options.initial->size()) + " cuboids for " +
+                         std::to_string(n) + " components";
+      return false;
+    }
+    *initial = *options.initial;
+    for (int i = 0; i < n; ++i) {
+      ProxyInit given;
+      given.component = ComponentName(object.components[i]);
+      given.init_method = InitMethod::kGiven;
+      given.gauge = "given";
+      given.cuboid = (*initial)[i];
+      summary->init.push_back(given);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!((*initial)[i].size.minCoeff() > 0.0) || !(*initial)[i].center.allFinite()) {
+      summary->message = "initial cuboid of " + ComponentName(object.components[i]) +
+                         " has a non-positive or non-finite size";
+      return false;
+    }
+  }
+  return true;
+}
+
+// E = wf Efitting + wu Eunary + wp Epair over one parameter block per cuboid.
+struct StructureAwareProblem {
+  internal::InstrumentedProblem problem;
+  std::vector<std::array<double, kCuboidParameters>> parameters;
+  std::vector<std::string> names;
+  double sqrt_wf = 1.0, sqrt_wu = 1.0, sqrt_wp = 1.0;
+
+  StructureAwareProblem(const ProxyFitOptions& options, const ImageObject& object,
+                        const std::vector<Cuboid>& initial)
+      : parameters(initial.size()),
+        names(initial.size()),
+        sqrt_wf(std::sqrt(options.fit_weight)),
+        sqrt_wu(std::sqrt(options.unary_weight)),
+        sqrt_wp(std::sqrt(options.pair_weight)) {
+    problem.AddTerm("fit", options.fit_weight);
+    problem.AddTerm("unary", options.unary_weight);
+    problem.AddTerm("pair", options.pair_weight);
+    for (size_t i = 0; i < initial.size(); ++i) {
+      names[i] = ComponentName(object.components[i]);
+      internal::CuboidToParameters(initial[i], parameters[i].data());
+      problem.AddParameterBlock(parameters[i].data(), kCuboidParameters, names[i],
+                                {"cx", "cy", "cz", "log_sx", "log_sy", "log_sz"});
+    }
+  }
+
+  void AddPair(ceres::CostFunction* cost, int i, int j, const char* constraint) {
+    problem.AddResidualBlock(cost, nullptr, {parameters[i].data(), parameters[j].data()}, kPairTerm,
+                             constraint, {names[i], names[j]});
+  }
+};
+
+// Efitting: each cuboid's projected corners against its initial cuboid's, in the units of
+// options.fit_coordinates (normalised: K^-1 M = [R | t]).
+void AddFittingTerm(const ProxyFitOptions& options, const Camera& camera,
+                    const std::vector<Cuboid>& initial, StructureAwareProblem* p) {
+  const Eigen::Matrix<double, 3, 4> m = options.fit_coordinates == FitCoordinates::kPixels
+                                            ? camera.ProjectionMatrix()
+                                            : camera.K().inverse() * camera.ProjectionMatrix();
+  for (size_t i = 0; i < initial.size(); ++i) {
+    std::array<Eigen::Vector2d, 8> corners;  // in the units of m
+    for (int k = 0; k < 8; ++k) corners[k] = (m * initial[i].Corner(k).homogeneous()).hnormalized();
+    p->problem.AddResidualBlock(internal::CornerFittingCost::Create(m, corners, p->sqrt_wf),
+                                nullptr, {p->parameters[i].data()}, kFitTerm, "fit", {p->names[i]});
+  }
+}
+
+// Eunary: GlobReflection (the yz plane) and OnGround, as the spec and the toggles say.
+void AddUnaryTerm(const ProxyFitOptions& options, const CategorySpec& spec,
+                  const ImageObject& object, StructureAwareProblem* p) {
+  for (const UnaryConstraint& unary : spec.unary) {
+    for (int i : internal::ComponentsOfType(object, unary.type)) {
+      double* block = p->parameters[i].data();
+      if (unary.constraint == ConstraintType::kGlobReflection && options.glob_reflection) {
+        p->problem.AddResidualBlock(
+            internal::GlobReflectionCost::Create(PlaneNormalAxis(Plane::kYZ), p->sqrt_wu), nullptr,
+            {block}, kUnaryTerm, "GlobReflection", {p->names[i]});
+      } else if (unary.constraint == ConstraintType::kOnGround && options.on_ground) {
+        p->problem.AddResidualBlock(internal::OnGroundCost::Create(p->sqrt_wu), nullptr, {block},
+                                    kUnaryTerm, "OnGround", {p->names[i]});
+      }
+    }
+  }
+}
+
+// Symmetry: each a-instance with the b-instance nearest its mirrored centre (initial
+// cuboids); between instances of one type, each unordered pair once.
+void AddSymmetryPairs(const PairwiseConstraint& pair, const std::vector<int>& as,
+                      const std::vector<int>& bs, const std::vector<Cuboid>& initial,
+                      StructureAwareProblem* p) {
+  const int axis = PlaneNormalAxis(pair.plane);
+  std::vector<std::pair<int, int>> added;
+  for (int i : as) {
+    int best = -1;
+    double best_distance = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d mirrored = initial[i].center;
+    mirrored[axis] = -mirrored[axis];
+    for (int j : bs) {
+      if (j == i) continue;
+      const double d = (mirrored - initial[j].center).norm();
+      if (d < best_distance) {
+        best_distance = d;
+        best = j;
+      }
+    }
+    if (best < 0) continue;
+    const std::pair<int, int> key{std::min(i, best), std::max(i, best)};
+    if (pair.a == pair.b && std::find(added.begin(), added.end(), key) != added.end()) continue;
+    added.push_back(key);
+    p->AddPair(internal::SymmetryCost::Create(axis, p->sqrt_wp), i, best, "Symmetry");
+  }
+}
+
+// Epair: Symmetry, On (one residual per (a, b-instance)) and Side (the facing faces chosen
+// once from the initial cuboids), as the spec and the toggles say.
+void AddPairTerm(const ProxyFitOptions& options, const CategorySpec& spec,
+                 const ImageObject& object, const std::vector<Cuboid>& initial,
+                 StructureAwareProblem* p) {
+  for (const PairwiseConstraint& pair : spec.pairwise) {
+    const std::vector<int> as = internal::ComponentsOfType(object, pair.a);
+    const std::vector<int> bs = internal::ComponentsOfType(object, pair.b);
+    if (pair.constraint == ConstraintType::kSymmetry && options.symmetry) {
+      AddSymmetryPairs(pair, as, bs, initial, p);
+      continue;
+    }
+    const bool on = pair.constraint == ConstraintType::kOn && options.on;
+    const bool side = pair.constraint == ConstraintType::kSide && options.side;
+    if (!on && !side) continue;
+    for (int i : as) {
+      for (int j : bs) {
+        if (i == j) continue;
+        if (on) {
+          p->AddPair(internal::OnCost::Create(p->sqrt_wp), i, j, "On");
+        } else {
+          int axis = 0, sign = 1;
+          FacingSides(initial[i], initial[j], &axis, &sign);
+          p->AddPair(internal::SideCost::Create(axis, sign, p->sqrt_wp), i, j, "Side");
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
                 ProxyFitSummary* summary) {
   assert(object != nullptr && summary != nullptr && "FitProxies needs an object and a summary");
@@ -170,160 +353,30 @@ bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObjec
     summary->message = "ProxyFitOptions: " + why;
     return false;
   }
-  const int n = static_cast<int>(object->components.size());
-  if (n == 0) {
+  if (object->components.empty()) {
     summary->message = object->source_path + ": no components to fit";
     return false;
   }
   CategorySpec loaded;
-  const CategorySpec* spec = options.spec;
+  const CategorySpec* spec = SpecOf(options, *object, &loaded, &summary->message);
   std::vector<Cuboid> initial;
-  try {
-    if (spec == nullptr) {
-      loaded = LoadCategorySpec(object->category);
-      spec = &loaded;
-    }
-    if (options.initial != nullptr) {
-      if (static_cast<int>(options.initial->size()) != n) {
-        summary->message = "ProxyFitOptions: initial holds " +
-                           std::to_string(options.initial->size()) + " cuboids for " +
-                           std::to_string(n) + " components";
-        return false;
-      }
-      initial = *options.initial;
-      for (int i = 0; i < n; ++i) {
-        ProxyInit given;
-        given.component = ComponentName(object->components[i]);
-        given.init_method = "given";
-        given.gauge = "given";
-        given.cuboid = initial[i];
-        summary->init.push_back(given);
-      }
-    } else {
-      summary->init = InitialCuboids(options.init, camera, *spec, *object);
-      for (const ProxyInit& init : summary->init) initial.push_back(init.cuboid);
-    }
-  } catch (const InputError& e) {
-    summary->message = e.what();
+  if (spec == nullptr || !InitialBoxes(options, camera, *spec, *object, summary, &initial)) {
     return false;
   }
-  for (int i = 0; i < n; ++i) {
-    if (!(initial[i].size.minCoeff() > 0.0) || !initial[i].center.allFinite()) {
-      summary->message = "initial cuboid of " + ComponentName(object->components[i]) +
-                         " has a non-positive or non-finite size";
-      return false;
-    }
-  }
 
-  // Parameter blocks: one per cuboid.
-  std::vector<std::array<double, kCuboidParameters>> parameters(n);
-  internal::InstrumentedProblem problem;
-  problem.AddTerm("fit", options.fit_weight);
-  problem.AddTerm("unary", options.unary_weight);
-  problem.AddTerm("pair", options.pair_weight);
-  std::vector<std::string> names(n);
-  for (int i = 0; i < n; ++i) {
-    names[i] = ComponentName(object->components[i]);
-    internal::CuboidToParameters(initial[i], parameters[i].data());
-    problem.AddParameterBlock(parameters[i].data(), kCuboidParameters, names[i],
-                              {"cx", "cy", "cz", "log_sx", "log_sy", "log_sz"});
-  }
-  const double sqrt_wf = std::sqrt(options.fit_weight);
-  const double sqrt_wu = std::sqrt(options.unary_weight);
-  const double sqrt_wp = std::sqrt(options.pair_weight);
-  // Normalised coordinates: K^-1 M = [R | t].
-  const Eigen::Matrix<double, 3, 4> m = options.fit_coordinates == FitCoordinates::kPixels
-                                            ? camera.ProjectionMatrix()
-                                            : camera.K().inverse() * camera.ProjectionMatrix();
-
-  // Efitting: projected corners against the initial cuboids' projected corners.
-  for (int i = 0; i < n; ++i) {
-    std::array<Eigen::Vector2d, 8> corners_px;  // in the units of m
-    for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d h = m * initial[i].Corner(k).homogeneous();
-      corners_px[k] = h.hnormalized();
-    }
-    problem.AddResidualBlock(internal::CornerFittingCost::Create(m, corners_px, sqrt_wf),
-                             nullptr, {parameters[i].data()}, kFitTerm, "fit", {names[i]});
-  }
-
-  // Eunary.
-  for (const UnaryConstraint& unary : spec->unary) {
-    for (int i : internal::ComponentsOfType(*object, unary.type)) {
-      if (unary.constraint == ConstraintType::kGlobReflection && options.glob_reflection) {
-        problem.AddResidualBlock(
-            internal::GlobReflectionCost::Create(PlaneNormalAxis(Plane::kYZ), sqrt_wu), nullptr,
-            {parameters[i].data()}, kUnaryTerm, "GlobReflection", {names[i]});
-      } else if (unary.constraint == ConstraintType::kOnGround && options.on_ground) {
-        problem.AddResidualBlock(internal::OnGroundCost::Create(sqrt_wu), nullptr,
-                                 {parameters[i].data()}, kUnaryTerm, "OnGround", {names[i]});
-      }
-    }
-  }
-
-  // Epair.
-  for (const PairwiseConstraint& pair : spec->pairwise) {
-    const std::vector<int> as = internal::ComponentsOfType(*object, pair.a);
-    const std::vector<int> bs = internal::ComponentsOfType(*object, pair.b);
-    if (pair.constraint == ConstraintType::kSymmetry && options.symmetry) {
-      const int axis = PlaneNormalAxis(pair.plane);
-      std::vector<std::pair<int, int>> added;
-      for (int i : as) {
-        int best = -1;
-        double best_distance = std::numeric_limits<double>::infinity();
-        Eigen::Vector3d mirrored = initial[i].center;
-        mirrored[axis] = -mirrored[axis];
-        for (int j : bs) {
-          if (j == i) continue;
-          const double d = (mirrored - initial[j].center).norm();
-          if (d < best_distance) {
-            best_distance = d;
-            best = j;
-          }
-        }
-        if (best < 0) continue;
-        const std::pair<int, int> key{std::min(i, best), std::max(i, best)};
-        if (pair.a == pair.b &&
-            std::find(added.begin(), added.end(), key) != added.end()) {
-          continue;
-        }
-        added.push_back(key);
-        problem.AddResidualBlock(internal::SymmetryCost::Create(axis, sqrt_wp), nullptr,
-                                 {parameters[i].data(), parameters[best].data()}, kPairTerm,
-                                 "Symmetry", {names[i], names[best]});
-      }
-    } else if (pair.constraint == ConstraintType::kOn && options.on) {
-      for (int i : as) {
-        for (int j : bs) {
-          if (i == j) continue;
-          problem.AddResidualBlock(internal::OnCost::Create(sqrt_wp), nullptr,
-                                   {parameters[i].data(), parameters[j].data()}, kPairTerm,
-                                   "On", {names[i], names[j]});
-        }
-      }
-    } else if (pair.constraint == ConstraintType::kSide && options.side) {
-      for (int i : as) {
-        for (int j : bs) {
-          if (i == j) continue;
-          int axis = 0, sign = 1;
-          FacingSides(initial[i], initial[j], &axis, &sign);
-          problem.AddResidualBlock(internal::SideCost::Create(axis, sign, sqrt_wp), nullptr,
-                                   {parameters[i].data(), parameters[j].data()}, kPairTerm,
-                                   "Side", {names[i], names[j]});
-        }
-      }
-    }
-  }
-  summary->residual_blocks = static_cast<int>(problem.header().residual_blocks.size());
-  summary->before = Energies(problem);
-
-  summary->solve = problem.Solve(internal::ProxyFitSolverOptions(options), "proxy_fit",
-                                 options.source.empty() ? object->source_path : options.source,
-                                 options.observers);
-  summary->after = Energies(problem);
+  StructureAwareProblem p(options, *object, initial);
+  AddFittingTerm(options, camera, initial, &p);
+  AddUnaryTerm(options, *spec, *object, &p);
+  AddPairTerm(options, *spec, *object, initial, &p);
+  summary->residual_blocks = static_cast<int>(p.problem.header().residual_blocks.size());
+  summary->before = Energies(p.problem);
+  summary->solve = p.problem.Solve(internal::ProxyFitSolverOptions(options), "proxy_fit",
+                                   options.source.empty() ? object->source_path : options.source,
+                                   options.observers);
+  summary->after = Energies(p.problem);
   if (!summary->solve.IsSolutionUsable()) return false;
-  for (int i = 0; i < n; ++i) {
-    object->components[i].proxy = internal::CuboidFromParameters(parameters[i].data());
+  for (size_t i = 0; i < object->components.size(); ++i) {
+    object->components[i].proxy = internal::CuboidFromParameters(p.parameters[i].data());
   }
   return true;
 }

@@ -24,6 +24,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -31,6 +32,7 @@
 
 #include "core/hexagon.h"
 #include "proxies/proxy_costs.h"
+#include "proxies/proxy_init.h"
 #include "proxies/proxy_internal.h"
 #include "viewaware/errors.h"
 #include "viewaware/proxies.h"
@@ -52,7 +54,8 @@ constexpr double kStartDepthFactors[] = {1.0, 0.85, 1.15, 0.7, 1.35};
 
 struct GaugeCandidate {
   LiftGauge gauge;
-  std::string name;
+  std::string name;       // ProxyInit::gauge
+  int side_partner = -1;  // >= 0: a Side partner's index; the gauge is chosen once lifted
 };
 
 // Cosine between the gauge's plane normal and the direction in which the box would slide
@@ -192,23 +195,19 @@ Eigen::Vector2d AxisImageStep(const Camera& camera, const Eigen::Vector3d& point
   return (camera.Project(moved) - camera.Project(point)) / step;
 }
 
-// Parts of a Symmetry pair whose depth came from a weak gauge (a Side partner or the origin's
-// depth) are rescaled about the camera centre, which leaves their images unchanged, by the
+// Parts of a Symmetry pair whose depth came from a weak gauge (`weak`: a Side partner or the
+// origin's depth) are rescaled about the camera centre, which leaves their images unchanged, by the
 // factors (l_i, l_j) that make them mirror images: min |rf(C + l_i (c_i - C)) - (C + l_j
 // (c_j - C))|^2, a 3 x 2 linear least-squares problem. Skipped when ill-conditioned.
 void MirrorWeaklyGaugedPairs(const CategorySpec& spec, const ImageObject& object,
-                             const Eigen::Vector3d& camera_center,
+                             const Eigen::Vector3d& camera_center, const std::vector<bool>& weak,
                              std::vector<ProxyInit>* results) {
-  auto weak = [&](int i) {
-    const std::string& g = (*results)[i].gauge;
-    return g.rfind("side:", 0) == 0 || g == "origin_depth";
-  };
   std::vector<bool> moved(results->size(), false);
   for (const PairwiseConstraint& pair : spec.pairwise) {
     if (pair.constraint != ConstraintType::kSymmetry) continue;
     const int axis = PlaneNormalAxis(pair.plane);
     for (int i : internal::ComponentsOfType(object, pair.a)) {
-      if (!weak(i) || moved[i]) continue;
+      if (!weak[i] || moved[i]) continue;
       int best = -1;
       double best_distance = std::numeric_limits<double>::infinity();
       Eigen::Vector3d mirrored = (*results)[i].cuboid.center;
@@ -236,7 +235,7 @@ void MirrorWeaklyGaugedPairs(const CategorySpec& spec, const ImageObject& object
                                                                Eigen::ComputeFullV);
       if (svd.singularValues()(1) < 0.05 * svd.singularValues()(0)) continue;
       const Eigen::Vector2d scale = svd.solve(b);
-      const bool j_weak = weak(best);
+      const bool j_weak = weak[best];
       // A strongly gauged partner keeps its depth: solve for l_i alone.
       const double li = j_weak ? scale(0) : di.dot(b + dj) / di.squaredNorm();
       const double lj = j_weak ? scale(1) : 1.0;
@@ -252,7 +251,335 @@ void MirrorWeaklyGaugedPairs(const CategorySpec& spec, const ImageObject& object
   }
 }
 
+// ---------------------------------------------------------------------------------------
+// Lifting one component (§3.2's initial cuboids): its silhouette approximation, the gauge
+// candidates from the spec, one lift per gauge, the gauge that stands.
+
+// What every lift shares: the options and the calibrated camera.
+struct LiftContext {
+  const ProxyInitOptions& options;
+  const Camera& camera;
+  Eigen::Matrix<double, 3, 4> m;
+  Eigen::Vector3d camera_center;
+  double origin_depth = 0.0;
+};
+
+// One component's silhouette approximation, its vanishing-point groups and its shape.
+struct Silhouette {
+  Polygon2d polygon;                         // at most options.max_sides sides
+  std::vector<internal::GroupedEdge> edges;  // the polygon's edges, grouped by axis
+  std::array<int, 3> edges_per_axis = {0, 0, 0};
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  Eigen::Vector2d major_axis = Eigen::Vector2d::UnitX();
+  bool thin = false;  // ComponentType::thin or elongated: a square cross-section
+  // A point on the centroid's ray standing for the box until a gauge plane gives a better one
+  // (first at the world origin's depth; a Side partner's provisional fit moves it).
+  Eigen::Vector3d provisional = Eigen::Vector3d::Zero();
+};
+
+Silhouette ApproximateSilhouette(const LiftContext& c, const CategorySpec& spec,
+                                 const Component& component) {
+  Silhouette s;
+  s.polygon = internal::ApproximatePolygon(component.silhouette, c.options.max_sides);
+  s.edges = internal::GroupEdgesByVanishingPoint(s.polygon, c.camera,
+                                                 c.options.vp_tolerance_deg * kPi / 180.0);
+  for (const auto& edge : s.edges) {
+    if (edge.axis >= 0) ++s.edges_per_axis[edge.axis];
+  }
+  double elongation = 1.0;
+  internal::PrincipalAxis(component.silhouette, &s.major_axis, &elongation);
+  const ComponentType* type = internal::FindComponentType(spec, component.type);
+  s.thin = (type && type->thin) || elongation > c.options.thin_elongation;
+  s.centroid = Centroid(component.silhouette);
+  const Eigen::Vector3d ray = c.camera.RayDirectionInWorld(s.centroid);
+  const Eigen::Vector3d cam_axis = c.camera.cam_from_world_rotation().row(2).transpose();
+  const double along = std::max(1e-6, ray.dot(cam_axis));
+  s.provisional = c.camera_center + ray * (c.origin_depth / along);
+  return s;
+}
+
+// The lift's support lines: the hexagon's edges, then kUniformDirections evenly spaced
+// directions that keep a box from poking out between them.
+LiftProblem MakeLiftProblem(const LiftContext& c, const Silhouette& s, const LiftGauge& gauge) {
+  LiftProblem lift;
+  lift.m = c.m;
+  lift.gauge = gauge;
+  for (const auto& edge : s.edges) lift.lines.push_back({edge.outward_normal, edge.offset, 1.0});
+  lift.hexagon_lines = static_cast<int>(lift.lines.size());
+  for (int d = 0; d < kUniformDirections; ++d) {
+    const double angle = 2.0 * kPi * d / kUniformDirections;
+    const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
+    double support = -std::numeric_limits<double>::infinity();
+    for (const auto& v : s.polygon) support = std::max(support, normal.dot(v));
+    lift.lines.push_back({normal, support, kUniformWeight});
+  }
+  return lift;
+}
+
+// The start: the centroid's ray on the gauge plane (when it cuts the ray well), sizes from the
+// silhouette's extent along each axis's image direction over the image length of a unit
+// step, halved (each extent also holds the other axes' share).
+void InitialParameters(const LiftContext& c, const Silhouette& s, const LiftGauge& gauge,
+                       double* p) {
+  Eigen::Vector3d center = s.provisional;
+  Eigen::Vector3d on_plane;
+  if (GaugeConditioning(gauge, c.camera_center, s.provisional) > kMinGaugeConditioning &&
+      IntersectRayPlane(c.camera, s.centroid, gauge.axis, gauge.value, &on_plane)) {
+    center = on_plane;
+  }
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::Vector2d step = AxisImageStep(c.camera, center, a, 1e-3);
+    const double length = step.norm();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& v : s.polygon) {
+      const double t = step.dot(v) / std::max(length, 1e-12);
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    const double extent = length > 1e-9 ? 0.5 * (hi - lo) / length : 0.1;
+    p[a] = center[a];
+    p[3 + a] = std::log(std::max(extent, 1e-4));
+  }
+}
+
+// The paper's silent cases: a thin part ties its two short sizes (its long axis the one whose
+// image follows the silhouette's major axis); an edge-on part, whose edges point at fewer
+// than three vanishing points, ties its unseen size to the larger of the other two.
+void ConfigurePriors(const LiftContext& c, const Silhouette& s, const double* p,
+                     LiftProblem* lift) {
+  const Eigen::Vector3d center(p[0], p[1], p[2]);
+  std::array<double, 3> image_length;
+  for (int a = 0; a < 3; ++a) {
+    image_length[a] = AxisImageStep(c.camera, center, a, 1e-3).norm() * std::exp(p[3 + a]);
+  }
+  if (s.thin) {
+    double best = -1.0;
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::Vector2d step = AxisImageStep(c.camera, center, a, 1e-3);
+      const double score = std::abs(step.normalized().dot(s.major_axis)) * step.norm();
+      if (score > best) {
+        best = score;
+        lift->thin_axis = a;
+      }
+    }
+    return;
+  }
+  int seen = 0, unseen = -1;
+  for (int a = 0; a < 3; ++a) {
+    if (s.edges_per_axis[a] > 0) {
+      ++seen;
+    } else if (unseen < 0 || image_length[a] < image_length[unseen]) {
+      unseen = a;
+    }
+  }
+  if (seen < 3 && unseen >= 0) {
+    lift->unseen_axis = unseen;
+    const int b = (unseen + 1) % 3, d = (unseen + 2) % 3;
+    lift->unseen_reference = image_length[b] >= image_length[d] ? b : d;
+  }
+}
+
+// Lifts the box with `gauge` from several starts along the centroid's ray (the max in the
+// support residuals makes the fit piecewise smooth, with local minima); the lowest
+// support-line RMS wins. Writes the box to p and how it was lifted to *method.
+double LiftWithGauge(const LiftContext& c, const Silhouette& s, const LiftGauge& gauge, double* p,
+                     InitMethod* method) {
+  double start[internal::kCuboidParameters];
+  InitialParameters(c, s, gauge, start);
+  LiftProblem lift = MakeLiftProblem(c, s, gauge);
+  ConfigurePriors(c, s, start, &lift);
+  const Eigen::Vector3d first(start[0], start[1], start[2]);
+  const double depth = std::max(1e-6, c.camera.Depth(first));
+  // Sizes of at least half a pixel at the part's depth.
+  const double min_log_size = std::log(0.5 * depth / c.camera.focal);
+  double best = std::numeric_limits<double>::infinity();
+  for (double factor : kStartDepthFactors) {
+    double q[internal::kCuboidParameters];
+    std::copy(start, start + internal::kCuboidParameters, q);
+    const Eigen::Vector3d center = c.camera_center + factor * (first - c.camera_center);
+    for (int a = 0; a < 3; ++a) {
+      q[a] = center[a];
+      q[3 + a] += std::log(factor);
+    }
+    const double rms = SolveLift(lift, c.options.max_iterations, min_log_size, q);
+    if (rms < best && std::all_of(q, q + 6, [](double v) { return std::isfinite(v); })) {
+      best = rms;
+      std::copy(q, q + internal::kCuboidParameters, p);
+    }
+  }
+  *method = lift.thin_axis >= 0     ? InitMethod::kThinFallback
+            : lift.unseen_axis >= 0 ? InitMethod::kEdgeOnFallback
+                                    : InitMethod::kHexagon;
+  return best;
+}
+
+// The coordinate plane through `point` (its coordinate values) that best fixes the depth.
+LiftGauge BestConditionedPlane(const Eigen::Vector3d& camera_center, const Eigen::Vector3d& point,
+                               const Eigen::Vector3d& plane_values) {
+  LiftGauge best_gauge{0, plane_values.x(), 0};
+  double best = -1.0;
+  for (int a = 0; a < 3; ++a) {
+    const LiftGauge g{a, plane_values[a], 0};
+    const double cond = GaugeConditioning(g, camera_center, point);
+    if (cond > best) {
+      best = cond;
+      best_gauge = g;
+    }
+  }
+  return best_gauge;
+}
+
+// Gauge candidates of one component, in the spec's order of preference: OnGround,
+// GlobReflection, then On (the supports' mean top) and Side partners already lifted.
+std::vector<GaugeCandidate> GaugeCandidates(const CategorySpec& spec, const ImageObject& object,
+                                            int index, const std::vector<bool>& done,
+                                            const std::vector<ProxyInit>& results) {
+  const Component& component = object.components[index];
+  std::vector<GaugeCandidate> candidates;
+  if (internal::HasUnary(spec, component.type, ConstraintType::kOnGround)) {
+    candidates.push_back({{2, 0.0, 1}, "ground"});
+  }
+  if (internal::HasUnary(spec, component.type, ConstraintType::kGlobReflection)) {
+    candidates.push_back({{0, 0.0, 0}, "reflection"});
+  }
+  for (const PairwiseConstraint& pair : spec.pairwise) {
+    if (pair.a != component.type) continue;
+    if (pair.constraint != ConstraintType::kOn && pair.constraint != ConstraintType::kSide) {
+      continue;
+    }
+    std::vector<int> partners;
+    for (int b : internal::ComponentsOfType(object, pair.b)) {
+      if (b != index && done[b]) partners.push_back(b);
+    }
+    if (partners.empty()) continue;
+    if (pair.constraint == ConstraintType::kOn) {
+      double top = 0.0;
+      for (int b : partners) top += results[b].cuboid.max_corner().z();
+      candidates.push_back(
+          {{2, top / partners.size(), 1}, "support:" + results[partners[0]].component});
+    } else {
+      // Side: its facing face is chosen after a provisional fit (SideGauge).
+      candidates.push_back({{}, "side:" + results[partners[0]].component, partners[0]});
+    }
+  }
+  return candidates;
+}
+
+// A Side candidate's plane: a provisional lift on the partner's centre plane that best fixes
+// the depth, then the facing faces, along the horizontal axis in which the boxes are most
+// separated. The provisional box's centre becomes the silhouette's provisional point.
+LiftGauge SideGauge(const LiftContext& c, const Cuboid& partner, Silhouette* s) {
+  const LiftGauge centre_plane =
+      BestConditionedPlane(c.camera_center, partner.center, partner.center);
+  double q[internal::kCuboidParameters];
+  InitMethod unused;
+  LiftWithGauge(c, *s, centre_plane, q, &unused);
+  const Cuboid guess = internal::CuboidFromParameters(q);
+  int axis = 0;
+  double separation = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 2; ++a) {
+    const double gap =
+        std::abs(guess.center[a] - partner.center[a]) - 0.5 * (guess.size[a] + partner.size[a]);
+    if (gap > separation) {
+      separation = gap;
+      axis = a;
+    }
+  }
+  const int sign = guess.center[axis] >= partner.center[axis] ? 1 : -1;
+  s->provisional = guess.center;
+  return {axis, partner.center[axis] + sign * 0.5 * partner.size[axis], sign};
+}
+
+// Lifts component `index` with the first well-conditioned gauge candidate; failing that, an
+// ill-conditioned spec candidate still beats an arbitrary plane, else the coordinate plane
+// through the world origin that best fixes the depth ("origin_depth"). *weak: the depth came
+// from a weak gauge (a Side partner or the origin), which MirrorWeaklyGaugedPairs may redo.
+bool LiftComponent(const LiftContext& c, const CategorySpec& spec, const ImageObject& object,
+                   int index, const std::vector<bool>& done, std::vector<ProxyInit>* results,
+                   bool* weak, std::string* why) {
+  const Component& component = object.components[index];
+  ProxyInit& result = (*results)[index];
+  result.component = ComponentName(component);
+  const std::string field = "components[" + result.component + "]";
+  const double area = std::abs(SignedArea(component.silhouette));
+  if (component.silhouette.size() < 3 || !(area >= c.options.min_polygon_area_px) || area <= 0.0) {
+    std::ostringstream reason;
+    reason << "silhouette too small to fit a cuboid: area " << area << " px^2 with "
+           << component.silhouette.size() << " points (needs >= " << c.options.min_polygon_area_px
+           << " px^2, min_polygon_area_px)";
+    *why = FormatInputError(object.source_path, field, reason.str());
+    return false;
+  }
+  Silhouette s = ApproximateSilhouette(c, spec, component);
+  result.sides = static_cast<int>(s.polygon.size());
+  result.edges_per_axis = s.edges_per_axis;
+
+  std::vector<GaugeCandidate> candidates = GaugeCandidates(spec, object, index, done, *results);
+  double p[internal::kCuboidParameters];
+  bool lifted = false;
+  for (GaugeCandidate& candidate : candidates) {
+    if (candidate.side_partner >= 0) {
+      candidate.gauge = SideGauge(c, (*results)[candidate.side_partner].cuboid, &s);
+    }
+    if (GaugeConditioning(candidate.gauge, c.camera_center, s.provisional) <
+        kMinGaugeConditioning) {
+      continue;
+    }
+    result.fit_rms_px = LiftWithGauge(c, s, candidate.gauge, p, &result.init_method);
+    result.gauge = candidate.name;
+    *weak = candidate.side_partner >= 0;
+    lifted = true;
+    break;
+  }
+  if (!lifted) {
+    LiftGauge gauge = BestConditionedPlane(c.camera_center, s.provisional, Eigen::Vector3d::Zero());
+    if (!candidates.empty() &&
+        GaugeConditioning(candidates.front().gauge, c.camera_center, s.provisional) > 0.05) {
+      gauge = candidates.front().gauge;
+      result.gauge = candidates.front().name;
+      *weak = candidates.front().side_partner >= 0;
+    } else {
+      result.gauge = "origin_depth";
+      *weak = true;
+    }
+    result.fit_rms_px = LiftWithGauge(c, s, gauge, p, &result.init_method);
+  }
+  result.cuboid = internal::CuboidFromParameters(p);
+  if (!result.cuboid.center.allFinite() || !result.cuboid.size.allFinite()) {
+    *why = FormatInputError(object.source_path, field,
+                            "the cuboid lifted from the silhouette is not finite (is the part "
+                            "behind the camera?)");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+const char* ToString(InitMethod method) {
+  switch (method) {
+    case InitMethod::kHexagon:
+      return "hexagon";
+    case InitMethod::kThinFallback:
+      return "thin_fallback";
+    case InitMethod::kEdgeOnFallback:
+      return "edge_on_fallback";
+    case InitMethod::kGiven:
+      return "given";
+  }
+  return "?";
+}
+
+bool InitMethodFromString(const std::string& name, InitMethod* method) {
+  for (InitMethod m : {InitMethod::kHexagon, InitMethod::kThinFallback, InitMethod::kEdgeOnFallback,
+                       InitMethod::kGiven}) {
+    if (name == ToString(m)) {
+      *method = m;
+      return true;
+    }
+  }
+  return false;
+}
 
 bool ProxyInitOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& reason) {
@@ -269,273 +596,39 @@ bool ProxyInitOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<ProxyInit> InitialCuboids(const ProxyInitOptions& options, const Camera& camera,
-                                      const CategorySpec& spec, const ImageObject& object) {
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError(object.source_path, "ProxyInitOptions", why);
-  if (!camera.IsFinite() || camera.focal <= 0.0) {
-    throw InputError(object.source_path, "camera", "not calibrated (non-finite or focal <= 0)");
+namespace internal {
+
+bool InitialCuboids(const ProxyInitOptions& options, const Camera& camera, const CategorySpec& spec,
+                    const ImageObject& object, std::vector<ProxyInit>* init, std::string* why) {
+  assert(init != nullptr && why != nullptr && "InitialCuboids needs its outputs");
+  init->clear();
+  std::string reason;
+  if (!options.IsValid(&reason)) {
+    *why = "ProxyInitOptions: " + reason;
+    return false;
   }
+  if (!camera.IsFinite() || camera.focal <= 0.0) {
+    *why =
+        FormatInputError(object.source_path, "camera", "not calibrated (non-finite or focal <= 0)");
+    return false;
+  }
+  const LiftContext context{options, camera, camera.ProjectionMatrix(),
+                            camera.camera_center_in_world(), camera.Depth(Eigen::Vector3d::Zero())};
   const int n = static_cast<int>(object.components.size());
   std::vector<ProxyInit> results(n);
-  std::vector<bool> done(n, false);
-  const Eigen::Matrix<double, 3, 4> m = camera.ProjectionMatrix();
-  const Eigen::Vector3d camera_center = camera.camera_center_in_world();
-  const double origin_depth = camera.Depth(Eigen::Vector3d::Zero());
-
+  std::vector<bool> done(n, false), weak(n, false);
   for (int index : ProcessingOrder(spec, object)) {
-    const Component& component = object.components[index];
-    ProxyInit& result = results[index];
-    result.component = ComponentName(component);
-    const std::string field = "components[" + result.component + "]";
-    const double area = std::abs(SignedArea(component.silhouette));
-    if (component.silhouette.size() < 3 || !(area >= options.min_polygon_area_px) ||
-        area <= 0.0) {
-      std::ostringstream reason;
-      reason << "silhouette too small to fit a cuboid: area " << area << " px^2 with "
-             << component.silhouette.size() << " points (needs >= "
-             << options.min_polygon_area_px << " px^2, min_polygon_area_px)";
-      throw InputError(object.source_path, field, reason.str());
+    bool weak_gauge = false;
+    if (!LiftComponent(context, spec, object, index, done, &results, &weak_gauge, why)) {
+      return false;
     }
-
-    // The silhouette approximation and its vanishing-point groups.
-    const Polygon2d polygon = internal::ApproximatePolygon(component.silhouette,
-                                                           options.max_sides);
-    const auto edges = internal::GroupEdgesByVanishingPoint(
-        polygon, camera, options.vp_tolerance_deg * kPi / 180.0);
-    result.sides = static_cast<int>(polygon.size());
-    for (const auto& edge : edges) {
-      if (edge.axis >= 0) ++result.edges_per_axis[edge.axis];
-    }
-    Eigen::Vector2d major_axis;
-    double elongation = 1.0;
-    internal::PrincipalAxis(component.silhouette, &major_axis, &elongation);
-    const ComponentType* type = internal::FindComponentType(spec, component.type);
-    const bool thin = (type && type->thin) || elongation > options.thin_elongation;
-
-    // A point on the centroid's ray, at the world origin's depth, stands for the box until
-    // the gauge plane gives a better one.
-    const Eigen::Vector2d centroid = Centroid(component.silhouette);
-    const Eigen::Vector3d ray = camera.RayDirectionInWorld(centroid);
-    const Eigen::Vector3d cam_axis = camera.cam_from_world_rotation().row(2).transpose();
-    const double along = std::max(1e-6, ray.dot(cam_axis));
-    Eigen::Vector3d provisional = camera_center + ray * (origin_depth / along);
-
-    // Gauge candidates, in the spec's order of preference.
-    std::vector<GaugeCandidate> candidates;
-    if (internal::HasUnary(spec, component.type, ConstraintType::kOnGround)) {
-      candidates.push_back({{2, 0.0, 1}, "ground"});
-    }
-    if (internal::HasUnary(spec, component.type, ConstraintType::kGlobReflection)) {
-      candidates.push_back({{0, 0.0, 0}, "reflection"});
-    }
-    for (const PairwiseConstraint& pair : spec.pairwise) {
-      if (pair.a != component.type) continue;
-      if (pair.constraint != ConstraintType::kOn && pair.constraint != ConstraintType::kSide) {
-        continue;
-      }
-      std::vector<int> partners;
-      for (int b : internal::ComponentsOfType(object, pair.b)) {
-        if (b != index && done[b]) partners.push_back(b);
-      }
-      if (partners.empty()) continue;
-      if (pair.constraint == ConstraintType::kOn) {
-        double top = 0.0;
-        for (int b : partners) top += results[b].cuboid.max_corner().z();
-        std::string name = "support:" + results[partners[0]].component;
-        candidates.push_back({{2, top / partners.size(), 1}, name});
-      } else {
-        // Side: the partner nearest in the image; its facing face is chosen after a
-        // provisional fit (below), so record the partner's centre plane for now.
-        candidates.push_back({{-1, static_cast<double>(partners[0]), 0},
-                              "side:" + results[partners[0]].component});
-      }
-    }
-
-    auto make_problem = [&](const LiftGauge& gauge) {
-      LiftProblem lift;
-      lift.m = m;
-      lift.gauge = gauge;
-      for (const auto& edge : edges) {
-        lift.lines.push_back({edge.outward_normal, edge.offset, 1.0});
-      }
-      lift.hexagon_lines = static_cast<int>(lift.lines.size());
-      for (int d = 0; d < kUniformDirections; ++d) {
-        const double angle = 2.0 * kPi * d / kUniformDirections;
-        const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
-        double support = -std::numeric_limits<double>::infinity();
-        for (const auto& v : polygon) support = std::max(support, normal.dot(v));
-        lift.lines.push_back({normal, support, kUniformWeight});
-      }
-      return lift;
-    };
-
-    auto initial_parameters = [&](const LiftGauge& gauge, double* p) {
-      Eigen::Vector3d center = provisional;
-      Eigen::Vector3d on_plane;
-      if (GaugeConditioning(gauge, camera_center, provisional) > kMinGaugeConditioning &&
-          IntersectRayPlane(camera, centroid, gauge.axis, gauge.value, &on_plane)) {
-        center = on_plane;
-      }
-      // Size: the silhouette's extent along each axis's image direction, over the image
-      // length of a unit step, halved (each extent also holds the other axes' share).
-      for (int a = 0; a < 3; ++a) {
-        const Eigen::Vector2d step = AxisImageStep(camera, center, a, 1e-3);
-        const double length = step.norm();
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const auto& v : polygon) {
-          const double t = step.dot(v) / std::max(length, 1e-12);
-          lo = std::min(lo, t);
-          hi = std::max(hi, t);
-        }
-        const double extent = length > 1e-9 ? 0.5 * (hi - lo) / length : 0.1;
-        p[a] = center[a];
-        p[3 + a] = std::log(std::max(extent, 1e-4));
-      }
-    };
-
-    auto configure_priors = [&](LiftProblem* lift, const double* p) {
-      const Eigen::Vector3d center(p[0], p[1], p[2]);
-      std::array<double, 3> image_length;
-      for (int a = 0; a < 3; ++a) {
-        image_length[a] = AxisImageStep(camera, center, a, 1e-3).norm() * std::exp(p[3 + a]);
-      }
-      if (thin) {
-        // The long axis: the one whose image direction follows the silhouette's major axis.
-        double best = -1.0;
-        for (int a = 0; a < 3; ++a) {
-          const Eigen::Vector2d step = AxisImageStep(camera, center, a, 1e-3);
-          const double score = std::abs(step.normalized().dot(major_axis)) * step.norm();
-          if (score > best) {
-            best = score;
-            lift->thin_axis = a;
-          }
-        }
-        return;
-      }
-      int seen = 0, unseen = -1;
-      for (int a = 0; a < 3; ++a) {
-        if (result.edges_per_axis[a] > 0) {
-          ++seen;
-        } else if (unseen < 0 || image_length[a] < image_length[unseen]) {
-          unseen = a;
-        }
-      }
-      if (seen < 3 && unseen >= 0) {
-        lift->unseen_axis = unseen;
-        const int b = (unseen + 1) % 3, c = (unseen + 2) % 3;
-        lift->unseen_reference = image_length[b] >= image_length[c] ? b : c;
-      }
-    };
-
-    // Several starts along the centroid's ray (the max in the support residuals makes the
-    // fit piecewise smooth, with local minima); the lowest support-line RMS wins.
-    auto lift_with = [&](const LiftGauge& gauge, double* p) {
-      double start[internal::kCuboidParameters];
-      initial_parameters(gauge, start);
-      LiftProblem lift = make_problem(gauge);
-      configure_priors(&lift, start);
-      const Eigen::Vector3d first(start[0], start[1], start[2]);
-      const double depth = std::max(1e-6, camera.Depth(first));
-      // Sizes of at least half a pixel at the part's depth.
-      const double min_log_size = std::log(0.5 * depth / camera.focal);
-      double best = std::numeric_limits<double>::infinity();
-      for (double factor : kStartDepthFactors) {
-        double q[internal::kCuboidParameters];
-        std::copy(start, start + internal::kCuboidParameters, q);
-        const Eigen::Vector3d center = camera_center + factor * (first - camera_center);
-        for (int a = 0; a < 3; ++a) {
-          q[a] = center[a];
-          q[3 + a] += std::log(factor);
-        }
-        const double rms = SolveLift(lift, options.max_iterations, min_log_size, q);
-        if (rms < best && std::all_of(q, q + 6, [](double v) { return std::isfinite(v); })) {
-          best = rms;
-          std::copy(q, q + internal::kCuboidParameters, p);
-        }
-      }
-      result.init_method = lift.thin_axis >= 0     ? "thin_fallback"
-                           : lift.unseen_axis >= 0 ? "edge_on_fallback"
-                                                   : "hexagon";
-      return best;
-    };
-
-    // Resolve Side candidates into concrete planes; pick the first well-conditioned gauge.
-    double p[internal::kCuboidParameters];
-    bool lifted = false;
-    for (GaugeCandidate& candidate : candidates) {
-      if (candidate.gauge.axis == -1) {
-        const Cuboid& partner = results[static_cast<int>(candidate.gauge.value)].cuboid;
-        // Provisional: the partner's centre plane that best fixes the depth.
-        LiftGauge centre_plane{0, partner.center.x(), 0};
-        double best = -1.0;
-        for (int a = 0; a < 3; ++a) {
-          const LiftGauge g{a, partner.center[a], 0};
-          const double cond = GaugeConditioning(g, camera_center, partner.center);
-          if (cond > best) {
-            best = cond;
-            centre_plane = g;
-          }
-        }
-        double q[internal::kCuboidParameters];
-        lift_with(centre_plane, q);
-        const Cuboid guess = internal::CuboidFromParameters(q);
-        // The facing faces: the horizontal axis along which the boxes are most separated.
-        int axis = 0;
-        double separation = -std::numeric_limits<double>::infinity();
-        for (int a = 0; a < 2; ++a) {
-          const double s = std::abs(guess.center[a] - partner.center[a]) -
-                           0.5 * (guess.size[a] + partner.size[a]);
-          if (s > separation) {
-            separation = s;
-            axis = a;
-          }
-        }
-        const int sign = guess.center[axis] >= partner.center[axis] ? 1 : -1;
-        candidate.gauge = {axis, partner.center[axis] + sign * 0.5 * partner.size[axis], sign};
-        provisional = guess.center;
-      }
-      if (GaugeConditioning(candidate.gauge, camera_center, provisional) <
-          kMinGaugeConditioning) {
-        continue;
-      }
-      result.fit_rms_px = lift_with(candidate.gauge, p);
-      result.gauge = candidate.name;
-      lifted = true;
-      break;
-    }
-    if (!lifted) {
-      // The coordinate plane through the world origin that best fixes the depth.
-      LiftGauge best_gauge{0, 0.0, 0};
-      double best = -1.0;
-      for (int a = 0; a < 3; ++a) {
-        const LiftGauge g{a, 0.0, 0};
-        const double cond = GaugeConditioning(g, camera_center, provisional);
-        if (cond > best) {
-          best = cond;
-          best_gauge = g;
-        }
-      }
-      // A spec candidate that is merely ill-conditioned still beats an arbitrary plane.
-      if (!candidates.empty() && candidates.front().gauge.axis >= 0 &&
-          GaugeConditioning(candidates.front().gauge, camera_center, provisional) > 0.05) {
-        best_gauge = candidates.front().gauge;
-        result.gauge = candidates.front().name;
-      } else {
-        result.gauge = "origin_depth";
-      }
-      result.fit_rms_px = lift_with(best_gauge, p);
-    }
-    result.cuboid = internal::CuboidFromParameters(p);
-    if (!result.cuboid.center.allFinite() || !result.cuboid.size.allFinite()) {
-      throw InputError(object.source_path, field,
-                       "the cuboid lifted from the silhouette is not finite (is the part "
-                       "behind the camera?)");
-    }
+    weak[index] = weak_gauge;
     done[index] = true;
   }
-  MirrorWeaklyGaugedPairs(spec, object, camera_center, &results);
-  return results;
+  MirrorWeaklyGaugedPairs(spec, object, context.camera_center, weak, &results);
+  *init = std::move(results);
+  return true;
 }
 
+}  // namespace internal
 }  // namespace viewaware

@@ -17,18 +17,18 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::string TerminationName(ceres::TerminationType type) {
+Termination TerminationOf(ceres::TerminationType type) {
   switch (type) {
     case ceres::CONVERGENCE:
-      return "CONVERGENCE";
+      return Termination::kConvergence;
     case ceres::NO_CONVERGENCE:
-      return "NO_CONVERGENCE";
+      return Termination::kNoConvergence;
     case ceres::USER_SUCCESS:  // our callback stops with SOLVER_TERMINATE_SUCCESSFULLY
-      return "USER_STOP";
+      return Termination::kUserStop;
     case ceres::FAILURE:
     case ceres::USER_FAILURE:
     default:
-      return "FAILURE";
+      return Termination::kFailure;
   }
 }
 
@@ -228,7 +228,7 @@ SolveSummary InstrumentedProblem::Solve(ceres::Solver::Options options, const st
   ceres::Solve(options, &problem_, &ceres_out);
 
   SolveSummary summary;
-  summary.termination = TerminationName(ceres_out.termination_type);
+  summary.termination = TerminationOf(ceres_out.termination_type);
   summary.message = ceres_out.message;
   summary.iterations = ceres_out.num_successful_steps + ceres_out.num_unsuccessful_steps;
   summary.initial_cost = ceres_out.initial_cost;
@@ -257,7 +257,7 @@ SolveSummary InstrumentedProblem::Solve(ceres::Solver::Options options, const st
     record.cost = total;
     record.time_s = SecondsSince(start);
     NotifyIteration(observers, record);  // the solve is over: a stop request changes nothing
-    if (callback->stopped()) summary.termination = "USER_STOP";
+    if (callback->stopped()) summary.termination = Termination::kUserStop;
   }
   summary.time_s = SecondsSince(start);
   if (!observers.empty()) NotifyFinish(observers, summary);

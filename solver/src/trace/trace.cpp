@@ -8,6 +8,7 @@
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
 #include "viewaware/json_text.h"
+#include "viewaware/json_writers.h"
 
 namespace viewaware {
 namespace {
@@ -67,16 +68,6 @@ ojson IterationToJson(const TraceHeader& header, const IterationRecord& record) 
   j["parameters"] = Numbers(record.parameters);
   j["residuals"] = Numbers(record.residuals);
   return j;
-}
-
-ojson SummaryToJson(const SolveSummary& summary) {
-  return {{"summary",
-           {{"termination", summary.termination},
-            {"message", summary.message},
-            {"iterations", summary.iterations},
-            {"initial_cost", Number(summary.initial_cost)},
-            {"final_cost", Number(summary.final_cost)},
-            {"time_s", Number(summary.time_s)}}}};
 }
 
 // Reads fields of one JSON line; every error names the origin, the line and the field.
@@ -227,7 +218,12 @@ SolveSummary ParseSummary(const LineReader& in, const json& j) {
     return in.Member(j, key, std::string("summary.") + key);
   };
   SolveSummary summary;
-  summary.termination = in.String(member("termination"), "summary.termination");
+  const std::string termination = in.String(member("termination"), "summary.termination");
+  if (!TerminationFromString(termination, &summary.termination)) {
+    in.Fail("summary.termination", "unknown termination '" + termination +
+                                       "' (NOT_RUN, CONVERGENCE, NO_CONVERGENCE, USER_STOP, "
+                                       "FAILURE)");
+  }
   summary.message = in.String(member("message"), "summary.message");
   summary.iterations = in.Int(member("iterations"), "summary.iterations");
   summary.initial_cost = in.Double(member("initial_cost"), "summary.initial_cost");
@@ -264,7 +260,7 @@ std::string TraceToJsonLines(const Trace& trace) {
     out += IterationToJson(trace.header, record).dump();
     out += '\n';
   }
-  out += SummaryToJson(trace.summary).dump();
+  out += ojson{{"summary", SolveSummaryToJson(trace.summary)}}.dump();
   out += '\n';
   return out;
 }

@@ -13,6 +13,9 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "viewaware/errors.h"
 #include "viewaware/trace.h"
@@ -115,7 +118,7 @@ std::string CalibrationError(const CoordinateFrame& frame,
   options.source = "chair.json";
   CalibrationSummary summary;
   try {
-    Calibrate(options, frame, kWidth, kHeight, &summary);
+    internal::CalibrateFrame(options, frame, kWidth, kHeight, &summary);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -171,6 +174,68 @@ TEST_CASE("the default calibration options are valid") {
   options.focal_prior = std::nan("");
   CHECK_FALSE(options.IsValid(&why));
   CHECK(why.find("focal_prior") == 0);
+}
+
+TEST_CASE("every invalid calibration option is explained in the summary, no throw") {
+  const std::vector<std::pair<void (*)(CalibrationOptions*), std::string>> cases = {
+      {[](CalibrationOptions* o) { o->focal_prior = -1.0; },
+       "focal_prior must be >= 0 pixels (0: the default)"},
+      {[](CalibrationOptions* o) { o->hold_focal = true; },
+       "hold_focal needs focal_prior > 0 (the focal length to hold)"},
+      {[](CalibrationOptions* o) { o->focal_prior_weight = 0.0; },
+       "focal_prior_weight must be > 0"},
+      {[](CalibrationOptions* o) { o->axis_weight = -1.0; }, "axis_weight must be > 0"},
+      {[](CalibrationOptions* o) { o->line_weight = 0.0; }, "line_weight must be > 0"},
+      {[](CalibrationOptions* o) { o->min_segment_length_px = -1.0; },
+       "min_segment_length_px must be >= 0"},
+      {[](CalibrationOptions* o) { o->min_axis_angle_deg = 45.0; },
+       "min_axis_angle_deg must be in [0, 45) degrees"},
+      {[](CalibrationOptions* o) { o->up_off_axis_warning = 0.0; },
+       "up_off_axis_warning must be > 0"},
+      {[](CalibrationOptions* o) { o->focal_prior_sigma = INFINITY; },
+       "focal_prior_sigma must be finite"},
+      {[](CalibrationOptions* o) { o->max_iterations = 0; }, "max_iterations must be >= 1"},
+      {[](CalibrationOptions* o) { o->max_starts = 0; }, "max_starts must be >= 1"},
+      {[](CalibrationOptions* o) { o->noise_rounds = 0; }, "noise_rounds must be >= 1"},
+      {[](CalibrationOptions* o) { o->silhouette_min_coverage = 1.5; },
+       "silhouette_* options: lengths >= 0, fit distance > 0, fractions in [0, 1], rounds >= 0"},
+      {[](CalibrationOptions* o) { o->observers.push_back(nullptr); },
+       "observers must not hold null pointers"},
+  };
+  const Camera truth = OrbitCamera(1200.0, 40 * kDeg, 20 * kDeg, 4.0, 0.0);
+  const CalibrationInput input{RenderFrame(truth, {true, true, true}), {}, kWidth, kHeight};
+  for (const auto& [spoil, message] : cases) {
+    CalibrationOptions options;
+    spoil(&options);
+    std::string why;
+    CHECK_FALSE(options.IsValid(&why));
+    CHECK(why == message);
+    CalibrationSummary summary;
+    CHECK_FALSE(Calibrate(options, input, &summary));
+    CHECK(summary.solve.termination == Termination::kFailure);
+    CHECK(summary.solve.message == "CalibrationOptions: " + message);
+    CHECK(summary.solve.iterations == 0);
+  }
+}
+
+TEST_CASE("focal sources spell as in the JSON and parse back") {
+  CHECK(ToString(FocalSource::kPrior) == "prior");
+  CHECK(ToString(FocalSource::kFixed) == "fixed");
+  const FocalSource all =
+      FocalSource::kVanishingPoints | FocalSource::kCircles | FocalSource::kSilhouettes;
+  CHECK(ToString(all) == "vanishing_points+circles+silhouettes");
+  CHECK(HasCue(all, FocalSource::kCircles));
+  CHECK_FALSE(HasCue(all, FocalSource::kPrior));
+  CHECK_FALSE(HasCue(FocalSource::kCircles, FocalSource::kVanishingPoints));
+  for (FocalSource source : {FocalSource::kPrior, FocalSource::kFixed, all,
+                             FocalSource::kVanishingPoints | FocalSource::kSilhouettes}) {
+    FocalSource parsed = FocalSource::kFixed;
+    REQUIRE(FocalSourceFromString(ToString(source), &parsed));
+    CHECK(parsed == source);
+  }
+  FocalSource parsed = FocalSource::kPrior;
+  CHECK_FALSE(FocalSourceFromString("", &parsed));
+  CHECK_FALSE(FocalSourceFromString("circles+moon", &parsed));
 }
 
 TEST_CASE("calibration cost functors agree with numeric differentiation") {
@@ -357,9 +422,9 @@ TEST_CASE("recovers random cameras from exact frames with parallel lines") {
     const std::array<std::array<bool, 3>, 3> patterns = {
         {{true, true, true}, {true, true, false}, {false, true, false}}};
     CalibrationSummary summary;
-    REQUIRE(Calibrate(CalibrationOptions(), RenderFrame(truth, patterns[trial % 3]), kWidth,
-                      kHeight, &summary));
-    CHECK(summary.focal_source == "vanishing_points");
+    REQUIRE(internal::CalibrateFrame(CalibrationOptions(), RenderFrame(truth, patterns[trial % 3]),
+                                     kWidth, kHeight, &summary));
+    CHECK(summary.focal_source == FocalSource::kVanishingPoints);
     CHECK(summary.focal_determined);
     worst_focal = std::max(worst_focal, FocalError(summary.camera, truth));
     worst_rotation = std::max(worst_rotation, RotationError(summary.camera, truth));
@@ -378,7 +443,7 @@ TEST_CASE("the seven equations of A.1 hold at a recovered exact solution") {
     const Camera truth = RandomCamera(&rng);
     const CoordinateFrame frame = RenderFrame(truth, {true, true, true});
     CalibrationSummary summary;
-    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
     for (int k = 0; k < 7; ++k) {
       CAPTURE(k);
       CHECK(std::abs(summary.residuals.a1_relative[k]) < 1e-6);
@@ -401,7 +466,7 @@ TEST_CASE("recovers cameras from frames with 1.5 px noise within loose bounds") 
     CoordinateFrame frame = RenderFrame(truth, {true, true, true});
     AddNoise(1.5, &rng, &frame);
     CalibrationSummary summary;
-    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
     focal_errors.push_back(FocalError(summary.camera, truth));
     rotation_errors.push_back(RotationError(summary.camera, truth));
   }
@@ -421,8 +486,8 @@ TEST_CASE("without parallel lines or prior, f is reported undetermined and the v
   const Camera truth = OrbitCamera(800.0, 40 * kDeg, 20 * kDeg, 4.0, 3 * kDeg);
   const CoordinateFrame frame = RenderFrame(truth);
   CalibrationSummary summary;
-  REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
-  CHECK(summary.focal_source == "prior");
+  REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == FocalSource::kPrior);
   CHECK_FALSE(summary.focal_determined);
   CHECK(summary.camera.focal == doctest::Approx(1.2 * kWidth).epsilon(1e-6));
   REQUIRE_FALSE(summary.warnings.empty());
@@ -459,16 +524,17 @@ TEST_CASE("a given focal prior resolves the gauge; hold_focal keeps f fixed") {
   CalibrationOptions options;
   options.focal_prior = 900.0;
   CalibrationSummary summary;
-  REQUIRE(Calibrate(options, RenderFrame(truth), kWidth, kHeight, &summary));
-  CHECK(summary.focal_source == "prior");
+  REQUIRE(internal::CalibrateFrame(options, RenderFrame(truth), kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == FocalSource::kPrior);
   CHECK(summary.focal_determined);
   CHECK(FocalError(summary.camera, truth) < 1e-6);
   CHECK(RotationError(summary.camera, truth) < 1e-4);
 
   options.focal_prior = 1500.0;
   options.hold_focal = true;
-  REQUIRE(Calibrate(options, RenderFrame(truth, {true, true, true}), kWidth, kHeight, &summary));
-  CHECK(summary.focal_source == "fixed");
+  REQUIRE(internal::CalibrateFrame(options, RenderFrame(truth, {true, true, true}), kWidth, kHeight,
+                                   &summary));
+  CHECK(summary.focal_source == FocalSource::kFixed);
   CHECK(summary.camera.focal == 1500.0);
 }
 
@@ -477,10 +543,9 @@ TEST_CASE("extra lines from silhouettes resolve f when no parallel lines are ann
   const CoordinateFrame with_lines = RenderFrame(truth, {true, true, false});
   CalibrationOptions options;
   options.extra_lines = with_lines.parallel;
-  options.extra_lines_source = "silhouettes";
   CalibrationSummary summary;
-  REQUIRE(Calibrate(options, RenderFrame(truth), kWidth, kHeight, &summary));
-  CHECK(summary.focal_source == "silhouettes");
+  REQUIRE(internal::CalibrateFrame(options, RenderFrame(truth), kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == FocalSource::kSilhouettes);
   CHECK(summary.focal_determined);
   CHECK(FocalError(summary.camera, truth) < 1e-3);
 }
@@ -498,18 +563,17 @@ TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated")
   }
   CalibrationOptions options;
   CalibrationSummary plain;
-  REQUIRE(Calibrate(options, RenderFrame(truth), kWidth, kHeight, &plain));
-  REQUIRE(plain.focal_source == "prior");
+  REQUIRE(internal::CalibrateFrame(options, RenderFrame(truth), kWidth, kHeight, &plain));
+  REQUIRE(plain.focal_source == FocalSource::kPrior);
   REQUIRE(FocalError(plain.camera, truth) > 0.02);  // the prior alone is off
   CalibrationSummary summary;
-  REQUIRE(CalibrateWithSilhouettes(options, RenderFrame(truth), silhouettes, kWidth, kHeight,
-                                   &summary));
-  CHECK(summary.focal_source == "silhouettes");
+  REQUIRE(Calibrate(options, {RenderFrame(truth), silhouettes, kWidth, kHeight}, &summary));
+  CHECK(summary.focal_source == FocalSource::kSilhouettes);
   CHECK(summary.focal_determined);
   CHECK(FocalError(summary.camera, truth) < 0.02);
   CHECK(RotationError(summary.camera, truth) < 0.5);
   // The lines it used: box edges, each through its axis' true vanishing point.
-  const auto lines = SilhouetteLines(options, silhouettes, truth, 2.0 * kDeg);
+  const auto lines = internal::SilhouetteLines(options, silhouettes, truth, 2.0 * kDeg);
   for (int i = 0; i < 3; ++i) {
     CHECK(lines[i].size() >= 2);
     for (const Segment2d& line : lines[i]) {
@@ -520,16 +584,14 @@ TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated")
   }
   // With silhouettes off, or only a tall thin strip (two straight sides), it is the prior.
   options.use_silhouettes = false;
-  CHECK(CalibrateWithSilhouettes(options, RenderFrame(truth), silhouettes, kWidth, kHeight,
-                                 &summary));
-  CHECK(summary.focal_source == "prior");
+  CHECK(Calibrate(options, {RenderFrame(truth), silhouettes, kWidth, kHeight}, &summary));
+  CHECK(summary.focal_source == FocalSource::kPrior);
   options.use_silhouettes = true;
   const Eigen::Vector2d o = truth.Project(Eigen::Vector3d::Zero());
   const Polygon2d strip = {o + Eigen::Vector2d(-20, -300), o + Eigen::Vector2d(20, -300),
                            o + Eigen::Vector2d(25, 0), o + Eigen::Vector2d(-25, 0)};
-  CHECK(CalibrateWithSilhouettes(options, RenderFrame(truth), {strip}, kWidth, kHeight,
-                                 &summary));
-  CHECK(summary.focal_source == "prior");
+  CHECK(Calibrate(options, {RenderFrame(truth), {strip}, kWidth, kHeight}, &summary));
+  CHECK(summary.focal_source == FocalSource::kPrior);
 }
 
 TEST_CASE("circle arcs resolve f without parallel lines: exact, and 1.5 px noise") {
@@ -540,8 +602,8 @@ TEST_CASE("circle arcs resolve f without parallel lines: exact, and 1.5 px noise
     CoordinateFrame frame = RenderFrame(truth);  // no parallel lines
     AddCupCircles(truth, &frame, 24);
     CalibrationSummary summary;
-    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
-    CHECK(summary.focal_source == "circles");
+    REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    CHECK(summary.focal_source == FocalSource::kCircles);
     CHECK(summary.focal_determined);
     CHECK(summary.residuals.circle_rms_px[2] < 1e-3);
     // The fitted circles image onto the true rims (dense samples of the truth, 0.05 px).
@@ -564,7 +626,7 @@ TEST_CASE("circle arcs resolve f without parallel lines: exact, and 1.5 px noise
     exact_errors.push_back(FocalError(summary.camera, truth));
     AddNoise(1.5, &rng, &frame);
     AddCircleNoise(1.5, &rng, &frame);
-    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
     noisy_errors.push_back(FocalError(summary.camera, truth));
     // The noise estimate sees the 1.5 px it was given (variance components, dof counted).
     CHECK(summary.residuals.annotation_noise_px > 0.9);
@@ -589,11 +651,11 @@ TEST_CASE("circles that break the two-fold focal ambiguity of a single vanishing
     const Camera truth = RandomCamera(&rng);
     CoordinateFrame frame = RenderFrame(truth, {false, false, true});
     CalibrationSummary summary;
-    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
     with_lines_wrong += FocalError(summary.camera, truth) > 0.01;
     AddCupCircles(truth, &frame, 16);
-    REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
-    CHECK(summary.focal_source == "vanishing_points+circles");
+    REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+    CHECK(summary.focal_source == (FocalSource::kVanishingPoints | FocalSource::kCircles));
     with_circles_wrong += FocalError(summary.camera, truth) > 0.01;
   }
   MESSAGE("single vanishing point: " << with_lines_wrong << " of 20 off by > 1 %; with circles "
@@ -618,8 +680,8 @@ TEST_CASE("bad circle arcs: too few points, non-finite, edge-on") {
   for (int k = 0; k < 8; ++k) line.emplace_back(300.0 + 10.0 * k, 400.0 + 0.01 * k);
   frame.circles[2].push_back(line);
   CalibrationSummary summary;
-  REQUIRE(Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary));
-  CHECK(summary.focal_source == "prior");
+  REQUIRE(internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary));
+  CHECK(summary.focal_source == FocalSource::kPrior);
   const bool warned = std::any_of(summary.warnings.begin(), summary.warnings.end(),
                                   [](const std::string& w) {
                                     return w.find("circle_z[0]: ignored, its points lie on a "
@@ -638,7 +700,7 @@ TEST_CASE("calibration reports every iteration to observers with named terms and
   options.source = "chair.json";
   options.observers = {&recorder};
   CalibrationSummary summary;
-  REQUIRE(Calibrate(options, frame, kWidth, kHeight, &summary));
+  REQUIRE(internal::CalibrateFrame(options, frame, kWidth, kHeight, &summary));
   const Trace& trace = recorder.trace();
   CHECK(trace.header.stage == "calibration");
   CHECK(trace.header.source == "chair.json");
@@ -699,7 +761,7 @@ TEST_CASE("bad coordinate frames are rejected with a message naming the shape") 
   CHECK_THROWS_WITH_AS(
       [&] {
         CalibrationSummary summary;
-        Calibrate(CalibrationOptions(), good, 0, kHeight, &summary);
+        internal::CalibrateFrame(CalibrationOptions(), good, 0, kHeight, &summary);
       }(),
       "coordinate frame: imageWidth: the image size must be positive, got 0 x 768", InputError);
 }
@@ -709,7 +771,7 @@ TEST_CASE("a slightly inconsistent up point gives a warning with the reason") {
   CoordinateFrame frame = RenderFrame(truth, {true, true, false});
   frame.up = frame.origin + Eigen::Rotation2Dd(10 * kDeg) * (frame.up - frame.origin);
   CalibrationSummary summary;
-  Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary);
+  internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary);
   REQUIRE_FALSE(summary.warnings.empty());
   CHECK(summary.warnings.front().find("up: ") == 0);
   CHECK(summary.warnings.front().find("off the z axis line") != std::string::npos);
@@ -731,7 +793,7 @@ TEST_CASE("random valid-looking frames never produce non-finite outputs") {
     CalibrationSummary summary;
     bool ok = false;
     try {
-      ok = Calibrate(CalibrationOptions(), frame, kWidth, kHeight, &summary);
+      ok = internal::CalibrateFrame(CalibrationOptions(), frame, kWidth, kHeight, &summary);
     } catch (const InputError&) {
       continue;  // e.g. nearly parallel axes
     }

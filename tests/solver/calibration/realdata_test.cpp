@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "test_util.h"
+#include "calibration/calibration_internal.h"
 #include "calibration/vanishing_points.h"
 #include "viewaware/calibration.h"
 #include "viewaware/scene.h"
@@ -87,7 +88,7 @@ inline TinMeasurement MeasureTin(const std::string& relative_path) {
   CalibrationOptions options;
   options.source = path;
   const int w = object.image.width, h = object.image.height;
-  m.ok = Calibrate(options, object.frame, w, h, &m.summary);
+  m.ok = internal::CalibrateFrame(options, object.frame, w, h, &m.summary);
   const Camera& camera = m.summary.camera;
   const CoordinateFrame& frame = object.frame;
   // Corners by their role in the annotation: axis ends on the ground, parallel line ends.
@@ -392,9 +393,9 @@ TEST_CASE("the hand-annotated cookie tin loads as a one-component box object") {
   CHECK(object.edges.empty());
   for (int axis = 0; axis < 3; ++axis) CHECK(object.frame.parallel[axis].size() == 2);
   // The tin is yellow-orange: red > green > blue in its dominant colour.
-  const Eigen::Vector3d colour = object.components[0].major_color_rgb;
-  CHECK(colour.x() > colour.y());
-  CHECK(colour.y() > colour.z());
+  const Eigen::Vector3d color = object.components[0].major_color_rgb;
+  CHECK(color.x() > color.y());
+  CHECK(color.y() > color.z());
 }
 
 TEST_CASE("real cookie tin: vanishing points fix f and the tin's proportions come out right") {
@@ -402,7 +403,7 @@ TEST_CASE("real cookie tin: vanishing points fix f and the tin's proportions com
   const TinMeasurement m = MeasureTin(kCookieTin);
   INFO(m.summary.BriefReport());
   REQUIRE(m.ok);
-  CHECK(m.summary.focal_source == "vanishing_points");
+  CHECK(m.summary.focal_source == FocalSource::kVanishingPoints);
   CHECK(m.summary.focal_determined);
   // The refined corners are consistent with a pinhole box to about a pixel.
   CHECK(m.summary.residuals.rms_px < 1.5);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "solver/proxies/proxy_test_scenes.h"
@@ -293,6 +294,58 @@ TEST_CASE("proxy_fit: a polygon too small to fit is explained in the summary") {
   CHECK(summary.message.find("too small") != std::string::npos);
   CHECK(summary.BriefReport().find("not run") != std::string::npos);
   CHECK_FALSE(object.components[0].proxy.has_value());
+}
+
+TEST_CASE("proxy_fit: every invalid option is explained in the summary, no solve") {
+  const std::vector<std::pair<void (*)(ProxyFitOptions*), std::string>> cases = {
+      {[](ProxyFitOptions* o) { o->fit_weight = -1.0; }, "fit_weight must be >= 0"},
+      {[](ProxyFitOptions* o) { o->unary_weight = std::nan(""); }, "unary_weight must be >= 0"},
+      {[](ProxyFitOptions* o) { o->pair_weight = -3.0; }, "pair_weight must be >= 0"},
+      {[](ProxyFitOptions* o) { o->max_iterations = 0; }, "max_iterations must be >= 1"},
+      {[](ProxyFitOptions* o) { o->function_tolerance = 0.0; }, "function_tolerance must be > 0"},
+      {[](ProxyFitOptions* o) { o->initial_trust_region_radius = -1.0; },
+       "initial_trust_region_radius must be > 0"},
+      {[](ProxyFitOptions* o) { o->observers.push_back(nullptr); },
+       "observers must not hold null pointers"},
+      {[](ProxyFitOptions* o) { o->init.max_sides = 2; }, "init.max_sides must be in 4..12"},
+  };
+  const Camera camera = testing::ChairCamera();
+  const CategorySpec spec = testing::ChairSpec();
+  for (const auto& [spoil, message] : cases) {
+    ProxyFitOptions options;
+    options.spec = &spec;
+    spoil(&options);
+    std::string why;
+    CHECK_FALSE(options.IsValid(&why));
+    CHECK(why == message);
+    ImageObject object = testing::MakeObject(camera, testing::ChairParts());
+    ProxyFitSummary summary;
+    CHECK_FALSE(FitProxies(options, camera, &object, &summary));
+    CHECK(summary.message == "ProxyFitOptions: " + message);
+    CHECK(summary.solve.termination == Termination::kNotRun);
+    CHECK_FALSE(object.components[0].proxy.has_value());
+  }
+}
+
+TEST_CASE("proxy_fit: given initial cuboids are reported as such") {
+  const Camera camera = testing::ChairCamera();
+  const CategorySpec spec = testing::ChairSpec();
+  ImageObject object = testing::MakeObject(camera, testing::ChairParts());
+  std::vector<Cuboid> initial;
+  for (const auto& part : testing::ChairParts()) initial.push_back(part.box);
+  ProxyFitOptions options;
+  options.spec = &spec;
+  options.initial = &initial;
+  ProxyFitSummary summary;
+  CHECK(FitProxies(options, camera, &object, &summary));
+  REQUIRE(summary.init.size() == initial.size());
+  CHECK(summary.init[0].init_method == InitMethod::kGiven);
+  CHECK(summary.init[0].gauge == "given");
+  initial.pop_back();
+  CHECK_FALSE(FitProxies(options, camera, &object, &summary));
+  CHECK(summary.message == "ProxyFitOptions: initial holds " + std::to_string(initial.size()) +
+                               " cuboids for " + std::to_string(initial.size() + 1) +
+                               " components");
 }
 
 TEST_CASE("proxy_fit: weights parse from the command-line form") {

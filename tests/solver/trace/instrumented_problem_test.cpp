@@ -118,7 +118,7 @@ TEST_CASE("an observer sees every iteration, rejected steps marked, and the fina
   const SolveSummary summary =
       r.problem.Solve(Options(), "test", "rosenbrock", {&recorder}, &ceres_summary);
   const Trace& trace = recorder.trace();
-  CHECK(summary.termination == "CONVERGENCE");
+  CHECK(summary.termination == Termination::kConvergence);
   CHECK(trace.header.stage == "test");
   CHECK(trace.summary.termination == summary.termination);
 
@@ -172,12 +172,12 @@ TEST_CASE("an observer returning kStop stops the solve with USER_STOP") {
   StopAt stop(2);
   TraceRecorder recorder;
   const SolveSummary summary = r.problem.Solve(Options(), "test", "rosenbrock", {&stop, &recorder});
-  CHECK(summary.termination == "USER_STOP");
+  CHECK(summary.termination == Termination::kUserStop);
   CHECK_FALSE(summary.IsSolutionUsable());
   // Iterations 0, 1, 2 and the final state: nothing after the stop.
   CHECK(recorder.trace().iterations.size() == 4);
   CHECK(recorder.trace().iterations[2].iteration == 2);
-  CHECK(recorder.trace().summary.termination == "USER_STOP");
+  CHECK(recorder.trace().summary.termination == Termination::kUserStop);
 }
 
 TEST_CASE("without observers Solve computes no snapshots") {

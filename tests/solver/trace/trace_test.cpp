@@ -33,7 +33,7 @@ Trace SampleTrace() {
     record.residuals = {0.5, kNaN};
     trace.iterations.push_back(record);
   }
-  trace.summary.termination = "CONVERGENCE";
+  trace.summary.termination = Termination::kConvergence;
   trace.summary.message = "Function tolerance reached.";
   trace.summary.iterations = 2;
   trace.summary.initial_cost = 10.0;
@@ -92,7 +92,7 @@ TEST_CASE("a trace survives a JSON Lines round trip, NaN as null and back") {
     CHECK(SameNumbers(a.parameters, b.parameters));
     CHECK(SameNumbers(a.residuals, b.residuals));
   }
-  CHECK(t.summary.termination == "CONVERGENCE");
+  CHECK(t.summary.termination == Termination::kConvergence);
   CHECK(t.summary.final_cost == trace.summary.final_cost);
   CHECK(t.TermIndex("focal_prior") == 1);
   CHECK(t.TermIndex("nope") == -1);
@@ -150,6 +150,43 @@ TEST_CASE("trace read errors name the line and the field") {
   bad_term[1].insert(terms_at + 9, "\"ghost\":1,");
   CHECK(ErrorOf(join(bad_term)) ==
         "t.jsonl: line 2: iterations[0].terms.ghost: not a term of the header");
+
+  std::vector<std::string> bad_termination = lines;
+  const std::string converged = "\"termination\":\"CONVERGENCE\"";
+  const size_t termination_at = bad_termination.back().find(converged);
+  REQUIRE(termination_at != std::string::npos);
+  bad_termination.back().replace(termination_at, converged.size(), "\"termination\":\"CONVERGED\"");
+  CHECK(ErrorOf(join(bad_termination)) ==
+        "t.jsonl: line " + std::to_string(lines.size()) +
+            ": summary.termination: unknown termination 'CONVERGED' (NOT_RUN, CONVERGENCE, "
+            "NO_CONVERGENCE, USER_STOP, FAILURE)");
+}
+
+TEST_CASE("terminations spell as Ceres does, and the brief report has a clock-free form") {
+  for (Termination t :
+       {Termination::kNotRun, Termination::kConvergence, Termination::kNoConvergence,
+        Termination::kUserStop, Termination::kFailure}) {
+    Termination parsed = Termination::kNotRun;
+    REQUIRE(TerminationFromString(ToString(t), &parsed));
+    CHECK(parsed == t);
+  }
+  CHECK(std::string(ToString(Termination::kNoConvergence)) == "NO_CONVERGENCE");
+  SolveSummary summary;
+  summary.termination = Termination::kConvergence;
+  summary.message = "Function tolerance reached. |cost_change|/cost: 1e-13";
+  summary.iterations = 12;
+  summary.initial_cost = 310.0;
+  summary.final_cost = 4.5;
+  summary.time_s = 0.0123;
+  CHECK(summary.BriefReport("proxy_fit") ==
+        "proxy_fit: CONVERGENCE after 12 iterations, cost 310 -> 4.5 (0.012 s): Function "
+        "tolerance reached. |cost_change|/cost: 1e-13");
+  CHECK(summary.BriefReport("proxy_fit", SolveSummary::ReportStyle::kClockFree) ==
+        "proxy_fit: CONVERGENCE after 12 iterations, cost 310 -> 4.5: Function tolerance "
+        "reached");
+  CHECK(summary.IsSolutionUsable());
+  summary.termination = Termination::kUserStop;
+  CHECK_FALSE(summary.IsSolutionUsable());
 }
 
 TEST_CASE("TraceRecorder starts a fresh trace on every OnStart") {
@@ -163,9 +200,9 @@ TEST_CASE("TraceRecorder starts a fresh trace on every OnStart") {
   CHECK(recorder.trace().header.stage == "b");
   CHECK(recorder.trace().iterations.empty());
   SolveSummary summary;
-  summary.termination = "CONVERGENCE";
+  summary.termination = Termination::kConvergence;
   recorder.OnFinish(summary);
-  CHECK(recorder.TakeTrace().summary.termination == "CONVERGENCE");
+  CHECK(recorder.TakeTrace().summary.termination == Termination::kConvergence);
 }
 
 }  // namespace viewaware

@@ -89,11 +89,11 @@ void DrawParametersTab(AppState* state) {
         ImGui::TextUnformatted(blocks[i].name.c_str());
         ImGui::TableNextColumn();
         if (init != nullptr && i < init->size()) {
-          ImGui::TextUnformatted((*init)[i].init_method.c_str());
+          ImGui::TextUnformatted(ToString((*init)[i].init_method));
           if (ImGui::IsItemHovered()) {
             // hexagon (edges grouped by vanishing point), thin_fallback or edge_on_fallback.
             ImGui::SetTooltip("%s: %d sides, depth gauge %s, support-line RMS %.2f px",
-                              (*init)[i].init_method.c_str(), (*init)[i].sides,
+                              ToString((*init)[i].init_method), (*init)[i].sides,
                               (*init)[i].gauge.c_str(), (*init)[i].fit_rms_px);
           }
         } else {
@@ -148,9 +148,9 @@ void DrawCalibrationTab(AppState* state) {
   const StageSlot& slot = state->slot(StageKind::kCalibration);
   const std::optional<Camera> camera = DisplayCamera(*state);
   const CalibrationSummary* summary = nullptr;
-  if (slot.output && !slot.output->calibration.focal_source.empty()) {
+  if (slot.output && slot.output->calibration.solve.termination != Termination::kNotRun) {
     summary = &slot.output->calibration;
-    ImGui::Text("focal source: %s%s", summary->focal_source.c_str(),
+    ImGui::Text("focal source: %s%s", ToString(summary->focal_source).c_str(),
                 summary->focal_determined ? "" : "  (only the default prior: f is free)");
     HelpMarker("App. A.1's seven equations are dependent: origin, up and the three axis lines "
                "leave a one-parameter family (f, R(f)). f comes from parallel lines "

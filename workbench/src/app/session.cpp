@@ -429,7 +429,7 @@ void PollStages(AppState* state, double dt_s) {
     state->status = active.output->brief_report;
   } else if (!active.trace.iterations.empty()) {
     const SolveSummary& s = active.trace.summary;
-    state->status = active.trace.header.stage + ": " + s.termination + " after " +
+    state->status = active.trace.header.stage + ": " + ToString(s.termination) + " after " +
                     std::to_string(s.iterations) + " iterations" +
                     (s.message.empty() ? "" : ": " + s.message);
   }

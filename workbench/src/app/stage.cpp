@@ -27,16 +27,8 @@ bool StageKindFromString(const std::string& name, StageKind* kind) {
 namespace {
 
 // SolveSummary::BriefReport without the wall-clock time (captures must be deterministic).
-// The message's first sentence only ("Function tolerance reached."; Ceres goes on with the
-// numbers), so the status bar fits.
 std::string ClockFreeReport(const std::string& stage, const SolveSummary& s) {
-  const size_t end = s.message.find(". ");
-  const std::string message = end == std::string::npos ? s.message : s.message.substr(0, end);
-  char buffer[256];
-  std::snprintf(buffer, sizeof(buffer), "%s: %s after %d iterations, cost %.4g -> %.4g%s%s",
-                stage.c_str(), s.termination.c_str(), s.iterations, s.initial_cost,
-                s.final_cost, message.empty() ? "" : ": ", message.c_str());
-  return buffer;
+  return s.BriefReport(stage, SolveSummary::ReportStyle::kClockFree);
 }
 
 class CalibrationStage : public Stage {
@@ -58,10 +50,10 @@ class CalibrationStage : public Stage {
     try {
       // The CLI's entry point (`viewaware calibrate` / `fit`): silhouette edges included, so
       // the workbench steps through the same solve the command line runs.
-      out.usable = CalibrateImageObject(options, input.object, &out.calibration);
+      out.usable = Calibrate(options, CalibrationInputOf(input.object), &out.calibration);
       out.brief_report = ClockFreeReport("calibration", out.calibration.solve) + "; f = " +
                          std::to_string(static_cast<int>(out.calibration.camera.focal)) +
-                         " px (" + out.calibration.focal_source + ")";
+                         " px (" + ToString(out.calibration.focal_source) + ")";
       if (out.usable) out.camera = out.calibration.camera;
     } catch (const InputError& e) {
       out.error = e.what();

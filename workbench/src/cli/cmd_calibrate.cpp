@@ -5,10 +5,11 @@
 // the brief report goes to stderr. Exit 0 ok, 1 not converged / unusable, 2 bad input.
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+
 #include "viewaware/calibration.h"
+#include "viewaware/json_writers.h"
 #include "viewaware/labelme.h"
 #include "viewaware/scene.h"
 #include "viewaware/trace.h"
@@ -24,67 +25,30 @@ struct CalibrateArgs {
   bool json = false;
 };
 
-nlohmann::ordered_json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-template <size_t N>
-nlohmann::ordered_json Array(const std::array<double, N>& values) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (double value : values) out.push_back(value);
-  return out;
-}
-
-nlohmann::ordered_json CalibrationToJson(const CalibrationSummary& summary) {
-  const Camera& camera = summary.camera;
-  const CalibrationResiduals& r = summary.residuals;
-  nlohmann::ordered_json out;
-  out["camera"] = {{"focal", camera.focal},
-                   {"euler_zyx", Vector(camera.euler_zyx)},
-                   {"translation", Vector(camera.translation)},
-                   {"width", camera.width},
-                   {"height", camera.height}};
-  out["focal_source"] = summary.focal_source;
-  out["focal_determined"] = summary.focal_determined;
-  out["min_singular_value"] = summary.min_singular_value;
-  out["min_singular_value_no_prior"] = summary.min_singular_value_no_prior;
-  out["residuals"] = {{"a1_equations", Array(r.a1_equations)},
-                      {"a1_relative", Array(r.a1_relative)},
-                      {"origin_px", r.origin_px},
-                      {"up_px", r.up_px},
-                      {"axis_px", Array(r.axis_px)},
-                      {"line_rms_px", Array(r.line_rms_px)},
-                      {"circle_rms_px", Array(r.circle_rms_px)},
-                      {"rms_px", r.rms_px}};
-  const SolveSummary& s = summary.solve;
-  out["summary"] = {{"termination", s.termination}, {"message", s.message},
-                    {"iterations", s.iterations},   {"initial_cost", s.initial_cost},
-                    {"final_cost", s.final_cost},   {"time_s", s.time_s}};
-  out["warnings"] = summary.warnings;
-  return out;
-}
-
 int RunCalibrate(const CalibrateArgs& args) {
   const LabelMeDocument document = ReadLabelMe(args.path);
-  const CoordinateFrame frame = ExtractCoordinateFrame(document);
   CalibrationOptions options;
   options.source = args.path;
   options.focal_prior = args.focal;
   options.hold_focal = args.hold_focal;
   TraceRecorder recorder;
   if (!args.trace_path.empty()) options.observers.push_back(&recorder);
-  CalibrationSummary summary;
-  // The component polygons: their box-like outlines are a focal source (silhouettes), the
-  // same as in `viewaware fit` and the evaluation (CalibrateImageObject).
-  std::vector<Polygon2d> silhouettes;
+  // The annotation's polygons: their box-like outlines are a focal source (silhouettes), as
+  // the components' are in `viewaware fit` and the evaluation (no category needed here).
+  CalibrationInput input;
+  input.frame = ExtractCoordinateFrame(document);
+  input.width = document.image_width;
+  input.height = document.image_height;
   for (const LabelMeShape& shape : document.shapes) {
     if (shape.shape_type == "polygon" && shape.points.size() >= 3) {
-      silhouettes.push_back(shape.points);
+      input.silhouettes.push_back(shape.points);
     }
   }
-  const bool usable = CalibrateWithSilhouettes(options, frame, silhouettes, document.image_width,
-                                               document.image_height, &summary);
+  CalibrationSummary summary;
+  const bool usable = Calibrate(options, input, &summary);
   if (!args.trace_path.empty()) WriteTraces(args.trace_path, {recorder.trace()});
   std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
-  if (args.json) std::printf("%s\n", CalibrationToJson(summary).dump(2).c_str());
+  if (args.json) std::printf("%s\n", CalibrationSummaryToJson(summary).dump(2).c_str());
   return usable ? kExitOk : kExitUnusable;
 }
 

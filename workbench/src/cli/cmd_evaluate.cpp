@@ -46,7 +46,7 @@ nlohmann::json ImageToJson(const ImageEvaluation& e) {
   nlohmann::json components = nlohmann::json::array();
   for (const ComponentErrors& c : e.components) {
     components.push_back({{"component", c.component},
-                          {"init_method", c.init_method},
+                          {"init_method", ToString(c.init_method)},
                           {"iou_initial", c.iou_initial},
                           {"iou_fitted", c.iou_fitted},
                           {"center_error_initial_pct", c.center_error_initial_pct},
@@ -61,7 +61,7 @@ nlohmann::json ImageToJson(const ImageEvaluation& e) {
           {"origin_px", e.origin_px},
           {"up_px", e.up_px},
           {"object_height", e.object_height},
-          {"focal_source", e.focal_source},
+          {"focal_source", ToString(e.focal_source)},
           {"true_box_iou", e.true_box_iou},
           {"initial", SetToJson(e.initial)},
           {"fitted", SetToJson(e.fitted)},

@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "viewaware/calibration.h"
+#include "viewaware/json_writers.h"
 #include "viewaware/labelme.h"
 #include "viewaware/proxies.h"
 #include "viewaware/scene.h"
@@ -50,7 +51,7 @@ int RunFit(const FitArgs& args) {
   TraceRecorder calibration_trace, fit_trace;
   if (!args.trace.empty()) calibration.observers.push_back(&calibration_trace);
   CalibrationSummary calibrated;
-  const bool calibrated_ok = CalibrateImageObject(calibration, object, &calibrated);
+  const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
   std::fprintf(stderr, "%s\n", calibrated.BriefReport().c_str());
   if (!calibrated_ok) {
     if (!args.trace.empty()) WriteTraces(args.trace, {calibration_trace.TakeTrace()});
@@ -74,11 +75,7 @@ int RunFit(const FitArgs& args) {
   }
 
   const Camera& camera = calibrated.camera;
-  nlohmann::json camera_json = {{"focal", camera.focal},
-                                {"euler_zyx", Vector3ToJson(camera.euler_zyx)},
-                                {"translation", Vector3ToJson(camera.translation)},
-                                {"width", camera.width},
-                                {"height", camera.height}};
+  const nlohmann::json camera_json = CameraToJson(camera);
   nlohmann::json cuboids = nlohmann::json::array();
   for (size_t i = 0; i < object.components.size(); ++i) {
     const Component& component = object.components[i];
@@ -86,7 +83,7 @@ int RunFit(const FitArgs& args) {
     cuboids.push_back({{"component", component.name()},
                        {"center", Vector3ToJson(box.center)},
                        {"size", Vector3ToJson(box.size)},
-                       {"init_method", summary.init[i].init_method},
+                       {"init_method", ToString(summary.init[i].init_method)},
                        {"gauge", summary.init[i].gauge},
                        {"initial_center", Vector3ToJson(summary.init[i].cuboid.center)},
                        {"initial_size", Vector3ToJson(summary.init[i].cuboid.size)}});
@@ -94,29 +91,24 @@ int RunFit(const FitArgs& args) {
   if (!args.out.empty()) {
     LabelMeDocument document = ReadLabelMe(args.file);
     document.extra["viewaware_camera"] = camera_json;
-    document.extra["viewaware_focal_source"] = calibrated.focal_source;
+    document.extra["viewaware_focal_source"] = ToString(calibrated.focal_source);
     document.extra["viewaware_cuboids"] = cuboids;
     WriteLabelMe(args.out, document);
     std::fprintf(stderr, "wrote %s\n", args.out.c_str());
   }
   if (args.json) {
+    nlohmann::json solve = SolveSummaryToJson(summary.solve);
+    solve["residual_blocks"] = summary.residual_blocks;
+    solve["usable"] = summary.IsSolutionUsable();
     const nlohmann::json out = {
         {"file", args.file},
         {"category", spec.name},
         {"camera", camera_json},
-        {"focal_source", calibrated.focal_source},
+        {"focal_source", ToString(calibrated.focal_source)},
         {"cuboids", cuboids},
-        {"energies", {{"before", EnergiesToJson(summary.before)},
-                      {"after", EnergiesToJson(summary.after)}}},
-        {"summary",
-         {{"termination", summary.solve.termination},
-          {"message", summary.solve.message},
-          {"iterations", summary.solve.iterations},
-          {"initial_cost", summary.solve.initial_cost},
-          {"final_cost", summary.solve.final_cost},
-          {"time_s", summary.solve.time_s},
-          {"residual_blocks", summary.residual_blocks},
-          {"usable", summary.IsSolutionUsable()}}}};
+        {"energies",
+         {{"before", EnergiesToJson(summary.before)}, {"after", EnergiesToJson(summary.after)}}},
+        {"summary", solve}};
     std::printf("%s\n", out.dump(2).c_str());
   } else {
     std::printf("%-16s %-17s %-14s %28s %24s\n", "component", "init_method", "gauge",

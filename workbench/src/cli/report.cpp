@@ -26,7 +26,7 @@ std::string Format(const char* format, ...) {
   return buffer;
 }
 
-std::string HexColour(const Eigen::Vector3d& rgb) {
+std::string HexColor(const Eigen::Vector3d& rgb) {
   return Format("#%02x%02x%02x", static_cast<int>(rgb.x() + 0.5), static_cast<int>(rgb.y() + 0.5),
                 static_cast<int>(rgb.z() + 0.5));
 }
@@ -71,7 +71,7 @@ json ObjectReportJson(const ImageObject& object, const std::vector<std::string>&
                           {"polygon_points", c.silhouette.size()},
                           {"pixels", c.pixel_count},
                           {"visible_pixels", c.visible_pixel_count},
-                          {"major_color", HexColour(c.major_color_rgb)},
+                          {"major_color", HexColor(c.major_color_rgb)},
                           {"major_color_share", c.major_color_share}});
   }
   report["components"] = components;
@@ -99,7 +99,7 @@ std::string ObjectReportText(const ImageObject& object, const std::vector<std::s
   text += Format("; circle arcs x %zu, y %zu, z %zu\n", f.circles[0].size(), f.circles[1].size(),
                  f.circles[2].size());
   text += Format("components (%zu):\n", object.components.size());
-  text += Format("  %-3s %-16s %8s %8s %8s  %s\n", "#", "name", "pixels", "visible", "colour",
+  text += Format("  %-3s %-16s %8s %8s %8s  %s\n", "#", "name", "pixels", "visible", "color",
                  "touches");
   for (size_t i = 0; i < object.components.size(); ++i) {
     const Component& c = object.components[i];
@@ -108,7 +108,7 @@ std::string ObjectReportText(const ImageObject& object, const std::vector<std::s
       touches += (touches.empty() ? "" : ", ") + object.components[j].name();
     }
     text += Format("  %-3zu %-16s %8d %8d %8s  %s\n", i, c.name().c_str(), c.pixel_count,
-                   c.visible_pixel_count, HexColour(c.major_color_rgb).c_str(),
+                   c.visible_pixel_count, HexColor(c.major_color_rgb).c_str(),
                    touches.empty() ? "-" : touches.c_str());
   }
   text += Format("edges (%zu):\n", object.edges.size());
