@@ -90,6 +90,14 @@ void DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, Ax
   }
 }
 
+// An x axis' label, centred below its tick labels.
+void DrawAxisLabelBelow(ImDrawList* draw_list, const Rect& area, const char* label) {
+  const ImVec2 size = ImGui::CalcTextSize(label);
+  draw_list->AddText(
+      ImVec2(std::floor(area.min.x + 0.5f * (area.width() - size.x)), area.max.y + 17.0f),
+      ImGui::GetColorU32(ImGuiCol_Text), label);
+}
+
 void DrawXAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, bool integers,
                const char* label) {
   const ImU32 grid = ImGui::GetColorU32(ImGuiCol_Border, 0.6f);
@@ -106,12 +114,7 @@ void DrawXAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, bo
     draw_list->AddText(ImVec2(std::floor(x - 0.5f * size.x), area.max.y + 3.0f), text,
                        tick.c_str());
   }
-  if (label != nullptr && label[0] != '\0') {
-    const ImVec2 size = ImGui::CalcTextSize(label);
-    draw_list->AddText(ImVec2(std::floor(area.min.x + 0.5f * (area.width() - size.x)),
-                              area.max.y + 17.0f),
-                       text, label);
-  }
+  if (label != nullptr && label[0] != '\0') DrawAxisLabelBelow(draw_list, area, label);
 }
 
 double SeriesX(const PlotSeries& s, int i) { return s.xs ? s.xs[i] : static_cast<double>(i); }
@@ -573,25 +576,21 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
   return result;
 }
 
-int BarChart(const char* id, const std::vector<Bar>& bars, const BarChartOptions& options) {
-  ImGui::PushID(id);
-  const WidgetLayout layout = LayoutAtCursor(options.size, kTopMargin);
-  const ImVec2 size = layout.size;
-  const Rect& frame = layout.frame;
-  const Rect& area = layout.area;
-  ImGui::InvisibleButton("bars", size);
-  const bool hovered = ImGui::IsItemHovered();
-  ImDrawList* draw_list = ImGui::GetWindowDrawList();
-  const ImVec2 mouse = ImGui::GetIO().MousePos;
+namespace {
 
-  const auto coordinate = [&](double v) {
-    return ScaleForward(options.y_scale, v, options.symlog_threshold);
-  };
+// The y range of a bar chart, in axis coordinates, and where bars start: 0 on linear and
+// symlog axes (which then include it), the floored lowest decade on log10.
+struct BarRange {
+  double lo = 0.0, hi = 1.0, base = 0.0;
+};
+
+BarRange BarAxisRange(const std::vector<Bar>& bars, const BarChartOptions& options) {
+  BarRange range;
   double lo = 0.0, hi = 0.0;
   bool any = false;
   for (const Bar& bar : bars) {
     if (!Plottable(options.y_scale, bar.value)) continue;
-    const double c = coordinate(bar.value);
+    const double c = ScaleForward(options.y_scale, bar.value, options.symlog_threshold);
     if (!any) lo = hi = c;
     lo = std::min(lo, c), hi = std::max(hi, c);
     any = true;
@@ -600,64 +599,89 @@ int BarChart(const char* id, const std::vector<Bar>& bars, const BarChartOptions
   else lo = std::floor(lo);
   if (hi - lo <= 1e-12) hi = lo + 1.0;
   hi += 0.05 * (hi - lo);
-  const double base = options.y_scale == AxisScale::kLog10 ? lo : 0.0;
-  const auto screen_y = [&](double c) {
-    return static_cast<float>(area.max.y - (c - lo) / (hi - lo) * area.height());
-  };
+  range.lo = lo;
+  range.hi = hi;
+  range.base = options.y_scale == AxisScale::kLog10 ? lo : 0.0;
+  return range;
+}
 
+// The bars' terms in order of first appearance.
+std::vector<std::string> TermsInOrder(const std::vector<Bar>& bars) {
   std::vector<std::string> terms;
   for (const Bar& bar : bars) {
     if (std::find(terms.begin(), terms.end(), bar.term) == terms.end()) terms.push_back(bar.term);
   }
-  std::vector<ImU32> term_colors;
-  for (const auto& term : terms) term_colors.push_back(ColorForName(term));
+  return terms;
+}
 
-  draw_list->AddRectFilled(frame.min, frame.max, ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
-  draw_list->AddRectFilled(area.min, area.max, ImGui::GetColorU32(ImGuiCol_WindowBg));
-  DrawYAxis(draw_list, area, lo, hi, options.y_scale, options.symlog_threshold);
-  DrawLegend(draw_list, LayoutLegend(ImVec2(area.min.x, frame.min.y + 2.0f), area.max.x, terms),
-             terms, term_colors, {});
+// Which of `count` equal slots across the area the mouse is over, or -1.
+int SlotUnderMouse(bool hovered, const Rect& area, const ImVec2& mouse, int count) {
+  if (!hovered || !area.Contains(mouse) || count <= 0) return -1;
+  const float slot = area.width() / static_cast<float>(count);
+  return std::clamp(static_cast<int>((mouse.x - area.min.x) / slot), 0, count - 1);
+}
 
-  int hovered_bar = -1;
+// One bar a slot, coloured by term, gaps between wide bars; the hovered one outlined.
+void DrawBars(ImDrawList* draw_list, const Rect& area, const std::vector<Bar>& bars,
+              const BarChartOptions& options, const BarRange& range, int hovered_bar) {
+  const auto screen_y = [&](double c) {
+    return static_cast<float>(area.max.y - (c - range.lo) / (range.hi - range.lo) * area.height());
+  };
   const float slot = bars.empty() ? 1.0f : area.width() / static_cast<float>(bars.size());
-  if (hovered && area.Contains(mouse) && !bars.empty()) {
-    hovered_bar = std::clamp(static_cast<int>((mouse.x - area.min.x) / slot), 0,
-                             static_cast<int>(bars.size()) - 1);
-  }
   const float gap = slot > 4.0f ? std::max(1.0f, 0.15f * slot) : 0.0f;
   for (size_t i = 0; i < bars.size(); ++i) {
     const Bar& bar = bars[i];
     if (!Plottable(options.y_scale, bar.value)) continue;
-    const ImU32 color = ColorForName(bar.term);
     const float x0 = std::floor(area.min.x + i * slot + 0.5f * gap);
     const float x1 = std::max(x0 + 1.0f, std::floor(area.min.x + (i + 1) * slot - 0.5f * gap));
-    float y0 = screen_y(coordinate(bar.value)), y1 = screen_y(base);
+    float y0 = screen_y(ScaleForward(options.y_scale, bar.value, options.symlog_threshold));
+    float y1 = screen_y(range.base);
     if (y0 > y1) std::swap(y0, y1);
-    draw_list->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), color);
+    draw_list->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), ColorForName(bar.term));
     if (static_cast<int>(i) == hovered_bar) {
       draw_list->AddRect(ImVec2(x0 - 1, y0 - 1), ImVec2(x1 + 1, y1 + 1),
                          IM_COL32(255, 255, 255, 255), 0.0f, 0, 1.5f);
     }
   }
-  draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
-  {
-    const char* label = "residual block";
-    const ImVec2 text = ImGui::CalcTextSize(label);
-    draw_list->AddText(ImVec2(std::floor(area.min.x + 0.5f * (area.width() - text.x)),
-                              area.max.y + 17.0f),
-                       ImGui::GetColorU32(ImGuiCol_Text), label);
-  }
+}
 
-  if (hovered_bar >= 0) {
-    const Bar& bar = bars[hovered_bar];
-    std::string components;
-    for (const auto& c : bar.components) components += (components.empty() ? "" : ", ") + c;
-    ImGui::BeginTooltip();
-    ImGui::Text("#%d  %s: %s", hovered_bar, bar.term.c_str(), bar.constraint.c_str());
-    if (!components.empty()) ImGui::Text("%s", components.c_str());
-    ImGui::Text("cost = %.10g", bar.value);
-    ImGui::EndTooltip();
-  }
+void ShowBarTooltip(const Bar& bar, int index) {
+  std::string components;
+  for (const auto& c : bar.components) components += (components.empty() ? "" : ", ") + c;
+  ImGui::BeginTooltip();
+  ImGui::Text("#%d  %s: %s", index, bar.term.c_str(), bar.constraint.c_str());
+  if (!components.empty()) ImGui::Text("%s", components.c_str());
+  ImGui::Text("cost = %.10g", bar.value);
+  ImGui::EndTooltip();
+}
+
+}  // namespace
+
+int BarChart(const char* id, const std::vector<Bar>& bars, const BarChartOptions& options) {
+  ImGui::PushID(id);
+  const WidgetLayout layout = LayoutAtCursor(options.size, kTopMargin);
+  const Rect& area = layout.area;
+  ImGui::InvisibleButton("bars", layout.size);
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* draw_list = ImGui::GetWindowDrawList();
+  const BarRange range = BarAxisRange(bars, options);
+  const std::vector<std::string> terms = TermsInOrder(bars);
+  std::vector<ImU32> term_colors;
+  for (const auto& term : terms) term_colors.push_back(ColorForName(term));
+
+  draw_list->AddRectFilled(layout.frame.min, layout.frame.max,
+                           ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
+  draw_list->AddRectFilled(area.min, area.max, ImGui::GetColorU32(ImGuiCol_WindowBg));
+  DrawYAxis(draw_list, area, range.lo, range.hi, options.y_scale, options.symlog_threshold);
+  DrawLegend(draw_list,
+             LayoutLegend(ImVec2(area.min.x, layout.frame.min.y + 2.0f), area.max.x, terms),
+             terms, term_colors, {});
+  const int hovered_bar = SlotUnderMouse(hovered, area, ImGui::GetIO().MousePos,
+                                         static_cast<int>(bars.size()));
+  DrawBars(draw_list, area, bars, options, range, hovered_bar);
+  draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
+  DrawAxisLabelBelow(draw_list, area, "residual block");
+  if (hovered_bar >= 0) ShowBarTooltip(bars[hovered_bar], hovered_bar);
   ImGui::PopID();
   return hovered_bar;
 }
@@ -702,10 +726,7 @@ int Histogram(const char* id, const std::vector<double>& values, const Histogram
   DrawYAxis(draw_list, area, 0.0, top, AxisScale::kLinear, 1.0);
   DrawXAxis(draw_list, area, lo, hi, false, nullptr);
   const float slot = area.width() / bins;
-  int hovered_bin = -1;
-  if (hovered && area.Contains(mouse)) {
-    hovered_bin = std::clamp(static_cast<int>((mouse.x - area.min.x) / slot), 0, bins - 1);
-  }
+  const int hovered_bin = SlotUnderMouse(hovered, area, mouse, bins);
   for (int b = 0; b < bins; ++b) {
     const float x0 = std::floor(area.min.x + b * slot);
     const float x1 = std::floor(area.min.x + (b + 1) * slot);
