@@ -6,9 +6,13 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "test_util.h"
+#include "viewaware/calibration.h"
 #include "viewaware/file_io.h"
+#include "viewaware/proxies.h"
+#include "viewaware/trace.h"
 
 namespace viewaware {
 namespace {
@@ -78,6 +82,63 @@ TEST_CASE("inspect prints components, edges and the frame as text") {
   CHECK(run.out.find("seat#1") != std::string::npos);
   CHECK(run.out.find("edges (") != std::string::npos);
   CHECK(run.out.find("frame: origin") != std::string::npos);
+}
+
+std::vector<std::string> Keys(const nlohmann::ordered_json& object) {
+  std::vector<std::string> keys;
+  for (const auto& item : object.items()) keys.push_back(item.key());
+  return keys;
+}
+
+const std::vector<std::string> kCameraKeys = {"focal", "euler_zyx", "translation", "width",
+                                              "height"};
+const std::vector<std::string> kSummaryKeys = {"termination", "message",    "iterations",
+                                               "initial_cost", "final_cost", "time_s"};
+
+TEST_CASE("calibrate --json prints the documented keys in order, enums spelled as in traces") {
+  const std::string trace = ProcessDir("cli_calibrate") + "/calibration.jsonl";
+  const Run run =
+      RunCli("calibrate " + DemoDir() + "/chair/chair_01.json --json --trace " + trace);
+  CHECK(run.exit_code == 0);
+  const auto out = nlohmann::ordered_json::parse(run.out);  // throws on anything extra
+  CHECK(Keys(out) == std::vector<std::string>{"camera", "focal_source", "focal_determined",
+                                              "min_singular_value",
+                                              "min_singular_value_no_prior", "residuals",
+                                              "summary", "warnings"});
+  CHECK(Keys(out["camera"]) == kCameraKeys);
+  CHECK(Keys(out["summary"]) == kSummaryKeys);
+  CHECK(Keys(out["residuals"]) ==
+        std::vector<std::string>{"a1_equations", "a1_relative", "origin_px", "up_px", "axis_px",
+                                 "line_rms_px", "circle_rms_px", "rms_px"});
+  CHECK(out["summary"]["termination"] == "CONVERGENCE");
+  FocalSource source = FocalSource::kFixed;
+  CHECK(FocalSourceFromString(out["focal_source"].get<std::string>(), &source));
+  CHECK(HasCue(source, FocalSource::kVanishingPoints));
+  // The trace's last line is the same summary, in the same spelling.
+  const std::vector<Trace> traces = ReadTraces(trace);
+  REQUIRE(traces.size() == 1);
+  CHECK(traces[0].summary.termination == Termination::kConvergence);
+  CHECK(traces[0].summary.iterations == out["summary"]["iterations"].get<int>());
+}
+
+TEST_CASE("fit --json prints the camera, cuboids and summary with their documented keys") {
+  const Run run = RunCli("fit " + DemoDir() + "/chair/chair_01.json --json");
+  CHECK(run.exit_code == 0);
+  const auto out = nlohmann::ordered_json::parse(run.out);
+  CHECK(Keys(out) == std::vector<std::string>{"camera", "category", "cuboids", "energies",
+                                              "file", "focal_source", "summary"});
+  CHECK(Keys(out["camera"]) ==
+        std::vector<std::string>{"euler_zyx", "focal", "height", "translation", "width"});
+  CHECK(Keys(out["summary"]) ==
+        std::vector<std::string>{"final_cost", "initial_cost", "iterations", "message",
+                                 "residual_blocks", "termination", "time_s", "usable"});
+  CHECK(out["summary"]["usable"] == true);
+  REQUIRE(out["cuboids"].size() >= 3);
+  for (const auto& cuboid : out["cuboids"]) {
+    InitMethod method = InitMethod::kGiven;
+    CHECK(InitMethodFromString(cuboid["init_method"].get<std::string>(), &method));
+    CHECK(method != InitMethod::kGiven);
+  }
 }
 
 TEST_CASE("bad input exits with code 2 and a one-line message naming file and field") {

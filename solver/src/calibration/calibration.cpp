@@ -270,6 +270,20 @@ struct CalibrationProblem {
     // f > 0 keeps the projection meaningful; the bound is far below any plausible focal.
     problem.problem().SetParameterLowerBound(focal, 0, 0.01 * std::max(width, height));
 
+    AddFrameBlocks(options, frame, c);
+    AddLineBlocks(parallel, "parallel", "vp_", options.line_weight, c);
+    AddLineBlocks(extra, "extra", "edge_", extra_weight, c);
+    AddCircleBlocks(options, circle_arcs, c);
+    if (with_prior) {
+      prior_blocks.push_back(problem.AddResidualBlock(
+          internal::FocalPriorCost::Create(focal_prior, options.focal_prior_weight), nullptr,
+          {focal}, prior_term, "focal_prior", {"focal"}));
+    }
+  }
+
+  // A.1's frame: the origin and up points reprojected, each axis segment along its axis.
+  void AddFrameBlocks(const CalibrationOptions& options, const CoordinateFrame& frame,
+                      const Eigen::Vector2d& c) {
     data_blocks.push_back(problem.AddResidualBlock(
         internal::PointReprojectionCost::Create(Eigen::Vector3d::Zero(), frame.origin, c),
         nullptr, {focal, euler, translation}, frame_term, "origin", {"origin"}));
@@ -282,27 +296,30 @@ struct CalibrationProblem {
                                            options.axis_weight),
           nullptr, {focal, euler}, frame_term, kAxisNames[i], {kAxisNames[i]}));
     }
-    for (const bool is_parallel : {true, false}) {
-      const auto& lines = is_parallel ? parallel : extra;
-      const std::string lines_name = is_parallel ? "parallel" : "extra";
-      for (int i = 0; i < 3; ++i) {
-        for (size_t k = 0; k < lines[i].size(); ++k) {
-          const std::string shape =
-              lines_name + "_" + kAxisLetters[i] + "#" + std::to_string(k + 1);
-          const std::string constraint =
-              (is_parallel ? std::string("vp_") : std::string("edge_")) + kAxisLetters[i];
-          data_blocks.push_back(problem.AddResidualBlock(
-              internal::ParallelLineCost::Create(
-                  i, lines[i][k].from, lines[i][k].to, c,
-                  is_parallel ? options.line_weight : extra_weight),
-              nullptr, {focal, euler}, lines_term, constraint, {shape}));
-          if (!is_parallel) extra_blocks.push_back(data_blocks.back());
-        }
+  }
+
+  // Lines through each axis's vanishing point: the parallel ones ("parallel_x#1", constraint
+  // "vp_x") or the extra ones ("extra_x#1", "edge_x", also in extra_blocks).
+  void AddLineBlocks(const std::array<std::vector<Segment2d>, 3>& lines, const std::string& name,
+                     const std::string& constraint, double weight, const Eigen::Vector2d& c) {
+    for (int i = 0; i < 3; ++i) {
+      for (size_t k = 0; k < lines[i].size(); ++k) {
+        const std::string shape = name + "_" + kAxisLetters[i] + "#" + std::to_string(k + 1);
+        data_blocks.push_back(problem.AddResidualBlock(
+            internal::ParallelLineCost::Create(i, lines[i][k].from, lines[i][k].to, c, weight),
+            nullptr, {focal, euler}, lines_term, constraint + kAxisLetters[i], {shape}));
+        if (name == "extra") extra_blocks.push_back(data_blocks.back());
       }
     }
+  }
+
+  // One (centre_u, centre_v, radius) block per circle arc, its points on the imaged circle.
+  void AddCircleBlocks(const CalibrationOptions& options, const CircleArcs& circle_arcs,
+                       const Eigen::Vector2d& c) {
     for (int i = 0; i < 3; ++i) {
       for (size_t k = 0; k < circle_arcs[i].size(); ++k) {
-        const std::string shape = std::string("circle_") + kAxisLetters[i] + "#" + std::to_string(k + 1);
+        const std::string shape =
+            std::string("circle_") + kAxisLetters[i] + "#" + std::to_string(k + 1);
         Circle& circle = circles.emplace_back();
         circle.axis = i;
         circle.points = circle_arcs[i][k];
@@ -315,11 +332,6 @@ struct CalibrationProblem {
             {focal, euler, circle.parameters.data()}, circles_term,
             std::string("circle_") + kAxisLetters[i], {shape}));
       }
-    }
-    if (with_prior) {
-      prior_blocks.push_back(problem.AddResidualBlock(
-          internal::FocalPriorCost::Create(focal_prior, options.focal_prior_weight), nullptr,
-          {focal}, prior_term, "focal_prior", {"focal"}));
     }
   }
 
