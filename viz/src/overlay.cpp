@@ -53,6 +53,16 @@ ImU32 ColorForName(const std::string& name, int alpha) {
   return IM_COL32(rgb[0], rgb[1], rgb[2], std::clamp(alpha, 0, 255));
 }
 
+ImU32 AxisColor(int axis, AxisTone tone) {
+  // [tone][axis] = r, g, b, a.
+  static constexpr std::uint8_t kPalette[3][3][4] = {
+      {{230, 40, 40, 255}, {40, 200, 60, 255}, {50, 100, 255, 255}},
+      {{255, 90, 90, 200}, {90, 230, 90, 200}, {110, 150, 255, 200}},
+      {{255, 120, 120, 220}, {120, 255, 120, 220}, {120, 160, 255, 220}}};
+  const auto& c = kPalette[static_cast<int>(tone)][std::clamp(axis, 0, 2)];
+  return IM_COL32(c[0], c[1], c[2], c[3]);
+}
+
 bool ImagePanel(const char* id, const ImageTexture& texture, const ImVec2& size,
                 ImageViewState* state, Eigen::Vector2d* mouse_in_image) {
   const ImVec2 available = ImGui::GetContentRegionAvail();
@@ -135,15 +145,12 @@ void DrawCoordinateFrame(ImDrawList* draw_list, const ImageView& view,
                          const Eigen::Vector2d& origin,
                          const std::array<Eigen::Vector2d, 3>& axis_tips,
                          const OverlayStyle& style) {
-  static constexpr ImU32 kAxisColors[3] = {IM_COL32(230, 40, 40, 255), IM_COL32(40, 200, 60, 255),
-                                           IM_COL32(50, 100, 255, 255)};
   static constexpr const char* kAxisNames[3] = {"x", "y", "z"};
   const ImVec2 o = ToIm(view.ScreenFromImage(origin));
   for (int axis = 0; axis < 3; ++axis) {
     const ImVec2 tip = ToIm(view.ScreenFromImage(axis_tips[axis]));
-    DrawArrow(draw_list, o, tip, kAxisColors[axis], style.line_thickness + 1.0f,
-              style.arrow_head);
-    draw_list->AddText(ImVec2(tip.x + 4.0f, tip.y - 14.0f), kAxisColors[axis], kAxisNames[axis]);
+    DrawArrow(draw_list, o, tip, AxisColor(axis), style.line_thickness + 1.0f, style.arrow_head);
+    draw_list->AddText(ImVec2(tip.x + 4.0f, tip.y - 14.0f), AxisColor(axis), kAxisNames[axis]);
   }
   draw_list->AddCircleFilled(o, style.point_radius + 1.5f, IM_COL32(255, 255, 255, 255), 16);
   draw_list->AddCircle(o, style.point_radius + 1.5f, IM_COL32(0, 0, 0, 255), 16, 1.0f);

@@ -21,6 +21,18 @@ namespace viewaware::viz {
 // or per energy term. `alpha` in 0..255.
 ImU32 ColorForName(const std::string& name, int alpha = 255);
 
+// The axis palette (x red, y green, z blue): the one set of axis colours of every frame drawn
+// on the image, in three tones of each axis's hue. The workbench's goldens show all three.
+enum class AxisTone {
+  kAnnotated,   // the annotated frame's arrows (DrawCoordinateFrame), opaque:
+                // (230, 40, 40) (40, 200, 60) (50, 100, 255)
+  kCue,         // the focal cues beside it (parallel lines, circle arcs), alpha 200:
+                // (255, 90, 90) (90, 230, 90) (110, 150, 255)
+  kCalibrated,  // the calibrated camera's dashed axes over it, alpha 220:
+                // (255, 120, 120) (120, 255, 120) (120, 160, 255)
+};
+ImU32 AxisColor(int axis, AxisTone tone = AxisTone::kAnnotated);  // axis 0..2
+
 struct OverlayStyle {
   float line_thickness = 2.0f;   // screen pixels
   float fill_alpha = 0.25f;      // polygon fill opacity, 0 = outline only
