@@ -8,7 +8,9 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "app/script.h"
 #include "app/session.h"
@@ -18,120 +20,138 @@
 
 namespace {
 
-using viewaware::app::Workbench;
+namespace app = viewaware::app;
+using app::Workbench;
+
+struct CommandLine {
+  std::string input, script_path, out_dir, backend = "auto", size = "1280x800", demo_dir;
+  std::string screenshot;
+  bool headless = false, tour = false;
+  int frames = 0;
+  int width = 0, height = 0;  // parsed from size
+};
 
 bool ParseSize(const std::string& text, int* width, int* height) {
   return std::sscanf(text.c_str(), "%dx%d", width, height) == 2 && *width >= 320 &&
          *height >= 240 && *width <= 8192 && *height <= 8192;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// Parses and checks the options; returns an exit code when the program should stop now.
+std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* c) {
   CLI::App cli("ViewAware Workbench: step through every iteration of every energy optimisation",
                "workbench");
-  std::string input, script_path, out_dir, backend = "auto", size = "1280x800", demo_dir;
-  std::string screenshot;
-  bool headless = false, tour = false;
-  int frames = 0;
-  cli.add_option("input", input, "An annotation (.json), a dataset folder or a trace (.jsonl)");
-  cli.add_flag("--headless", headless, "Render offscreen (osmesa or egl); needs --out");
-  cli.add_option("--script", script_path, "A JSON script of UI actions (see script.h)");
-  cli.add_option("--out", out_dir, "Folder for captures (headless) and Save capture");
-  cli.add_option("--backend", backend, "Render context: auto, glfw, osmesa, egl");
-  cli.add_option("--size", size, "Framebuffer size WxH")->default_str("1280x800");
-  cli.add_flag("--tour", tour, "Run the guided tour (headless: one PNG per step into --out)");
-  cli.add_option("--frames", frames, "Window mode: render this many frames, then exit");
-  cli.add_option("--screenshot", screenshot, "Window mode: write the last frame's framebuffer");
-  cli.add_option("--demo-dir", demo_dir, "Where the built-in demo dataset lives or is generated");
+  cli.add_option("input", c->input, "An annotation (.json), a dataset folder or a trace (.jsonl)");
+  cli.add_flag("--headless", c->headless, "Render offscreen (osmesa or egl); needs --out");
+  cli.add_option("--script", c->script_path, "A JSON script of UI actions (see script.h)");
+  cli.add_option("--out", c->out_dir, "Folder for captures (headless) and Save capture");
+  cli.add_option("--backend", c->backend, "Render context: auto, glfw, osmesa, egl");
+  cli.add_option("--size", c->size, "Framebuffer size WxH")->default_str("1280x800");
+  cli.add_flag("--tour", c->tour, "Run the guided tour (headless: one PNG per step into --out)");
+  cli.add_option("--frames", c->frames, "Window mode: render this many frames, then exit");
+  cli.add_option("--screenshot", c->screenshot, "Window mode: write the last frame's framebuffer");
+  cli.add_option("--demo-dir", c->demo_dir,
+                 "Where the built-in demo dataset lives or is generated");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = cli.exit(e);
     return code == 0 ? 0 : 2;
   }
-  int width = 0, height = 0;
-  if (!ParseSize(size, &width, &height)) {
-    std::cerr << "workbench: --size: expected WxH (320x240 .. 8192x8192), got '" << size << "'\n";
+  if (!ParseSize(c->size, &c->width, &c->height)) {
+    std::cerr << "workbench: --size: expected WxH (320x240 .. 8192x8192), got '" << c->size
+              << "'\n";
     return 2;
   }
-  if (headless && out_dir.empty()) {
+  if (c->headless && c->out_dir.empty()) {
     std::cerr << "workbench: --headless needs --out DIR\n";
     return 2;
   }
-  if (headless && script_path.empty() && !tour) {
+  if (c->headless && c->script_path.empty() && !c->tour) {
     std::cerr << "workbench: --headless needs --script S.json or --tour\n";
     return 2;
   }
-  if (headless && backend == "auto") backend = "egl";
+  if (c->headless && c->backend == "auto") c->backend = "egl";
+  return std::nullopt;
+}
 
-  // Validate the script before any context exists: a malformed script is a usage error.
-  viewaware::app::Script script;
-  try {
-    if (!script_path.empty()) script = viewaware::app::LoadScript(script_path);
-    if (tour && headless) script = viewaware::app::TourScript();
-  } catch (const viewaware::InputError& e) {
-    std::cerr << "workbench: " << e.what() << "\n";
-    return 2;
-  }
-
-  viewaware::app::WorkbenchOptions options;
-  options.backend = backend;
-  options.width = width;
-  options.height = height;
-  options.headless = headless;
-  options.demo_dir = demo_dir;
-  options.capture_dir = out_dir;
+// The render context and the app; null (with the reason on stderr) when none can be made.
+std::unique_ptr<Workbench> CreateWorkbench(const CommandLine& c) {
+  app::WorkbenchOptions options;
+  options.backend = c.backend;
+  options.width = c.width;
+  options.height = c.height;
+  options.headless = c.headless;
+  options.demo_dir = c.demo_dir;
+  options.capture_dir = c.out_dir;
   std::string why;
   std::unique_ptr<Workbench> workbench = Workbench::Create(options, &why);
-  if (!workbench && headless && backend == "egl") {
+  if (!workbench && c.headless && c.backend == "egl") {
     // EGL unavailable: fall back to OSMesa (Mesa < 25.1).
     options.backend = "osmesa";
     workbench = Workbench::Create(options, &why);
   }
-  if (!workbench) {
-    std::cerr << "workbench: cannot create the render context: " << why << "\n";
-    return 1;
-  }
-  viewaware::app::AppState& state = workbench->state();
+  if (!workbench) std::cerr << "workbench: cannot create the render context: " << why << "\n";
+  return workbench;
+}
 
-  if (!input.empty()) {
-    if (viewaware::app::OpenPath(&state, input) && !state.dataset.empty() && !state.object) {
-      viewaware::app::SelectEntry(&state, 0);
-    }
-  } else if (script.actions.empty() && !tour) {
-    viewaware::app::EnsureDemoDataset(&state);  // no argument: the built-in demo
+int RunHeadless(const CommandLine& c, const app::Script& script, Workbench* workbench) {
+  app::EnqueueScript(script, &workbench->state());
+  std::string why;
+  const int written = workbench->RunQueuedActions(c.out_dir, &why);
+  if (written < 0) {
+    std::cerr << "workbench: " << why << "\n";
+    return 2;
   }
+  std::cerr << "workbench: wrote " << written << " capture(s) into " << c.out_dir << "\n";
+  return 0;
+}
 
-  if (headless) {
-    viewaware::app::EnqueueScript(script, &state);
-    const int written = workbench->RunQueuedActions(out_dir, &why);
-    if (written < 0) {
-      std::cerr << "workbench: " << why << "\n";
-      return 2;
-    }
-    std::cerr << "workbench: wrote " << written << " capture(s) into " << out_dir << "\n";
-    return 0;
-  }
-
-  if (tour) {
-    viewaware::app::StartTour(&state);
+int RunWindow(const CommandLine& c, const app::Script& script, Workbench* workbench) {
+  if (c.tour) {
+    app::StartTour(&workbench->state());
   } else {
-    viewaware::app::EnqueueScript(script, &state);
+    app::EnqueueScript(script, &workbench->state());
   }
-  for (int frame = 0; frames <= 0 || frame < frames; ++frame) {
+  for (int frame = 0; c.frames <= 0 || frame < c.frames; ++frame) {
     if (workbench->ShouldClose()) break;
-    const bool last = frames > 0 && frame == frames - 1;
-    workbench->Frame(last && !screenshot.empty());
+    const bool last = c.frames > 0 && frame == c.frames - 1;
+    workbench->Frame(last && !c.screenshot.empty());
   }
-  if (!screenshot.empty()) {
-    std::string error;
-    const std::filesystem::path path(screenshot);
-    if (!viewaware::app::WriteCapture(path.parent_path().empty() ? "." : path.parent_path().string(),
-                                      path.filename().string(), workbench->last_capture(), &error)) {
-      std::cerr << "workbench: --screenshot: " << error << "\n";
-      return 2;
-    }
+  if (c.screenshot.empty()) return 0;
+  std::string error;
+  const std::filesystem::path path(c.screenshot);
+  if (!app::WriteCapture(path.parent_path().empty() ? "." : path.parent_path().string(),
+                         path.filename().string(), workbench->last_capture(), &error)) {
+    std::cerr << "workbench: --screenshot: " << error << "\n";
+    return 2;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CommandLine c;
+  if (const std::optional<int> code = ParseCommandLine(argc, argv, &c)) return *code;
+  // Validate the script before any context exists: a malformed script is a usage error.
+  app::Script script;
+  try {
+    if (!c.script_path.empty()) script = app::LoadScript(c.script_path);
+    if (c.tour && c.headless) script = app::TourScript();
+  } catch (const viewaware::InputError& e) {
+    std::cerr << "workbench: " << e.what() << "\n";
+    return 2;
+  }
+  std::unique_ptr<Workbench> workbench = CreateWorkbench(c);
+  if (!workbench) return 1;
+  app::AppState& state = workbench->state();
+  if (!c.input.empty()) {
+    if (app::OpenPath(&state, c.input) && !state.dataset.empty() && !state.object) {
+      app::SelectEntry(&state, 0);
+    }
+  } else if (script.actions.empty() && !c.tour) {
+    app::EnsureDemoDataset(&state);  // no argument: the built-in demo
+  }
+  return c.headless ? RunHeadless(c, script, workbench.get())
+                    : RunWindow(c, script, workbench.get());
 }
