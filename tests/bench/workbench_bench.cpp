@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/session.h"
+#include "app/stage_proxy_fit.h"
 #include "app/workbench.h"
 
 namespace viewaware::app {
@@ -37,7 +38,7 @@ std::unique_ptr<Workbench> ChairWorkbench(benchmark::State* bench) {
   EnsureDemoDataset(&state);
   SelectEntry(&state, 0);
   FinishStages(&state);
-  state.active_stage = StageKind::kProxyFit;
+  state.active_stage = kProxyFitStage;
   for (int i = 0; i < 3; ++i) workbench->Frame();
   return workbench;
 }
@@ -54,11 +55,11 @@ void BM_ScrubToFrame(benchmark::State& bench) {
   auto workbench = ChairWorkbench(&bench);
   if (!workbench) return;
   AppState& state = workbench->state();
-  const int count = static_cast<int>(state.slot(StageKind::kProxyFit).trace.iterations.size());
+  const int count = static_cast<int>(state.slot(kProxyFitStage).trace.iterations.size());
   int iteration = 0;
   for (auto _ : bench) {
     iteration = (iteration + 1) % std::max(1, count);
-    SetIteration(&state, StageKind::kProxyFit, iteration);
+    SetIteration(&state, kProxyFitStage, iteration);
     workbench->Frame();
   }
 }
@@ -67,8 +68,9 @@ BENCHMARK(BM_ScrubToFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 // A weight change on a demo chair: the proxy fit re-runs to convergence.
 // Changes wp (3 <-> 4) and waits for the re-solve.
 void ChangeWeightAndResolve(AppState* state) {
-  state->proxy_fit_options.pair_weight = state->proxy_fit_options.pair_weight == 3.0 ? 4.0 : 3.0;
-  RequestResolve(state, StageKind::kProxyFit);
+  double& pair_weight = ProxyFitState(state).options.pair_weight;
+  pair_weight = pair_weight == 3.0 ? 4.0 : 3.0;
+  RequestResolve(state, kProxyFitStage);
   FinishStages(state);
 }
 
@@ -82,7 +84,7 @@ void BM_LiveResolveAfterWeightChange(benchmark::State& bench) {
   FinishStages(&state);
   for (auto _ : bench) ChangeWeightAndResolve(&state);
   bench.counters["iterations"] =
-      static_cast<double>(state.slot(StageKind::kProxyFit).trace.iterations.size());
+      static_cast<double>(state.slot(kProxyFitStage).trace.iterations.size());
 }
 BENCHMARK(BM_LiveResolveAfterWeightChange)->Unit(benchmark::kMillisecond)->UseRealTime();
 

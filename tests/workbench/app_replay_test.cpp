@@ -54,15 +54,15 @@ TEST_CASE("a trace written by viewaware fit replays headless with and without it
   REQUIRE(OpenTrace(&replay, (with / "fit.jsonl").string()));
   CHECK(replay.object);
   CHECK(replay.camera);
-  CHECK(!replay.slot(StageKind::kCalibration).trace.iterations.empty());
-  const Trace& fit = replay.slot(StageKind::kProxyFit).trace;
+  CHECK(!replay.slot(kCalibrationStage).trace.iterations.empty());
+  const Trace& fit = replay.slot(kProxyFitStage).trace;
   REQUIRE(!fit.iterations.empty());
   CHECK(DisplayCuboids(replay).size() == replay.object->components.size());
   AppState moved;
   moved.headless = true;
   REQUIRE(OpenTrace(&moved, (without / "fit.jsonl").string()));
   CHECK_FALSE(moved.object);
-  CHECK(moved.slot(StageKind::kProxyFit).trace.iterations.size() == fit.iterations.size());
+  CHECK(moved.slot(kProxyFitStage).trace.iterations.size() == fit.iterations.size());
   CHECK(moved.errors.empty());
 
   // The workbench binary, headless.

@@ -26,7 +26,7 @@ TEST_CASE("selecting a demo chair calibrates it and fits its proxies") {
   AppState state;
   OpenDemoChair(&state);
   REQUIRE(state.camera);
-  const StageSlot& fit = state.slot(StageKind::kProxyFit);
+  const StageSlot& fit = state.slot(kProxyFitStage);
   REQUIRE(!fit.trace.iterations.empty());
   CHECK(fit.output->usable);
   CHECK(CuboidsAt(fit.trace, 0).size() == state.object->components.size());
@@ -36,10 +36,10 @@ TEST_CASE("selecting a demo chair calibrates it and fits its proxies") {
 TEST_CASE("a weight change re-solves and the trace carries the new weight") {
   AppState state;
   OpenDemoChair(&state);
-  state.proxy_fit_options.pair_weight = 30.0;
-  RequestResolve(&state, StageKind::kProxyFit);
+  ProxyFitState(&state).options.pair_weight = 30.0;
+  RequestResolve(&state, kProxyFitStage);
   FinishStages(&state);
-  const Trace& trace = state.slot(StageKind::kProxyFit).trace;
+  const Trace& trace = state.slot(kProxyFitStage).trace;
   CHECK(trace.header.terms[trace.TermIndex("pair")].weight == doctest::Approx(30.0));
 }
 
@@ -47,16 +47,16 @@ TEST_CASE("a solve on the runner thread can be cancelled and the UI state stays 
   AppState state;
   OpenDemoChair(&state);
   state.headless = false;  // the real thread path
-  RunStage(&state, StageKind::kProxyFit);
-  state.slot(StageKind::kProxyFit).runner.Cancel();
+  RunStage(&state, kProxyFitStage);
+  state.slot(kProxyFitStage).runner.Cancel();
   FinishStages(&state);
-  CHECK_FALSE(state.slot(StageKind::kProxyFit).runner.running());
+  CHECK_FALSE(state.slot(kProxyFitStage).runner.running());
 }
 
 TEST_CASE("a trace opened without its image keeps every panel that needs no image") {
   AppState state;
   OpenDemoChair(&state);
-  Trace trace = state.slot(StageKind::kProxyFit).trace;
+  Trace trace = state.slot(kProxyFitStage).trace;
   trace.header.source = "elsewhere/missing_chair.json";
   const std::string dir = testing::FreshDir("app_trace_no_image");
   const std::string path = dir + "/fit.jsonl";
@@ -65,7 +65,7 @@ TEST_CASE("a trace opened without its image keeps every panel that needs no imag
   replay.headless = true;
   REQUIRE(OpenTrace(&replay, path));
   CHECK_FALSE(replay.object);
-  CHECK(replay.slot(StageKind::kProxyFit).trace.iterations.size() == trace.iterations.size());
+  CHECK(replay.slot(kProxyFitStage).trace.iterations.size() == trace.iterations.size());
   CHECK(DisplayCuboids(replay).size() == CuboidsAt(trace, 0).size());
   CHECK(ComponentNames(replay).size() == trace.header.parameter_blocks.size());
 }

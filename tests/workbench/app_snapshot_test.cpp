@@ -74,7 +74,7 @@ TEST_CASE("a trace opened without its image") {
   testing::OpenTestDemo(&state);
   REQUIRE(SelectEntry(&state, 0));
   FinishStages(&state);
-  Trace trace = state.slot(StageKind::kProxyFit).trace;
+  Trace trace = state.slot(kProxyFitStage).trace;
   trace.header.source = "server/data/chair_01.json";
   const std::string dir = testing::FreshDir("app_snapshot_trace_input");
   WriteTraces(dir + "/fit.jsonl", {trace});

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "app/session.h"
+#include "app/stage_calibration.h"
+#include "app/stage_proxy_fit.h"
 #include "app/workbench.h"
 #include "test_util.h"
 

@@ -3,9 +3,9 @@
 // run and a window run of the same script show the same frames.
 #pragma once
 
-#include <array>
 #include <atomic>
 #include <deque>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,30 +14,15 @@
 #include <nlohmann/json.hpp>
 
 #include "app/stage.h"
+#include "app/stage_runner.h"
+#include "viewaware/category.h"
 #include "viewaware/demo.h"
+#include "viewaware/scene.h"
 #include "viewaware/viz/image_view.h"
 #include "viewaware/viz/plot.h"
 #include "viewaware/viz/scene3d.h"
 
 namespace viewaware::app {
-
-enum class Panel {
-  kDataset,
-  kImage,
-  kScene3d,
-  kSolver,
-  kEnergy,
-  kResiduals,
-  kParameters,
-  kCalibration,
-  kTour,
-};
-constexpr int kPanelCount = 9;
-// "dataset", "image", "scene3d", "solver", "energy", "residuals", "parameters",
-// "calibration", "tour".
-const char* ToString(Panel panel);
-bool PanelFromString(const std::string& name, Panel* panel);
-std::string PanelNames();  // comma-separated, for error messages
 
 // One annotation of the open dataset.
 struct DatasetEntry {
@@ -46,9 +31,11 @@ struct DatasetEntry {
   std::string category;  // the folder's category, "" when unknown
 };
 
-// The per-stage UI state: the trace being shown and the cursor into it.
+// One registered stage's state: the trace being shown, the cursor into it, its last output
+// and its own data (options, panel state).
 struct StageSlot {
-  StageKind kind = StageKind::kCalibration;
+  const StageDescriptor* stage = nullptr;
+  std::unique_ptr<StageData> data;  // made by stage->make_data
   StageRunner runner;
   int seen_version = -1;          // runner version copied into `trace`
   Trace trace;                    // the solve being shown (live, finished or replayed)
@@ -58,29 +45,22 @@ struct StageSlot {
   bool playing = false;
   float play_rate = 10.0f;        // iterations per second
   double play_accumulator = 0.0;  // seconds since the last step
-  std::optional<StageOutput> output;
+  std::unique_ptr<const StageOutput> output;  // the last finished solve's, until reset
   viz::LinePlotState energy_plot;
   bool rerun_pending = false;     // re-solve once the current solve has stopped
-};
-
-// Dragging a coordinate-frame handle on the image.
-enum class FrameHandle { kNone, kOrigin, kUp, kAxisX, kAxisY, kAxisZ };
-
-struct CalibrationPanelState {
-  bool edit_handles = true;          // draw and drag the frame handles on the image
-  FrameHandle dragging = FrameHandle::kNone;
-  std::vector<FocalValleyPoint> valley;  // best residual against f
-  std::vector<double> valley_focals;
-  std::vector<double> valley_costs;  // frame + line cost per focal, for the plot
-  std::vector<double> valley_frame_costs;  // the frame alone (parallel lines dropped)
-  viz::LinePlotState valley_plot;
-  bool valley_dirty = true;
+  const std::string& name() const { return stage->name; }
 };
 
 // Screen rectangles of the last frame, for captures of one view and scripted hovers.
 struct Rect {
   float x = 0, y = 0, w = 0, h = 0;
   bool valid() const { return w > 0 && h > 0; }
+};
+
+// One panel of the table (panel_registry.h) as the user set it.
+struct PanelView {
+  bool shown = true;
+  Rect rect;  // where it was drawn in the last frame (invalid when not drawn)
 };
 
 struct FileDialogState {
@@ -122,15 +102,12 @@ struct AppState {
   std::vector<std::string> warnings;
   std::string trace_path;        // the last opened trace file
   std::optional<Camera> camera;  // the latest usable calibration
-  std::vector<Cuboid> initial_cuboids;
 
   // Solvers.
-  std::array<StageSlot, kStageCount> stages;
-  StageKind active_stage = StageKind::kCalibration;
-  CalibrationOptions calibration_options;
-  ProxyFitOptions proxy_fit_options;
+  std::vector<std::unique_ptr<StageSlot>> stages;  // one per registered stage, in order
+  std::string active_stage;  // its name; the first registered stage at start
   bool live_resolve = true;  // weight / toggle / handle changes re-run at once
-  bool fit_after_calibration = true;
+  bool run_next_stage = true;  // "fit after calibration": a stage's `next` runs after it
 
   // Selection and hover (component indices; -1 = none).
   int selected_component = -1;
@@ -139,15 +116,13 @@ struct AppState {
   int forced_hovered_bar = -1;          // set by a script: highlight as if hovered
 
   // Views.
-  std::array<bool, kPanelCount> shown = {true, true, true, true, true, true, true, true, false};
-  std::array<Rect, kPanelCount> panel_rects;
+  std::map<std::string, PanelView> panels;  // by panel name, one per entry of Panels()
   Rect bar_chart_rect;
   int bar_count = 0;
   viz::ImageViewState image_view;
   viz::OrbitCamera orbit;
   bool show_polygons = true, show_frame = true, show_contacts = true, show_cuboids = true;
-  CalibrationPanelState calibration_panel;
-  int inspector_tab = 0;           // 0 residuals, 1 parameters, 2 calibration
+  std::string inspector_tab = "residuals";  // the selected tab's panel name
   bool select_inspector_tab = false;
 
   bool bars_log_scale = false;     // residual bar chart y axis
@@ -180,9 +155,23 @@ struct AppState {
 
   AppState();
   ~AppState();
-  StageSlot& slot(StageKind kind) { return stages[static_cast<int>(kind)]; }
-  const StageSlot& slot(StageKind kind) const { return stages[static_cast<int>(kind)]; }
+  // The slot of a registered stage (asserts on an unknown name: a programming error).
+  StageSlot& slot(const std::string& stage);
+  const StageSlot& slot(const std::string& stage) const;
   StageSlot& active() { return slot(active_stage); }
+  const StageSlot& active() const { return slot(active_stage); }
+  // A stage's data and last output (null before one) as the stage's own types.
+  template <typename Data>
+  Data& data(const std::string& stage) { return As<Data>(*slot(stage).data); }
+  template <typename Data>
+  const Data& data(const std::string& stage) const { return As<Data>(*slot(stage).data); }
+  template <typename Output>
+  const Output* output(const std::string& stage) const {
+    const StageSlot& s = slot(stage);
+    return s.output ? &As<Output>(*s.output) : nullptr;
+  }
+  bool shown(const std::string& panel) const;
+  void set_shown(const std::string& panel, bool shown) { panels[panel].shown = shown; }
 };
 
 }  // namespace viewaware::app

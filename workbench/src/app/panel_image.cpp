@@ -7,6 +7,7 @@
 
 #include "app/panels.h"
 #include "app/session.h"
+#include "app/stage_calibration.h"
 #include "viewaware/viz/overlay.h"
 
 namespace viewaware::app {
@@ -35,7 +36,7 @@ constexpr FrameHandle kHandles[5] = {FrameHandle::kOrigin, FrameHandle::kUp, Fra
 
 // The frame handles: drawn, hit-tested, dragged. Returns true while one is hovered or held.
 bool FrameHandles(AppState* state, const viz::ImageView& view, ImDrawList* draw, bool canvas_hovered) {
-  CalibrationPanelState& panel = state->calibration_panel;
+  CalibrationData& panel = CalibrationState(state);
   CoordinateFrame& frame = state->object->frame;
   const ImGuiIO& io = ImGui::GetIO();
   const Eigen::Vector2d mouse(io.MousePos.x, io.MousePos.y);
@@ -61,8 +62,7 @@ bool FrameHandles(AppState* state, const viz::ImageView& view, ImDrawList* draw,
     } else {
       // Released: re-calibrate (and re-fit after it) with the moved handle.
       panel.dragging = FrameHandle::kNone;
-      panel.valley_dirty = true;
-      if (state->live_resolve) RequestResolve(state, StageKind::kCalibration);
+      CalibrationInputChanged(state);
     }
   }
   for (FrameHandle handle : kHandles) {
@@ -75,6 +75,183 @@ bool FrameHandles(AppState* state, const viz::ImageView& view, ImDrawList* draw,
   return hovered != FrameHandle::kNone || panel.dragging != FrameHandle::kNone;
 }
 
+void DrawLayerToggles(AppState* state) {
+  ImGui::Checkbox("polygons", &state->show_polygons);
+  ImGui::SameLine();
+  ImGui::Checkbox("frame", &state->show_frame);
+  ImGui::SameLine();
+  ImGui::Checkbox("contacts", &state->show_contacts);
+  ImGui::SameLine();
+  ImGui::Checkbox("cuboids", &state->show_cuboids);
+  ImGui::SameLine();
+  ImGui::Checkbox("handles", &CalibrationState(state).edit_handles);
+}
+
+void DrawBackdrop(ImDrawList* draw, const ImVec2& min, const ImVec2& size) {
+  draw->AddRectFilled(min, ImVec2(min.x + size.x, min.y + size.y), IM_COL32(30, 30, 34, 255));
+}
+
+void DrawNoImage(const AppState& state, ImDrawList* draw, const ImVec2& min, const ImVec2& size) {
+  ImGui::InvisibleButton("canvas", size);
+  DrawBackdrop(draw, min, size);
+  const char* text = state.trace_path.empty()
+                         ? "No annotation open"
+                         : "No source image: the trace's source annotation was not found";
+  draw->AddText(ImVec2(min.x + 12, min.y + 12), IM_COL32(200, 200, 200, 255), text);
+}
+
+// The canvas button: fits the image on the first frame (and on a double click), zooms with
+// the wheel about the mouse, pans with the right button. Returns whether it is hovered.
+bool ImageCanvas(AppState* state, const ImVec2& min, const ImVec2& size) {
+  ImGui::InvisibleButton("canvas", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  const bool hovered = ImGui::IsItemHovered();
+  viz::ImageViewState& view_state = state->image_view;
+  if (!view_state.fitted) {
+    view_state.view = viz::ImageView::Fit(state->object->image.width, state->object->image.height,
+                                          Eigen::Vector2d(min.x, min.y),
+                                          Eigen::Vector2d(size.x, size.y));
+    view_state.fitted = true;
+  }
+  const ImGuiIO& io = ImGui::GetIO();
+  if (hovered && io.MouseWheel != 0.0f) {
+    view_state.view.ZoomAt(Eigen::Vector2d(io.MousePos.x, io.MousePos.y),
+                           std::pow(1.1, io.MouseWheel));
+  }
+  if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
+    view_state.view.Pan(Eigen::Vector2d(io.MouseDelta.x, io.MouseDelta.y));
+  }
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view_state.fitted = false;
+  return hovered;
+}
+
+// The contact graph: a line between touching components' centroids, their contact points.
+void DrawContactGraph(ImDrawList* draw, const viz::ImageView& view, const ImageObject& object,
+                      const viz::OverlayStyle& style) {
+  const auto centroid = [&](int i) -> Eigen::Vector2d {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const auto& p : object.components[i].silhouette) c += p;
+    return c / static_cast<double>(std::max<size_t>(1, object.components[i].silhouette.size()));
+  };
+  for (const ContactEdge& edge : object.edges) {
+    draw->AddLine(ToImVec(view.ScreenFromImage(centroid(edge.a))),
+                  ToImVec(view.ScreenFromImage(centroid(edge.b))), IM_COL32(255, 255, 255, 150),
+                  1.5f);
+    viz::DrawPoints(draw, view, edge.contact_points, IM_COL32(255, 80, 200, 230), style);
+  }
+}
+
+// The cuboids the views show, projected; highlighted ones thick and white.
+void DrawCuboids(const AppState& state, ImDrawList* draw, const viz::ImageView& view,
+                 const Camera& camera, const std::vector<int>& highlighted,
+                 const viz::OverlayStyle& style) {
+  const ImageObject& object = *state.object;
+  const std::vector<Cuboid> cuboids = DisplayCuboids(state);
+  for (size_t i = 0; i < cuboids.size() && i < object.components.size(); ++i) {
+    const bool lit = std::find(highlighted.begin(), highlighted.end(), static_cast<int>(i)) !=
+                     highlighted.end();
+    viz::OverlayStyle cuboid_style = style;
+    cuboid_style.line_thickness = lit ? 3.5f : 1.5f;
+    viz::DrawProjectedCuboid(
+        draw, view, camera, cuboids[i],
+        lit ? IM_COL32(255, 255, 255, 255) : viz::ColorForName(object.components[i].type),
+        cuboid_style);
+  }
+}
+
+// Several highlighted components (a pairwise residual block): white outlines.
+void DrawHighlightOutlines(ImDrawList* draw, const viz::ImageView& view,
+                           const ImageObject& object, const std::vector<int>& highlighted) {
+  if (highlighted.size() <= 1) return;
+  for (int i : highlighted) {
+    std::vector<ImVec2> points;
+    for (const auto& p : object.components[i].silhouette) {
+      points.push_back(ToImVec(view.ScreenFromImage(p)));
+    }
+    draw->AddPolyline(points.data(), static_cast<int>(points.size()), IM_COL32(255, 255, 255, 255),
+                      ImDrawFlags_Closed, 3.0f);
+  }
+}
+
+// The focal cues under the frame: parallel lines and circle arcs in their axis colours.
+void DrawFocalCues(ImDrawList* draw, const viz::ImageView& view, const CoordinateFrame& frame) {
+  for (int i = 0; i < 3; ++i) {
+    const ImU32 color = viz::AxisColor(i, viz::AxisTone::kCue);
+    for (const Segment2d& line : frame.parallel[i]) {
+      draw->AddLine(ToImVec(view.ScreenFromImage(line.from)),
+                    ToImVec(view.ScreenFromImage(line.to)), color, 1.5f);
+    }
+    for (const std::vector<Eigen::Vector2d>& arc : frame.circles[i]) {
+      std::vector<ImVec2> points;
+      for (const Eigen::Vector2d& p : arc) points.push_back(ToImVec(view.ScreenFromImage(p)));
+      draw->AddPolyline(points.data(), static_cast<int>(points.size()), color, 0, 1.5f);
+      for (const ImVec2& p : points) draw->AddCircleFilled(p, 2.5f, color);
+    }
+  }
+}
+
+// The ellipses the calibration fitted to the arcs (white, dashed): a point off its ellipse is
+// a click the camera cannot explain.
+void DrawFittedEllipses(const AppState& state, ImDrawList* draw, const viz::ImageView& view,
+                        const Camera& camera) {
+  const CalibrationOutput* calibration = CalibrationResult(state);
+  if (calibration == nullptr) return;
+  for (const FittedCircle& circle : calibration->summary.circles) {
+    const std::vector<Eigen::Vector2d> ellipse = ImagedCircle(camera, circle);
+    for (size_t k = 0; k < ellipse.size(); k += 2) {
+      const Eigen::Vector2d& a = ellipse[k];
+      const Eigen::Vector2d& b = ellipse[(k + 1) % ellipse.size()];
+      draw->AddLine(ToImVec(view.ScreenFromImage(a)), ToImVec(view.ScreenFromImage(b)),
+                    IM_COL32(255, 255, 255, 200), 1.0f);
+    }
+  }
+}
+
+// The calibrated camera's frame: projected origin, up and unit axes (dashed, as long as the
+// annotated axes), and the projected up point.
+void DrawCalibratedFrame(ImDrawList* draw, const viz::ImageView& view,
+                         const CoordinateFrame& frame, const Camera& camera) {
+  const Eigen::Vector2d o = camera.Project(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 3; ++i) {
+    const double length = (frame.axes[i].to - frame.axes[i].from).norm();
+    Eigen::Vector2d tip = camera.Project(0.35 * Eigen::Vector3d::Unit(i));
+    if (tip.allFinite() && (tip - o).norm() > 1e-6) tip = o + (tip - o).normalized() * length;
+    viz::DrawDashedLine(draw, ToImVec(view.ScreenFromImage(o)), ToImVec(view.ScreenFromImage(tip)),
+                        viz::AxisColor(i, viz::AxisTone::kCalibrated), 1.5f, 5.0f, 4.0f);
+  }
+  draw->AddCircle(ToImVec(view.ScreenFromImage(camera.Project(Eigen::Vector3d::UnitZ()))), 5.0f,
+                  IM_COL32(255, 255, 0, 255), 0, 1.5f);
+}
+
+// The annotated frame with its cues, the calibrated frame over it, and the handles. Returns
+// true while a handle is hovered or dragged.
+bool DrawFrameLayer(AppState* state, ImDrawList* draw, const viz::ImageView& view,
+                    const std::optional<Camera>& camera, const viz::OverlayStyle& style,
+                    bool canvas_hovered) {
+  const CoordinateFrame& frame = state->object->frame;
+  DrawFocalCues(draw, view, frame);
+  if (camera) DrawFittedEllipses(*state, draw, view, *camera);
+  viz::DrawCoordinateFrame(draw, view, frame.origin,
+                           {frame.axes[0].to, frame.axes[1].to, frame.axes[2].to}, style);
+  if (camera) DrawCalibratedFrame(draw, view, frame, *camera);
+  if (!CalibrationState(*state).edit_handles) return false;
+  return FrameHandles(state, view, draw, canvas_hovered);
+}
+
+// Hover and click pick the top-most component under the mouse.
+void PickComponent(AppState* state, const viz::ImageView& view,
+                   const std::vector<viz::OverlayPolygon>& polygons) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const Eigen::Vector2d pixel = view.ImageFromScreen(Eigen::Vector2d(io.MousePos.x, io.MousePos.y));
+  state->hovered_component = viz::PickPolygon(polygons, pixel);
+  if (state->hovered_component >= 0) {
+    ImGui::SetTooltip("%s", polygons[state->hovered_component].label.c_str());
+  }
+  if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    state->selected_component = state->hovered_component;
+  }
+}
+
 }  // namespace
 
 int HighlightedBar(const AppState& state) {
@@ -84,7 +261,7 @@ int HighlightedBar(const AppState& state) {
 std::vector<int> HighlightedComponents(const AppState& state) {
   std::vector<int> out;
   const int bar = HighlightedBar(state);
-  const StageSlot& slot = state.slot(state.active_stage);
+  const StageSlot& slot = state.active();
   if (bar >= 0 && bar < static_cast<int>(slot.trace.header.residual_blocks.size())) {
     for (const std::string& name : slot.trace.header.residual_blocks[bar].components) {
       const int index = FindComponentByName(state, name);
@@ -99,29 +276,13 @@ std::vector<int> HighlightedComponents(const AppState& state) {
 
 void DrawImagePanel(AppState* state, GpuResources* gpu) {
   ImDrawList* draw = ImGui::GetWindowDrawList();
-
-  ImGui::Checkbox("polygons", &state->show_polygons);
-  ImGui::SameLine();
-  ImGui::Checkbox("frame", &state->show_frame);
-  ImGui::SameLine();
-  ImGui::Checkbox("contacts", &state->show_contacts);
-  ImGui::SameLine();
-  ImGui::Checkbox("cuboids", &state->show_cuboids);
-  ImGui::SameLine();
-  ImGui::Checkbox("handles", &state->calibration_panel.edit_handles);
+  DrawLayerToggles(state);
   const ImVec2 image_min = ImGui::GetCursorScreenPos();
   ImVec2 canvas_size = ImGui::GetContentRegionAvail();
   canvas_size.x = std::max(canvas_size.x, 32.0f);
   canvas_size.y = std::max(canvas_size.y, 32.0f);
-
   if (!state->object) {
-    ImGui::InvisibleButton("canvas", canvas_size);
-    draw->AddRectFilled(image_min, ImVec2(image_min.x + canvas_size.x, image_min.y + canvas_size.y),
-                        IM_COL32(30, 30, 34, 255));
-    const char* text = state->trace_path.empty()
-                           ? "No annotation open"
-                           : "No source image: the trace's source annotation was not found";
-    draw->AddText(ImVec2(image_min.x + 12, image_min.y + 12), IM_COL32(200, 200, 200, 255), text);
+    DrawNoImage(*state, draw, image_min, canvas_size);
     return;
   }
   const ImageObject& object = *state->object;
@@ -129,33 +290,15 @@ void DrawImagePanel(AppState* state, GpuResources* gpu) {
     gpu->image.Upload(object.image);
     gpu->image_source = state->annotation_path;
   }
-  ImGui::InvisibleButton("canvas", canvas_size,
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
-  const bool hovered = ImGui::IsItemHovered();
-  const Eigen::Vector2d rect_min(image_min.x, image_min.y), rect_size(canvas_size.x, canvas_size.y);
-  viz::ImageViewState& view_state = state->image_view;
-  if (!view_state.fitted) {
-    view_state.view = viz::ImageView::Fit(object.image.width, object.image.height, rect_min, rect_size);
-    view_state.fitted = true;
-  }
-  const ImGuiIO& io = ImGui::GetIO();
-  if (hovered && io.MouseWheel != 0.0f) {
-    view_state.view.ZoomAt(Eigen::Vector2d(io.MousePos.x, io.MousePos.y),
-                           std::pow(1.1, io.MouseWheel));
-  }
-  if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
-    view_state.view.Pan(Eigen::Vector2d(io.MouseDelta.x, io.MouseDelta.y));
-  }
-  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view_state.fitted = false;
-  const viz::ImageView& view = view_state.view;
+  const bool hovered = ImageCanvas(state, image_min, canvas_size);
+  const viz::ImageView& view = state->image_view.view;
 
-  draw->PushClipRect(image_min, ImVec2(image_min.x + canvas_size.x, image_min.y + canvas_size.y), true);
-  draw->AddRectFilled(image_min, ImVec2(image_min.x + canvas_size.x, image_min.y + canvas_size.y),
-                      IM_COL32(30, 30, 34, 255));
+  draw->PushClipRect(image_min, ImVec2(image_min.x + canvas_size.x, image_min.y + canvas_size.y),
+                     true);
+  DrawBackdrop(draw, image_min, canvas_size);
   viz::DrawImage(draw, view, gpu->image);
   viz::OverlayStyle style;
   style.show_labels = false;
-
   std::vector<viz::OverlayPolygon> polygons;
   for (const Component& component : object.components) {
     polygons.push_back({component.silhouette, component.type, component.name()});
@@ -165,106 +308,14 @@ void DrawImagePanel(AppState* state, GpuResources* gpu) {
     viz::DrawComponentPolygons(draw, view, polygons, style,
                                highlighted.size() == 1 ? highlighted[0] : -1);
   }
-  if (state->show_contacts) {
-    for (const ContactEdge& edge : object.edges) {
-      const auto centroid = [&](int i) -> Eigen::Vector2d {
-        Eigen::Vector2d c = Eigen::Vector2d::Zero();
-        for (const auto& p : object.components[i].silhouette) c += p;
-        return c / static_cast<double>(std::max<size_t>(1, object.components[i].silhouette.size()));
-      };
-      draw->AddLine(ToImVec(view.ScreenFromImage(centroid(edge.a))),
-                    ToImVec(view.ScreenFromImage(centroid(edge.b))), IM_COL32(255, 255, 255, 150),
-                    1.5f);
-      viz::DrawPoints(draw, view, edge.contact_points, IM_COL32(255, 80, 200, 230), style);
-    }
-  }
+  if (state->show_contacts) DrawContactGraph(draw, view, object, style);
   const std::optional<Camera> camera = DisplayCamera(*state);
-  if (state->show_cuboids && camera) {
-    const std::vector<Cuboid> cuboids = DisplayCuboids(*state);
-    for (size_t i = 0; i < cuboids.size() && i < object.components.size(); ++i) {
-      const bool lit = std::find(highlighted.begin(), highlighted.end(), static_cast<int>(i)) !=
-                       highlighted.end();
-      viz::OverlayStyle cuboid_style = style;
-      cuboid_style.line_thickness = lit ? 3.5f : 1.5f;
-      viz::DrawProjectedCuboid(draw, view, *camera, cuboids[i],
-                               lit ? IM_COL32(255, 255, 255, 255)
-                                   : viz::ColorForName(object.components[i].type),
-                               cuboid_style);
-    }
-  }
-  // Several highlighted components (a pairwise residual block): white outlines.
-  if (highlighted.size() > 1) {
-    for (int i : highlighted) {
-      const Polygon2d& polygon = object.components[i].silhouette;
-      std::vector<ImVec2> points;
-      for (const auto& p : polygon) points.push_back(ToImVec(view.ScreenFromImage(p)));
-      draw->AddPolyline(points.data(), static_cast<int>(points.size()), IM_COL32(255, 255, 255, 255),
-                        ImDrawFlags_Closed, 3.0f);
-    }
-  }
-  bool on_handle = false;
-  if (state->show_frame) {
-    const CoordinateFrame& frame = object.frame;
-    // The focal cues under the frame: parallel lines and circle arcs in their axis colours.
-    const ImU32 cue_colors[3] = {IM_COL32(255, 90, 90, 200), IM_COL32(90, 230, 90, 200),
-                                 IM_COL32(110, 150, 255, 200)};
-    for (int i = 0; i < 3; ++i) {
-      for (const Segment2d& line : frame.parallel[i]) {
-        draw->AddLine(ToImVec(view.ScreenFromImage(line.from)), ToImVec(view.ScreenFromImage(line.to)),
-                      cue_colors[i], 1.5f);
-      }
-      for (const std::vector<Eigen::Vector2d>& arc : frame.circles[i]) {
-        std::vector<ImVec2> points;
-        for (const Eigen::Vector2d& p : arc) points.push_back(ToImVec(view.ScreenFromImage(p)));
-        draw->AddPolyline(points.data(), static_cast<int>(points.size()), cue_colors[i], 0, 1.5f);
-        for (const ImVec2& p : points) draw->AddCircleFilled(p, 2.5f, cue_colors[i]);
-      }
-    }
-    // The ellipses the calibration fitted to the arcs (white, dashed): a point off its
-    // ellipse is a click the camera cannot explain.
-    const StageSlot& calibration = state->slot(StageKind::kCalibration);
-    if (camera && calibration.output) {
-      for (const FittedCircle& circle : calibration.output->calibration.circles) {
-        const std::vector<Eigen::Vector2d> ellipse = ImagedCircle(*camera, circle);
-        for (size_t k = 0; k < ellipse.size(); k += 2) {
-          const Eigen::Vector2d& a = ellipse[k];
-          const Eigen::Vector2d& b = ellipse[(k + 1) % ellipse.size()];
-          draw->AddLine(ToImVec(view.ScreenFromImage(a)), ToImVec(view.ScreenFromImage(b)),
-                        IM_COL32(255, 255, 255, 200), 1.0f);
-        }
-      }
-    }
-    viz::DrawCoordinateFrame(draw, view, frame.origin,
-                             {frame.axes[0].to, frame.axes[1].to, frame.axes[2].to}, style);
-    if (camera) {
-      // The calibrated camera's frame: projected origin, up and unit axes, dashed.
-      const Eigen::Vector2d o = camera->Project(Eigen::Vector3d::Zero());
-      const ImU32 colors[3] = {IM_COL32(255, 120, 120, 220), IM_COL32(120, 255, 120, 220),
-                               IM_COL32(120, 160, 255, 220)};
-      for (int i = 0; i < 3; ++i) {
-        const double length = (frame.axes[i].to - frame.axes[i].from).norm();
-        const Eigen::Vector3d unit = Eigen::Vector3d::Unit(i);
-        Eigen::Vector2d tip = camera->Project(0.35 * unit);
-        if (tip.allFinite() && (tip - o).norm() > 1e-6) tip = o + (tip - o).normalized() * length;
-        viz::DrawDashedLine(draw, ToImVec(view.ScreenFromImage(o)), ToImVec(view.ScreenFromImage(tip)),
-                            colors[i], 1.5f, 5.0f, 4.0f);
-      }
-      draw->AddCircle(ToImVec(view.ScreenFromImage(camera->Project(Eigen::Vector3d::UnitZ()))), 5.0f,
-                      IM_COL32(255, 255, 0, 255), 0, 1.5f);
-    }
-    if (state->calibration_panel.edit_handles) on_handle = FrameHandles(state, view, draw, hovered);
-  }
+  if (state->show_cuboids && camera) DrawCuboids(*state, draw, view, *camera, highlighted, style);
+  DrawHighlightOutlines(draw, view, object, highlighted);
+  const bool on_handle =
+      state->show_frame && DrawFrameLayer(state, draw, view, camera, style, hovered);
   draw->PopClipRect();
-
-  // Picking.
-  if (hovered && !on_handle) {
-    const Eigen::Vector2d pixel = view.ImageFromScreen(Eigen::Vector2d(io.MousePos.x, io.MousePos.y));
-    state->hovered_component = viz::PickPolygon(polygons, pixel);
-    if (state->hovered_component >= 0) {
-      ImGui::SetTooltip("%s", polygons[state->hovered_component].label.c_str());
-    }
-    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) state->selected_component = state->hovered_component;
-  }
+  if (hovered && !on_handle) PickComponent(state, view, polygons);
 }
 
 }  // namespace viewaware::app

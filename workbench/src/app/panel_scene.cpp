@@ -12,7 +12,8 @@ namespace viewaware::app {
 
 void DrawScenePanel(AppState* state, GpuResources* gpu) {
   viz::Scene3d scene;
-  const std::vector<Cuboid> cuboids = DisplayCuboids(*state);
+  std::vector<Cuboid> cuboids;
+  const StageSlot* source = CuboidSource(*state, &cuboids);
   const std::vector<std::string> names = ComponentNames(*state);
   const std::vector<int> highlighted = HighlightedComponents(*state);
   for (size_t i = 0; i < cuboids.size(); ++i) {
@@ -26,9 +27,9 @@ void DrawScenePanel(AppState* state, GpuResources* gpu) {
                                                 : viz::CuboidStyle::kSolidWireframe;
     scene.cuboids.push_back(cuboid);
   }
-  // Links: the pairwise residual blocks of the proxy fit.
-  const Trace& fit = state->slot(StageKind::kProxyFit).trace;
-  for (const ResidualBlockInfo& block : fit.header.residual_blocks) {
+  // Links: the pairwise residual blocks of the stage that gave the cuboids.
+  const std::vector<ResidualBlockInfo> none;
+  for (const ResidualBlockInfo& block : source ? source->trace.header.residual_blocks : none) {
     if (block.components.size() != 2) continue;
     viz::LinkKind kind;
     if (!viz::LinkKindFromString(block.constraint, &kind)) continue;

@@ -14,122 +14,85 @@
 namespace viewaware::app {
 namespace {
 
-void ProxyFitOptionsUi(AppState* state) {
-  ProxyFitOptions& o = state->proxy_fit_options;
-  bool changed = false;
-  float wf = static_cast<float>(o.fit_weight), wu = static_cast<float>(o.unary_weight);
-  float wp = static_cast<float>(o.pair_weight);
-  ImGui::PushItemWidth(-70.0f);
-  changed |= ImGui::SliderFloat("wf", &wf, 0.001f, 10.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
-  HelpMarker("Weight of Efitting (§3.2): projected corners against the initial cuboids', "
-             "per normalised-image unit^2 (pixels / f). Paper: 0.03.");
-  changed |= ImGui::SliderFloat("wu", &wu, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-  HelpMarker("Weight of Eunary (§3.2): GlobReflection and OnGround, per world unit^2. "
-             "Paper: 10.");
-  changed |= ImGui::SliderFloat("wp", &wp, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-  HelpMarker("Weight of Epair, eq. (1): Symmetry, On and Side, per world unit^2. Paper: 3.");
+// The stage combo over the registry.
+void StageCombo(AppState* state) {
+  ImGui::PushItemWidth(-1.0f);
+  if (ImGui::BeginCombo("##stage", state->active_stage.c_str())) {
+    for (const StageDescriptor& stage : Stages()) {
+      if (ImGui::Selectable(stage.name.c_str(), stage.name == state->active_stage)) {
+        state->active_stage = stage.name;
+        state->forced_hovered_bar = -1;
+      }
+    }
+    ImGui::EndCombo();
+  }
   ImGui::PopItemWidth();
-  o.fit_weight = wf, o.unary_weight = wu, o.pair_weight = wp;
-  ImGui::TextDisabled("constraints");
-  changed |= ImGui::Checkbox("GlobReflection", &o.glob_reflection);
-  ImGui::SameLine();
-  changed |= ImGui::Checkbox("OnGround", &o.on_ground);
-  changed |= ImGui::Checkbox("Symmetry", &o.symmetry);
-  ImGui::SameLine();
-  changed |= ImGui::Checkbox("On", &o.on);
-  ImGui::SameLine();
-  changed |= ImGui::Checkbox("Side", &o.side);
-  HelpMarker("Untick a constraint to drop its residual blocks from the fit.");
-  if (changed && state->live_resolve && state->camera) RequestResolve(state, StageKind::kProxyFit);
 }
 
-void CalibrationOptionsUi(AppState* state) {
-  CalibrationOptions& o = state->calibration_options;
-  bool changed = false;
-  float prior = static_cast<float>(o.focal_prior);
-  float weight = static_cast<float>(o.focal_prior_weight);
-  ImGui::PushItemWidth(-118.0f);
-  changed |= ImGui::DragFloat("focal prior", &prior, 5.0f, 0.0f, 10000.0f, "%.0f px");
-  HelpMarker("The weak focal prior (pixels); 0 = 1.2 x the larger image side. Used when no "
-             "parallel lines fix f.");
-  changed |= ImGui::SliderFloat("prior weight", &weight, 0.0f, 2.0f, "%.2f");
-  HelpMarker("Weight of the focal prior residual.");
-  ImGui::PopItemWidth();
-  changed |= ImGui::Checkbox("hold focal", &o.hold_focal);
-  HelpMarker("Keep f at the prior (needs a prior > 0).");
-  o.focal_prior = prior, o.focal_prior_weight = weight;
-  if (o.hold_focal && o.focal_prior <= 0.0 && state->camera) o.focal_prior = state->camera->focal;
-  if (changed && state->live_resolve && state->object) {
-    state->calibration_panel.valley_dirty = true;
-    RequestResolve(state, StageKind::kCalibration);
-  }
+// Run / Step / Reset / Cancel.
+void SolveButtons(AppState* state, StageSlot* slot) {
+  const std::string& name = slot->name();
+  ImGui::BeginDisabled(!InputAvailable(*state, slot->stage->input));
+  if (ImGui::Button("Run")) RunStage(state, name);
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) StepStage(state, name);
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) ResetStage(state, name);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!slot->runner.running());
+  if (ImGui::Button("Cancel")) slot->runner.Cancel();
+  ImGui::EndDisabled();
 }
 
-}  // namespace
-
-void DrawSolverPanel(AppState* state) {
-  StageKind kind = state->active_stage;
-  ImGui::PushItemWidth(-1.0f);
-  if (EnumCombo<StageKind, kStageCount>("##stage", &kind)) {
-    state->active_stage = kind;
-    state->forced_hovered_bar = -1;
-  }
-  ImGui::PopItemWidth();
-  StageSlot& slot = state->slot(kind);
-  const bool running = slot.runner.running();
-  const bool have_input = state->object.has_value();
-  ImGui::BeginDisabled(!have_input);
-  if (ImGui::Button("Run")) RunStage(state, kind);
-  ImGui::SameLine();
-  if (ImGui::Button("Step")) StepStage(state, kind);
-  ImGui::SameLine();
-  if (ImGui::Button("Reset")) ResetStage(state, kind);
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!running);
-  if (ImGui::Button("Cancel")) slot.runner.Cancel();
-  ImGui::EndDisabled();
-
-  const int count = static_cast<int>(slot.trace.iterations.size());
-  if (ImGui::Button(slot.playing ? "Pause" : "Play")) {
-    slot.playing = !slot.playing;
-    if (slot.playing && slot.iteration >= count - 1) slot.iteration = 0;
-    slot.follow = false;
-    slot.play_accumulator = 0.0;
+// Play / Pause, its rate, the iteration slider and the record under the cursor.
+void Scrubber(AppState* state, StageSlot* slot) {
+  StageSlot& s = *slot;
+  const int count = static_cast<int>(s.trace.iterations.size());
+  if (ImGui::Button(s.playing ? "Pause" : "Play")) {
+    s.playing = !s.playing;
+    if (s.playing && s.iteration >= count - 1) s.iteration = 0;
+    s.follow = false;
+    s.play_accumulator = 0.0;
   }
   ImGui::SameLine();
   ImGui::PushItemWidth(-1.0f);
-  ImGui::SliderFloat("##rate", &slot.play_rate, 1.0f, 60.0f, "%.0f it/s");
+  ImGui::SliderFloat("##rate", &s.play_rate, 1.0f, 60.0f, "%.0f it/s");
   ImGui::PopItemWidth();
   ImGui::PushItemWidth(-1.0f);
-  int iteration = slot.iteration;
+  int iteration = s.iteration;
   if (ImGui::SliderInt("##iteration", &iteration, 0, std::max(0, count - 1),
                        count == 0 ? "no iterations" : "iteration %d")) {
-    SetIteration(state, kind, iteration);
+    SetIteration(state, s.name(), iteration);
   }
   ImGui::PopItemWidth();
-  if (const IterationRecord* record = CurrentRecord(slot)) {
+  if (const IterationRecord* record = CurrentRecord(s)) {
     ImGui::Text("it %d/%d  cost %.4g  %s", record->iteration, count - 1, record->cost,
                 record->accepted ? "accepted" : "rejected");
     ImGui::Text("|g| %.3g  |step| %.3g", record->gradient_norm, record->step_norm);
   } else {
-    ImGui::TextDisabled(running ? "solving..." : "not run");
+    ImGui::TextDisabled(s.runner.running() ? "solving..." : "not run");
   }
-  if (slot.from_file) ImGui::TextDisabled("replaying a trace file");
+  if (s.from_file) ImGui::TextDisabled("replaying a trace file");
+}
+
+}  // namespace
+
+void DrawSolverPanel(AppState* state, GpuResources*) {
+  StageCombo(state);
+  StageSlot& slot = state->active();
+  SolveButtons(state, &slot);
+  Scrubber(state, &slot);
   ImGui::Separator();
   ImGui::Checkbox("live re-solve", &state->live_resolve);
   HelpMarker("Re-run the solve as soon as a weight, a toggle or a frame handle changes.");
-  ImGui::Checkbox("fit after calibration", &state->fit_after_calibration);
+  ImGui::Checkbox("fit after calibration", &state->run_next_stage);
   HelpMarker("Run proxy fitting whenever calibration finishes.");
   ImGui::Separator();
-  if (kind == StageKind::kProxyFit) {
-    ProxyFitOptionsUi(state);
-  } else {
-    CalibrationOptionsUi(state);
-  }
+  if (slot.stage->options_ui) slot.stage->options_ui(state);
 }
 
-void DrawEnergyPanel(AppState* state) {
+void DrawEnergyPanel(AppState* state, GpuResources*) {
   StageSlot& slot = state->active();
   const Trace& trace = slot.trace;
   const int n = static_cast<int>(trace.iterations.size());
@@ -174,7 +137,7 @@ void DrawEnergyPanel(AppState* state) {
   options.y_label = "cost";
   int cursor = slot.iteration;
   const viz::LinePlotResult result = viz::LinePlot("energy", series, options, &slot.energy_plot, &cursor);
-  if (result.cursor_changed) SetIteration(state, slot.kind, cursor);
+  if (result.cursor_changed) SetIteration(state, slot.name(), cursor);
 }
 
 }  // namespace viewaware::app

@@ -24,6 +24,9 @@
 //   capture     name: relative .png path inside --out  [view: "ui" or a panel name]
 // A malformed script fails before anything runs, naming the action and the field:
 //   "tour.json: actions[3].name: capture name must be relative".
+// Each action is one ScriptAction (script_action.h): the app's in script.cpp, a stage's
+// ("weights", "calibration", "handle") in its StageDescriptor; stage names come from the
+// registry.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -32,6 +35,7 @@
 #include <vector>
 
 #include "app/app_state.h"
+#include "app/script_action.h"
 #include "viewaware/viz/imgui_frame.h"
 
 namespace viewaware::app {
@@ -61,7 +65,7 @@ void EnqueueScript(const Script& script, AppState* state);
 struct ActionEffect {
   int frames = 1;                        // frames to render before the next action
   std::optional<std::string> capture;    // file name (relative to --out)
-  std::optional<Panel> capture_panel;    // crop to a panel; none = the whole UI
+  std::optional<std::string> capture_panel;  // crop to a panel (its name); none = the whole UI
 };
 
 // Script-driven input (hover), applied to each offscreen frame.
@@ -69,6 +73,9 @@ struct ScriptInput {
   viz::InputState input;
   int hover_bar = -1;  // keep the mouse over this bar of the residual chart
 };
+
+// Every action, in the order error messages list them.
+const std::vector<ScriptAction>& ScriptActions();
 
 // Applies one validated action. Runtime failures (a missing file) go to state->errors.
 ActionEffect ApplyAction(const nlohmann::json& action, const std::string& base_dir,

@@ -25,42 +25,19 @@ void AddError(AppState* state, const std::string& message) {
   state->errors.push_back(message);
 }
 
-// The stage input from the open document.
-bool MakeInput(AppState* state, StageInput* input, std::string* why) {
-  if (!state->object || !state->spec) {
-    *why = "no annotation is open";
-    return false;
-  }
-  input->object = *state->object;
-  // The stages need silhouettes, masks and the frame, not the inpainted textures.
-  for (Component& component : input->object.components) component.texture = Image();
-  input->spec = *state->spec;
-  input->camera = state->camera;
-  input->calibration = state->calibration_options;
-  input->calibration.source = state->annotation_path;
-  input->proxy_fit = state->proxy_fit_options;
-  input->proxy_fit.source = state->annotation_path;
-  return true;
-}
-
 void ClearStages(AppState* state) {
-  for (StageSlot& slot : state->stages) ResetStage(state, slot.kind);
-  state->calibration_panel.valley_dirty = true;
+  for (auto& slot : state->stages) ResetStage(state, slot->name());
   state->hovered_bar = state->forced_hovered_bar = -1;
 }
 
-void CollectOutput(AppState* state, StageSlot* slot, StageOutput output) {
-  if (!output.error.empty()) AddError(state, output.error);
-  if (slot->kind == StageKind::kCalibration) {
-    if (output.camera) state->camera = output.camera;
-    state->calibration_panel.valley_dirty = true;
-  } else {
-    state->initial_cuboids = output.initial;
-  }
-  const bool chain = slot->kind == StageKind::kCalibration && output.usable &&
-                     state->fit_after_calibration && !slot->rerun_pending;
+// The stage's apply, then its `next` stage when the solve was usable.
+void CollectOutput(AppState* state, StageSlot* slot, std::unique_ptr<StageOutput> output) {
+  if (!output->error.empty()) AddError(state, output->error);
+  slot->stage->apply(state, *output);
+  const bool chain = !slot->stage->next.empty() && output->usable && state->run_next_stage &&
+                     !slot->rerun_pending;
   slot->output = std::move(output);
-  if (chain) RunStage(state, StageKind::kProxyFit);
+  if (chain) RunStage(state, slot->stage->next);
 }
 
 }  // namespace
@@ -237,8 +214,8 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
   }
   state->selected_component = state->hovered_component = -1;
   state->image_view.fitted = false;
-  state->active_stage = StageKind::kCalibration;
-  RunStage(state, StageKind::kCalibration);
+  state->active_stage = Stages().front().name;
+  RunStage(state, Stages().front().name);
   return true;
 }
 
@@ -257,6 +234,64 @@ int FindEntry(const AppState& state, const std::string& stem_or_path) {
   return -1;
 }
 
+namespace {
+
+// The source annotation of the traces, when found where a header says or beside the file.
+std::string FindTraceSource(const std::vector<Trace>& traces, const std::string& path) {
+  for (const Trace& trace : traces) {
+    if (trace.header.source.empty()) continue;
+    const fs::path s(trace.header.source);
+    std::error_code error;
+    for (const fs::path& candidate :
+         {s, fs::path(path).parent_path() / s, fs::path(path).parent_path() / s.filename()}) {
+      if (fs::is_regular_file(candidate, error)) return candidate.string();
+    }
+  }
+  return "";
+}
+
+// Opens the source and runs the first stage alone (its camera projects the replayed
+// cuboids); without a source, closes the open annotation. Returns whether a source opened.
+bool OpenTraceSource(AppState* state, const std::string& source) {
+  const bool run_next = state->run_next_stage;
+  state->run_next_stage = false;
+  bool opened = false;
+  if (!source.empty()) {
+    opened = OpenAnnotation(state, source);
+    FinishStages(state);
+  } else {
+    ClearStages(state);
+    state->object.reset();
+    state->spec.reset();
+    state->annotation_path.clear();
+  }
+  state->run_next_stage = run_next;
+  if (!opened) state->selected_entry = -1;
+  return opened;
+}
+
+// Each trace of a registered stage into its slot, the cursor at its last iteration; the last
+// one becomes the active stage. Returns false when no trace belongs to a registered stage.
+bool ReplayTraces(AppState* state, std::vector<Trace> traces) {
+  bool any = false;
+  for (Trace& trace : traces) {
+    const StageDescriptor* stage = FindStage(trace.header.stage);
+    if (stage == nullptr) continue;
+    StageSlot& slot = state->slot(stage->name);
+    slot.trace = std::move(trace);
+    slot.from_file = true;
+    slot.follow = false;
+    slot.iteration = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
+    slot.energy_plot = viz::LinePlotState();
+    slot.output.reset();
+    state->active_stage = stage->name;
+    any = true;
+  }
+  return any;
+}
+
+}  // namespace
+
 bool OpenTrace(AppState* state, const std::string& path) {
   std::vector<Trace> traces;
   try {
@@ -269,73 +304,27 @@ bool OpenTrace(AppState* state, const std::string& path) {
     AddError(state, FormatInputError(path, "", "the file holds no trace"));
     return false;
   }
-  // The source annotation, when found beside the trace (or where the header says).
-  std::string source;
-  for (const Trace& trace : traces) {
-    if (trace.header.source.empty()) continue;
-    const fs::path s(trace.header.source);
-    std::error_code error;
-    for (const fs::path& candidate :
-         {s, fs::path(path).parent_path() / s, fs::path(path).parent_path() / s.filename()}) {
-      if (fs::is_regular_file(candidate, error)) {
-        source = candidate.string();
-        break;
-      }
-    }
-    if (!source.empty()) break;
-  }
-  bool fit_after = state->fit_after_calibration;
-  state->fit_after_calibration = false;
-  bool opened_source = false;
-  if (!source.empty()) {
-    opened_source = OpenAnnotation(state, source);
-    FinishStages(state);  // the calibration gives the camera to project the cuboids with
-  } else {
-    ClearStages(state);
-    state->object.reset();
-    state->spec.reset();
-    state->annotation_path.clear();
-  }
-  state->fit_after_calibration = fit_after;
-  if (!opened_source) state->selected_entry = -1;
-  bool any = false;
-  for (Trace& trace : traces) {
-    StageKind kind;
-    if (!StageKindFromString(trace.header.stage, &kind)) continue;
-    StageSlot& slot = state->slot(kind);
-    slot.trace = std::move(trace);
-    slot.from_file = true;
-    slot.follow = false;
-    slot.iteration = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
-    slot.energy_plot = viz::LinePlotState();
-    slot.output.reset();
-    state->active_stage = kind;
-    any = true;
-  }
-  if (!any) {
+  const std::string source = FindTraceSource(traces, path);
+  const bool opened_source = OpenTraceSource(state, source);
+  if (!ReplayTraces(state, std::move(traces))) {
     AddError(state, FormatInputError(path, "stage",
-                                     "no calibration or proxy_fit trace in the file"));
+                                     "no " + StageNames(" or ") + " trace in the file"));
     return false;
   }
   state->trace_path = path;
-  if (!state->camera) {
-    const StageSlot& calibration = state->slot(StageKind::kCalibration);
-    if (!calibration.trace.iterations.empty() && state->object) {
-      state->camera = CameraAt(calibration.trace, calibration.iteration,
-                               state->object->image.width, state->object->image.height);
-    }
+  for (const auto& slot : state->stages) {
+    if (!state->camera) state->camera = DecodeCursor(*state, *slot).camera;
   }
   state->status = "replaying " + path + (opened_source ? " with " + source : " (no source image)");
   return true;
 }
 
-void RunStage(AppState* state, StageKind kind) {
-  StageSlot& slot = state->slot(kind);
-  StageInput input;
+void RunStage(AppState* state, const std::string& name) {
+  StageSlot& slot = state->slot(name);
   std::string why;
-  std::unique_ptr<Stage> stage = MakeStage(kind);
-  if (!MakeInput(state, &input, &why) || !stage->Ready(input, &why)) {
-    AddError(state, std::string(ToString(kind)) + ": " + why);
+  std::unique_ptr<StageInput> input = slot.stage->make_input(*state, &why);
+  if (!input) {
+    AddError(state, name + ": " + why);
     return;
   }
   slot.rerun_pending = false;
@@ -345,22 +334,22 @@ void RunStage(AppState* state, StageKind kind) {
   slot.iteration = 0;
   slot.output.reset();
   slot.energy_plot.auto_fit = true;
-  slot.runner.Start(*stage, std::move(input), state->headless);
+  slot.runner.Start(slot.stage->make_stage(), std::move(input), state->headless);
   if (state->headless) PollStages(state, 0.0);
 }
 
-void RequestResolve(AppState* state, StageKind kind) {
-  StageSlot& slot = state->slot(kind);
+void RequestResolve(AppState* state, const std::string& name) {
+  StageSlot& slot = state->slot(name);
   if (slot.runner.running()) {
     slot.runner.Cancel();
     slot.rerun_pending = true;
     return;
   }
-  RunStage(state, kind);
+  RunStage(state, name);
 }
 
-void ResetStage(AppState* state, StageKind kind) {
-  StageSlot& slot = state->slot(kind);
+void ResetStage(AppState* state, const std::string& name) {
+  StageSlot& slot = state->slot(name);
   slot.runner.Cancel();
   slot.runner.Join();
   slot.runner.TakeOutput();
@@ -373,57 +362,52 @@ void ResetStage(AppState* state, StageKind kind) {
   slot.energy_plot = viz::LinePlotState();
   slot.rerun_pending = false;
   slot.from_file = false;
-  if (kind == StageKind::kCalibration) state->camera.reset();
-  if (kind == StageKind::kProxyFit) state->initial_cuboids.clear();
+  if (slot.stage->reset) slot.stage->reset(state);
 }
 
-void StepStage(AppState* state, StageKind kind) {
-  StageSlot& slot = state->slot(kind);
+void StepStage(AppState* state, const std::string& name) {
+  StageSlot& slot = state->slot(name);
   if (slot.trace.iterations.empty() && !slot.runner.running()) {
-    RunStage(state, kind);
-    SetIteration(state, kind, 0);
+    RunStage(state, name);
+    SetIteration(state, name, 0);
     return;
   }
-  SetIteration(state, kind, slot.iteration + 1);
+  SetIteration(state, name, slot.iteration + 1);
 }
 
-void SetIteration(AppState* state, StageKind kind, int iteration) {
-  StageSlot& slot = state->slot(kind);
+void SetIteration(AppState* state, const std::string& name, int iteration) {
+  StageSlot& slot = state->slot(name);
   const int last = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
   slot.iteration = std::clamp(iteration, 0, last);
   slot.follow = false;
 }
 
-void PollStages(AppState* state, double dt_s) {
-  for (StageSlot& slot : state->stages) {
-    // The live trace: the cursor follows it, or stays inside it.
-    const auto copy_trace = [&slot] {
-      slot.seen_version = slot.runner.version();
-      slot.trace = slot.runner.Snapshot();
-      const int last = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
-      slot.iteration = slot.follow ? last : std::min(slot.iteration, last);
-    };
-    if (slot.runner.version() != slot.seen_version) copy_trace();
-    if (std::optional<StageOutput> output = slot.runner.TakeOutput()) {
-      copy_trace();
-      const bool rerun = slot.rerun_pending;
-      CollectOutput(state, &slot, std::move(*output));
-      if (rerun) RunStage(state, slot.kind);
-    }
-    if (slot.playing) {
-      const int last = static_cast<int>(slot.trace.iterations.size()) - 1;
-      slot.play_accumulator += dt_s;
-      const double period = 1.0 / std::max(0.1f, slot.play_rate);
-      while (slot.play_accumulator >= period) {
-        slot.play_accumulator -= period;
-        if (slot.iteration < last) ++slot.iteration;
-      }
-      if (slot.iteration >= last && !slot.runner.running()) slot.playing = false;
-    }
+namespace {
+
+// The live trace: the cursor follows it, or stays inside it.
+void CopyLiveTrace(StageSlot* slot) {
+  slot->seen_version = slot->runner.version();
+  slot->trace = slot->runner.Snapshot();
+  const int last = std::max(0, static_cast<int>(slot->trace.iterations.size()) - 1);
+  slot->iteration = slot->follow ? last : std::min(slot->iteration, last);
+}
+
+void AdvancePlay(StageSlot* slot, double dt_s) {
+  const int last = static_cast<int>(slot->trace.iterations.size()) - 1;
+  slot->play_accumulator += dt_s;
+  const double period = 1.0 / std::max(0.1f, slot->play_rate);
+  while (slot->play_accumulator >= period) {
+    slot->play_accumulator -= period;
+    if (slot->iteration < last) ++slot->iteration;
   }
-  const StageSlot& active = state->slot(state->active_stage);
+  if (slot->iteration >= last && !slot->runner.running()) slot->playing = false;
+}
+
+// The active stage's state: solving, its brief report, or a replayed trace's summary.
+void UpdateStatus(AppState* state) {
+  const StageSlot& active = state->active();
   if (active.runner.running()) {
-    state->status = std::string(ToString(active.kind)) + ": solving, iteration " +
+    state->status = active.name() + ": solving, iteration " +
                     std::to_string(active.trace.iterations.size());
   } else if (active.output) {
     state->status = active.output->brief_report;
@@ -435,62 +419,28 @@ void PollStages(AppState* state, double dt_s) {
   }
 }
 
+}  // namespace
+
+void PollStages(AppState* state, double dt_s) {
+  for (auto& owned : state->stages) {
+    StageSlot& slot = *owned;
+    if (slot.runner.version() != slot.seen_version) CopyLiveTrace(&slot);
+    if (std::unique_ptr<StageOutput> output = slot.runner.TakeOutput()) {
+      CopyLiveTrace(&slot);
+      const bool rerun = slot.rerun_pending;
+      CollectOutput(state, &slot, std::move(output));
+      if (rerun) RunStage(state, slot.name());
+    }
+    if (slot.playing) AdvancePlay(&slot, dt_s);
+  }
+  UpdateStatus(state);
+}
+
 void FinishStages(AppState* state) {
   for (int round = 0; round < 4; ++round) {
-    for (StageSlot& slot : state->stages) slot.runner.Join();
+    for (auto& slot : state->stages) slot->runner.Join();
     PollStages(state, 0.0);
   }
-}
-
-std::vector<Cuboid> CuboidsAt(const Trace& trace, int iteration) {
-  std::vector<Cuboid> cuboids;
-  if (trace.iterations.empty()) return cuboids;
-  const IterationRecord& record =
-      trace.iterations[std::clamp(iteration, 0, static_cast<int>(trace.iterations.size()) - 1)];
-  size_t offset = 0;
-  for (const ParameterBlockInfo& block : trace.header.parameter_blocks) {
-    const size_t n = block.labels.size();
-    if (offset + n > record.parameters.size()) break;
-    Cuboid cuboid;
-    bool is_cuboid = false;
-    for (size_t k = 0; k < n; ++k) {
-      const std::string& label = block.labels[k];
-      const double v = record.parameters[offset + k];
-      if (label.size() == 2 && label[0] == 'c' && label[1] >= 'x' && label[1] <= 'z') {
-        cuboid.center[label[1] - 'x'] = v;
-        is_cuboid = true;
-      } else if (label.size() == 6 && label.rfind("log_s", 0) == 0) {
-        cuboid.size[label[5] - 'x'] = std::exp(v);
-      } else if (label.size() == 2 && label[0] == 's' && label[1] >= 'x' && label[1] <= 'z') {
-        cuboid.size[label[1] - 'x'] = v;
-      }
-    }
-    if (is_cuboid) cuboids.push_back(cuboid);
-    offset += n;
-  }
-  return cuboids;
-}
-
-std::optional<Camera> CameraAt(const Trace& trace, int iteration, int width, int height) {
-  if (trace.iterations.empty()) return std::nullopt;
-  const IterationRecord& record =
-      trace.iterations[std::clamp(iteration, 0, static_cast<int>(trace.iterations.size()) - 1)];
-  Camera camera;
-  camera.width = width;
-  camera.height = height;
-  size_t offset = 0;
-  bool any = false;
-  for (const ParameterBlockInfo& block : trace.header.parameter_blocks) {
-    const size_t n = block.labels.size();
-    if (offset + n > record.parameters.size()) break;
-    const double* p = &record.parameters[offset];
-    if (block.name == "focal" && n == 1) camera.focal = p[0], any = true;
-    if (block.name == "rotation" && n == 3) camera.euler_zyx = {p[0], p[1], p[2]};
-    if (block.name == "translation" && n == 3) camera.translation = {p[0], p[1], p[2]};
-    offset += n;
-  }
-  if (!any || !camera.IsFinite()) return std::nullopt;
-  return camera;
 }
 
 const IterationRecord* CurrentRecord(const StageSlot& slot) {
@@ -499,34 +449,51 @@ const IterationRecord* CurrentRecord(const StageSlot& slot) {
                                            static_cast<int>(slot.trace.iterations.size()) - 1)];
 }
 
+namespace {
+
+// The active stage's slot, then every slot in registry order (the active one again).
+std::vector<const StageSlot*> ActiveFirst(const AppState& state) {
+  std::vector<const StageSlot*> order = {&state.active()};
+  for (const auto& slot : state.stages) order.push_back(slot.get());
+  return order;
+}
+
+}  // namespace
+
+DecodedRecord DecodeCursor(const AppState& state, const StageSlot& slot) {
+  return slot.stage->decode ? slot.stage->decode(state, slot, slot.iteration) : DecodedRecord();
+}
+
 std::optional<Camera> DisplayCamera(const AppState& state) {
-  const StageSlot& calibration = state.slot(StageKind::kCalibration);
-  if (state.active_stage == StageKind::kCalibration && state.object &&
-      !calibration.trace.iterations.empty()) {
-    if (auto camera = CameraAt(calibration.trace, calibration.iteration,
-                               state.object->image.width, state.object->image.height)) {
-      return camera;
-    }
+  const DecodedRecord record = DecodeCursor(state, state.active());
+  return record.camera ? record.camera : state.camera;
+}
+
+const StageSlot* CuboidSource(const AppState& state, std::vector<Cuboid>* cuboids) {
+  for (const StageSlot* slot : ActiveFirst(state)) {
+    DecodedRecord record = DecodeCursor(state, *slot);
+    if (record.cuboids.empty()) continue;
+    if (cuboids != nullptr) *cuboids = std::move(record.cuboids);
+    return slot;
   }
-  return state.camera;
+  return nullptr;
 }
 
 std::vector<Cuboid> DisplayCuboids(const AppState& state) {
-  const StageSlot& fit = state.slot(StageKind::kProxyFit);
-  std::vector<Cuboid> cuboids = CuboidsAt(fit.trace, fit.iteration);
-  if (cuboids.empty()) cuboids = state.initial_cuboids;
+  std::vector<Cuboid> cuboids;
+  CuboidSource(state, &cuboids);
   return cuboids;
 }
 
 std::vector<std::string> ComponentNames(const AppState& state) {
   std::vector<std::string> names;
-  const StageSlot& fit = state.slot(StageKind::kProxyFit);
   if (state.object) {
     for (const Component& component : state.object->components) names.push_back(component.name());
-  } else {
-    for (const ParameterBlockInfo& block : fit.trace.header.parameter_blocks) {
-      names.push_back(block.name);
-    }
+    return names;
+  }
+  for (const StageSlot* slot : ActiveFirst(state)) {
+    names = DecodeCursor(state, *slot).components;
+    if (!names.empty()) break;
   }
   return names;
 }
@@ -535,40 +502,6 @@ int FindComponentByName(const AppState& state, const std::string& name) {
   const std::vector<std::string> names = ComponentNames(state);
   const auto it = std::find(names.begin(), names.end(), name);
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
-void UpdateFocalValley(AppState* state) {
-  CalibrationPanelState& panel = state->calibration_panel;
-  panel.valley_dirty = false;
-  panel.valley.clear();
-  panel.valley_focals.clear();
-  panel.valley_costs.clear();
-  panel.valley_frame_costs.clear();
-  if (!state->object) return;
-  const int w = state->object->image.width, h = state->object->image.height;
-  const double center = state->camera ? state->camera->focal : 1.2 * std::max(w, h);
-  std::vector<double> focals;
-  for (int i = 0; i <= 48; ++i) focals.push_back(center * std::pow(10.0, -0.6 + 1.2 * i / 48.0));
-  // The frame alone (origin, up, axes: App. A.1) leaves f free; the lines and circles fix it.
-  CoordinateFrame frame_only = state->object->frame;
-  for (auto& lines : frame_only.parallel) lines.clear();
-  for (auto& arcs : frame_only.circles) arcs.clear();
-  std::vector<FocalValleyPoint> frame_valley;
-  try {
-    panel.valley = FocalValley(state->calibration_options, state->object->frame, w, h, focals);
-    frame_valley = FocalValley(state->calibration_options, frame_only, w, h, focals);
-  } catch (const InputError& e) {
-    AddError(state, e.what());
-    return;
-  }
-  for (size_t i = 0; i < panel.valley.size(); ++i) {
-    const FocalValleyPoint& point = panel.valley[i];
-    panel.valley_focals.push_back(point.focal);
-    panel.valley_costs.push_back(point.valid ? point.frame_cost + point.line_cost : NAN);
-    const bool alone = i < frame_valley.size() && frame_valley[i].valid;
-    panel.valley_frame_costs.push_back(alone ? frame_valley[i].frame_cost : NAN);
-  }
-  panel.valley_plot.auto_fit = true;
 }
 
 }  // namespace viewaware::app

@@ -40,42 +40,40 @@ bool OpenTrace(AppState* state, const std::string& path);
 bool SelectEntry(AppState* state, int index);
 int FindEntry(const AppState& state, const std::string& stem_or_path);  // -1 when absent
 
-// Starts a stage on the open annotation (synchronously in headless mode). Errors (e.g. no
+// The stage functions take a registered stage's name (kCalibrationStage, kProxyFitStage).
+// Starts a stage on the open document (synchronously in headless mode). Errors (e.g. no
 // camera yet) go to state->errors. Cancels a solve of the same stage first.
-void RunStage(AppState* state, StageKind kind);
+void RunStage(AppState* state, const std::string& stage);
 // Re-runs the stage now when idle, or once the running solve has stopped.
-void RequestResolve(AppState* state, StageKind kind);
-void ResetStage(AppState* state, StageKind kind);
+void RequestResolve(AppState* state, const std::string& stage);
+void ResetStage(AppState* state, const std::string& stage);
 // One iteration forward: moves the cursor, or runs the stage when it has no trace yet.
-void StepStage(AppState* state, StageKind kind);
+void StepStage(AppState* state, const std::string& stage);
+// Moves the cursor (clamped) and stops it following a live solve.
+void SetIteration(AppState* state, const std::string& stage, int iteration);
 
-// Per frame: copies live traces, collects finished outputs (calibration -> camera -> proxy
-// fit when fit_after_calibration), advances Play by `dt_s`, updates the status line.
+// Per frame: copies live traces, collects finished outputs (each stage's apply, then its
+// `next` when run_next_stage), advances Play by `dt_s`, updates the status line.
 void PollStages(AppState* state, double dt_s);
 // Headless: waits for every solve and collects the outputs.
 void FinishStages(AppState* state);
 
-// The cuboids of a proxy_fit trace at an iteration (parameters decoded by the labels
-// "cx".."log_sz"); empty when the trace holds none.
-std::vector<Cuboid> CuboidsAt(const Trace& trace, int iteration);
-// The camera of a calibration trace at an iteration (blocks focal, rotation, translation).
-std::optional<Camera> CameraAt(const Trace& trace, int iteration, int width, int height);
 // The record under the slot's cursor, or null.
 const IterationRecord* CurrentRecord(const StageSlot& slot);
-// The camera the image view projects with: the calibration at its cursor when that stage is
-// active, else the latest usable camera.
+// The slot's trace record at its cursor, decoded by its stage.
+DecodedRecord DecodeCursor(const AppState& state, const StageSlot& slot);
+// The camera the image view projects with: the active stage's at its cursor (calibration
+// decodes one), else the latest usable camera.
 std::optional<Camera> DisplayCamera(const AppState& state);
-// The cuboids the views show: the proxy fit at its cursor, else the initial cuboids.
+// The slot that gives the views their cuboids: the active stage when it decodes any, else the
+// first registered stage that does (proxy_fit: its cursor, else its initial cuboids); null
+// when none does. `cuboids` (may be null) receives them.
+const StageSlot* CuboidSource(const AppState& state, std::vector<Cuboid>* cuboids);
 std::vector<Cuboid> DisplayCuboids(const AppState& state);
-// Component names of a trace's parameter blocks, or of the open object.
+// Component names of the open object, else of the decoded trace's parameter blocks.
 std::vector<std::string> ComponentNames(const AppState& state);
 
 // Index of a component by name in the open object, or -1.
 int FindComponentByName(const AppState& state, const std::string& name);
-
-// Recomputes the focal valley for the current frame annotation.
-void UpdateFocalValley(AppState* state);
-
-void SetIteration(AppState* state, StageKind kind, int iteration);  // clamped, stops follow
 
 }  // namespace viewaware::app

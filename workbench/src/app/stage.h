@@ -1,103 +1,122 @@
-// Solver stages behind one interface, and the runner that executes a stage off the UI thread.
+// The stage registry: every iterative solve the workbench runs is one StageDescriptor.
 //
-// A Stage is one iterative solve of the pipeline (calibration, proxy fitting; compose and EM
-// plug in later): it has a name, runs on a StageInput with observers, and returns a
-// StageOutput. The StageRunner runs it on a std::thread with its own observer that copies
-// every record into a mutex-guarded Trace and turns the Cancel button into kStop; the UI
-// reads the trace with Snapshot() each frame and stays responsive. In headless mode the
-// runner runs the stage synchronously on the calling thread (deterministic captures).
+// A stage (calibration, proxy_fit; conjoin and em plug in the same way) lives in its own file,
+// stage_<name>.h/.cpp, and is registered by one line in stage_registry.cpp. Its descriptor
+// says everything the workbench needs to know about it; the solver panel, the energy plot,
+// the residual bars, the scrubber, the script actions and the tour take stages from Stages()
+// and name none (only a stage's own file names itself, and a stage that feeds another).
+//
+// Life of a solve (session.h): RunStage asks make_input for a StageInput built from the open
+// document (a copy: the UI may change its state while the solve runs); the StageRunner
+// (stage_runner.h) runs make_stage()->Run on a thread, recording the trace with its own
+// observer; PollStages hands the finished StageOutput to apply, which writes what the stage
+// produced into the app state (the camera, the initial cuboids), then runs `next` when the
+// solve was usable and AppState::run_next_stage is on. Reset undoes apply.
+//
+// Per stage, the workbench keeps a StageSlot (app_state.h): the trace on screen, its cursor,
+// the last output and the stage's own StageData (its options, its panel state), made by
+// make_data. A stage's header gives typed access to its data and output.
 #pragma once
 
-#include <atomic>
+#include <cassert>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "viewaware/calibration.h"
+#include "app/panel_registry.h"
+#include "app/script_action.h"
+
 #include "viewaware/camera.h"
-#include "viewaware/category.h"
 #include "viewaware/geometry.h"
-#include "viewaware/proxies.h"
-#include "viewaware/scene.h"
-#include "viewaware/trace.h"
+#include "viewaware/observer.h"
 
 namespace viewaware::app {
 
-enum class StageKind { kCalibration, kProxyFit };
-constexpr int kStageCount = 2;
-const char* ToString(StageKind kind);  // "calibration", "proxy_fit" (the trace stage names)
-bool StageKindFromString(const std::string& name, StageKind* kind);
+struct AppState;
+struct StageSlot;
 
-// What a stage runs on: copies, so the UI may change its own state while a solve runs.
+// What the document must hold before a stage can run (the Run button is disabled without).
+enum class StageInputKind {
+  kImageObject,    // one annotated image (AppState::object): calibration, proxy_fit
+  kCompositeSpec,  // the open image as the base, parts picked from other dataset images: conjoin
+  kDataset,        // every image object of the open dataset: em
+};
+bool InputAvailable(const AppState& state, StageInputKind kind);
+
+// A stage's own input, output and state derive from these (stage_<name>.h).
 struct StageInput {
-  ImageObject object;            // components, frame, image
-  CategorySpec spec;
-  std::optional<Camera> camera;  // proxy fitting needs it
-  CalibrationOptions calibration;
-  ProxyFitOptions proxy_fit;     // spec / initial / observers pointers are set by the stage
+  virtual ~StageInput() = default;
 };
-
 struct StageOutput {
-  bool usable = false;
-  std::string brief_report;        // for the status bar
-  std::string error;               // an InputError message: shown in a popup
-  std::optional<Camera> camera;    // calibration
-  CalibrationSummary calibration;  // calibration
-  std::vector<ProxyInit> init;     // proxy fitting: how each initial cuboid was lifted
-  std::vector<Cuboid> initial;     // proxy fitting: the initial cuboids
-  std::vector<Cuboid> proxies;     // proxy fitting: the result
+  virtual ~StageOutput() = default;
+  bool usable = false;       // the solve converged to something worth showing
+  std::string brief_report;  // for the status bar, without the wall-clock time
+  std::string error;         // an InputError message: shown in a popup
+};
+struct StageData {
+  virtual ~StageData() = default;
 };
 
+// One solve: runs on a StageInput of its stage, reporting to `observers` (the runner's trace
+// recorder, which turns Cancel into kStop). Catches InputError into StageOutput::error.
 class Stage {
  public:
   virtual ~Stage() = default;
-  virtual StageKind kind() const = 0;
-  const char* name() const { return ToString(kind()); }
-  // False with a reason when the input lacks what the stage needs (e.g. no camera yet).
-  virtual bool Ready(const StageInput& input, std::string* why) const = 0;
-  // Runs the solve, reporting to `observers`. Catches InputError into StageOutput::error.
-  virtual StageOutput Run(const StageInput& input,
-                          const std::vector<SolverObserver*>& observers) const = 0;
+  virtual std::unique_ptr<StageOutput> Run(const StageInput& input,
+                                           const std::vector<SolverObserver*>& observers) const = 0;
 };
 
-std::unique_ptr<Stage> MakeStage(StageKind kind);
-
-// Runs one stage at a time; Start() while running cancels and joins the previous solve.
-class StageRunner {
- public:
-  StageRunner() = default;
-  ~StageRunner();
-  StageRunner(const StageRunner&) = delete;
-  StageRunner& operator=(const StageRunner&) = delete;
-
-  // synchronous: run now on this thread (headless mode, tests, benchmarks).
-  void Start(const Stage& stage, StageInput input, bool synchronous);
-  void Cancel();  // asks the running solve to stop at its next iteration
-  void Join();
-  bool running() const { return running_; }
-  // Running, or finished with an output not yet taken: the UI has not seen the result yet.
-  bool busy() const;
-
-  // Increments whenever the trace changes; Snapshot() copies it under the lock.
-  int version() const { return version_; }
-  Trace Snapshot() const;
-  // The output once the solve has finished (and only once).
-  std::optional<StageOutput> TakeOutput();
-
- private:
-  class LiveObserver;
-  void Execute(std::unique_ptr<Stage> stage, StageInput input);
-
-  mutable std::mutex mutex_;
-  Trace trace_;
-  std::optional<StageOutput> output_;
-  std::thread thread_;
-  std::atomic<bool> running_{false};
-  std::atomic<bool> cancel_{false};
-  std::atomic<int> version_{0};
+// What one trace record shows in the image and 3D views, decoded from its parameter labels.
+struct DecodedRecord {
+  std::optional<Camera> camera;         // calibration: the camera at that iteration
+  std::vector<Cuboid> cuboids;          // proxy_fit: one per component
+  std::vector<std::string> components;  // component names of the parameter blocks
 };
+
+struct StageDescriptor {
+  std::string name;  // the trace stage name, the script's and the combo's: "proxy_fit"
+  StageInputKind input = StageInputKind::kImageObject;
+  std::unique_ptr<Stage> (*make_stage)() = nullptr;
+  std::unique_ptr<StageData> (*make_data)() = nullptr;
+  // The input from the open document, or null with `why` ("run calibration first").
+  std::unique_ptr<StageInput> (*make_input)(const AppState& state, std::string* why) = nullptr;
+  // Writes a finished output into the app state; `reset` (may be null) withdraws it.
+  void (*apply)(AppState* state, const StageOutput& output) = nullptr;
+  void (*reset)(AppState* state) = nullptr;
+  // The record at `iteration` of the slot's trace (the slot's data gives fallbacks).
+  DecodedRecord (*decode)(const AppState& state, const StageSlot& slot, int iteration) = nullptr;
+  void (*options_ui)(AppState* state) = nullptr;      // the solver panel's options
+  void (*parameters_tab)(AppState* state) = nullptr;  // null: one row per labelled parameter
+  std::vector<PanelDescriptor> tabs;                  // inspector tabs of its own
+  std::vector<ScriptAction> actions;                  // script actions of its own
+  std::string next;  // the stage to run after a usable solve ("" = none)
+};
+
+// Every registered stage, in pipeline order (the order of the combo and of replay).
+const std::vector<StageDescriptor>& Stages();
+// The stage of that name, or null.
+const StageDescriptor* FindStage(const std::string& name);
+// "calibration, proxy_fit" (for messages), joined by `separator`.
+std::string StageNames(const std::string& separator = ", ");
+
+// SolveSummary::BriefReport without the wall-clock time (captures must be deterministic) and
+// with the message's first sentence only, so the status bar fits: "proxy_fit: CONVERGENCE
+// after 5 iterations, cost 0.003 -> 3.6e-06: Function tolerance reached".
+std::string ClockFreeReport(const std::string& stage, const SolveSummary& summary);
+
+// The output (or input, data) as the stage's own type; asserts on a mismatch.
+template <typename T, typename Base>
+const T& As(const Base& base) {
+  const T* typed = dynamic_cast<const T*>(&base);
+  assert(typed != nullptr && "a stage was handed another stage's input, output or data");
+  return *typed;
+}
+template <typename T, typename Base>
+T& As(Base& base) {
+  T* typed = dynamic_cast<T*>(&base);
+  assert(typed != nullptr && "a stage was handed another stage's input, output or data");
+  return *typed;
+}
 
 }  // namespace viewaware::app

@@ -55,7 +55,7 @@ void StartTour(AppState* state) {
   state->tour.active = true;
   state->tour.step = 0;
   state->tour.applied_step = -1;
-  state->shown[static_cast<int>(Panel::kTour)] = true;
+  state->set_shown("tour", true);
 }
 
 void ShowTourStep(AppState* state, int index) {
@@ -63,7 +63,7 @@ void ShowTourStep(AppState* state, int index) {
   state->tour.active = true;
   state->tour.step = std::clamp(index, 0, static_cast<int>(state->tour.steps.size()) - 1);
   state->tour.applied_step = state->tour.step;
-  state->shown[static_cast<int>(Panel::kTour)] = true;
+  state->set_shown("tour", true);
 }
 
 void PollTour(AppState* state) {
@@ -90,7 +90,7 @@ Script TourScript() {
   return script;
 }
 
-void DrawTourPanel(AppState* state) {
+void DrawTourPanel(AppState* state, GpuResources*) {
   TourState& tour = state->tour;
   if (tour.steps.empty()) {
     ImGui::TextDisabled("No tour loaded.");
@@ -119,7 +119,7 @@ void DrawTourPanel(AppState* state) {
     ImGui::SameLine();
     if (ImGui::Button("End tour")) {
       tour.active = false;
-      state->shown[static_cast<int>(Panel::kTour)] = false;
+      state->set_shown("tour", false);
     }
   }
 }

@@ -18,12 +18,11 @@ constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFl
                                          ImGuiWindowFlags_NoSavedSettings |
                                          ImGuiWindowFlags_NoBringToFrontOnFocus;
 
-bool BeginPanel(AppState* state, Panel panel, const char* title, const Rect& rect,
-                ImGuiWindowFlags extra = 0) {
+bool BeginPanel(AppState* state, const PanelDescriptor& panel, const Rect& rect) {
   ImGui::SetNextWindowPos(ImVec2(rect.x, rect.y), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(rect.w, rect.h), ImGuiCond_Always);
-  state->panel_rects[static_cast<int>(panel)] = rect;
-  return ImGui::Begin(title, nullptr, kPanelFlags | extra);
+  state->panels[panel.name].rect = rect;
+  return ImGui::Begin(panel.title.c_str(), nullptr, kPanelFlags | panel.flags);
 }
 
 void OpenFileDialog(AppState* state, const std::string& kind) {
@@ -50,8 +49,8 @@ void DrawMenuBar(AppState* state) {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
-    for (int i = 0; i < kPanelCount; ++i) {
-      ImGui::MenuItem(ToString(static_cast<Panel>(i)), nullptr, &state->shown[i]);
+    for (const PanelDescriptor& panel : Panels()) {
+      ImGui::MenuItem(panel.name.c_str(), nullptr, &state->panels[panel.name].shown);
     }
     ImGui::Separator();
     ImGui::MenuItem("polygons", nullptr, &state->show_polygons);
@@ -163,87 +162,79 @@ void DrawFileDialog(AppState* state) {
   ImGui::End();
 }
 
-}  // namespace
+// Where each window goes, in drawing order. The tour's text takes the dataset's place and a
+// little of the solver's while it runs.
+struct Layout {
+  std::vector<std::pair<std::string, Rect>> windows;
+  Rect inspector;
+};
 
-void DrawWorkbench(AppState* state, GpuResources* gpu) {
-  const ImGuiIO& io = ImGui::GetIO();
-  const float w = io.DisplaySize.x, h = io.DisplaySize.y;
-  DrawMenuBar(state);
-  const float top = ImGui::GetFrameHeight();
-  const float status_h = 26.0f;
+Layout ComputeLayout(const AppState& state, float top, float w, float h, float status_h) {
   const float body_h = h - top - status_h;
   const float col_a = std::floor(0.19f * w), col_b = std::floor(0.43f * w);
   const float col_c = w - col_a - col_b;
   const float top_h = std::floor(0.56f * body_h);
   const float dataset_h = std::floor(0.36f * body_h);
   const float scene_h = std::floor(0.46f * body_h);
+  const bool touring = state.shown("tour") && state.tour.active;
+  const float tour_extra = touring ? 0.12f * body_h : 0.0f;
+  Layout layout;
+  if (!touring) layout.windows.push_back({"dataset", Rect{0, top, col_a, dataset_h}});
+  if (touring) layout.windows.push_back({"tour", Rect{0, top, col_a, dataset_h + tour_extra}});
+  layout.windows.push_back(
+      {"solver", Rect{0, top + dataset_h + tour_extra, col_a, body_h - dataset_h - tour_extra}});
+  layout.windows.push_back({"image", Rect{col_a, top, col_b, top_h}});
+  layout.windows.push_back({"energy", Rect{col_a, top + top_h, col_b, body_h - top_h}});
+  layout.windows.push_back({"scene3d", Rect{col_a + col_b, top, col_c, scene_h}});
+  layout.inspector = Rect{col_a + col_b, top + scene_h, col_c, body_h - scene_h};
+  return layout;
+}
 
-  const Rect dataset{0, top, col_a, dataset_h};
-  const Rect solver{0, top + dataset_h, col_a, body_h - dataset_h};
-  const Rect image{col_a, top, col_b, top_h};
-  const Rect energy{col_a, top + top_h, col_b, body_h - top_h};
-  const Rect scene{col_a + col_b, top, col_c, scene_h};
-  const Rect inspector{col_a + col_b, top + scene_h, col_c, body_h - scene_h};
-
-  state->panel_rects.fill(Rect());
-  state->hovered_component = -1;
-  const auto shown = [state](Panel p) { return state->shown[static_cast<int>(p)]; };
-  if (shown(Panel::kDataset) && !(state->tour.active && shown(Panel::kTour))) {
-    if (BeginPanel(state, Panel::kDataset, "Dataset", dataset)) DrawDatasetPanel(state, gpu);
-    ImGui::End();
+// The inspector: one tab per shown inspector-tab panel, in table order.
+void DrawInspector(AppState* state, GpuResources* gpu, const Rect& inspector) {
+  bool any_tab = false;
+  for (const PanelDescriptor& panel : Panels()) {
+    any_tab = any_tab || (panel.place == PanelPlace::kInspectorTab && state->shown(panel.name));
   }
-  const bool touring = shown(Panel::kTour) && state->tour.active;
-  if (touring) {
-    // The tour's text takes the dataset's place and a little of the solver's.
-    const Rect tour{dataset.x, dataset.y, dataset.w, dataset.h + 0.12f * body_h};
-    if (BeginPanel(state, Panel::kTour, "Tour", tour)) DrawTourPanel(state);
-    ImGui::End();
-  }
-  // One fixed window per shown panel.
-  const auto panel = [&](Panel p, const char* title, const Rect& rect, ImGuiWindowFlags flags,
-                         const auto& draw) {
-    if (!shown(p)) return;
-    if (BeginPanel(state, p, title, rect, flags)) draw();
-    ImGui::End();
-  };
-  constexpr ImGuiWindowFlags kCanvas = ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse;
-  Rect solver_rect = solver;
-  if (touring) solver_rect.y += 0.12f * body_h, solver_rect.h -= 0.12f * body_h;
-  panel(Panel::kSolver, "Solver", solver_rect, 0, [&] { DrawSolverPanel(state); });
-  panel(Panel::kImage, "Image", image, kCanvas, [&] { DrawImagePanel(state, gpu); });
-  panel(Panel::kEnergy, "Energy", energy, ImGuiWindowFlags_NoScrollbar,
-        [&] { DrawEnergyPanel(state); });
-  panel(Panel::kScene3d, "3D view", scene, kCanvas, [&] { DrawScenePanel(state, gpu); });
-  const bool any_tab = shown(Panel::kResiduals) || shown(Panel::kParameters) ||
-                       shown(Panel::kCalibration);
-  state->hovered_bar = -1;
-  if (any_tab) {
-    ImGui::SetNextWindowPos(ImVec2(inspector.x, inspector.y), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(inspector.w, inspector.h), ImGuiCond_Always);
-    if (ImGui::Begin("Inspector", nullptr, kPanelFlags)) {
-      if (ImGui::BeginTabBar("inspector_tabs")) {
-        const Panel tabs[3] = {Panel::kResiduals, Panel::kParameters, Panel::kCalibration};
-        const char* titles[3] = {"Residuals", "Parameters", "Calibration"};
-        for (int t = 0; t < 3; ++t) {
-          if (!shown(tabs[t])) continue;
-          const ImGuiTabItemFlags flags =
-              state->select_inspector_tab && state->inspector_tab == t ? ImGuiTabItemFlags_SetSelected
-                                                                       : 0;
-          if (ImGui::BeginTabItem(titles[t], nullptr, flags)) {
-            if (!state->select_inspector_tab) state->inspector_tab = t;
-            state->panel_rects[static_cast<int>(tabs[t])] = inspector;
-            if (t == 0) DrawResidualsTab(state);
-            if (t == 1) DrawParametersTab(state);
-            if (t == 2) DrawCalibrationTab(state);
-            ImGui::EndTabItem();
-          }
-        }
-        ImGui::EndTabBar();
+  if (!any_tab) return;
+  ImGui::SetNextWindowPos(ImVec2(inspector.x, inspector.y), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(inspector.w, inspector.h), ImGuiCond_Always);
+  if (ImGui::Begin("Inspector", nullptr, kPanelFlags) && ImGui::BeginTabBar("inspector_tabs")) {
+    for (const PanelDescriptor& panel : Panels()) {
+      if (panel.place != PanelPlace::kInspectorTab || !state->shown(panel.name)) continue;
+      const bool select = state->select_inspector_tab && state->inspector_tab == panel.name;
+      if (ImGui::BeginTabItem(panel.title.c_str(), nullptr,
+                              select ? ImGuiTabItemFlags_SetSelected : 0)) {
+        if (!state->select_inspector_tab) state->inspector_tab = panel.name;
+        state->panels[panel.name].rect = inspector;
+        panel.draw(state, gpu);
+        ImGui::EndTabItem();
       }
     }
-    ImGui::End();
-    state->select_inspector_tab = false;
+    ImGui::EndTabBar();
   }
+  ImGui::End();
+  state->select_inspector_tab = false;
+}
+
+}  // namespace
+
+void DrawWorkbench(AppState* state, GpuResources* gpu) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const float w = io.DisplaySize.x, h = io.DisplaySize.y;
+  DrawMenuBar(state);
+  const float status_h = 26.0f;
+  const Layout layout = ComputeLayout(*state, ImGui::GetFrameHeight(), w, h, status_h);
+  for (auto& [name, view] : state->panels) view.rect = Rect();
+  state->hovered_component = -1;
+  for (const auto& [name, rect] : layout.windows) {
+    const PanelDescriptor* panel = FindPanel(name);
+    if (!state->shown(name)) continue;
+    if (BeginPanel(state, *panel, rect)) panel->draw(state, gpu);
+    ImGui::End();
+  }
+  state->hovered_bar = -1;
+  DrawInspector(state, gpu, layout.inspector);
   DrawStatusBar(state, Rect{0, h - status_h, w, status_h});
   DrawFileDialog(state);
   DrawErrorPopup(state);

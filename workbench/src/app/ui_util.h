@@ -20,21 +20,4 @@ inline void HelpMarker(const char* text) {
   }
 }
 
-// A combo over an enum driven by its ToString; returns true when the value changed.
-template <typename Enum, int kCount>
-bool EnumCombo(const char* label, Enum* value) {
-  bool changed = false;
-  if (ImGui::BeginCombo(label, ToString(*value))) {
-    for (int i = 0; i < kCount; ++i) {
-      const Enum candidate = static_cast<Enum>(i);
-      if (ImGui::Selectable(ToString(candidate), candidate == *value)) {
-        *value = candidate;
-        changed = true;
-      }
-    }
-    ImGui::EndCombo();
-  }
-  return changed;
-}
-
 }  // namespace viewaware::app

@@ -44,7 +44,7 @@ Workbench::~Workbench() {
 
 bool Workbench::Idle() const {
   bool running = false;
-  for (const StageSlot& slot : state_->stages) running = running || slot.runner.running();
+  for (const auto& slot : state_->stages) running = running || slot->runner.running();
   return state_->pending_actions.empty() && !pending_capture_ && state_->wait_frames == 0 &&
          !running && !(state_->demo_progress && state_->demo_progress->running);
 }
@@ -55,8 +55,8 @@ void Workbench::ApplyDueActions() {
   // Window mode: a solve or the demo generator runs on a thread; the next action waits for it
   // (an action may start one, e.g. `select` runs the stages: re-check after each action).
   auto busy = [&state] {
-    for (const StageSlot& slot : state.stages) {
-      if (slot.runner.busy() || slot.rerun_pending) return true;
+    for (const auto& slot : state.stages) {
+      if (slot->runner.busy() || slot->rerun_pending) return true;
     }
     return state.demo_progress != nullptr;
   };
@@ -120,10 +120,11 @@ void Workbench::Frame(bool capture) {
   }
 }
 
-Image Workbench::CropToPanel(const Image& frame, std::optional<Panel> panel) const {
+Image Workbench::CropToPanel(const Image& frame, const std::optional<std::string>& panel) const {
   if (!panel) return frame;
-  const Rect& r = state_->panel_rects[static_cast<int>(*panel)];
-  if (!r.valid()) return frame;
+  const auto it = state_->panels.find(*panel);
+  if (it == state_->panels.end() || !it->second.rect.valid()) return frame;
+  const Rect& r = it->second.rect;
   const int x0 = std::clamp(static_cast<int>(r.x), 0, frame.width);
   const int y0 = std::clamp(static_cast<int>(r.y), 0, frame.height);
   const int x1 = std::clamp(static_cast<int>(r.x + r.w), x0, frame.width);

@@ -40,7 +40,7 @@ class Workbench {
   void Frame(bool capture = false);
   const Image& last_capture() const { return last_capture_; }
   // The last captured frame cropped to a panel's rectangle (whole frame when none).
-  Image CropToPanel(const Image& frame, std::optional<Panel> panel) const;
+  Image CropToPanel(const Image& frame, const std::optional<std::string>& panel) const;
 
   // Runs every queued action to the end (headless), writing captures into out_dir.
   // Returns the number of captures written; errors (a bad capture path) go to `why`.

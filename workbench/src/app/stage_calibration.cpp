@@ -1,0 +1,375 @@
+#include "app/stage_calibration.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "app/app_state.h"
+#include "app/session.h"
+#include "app/ui_util.h"
+#include <imgui.h>
+
+#include "viewaware/errors.h"
+
+namespace viewaware::app {
+namespace {
+
+// ---- The solve.
+
+struct CalibrationInput : StageInput {
+  ImageObject object;  // components, frame, image
+  CalibrationOptions options;
+};
+
+class Calibration : public Stage {
+ public:
+  std::unique_ptr<StageOutput> Run(const StageInput& stage_input,
+                                   const std::vector<SolverObserver*>& observers) const override {
+    const CalibrationInput& input = As<CalibrationInput>(stage_input);
+    auto out = std::make_unique<CalibrationOutput>();
+    CalibrationOptions options = input.options;
+    options.observers = observers;
+    if (options.source.empty()) options.source = input.object.source_path;
+    try {
+      // The CLI's entry point (`viewaware calibrate` / `fit`): silhouette edges included, so
+      // the workbench steps through the same solve the command line runs.
+      out->usable = CalibrateImageObject(options, input.object, &out->summary);
+      out->brief_report = ClockFreeReport(kCalibrationStage, out->summary.solve) +
+                          "; f = " + std::to_string(static_cast<int>(out->summary.camera.focal)) +
+                          " px (" + out->summary.focal_source + ")";
+    } catch (const InputError& e) {
+      out->error = e.what();
+      out->brief_report = std::string(kCalibrationStage) + ": " + out->error;
+    }
+    return out;
+  }
+};
+
+std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
+  if (!state.object || !state.spec) {
+    *why = "no annotation is open";
+    return nullptr;
+  }
+  if (state.object->image.width <= 0) {
+    *why = "calibration needs an annotation with its image";
+    return nullptr;
+  }
+  auto input = std::make_unique<CalibrationInput>();
+  input->object = *state.object;
+  // The solve needs silhouettes, masks and the frame, not the inpainted textures.
+  for (Component& component : input->object.components) component.texture = Image();
+  input->options = CalibrationState(state).options;
+  input->options.source = state.annotation_path;
+  return input;
+}
+
+void Apply(AppState* state, const StageOutput& output) {
+  const CalibrationOutput& calibration = As<CalibrationOutput>(output);
+  if (calibration.usable) state->camera = calibration.summary.camera;
+  CalibrationState(state).valley_dirty = true;
+}
+
+void Reset(AppState* state) {
+  state->camera.reset();
+  CalibrationState(state).valley_dirty = true;
+}
+
+DecodedRecord Decode(const AppState& state, const StageSlot& slot, int iteration) {
+  DecodedRecord record;
+  if (state.object) {
+    record.camera =
+        CameraAt(slot.trace, iteration, state.object->image.width, state.object->image.height);
+  }
+  return record;
+}
+
+// ---- The solver panel's options.
+
+void OptionsUi(AppState* state) {
+  CalibrationOptions& o = CalibrationState(state).options;
+  bool changed = false;
+  float prior = static_cast<float>(o.focal_prior);
+  float weight = static_cast<float>(o.focal_prior_weight);
+  ImGui::PushItemWidth(-118.0f);
+  changed |= ImGui::DragFloat("focal prior", &prior, 5.0f, 0.0f, 10000.0f, "%.0f px");
+  HelpMarker(
+      "The weak focal prior (pixels); 0 = 1.2 x the larger image side. Used when no "
+      "parallel lines fix f.");
+  changed |= ImGui::SliderFloat("prior weight", &weight, 0.0f, 2.0f, "%.2f");
+  HelpMarker("Weight of the focal prior residual.");
+  ImGui::PopItemWidth();
+  changed |= ImGui::Checkbox("hold focal", &o.hold_focal);
+  HelpMarker("Keep f at the prior (needs a prior > 0).");
+  o.focal_prior = prior, o.focal_prior_weight = weight;
+  if (o.hold_focal && o.focal_prior <= 0.0 && state->camera) o.focal_prior = state->camera->focal;
+  if (changed) CalibrationInputChanged(state);
+}
+
+// ---- The calibration tab.
+
+// Focal source and conditioning of the finished solve.
+void DrawFocalSource(const CalibrationSummary& summary) {
+  ImGui::Text("focal source: %s%s", summary.focal_source.c_str(),
+              summary.focal_determined ? "" : "  (only the default prior: f is free)");
+  HelpMarker(
+      "App. A.1's seven equations are dependent: origin, up and the three axis lines "
+      "leave a one-parameter family (f, R(f)). f comes from parallel lines "
+      "(vanishing_points), rim ellipses (circles), box edges (silhouettes), the focal "
+      "prior (prior) or is held (fixed). The smallest singular value of the residual "
+      "Jacobian without the prior is ~0 when the frame alone leaves f free.");
+  ImGui::TextDisabled("min singular value %.3g (without the prior %.3g)",
+                      summary.min_singular_value, summary.min_singular_value_no_prior);
+}
+
+// The seven A.1 equations: at the solution (CalibrationSummary::residuals) and, while
+// scrubbing or dragging a handle, for the displayed camera and the current frame.
+void DrawA1Table(const Camera& camera, const CoordinateFrame& frame,
+                 const CalibrationSummary* summary) {
+  std::array<double, 7> equations{}, relative{};
+  EvaluateA1Equations(camera, frame, &equations, &relative);
+  static constexpr const char* kNames[8] = {"",       "x axis", "y axis", "z axis",
+                                            "orig u", "orig v", "up u",   "up v"};
+  const auto cell = [](double value) {
+    ImGui::TableNextColumn();
+    const bool large = std::abs(value) > 1e-3;
+    ImGui::TextColored(large ? ImVec4(1.0f, 0.5f, 0.4f, 1.0f) : ImVec4(0.6f, 0.9f, 0.6f, 1.0f),
+                       "%.1e", value);
+  };
+  if (ImGui::BeginTable("a1", 8, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
+    ImGui::TableSetupColumn(kNames[0], ImGuiTableColumnFlags_WidthFixed);
+    for (int i = 1; i < 8; ++i) ImGui::TableSetupColumn(kNames[i]);
+    ImGui::TableHeadersRow();
+    if (summary != nullptr) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted("solution");
+      for (double value : summary->residuals.a1_relative) cell(value);
+    }
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TextUnformatted("cursor");
+    for (double value : relative) cell(value);
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("A.1 equations, each relative to the sum of |its terms|");
+}
+
+// Pixel residuals and warnings of the finished solve.
+void DrawPixelResiduals(const CalibrationSummary& summary) {
+  const CalibrationResiduals& r = summary.residuals;
+  ImGui::Text("px: origin %.2f  up %.2f  axes %.2f %.2f %.2f  lines %.2f %.2f %.2f  rms %.2f",
+              r.origin_px, r.up_px, r.axis_px[0], r.axis_px[1], r.axis_px[2], r.line_rms_px[0],
+              r.line_rms_px[1], r.line_rms_px[2], r.rms_px);
+  if (r.circle_rms_px[0] > 0.0 || r.circle_rms_px[1] > 0.0 || r.circle_rms_px[2] > 0.0) {
+    ImGui::Text("px: circles %.2f %.2f %.2f", r.circle_rms_px[0], r.circle_rms_px[1],
+                r.circle_rms_px[2]);
+  }
+  // Wrapped: a warning names its numbers and reason in a sentence wider than the panel.
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
+  for (const std::string& warning : summary.warnings) {
+    ImGui::TextWrapped("warning: %s", warning.c_str());
+  }
+  ImGui::PopStyleColor();
+}
+
+// The focal valley: the frame plus the cues that fix f, against the frame alone.
+void DrawFocalValley(CalibrationData* data, const std::optional<Camera>& camera) {
+  if (data->valley_focals.empty()) return;
+  const int n = static_cast<int>(data->valley_focals.size());
+  double lo = INFINITY, hi = 0.0;
+  for (double c : data->valley_costs) {
+    if (std::isfinite(c)) lo = std::min(lo, c), hi = std::max(hi, c);
+  }
+  ImGui::Text("best residual against f (focal valley): min %.3g, max %.3g", lo, hi);
+  HelpMarker(
+      "For each f: the closed-form R(f) and t, refined with f held (FocalValley). The "
+      "frame alone is flat in f: it does not fix f. The parallel / box-edge lines and "
+      "the circle arcs give the valley its minimum.");
+  std::vector<double> floored(data->valley_costs), frame_only(data->valley_frame_costs);
+  for (double& c : floored) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
+  for (double& c : frame_only) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
+  frame_only.resize(n, NAN);
+  const std::vector<viz::PlotSeries> series = {
+      {"frame + lines + circles", data->valley_focals.data(), floored.data(), n,
+       IM_COL32(255, 200, 80, 255), nullptr},
+      {"frame alone", data->valley_focals.data(), frame_only.data(), n, IM_COL32(90, 190, 255, 255),
+       nullptr}};
+  viz::LinePlotOptions options;
+  options.size = ImVec2(-1.0f, std::max(60.0f, ImGui::GetContentRegionAvail().y));
+  options.y_scale = viz::AxisScale::kLog10;
+  options.x_label = "focal length (px)";
+  options.markers = false;
+  int cursor = camera ? static_cast<int>(std::lround(camera->focal)) : 0;
+  viz::LinePlot("valley", series, options, &data->valley_plot, camera ? &cursor : nullptr);
+}
+
+void DrawCalibrationTab(AppState* state, GpuResources*) {
+  if (!state->object) {
+    ImGui::TextDisabled("Calibration needs the source annotation.");
+    return;
+  }
+  const std::optional<Camera> camera = DisplayCamera(*state);
+  const CalibrationOutput* output = CalibrationResult(*state);
+  const CalibrationSummary* summary =
+      output && !output->summary.focal_source.empty() ? &output->summary : nullptr;
+  if (summary != nullptr) DrawFocalSource(*summary);
+  if (camera) {
+    ImGui::Text("f %.1f px  euler (%.3f, %.3f, %.3f)  t (%.3f, %.3f, %.3f)", camera->focal,
+                camera->euler_zyx[0], camera->euler_zyx[1], camera->euler_zyx[2],
+                camera->translation[0], camera->translation[1], camera->translation[2]);
+    DrawA1Table(*camera, state->object->frame, summary);
+    if (summary != nullptr) DrawPixelResiduals(*summary);
+  } else {
+    ImGui::TextDisabled("Not calibrated yet.");
+  }
+  CalibrationData& data = CalibrationState(state);
+  if (data.valley_dirty && data.dragging == FrameHandle::kNone) UpdateFocalValley(state);
+  DrawFocalValley(&data, camera);
+}
+
+// ---- Script actions.
+
+void ValidateOptionsAction(const ActionChecker& check) {
+  check.Number("focal_prior"), check.Number("focal_prior_weight"), check.Boolean("hold_focal");
+}
+
+void ApplyOptionsAction(const nlohmann::json& action, ActionContext* context) {
+  CalibrationOptions& o = CalibrationState(context->state).options;
+  o.focal_prior = action.value("focal_prior", o.focal_prior);
+  o.focal_prior_weight = action.value("focal_prior_weight", o.focal_prior_weight);
+  o.hold_focal = action.value("hold_focal", o.hold_focal);
+  CalibrationInputChanged(context->state);
+}
+
+void ValidateHandleAction(const ActionChecker& check) {
+  check.String("name", true);
+  const nlohmann::json& action = check.action();
+  const std::string name = action["name"].get<std::string>();
+  if (name != "origin" && name != "up" && name != "axis_x" && name != "axis_y" &&
+      name != "axis_z") {
+    check.Fail("name",
+               "unknown handle '" + name + "': valid are origin, up, axis_x, axis_y, axis_z");
+  }
+  if (!check.Has("to") || !action["to"].is_array() || action["to"].size() != 2 ||
+      !action["to"][0].is_number() || !action["to"][1].is_number()) {
+    check.Fail("to", "expected [x, y] in image pixels");
+  }
+}
+
+// Moves a frame handle as a drag-and-release would.
+void ApplyHandleAction(const nlohmann::json& action, ActionContext* context) {
+  AppState* state = context->state;
+  if (!state->object) {
+    state->errors.push_back("handle: no annotation is open");
+    return;
+  }
+  CoordinateFrame& frame = state->object->frame;
+  const Eigen::Vector2d to(action["to"][0].get<double>(), action["to"][1].get<double>());
+  const std::string name = action["name"].get<std::string>();
+  if (name == "origin") {
+    for (Segment2d& axis : frame.axes) {
+      if ((axis.from - frame.origin).norm() < 0.5) axis.from = to;
+    }
+    frame.origin = to;
+  } else if (name == "up") {
+    frame.up = to;
+  } else {
+    frame.axes[name.back() - 'x'].to = to;
+  }
+  CalibrationInputChanged(state);
+}
+
+}  // namespace
+
+StageDescriptor CalibrationStage() {
+  StageDescriptor d;
+  d.name = kCalibrationStage;
+  d.input = StageInputKind::kImageObject;
+  d.make_stage = [] { return std::unique_ptr<Stage>(new Calibration()); };
+  d.make_data = [] { return std::unique_ptr<StageData>(new CalibrationData()); };
+  d.make_input = MakeInput;
+  d.apply = Apply;
+  d.reset = Reset;
+  d.decode = Decode;
+  d.options_ui = OptionsUi;
+  d.tabs = {{"calibration", "Calibration", PanelPlace::kInspectorTab, DrawCalibrationTab}};
+  d.actions = {{"calibration", ValidateOptionsAction, ApplyOptionsAction},
+               {"handle", ValidateHandleAction, ApplyHandleAction}};
+  d.next = "proxy_fit";
+  return d;
+}
+
+CalibrationData& CalibrationState(AppState* state) {
+  return state->data<CalibrationData>(kCalibrationStage);
+}
+
+const CalibrationData& CalibrationState(const AppState& state) {
+  return state.data<CalibrationData>(kCalibrationStage);
+}
+
+const CalibrationOutput* CalibrationResult(const AppState& state) {
+  return state.output<CalibrationOutput>(kCalibrationStage);
+}
+
+void CalibrationInputChanged(AppState* state) {
+  CalibrationState(state).valley_dirty = true;
+  if (state->live_resolve && state->object) RequestResolve(state, kCalibrationStage);
+}
+
+std::optional<Camera> CameraAt(const Trace& trace, int iteration, int width, int height) {
+  if (trace.iterations.empty()) return std::nullopt;
+  const IterationRecord& record =
+      trace.iterations[std::clamp(iteration, 0, static_cast<int>(trace.iterations.size()) - 1)];
+  Camera camera;
+  camera.width = width;
+  camera.height = height;
+  size_t offset = 0;
+  bool any = false;
+  for (const ParameterBlockInfo& block : trace.header.parameter_blocks) {
+    const size_t n = block.labels.size();
+    if (offset + n > record.parameters.size()) break;
+    const double* p = &record.parameters[offset];
+    if (block.name == "focal" && n == 1) camera.focal = p[0], any = true;
+    if (block.name == "rotation" && n == 3) camera.euler_zyx = {p[0], p[1], p[2]};
+    if (block.name == "translation" && n == 3) camera.translation = {p[0], p[1], p[2]};
+    offset += n;
+  }
+  if (!any || !camera.IsFinite()) return std::nullopt;
+  return camera;
+}
+
+void UpdateFocalValley(AppState* state) {
+  CalibrationData& data = CalibrationState(state);
+  data.valley_dirty = false;
+  data.valley.clear();
+  data.valley_focals.clear();
+  data.valley_costs.clear();
+  data.valley_frame_costs.clear();
+  if (!state->object) return;
+  const int w = state->object->image.width, h = state->object->image.height;
+  const double center = state->camera ? state->camera->focal : 1.2 * std::max(w, h);
+  std::vector<double> focals;
+  for (int i = 0; i <= 48; ++i) focals.push_back(center * std::pow(10.0, -0.6 + 1.2 * i / 48.0));
+  // The frame alone (origin, up, axes: App. A.1) leaves f free; the lines and circles fix it.
+  CoordinateFrame frame_only = state->object->frame;
+  for (auto& lines : frame_only.parallel) lines.clear();
+  for (auto& arcs : frame_only.circles) arcs.clear();
+  std::vector<FocalValleyPoint> frame_valley;
+  try {
+    data.valley = FocalValley(data.options, state->object->frame, w, h, focals);
+    frame_valley = FocalValley(data.options, frame_only, w, h, focals);
+  } catch (const InputError& e) {
+    state->errors.push_back(e.what());
+    return;
+  }
+  for (size_t i = 0; i < data.valley.size(); ++i) {
+    const FocalValleyPoint& point = data.valley[i];
+    data.valley_focals.push_back(point.focal);
+    data.valley_costs.push_back(point.valid ? point.frame_cost + point.line_cost : NAN);
+    const bool alone = i < frame_valley.size() && frame_valley[i].valid;
+    data.valley_frame_costs.push_back(alone ? frame_valley[i].frame_cost : NAN);
+  }
+  data.valley_plot.auto_fit = true;
+}
+
+}  // namespace viewaware::app

@@ -1,0 +1,59 @@
+// The calibration stage (§3.2, App. A.1): the camera from the annotated coordinate frame,
+// refined with the parallel lines, circle arcs and silhouette edges (CalibrateImageObject,
+// the CLI's entry point). Input: the open image object. Applies: AppState::camera. Next:
+// proxy_fit. Adds the Calibration inspector tab (focal source, the seven A.1 residuals, the
+// focal valley) and the script actions "calibration" (options) and "handle" (a frame drag).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/stage.h"
+
+#include "viewaware/calibration.h"
+#include "viewaware/scene.h"
+#include "viewaware/trace.h"
+#include "viewaware/viz/plot.h"
+
+namespace viewaware::app {
+
+constexpr char kCalibrationStage[] = "calibration";
+
+StageDescriptor CalibrationStage();
+
+// Dragging a coordinate-frame handle on the image.
+enum class FrameHandle { kNone, kOrigin, kUp, kAxisX, kAxisY, kAxisZ };
+
+struct CalibrationOutput : StageOutput {
+  CalibrationSummary summary;  // camera, focal source, residuals, fitted circles
+};
+
+// The stage's state in its slot: options and the calibration tab's state.
+struct CalibrationData : StageData {
+  CalibrationOptions options;
+  bool edit_handles = true;  // draw and drag the frame handles on the image
+  FrameHandle dragging = FrameHandle::kNone;
+  std::vector<FocalValleyPoint> valley;  // best residual against f
+  std::vector<double> valley_focals;
+  std::vector<double> valley_costs;        // frame + line cost per focal, for the plot
+  std::vector<double> valley_frame_costs;  // the frame alone (parallel lines dropped)
+  viz::LinePlotState valley_plot;
+  bool valley_dirty = true;
+};
+
+CalibrationData& CalibrationState(AppState* state);
+const CalibrationData& CalibrationState(const AppState& state);
+// The last finished calibration's output, or null.
+const CalibrationOutput* CalibrationResult(const AppState& state);
+
+// The camera of a calibration trace at an iteration (blocks focal, rotation, translation).
+std::optional<Camera> CameraAt(const Trace& trace, int iteration, int width, int height);
+
+// Recomputes the focal valley for the current frame annotation.
+void UpdateFocalValley(AppState* state);
+
+// Marks the valley stale and re-calibrates when live (after an option or a handle moved).
+void CalibrationInputChanged(AppState* state);
+
+}  // namespace viewaware::app

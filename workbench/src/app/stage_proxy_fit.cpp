@@ -1,0 +1,314 @@
+#include "app/stage_proxy_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app/app_state.h"
+#include "app/panels.h"
+#include "app/session.h"
+#include "app/ui_util.h"
+#include <imgui.h>
+
+#include "viewaware/errors.h"
+
+namespace viewaware::app {
+namespace {
+
+// ---- The solve.
+
+struct ProxyFitInput : StageInput {
+  ImageObject object;  // components, frame, image
+  CategorySpec spec;
+  Camera camera;
+  ProxyFitOptions options;
+};
+
+class ProxyFit : public Stage {
+ public:
+  std::unique_ptr<StageOutput> Run(const StageInput& stage_input,
+                                   const std::vector<SolverObserver*>& observers) const override {
+    const ProxyFitInput& input = As<ProxyFitInput>(stage_input);
+    auto out = std::make_unique<ProxyFitOutput>();
+    ProxyFitOptions options = input.options;
+    options.observers = observers;
+    options.spec = &input.spec;
+    options.initial = nullptr;
+    ImageObject object = input.object;
+    ProxyFitSummary summary;
+    try {
+      out->usable = FitProxies(options, input.camera, &object, &summary);
+    } catch (const InputError& e) {
+      summary.message = e.what();
+    }
+    if (!summary.message.empty()) {
+      out->error = summary.message;
+      out->brief_report = std::string(kProxyFitStage) + ": " + summary.message;
+    } else {
+      char energies[128];
+      std::snprintf(energies, sizeof(energies), "; E %.4g -> %.4g", summary.before.total(),
+                    summary.after.total());
+      out->brief_report = ClockFreeReport(kProxyFitStage, summary.solve) + energies;
+    }
+    for (const ProxyInit& init : summary.init) out->initial.push_back(init.cuboid);
+    out->init = summary.init;
+    if (out->usable) {
+      for (const Component& component : object.components) {
+        out->proxies.push_back(component.proxy.value_or(Cuboid()));
+      }
+    }
+    return out;
+  }
+};
+
+std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
+  if (!state.object || !state.spec) {
+    *why = "no annotation is open";
+    return nullptr;
+  }
+  if (!state.camera) {
+    *why = "proxy fitting needs a calibrated camera: run calibration first";
+    return nullptr;
+  }
+  if (state.object->components.empty()) {
+    *why = "proxy fitting needs an annotation with components";
+    return nullptr;
+  }
+  auto input = std::make_unique<ProxyFitInput>();
+  input->object = *state.object;
+  // The fit needs silhouettes, masks and the frame, not the inpainted textures.
+  for (Component& component : input->object.components) component.texture = Image();
+  input->spec = *state.spec;
+  input->camera = *state.camera;
+  input->options = ProxyFitState(state).options;
+  input->options.source = state.annotation_path;
+  return input;
+}
+
+void Apply(AppState* state, const StageOutput& output) {
+  ProxyFitState(state).initial_cuboids = As<ProxyFitOutput>(output).initial;
+}
+
+void Reset(AppState* state) { ProxyFitState(state).initial_cuboids.clear(); }
+
+// The cuboids at the cursor, else the initial cuboids; the parameter blocks' names.
+DecodedRecord Decode(const AppState& state, const StageSlot& slot, int iteration) {
+  DecodedRecord record;
+  record.cuboids = CuboidsAt(slot.trace, iteration);
+  if (record.cuboids.empty()) record.cuboids = ProxyFitState(state).initial_cuboids;
+  for (const ParameterBlockInfo& block : slot.trace.header.parameter_blocks) {
+    record.components.push_back(block.name);
+  }
+  return record;
+}
+
+void ResolveWhenLive(AppState* state) {
+  if (state->live_resolve && state->camera) RequestResolve(state, kProxyFitStage);
+}
+
+// ---- The solver panel's options: the weights and the constraint toggles.
+
+void OptionsUi(AppState* state) {
+  ProxyFitOptions& o = ProxyFitState(state).options;
+  bool changed = false;
+  float wf = static_cast<float>(o.fit_weight), wu = static_cast<float>(o.unary_weight);
+  float wp = static_cast<float>(o.pair_weight);
+  ImGui::PushItemWidth(-70.0f);
+  changed |= ImGui::SliderFloat("wf", &wf, 0.001f, 10.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
+  HelpMarker(
+      "Weight of Efitting (§3.2): projected corners against the initial cuboids', "
+      "per normalised-image unit^2 (pixels / f). Paper: 0.03.");
+  changed |= ImGui::SliderFloat("wu", &wu, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  HelpMarker(
+      "Weight of Eunary (§3.2): GlobReflection and OnGround, per world unit^2. "
+      "Paper: 10.");
+  changed |= ImGui::SliderFloat("wp", &wp, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  HelpMarker("Weight of Epair, eq. (1): Symmetry, On and Side, per world unit^2. Paper: 3.");
+  ImGui::PopItemWidth();
+  o.fit_weight = wf, o.unary_weight = wu, o.pair_weight = wp;
+  ImGui::TextDisabled("constraints");
+  changed |= ImGui::Checkbox("GlobReflection", &o.glob_reflection);
+  ImGui::SameLine();
+  changed |= ImGui::Checkbox("OnGround", &o.on_ground);
+  changed |= ImGui::Checkbox("Symmetry", &o.symmetry);
+  ImGui::SameLine();
+  changed |= ImGui::Checkbox("On", &o.on);
+  ImGui::SameLine();
+  changed |= ImGui::Checkbox("Side", &o.side);
+  HelpMarker("Untick a constraint to drop its residual blocks from the fit.");
+  if (changed) ResolveWhenLive(state);
+}
+
+// ---- The Parameters tab: one row per cuboid.
+
+// The "init" cell: how the initial cuboid was lifted, details in the tooltip.
+void InitCell(const ProxyInit* init) {
+  if (init == nullptr) {
+    ImGui::TextDisabled("-");
+    return;
+  }
+  ImGui::TextUnformatted(init->init_method.c_str());
+  if (ImGui::IsItemHovered()) {
+    // hexagon (edges grouped by vanishing point), thin_fallback or edge_on_fallback.
+    ImGui::SetTooltip("%s: %d sides, depth gauge %s, support-line RMS %.2f px",
+                      init->init_method.c_str(), init->sides, init->gauge.c_str(),
+                      init->fit_rms_px);
+  }
+}
+
+void CuboidRow(const std::string& name, const ProxyInit* init, const Cuboid& now,
+               const Cuboid* before, bool highlighted) {
+  const ImVec4 changed_color(1.0f, 0.85f, 0.3f, 1.0f);
+  ImGui::TableNextRow();
+  if (highlighted) ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(80, 80, 140, 255));
+  ImGui::TableNextColumn();
+  ImGui::TextUnformatted(name.c_str());
+  ImGui::TableNextColumn();
+  InitCell(init);
+  for (int k = 0; k < 6; ++k) {
+    ImGui::TableNextColumn();
+    const auto value = [k](const Cuboid& c) { return k < 3 ? c.center[k] : c.size[k - 3]; };
+    const double v = value(now);
+    if (before != nullptr && std::abs(v - value(*before)) > 1e-6) {
+      ImGui::TextColored(changed_color, "%.3f", v);
+    } else {
+      ImGui::Text("%.3f", v);
+    }
+  }
+}
+
+void CuboidTable(AppState* state) {
+  const StageSlot& slot = state->slot(kProxyFitStage);
+  const std::vector<Cuboid> now = CuboidsAt(slot.trace, slot.iteration);
+  const std::vector<Cuboid> before =
+      slot.iteration > 0 ? CuboidsAt(slot.trace, slot.iteration - 1) : std::vector<Cuboid>();
+  const auto& blocks = slot.trace.header.parameter_blocks;
+  // How each initial cuboid was lifted (absent when replaying a trace file).
+  const ProxyFitOutput* output = ProxyFitResult(*state);
+  const std::vector<int> highlighted = HighlightedComponents(*state);
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
+                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
+  if (!ImGui::BeginTable("cuboids", 8, flags)) return;
+  ImGui::TableSetupScrollFreeze(0, 1);
+  ImGui::TableSetupColumn("component", ImGuiTableColumnFlags_WidthFixed);
+  ImGui::TableSetupColumn("init", ImGuiTableColumnFlags_WidthFixed);
+  for (const char* h : {"cx", "cy", "cz", "sx", "sy", "sz"}) {
+    ImGui::TableSetupColumn(h, ImGuiTableColumnFlags_WidthStretch);
+  }
+  ImGui::TableHeadersRow();
+  for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {
+    const bool lit =
+        std::find(highlighted.begin(), highlighted.end(), static_cast<int>(i)) != highlighted.end();
+    const ProxyInit* init = output && i < output->init.size() ? &output->init[i] : nullptr;
+    CuboidRow(blocks[i].name, init, now[i], i < before.size() ? &before[i] : nullptr, lit);
+  }
+  ImGui::EndTable();
+}
+
+// ---- Script actions.
+
+void ValidateWeightsAction(const ActionChecker& check) {
+  const nlohmann::json& action = check.action();
+  check.Number("fit"), check.Number("unary"), check.Number("pair");
+  for (const char* w : {"fit", "unary", "pair"}) {
+    if (check.Has(w) && action[w].get<double>() < 0.0) check.Fail(w, "a weight must be >= 0");
+  }
+  if (!check.Has("constraints")) return;
+  if (!action["constraints"].is_object()) check.Fail("constraints", "expected an object");
+  for (const auto& [name, value] : action["constraints"].items()) {
+    ConstraintType type;
+    if (!ConstraintTypeFromString(name, &type)) {
+      check.Fail("constraints." + name,
+                 "unknown constraint: valid are GlobReflection, OnGround, Symmetry, On, Side");
+    }
+    if (!value.is_boolean()) check.Fail("constraints." + name, "expected true or false");
+  }
+}
+
+bool* ConstraintToggle(ProxyFitOptions* o, ConstraintType type) {
+  switch (type) {
+    case ConstraintType::kGlobReflection:
+      return &o->glob_reflection;
+    case ConstraintType::kOnGround:
+      return &o->on_ground;
+    case ConstraintType::kSymmetry:
+      return &o->symmetry;
+    case ConstraintType::kOn:
+      return &o->on;
+    case ConstraintType::kSide:
+      return &o->side;
+  }
+  return nullptr;
+}
+
+void ApplyWeightsAction(const nlohmann::json& action, ActionContext* context) {
+  ProxyFitOptions& o = ProxyFitState(context->state).options;
+  o.fit_weight = action.value("fit", o.fit_weight);
+  o.unary_weight = action.value("unary", o.unary_weight);
+  o.pair_weight = action.value("pair", o.pair_weight);
+  for (const auto& [name, value] : action.value("constraints", nlohmann::json::object()).items()) {
+    ConstraintType type;
+    ConstraintTypeFromString(name, &type);
+    *ConstraintToggle(&o, type) = value.get<bool>();
+  }
+  ResolveWhenLive(context->state);
+}
+
+}  // namespace
+
+StageDescriptor ProxyFitStage() {
+  StageDescriptor d;
+  d.name = kProxyFitStage;
+  d.input = StageInputKind::kImageObject;
+  d.make_stage = [] { return std::unique_ptr<Stage>(new ProxyFit()); };
+  d.make_data = [] { return std::unique_ptr<StageData>(new ProxyFitData()); };
+  d.make_input = MakeInput;
+  d.apply = Apply;
+  d.reset = Reset;
+  d.decode = Decode;
+  d.options_ui = OptionsUi;
+  d.parameters_tab = CuboidTable;
+  d.actions = {{"weights", ValidateWeightsAction, ApplyWeightsAction}};
+  return d;
+}
+
+ProxyFitData& ProxyFitState(AppState* state) { return state->data<ProxyFitData>(kProxyFitStage); }
+
+const ProxyFitData& ProxyFitState(const AppState& state) {
+  return state.data<ProxyFitData>(kProxyFitStage);
+}
+
+const ProxyFitOutput* ProxyFitResult(const AppState& state) {
+  return state.output<ProxyFitOutput>(kProxyFitStage);
+}
+
+std::vector<Cuboid> CuboidsAt(const Trace& trace, int iteration) {
+  std::vector<Cuboid> cuboids;
+  if (trace.iterations.empty()) return cuboids;
+  const IterationRecord& record =
+      trace.iterations[std::clamp(iteration, 0, static_cast<int>(trace.iterations.size()) - 1)];
+  size_t offset = 0;
+  for (const ParameterBlockInfo& block : trace.header.parameter_blocks) {
+    const size_t n = block.labels.size();
+    if (offset + n > record.parameters.size()) break;
+    Cuboid cuboid;
+    bool is_cuboid = false;
+    for (size_t k = 0; k < n; ++k) {
+      const std::string& label = block.labels[k];
+      const double v = record.parameters[offset + k];
+      if (label.size() == 2 && label[0] == 'c' && label[1] >= 'x' && label[1] <= 'z') {
+        cuboid.center[label[1] - 'x'] = v;
+        is_cuboid = true;
+      } else if (label.size() == 6 && label.rfind("log_s", 0) == 0) {
+        cuboid.size[label[5] - 'x'] = std::exp(v);
+      } else if (label.size() == 2 && label[0] == 's' && label[1] >= 'x' && label[1] <= 'z') {
+        cuboid.size[label[1] - 'x'] = v;
+      }
+    }
+    if (is_cuboid) cuboids.push_back(cuboid);
+    offset += n;
+  }
+  return cuboids;
+}
+
+}  // namespace viewaware::app

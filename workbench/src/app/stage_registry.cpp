@@ -1,0 +1,55 @@
+// The registered stages. A new stage: its stage_<name>.h/.cpp, and one line below.
+#include <cstdio>
+
+#include "app/app_state.h"
+#include "app/stage_calibration.h"
+#include "app/stage_proxy_fit.h"
+
+namespace viewaware::app {
+
+const std::vector<StageDescriptor>& Stages() {
+  static const std::vector<StageDescriptor> stages = {
+      CalibrationStage(),  // §3.2, App. A.1: the camera from the coordinate frame
+      ProxyFitStage(),     // §3.2: structure-aware 3D proxy fitting
+  };
+  return stages;
+}
+
+const StageDescriptor* FindStage(const std::string& name) {
+  for (const StageDescriptor& stage : Stages()) {
+    if (stage.name == name) return &stage;
+  }
+  return nullptr;
+}
+
+std::string StageNames(const std::string& separator) {
+  std::string names;
+  for (const StageDescriptor& stage : Stages()) {
+    names += (names.empty() ? "" : separator) + stage.name;
+  }
+  return names;
+}
+
+bool InputAvailable(const AppState& state, StageInputKind kind) {
+  switch (kind) {
+    case StageInputKind::kImageObject:
+      return state.object.has_value();
+    case StageInputKind::kCompositeSpec:
+      return state.object && !state.dataset.empty();
+    case StageInputKind::kDataset:
+      return !state.dataset.empty();
+  }
+  return false;
+}
+
+std::string ClockFreeReport(const std::string& stage, const SolveSummary& s) {
+  const size_t end = s.message.find(". ");
+  const std::string message = end == std::string::npos ? s.message : s.message.substr(0, end);
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer), "%s: %s after %d iterations, cost %.4g -> %.4g%s%s",
+                stage.c_str(), s.termination.c_str(), s.iterations, s.initial_cost, s.final_cost,
+                message.empty() ? "" : ": ", message.c_str());
+  return buffer;
+}
+
+}  // namespace viewaware::app
