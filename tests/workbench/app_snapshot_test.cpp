@@ -84,5 +84,48 @@ TEST_CASE("a trace opened without its image") {
               {"trace_without_image"}, "app_snapshot_trace");
 }
 
+// Runs `actions` headless and returns its captures (named by `captures`).
+std::vector<Image> RunCaptures(const std::string& actions, const std::vector<std::string>& captures,
+                               const std::string& out_name) {
+  auto workbench = testing::HeadlessWorkbench();
+  REQUIRE(workbench);
+  const std::string out = testing::FreshDir(out_name);
+  EnqueueScript(ParseScript("{\"actions\": " + actions + "}", "texture.json", ""),
+                &workbench->state());
+  std::string why;
+  REQUIRE(workbench->RunQueuedActions(out, &why) == static_cast<int>(captures.size()));
+  std::vector<Image> images;
+  for (const std::string& name : captures) images.push_back(ReadImage(out + "/" + name, true));
+  return images;
+}
+
+TEST_CASE("the 3D view shows the photo of the image selected last, not of a same-sized one") {
+  {
+    AppState demo;
+    testing::OpenTestDemo(&demo);
+  }
+  const std::string open = R"({"action": "open", "path": ")" + testing::AppDemoDir() + R"("})";
+  // chair_01 then cup_01: both 640 x 480, so an address-and-size key would keep the chair.
+  const std::vector<Image> switched = RunCaptures("[" + open + R"(,
+      {"action": "select", "image": "chair_01"},
+      {"action": "capture", "name": "chair.png", "view": "scene3d"},
+      {"action": "select", "image": "cup_01"},
+      {"action": "capture", "name": "cup.png", "view": "scene3d"}])",
+                                                  {"chair.png", "cup.png"}, "app_texture_switch");
+  // Opening a folder selects its first image (the chair): open the cup's file alone.
+  const std::vector<Image> fresh = RunCaptures(R"([{"action": "open", "path": ")" +
+                                                   testing::AppDemoDir() + R"(/cup/cup_01.json"},
+      {"action": "capture", "name": "cup.png", "view": "scene3d"}])",
+                                               {"cup.png"}, "app_texture_fresh");
+  viz::CompareOptions options;
+  options.channel_threshold = 16;
+  options.max_fraction = 0.001;
+  const viz::CompareResult same = viz::CompareImages(fresh[0], switched[1], options);
+  INFO(same.message);
+  CHECK(same.passed);
+  // The test can fail: the chair's view differs from the cup's.
+  CHECK_FALSE(viz::CompareImages(fresh[0], switched[0], options).passed);
+}
+
 }  // namespace
 }  // namespace viewaware::app

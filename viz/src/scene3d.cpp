@@ -184,6 +184,7 @@ struct Scene3dRenderer::Impl {
   internal::FramebufferTarget target;
   ImageTexture billboard;
   const Image* billboard_source = nullptr;
+  std::uint64_t billboard_id = 0;
   int billboard_width = 0, billboard_height = 0;
 
   void Draw(const std::vector<Vertex>& vertices, GLenum primitive, int shading) {
@@ -332,10 +333,11 @@ void Scene3dRenderer::Render(const Scene3d& scene, const OrbitCamera& camera, in
     }
     if (scene.source_image != nullptr && !scene.source_image->empty()) {
       const Image* image = scene.source_image;
-      if (image != impl.billboard_source || image->width != impl.billboard_width ||
-          image->height != impl.billboard_height) {
+      if (image != impl.billboard_source || scene.source_image_id != impl.billboard_id ||
+          image->width != impl.billboard_width || image->height != impl.billboard_height) {
         impl.billboard.Upload(*image);
         impl.billboard_source = image;
+        impl.billboard_id = scene.source_image_id;
         impl.billboard_width = image->width;
         impl.billboard_height = image->height;
       }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <deque>
 #include <map>
 #include <memory>
@@ -98,6 +99,7 @@ struct AppState {
   int selected_entry = -1;
   std::string annotation_path;   // "" when nothing (or only a trace) is open
   std::optional<ImageObject> object;
+  std::uint64_t object_id = 0;  // a new one per opened object: textures of it key on it
   std::optional<CategorySpec> spec;
   std::vector<std::string> warnings;
   std::string trace_path;        // the last opened trace file

@@ -2,6 +2,7 @@
 // renderer. Created, used and destroyed with the workbench's render context current.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -13,7 +14,7 @@ namespace viewaware::app {
 
 struct GpuResources {
   viz::ImageTexture image;
-  std::string image_source;  // annotation path of the uploaded image
+  std::uint64_t image_id = 0;  // AppState::object_id of the uploaded image
   std::map<std::string, std::unique_ptr<viz::ImageTexture>> thumbnails;  // by annotation path
   std::map<std::string, std::string> thumbnail_errors;
   viz::Scene3dRenderer scene;

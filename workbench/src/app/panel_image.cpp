@@ -286,9 +286,9 @@ void DrawImagePanel(AppState* state, GpuResources* gpu) {
     return;
   }
   const ImageObject& object = *state->object;
-  if (gpu->image_source != state->annotation_path) {
+  if (gpu->image_id != state->object_id) {
     gpu->image.Upload(object.image);
-    gpu->image_source = state->annotation_path;
+    gpu->image_id = state->object_id;
   }
   const bool hovered = ImageCanvas(state, image_min, canvas_size);
   const viz::ImageView& view = state->image_view.view;

@@ -41,7 +41,10 @@ void DrawScenePanel(AppState* state, GpuResources* gpu) {
     if (kind == viz::LinkKind::kSymmetry) scene.symmetry_plane = Plane::kYZ;
   }
   if (state->camera) scene.source_camera = state->camera;
-  if (state->object && state->camera) scene.source_image = &state->object->image;
+  if (state->object && state->camera) {
+    scene.source_image = &state->object->image;
+    scene.source_image_id = state->object_id;
+  }
   const int hovered = viz::Scene3dWidget("scene", &gpu->scene, scene, &state->orbit, ImVec2(-1, -1));
   if (hovered >= 0 && static_cast<size_t>(hovered) < names.size()) {
     state->hovered_component = hovered;

@@ -202,6 +202,7 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
     std::vector<std::string> warnings;
     ImageObject object = LoadImageObject(path, spec, SceneOptions(), &warnings);
     state->object = std::move(object);
+    ++state->object_id;
     state->spec = std::move(spec);
     state->warnings = std::move(warnings);
     state->annotation_path = path;

@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -70,6 +71,9 @@ struct Scene3d {
   std::optional<Plane> symmetry_plane;       // a translucent quad through the origin
   std::optional<Camera> source_camera;       // its frustum, apex at the camera centre
   const Image* source_image = nullptr;       // billboard at the frustum's far end (not owned)
+  // The identity of source_image's pixels: the billboard re-uploads when it changes (an
+  // address and a size repeat between images; 0 = key by address and size alone).
+  std::uint64_t source_image_id = 0;
 };
 
 struct Scene3dOptions {
