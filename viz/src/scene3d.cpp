@@ -350,6 +350,7 @@ struct Scene3dRenderer::Impl {
   internal::FramebufferTarget target;
   ImageTexture billboard;
   const Image* billboard_source = nullptr;
+  std::uint64_t billboard_id = 0;
   int billboard_width = 0, billboard_height = 0;
 
   void Draw(const std::vector<Vertex>& vertices, GLenum primitive, int shading) {
@@ -366,7 +367,7 @@ struct Scene3dRenderer::Impl {
   void UseProgram(const internal::GlView& view, const Scene3dOptions& options);
   OpaqueBatches CollectOpaque(const Scene3d& scene, bool show_source_camera,
                               const Scene3dOptions& options);
-  void UploadBillboard(const Image& image);
+  void UploadBillboard(const Image& image, std::uint64_t image_id);
   void DrawOpaque(const OpaqueBatches& batches);
   void DrawLinksOnTop(const std::vector<Scene3d::Link>& links);
   void DrawTranslucent(const Scene3d& scene, std::vector<int> ghosts,
@@ -436,7 +437,7 @@ OpaqueBatches Scene3dRenderer::Impl::CollectOpaque(const Scene3d& scene, bool sh
   if (show_source_camera && source && source->IsFinite() && source->width > 0) {
     const auto corners = AddSourceFrustum(*source, options.frustum_depth, &batches.lines);
     if (scene.source_image != nullptr && !scene.source_image->empty()) {
-      UploadBillboard(*scene.source_image);
+      UploadBillboard(*scene.source_image, scene.source_image_id);
       AddBillboard(corners, source->cam_from_world_rotation().transpose().col(2),
                    &batches.billboard);
     }
@@ -444,14 +445,16 @@ OpaqueBatches Scene3dRenderer::Impl::CollectOpaque(const Scene3d& scene, bool sh
   return batches;
 }
 
-// Uploads the source image unless it is the one uploaded last.
-void Scene3dRenderer::Impl::UploadBillboard(const Image& image) {
-  if (&image == billboard_source && image.width == billboard_width &&
-      image.height == billboard_height) {
+// Uploads the source image unless it is the one uploaded last: the same object (its
+// identity, not its address, which repeats between same-sized images) and size.
+void Scene3dRenderer::Impl::UploadBillboard(const Image& image, std::uint64_t image_id) {
+  if (&image == billboard_source && image_id == billboard_id &&
+      image.width == billboard_width && image.height == billboard_height) {
     return;
   }
   billboard.Upload(image);
   billboard_source = &image;
+  billboard_id = image_id;
   billboard_width = image.width;
   billboard_height = image.height;
 }

@@ -12,7 +12,8 @@ namespace viewaware::app {
 
 void DrawScenePanel(AppState* state, GpuResources* gpu) {
   viz::Scene3d scene;
-  const std::vector<Cuboid> cuboids = DisplayCuboids(*state);
+  std::vector<Cuboid> cuboids;
+  const StageSlot* source = CuboidSource(*state, &cuboids);
   const std::vector<std::string> names = ComponentNames(*state);
   const std::vector<int> highlighted = HighlightedComponents(*state);
   for (size_t i = 0; i < cuboids.size(); ++i) {
@@ -26,9 +27,9 @@ void DrawScenePanel(AppState* state, GpuResources* gpu) {
                                                 : viz::CuboidStyle::kSolidWireframe;
     scene.cuboids.push_back(cuboid);
   }
-  // Links: the pairwise residual blocks of the proxy fit.
-  const Trace& fit = state->slot(StageKind::kProxyFit).trace;
-  for (const ResidualBlockInfo& block : fit.header.residual_blocks) {
+  // Links: the pairwise residual blocks of the stage that gave the cuboids.
+  const std::vector<ResidualBlockInfo> none;
+  for (const ResidualBlockInfo& block : source ? source->trace.header.residual_blocks : none) {
     if (block.components.size() != 2) continue;
     viz::LinkKind kind;
     if (!viz::LinkKindFromString(block.constraint, &kind)) continue;
@@ -40,7 +41,10 @@ void DrawScenePanel(AppState* state, GpuResources* gpu) {
     if (kind == viz::LinkKind::kSymmetry) scene.symmetry_plane = Plane::kYZ;
   }
   if (state->camera) scene.source_camera = state->camera;
-  if (state->object && state->camera) scene.source_image = &state->object->image;
+  if (state->object && state->camera) {
+    scene.source_image = &state->object->image;
+    scene.source_image_id = state->object_id;
+  }
   const int hovered = viz::Scene3dWidget("scene", &gpu->scene, scene, &state->orbit, ImVec2(-1, -1));
   if (hovered >= 0 && static_cast<size_t>(hovered) < names.size()) {
     state->hovered_component = hovered;
