@@ -19,6 +19,10 @@ if(TARGET fit_observer_bench)
 endif()
 # The real-photograph accuracy report (a plain main that prints tables; ../shared/realdata).
 add_executable(realdata_report realdata_report.cpp)
-target_link_libraries(realdata_report PRIVATE viewaware::solver viewaware::opencv doctest::doctest)
+target_link_libraries(realdata_report PRIVATE viewaware::solver viewaware::opencv_calib3d doctest::doctest)
 target_include_directories(realdata_report PRIVATE "${PROJECT_SOURCE_DIR}/tests" "${PROJECT_SOURCE_DIR}/solver/src")
 target_compile_definitions(realdata_report PRIVATE VIEWAWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VIEWAWARE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+# The dense-polygon benchmark times ApproximatePolygon itself (a private solver header).
+if(TARGET dense_polygon_bench)
+  target_include_directories(dense_polygon_bench PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
+endif()

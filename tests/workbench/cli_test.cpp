@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -103,6 +105,153 @@ TEST_CASE("bad input exits with code 2 and a one-line message naming file and fi
   run = RunCli("inspect " + DemoDir() + "/chair/chair_01.json --category sofa");
   CHECK(run.exit_code == 2);
   CHECK(run.err.rfind("error: sofa: category: neither a built-in category", 0) == 0);
+}
+
+// A copy of the demo's first chair in a fresh folder, edited by `edit` (its JSON), its image
+// beside it; with the demo's category.json too when `with_category`.
+std::string EditedChair(const std::string& name, bool with_category,
+                        const std::function<void(nlohmann::ordered_json*)>& edit) {
+  const std::string dir = ProcessDir(name);
+  const std::string chair = DemoDir() + "/chair/chair_01";
+  std::filesystem::copy_file(chair + ".png", dir + "/chair_01.png");
+  if (with_category) {
+    std::filesystem::copy_file(DemoDir() + "/chair/category.json", dir + "/category.json");
+  }
+  nlohmann::ordered_json doc = nlohmann::ordered_json::parse(ReadFileToString(chair + ".json"));
+  edit(&doc);
+  WriteFileAtomically(dir + "/chair.json", doc.dump());
+  return dir + "/chair.json";
+}
+
+// The first polygon of the document: its index and label.
+std::pair<int, std::string> FirstPolygon(const nlohmann::ordered_json& doc) {
+  for (size_t i = 0; i < doc["shapes"].size(); ++i) {
+    if (doc["shapes"][i]["shape_type"] == "polygon") {
+      return {static_cast<int>(i), doc["shapes"][i]["label"].get<std::string>()};
+    }
+  }
+  return {-1, ""};
+}
+
+// Every command that reads an annotation, with and without a category.json beside it.
+void CheckEveryCommandSays(const std::string& name,
+                           const std::function<void(nlohmann::ordered_json*)>& edit,
+                           const std::function<std::string(const std::string& file,
+                                                           const nlohmann::ordered_json& doc)>&
+                               message) {
+  for (const bool with_category : {true, false}) {
+    nlohmann::ordered_json edited;
+    const std::string file = EditedChair(name + (with_category ? "_cat" : ""), with_category,
+                                         [&](nlohmann::ordered_json* doc) {
+                                           edit(doc);
+                                           edited = *doc;
+                                         });
+    const std::string expected = "error: " + message(file, edited) + "\n";
+    for (const char* command : {"inspect", "calibrate", "fit"}) {
+      const std::string category = with_category ? "" : " --category chair";
+      for (const std::string& extra : {category, category + " --json"}) {
+        CAPTURE(command);
+        CAPTURE(extra);
+        const Run run = RunCli(std::string(command) + " " + file + extra);
+        CHECK(run.exit_code == 2);
+        CHECK(run.err == expected);
+        CHECK(run.out.empty());
+      }
+    }
+  }
+}
+
+TEST_CASE("every command rejects an image whose size the annotation misstates, in one message") {
+  CheckEveryCommandSays(
+      "cli_size",
+      [](nlohmann::ordered_json* doc) {
+        (*doc)["imageWidth"] = 9999;
+        (*doc)["imageHeight"] = 7;
+      },
+      [](const std::string& file, const nlohmann::ordered_json&) {
+        const Run original = RunCli("inspect " + DemoDir() + "/chair/chair_01.json --json");
+        const nlohmann::json report = nlohmann::json::parse(original.out);
+        return file + ": imageWidth: the annotation says 9999x7 but the image is " +
+               std::to_string(report["image"]["width"].get<int>()) + "x" +
+               std::to_string(report["image"]["height"].get<int>());
+      });
+}
+
+TEST_CASE("every command rejects absurd and non-finite coordinates at load, naming the point") {
+  CheckEveryCommandSays(
+      "cli_absurd",
+      [](nlohmann::ordered_json* doc) {
+        const int shape = FirstPolygon(*doc).first;
+        (*doc)["shapes"][shape]["points"][1] = {1e308, 20};
+      },
+      [](const std::string& file, const nlohmann::ordered_json& doc) {
+        const auto [shape, label] = FirstPolygon(doc);
+        return file + ": shapes[" + std::to_string(shape) + "].points[1]: '" + label +
+               "': (1e+308, 20) lies beyond 100 image widths of the " +
+               std::to_string(doc["imageWidth"].get<int>()) + "x" +
+               std::to_string(doc["imageHeight"].get<int>()) + " image";
+      });
+}
+
+TEST_CASE("every command rejects a polygon of two points in the same words") {
+  CheckEveryCommandSays(
+      "cli_two_points",
+      [](nlohmann::ordered_json* doc) {
+        const int shape = FirstPolygon(*doc).first;
+        auto& points = (*doc)["shapes"][shape]["points"];
+        points = {points[0], points[1]};
+      },
+      [](const std::string& file, const nlohmann::ordered_json& doc) {
+        const auto [shape, label] = FirstPolygon(doc);
+        return file + ": shapes[" + std::to_string(shape) + "].points: polygon '" + label +
+               "' needs at least 3 points, got 2";
+      });
+}
+
+TEST_CASE("every command says that shapes is missing, and escapes a binary file's bytes") {
+  CheckEveryCommandSays(
+      "cli_no_shapes", [](nlohmann::ordered_json* doc) { doc->erase("shapes"); },
+      [](const std::string& file, const nlohmann::ordered_json&) {
+        return file + ": shapes: missing: a LabelMe annotation lists its polygons, points and "
+                      "lines there";
+      });
+  const std::string png = DemoDir() + "/chair/chair_01.png";
+  for (const char* command : {"inspect", "calibrate", "fit"}) {
+    const Run run = RunCli(std::string(command) + " " + png);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "error: " + png +
+                         ": not a LabelMe JSON file: binary data at byte 0 (the file starts "
+                         "with '\\x89PNG  \\x1a ')\n");
+  }
+}
+
+TEST_CASE("--focal is a prior and --hold-focal holds it, in calibrate, fit and evaluate") {
+  const std::string chair = DemoDir() + "/chair/chair_01.json";
+  for (const char* command : {"calibrate", "fit"}) {
+    CAPTURE(command);
+    Run run = RunCli(std::string(command) + " " + chair + " --json --focal 700 --hold-focal");
+    CHECK(run.exit_code == 0);
+    nlohmann::json out = nlohmann::json::parse(run.out);
+    CHECK(out["camera"]["focal"].get<double>() == 700.0);
+    CHECK(out["focal_source"] == "fixed");
+    // A prior: the annotation's parallel lines move f away from it.
+    run = RunCli(std::string(command) + " " + chair + " --json --focal 700");
+    CHECK(run.exit_code == 0);
+    out = nlohmann::json::parse(run.out);
+    CHECK(out["camera"]["focal"].get<double>() != doctest::Approx(700.0).epsilon(0.01));
+    CHECK(out["focal_source"] != "fixed");
+  }
+  for (const std::string& command :
+       {"calibrate " + chair, "fit " + chair, "evaluate " + DemoDir()}) {
+    CAPTURE(command);
+    for (const char* bad : {" --hold-focal", " --focal inf", " --focal nan", " --focal -3"}) {
+      CAPTURE(bad);
+      const Run run = RunCli(command + bad);
+      CHECK(run.exit_code == 2);
+      CHECK(run.err.find("focal") != std::string::npos);
+      CHECK(run.err.find('\n') == run.err.size() - 1);
+    }
+  }
 }
 
 TEST_CASE("bad options and usage exit with code 2") {

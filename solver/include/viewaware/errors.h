@@ -24,8 +24,13 @@ class InputError : public std::runtime_error {
   std::string file_, field_, reason_;
 };
 
-// "FILE: FIELD: REASON" (or "FILE: REASON" with an empty field).
+// "FILE: FIELD: REASON" (or "FILE: REASON" with an empty field), on one line of text: line
+// breaks and tabs become spaces, other control bytes and bytes that are not UTF-8 (a binary
+// file's, quoted) are escaped as \xNN.
 std::string FormatInputError(const std::string& file, const std::string& field,
                              const std::string& reason);
+
+// The length (1 to 4) of the UTF-8 sequence starting at text[i]; 0 when it is not one.
+size_t Utf8SequenceLength(const std::string& text, size_t i);
 
 }  // namespace viewaware

@@ -81,7 +81,9 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
 
 struct EvaluationOptions {
   ProxyFitOptions fit;         // spec and initial are ignored (taken per image)
-  double focal_override = 0;   // > 0: hold the focal length at this value (pixels)
+  double focal_prior = 0;      // > 0: the calibration's focal prior (pixels), as --focal
+  bool hold_focal = false;     // hold f at focal_prior (needs focal_prior > 0)
+  std::string category;        // "": category.json beside each annotation
 };
 
 // Loads, calibrates (Calibrate), fits (FitProxies) and evaluates one annotation.

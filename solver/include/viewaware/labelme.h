@@ -44,6 +44,8 @@ struct LabelMeDocument {
 
 // Parses LabelMe JSON text; `origin` (normally the file path) names it in errors, which
 // point at the field, e.g. "chair.json: shapes[3].points: a polygon needs 3 points, got 2".
+// Rejects binary data, a missing `shapes` array, and coordinates that CheckCoordinates
+// rejects (against imageWidth / imageHeight when the file gives them).
 LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& origin);
 LabelMeDocument ReadLabelMe(const std::string& path);
 
@@ -51,9 +53,15 @@ LabelMeDocument ReadLabelMe(const std::string& path);
 std::string LabelMeToJson(const LabelMeDocument& document);
 void WriteLabelMe(const std::string& path, const LabelMeDocument& document);  // atomic
 
+// Throws InputError naming the shape and point ("shapes[2].points[5]") when a coordinate is
+// not finite, or (when width and height are known, > 0) lies beyond 100 image sizes
+// (100 * max(width, height)) from the origin: no later stage sees nan, inf or overflow.
+void CheckCoordinates(const LabelMeDocument& document, int width, int height);
+
 // The image of a document: imageData when present, else the file at imagePath.
-// Throws InputError naming the JSON file and `imagePath` / `imageData` on failure, and when
-// the decoded size disagrees with imageWidth / imageHeight.
+// Throws InputError naming the JSON file and `imagePath` / `imageData` on failure, when
+// the decoded size disagrees with imageWidth / imageHeight, and when CheckCoordinates
+// rejects a point against the image's size.
 struct Image;
 Image LoadLabelMeImage(const LabelMeDocument& document);
 

@@ -48,7 +48,8 @@ struct Component {
   int pixel_count = 0;
   int visible_pixel_count = 0;
   Image texture;  // RGB, image-sized: the component's pixels, occluded ones inpainted,
-                  // black outside the mask
+                  // black outside the mask; empty unless SceneOptions::build_textures
+                  // (ComponentTexture computes it on demand)
   Eigen::Vector3d major_color_rgb = Eigen::Vector3d::Zero();  // mc, 0..255
   Eigen::Vector3d major_color_lab = Eigen::Vector3d::Zero();  // CIE L*a*b*
   double major_color_share = 0.0;  // fraction of visible pixels in the dominant cluster
@@ -79,9 +80,11 @@ struct ImageObject {
 struct SceneOptions {
   double contact_tolerance_px = 2.0;  // masks closer than this touch (pixels)
   int contact_samples = 16;           // contact sample points per edge (at most)
+  bool build_textures = false;        // fill Component::texture (costly: an inpaint per part)
   bool inpaint_occluded = true;       // fill occluded texture pixels (OpenCV photo::inpaint)
   double inpaint_radius_px = 3.0;
   int kmeans_attempts = 3;     // k-means restarts for the major colour (k = 2)
+  int colour_samples = 2000;   // visible pixels (at most, evenly spread) clustered for it
   int min_polygon_pixels = 4;  // a silhouette covering fewer pixels is an error
 
   bool IsValid(std::string* why) const;
@@ -97,6 +100,19 @@ CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document);
 ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image,
                              const CategorySpec& spec, const SceneOptions& options,
                              std::vector<std::string>* warnings);
+
+// Component::texture of `component` of an object built from `image`: its pixels, the
+// occluded ones inpainted from its own visible pixels, black outside its mask.
+Image ComponentTexture(const Image& image, const Component& component,
+                       const SceneOptions& options);
+
+// Every polygon and rectangle shape of a document (not only the category's components),
+// read and checked exactly as BuildImageObject checks its components' (at least 3 points,
+// non-zero area, at least options.min_polygon_pixels pixels in the image; warnings the
+// same): for a command that needs silhouettes without a category (`calibrate`).
+std::vector<Polygon2d> ReadAnnotationPolygons(const LabelMeDocument& document,
+                                              const Image& image, const SceneOptions& options,
+                                              std::vector<std::string>* warnings);
 
 // ReadLabelMe + LoadLabelMeImage + BuildImageObject.
 ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,

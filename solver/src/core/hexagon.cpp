@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
+#include <utility>
+#include <vector>
 
 namespace viewaware::internal {
 namespace {
@@ -22,6 +25,140 @@ bool IntersectLines(const Eigen::Vector2d& p, const Eigen::Vector2d& r, const Ei
   *x = p + t * r;
   return true;
 }
+
+// Greedy minimum-area enclosing polygon, in O(n log n): the hull in a doubly linked list, the
+// candidates of both kinds (remove an edge by extending its neighbours; drop a vertex) in two
+// min-heaps keyed by (area, vertex id). A step changes only the candidates next to it; the old
+// heap entries of those go stale (a version counter per vertex) and are skipped when popped.
+// Vertex ids keep the hull's order, so (area, id) breaks ties exactly as a scan from the
+// first vertex would: the result is the one of the plain O(n^2) rescanning loop.
+class GreedyOutline {
+ public:
+  explicit GreedyOutline(Polygon2d hull) : points_(std::move(hull)) {
+    const int n = static_cast<int>(points_.size());
+    count_ = n;
+    prev_.resize(n);
+    next_.resize(n);
+    edge_version_.assign(n, 0);
+    vertex_version_.assign(n, 0);
+    alive_.assign(n, 1);
+    for (int i = 0; i < n; ++i) {
+      prev_[i] = (i + n - 1) % n;
+      next_[i] = (i + 1) % n;
+    }
+    for (int i = 0; i < n; ++i) {
+      PushEdge(i);
+      PushVertex(i);
+    }
+  }
+
+  // One step; false when no candidate is left.
+  bool Step() {
+    const Candidate* edge = Top(&edges_, edge_version_);
+    const Candidate* vertex = Top(&vertices_, vertex_version_);
+    if (edge && (!vertex || vertex->area >= 0.25 * edge->area)) {
+      RemoveEdge(edge->id, edge->point);
+    } else if (vertex) {
+      DropVertex(vertex->id);
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  int size() const { return count_; }
+
+  Polygon2d Polygon() const {
+    Polygon2d out;
+    out.reserve(count_);
+    for (size_t i = 0; i < points_.size(); ++i) {
+      if (alive_[i]) out.push_back(points_[i]);
+    }
+    return out;
+  }
+
+ private:
+  struct Candidate {
+    double area;
+    int id;
+    unsigned version;
+    Eigen::Vector2d point;  // edges only: where the extended neighbours meet
+  };
+  struct Later {
+    bool operator()(const Candidate& a, const Candidate& b) const {
+      return a.area > b.area || (a.area == b.area && a.id > b.id);
+    }
+  };
+  using Heap = std::priority_queue<Candidate, std::vector<Candidate>, Later>;
+
+  // Removing edge (id, next) by extending edges (prev, id) and (next, next of next).
+  void PushEdge(int id) {
+    ++edge_version_[id];
+    const Eigen::Vector2d& prev = points_[prev_[id]];
+    const Eigen::Vector2d& a = points_[id];
+    const Eigen::Vector2d& b = points_[next_[id]];
+    const Eigen::Vector2d& next = points_[next_[next_[id]]];
+    Eigen::Vector2d x;
+    if (!IntersectLines(prev, a - prev, next, b - next, &x)) return;
+    // The meeting point must lie beyond a (along prev->a) and beyond b (along next->b).
+    if ((x - a).dot(a - prev) < 0.0 || (x - b).dot(b - next) < 0.0) return;
+    const double added = std::abs(Cross(a, x, b)) * 0.5;
+    if (!(added < std::numeric_limits<double>::infinity())) return;
+    edges_.push({added, id, edge_version_[id], x});
+  }
+
+  // Dropping vertex id (loses area: the polygon no longer encloses).
+  void PushVertex(int id) {
+    ++vertex_version_[id];
+    const double lost = std::abs(Cross(points_[prev_[id]], points_[id], points_[next_[id]])) * 0.5;
+    if (!(lost < std::numeric_limits<double>::infinity())) return;
+    vertices_.push({lost, id, vertex_version_[id], Eigen::Vector2d::Zero()});
+  }
+
+  // The best current candidate of a heap, its stale entries discarded; null when empty.
+  const Candidate* Top(Heap* heap, const std::vector<unsigned>& version) {
+    while (!heap->empty()) {
+      const Candidate& top = heap->top();
+      if (alive_[top.id] && top.version == version[top.id]) return &top;
+      heap->pop();
+    }
+    return nullptr;
+  }
+
+  void Unlink(int id) {
+    next_[prev_[id]] = next_[id];
+    prev_[next_[id]] = prev_[id];
+    alive_[id] = 0;
+    --count_;
+  }
+
+  // Recomputes the candidates whose neighbourhood includes vertex `id`: edges starting up to
+  // two vertices before it and one after, vertices one either side.
+  void Refresh(int id) {
+    const int p = prev_[id], pp = prev_[p], n = next_[id];
+    for (int e : {pp, p, id, n}) PushEdge(e);
+    for (int v : {p, id, n}) PushVertex(v);
+  }
+
+  void RemoveEdge(int id, Eigen::Vector2d point) {
+    points_[id] = point;
+    Unlink(next_[id]);
+    Refresh(id);
+  }
+
+  void DropVertex(int id) {
+    const int p = prev_[id];
+    Unlink(id);
+    Refresh(p);  // edges from two before p to n, vertices p and n
+  }
+
+  Polygon2d points_;
+  std::vector<int> prev_, next_;
+  std::vector<unsigned> edge_version_, vertex_version_;
+  std::vector<char> alive_;
+  int count_ = 0;
+  Heap edges_, vertices_;
+};
 
 }  // namespace
 
@@ -49,48 +186,11 @@ Polygon2d ConvexHull(const Polygon2d& points) {
 Polygon2d ApproximatePolygon(const Polygon2d& polygon, int max_sides) {
   max_sides = std::max(3, max_sides);
   Polygon2d hull = ConvexHull(polygon);
-  while (static_cast<int>(hull.size()) > max_sides) {
-    const int n = static_cast<int>(hull.size());
-    // Candidate 1: remove edge (i, i+1) by extending edges (i-1, i) and (i+1, i+2).
-    double best_added = std::numeric_limits<double>::infinity();
-    int best_edge = -1;
-    Eigen::Vector2d best_point = Eigen::Vector2d::Zero();
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector2d& prev = hull[(i + n - 1) % n];
-      const Eigen::Vector2d& a = hull[i];
-      const Eigen::Vector2d& b = hull[(i + 1) % n];
-      const Eigen::Vector2d& next = hull[(i + 2) % n];
-      Eigen::Vector2d x;
-      if (!IntersectLines(prev, a - prev, next, b - next, &x)) continue;
-      // The meeting point must lie beyond a (along prev->a) and beyond b (along next->b).
-      if ((x - a).dot(a - prev) < 0.0 || (x - b).dot(b - next) < 0.0) continue;
-      const double added = std::abs(Cross(a, x, b)) * 0.5;
-      if (added < best_added) {
-        best_added = added;
-        best_edge = i;
-        best_point = x;
-      }
-    }
-    // Candidate 2: drop vertex i (loses area, the polygon no longer encloses): only when no
-    // edge can be removed, or when it is much cheaper.
-    double best_lost = std::numeric_limits<double>::infinity();
-    int best_vertex = -1;
-    for (int i = 0; i < n; ++i) {
-      const double lost = std::abs(Cross(hull[(i + n - 1) % n], hull[i], hull[(i + 1) % n])) * 0.5;
-      if (lost < best_lost) {
-        best_lost = lost;
-        best_vertex = i;
-      }
-    }
-    if (best_edge >= 0 && best_lost >= 0.25 * best_added) {
-      const int j = (best_edge + 1) % n;
-      hull[best_edge] = best_point;
-      hull.erase(hull.begin() + j);
-    } else {
-      hull.erase(hull.begin() + best_vertex);
-    }
+  if (static_cast<int>(hull.size()) <= max_sides) return hull;
+  GreedyOutline outline(std::move(hull));
+  while (outline.size() > max_sides && outline.Step()) {
   }
-  return hull;
+  return outline.Polygon();
 }
 
 std::array<Eigen::Vector3d, 3> VanishingPointsInImage(const Camera& camera) {

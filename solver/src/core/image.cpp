@@ -1,74 +1,124 @@
 #include "viewaware/image.h"
 
-#include "core/cv_bridge.h"
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+
+#include <jpeglib.h>
+#include <png.h>
 
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
+
+// PNG through libpng's simplified API and JPEG through libjpeg(-turbo), directly: OpenCV's
+// imgcodecs would decode the same pixels (it calls the same libraries with the same
+// defaults), but it pulls in GDAL, GDCM, OpenEXR, Poppler and ~140 other shared libraries
+// whose loading alone took most of every command's start-up.
 
 namespace viewaware {
 
 namespace {
 
-Image FromDecoded(const cv::Mat& decoded, bool keep_alpha) {
-  cv::Mat rgb;
-  if (decoded.channels() == 4 && keep_alpha) {
-    cv::cvtColor(decoded, rgb, cv::COLOR_BGRA2RGBA);
-  } else if (decoded.channels() == 4) {
-    cv::cvtColor(decoded, rgb, cv::COLOR_BGRA2RGB);
-  } else if (decoded.channels() == 1) {
-    cv::cvtColor(decoded, rgb, cv::COLOR_GRAY2RGB);
-  } else {
-    cv::cvtColor(decoded, rgb, cv::COLOR_BGR2RGB);
+bool IsPng(const std::string& bytes) {
+  return bytes.size() >= 8 && std::memcmp(bytes.data(), "\x89PNG\r\n\x1a\n", 8) == 0;
+}
+
+bool IsJpeg(const std::string& bytes) {
+  return bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
+         static_cast<unsigned char>(bytes[1]) == 0xD8 && static_cast<unsigned char>(bytes[2]) == 0xFF;
+}
+
+// RGB, or RGBA when the file has alpha (grey becomes RGB, grey + alpha RGBA).
+bool DecodePng(const std::string& bytes, Image* out) {
+  png_image png;
+  std::memset(&png, 0, sizeof(png));
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) return false;
+  const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
+  png.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
+  *out = Image(static_cast<int>(png.width), static_cast<int>(png.height), alpha ? 4 : 3);
+  if (!png_image_finish_read(&png, nullptr, out->pixels.data(), 0, nullptr)) {
+    png_image_free(&png);
+    return false;
   }
-  return internal::ImageFromMat(rgb);
+  return true;
+}
+
+struct JpegError {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+};
+
+void JpegFail(j_common_ptr info) { std::longjmp(reinterpret_cast<JpegError*>(info->err)->jump, 1); }
+
+// RGB (libjpeg's defaults: integer slow IDCT, fancy upsampling, as OpenCV decodes).
+bool DecodeJpeg(const std::string& bytes, Image* out) {
+  jpeg_decompress_struct info;
+  JpegError error;
+  info.err = jpeg_std_error(&error.manager);
+  error.manager.error_exit = JpegFail;
+  if (setjmp(error.jump)) {
+    jpeg_destroy_decompress(&info);
+    return false;
+  }
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(&info, TRUE);
+  info.out_color_space = JCS_RGB;
+  jpeg_start_decompress(&info);
+  if (info.output_components != 3) longjmp(error.jump, 1);
+  Image image(static_cast<int>(info.output_width), static_cast<int>(info.output_height), 3);
+  while (info.output_scanline < info.output_height) {
+    JSAMPROW row = image.at(0, static_cast<int>(info.output_scanline));
+    jpeg_read_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+  *out = std::move(image);
+  return true;
 }
 
 }  // namespace
 
 Image DecodeImage(const std::string& bytes, const std::string& origin) {
   if (bytes.empty()) throw InputError(origin, "", "empty image data");
-  cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-  cv::Mat decoded;
-  try {
-    decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    decoded.release();
-  }
-  if (decoded.empty()) throw InputError(origin, "", "not a readable image (PNG, JPEG, ...)");
-  if (decoded.depth() != CV_8U) {
-    cv::Mat converted;
-    decoded.convertTo(converted, CV_8U, decoded.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
-    decoded = converted;
-  }
-  return FromDecoded(decoded, /*keep_alpha=*/true);
+  Image image;
+  const bool decoded = (IsPng(bytes) && DecodePng(bytes, &image)) ||
+                       (IsJpeg(bytes) && DecodeJpeg(bytes, &image));
+  if (!decoded || image.empty()) throw InputError(origin, "", "not a readable image (PNG or JPEG)");
+  return image;
 }
 
 Image ReadImage(const std::string& path, bool keep_alpha) {
-  const std::string bytes = ReadFileToString(path);
-  Image image = DecodeImage(bytes, path);
+  Image image = DecodeImage(ReadFileToString(path), path);
   if (image.channels == 4 && !keep_alpha) {
-    cv::Mat rgb;
-    cv::cvtColor(internal::MatView(image), rgb, cv::COLOR_RGBA2RGB);
-    image = internal::ImageFromMat(rgb);
+    Image rgb(image.width, image.height, 3);
+    for (size_t i = 0, n = static_cast<size_t>(image.width) * image.height; i < n; ++i) {
+      std::memcpy(&rgb.pixels[3 * i], &image.pixels[4 * i], 3);
+    }
+    image = std::move(rgb);
   }
   return image;
 }
 
 std::string EncodePng(const Image& image) {
-  cv::Mat view = internal::MatView(image);
-  cv::Mat bgr;
-  if (image.channels == 3) {
-    cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
-  } else if (image.channels == 4) {
-    cv::cvtColor(view, bgr, cv::COLOR_RGBA2BGRA);
-  } else {
-    bgr = view;
+  png_image png;
+  std::memset(&png, 0, sizeof(png));
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(image.width);
+  png.height = static_cast<png_uint_32>(image.height);
+  png.format = image.channels == 4   ? PNG_FORMAT_RGBA
+               : image.channels == 3 ? PNG_FORMAT_RGB
+                                     : PNG_FORMAT_GRAY;
+  png_alloc_size_t size = 0;
+  if (!png_image_write_get_memory_size(png, size, 0, image.pixels.data(), 0, nullptr)) return {};
+  std::string bytes(size, '\0');
+  if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, image.pixels.data(), 0, nullptr)) {
+    return {};
   }
-  std::vector<unsigned char> bytes;
-  cv::imencode(".png", bgr, bytes, {cv::IMWRITE_PNG_COMPRESSION, 6});
-  return std::string(bytes.begin(), bytes.end());
+  bytes.resize(size);
+  return bytes;
 }
 
 void WritePng(const std::string& path, const Image& image) {

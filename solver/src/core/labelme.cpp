@@ -1,6 +1,8 @@
 #include "viewaware/labelme.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "viewaware/errors.h"
@@ -30,6 +32,31 @@ bool IsKnown(const std::string& key, const char* const (&fields)[N]) {
 
 std::string ShapeField(size_t index, const std::string& field) {
   return "shapes[" + std::to_string(index) + "]" + (field.empty() ? "" : "." + field);
+}
+
+std::string PointField(size_t shape, size_t point) {
+  return ShapeField(shape, "points[" + std::to_string(point) + "]");
+}
+
+// Coordinates farther than this many image sizes from the image are typos or overflow, not
+// annotations (their areas and projections would lose every digit).
+constexpr double kMaxImageSizes = 100.0;
+
+std::string FormatNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
+// The first byte offset where `text` is not UTF-8 text (a NUL or an invalid sequence), or
+// npos. JSON text is UTF-8; anything else is a binary file given by mistake.
+size_t FirstBinaryByte(const std::string& text) {
+  for (size_t i = 0; i < text.size();) {
+    const size_t length = Utf8SequenceLength(text, i);
+    if (length == 0 || text[i] == '\0') return i;
+    i += length;
+  }
+  return std::string::npos;
 }
 
 int ReadDimension(const json& root, const char* key, const std::string& origin) {
@@ -68,15 +95,13 @@ LabelMeShape ParseShape(const json& node, size_t index, const std::string& origi
     throw InputError(origin, ShapeField(index, "points"), "missing or not an array");
   }
   const json& points = node["points"];
+  shape.points.reserve(points.size());
   for (size_t k = 0; k < points.size(); ++k) {
     const json& p = points[k];
-    const std::string field = ShapeField(index, "points[" + std::to_string(k) + "]");
     if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      throw InputError(origin, field, "expected [x, y], got " + p.dump());
+      throw InputError(origin, PointField(index, k), "expected [x, y], got " + p.dump());
     }
-    const Eigen::Vector2d point(p[0].get<double>(), p[1].get<double>());
-    if (!point.allFinite()) throw InputError(origin, field, "not a finite number");
-    shape.points.push_back(point);
+    shape.points.emplace_back(p[0].get<double>(), p[1].get<double>());
   }
   for (auto it = node.begin(); it != node.end(); ++it) {
     if (!IsKnown(it.key(), kShapeFields)) shape.extra[it.key()] = it.value();
@@ -106,12 +131,27 @@ std::string LabelMeDocument::ResolvedImagePath() const {
 }
 
 LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& origin) {
+  if (const size_t at = FirstBinaryByte(json_text); at != std::string::npos) {
+    // The bytes are quoted as they are; FormatInputError escapes what is not text.
+    throw InputError(origin, "",
+                     "not a LabelMe JSON file: binary data at byte " + std::to_string(at) +
+                         " (the file starts with '" + json_text.substr(0, 8) + "')");
+  }
   const json root = ParseJsonText<json>(json_text, origin);
-  if (!root.is_object()) throw InputError(origin, "", "expected a JSON object at the top level");
+  if (!root.is_object()) {
+    throw InputError(origin, "",
+                     std::string("expected a JSON object with a 'shapes' array at the top level, "
+                                 "got ") + root.type_name());
+  }
   LabelMeDocument document;
   document.path = origin;
-  if (!root.contains("shapes") || !root["shapes"].is_array()) {
-    throw InputError(origin, "shapes", "missing or not an array");
+  if (!root.contains("shapes")) {
+    throw InputError(origin, "shapes",
+                     "missing: a LabelMe annotation lists its polygons, points and lines there");
+  }
+  if (!root["shapes"].is_array()) {
+    throw InputError(origin, "shapes",
+                     std::string("expected an array, got ") + root["shapes"].type_name());
   }
   if (root.contains("imagePath") && !root["imagePath"].is_null()) {
     if (!root["imagePath"].is_string()) throw InputError(origin, "imagePath", "not a string");
@@ -133,7 +173,29 @@ LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& or
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!IsKnown(it.key(), kDocumentFields)) document.extra[it.key()] = it.value();
   }
+  CheckCoordinates(document, document.image_width, document.image_height);
   return document;
+}
+
+void CheckCoordinates(const LabelMeDocument& document, int width, int height) {
+  const double limit = kMaxImageSizes * std::max(width, height);
+  for (size_t i = 0; i < document.shapes.size(); ++i) {
+    const LabelMeShape& shape = document.shapes[i];
+    for (size_t k = 0; k < shape.points.size(); ++k) {
+      const Eigen::Vector2d& p = shape.points[k];
+      if (!p.allFinite()) {
+        throw InputError(document.path, PointField(i, k),
+                         "'" + shape.label + "': a coordinate is not a finite number");
+      }
+      if (limit > 0.0 && (std::abs(p.x()) > limit || std::abs(p.y()) > limit)) {
+        throw InputError(document.path, PointField(i, k),
+                         "'" + shape.label + "': (" + FormatNumber(p.x()) + ", " +
+                             FormatNumber(p.y()) + ") lies beyond " +
+                             FormatNumber(kMaxImageSizes) + " image widths of the " +
+                             std::to_string(width) + "x" + std::to_string(height) + " image");
+      }
+    }
+  }
 }
 
 LabelMeDocument ReadLabelMe(const std::string& path) {
@@ -183,6 +245,7 @@ Image LoadLabelMeImage(const LabelMeDocument& document) {
                          std::to_string(document.image_height) + " but the image is " +
                          std::to_string(image.width) + "x" + std::to_string(image.height));
   }
+  CheckCoordinates(document, image.width, image.height);
   return image;
 }
 

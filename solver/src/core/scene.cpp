@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "core/cv_bridge.h"
 #include <nlohmann/json.hpp>
@@ -95,61 +96,114 @@ Polygon2d ShapePolygon(const LabelMeShape& shape, int index, const std::string& 
 // Rasterises a polygon in the continuous pixel convention of camera.h: a pixel is inside when
 // its centre is (even-odd rule, half-open spans), so abutting polygons share no pixel and a
 // W x H box covers exactly W x H pixels. (cv::fillPoly also paints the boundary pixels.)
+// Each edge adds its crossings to the rows it spans (bucketed by row), so the cost is the
+// number of points plus the number of crossings, not rows times points.
 Image RasterisePolygon(const Polygon2d& polygon, int width, int height) {
   Image mask(width, height, 1, 0);
-  std::vector<double> crossings;
-  const size_t n = polygon.size();
-  for (int y = 0; y < height; ++y) {
-    const double yc = y + 0.5;
-    crossings.clear();
-    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+  // Calls visit(row, x) for every crossing of an edge with a row's centre line y + 0.5 (the
+  // rows lo <= y + 0.5 < hi: the range is widened by a row each side, then each row tested
+  // exactly as the even-odd rule says).
+  auto for_each_crossing = [&](auto&& visit) {
+    for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
       const Eigen::Vector2d& a = polygon[i];
       const Eigen::Vector2d& b = polygon[j];
-      if ((a.y() > yc) != (b.y() > yc)) {
-        crossings.push_back(a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+      const double lo = std::min(a.y(), b.y()), hi = std::max(a.y(), b.y());
+      const int first = static_cast<int>(std::max(0.0, std::ceil(lo - 0.5) - 1.0));
+      const int last = static_cast<int>(std::min(double(height), std::ceil(hi - 0.5) + 1.0));
+      for (int y = first; y < last; ++y) {
+        const double yc = y + 0.5;
+        if ((a.y() > yc) != (b.y() > yc)) {
+          visit(y, a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+        }
       }
     }
-    std::sort(crossings.begin(), crossings.end());
-    for (size_t k = 0; k + 1 < crossings.size(); k += 2) {
+  };
+  // Crossings bucketed by row (counting sort): row y's are [start[y], start[y + 1]).
+  std::vector<int> start(static_cast<size_t>(height) + 1, 0);
+  for_each_crossing([&](int y, double) { ++start[y + 1]; });
+  for (int y = 0; y < height; ++y) start[y + 1] += start[y];
+  std::vector<double> crossings(start[height]);
+  std::vector<int> next(start.begin(), start.end() - 1);
+  for_each_crossing([&](int y, double x) { crossings[next[y]++] = x; });
+  for (int y = 0; y < height; ++y) {
+    double* row = crossings.data() + start[y];
+    const int count = start[y + 1] - start[y];
+    std::sort(row, row + count);
+    for (int k = 0; k + 1 < count; k += 2) {
       // Pixels whose centre x + 0.5 lies in [left, right).
-      const int first = std::max(0, static_cast<int>(std::ceil(crossings[k] - 0.5)));
-      const int last = std::min(width, static_cast<int>(std::ceil(crossings[k + 1] - 0.5)));
-      for (int x = first; x < last; ++x) *mask.at(x, y) = 255;
+      const int left = std::max(0, static_cast<int>(std::ceil(row[k] - 0.5)));
+      const int right = std::min(width, static_cast<int>(std::ceil(row[k + 1] - 0.5)));
+      for (int x = left; x < right; ++x) *mask.at(x, y) = 255;
     }
   }
   return mask;
 }
 
-// Dominant colour by k-means with k = 2 (§3.1) in CIE L*a*b*, a perceptual space.
-void ComputeMajorColour(const Image& image, const Image& visible, const SceneOptions& options,
-                        Component* component) {
-  constexpr int kMaxSamples = 20000;
-  std::vector<cv::Vec3b> rgb;
+// sRGB (D65) and CIE L*a*b*, with OpenCV's constants (cv::COLOR_RGB2Lab on floats), computed
+// exactly instead of through OpenCV's interpolation tables, whose first use costs more than
+// the whole colour clustering of an image.
+constexpr double kWhiteX = 0.950456, kWhiteZ = 1.088754;
+
+double LinearFromSrgb(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+double SrgbFromLinear(double c) {
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
+double LabF(double t) { return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0; }
+double LabFInverse(double f) { return f > 0.206893 ? f * f * f : (f - 16.0 / 116.0) / 7.787; }
+
+// rgb in 0..1.
+Eigen::Vector3d LabFromRgb(const Eigen::Vector3d& rgb) {
+  const Eigen::Vector3d linear(LinearFromSrgb(rgb[0]), LinearFromSrgb(rgb[1]),
+                               LinearFromSrgb(rgb[2]));
+  const double x = (0.412453 * linear[0] + 0.357580 * linear[1] + 0.180423 * linear[2]) / kWhiteX;
+  const double y = 0.212671 * linear[0] + 0.715160 * linear[1] + 0.072169 * linear[2];
+  const double z = (0.019334 * linear[0] + 0.119193 * linear[1] + 0.950227 * linear[2]) / kWhiteZ;
+  const double fx = LabF(x), fy = LabF(y), fz = LabF(z);
+  const double l = y > 0.008856 ? 116.0 * fy - 16.0 : 903.3 * y;
+  return {l, 500.0 * (fx - fy), 200.0 * (fy - fz)};
+}
+
+// rgb in 0..1, not clamped.
+Eigen::Vector3d RgbFromLab(const Eigen::Vector3d& lab) {
+  const double y = lab[0] <= 8.0 ? lab[0] / 903.3 : std::pow((lab[0] + 16.0) / 116.0, 3.0);
+  const double fy = lab[0] <= 8.0 ? 7.787 * y + 16.0 / 116.0 : (lab[0] + 16.0) / 116.0;
+  const double x = kWhiteX * LabFInverse(lab[1] / 500.0 + fy);
+  const double z = kWhiteZ * LabFInverse(fy - lab[2] / 200.0);
+  const Eigen::Vector3d linear(3.240479 * x - 1.53715 * y - 0.498535 * z,
+                               -0.969256 * x + 1.875991 * y + 0.041556 * z,
+                               0.055648 * x - 0.204043 * y + 1.057311 * z);
+  return {SrgbFromLinear(linear[0]), SrgbFromLinear(linear[1]), SrgbFromLinear(linear[2])};
+}
+
+// Dominant colour by k-means with k = 2 (§3.1) in CIE L*a*b*, a perceptual space, on an even
+// sample of at most SceneOptions::colour_samples visible pixels (every stride-th in row order
+// inside the mask's bounding box).
+void ComputeMajorColour(const Image& image, const Image& visible, const cv::Rect& bounds,
+                        const SceneOptions& options, Component* component) {
   const int count = component->visible_pixel_count;
-  const int stride = std::max(1, count / kMaxSamples);
+  if (count == 0 || bounds.empty()) return;
+  const int stride = std::max(1, (count + options.colour_samples - 1) / options.colour_samples);
+  std::vector<cv::Vec3f> lab;
+  std::vector<Eigen::Vector3d> rgb;
   int seen = 0;
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      if (!*visible.at(x, y)) continue;
-      if (seen++ % stride == 0) {
-        const std::uint8_t* p = image.at(x, y);
-        rgb.emplace_back(p[0], p[1], p[2]);
-      }
+  for (int y = bounds.y; y < bounds.y + bounds.height; ++y) {
+    for (int x = bounds.x; x < bounds.x + bounds.width; ++x) {
+      if (!*visible.at(x, y) || seen++ % stride != 0) continue;
+      const std::uint8_t* p = image.at(x, y);
+      rgb.emplace_back(p[0], p[1], p[2]);
+      const Eigen::Vector3d l = LabFromRgb(rgb.back() / 255.0);
+      lab.emplace_back(float(l[0]), float(l[1]), float(l[2]));
     }
   }
-  if (rgb.empty()) return;
-  cv::Mat rgb_mat(static_cast<int>(rgb.size()), 1, CV_8UC3, rgb.data());
-  cv::Mat rgb_float, lab;
-  rgb_mat.convertTo(rgb_float, CV_32FC3, 1.0 / 255.0);
-  cv::cvtColor(rgb_float, lab, cv::COLOR_RGB2Lab);
-  cv::Mat samples = lab.reshape(1, lab.rows);
-  if (samples.rows < 2) {
-    const cv::Vec3f c = lab.at<cv::Vec3f>(0);
-    component->major_color_lab = {c[0], c[1], c[2]};
-    component->major_color_rgb = {double(rgb[0][0]), double(rgb[0][1]), double(rgb[0][2])};
+  if (lab.size() < 2) {
+    component->major_color_lab = {lab[0][0], lab[0][1], lab[0][2]};
+    component->major_color_rgb = rgb[0];
     component->major_color_share = 1.0;
     return;
   }
+  cv::Mat samples(static_cast<int>(lab.size()), 3, CV_32F, lab.data());
   cv::Mat labels, centres;
   cv::theRNG().state = 0x5eed;  // deterministic k-means++ seeding
   cv::kmeans(samples, 2, labels,
@@ -159,49 +213,66 @@ void ComputeMajorColour(const Image& image, const Image& visible, const SceneOpt
   const int dominant = in_first * 2 >= labels.rows ? 0 : 1;
   component->major_color_share =
       double(dominant == 0 ? in_first : labels.rows - in_first) / labels.rows;
-  cv::Mat centre_lab(1, 1, CV_32FC3,
-                     cv::Scalar(centres.at<float>(dominant, 0), centres.at<float>(dominant, 1),
-                                centres.at<float>(dominant, 2)));
-  cv::Mat centre_rgb;
-  cv::cvtColor(centre_lab, centre_rgb, cv::COLOR_Lab2RGB);
-  const cv::Vec3f l = centre_lab.at<cv::Vec3f>(0), c = centre_rgb.at<cv::Vec3f>(0);
-  component->major_color_lab = {l[0], l[1], l[2]};
+  const Eigen::Vector3d centre(centres.at<float>(dominant, 0), centres.at<float>(dominant, 1),
+                               centres.at<float>(dominant, 2));
+  component->major_color_lab = centre;
+  const Eigen::Vector3d centre_rgb = RgbFromLab(centre);
   for (int k = 0; k < 3; ++k) {
-    component->major_color_rgb[k] = std::clamp(double(c[k]) * 255.0, 0.0, 255.0);
+    component->major_color_rgb[k] = std::clamp(centre_rgb[k] * 255.0, 0.0, 255.0);
   }
 }
 
+// The bounding box of a mask's non-zero pixels (empty for an empty mask).
 cv::Rect MaskBounds(const Image& mask) {
-  cv::Mat points;
-  cv::findNonZero(MatView(mask), points);
-  return points.empty() ? cv::Rect() : cv::boundingRect(points);
+  int x0 = mask.width, x1 = -1, y0 = -1, y1 = -1;
+  const auto set = [](std::uint8_t value) { return value != 0; };
+  for (int y = 0; y < mask.height; ++y) {
+    const std::uint8_t* row = mask.at(0, y);
+    const std::uint8_t* end = row + mask.width;
+    const std::uint8_t* first = std::find_if(row, end, set);
+    if (first == end) continue;
+    const std::uint8_t* last =
+        std::find_if(std::make_reverse_iterator(end), std::make_reverse_iterator(first), set)
+            .base() - 1;
+    if (y0 < 0) y0 = y;
+    y1 = y;
+    x0 = std::min(x0, static_cast<int>(first - row));
+    x1 = std::max(x1, static_cast<int>(last - row));
+  }
+  return y1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
+
+}  // namespace
 
 // The component's pixels with its occluded part filled from its own visible pixels only:
 // inside a margin around its bounding box, everything that is not visible is inpainted, so
 // the occluder's colours never bleed in.
-void BuildTexture(const Image& image, const SceneOptions& options, Component* component) {
-  component->texture = Image(image.width, image.height, 3, 0);
-  const cv::Rect bounds = MaskBounds(component->mask);
-  if (bounds.empty()) return;
+Image ComponentTexture(const Image& image, const Component& component,
+                       const SceneOptions& options) {
+  Image texture(image.width, image.height, 3, 0);
+  const cv::Rect bounds = MaskBounds(component.mask);
+  if (bounds.empty()) return texture;
   const int margin = static_cast<int>(std::ceil(options.inpaint_radius_px)) + 2;
   const cv::Rect roi = (bounds + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
                        cv::Rect(0, 0, image.width, image.height);
   const cv::Mat source = MatView(image)(roi);
-  const cv::Mat visible = MatView(component->visible_mask)(roi);
-  const cv::Mat mask = MatView(component->mask)(roi);
+  const cv::Mat visible = MatView(component.visible_mask)(roi);
+  const cv::Mat mask = MatView(component.mask)(roi);
   cv::Mat filled;
-  const bool occluded = component->visible_pixel_count < component->pixel_count;
-  if (options.inpaint_occluded && occluded && component->visible_pixel_count > 0) {
+  const bool occluded = component.visible_pixel_count < component.pixel_count;
+  if (options.inpaint_occluded && occluded && component.visible_pixel_count > 0) {
     cv::Mat unknown;
     cv::bitwise_not(visible, unknown);
     cv::inpaint(source, unknown, filled, options.inpaint_radius_px, cv::INPAINT_TELEA);
   } else {
     filled = source;
   }
-  cv::Mat target = MatView(component->texture)(roi);
+  cv::Mat target = MatView(texture)(roi);
   filled.copyTo(target, mask);
+  return texture;
 }
+
+namespace {
 
 // Edges of G: components whose silhouettes touch or overlap within the tolerance, with
 // contact samples along the boundary stretch where they meet.
@@ -210,17 +281,21 @@ void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
   const int radius = std::max(1, static_cast<int>(std::ceil(options.contact_tolerance_px)));
   const cv::Mat disk =
       cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  const int width = object->image.width, height = object->image.height;
+  // Each mask grown by the tolerance, inside its bounding box widened by the radius (the
+  // only place it can grow into): grown[i] covers roi[i] of the image.
   std::vector<cv::Mat> grown(n);
-  std::vector<cv::Rect> bounds(n);
+  std::vector<cv::Rect> bounds(n), roi(n);
   for (int i = 0; i < n; ++i) {
-    cv::dilate(MatView(object->components[i].mask), grown[i], disk);
     bounds[i] = MaskBounds(object->components[i].mask);
     bounds[i] = (bounds[i] + cv::Size(2 * radius, 2 * radius) - cv::Point(radius, radius));
+    roi[i] = bounds[i] & cv::Rect(0, 0, width, height);
+    cv::dilate(MatView(object->components[i].mask)(roi[i]), grown[i], disk);
   }
-  const int width = object->image.width, height = object->image.height;
-  auto inside = [&](const cv::Mat& mask, const Eigen::Vector2d& p) {
+  auto inside = [&](int i, const Eigen::Vector2d& p) {
     const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
-    return x >= 0 && y >= 0 && x < width && y < height && mask.at<std::uint8_t>(y, x) != 0;
+    return roi[i].contains(cv::Point(x, y)) &&
+           grown[i].at<std::uint8_t>(y - roi[i].y, x - roi[i].x) != 0;
   };
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
@@ -229,7 +304,8 @@ void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
       const cv::Rect clipped = common & cv::Rect(0, 0, width, height);
       if (clipped.empty()) continue;
       cv::Mat touching;
-      cv::bitwise_and(grown[a](clipped), MatView(object->components[b].mask)(clipped), touching);
+      cv::bitwise_and(grown[a](clipped - roi[a].tl()), MatView(object->components[b].mask)(clipped),
+                      touching);
       const int overlap = cv::countNonZero(touching);
       if (overlap == 0) continue;
       ContactEdge edge;
@@ -242,7 +318,7 @@ void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
         const Polygon2d& outline = object->components[self].silhouette;
         const int dense = std::max(8, static_cast<int>(Perimeter(outline)));
         for (const Eigen::Vector2d& p : SampleBoundary(outline, dense)) {
-          if (inside(grown[other], p)) shared.push_back(p);
+          if (inside(other, p)) shared.push_back(p);
         }
       }
       if (shared.empty()) {  // one silhouette inside the other: use the overlap's centre
@@ -257,6 +333,59 @@ void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
       }
       object->edges.push_back(std::move(edge));
     }
+  }
+}
+
+// A polygon (or rectangle) shape as every command reads it: its polygon (ShapePolygon's
+// checks), its mask and pixel count (at least options.min_polygon_pixels); a warning when it
+// reaches outside the image. Nothing for other shapes (a warning unless they are part of the
+// frame).
+struct CheckedPolygon {
+  Polygon2d polygon;
+  Image mask;
+  int pixels = 0;
+};
+
+template <typename Warn>
+std::optional<CheckedPolygon> ReadPolygonShape(const LabelMeDocument& document, int i,
+                                               const Image& image, const SceneOptions& options,
+                                               const Warn& warn) {
+  const std::string& origin = document.path;
+  const LabelMeShape& shape = document.shapes[i];
+  if (shape.shape_type != "polygon" && shape.shape_type != "rectangle") {
+    if (!IsFrameLabel(shape.label)) {
+      warn(ShapeField(i) + ": " + shape.shape_type + " '" + shape.label +
+           "' is not part of the coordinate frame; ignored");
+    }
+    return std::nullopt;
+  }
+  if (IsFrameLabel(shape.label)) {
+    throw InputError(origin, ShapeField(i) + ".shape_type",
+                     "'" + shape.label + "' is a frame label but the shape is a polygon");
+  }
+  CheckedPolygon checked;
+  checked.polygon = ShapePolygon(shape, i, origin);
+  for (const Eigen::Vector2d& p : checked.polygon) {
+    if (p.x() < -0.5 || p.y() < -0.5 || p.x() > image.width + 0.5 || p.y() > image.height + 0.5) {
+      warn(ShapeField(i) + ": polygon '" + shape.label + "' reaches outside the " +
+           std::to_string(image.width) + "x" + std::to_string(image.height) + " image; clipped");
+      break;
+    }
+  }
+  checked.mask = RasterisePolygon(checked.polygon, image.width, image.height);
+  checked.pixels = cv::countNonZero(MatView(checked.mask));
+  if (checked.pixels < options.min_polygon_pixels) {
+    throw InputError(origin, ShapeField(i) + ".points",
+                     "polygon '" + shape.label + "' covers " + std::to_string(checked.pixels) +
+                         " pixels (fewer than " + std::to_string(options.min_polygon_pixels) +
+                         ")");
+  }
+  return checked;
+}
+
+void CheckImage(const std::string& origin, const Image& image) {
+  if (image.empty() || image.channels != 3) {
+    throw InputError(origin, "imagePath", "the image is empty or not RGB");
   }
 }
 
@@ -293,6 +422,7 @@ bool SceneOptions::IsValid(std::string* why) const {
     return fail("inpaint_radius_px must be in (0, 50]");
   }
   if (kmeans_attempts < 1) return fail("kmeans_attempts must be at least 1");
+  if (colour_samples < 2) return fail("colour_samples must be at least 2");
   if (min_polygon_pixels < 1) return fail("min_polygon_pixels must be at least 1");
   return true;
 }
@@ -356,9 +486,7 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
   const std::string& origin = document.path;
   std::string why;
   if (!options.IsValid(&why)) throw InputError(origin, "options", why);
-  if (image.empty() || image.channels != 3) {
-    throw InputError(origin, "imagePath", "the image is empty or not RGB");
-  }
+  CheckImage(origin, image);
   auto warn = [&](const std::string& text) {
     if (warnings) warnings->push_back(FormatInputError(origin, "", text));
   };
@@ -369,43 +497,22 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
   object.image = image;
   object.frame = ExtractCoordinateFrame(document);
 
-  // Paint order: every polygon occludes the ones before it, known type or not.
+  // Paint order: every polygon occludes the ones before it, known type or not. A
+  // component's mask stays in the component; only the other shapes keep theirs here.
   struct Painted {
     int shape;
-    Image mask;
+    Image mask;  // empty for a component
     bool is_component;
   };
   std::vector<Painted> painted;
   std::map<std::string, int> first_shape_of_name;
   for (int i = 0; i < static_cast<int>(document.shapes.size()); ++i) {
     const LabelMeShape& shape = document.shapes[i];
-    if (shape.shape_type != "polygon" && shape.shape_type != "rectangle") {
-      if (!IsFrameLabel(shape.label)) {
-        warn(ShapeField(i) + ": " + shape.shape_type + " '" + shape.label +
-             "' is not part of the coordinate frame; ignored");
-      }
-      continue;
-    }
-    if (IsFrameLabel(shape.label)) {
-      throw InputError(origin, ShapeField(i) + ".shape_type",
-                       "'" + shape.label + "' is a frame label but the shape is a polygon");
-    }
-    Polygon2d polygon = ShapePolygon(shape, i, origin);
-    for (const Eigen::Vector2d& p : polygon) {
-      if (p.x() < -0.5 || p.y() < -0.5 || p.x() > image.width + 0.5 || p.y() > image.height + 0.5) {
-        warn(ShapeField(i) + ": polygon '" + shape.label + "' reaches outside the " +
-             std::to_string(image.width) + "x" + std::to_string(image.height) + " image; clipped");
-        break;
-      }
-    }
-    Image mask = RasterisePolygon(polygon, image.width, image.height);
-    const int pixels = cv::countNonZero(MatView(mask));
-    if (pixels < options.min_polygon_pixels) {
-      throw InputError(origin, ShapeField(i) + ".points",
-                       "polygon '" + shape.label + "' covers " + std::to_string(pixels) +
-                           " pixels (fewer than " + std::to_string(options.min_polygon_pixels) +
-                           ")");
-    }
+    std::optional<CheckedPolygon> checked = ReadPolygonShape(document, i, image, options, warn);
+    if (!checked) continue;
+    Polygon2d& polygon = checked->polygon;
+    Image& mask = checked->mask;
+    const int pixels = checked->pixels;
     const ComponentType* type = spec.FindType(shape.label);
     if (!type) {
       warn(ShapeField(i) + ": label '" + shape.label + "' is not a type of category '" + spec.name +
@@ -430,7 +537,7 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
       warn(ShapeField(i) + ": '" + name + "' exceeds max_instances " +
            std::to_string(type->max_instances) + " of type '" + type->name + "'");
     }
-    painted.push_back({i, mask, true});
+    painted.push_back({i, Image(), true});
     component.mask = std::move(mask);
     object.components.push_back(std::move(component));
   }
@@ -442,8 +549,10 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
   cv::Mat covered_later(image.height, image.width, CV_8UC1, cv::Scalar(0));
   int component_index = static_cast<int>(object.components.size());
   for (int k = static_cast<int>(painted.size()) - 1; k >= 0; --k) {
+    const Image* mask = &painted[k].mask;
     if (painted[k].is_component) {
       Component& component = object.components[--component_index];
+      mask = &component.mask;
       component.visible_mask = component.mask;
       cv::Mat visible = MatView(component.visible_mask);
       visible.setTo(0, covered_later);
@@ -453,15 +562,32 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
              "' is fully occluded by later shapes");
       }
     }
-    cv::bitwise_or(covered_later, MatView(painted[k].mask), covered_later);
+    cv::bitwise_or(covered_later, MatView(*mask), covered_later);
   }
 
   for (Component& component : object.components) {
-    ComputeMajorColour(image, component.visible_mask, options, &component);
-    BuildTexture(image, options, &component);
+    ComputeMajorColour(image, component.visible_mask, MaskBounds(component.visible_mask), options,
+                       &component);
+    if (options.build_textures) component.texture = ComponentTexture(image, component, options);
   }
   BuildContactGraph(options, &object);
   return object;
+}
+
+std::vector<Polygon2d> ReadAnnotationPolygons(const LabelMeDocument& document,
+                                              const Image& image, const SceneOptions& options,
+                                              std::vector<std::string>* warnings) {
+  CheckImage(document.path, image);
+  auto warn = [&](const std::string& text) {
+    if (warnings) warnings->push_back(FormatInputError(document.path, "", text));
+  };
+  std::vector<Polygon2d> polygons;
+  for (int i = 0; i < static_cast<int>(document.shapes.size()); ++i) {
+    if (auto checked = ReadPolygonShape(document, i, image, options, warn)) {
+      polygons.push_back(std::move(checked->polygon));
+    }
+  }
+  return polygons;
 }
 
 ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,

@@ -233,16 +233,14 @@ ImageEvaluation EvaluateAnnotation(const std::string& annotation_path,
   ImageEvaluation failed;
   failed.annotation = annotation_path;
   try {
-    const CategorySpec spec = ResolveCategory(annotation_path, "");
+    const CategorySpec spec = ResolveCategory(annotation_path, options.category);
     failed.category = spec.name;
     const DemoTruth truth = ReadDemoTruth(truth_path);
     ImageObject object = LoadImageObject(annotation_path, spec, SceneOptions(), nullptr);
     CalibrationOptions calibration;
     calibration.source = annotation_path;
-    if (options.focal_override > 0.0) {
-      calibration.focal_prior = options.focal_override;
-      calibration.hold_focal = true;
-    }
+    calibration.focal_prior = options.focal_prior;
+    calibration.hold_focal = options.hold_focal && options.focal_prior > 0.0;
     CalibrationSummary calibrated;
     if (!CalibrateImageObject(calibration, object, &calibrated)) {
       failed.error = "calibration failed: " + calibrated.solve.message;

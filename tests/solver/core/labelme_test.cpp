@@ -67,7 +67,11 @@ TEST_CASE("LabelMe errors name the file, the field and the reason") {
   CHECK(InputErrorMessage([] { ParseLabelMe("{\"shapes\": [", "bad.json"); })
             .rfind("bad.json: malformed JSON: parse error", 0) == 0);
   CHECK(InputErrorMessage([] { ParseLabelMe(R"({"imagePath": "a.png"})", "a.json"); }) ==
-        "a.json: shapes: missing or not an array");
+        "a.json: shapes: missing: a LabelMe annotation lists its polygons, points and lines there");
+  CHECK(InputErrorMessage([] { ParseLabelMe(R"({"shapes": {}})", "a.json"); }) ==
+        "a.json: shapes: expected an array, got object");
+  CHECK(InputErrorMessage([] { ParseLabelMe("[1, 2]", "a.json"); }) ==
+        "a.json: expected a JSON object with a 'shapes' array at the top level, got array");
   CHECK(InputErrorMessage([] {
           ParseLabelMe(R"({"imagePath": "a.png", "shapes": [{"label": "seat",
             "points": [[1, 2], [3]], "shape_type": "polygon"}]})",
@@ -82,6 +86,48 @@ TEST_CASE("LabelMe errors name the file, the field and the reason") {
   CHECK(InputErrorMessage([] {
           ParseLabelMe(R"({"imagePath": "a.png", "imageWidth": -3, "shapes": []})", "a.json");
         }) == "a.json: imageWidth: expected a positive integer, got -3");
+}
+
+// A one-polygon document whose seat's second point is `point` (JSON text).
+std::string SeatWithPoint(const std::string& point) {
+  return R"({"imagePath": "a.png", "imageWidth": 64, "imageHeight": 48, "shapes": [
+    {"label": "seat", "points": [[1, 2], )" + point + R"(, [30, 40]], "shape_type": "polygon"}]})";
+}
+
+TEST_CASE("LabelMe rejects non-finite and absurd coordinates at load, naming shape and point") {
+  // 1e999 overflows a double: read as inf, never passed on.
+  CHECK(InputErrorMessage([] { ParseLabelMe(SeatWithPoint("[1e999, 5]"), "a.json"); }) ==
+        "a.json: shapes[0].points[1]: 'seat': a coordinate is not a finite number");
+  // Beyond 100 image widths (100 * max(64, 48) = 6400 px).
+  CHECK(InputErrorMessage([] { ParseLabelMe(SeatWithPoint("[1e308, 5]"), "a.json"); }) ==
+        "a.json: shapes[0].points[1]: 'seat': (1e+308, 5) lies beyond 100 image widths of the "
+        "64x48 image");
+  CHECK(InputErrorMessage([] { ParseLabelMe(SeatWithPoint("[3, -6401]"), "a.json"); }) ==
+        "a.json: shapes[0].points[1]: 'seat': (3, -6401) lies beyond 100 image widths of the "
+        "64x48 image");
+  // Within: far outside the image but plausible (a part cut off by the frame).
+  CHECK(ParseLabelMe(SeatWithPoint("[-6400, 6400]"), "a.json").shapes[0].points[1].x() == -6400);
+  // Without imageWidth / imageHeight the limit comes from the image, when it is loaded.
+  LabelMeDocument unsized = ParseLabelMe(
+      R"({"imagePath": "a.png", "shapes": [{"label": "seat", "points": [[1, 2], [1e9, 5]]}]})",
+      "a.json");
+  CHECK(InputErrorMessage([&] { CheckCoordinates(unsized, 640, 480); }) ==
+        "a.json: shapes[0].points[1]: 'seat': (1e+09, 5) lies beyond 100 image widths of the "
+        "640x480 image");
+}
+
+TEST_CASE("a binary file is named as such, its bytes escaped, on one line") {
+  const std::string png("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
+  CHECK(InputErrorMessage([&] { ParseLabelMe(png, "chair.png"); }) ==
+        "chair.png: not a LabelMe JSON file: binary data at byte 0 (the file starts with "
+        "'\\x89PNG  \\x1a ')");
+  // UTF-8 text (a label in another script) is text, kept as it is.
+  CHECK(InputErrorMessage([] {
+          ParseLabelMe(R"({"imagePath": "a.png", "shapes": [{"label": "siège", "points": 3}]})",
+                       "a.json");
+        }) == "a.json: shapes[0].points: missing or not an array");
+  CHECK(FormatInputError("a.json", "shapes[0].label", "'si\xc3\xa8ge\x01\xff'") ==
+        "a.json: shapes[0].label: 'si\xc3\xa8ge\\x01\\xff'");
 }
 
 TEST_CASE("base64 round trip and rejection of foreign characters") {

@@ -118,9 +118,23 @@ TEST_CASE("later shapes occlude earlier ones in the visible mask") {
   CHECK(object.components[3].visible_pixel_count == object.components[3].pixel_count);
 }
 
+TEST_CASE("textures are built only when asked for, and then as ComponentTexture computes them") {
+  const ImageObject lazy = BuildChair();
+  CHECK(lazy.components[0].texture.empty());
+  SceneOptions options;
+  options.build_textures = true;
+  const ImageObject eager =
+      BuildImageObject(ChairDocument(), ChairImage(), LoadCategorySpec("chair"), options, nullptr);
+  for (size_t i = 0; i < eager.components.size(); ++i) {
+    CHECK(eager.components[i].texture.pixels ==
+          ComponentTexture(lazy.image, lazy.components[i], options).pixels);
+  }
+}
+
 TEST_CASE("occluded texture pixels are inpainted from the component's own pixels") {
   const ImageObject object = BuildChair();
-  const Component& seat = object.components[0];
+  Component seat = object.components[0];
+  seat.texture = ComponentTexture(object.image, seat, SceneOptions());
   // Row 41 is hidden behind the back; its fill must come from the seat (blue), not the
   // back's grey.
   const std::uint8_t* filled = seat.texture.at(30, 41);
@@ -139,6 +153,59 @@ TEST_CASE("the major colour is the dominant k-means cluster") {
   CHECK(seat.major_color_rgb.z() == doctest::Approx(200).epsilon(0.05));
   CHECK(seat.major_color_share == doctest::Approx(42.0 / 60.0).epsilon(0.01));
   CHECK(seat.major_color_lab.x() > 20.0);  // L* of a mid blue
+}
+
+TEST_CASE("the major colour's L*a*b* is CIE's (D65) and converts back to the same sRGB") {
+  // A uniform seat of pure red and one of a mid blue: L*a*b* from the CIE formulas
+  // (sRGB red = 53.24, 80.09, 67.20; (30, 60, 200) = 33.30, 42.26, -74.72), as OpenCV's
+  // cv::COLOR_RGB2Lab gives them.
+  for (const auto& [rgb, lab] :
+       {std::pair{Eigen::Vector3d(255, 0, 0), Eigen::Vector3d(53.24, 80.09, 67.20)},
+        std::pair{Eigen::Vector3d(30, 60, 200), Eigen::Vector3d(33.30, 42.26, -74.72)}}) {
+    Image image(100, 100, 3, 0);
+    for (int y = 0; y < 100; ++y) {
+      for (int x = 0; x < 100; ++x) {
+        for (int c = 0; c < 3; ++c) image.at(x, y)[c] = static_cast<std::uint8_t>(rgb[c]);
+      }
+    }
+    const ImageObject object =
+        BuildImageObject(ChairDocument(), image, LoadCategorySpec("chair"), SceneOptions(), nullptr);
+    const Component& seat = object.components[0];
+    CHECK((seat.major_color_lab - lab).cwiseAbs().maxCoeff() < 0.02);
+    CHECK((seat.major_color_rgb - rgb).cwiseAbs().maxCoeff() < 0.01);
+  }
+}
+
+TEST_CASE("a polygon with thousands of redundant points gives the same object as the plain one") {
+  // Each side of every component polygon split into 2 000 collinear points (a mask tracer's
+  // output): the same masks, pixel for pixel, the same colours and the same contact graph.
+  LabelMeDocument dense = ChairDocument();
+  for (LabelMeShape& shape : dense.shapes) {
+    if (shape.shape_type != "polygon") continue;
+    Polygon2d points;
+    for (size_t i = 0; i < shape.points.size(); ++i) {
+      const Eigen::Vector2d a = shape.points[i], b = shape.points[(i + 1) % shape.points.size()];
+      for (int k = 0; k < 2000; ++k) points.push_back(a + (b - a) * (k / 2000.0));
+    }
+    shape.points = points;
+  }
+  const ImageObject plain = BuildChair();
+  const ImageObject object =
+      BuildImageObject(dense, ChairImage(), LoadCategorySpec("chair"), SceneOptions(), nullptr);
+  REQUIRE(object.components.size() == plain.components.size());
+  for (size_t i = 0; i < plain.components.size(); ++i) {
+    CAPTURE(i);
+    CHECK(object.components[i].silhouette.size() == 4 * 2000);
+    CHECK(object.components[i].mask.pixels == plain.components[i].mask.pixels);
+    CHECK(object.components[i].visible_mask.pixels == plain.components[i].visible_mask.pixels);
+    CHECK(object.components[i].major_color_rgb == plain.components[i].major_color_rgb);
+  }
+  REQUIRE(object.edges.size() == plain.edges.size());
+  for (size_t e = 0; e < plain.edges.size(); ++e) {
+    CHECK(object.edges[e].a == plain.edges[e].a);
+    CHECK(object.edges[e].b == plain.edges[e].b);
+    CHECK(object.edges[e].overlap_pixels == plain.edges[e].overlap_pixels);
+  }
 }
 
 TEST_CASE("touching silhouettes are joined by an edge with contact points between them") {

@@ -1,4 +1,5 @@
-// viewaware calibrate FILE.json [--focal F] [--hold-focal] [--trace T.jsonl] [--json]
+// viewaware calibrate FILE.json [--category NAME] [--focal F] [--hold-focal] [--trace T.jsonl]
+//                               [--json]
 // Coordinate-frame calibration of one LabelMe annotation (App. A.1). --json prints one
 // object: {"camera" (as in *.truth.json), "focal_source", "focal_determined",
 // "min_singular_value", "min_singular_value_no_prior", "residuals", "summary", "warnings"};
@@ -8,18 +9,16 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "viewaware/calibration.h"
-#include "viewaware/labelme.h"
-#include "viewaware/scene.h"
 #include "viewaware/trace.h"
 
 namespace viewaware::cli {
 namespace {
 
 struct CalibrateArgs {
-  std::string path;
-  double focal = 0.0;
-  bool hold_focal = false;
+  std::string path, category;
+  FocalArgs focal;
   std::string trace_path;
   bool json = false;
 };
@@ -63,25 +62,25 @@ nlohmann::ordered_json CalibrationToJson(const CalibrationSummary& summary) {
 }
 
 int RunCalibrate(const CalibrateArgs& args) {
-  const LabelMeDocument document = ReadLabelMe(args.path);
-  const CoordinateFrame frame = ExtractCoordinateFrame(document);
+  // Read and checked as by every command (the image's size, the polygons).
+  const Annotation annotation = ReadAnnotation(args.path, args.category, /*need_category=*/false);
+  for (const std::string& warning : annotation.warnings) {
+    std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  }
   CalibrationOptions options;
   options.source = args.path;
-  options.focal_prior = args.focal;
-  options.hold_focal = args.hold_focal;
+  ApplyFocal(args.focal, &options);
   TraceRecorder recorder;
   if (!args.trace_path.empty()) options.observers.push_back(&recorder);
   CalibrationSummary summary;
-  // The component polygons: their box-like outlines are a focal source (silhouettes), the
-  // same as in `viewaware fit` and the evaluation (CalibrateImageObject).
-  std::vector<Polygon2d> silhouettes;
-  for (const LabelMeShape& shape : document.shapes) {
-    if (shape.shape_type == "polygon" && shape.points.size() >= 3) {
-      silhouettes.push_back(shape.points);
-    }
-  }
-  const bool usable = CalibrateWithSilhouettes(options, frame, silhouettes, document.image_width,
-                                               document.image_height, &summary);
+  // The silhouettes' box-like outlines are a focal source: with a category its components,
+  // as `viewaware fit` and the evaluation calibrate (CalibrateImageObject); without one,
+  // every polygon of the file.
+  const bool usable =
+      annotation.object
+          ? CalibrateImageObject(options, *annotation.object, &summary)
+          : CalibrateWithSilhouettes(options, annotation.frame, annotation.polygons,
+                                     annotation.image.width, annotation.image.height, &summary);
   if (!args.trace_path.empty()) WriteTraces(args.trace_path, {recorder.trace()});
   std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
   if (args.json) std::printf("%s\n", CalibrationToJson(summary).dump(2).c_str());
@@ -95,21 +94,12 @@ void RegisterCalibrate(CLI::App& app, int* exit_code) {
   CLI::App* command = app.add_subcommand(
       "calibrate", "coordinate-frame camera calibration of a LabelMe annotation (App. A.1)");
   command->add_option("file", args->path, "the LabelMe annotation (.json)")->required();
-  command
-      ->add_option("--focal", args->focal,
-                   "focal length prior in pixels (default: 1.2 * max(width, height), weak)")
-      ->check(CLI::PositiveNumber);
-  command->add_flag("--hold-focal", args->hold_focal, "hold f at --focal (focal_source fixed)");
+  AddCategoryOption(command, &args->category);
+  AddFocalOptions(command, &args->focal);
   command->add_option("--trace", args->trace_path, "write the solve's trace (JSON Lines)");
   command->add_flag("--json", args->json, "print one JSON object on stdout");
-  command->callback([args, exit_code] {
-    if (args->hold_focal && !(args->focal > 0.0)) {
-      std::fprintf(stderr, "error: --hold-focal needs --focal F\n");
-      *exit_code = kExitBadInput;
-      return;
-    }
-    *exit_code = RunGuarded([&] { return RunCalibrate(*args); });
-  });
+  command->callback(
+      [args, exit_code] { *exit_code = RunGuarded([&] { return RunCalibrate(*args); }); });
 }
 
 }  // namespace viewaware::cli

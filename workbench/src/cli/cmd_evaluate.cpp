@@ -1,4 +1,4 @@
-// viewaware evaluate DIR [--json] [--focal F] [--weights ...]
+// viewaware evaluate DIR [--json] [--category NAME] [--focal F] [--hold-focal] [--weights ...]
 // Every annotation with a <stem>.truth.json beside it: calibration errors and, for the
 // initial and the structure-aware cuboids, projected IoU, centre error and structure
 // residuals (% of object height); a row per image, then medians per category and overall.
@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include <nlohmann/json.hpp>
 
 #include "viewaware/evaluation.h"
@@ -15,8 +16,8 @@ namespace viewaware::cli {
 namespace {
 
 struct EvaluateArgs {
-  std::string dir, weights;
-  double focal = 0.0;
+  std::string dir, weights, category;
+  FocalArgs focal;
   bool json = false;
 };
 
@@ -91,7 +92,9 @@ void PrintRow(const std::string& name, double focal, double rotation, double ori
 
 int RunEvaluate(const EvaluateArgs& args) {
   EvaluationOptions options;
-  options.focal_override = args.focal;
+  options.focal_prior = args.focal.focal;
+  options.hold_focal = args.focal.hold;
+  options.category = args.category;
   std::string why;
   if (!args.weights.empty() && !ParseProxyWeights(args.weights, &options.fit, &why)) {
     std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
@@ -148,7 +151,8 @@ void RegisterEvaluate(CLI::App& app, int* exit_code) {
   evaluate->add_option("dir", args->dir, "folder of annotations (searched recursively)")
       ->required();
   evaluate->add_flag("--json", args->json, "print one JSON object on stdout");
-  evaluate->add_option("--focal", args->focal, "hold the focal length at F pixels");
+  AddCategoryOption(evaluate, &args->category);
+  AddFocalOptions(evaluate, &args->focal);
   evaluate->add_option("--weights", args->weights, "proxy-fit weights, e.g. fit=0.03,pair=3");
   evaluate->callback(
       [args, exit_code] { *exit_code = RunGuarded([&] { return RunEvaluate(*args); }); });

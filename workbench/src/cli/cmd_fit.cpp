@@ -1,4 +1,5 @@
-// viewaware fit FILE.json [--category NAME] [--focal F] [--weights fit=0.03,unary=10,pair=3]
+// viewaware fit FILE.json [--category NAME] [--focal F] [--hold-focal]
+//                         [--weights fit=0.03,unary=10,pair=3]
 //                         [--trace T.jsonl] [--json] [--out FITTED.json]
 // Calibrates the coordinate frame, then fits the structure-aware cuboid proxies (§3.2).
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "viewaware/calibration.h"
 #include "viewaware/labelme.h"
 #include "viewaware/proxies.h"
@@ -25,15 +27,18 @@ nlohmann::json EnergiesToJson(const ProxyEnergies& e) {
 
 struct FitArgs {
   std::string file, category, weights, trace, out;
-  double focal = 0.0;
+  FocalArgs focal;
   bool json = false;
 };
 
 int RunFit(const FitArgs& args) {
-  const CategorySpec spec = ResolveCategory(args.file, args.category);
-  std::vector<std::string> warnings;
-  ImageObject object = LoadImageObject(args.file, spec, SceneOptions(), &warnings);
-  for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  // Read and checked as by every command (the image's size, the polygons).
+  Annotation annotation = ReadAnnotation(args.file, args.category, /*need_category=*/true);
+  const CategorySpec& spec = *annotation.spec;
+  ImageObject& object = *annotation.object;
+  for (const std::string& warning : annotation.warnings) {
+    std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  }
 
   ProxyFitOptions fit;
   std::string why;
@@ -43,10 +48,7 @@ int RunFit(const FitArgs& args) {
   }
   CalibrationOptions calibration;
   calibration.source = args.file;
-  if (args.focal > 0.0) {
-    calibration.focal_prior = args.focal;
-    calibration.hold_focal = true;
-  }
+  ApplyFocal(args.focal, &calibration);
   TraceRecorder calibration_trace, fit_trace;
   if (!args.trace.empty()) calibration.observers.push_back(&calibration_trace);
   CalibrationSummary calibrated;
@@ -92,7 +94,7 @@ int RunFit(const FitArgs& args) {
                        {"initial_size", Vector3ToJson(summary.init[i].cuboid.size)}});
   }
   if (!args.out.empty()) {
-    LabelMeDocument document = ReadLabelMe(args.file);
+    LabelMeDocument& document = annotation.document;
     document.extra["viewaware_camera"] = camera_json;
     document.extra["viewaware_focal_source"] = calibrated.focal_source;
     document.extra["viewaware_cuboids"] = cuboids;
@@ -144,9 +146,8 @@ void RegisterFit(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<FitArgs>();
   CLI::App* fit = app.add_subcommand("fit", "calibrate, then fit the structure-aware cuboids");
   fit->add_option("file", args->file, "LabelMe annotation (.json)")->required();
-  fit->add_option("--category", args->category, "category name or spec file (default: "
-                                                "category.json beside the annotation)");
-  fit->add_option("--focal", args->focal, "hold the focal length at F pixels");
+  AddCategoryOption(fit, &args->category);
+  AddFocalOptions(fit, &args->focal);
   fit->add_option("--weights", args->weights, "e.g. fit=0.03,unary=10,pair=3 (any subset)");
   fit->add_option("--trace", args->trace, "write the calibration and proxy_fit traces (JSONL)");
   fit->add_flag("--json", args->json, "print one JSON object on stdout");

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "cli/report.h"
 #include "viewaware/scene.h"
 
@@ -18,18 +19,14 @@ void RegisterInspect(CLI::App& app, int* exit_code) {
   CLI::App* command = app.add_subcommand(
       "inspect", "Validate a LabelMe annotation; list its components, contact graph, warnings");
   command->add_option("file", args->file, "LabelMe JSON file")->required();
-  command->add_option("--category", args->category,
-                      "category name or spec file (default: category.json beside the file)");
+  AddCategoryOption(command, &args->category);
   command->add_flag("--json", args->json, "print one JSON object on stdout");
   command->callback([args, exit_code] {
     *exit_code = RunGuarded([&] {
-      // The file's own errors first, then its category, then its image.
-      const LabelMeDocument document = ReadLabelMe(args->file);
-      const CategorySpec spec = ResolveCategory(args->file, args->category);
-      const Image image = LoadLabelMeImage(document);
-      std::vector<std::string> warnings;
-      const ImageObject object =
-          BuildImageObject(document, image, spec, SceneOptions(), &warnings);
+      // The file's own errors first, then its category, then its image (as every command).
+      const Annotation annotation = ReadAnnotation(args->file, args->category, true);
+      const ImageObject& object = *annotation.object;
+      const std::vector<std::string>& warnings = annotation.warnings;
       if (args->json) {
         std::printf("%s\n", ObjectReportJson(object, warnings).dump(2).c_str());
       } else {

@@ -1,10 +1,17 @@
 // viewaware: the command-line face of the solver library (DESIGN.md, "Command line").
+#include <malloc.h>
+
 #include <cstdio>
 
 #include "cli/commands.h"
 #include <CLI/CLI.hpp>
 
 int main(int argc, char** argv) {
+  // Every annotation allocates and frees image-sized buffers (the image, a mask and a visible
+  // mask per component): served from the heap and reused, instead of fresh mmaps whose pages
+  // fault in again for each one, `evaluate` of the demo takes half the time.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{"viewaware: view-aware image object compositing (Chen et al. 2016)"};
   app.require_subcommand(1);
   int exit_code = viewaware::cli::kExitOk;

@@ -1,0 +1,59 @@
+#include "cli/options.h"
+
+#include <cmath>
+#include <filesystem>
+
+namespace viewaware::cli {
+
+void AddCategoryOption(CLI::App* command, std::string* category) {
+  command->add_option("--category", *category,
+                      "category name or spec file (default: category.json beside the file)");
+}
+
+void AddFocalOptions(CLI::App* command, FocalArgs* args) {
+  const CLI::Validator finite_positive(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || !(value > 0.0)) {
+          return "expected a finite focal length > 0 in pixels, got " + text;
+        }
+        return "";
+      },
+      "PIXELS");
+  CLI::Option* focal = command->add_option(
+      "--focal", args->focal,
+      "focal length prior in pixels (weak; default 1.2 * max(width, height))");
+  focal->check(finite_positive);
+  command->add_flag("--hold-focal", args->hold, "hold f at --focal F (focal_source fixed)")
+      ->needs(focal);
+}
+
+void ApplyFocal(const FocalArgs& args, CalibrationOptions* options) {
+  options->focal_prior = args.focal;
+  options->hold_focal = args.hold && args.focal > 0.0;
+}
+
+Annotation ReadAnnotation(const std::string& file, const std::string& category,
+                          bool need_category) {
+  Annotation annotation;
+  annotation.document = ReadLabelMe(file);
+  std::error_code ec;
+  const bool beside = std::filesystem::is_regular_file(
+      std::filesystem::path(file).parent_path() / "category.json", ec);
+  if (need_category || !category.empty() || beside) {
+    annotation.spec = ResolveCategory(file, category);
+  }
+  annotation.image = LoadLabelMeImage(annotation.document);
+  if (annotation.spec) {
+    annotation.object = BuildImageObject(annotation.document, annotation.image, *annotation.spec,
+                                         SceneOptions(), &annotation.warnings);
+    annotation.frame = annotation.object->frame;
+  } else {
+    annotation.frame = ExtractCoordinateFrame(annotation.document);
+    annotation.polygons = ReadAnnotationPolygons(annotation.document, annotation.image,
+                                                 SceneOptions(), &annotation.warnings);
+  }
+  return annotation;
+}
+
+}  // namespace viewaware::cli

@@ -1,0 +1,49 @@
+// What the subcommands share, so that a flag means the same in every command and every
+// command reads an annotation the same way:
+//   --category NAME|SPEC   the category (else category.json beside the annotation)
+//   --focal F              a focal length prior, pixels (weak: the annotation can move f)
+//   --hold-focal           hold f at --focal F instead (focal_source "fixed")
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "viewaware/calibration.h"
+#include "viewaware/category.h"
+#include "viewaware/image.h"
+#include "viewaware/labelme.h"
+#include "viewaware/scene.h"
+
+namespace viewaware::cli {
+
+void AddCategoryOption(CLI::App* command, std::string* category);
+
+struct FocalArgs {
+  double focal = 0.0;  // 0: not given
+  bool hold = false;
+};
+// --focal (finite, > 0) and --hold-focal; --hold-focal without --focal is a usage error.
+void AddFocalOptions(CLI::App* command, FocalArgs* args);
+// focal_prior and hold_focal of the calibration from the flags.
+void ApplyFocal(const FocalArgs& args, CalibrationOptions* options);
+
+// An annotation read as every command reads it: the file's own checks (ReadLabelMe), then
+// its category (when `need_category`, or when one is given or found beside the file), then
+// its image (the real size against imageWidth / imageHeight), then its polygons: the image
+// object when there is a category, else every polygon checked alike (ReadAnnotationPolygons).
+struct Annotation {
+  LabelMeDocument document;
+  std::optional<CategorySpec> spec;
+  Image image;
+  CoordinateFrame frame;
+  std::optional<ImageObject> object;  // when spec
+  std::vector<Polygon2d> polygons;    // when no spec
+  std::vector<std::string> warnings;
+};
+Annotation ReadAnnotation(const std::string& file, const std::string& category,
+                          bool need_category);
+
+}  // namespace viewaware::cli
