@@ -24,10 +24,22 @@ std::string ReadFileToString(const std::string& path) {
     throw InputError(path, "",
                      fs::exists(path, ec) ? "cannot be opened for reading" : "no such file");
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // One read into a string of the file's size (a stringstream would copy it twice more).
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  std::string bytes;
+  if (size > 0) {
+    bytes.resize(static_cast<size_t>(size));
+    in.read(bytes.data(), size);
+    bytes.resize(static_cast<size_t>(in.gcount()));
+  } else {  // not seekable (a pipe): read it as a stream
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    bytes = buffer.str();
+  }
   if (in.bad()) throw InputError(path, "", "read failed");
-  return buffer.str();
+  return bytes;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "viewaware/errors.h"
 #include "viewaware/json_text.h"
@@ -69,7 +70,48 @@ int ReadDimension(const json& root, const char* key, const std::string& origin) 
   return value.get<int>();
 }
 
-LabelMeShape ParseShape(const json& node, size_t index, const std::string& origin) {
+// The JSON of a LabelMe file, with each shape's "points" array moved out of its shape object
+// as soon as it is parsed: nlohmann's ordered_json keeps an object's members in a vector,
+// whose growth copies them (the keys are const), so every member after "points" would copy
+// the whole array again; with a polygon of 600 000 points that was most of the read.
+struct ParsedLabelMe {
+  json root;
+  std::map<size_t, json> points;  // by shape index
+};
+
+ParsedLabelMe ParseLabelMeJson(const std::string& text, const std::string& origin) {
+  ParsedLabelMe parsed;
+  std::string root_key, shape_key;  // the last key at depth 1 (the file) and 3 (a shape)
+  size_t shapes_seen = 0;           // elements of "shapes" begun so far
+  auto callback = [&](int depth, nlohmann::detail::parse_event_t event, json& value) {
+    using Event = nlohmann::detail::parse_event_t;
+    if (event == Event::key && (depth == 1 || depth == 3)) {
+      (depth == 1 ? root_key : shape_key) = value.get<std::string>();
+    }
+    if (depth == 2 && root_key == "shapes" &&
+        (event == Event::object_start || event == Event::array_start || event == Event::value)) {
+      ++shapes_seen;
+    }
+    if (depth == 3 && event == Event::array_end && root_key == "shapes" &&
+        shape_key == "points" && shapes_seen > 0) {
+      parsed.points[shapes_seen - 1] = std::move(value);
+      return false;  // not kept in the shape object
+    }
+    return true;
+  };
+  try {
+    parsed.root = json::parse(text, callback);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw InputError(origin, "", "malformed JSON: " + DescribeJsonParseError(error));
+  } catch (const nlohmann::json::exception& error) {  // e.g. a number beyond a double
+    const std::string what = error.what();
+    throw InputError(origin, "", "malformed JSON: " + what.substr(what.find("] ") + 2));
+  }
+  return parsed;
+}
+
+LabelMeShape ParseShape(const json& node, const json* points_node, size_t index,
+                        const std::string& origin) {
   if (!node.is_object()) throw InputError(origin, ShapeField(index, ""), "expected an object");
   LabelMeShape shape;
   if (!node.contains("label") || !node["label"].is_string()) {
@@ -91,10 +133,11 @@ LabelMeShape ParseShape(const json& node, size_t index, const std::string& origi
     }
     shape.group_id = group.get<int>();
   }
-  if (!node.contains("points") || !node["points"].is_array()) {
+  if (!points_node && node.is_object() && node.contains("points")) points_node = &node["points"];
+  if (!points_node || !points_node->is_array()) {
     throw InputError(origin, ShapeField(index, "points"), "missing or not an array");
   }
-  const json& points = node["points"];
+  const json& points = *points_node;
   shape.points.reserve(points.size());
   for (size_t k = 0; k < points.size(); ++k) {
     const json& p = points[k];
@@ -137,7 +180,8 @@ LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& or
                      "not a LabelMe JSON file: binary data at byte " + std::to_string(at) +
                          " (the file starts with '" + json_text.substr(0, 8) + "')");
   }
-  const json root = ParseJsonText<json>(json_text, origin);
+  const ParsedLabelMe parsed = ParseLabelMeJson(json_text, origin);
+  const json& root = parsed.root;
   if (!root.is_object()) {
     throw InputError(origin, "",
                      std::string("expected a JSON object with a 'shapes' array at the top level, "
@@ -168,7 +212,9 @@ LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& or
   document.image_height = ReadDimension(root, "imageHeight", origin);
   const json& shapes = root["shapes"];
   for (size_t i = 0; i < shapes.size(); ++i) {
-    document.shapes.push_back(ParseShape(shapes[i], i, origin));
+    const auto points = parsed.points.find(i);
+    document.shapes.push_back(
+        ParseShape(shapes[i], points == parsed.points.end() ? nullptr : &points->second, i, origin));
   }
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!IsKnown(it.key(), kDocumentFields)) document.extra[it.key()] = it.value();

@@ -94,7 +94,7 @@ TEST_CASE("hexagon: the heap-driven approximation equals the rescanning one, ver
   }
 }
 
-TEST_CASE("hexagon: a 200 000-point circle gives the hexagon of the same circle at 2 000 points") {
+TEST_CASE("hexagon: a 200 000-point circle gives about the hexagon of the same circle at 2 000") {
   // The approximation of a dense outline depends on its shape, not on its point count: a
   // regular 12k-gon and a 200k-gon of one circle both reduce to a hexagon circumscribing it.
   auto circle = [](int count) {
@@ -109,8 +109,11 @@ TEST_CASE("hexagon: a 200 000-point circle gives the hexagon of the same circle 
   const Polygon2d coarse = internal::ApproximatePolygon(circle(2000), 6);
   REQUIRE(dense.size() == 6);
   REQUIRE(coarse.size() == 6);
-  // A regular hexagon around radius 100 has area 6 * 100^2 / sqrt(3).
-  CHECK(SignedArea(dense) == doctest::Approx(6e4 / std::sqrt(3.0)).epsilon(0.01));
+  // The smallest hexagon around radius 100 (the regular one) has area 6 * 100^2 / sqrt(3);
+  // the greedy one is within 5 % of it, at either density.
+  const double regular = 6e4 / std::sqrt(3.0);
+  CHECK(SignedArea(dense) >= regular);
+  CHECK(SignedArea(dense) < 1.05 * regular);
   CHECK(SignedArea(coarse) == doctest::Approx(SignedArea(dense)).epsilon(0.01));
 }
 

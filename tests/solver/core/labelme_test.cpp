@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "test_util.h"
@@ -95,9 +96,14 @@ std::string SeatWithPoint(const std::string& point) {
 }
 
 TEST_CASE("LabelMe rejects non-finite and absurd coordinates at load, naming shape and point") {
-  // 1e999 overflows a double: read as inf, never passed on.
+  // 1e999 overflows a double: the JSON reader refuses it.
   CHECK(InputErrorMessage([] { ParseLabelMe(SeatWithPoint("[1e999, 5]"), "a.json"); }) ==
-        "a.json: shapes[0].points[1]: 'seat': a coordinate is not a finite number");
+        "a.json: malformed JSON: number overflow parsing '1e999'");
+  // A document built in memory is checked alike.
+  LabelMeDocument built = ParseLabelMe(SeatWithPoint("[1, 5]"), "a.json");
+  built.shapes[0].points[2].y() = std::numeric_limits<double>::quiet_NaN();
+  CHECK(InputErrorMessage([&] { CheckCoordinates(built, 64, 48); }) ==
+        "a.json: shapes[0].points[2]: 'seat': a coordinate is not a finite number");
   // Beyond 100 image widths (100 * max(64, 48) = 6400 px).
   CHECK(InputErrorMessage([] { ParseLabelMe(SeatWithPoint("[1e308, 5]"), "a.json"); }) ==
         "a.json: shapes[0].points[1]: 'seat': (1e+308, 5) lies beyond 100 image widths of the "
@@ -174,7 +180,7 @@ TEST_CASE("the image comes from imageData when present, else from imagePath") {
   LabelMeDocument garbage = doc;
   garbage.image_path = "garbage.png";
   CHECK(InputErrorMessage([&] { LoadLabelMeImage(garbage); }) ==
-        doc.path + ": imagePath: image 'garbage.png': not a readable image (PNG, JPEG, ...)");
+        doc.path + ": imagePath: image 'garbage.png': not a readable image (PNG or JPEG)");
 }
 
 }  // namespace
