@@ -8,6 +8,7 @@
 # Usage: tests/bench/startup_times.sh [VIEWAWARE] [RUNS]
 #   VIEWAWARE defaults to build/workbench/viewaware, RUNS to 5.
 set -euo pipefail
+source "$(dirname "$0")/timing.sh"
 cli=$(realpath "${1:-build/workbench/viewaware}")
 runs=${2:-5}
 work=$(mktemp -d /tmp/viewaware_startup_XXXXXX)
@@ -16,22 +17,11 @@ trap 'rm -rf "$work"' EXIT
 "$cli" demo --out "$work/demo" --no-inspect >/dev/null 2>&1
 chair="$work/demo/chair/chair_01.json"
 
-# Prints the median wall time of `runs` runs of the command, in milliseconds.
-median_ms() {
-  local times=()
-  for ((i = 0; i < runs; ++i)); do
-    local start=$EPOCHREALTIME
-    "$@" >/dev/null 2>&1 || true
-    local end=$EPOCHREALTIME
-    times+=("$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.1f", (b - a) * 1000 }')")
-  done
-  printf '%s\n' "${times[@]}" | sort -g | awk '{ t[NR] = $1 } END { print t[int((NR + 1) / 2)] }'
-}
 
-printf '%-34s %10s   (median of %d)\n' "command" "wall ms" "$runs"
-printf '%-34s %10s\n' "viewaware --help" "$(median_ms "$cli" --help)"
-printf '%-34s %10s\n' "viewaware inspect chair_01.json" "$(median_ms "$cli" inspect "$chair")"
-printf '%-34s %10s\n' "viewaware fit chair_01.json" "$(median_ms "$cli" fit "$chair")"
-printf '%-34s %10s\n' "viewaware evaluate (132 images)" "$(median_ms "$cli" evaluate "$work/demo")"
+printf '%-34s %s   (median of %d)\n' "command" "wall ms / cpu ms" "$runs"
+printf '%-34s %s\n' "viewaware --help" "$(median_wall "$runs" 1000 "$cli" --help)"
+printf '%-34s %s\n' "viewaware inspect chair_01.json" "$(median_wall "$runs" 1000 "$cli" inspect "$chair")"
+printf '%-34s %s\n' "viewaware fit chair_01.json" "$(median_wall "$runs" 1000 "$cli" fit "$chair")"
+printf '%-34s %s\n' "viewaware evaluate (132 images)" "$(median_wall "$runs" 1000 "$cli" evaluate "$work/demo")"
 echo
 "$cli" evaluate "$work/demo" 2>/dev/null | sed -n '/^medians/,$p'

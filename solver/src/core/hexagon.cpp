@@ -57,7 +57,9 @@ class GreedyOutline {
     const Candidate* edge = Top(&edges_, edge_version_);
     const Candidate* vertex = Top(&vertices_, vertex_version_);
     if (edge && (!vertex || vertex->area >= 0.25 * edge->area)) {
-      RemoveEdge(edge->id, edge->point);
+      Eigen::Vector2d point;
+      EdgeRemoval(edge->id, &point);  // computed again: the same value as when pushed
+      RemoveEdge(edge->id, point);
     } else if (vertex) {
       DropVertex(vertex->id);
     } else {
@@ -78,11 +80,11 @@ class GreedyOutline {
   }
 
  private:
+  // 16 bytes: the heaps hold a few entries per vertex (the stale ones until popped).
   struct Candidate {
     double area;
     int id;
     unsigned version;
-    Eigen::Vector2d point;  // edges only: where the extended neighbours meet
   };
   struct Later {
     bool operator()(const Candidate& a, const Candidate& b) const {
@@ -91,20 +93,26 @@ class GreedyOutline {
   };
   using Heap = std::priority_queue<Candidate, std::vector<Candidate>, Later>;
 
-  // Removing edge (id, next) by extending edges (prev, id) and (next, next of next).
-  void PushEdge(int id) {
-    ++edge_version_[id];
+  // Removing edge (id, next) by extending edges (prev, id) and (next, next of next): the
+  // area it adds and where the extended edges meet; infinity when they do not.
+  double EdgeRemoval(int id, Eigen::Vector2d* x) const {
     const Eigen::Vector2d& prev = points_[prev_[id]];
     const Eigen::Vector2d& a = points_[id];
     const Eigen::Vector2d& b = points_[next_[id]];
     const Eigen::Vector2d& next = points_[next_[next_[id]]];
-    Eigen::Vector2d x;
-    if (!IntersectLines(prev, a - prev, next, b - next, &x)) return;
+    constexpr double kNever = std::numeric_limits<double>::infinity();
+    if (!IntersectLines(prev, a - prev, next, b - next, x)) return kNever;
     // The meeting point must lie beyond a (along prev->a) and beyond b (along next->b).
-    if ((x - a).dot(a - prev) < 0.0 || (x - b).dot(b - next) < 0.0) return;
-    const double added = std::abs(Cross(a, x, b)) * 0.5;
+    if ((*x - a).dot(a - prev) < 0.0 || (*x - b).dot(b - next) < 0.0) return kNever;
+    return std::abs(Cross(a, *x, b)) * 0.5;
+  }
+
+  void PushEdge(int id) {
+    ++edge_version_[id];
+    Eigen::Vector2d x;
+    const double added = EdgeRemoval(id, &x);
     if (!(added < std::numeric_limits<double>::infinity())) return;
-    edges_.push({added, id, edge_version_[id], x});
+    edges_.push({added, id, edge_version_[id]});
   }
 
   // Dropping vertex id (loses area: the polygon no longer encloses).
@@ -112,7 +120,7 @@ class GreedyOutline {
     ++vertex_version_[id];
     const double lost = std::abs(Cross(points_[prev_[id]], points_[id], points_[next_[id]])) * 0.5;
     if (!(lost < std::numeric_limits<double>::infinity())) return;
-    vertices_.push({lost, id, vertex_version_[id], Eigen::Vector2d::Zero()});
+    vertices_.push({lost, id, vertex_version_[id]});
   }
 
   // The best current candidate of a heap, its stale entries discarded; null when empty.
