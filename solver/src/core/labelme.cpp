@@ -1,7 +1,10 @@
 #include "viewaware/labelme.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "viewaware/errors.h"
 #include "viewaware/json_text.h"
@@ -32,6 +35,31 @@ std::string ShapeField(size_t index, const std::string& field) {
   return "shapes[" + std::to_string(index) + "]" + (field.empty() ? "" : "." + field);
 }
 
+std::string PointField(size_t shape, size_t point) {
+  return ShapeField(shape, "points[" + std::to_string(point) + "]");
+}
+
+// Coordinates farther than this many image sizes from the image are typos or overflow, not
+// annotations (their areas and projections would lose every digit).
+constexpr double kMaxImageSizes = 100.0;
+
+std::string FormatNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", value);
+  return text;
+}
+
+// The first byte offset where `text` is not UTF-8 text (a NUL or an invalid sequence), or
+// npos. JSON text is UTF-8; anything else is a binary file given by mistake.
+size_t FirstBinaryByte(const std::string& text) {
+  for (size_t i = 0; i < text.size();) {
+    const size_t length = Utf8SequenceLength(text, i);
+    if (length == 0 || text[i] == '\0') return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
 int ReadDimension(const json& root, const char* key, const std::string& origin) {
   if (!root.contains(key) || root[key].is_null()) return 0;  // optional: taken from the image
   const json& value = root[key];
@@ -42,7 +70,48 @@ int ReadDimension(const json& root, const char* key, const std::string& origin) 
   return value.get<int>();
 }
 
-LabelMeShape ParseShape(const json& node, size_t index, const std::string& origin) {
+// The JSON of a LabelMe file, with each shape's "points" array moved out of its shape object
+// as soon as it is parsed: nlohmann's ordered_json keeps an object's members in a vector,
+// whose growth copies them (the keys are const), so every member after "points" would copy
+// the whole array again; with a polygon of 600 000 points that was most of the read.
+struct ParsedLabelMe {
+  json root;
+  std::map<size_t, json> points;  // by shape index
+};
+
+ParsedLabelMe ParseLabelMeJson(const std::string& text, const std::string& origin) {
+  ParsedLabelMe parsed;
+  std::string root_key, shape_key;  // the last key at depth 1 (the file) and 3 (a shape)
+  size_t shapes_seen = 0;           // elements of "shapes" begun so far
+  auto callback = [&](int depth, nlohmann::detail::parse_event_t event, json& value) {
+    using Event = nlohmann::detail::parse_event_t;
+    if (event == Event::key && (depth == 1 || depth == 3)) {
+      (depth == 1 ? root_key : shape_key) = value.get<std::string>();
+    }
+    if (depth == 2 && root_key == "shapes" &&
+        (event == Event::object_start || event == Event::array_start || event == Event::value)) {
+      ++shapes_seen;
+    }
+    if (depth == 3 && event == Event::array_end && root_key == "shapes" &&
+        shape_key == "points" && shapes_seen > 0) {
+      parsed.points[shapes_seen - 1] = std::move(value);
+      return false;  // not kept in the shape object
+    }
+    return true;
+  };
+  try {
+    parsed.root = json::parse(text, callback);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw InputError(origin, "", "malformed JSON: " + DescribeJsonParseError(error));
+  } catch (const nlohmann::json::exception& error) {  // e.g. a number beyond a double
+    const std::string what = error.what();
+    throw InputError(origin, "", "malformed JSON: " + what.substr(what.find("] ") + 2));
+  }
+  return parsed;
+}
+
+LabelMeShape ParseShape(const json& node, const json* points_node, size_t index,
+                        const std::string& origin) {
   if (!node.is_object()) throw InputError(origin, ShapeField(index, ""), "expected an object");
   LabelMeShape shape;
   if (!node.contains("label") || !node["label"].is_string()) {
@@ -64,19 +133,18 @@ LabelMeShape ParseShape(const json& node, size_t index, const std::string& origi
     }
     shape.group_id = group.get<int>();
   }
-  if (!node.contains("points") || !node["points"].is_array()) {
+  if (!points_node && node.is_object() && node.contains("points")) points_node = &node["points"];
+  if (!points_node || !points_node->is_array()) {
     throw InputError(origin, ShapeField(index, "points"), "missing or not an array");
   }
-  const json& points = node["points"];
+  const json& points = *points_node;
+  shape.points.reserve(points.size());
   for (size_t k = 0; k < points.size(); ++k) {
     const json& p = points[k];
-    const std::string field = ShapeField(index, "points[" + std::to_string(k) + "]");
     if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      throw InputError(origin, field, "expected [x, y], got " + p.dump());
+      throw InputError(origin, PointField(index, k), "expected [x, y], got " + p.dump());
     }
-    const Eigen::Vector2d point(p[0].get<double>(), p[1].get<double>());
-    if (!point.allFinite()) throw InputError(origin, field, "not a finite number");
-    shape.points.push_back(point);
+    shape.points.emplace_back(p[0].get<double>(), p[1].get<double>());
   }
   for (auto it = node.begin(); it != node.end(); ++it) {
     if (!IsKnown(it.key(), kShapeFields)) shape.extra[it.key()] = it.value();
@@ -106,12 +174,28 @@ std::string LabelMeDocument::ResolvedImagePath() const {
 }
 
 LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& origin) {
-  const json root = ParseJsonText<json>(json_text, origin);
-  if (!root.is_object()) throw InputError(origin, "", "expected a JSON object at the top level");
+  if (const size_t at = FirstBinaryByte(json_text); at != std::string::npos) {
+    // The bytes are quoted as they are; FormatInputError escapes what is not text.
+    throw InputError(origin, "",
+                     "not a LabelMe JSON file: binary data at byte " + std::to_string(at) +
+                         " (the file starts with '" + json_text.substr(0, 8) + "')");
+  }
+  const ParsedLabelMe parsed = ParseLabelMeJson(json_text, origin);
+  const json& root = parsed.root;
+  if (!root.is_object()) {
+    throw InputError(origin, "",
+                     std::string("expected a JSON object with a 'shapes' array at the top level, "
+                                 "got ") + root.type_name());
+  }
   LabelMeDocument document;
   document.path = origin;
-  if (!root.contains("shapes") || !root["shapes"].is_array()) {
-    throw InputError(origin, "shapes", "missing or not an array");
+  if (!root.contains("shapes")) {
+    throw InputError(origin, "shapes",
+                     "missing: a LabelMe annotation lists its polygons, points and lines there");
+  }
+  if (!root["shapes"].is_array()) {
+    throw InputError(origin, "shapes",
+                     std::string("expected an array, got ") + root["shapes"].type_name());
   }
   if (root.contains("imagePath") && !root["imagePath"].is_null()) {
     if (!root["imagePath"].is_string()) throw InputError(origin, "imagePath", "not a string");
@@ -128,12 +212,36 @@ LabelMeDocument ParseLabelMe(const std::string& json_text, const std::string& or
   document.image_height = ReadDimension(root, "imageHeight", origin);
   const json& shapes = root["shapes"];
   for (size_t i = 0; i < shapes.size(); ++i) {
-    document.shapes.push_back(ParseShape(shapes[i], i, origin));
+    const auto points = parsed.points.find(i);
+    document.shapes.push_back(
+        ParseShape(shapes[i], points == parsed.points.end() ? nullptr : &points->second, i, origin));
   }
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!IsKnown(it.key(), kDocumentFields)) document.extra[it.key()] = it.value();
   }
+  CheckCoordinates(document, document.image_width, document.image_height);
   return document;
+}
+
+void CheckCoordinates(const LabelMeDocument& document, int width, int height) {
+  const double limit = kMaxImageSizes * std::max(width, height);
+  for (size_t i = 0; i < document.shapes.size(); ++i) {
+    const LabelMeShape& shape = document.shapes[i];
+    for (size_t k = 0; k < shape.points.size(); ++k) {
+      const Eigen::Vector2d& p = shape.points[k];
+      if (!p.allFinite()) {
+        throw InputError(document.path, PointField(i, k),
+                         "'" + shape.label + "': a coordinate is not a finite number");
+      }
+      if (limit > 0.0 && (std::abs(p.x()) > limit || std::abs(p.y()) > limit)) {
+        throw InputError(document.path, PointField(i, k),
+                         "'" + shape.label + "': (" + FormatNumber(p.x()) + ", " +
+                             FormatNumber(p.y()) + ") lies beyond " +
+                             FormatNumber(kMaxImageSizes) + " image widths of the " +
+                             std::to_string(width) + "x" + std::to_string(height) + " image");
+      }
+    }
+  }
 }
 
 LabelMeDocument ReadLabelMe(const std::string& path) {
@@ -183,6 +291,7 @@ Image LoadLabelMeImage(const LabelMeDocument& document) {
                          std::to_string(document.image_height) + " but the image is " +
                          std::to_string(image.width) + "x" + std::to_string(image.height));
   }
+  CheckCoordinates(document, image.width, image.height);
   return image;
 }
 
