@@ -1,8 +1,29 @@
 #!/usr/bin/env bash
-# Install what is missing, build, run every test through ctest (unit and snapshot labels).
+# Install what is missing, build, run every test through ctest (unit, snapshot and window
+# labels).
+#   scripts/test.sh              Release build in build/, the whole suite
+#   scripts/test.sh --sanitize   ASan + UBSan build in build-sanitize/ (RelWithDebInfo, no
+#                                benchmarks), the unit, snapshot and window tests; any
+#                                sanitizer report fails the run (halt_on_error=1). Only
+#                                findings inside third-party libraries are suppressed:
+#                                tests/sanitizers/*.supp, each entry says why.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-"$here/scripts/build.sh"
-build="${VIEWAWARE_BUILD_DIR:-$here/build}"
 export LP_NUM_THREADS="${LP_NUM_THREADS:-2}"
-ctest --test-dir "$build" --output-on-failure -j 2
+if [ "${1:-}" != "--sanitize" ]; then
+  "$here/scripts/build.sh"
+  build="${VIEWAWARE_BUILD_DIR:-$here/build}"
+  ctest --test-dir "$build" --output-on-failure -j 2
+  exit 0
+fi
+
+"$here/scripts/install-deps.sh"
+build="${VIEWAWARE_SANITIZE_BUILD_DIR:-$here/build-sanitize}"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIEWAWARE_SANITIZE=ON \
+  -DVIEWAWARE_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build "$build" -j "$(nproc)"
+supp="$here/tests/sanitizers"
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
+ctest --test-dir "$build" --output-on-failure -j 2 -L 'unit|snapshot|window'

@@ -46,3 +46,11 @@ add_library(viewaware::demo ALIAS demo)
 target_include_directories(demo PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(demo PUBLIC solver PRIVATE viewaware::opencv)
 viewaware_warnings(demo)
+
+# Install and export (cmake --install; viewawareConfig.cmake, third_party/cmake/
+# ViewAwareInstall.cmake): libsolver.a and libdemo.a as viewaware::solver and viewaware::demo,
+# the public headers. In the build tree the include folder is the source one.
+set_target_properties(solver PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>;$<INSTALL_INTERFACE:include>")
+install(TARGETS solver demo EXPORT viewawareTargets ARCHIVE DESTINATION lib)
+install(DIRECTORY include/ DESTINATION include)

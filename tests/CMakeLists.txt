@@ -81,10 +81,15 @@ if(TARGET viewaware::workbench_app)
     SOURCES test_main.cpp workbench/app_snapshot_test.cpp
     LIBS viewaware::workbench_app LABELS snapshot)
   viewaware_add_test(app_window_tests
-    SOURCES test_main.cpp workbench/app_window_test.cpp
+    SOURCES test_main.cpp workbench/app_window_test.cpp workbench/app_random_input_test.cpp
     LIBS viewaware::workbench_app LABELS window)
   target_compile_definitions(app_window_tests PRIVATE WORKBENCH_BIN="$<TARGET_FILE:workbench>")
   add_dependencies(app_window_tests workbench)
+endif()
+
+# The installed CMake package and an out-of-tree consumer (label package).
+if(TARGET viewaware::viz)
+  add_subdirectory(package)
 endif()
 
 if(VIEWAWARE_BUILD_BENCHMARKS)

@@ -14,3 +14,9 @@ target_link_libraries(viz
   PUBLIC viewaware::solver viewaware::imgui
   PRIVATE viewaware::glad glm::glm PkgConfig::OSMESA PkgConfig::EGL glfw)
 viewaware_warnings(viz)
+
+# Install and export (see solver/CMakeLists.txt): libviz.a as viewaware::viz, its headers.
+set_target_properties(viz PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>;$<INSTALL_INTERFACE:include>")
+install(TARGETS viz EXPORT viewawareTargets ARCHIVE DESTINATION lib)
+install(DIRECTORY include/ DESTINATION include)

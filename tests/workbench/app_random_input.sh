@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# The workbench in a real GLFW window under random input (run inside xvfb-run by
+# app_random_input_test.cpp; needs xdotool and ImageMagick):
+#   app_random_input.sh WORKBENCH DEMO_DIR OUT_DIR EVENTS SEED
+# Opens DEMO_DIR in a 1280x800 window, sends EVENTS random events from bash's RANDOM seeded
+# with SEED (clicks, drags, wheel, keys and resizes anywhere below the menu bar, and clicks
+# aimed at the solver's Run / Step / Reset / Cancel / Play buttons, the dataset list, the
+# stage combo and the weight sliders, so solves start, re-start and are cancelled), in
+# batches of 100 events; after each batch the process must be alive, and its resident size
+# is sampled. Then the window goes back to 1280x800, the root window is grabbed (every panel
+# must hold drawn content) and File > Quit must end the process, with status 0, in 60 s.
+# Writes OUT_DIR/result.txt, one "key value" per line: events_sent, alive (1/0), rss_kb_*
+# samples, peak_rss_kb (VmHWM), panel_stddev_* per panel, exit_status. The menu bar is never
+# clicked by the random events (File > Quit and the file dialogs are out of their reach).
+set -u
+wb=$1 demo=$2 out=$3 events=$4 seed=$5
+cd "$out" || exit 2
+result="$out/result.txt"
+: > "$result"
+say() { echo "$1 $2" >> "$result"; }
+
+"$wb" --backend glfw --size 1280x800 --demo-dir "$demo" "$demo" > workbench.log 2>&1 &
+pid=$!
+wid=$(timeout 120 xdotool search --sync --onlyvisible --name 'ViewAware Workbench' | head -1)
+if [ -z "$wid" ]; then say events_sent 0; say alive 0; kill "$pid" 2>/dev/null; exit 1; fi
+sleep 2
+
+RANDOM=$seed
+width=1280 height=800
+keys=(Tab Return Escape space BackSpace Delete Left Right Up Down Home End Page_Up Page_Down
+      a b c q w x z 0 1 5 9 period minus ctrl+a ctrl+c ctrl+v ctrl+z shift+Tab F1 F10)
+# Aimed clicks (at 1280x800): Run, Step, Reset, Cancel, Play, the stage combo, dataset
+# entries, live re-solve, the wf / wu / wp sliders, the inspector tabs, the 3D view.
+aims=("22 349" "62 349" "110 349" "163 349" "26 372" "120 326" "115 90" "115 145" "115 200"
+      "115 255" "18 456" "80 506" "80 529" "80 552" "835 402" "915 402" "1002 402" "1030 250")
+rand() { echo $(( (RANDOM * 32768 + RANDOM) % $1 )); }
+point() { echo "$(rand "$width") $(( 22 + $(rand $((height - 22))) ))"; }
+
+sent=0 batch=0
+while [ "$sent" -lt "$events" ]; do
+  script="$out/batch.xdo"
+  : > "$script"
+  n=0
+  while [ $n -lt 100 ] && [ "$sent" -lt "$events" ]; do
+    kind=$(rand 100)
+    if [ "$kind" -lt 30 ]; then
+      echo "mousemove --window $wid $(point)" >> "$script"
+      echo "click $([ "$(rand 5)" -eq 0 ] && echo 3 || echo 1)" >> "$script"
+    elif [ "$kind" -lt 45 ]; then
+      echo "mousemove --window $wid $(point)" >> "$script"
+      echo "mousedown 1" >> "$script"
+      for _ in 1 2 3; do echo "mousemove --window $wid $(point)" >> "$script"; echo "sleep 0.01" >> "$script"; done
+      echo "mouseup 1" >> "$script"
+    elif [ "$kind" -lt 55 ]; then
+      echo "mousemove --window $wid $(point)" >> "$script"
+      echo "click --repeat $((1 + $(rand 4))) $((4 + $(rand 2)))" >> "$script"
+    elif [ "$kind" -lt 72 ]; then
+      echo "key ${keys[$(rand ${#keys[@]})]}" >> "$script"
+    elif [ "$kind" -lt 77 ]; then
+      width=$((640 + $(rand 641))) height=$((480 + $(rand 321)))
+      echo "windowsize $wid $width $height" >> "$script"
+      echo "sleep 0.05" >> "$script"
+    else
+      if [ "$width" -ne 1280 ] || [ "$height" -ne 800 ]; then
+        width=1280 height=800
+        echo "windowsize $wid 1280 800" >> "$script"
+        echo "sleep 0.05" >> "$script"
+      fi
+      read -r ax ay <<< "${aims[$(rand ${#aims[@]})]}"
+      if [ "$(rand 3)" -eq 0 ]; then  # drag a slider or the 3D view sideways
+        echo "mousemove --window $wid $ax $ay" >> "$script"
+        echo "mousedown 1" >> "$script"
+        echo "mousemove --window $wid $((ax + $(rand 121) - 60)) $ay" >> "$script"
+        echo "sleep 0.02" >> "$script"
+        echo "mouseup 1" >> "$script"
+      else
+        echo "mousemove --window $wid $ax $ay" >> "$script"
+        echo "click 1" >> "$script"
+      fi
+    fi
+    echo "sleep 0.0$(rand 10)" >> "$script"
+    n=$((n + 1)) sent=$((sent + 1))
+  done
+  xdotool "$script" 2>> xdotool.log
+  batch=$((batch + 1))
+  if ! kill -0 "$pid" 2>/dev/null; then
+    say events_sent "$sent"; say alive 0
+    wait "$pid"; say exit_status $?
+    exit 1
+  fi
+  say "rss_kb_$sent" "$(awk '/VmRSS/ {print $2}' /proc/$pid/status)"
+done
+say events_sent "$sent"
+say alive 1
+say peak_rss_kb "$(awk '/VmHWM/ {print $2}' /proc/$pid/status)"
+
+# Back to 1280x800, the pointer parked on the status bar; every panel must be drawn.
+xdotool windowsize "$wid" 1280 800 mousemove --window "$wid" 640 790 key Escape key Escape
+sleep 3
+import -window root root.png
+regions=("dataset 10 40 230 280" "solver 10 300 230 760" "image 260 80 770 420"
+         "energy 260 480 770 760" "scene3d 805 45 1270 350" "inspector 805 420 1270 760")
+for r in "${regions[@]}"; do
+  read -r name x0 y0 x1 y1 <<< "$r"
+  value=$(convert root.png -crop "$((x1 - x0))x$((y1 - y0))+$x0+$y0" -colorspace gray \
+          -format '%[fx:standard_deviation*255]' info:)
+  say "panel_stddev_$name" "$value"
+done
+
+# File > Quit (the menu's last item); a hung or wedged UI does not get there.
+xdotool mousemove --window "$wid" 25 9 click 1 sleep 1
+import -window root menu.png
+xdotool mousemove --window "$wid" 40 "${QUIT_Y:-163}" sleep 0.3 click 1
+for _ in $(seq 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$pid" 2>/dev/null; then
+  say exit_status hung
+  kill -9 "$pid"
+  exit 1
+fi
+wait "$pid"
+say exit_status $?

@@ -1,0 +1,83 @@
+// The workbench in a real GLFW window under Xvfb, driven by random input
+// (app_random_input.sh: clicks, drags, wheel, keys and resizes on every panel, aimed clicks
+// that start, re-start and cancel solves), from a fixed seed. The process must stay alive,
+// its resident size must level off, every panel must still be drawn afterwards and File >
+// Quit must end it with status 0. VIEWAWARE_RANDOM_EVENTS sets the number of events
+// (default 1500, a minute or two; the 10 000 runs in about ten minutes),
+// VIEWAWARE_RANDOM_SEED the seed (default 13).
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "app_test_util.h"
+
+namespace viewaware::app {
+namespace {
+
+int EnvInt(const char* name, int fallback) {
+  const char* value = std::getenv(name);
+  return value && *value ? std::atoi(value) : fallback;
+}
+
+std::map<std::string, std::string> ReadResult(const std::string& path) {
+  std::map<std::string, std::string> result;
+  std::ifstream in(path);
+  std::string key, value;
+  while (in >> key >> value) result[key] = value;
+  return result;
+}
+
+TEST_CASE("random input in a real window: no crash, no hang, bounded memory, panels drawn") {
+  if (std::system("command -v xvfb-run > /dev/null && command -v xdotool > /dev/null && "
+                  "command -v import > /dev/null") != 0) {
+    MESSAGE("xvfb-run, xdotool or ImageMagick missing: skipped");
+    return;
+  }
+  {
+    AppState state;
+    state.headless = true;
+    testing::OpenTestDemo(&state);
+    REQUIRE(!state.dataset.empty());
+  }
+  const int events = EnvInt("VIEWAWARE_RANDOM_EVENTS", 1500);
+  const int seed = EnvInt("VIEWAWARE_RANDOM_SEED", 13);
+  const std::string dir = testing::FreshDir("app_random_input");
+  const std::string command =
+      "env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -a -s '-screen 0 1280x800x24' bash '" +
+      testing::SourcePath("tests/workbench/app_random_input.sh") + "' '" WORKBENCH_BIN "' '" +
+      testing::AppDemoDir() + "' '" + dir + "' " + std::to_string(events) + " " +
+      std::to_string(seed);
+  const int status = std::system(command.c_str());
+  std::map<std::string, std::string> result = ReadResult(dir + "/result.txt");
+  INFO("driver status " << status << "; see " << dir << " (result.txt, workbench.log)");
+  CHECK(result["events_sent"] == std::to_string(events));
+  CHECK(result["alive"] == "1");
+  CHECK(result["exit_status"] == "0");
+
+  // Memory levels off: the last sample within 200 MB of the one a quarter of the way in.
+  const long peak_kb = std::atol(result["peak_rss_kb"].c_str());
+  long quarter_kb = 0, last_kb = 0;
+  for (int sent = 100; sent <= events; sent += 100) {
+    const long kb = std::atol(result["rss_kb_" + std::to_string(sent)].c_str());
+    if (sent <= events / 4 || quarter_kb == 0) quarter_kb = kb;
+    if (kb > 0) last_kb = kb;
+  }
+  MESSAGE("random input: " << events << " events, seed " << seed << ", RSS " << quarter_kb / 1024
+                           << " MB at a quarter, " << last_kb / 1024 << " MB at the end, peak "
+                           << peak_kb / 1024 << " MB");
+  CHECK(peak_kb > 0);
+  CHECK(last_kb - quarter_kb < 200 * 1024);
+  CHECK(peak_kb < 2048 * 1024);
+
+  // Every panel holds drawn content afterwards (a flat panel has a standard deviation ~0).
+  for (const char* panel : {"dataset", "solver", "image", "energy", "scene3d", "inspector"}) {
+    INFO("panel " << panel);
+    CHECK(std::atof(result[std::string("panel_stddev_") + panel].c_str()) > 8.0);
+  }
+}
+
+}  // namespace
+}  // namespace viewaware::app
