@@ -9,6 +9,7 @@
 # batches of 100 events; after each batch the process must be alive, and its resident size
 # is sampled. Then the window goes back to 1280x800, the root window is grabbed (every panel
 # must hold drawn content) and File > Quit must end the process, with status 0, in 60 s.
+# (xdotool's `click` waits ~100 ms, so clicks are mousedown + mouseup.)
 # Writes OUT_DIR/result.txt, one "key value" per line: events_sent, alive (1/0), rss_kb_*
 # samples, peak_rss_kb (VmHWM), panel_stddev_* per panel, exit_status. The menu bar is never
 # clicked by the random events (File > Quit and the file dialogs are out of their reach).
@@ -33,8 +34,9 @@ keys=(Tab Return Escape space BackSpace Delete Left Right Up Down Home End Page_
 # entries, live re-solve, the wf / wu / wp sliders, the inspector tabs, the 3D view.
 aims=("22 349" "62 349" "110 349" "163 349" "26 372" "120 326" "115 90" "115 145" "115 200"
       "115 255" "18 456" "80 506" "80 529" "80 552" "835 402" "915 402" "1002 402" "1030 250")
-rand() { echo $(( (RANDOM * 32768 + RANDOM) % $1 )); }
-point() { echo "$(rand "$width") $(( 22 + $(rand $((height - 22))) ))"; }
+# No subshells in the loop (forks are slow on a loaded machine): R and P are set in place.
+rnd() { R=$(( (RANDOM * 32768 + RANDOM) % $1 )); }
+point() { rnd "$width"; P="$R"; rnd $((height - 22)); P="$P $((22 + R))"; }
 
 sent=0 batch=0
 while [ "$sent" -lt "$events" ]; do
@@ -42,22 +44,26 @@ while [ "$sent" -lt "$events" ]; do
   : > "$script"
   n=0
   while [ $n -lt 100 ] && [ "$sent" -lt "$events" ]; do
-    kind=$(rand 100)
+    rnd 100; kind=$R
     if [ "$kind" -lt 30 ]; then
-      echo "mousemove --window $wid $(point)" >> "$script"
-      echo "click $([ "$(rand 5)" -eq 0 ] && echo 3 || echo 1)" >> "$script"
+      point; echo "mousemove --window $wid $P" >> "$script"
+      rnd 5; button=$([ "$R" -eq 0 ] && echo 3 || echo 1)
+      printf 'mousedown %s\nmouseup %s\n' "$button" "$button" >> "$script"
     elif [ "$kind" -lt 45 ]; then
-      echo "mousemove --window $wid $(point)" >> "$script"
+      point; echo "mousemove --window $wid $P" >> "$script"
       echo "mousedown 1" >> "$script"
-      for _ in 1 2 3; do echo "mousemove --window $wid $(point)" >> "$script"; echo "sleep 0.01" >> "$script"; done
+      for _ in 1 2 3; do
+        point; echo "mousemove --window $wid $P" >> "$script"; echo "sleep 0.01" >> "$script"
+      done
       echo "mouseup 1" >> "$script"
     elif [ "$kind" -lt 55 ]; then
-      echo "mousemove --window $wid $(point)" >> "$script"
-      echo "click --repeat $((1 + $(rand 4))) $((4 + $(rand 2)))" >> "$script"
+      point; echo "mousemove --window $wid $P" >> "$script"
+      rnd 4; repeat=$((1 + R)); rnd 2
+      for _ in $(seq $repeat); do printf 'mousedown %s\nmouseup %s\n' $((4 + R)) $((4 + R)) >> "$script"; done
     elif [ "$kind" -lt 72 ]; then
-      echo "key ${keys[$(rand ${#keys[@]})]}" >> "$script"
+      rnd ${#keys[@]}; echo "key --delay 2 ${keys[$R]}" >> "$script"
     elif [ "$kind" -lt 77 ]; then
-      width=$((640 + $(rand 641))) height=$((480 + $(rand 321)))
+      rnd 641; width=$((640 + R)); rnd 321; height=$((480 + R))
       echo "windowsize $wid $width $height" >> "$script"
       echo "sleep 0.05" >> "$script"
     else
@@ -66,19 +72,20 @@ while [ "$sent" -lt "$events" ]; do
         echo "windowsize $wid 1280 800" >> "$script"
         echo "sleep 0.05" >> "$script"
       fi
-      read -r ax ay <<< "${aims[$(rand ${#aims[@]})]}"
-      if [ "$(rand 3)" -eq 0 ]; then  # drag a slider or the 3D view sideways
-        echo "mousemove --window $wid $ax $ay" >> "$script"
+      rnd ${#aims[@]}; read -r ax ay <<< "${aims[$R]}"
+      echo "mousemove --window $wid $ax $ay" >> "$script"
+      rnd 3
+      if [ "$R" -eq 0 ]; then  # drag a slider or the 3D view sideways
+        rnd 121; tx=$((ax + R - 60)); [ "$tx" -ge 0 ] || tx=0
         echo "mousedown 1" >> "$script"
-        echo "mousemove --window $wid $((ax + $(rand 121) - 60)) $ay" >> "$script"
+        echo "mousemove --window $wid $tx $ay" >> "$script"
         echo "sleep 0.02" >> "$script"
         echo "mouseup 1" >> "$script"
       else
-        echo "mousemove --window $wid $ax $ay" >> "$script"
-        echo "click 1" >> "$script"
+        printf 'mousedown 1\nmouseup 1\n' >> "$script"
       fi
     fi
-    echo "sleep 0.0$(rand 10)" >> "$script"
+    rnd 10; echo "sleep 0.00$R" >> "$script"
     n=$((n + 1)) sent=$((sent + 1))
   done
   xdotool "$script" 2>> xdotool.log
@@ -110,7 +117,7 @@ done
 # File > Quit (the menu's last item); a hung or wedged UI does not get there.
 xdotool mousemove --window "$wid" 25 9 click 1 sleep 1
 import -window root menu.png
-xdotool mousemove --window "$wid" 40 "${QUIT_Y:-163}" sleep 0.3 click 1
+xdotool mousemove --window "$wid" 40 "${QUIT_Y:-127}" sleep 0.3 click 1
 for _ in $(seq 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
 if kill -0 "$pid" 2>/dev/null; then
   say exit_status hung

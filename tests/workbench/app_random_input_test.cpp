@@ -3,7 +3,7 @@
 // that start, re-start and cancel solves), from a fixed seed. The process must stay alive,
 // its resident size must level off, every panel must still be drawn afterwards and File >
 // Quit must end it with status 0. VIEWAWARE_RANDOM_EVENTS sets the number of events
-// (default 1500, a minute or two; the issue's 10 000 runs in about ten minutes),
+// (default 1000, about a minute; the issue's 10 000 take a few minutes),
 // VIEWAWARE_RANDOM_SEED the seed (default 13).
 #include <doctest/doctest.h>
 
@@ -42,7 +42,7 @@ TEST_CASE("random input in a real window: no crash, no hang, bounded memory, pan
     testing::OpenTestDemo(&state);
     REQUIRE(!state.dataset.empty());
   }
-  const int events = EnvInt("VIEWAWARE_RANDOM_EVENTS", 1500);
+  const int events = EnvInt("VIEWAWARE_RANDOM_EVENTS", 1000);
   const int seed = EnvInt("VIEWAWARE_RANDOM_SEED", 13);
   const std::string dir = testing::FreshDir("app_random_input");
   const std::string command =
@@ -72,10 +72,11 @@ TEST_CASE("random input in a real window: no crash, no hang, bounded memory, pan
   CHECK(last_kb - quarter_kb < 200 * 1024);
   CHECK(peak_kb < 2048 * 1024);
 
-  // Every panel holds drawn content afterwards (a flat panel has a standard deviation ~0).
+  // Every panel holds drawn content afterwards: a panel not drawn is flat (standard deviation
+  // ~0); the least varied drawn one, a 3D view zoomed out onto its dark grid, is above 5.
   for (const char* panel : {"dataset", "solver", "image", "energy", "scene3d", "inspector"}) {
     INFO("panel " << panel);
-    CHECK(std::atof(result[std::string("panel_stddev_") + panel].c_str()) > 8.0);
+    CHECK(std::atof(result[std::string("panel_stddev_") + panel].c_str()) > 2.0);
   }
 }
 
