@@ -3,6 +3,7 @@
 // embedded image with the category the document names (a built-in one; chair otherwise).
 // Bad input must end in InputError, never in a crash, a hang, a leak or UB.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,27 +55,18 @@ const CategorySpec& SpecFor(const LabelMeDocument& document) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace viewaware;
   static const Image image = fuzz::EmbeddedImage();
-  LabelMeDocument document;
+  std::optional<LabelMeDocument> document = fuzz::ReadAndRoundTrip(
+      data, size, "LabelMe: a written document writes back the same text", ParseLabelMe,
+      LabelMeToJson);
+  if (!document) return 0;
   try {
-    document = ParseLabelMe(fuzz::AsText(data, size), "fuzz.json");
-  } catch (const InputError&) {
-    return 0;
-  }
-  const std::string written = LabelMeToJson(document);
-  try {
-    fuzz::Require(LabelMeToJson(ParseLabelMe(written, "again.json")) == written,
-                  "LabelMe: a written document writes back the same text");
-  } catch (const InputError& e) {
-    fuzz::Require(false, e.what());
-  }
-  try {
-    if (!document.image_data.empty()) Base64Decode(document.image_data, "fuzz.json");
+    if (!document->image_data.empty()) Base64Decode(document->image_data, "fuzz.json");
   } catch (const InputError&) {
   }
-  document.path = "fuzz.json";
+  document->path = "fuzz.json";
   try {
     std::vector<std::string> warnings;
-    BuildImageObject(document, image, fuzz::SpecFor(document), SceneOptions(), &warnings);
+    BuildImageObject(*document, image, fuzz::SpecFor(*document), SceneOptions(), &warnings);
   } catch (const InputError&) {
   }
   return 0;
