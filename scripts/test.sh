@@ -2,7 +2,7 @@
 # Install what is missing, build, run every test through ctest (unit, snapshot and window
 # labels).
 #   scripts/test.sh              Release build in build/, the whole suite
-#   scripts/test.sh --sanitize   ASan + UBSan build in build-sanitize/ (RelWithDebInfo, no
+#   scripts/test.sh --sanitize   ASan + UBSan build in build-sanitize/ (-O1 -g1, no
 #                                benchmarks), the unit, snapshot and window tests; any
 #                                sanitizer report fails the run (halt_on_error=1). Only
 #                                findings inside third-party libraries are suppressed:
@@ -19,8 +19,11 @@ fi
 
 "$here/scripts/install-deps.sh"
 build="${VIEWAWARE_SANITIZE_BUILD_DIR:-$here/build-sanitize}"
+# -O1 -g1: half the compile time of -O2 -g, line numbers in the reports; NDEBUG as in Release.
+flags="-O1 -g1 -DNDEBUG"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIEWAWARE_SANITIZE=ON \
-  -DVIEWAWARE_BUILD_BENCHMARKS=OFF >/dev/null
+  -DVIEWAWARE_BUILD_BENCHMARKS=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags" \
+  "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" >/dev/null
 cmake --build "$build" -j "$(nproc)"
 supp="$here/tests/sanitizers"
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"

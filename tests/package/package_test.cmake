@@ -4,7 +4,7 @@
 #   2. configure and build the consumer project (consumer/) against that prefix alone
 #   3. `viewaware demo` writes one demo chair; the consumer loads, calibrates and fits it
 #   4. its focal length equals what `viewaware calibrate --json` prints for the same file
-#      and lies within 10% of the demo's true focal length; every component got a cuboid;
+#      and lies within 2% of the demo's true focal length (898.87 px); every component got a cuboid;
 #      the offscreen frame holds the clear colour
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -34,7 +34,7 @@ endif()
 run(${CMAKE_COMMAND} --build "${WORK}/consumer" -j 2)
 
 run("${CLI}" demo --out "${WORK}/demo" --category chair --count 1 --seed 3)
-file(GLOB annotation "${WORK}/demo/chair*.json")
+file(GLOB annotation "${WORK}/demo/chair/chair_*.json")
 list(FILTER annotation EXCLUDE REGEX "truth\\.json$|category\\.json$")
 list(GET annotation 0 annotation)
 string(REGEX REPLACE "\\.json$" ".truth.json" truth_file "${annotation}")
@@ -53,7 +53,7 @@ if(focal STREQUAL "")
 endif()
 # Compare as numbers (CMake has no floating-point arithmetic; python3 comes with python3-glad).
 execute_process(COMMAND python3 -c
-  "import sys; f,c,t=map(float,sys.argv[1:]); sys.exit(0 if abs(f-c)<1e-3 and abs(f-t)<0.1*t else 1)"
+  "import sys; f,c,t=map(float,sys.argv[1:]); sys.exit(0 if abs(f-c)<1e-3 and abs(f-t)<0.02*t else 1)"
   ${focal} ${cli_focal} ${true_focal} RESULT_VARIABLE cmp)
 if(NOT cmp EQUAL 0)
   message(FATAL_ERROR "focal ${focal}: the CLI says ${cli_focal}, the truth is ${true_focal}")

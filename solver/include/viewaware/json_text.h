@@ -9,8 +9,9 @@
 
 namespace viewaware {
 
-// The part of nlohmann's parse_error message after its "[json.exception...]" prefix.
-std::string DescribeJsonParseError(const nlohmann::json::parse_error& error);
+// The part of nlohmann's message after its "[json.exception...]" prefix. Parsing throws
+// parse_error for bad syntax and out_of_range for a number too large for a double.
+std::string DescribeJsonParseError(const nlohmann::json::exception& error);
 
 // Parses `text`; throws InputError(origin, "", "malformed JSON: ...") when it is not JSON.
 // Json is nlohmann::json or nlohmann::ordered_json (to keep key order when rewriting).
@@ -18,7 +19,7 @@ template <typename Json = nlohmann::json>
 Json ParseJsonText(const std::string& text, const std::string& origin) {
   try {
     return Json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {
     throw InputError(origin, "", "malformed JSON: " + DescribeJsonParseError(error));
   }
 }

@@ -2,10 +2,10 @@
 
 namespace viewaware {
 
-std::string DescribeJsonParseError(const nlohmann::json::parse_error& error) {
+std::string DescribeJsonParseError(const nlohmann::json::exception& error) {
   const std::string what = error.what();
-  const size_t start = what.find("parse error");
-  return start == std::string::npos ? what : what.substr(start);
+  const size_t start = what.find("] ");
+  return start == std::string::npos ? what : what.substr(start + 2);
 }
 
 }  // namespace viewaware

@@ -150,8 +150,9 @@ std::string LabelMeToJson(const LabelMeDocument& document) {
   root["shapes"] = std::move(shapes);
   root["imagePath"] = document.image_path;
   root["imageData"] = document.image_data.empty() ? json(nullptr) : json(document.image_data);
-  root["imageHeight"] = document.image_height;
-  root["imageWidth"] = document.image_width;
+  // 0 = not given (taken from the image): null, which reads back as 0 (0 itself is rejected).
+  root["imageHeight"] = document.image_height > 0 ? json(document.image_height) : json(nullptr);
+  root["imageWidth"] = document.image_width > 0 ? json(document.image_width) : json(nullptr);
   for (auto it = document.extra.begin(); it != document.extra.end(); ++it) {
     root[it.key()] = it.value();
   }

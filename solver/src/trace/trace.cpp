@@ -288,7 +288,7 @@ std::vector<Trace> ParseTraces(const std::string& text, const std::string& origi
     json j;
     try {
       j = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, out_of_range (number overflow)
       in.Fail("json", "malformed JSON: " + DescribeJsonParseError(e));
     }
     if (!j.is_object()) in.Fail("json", "expected one JSON object per line");

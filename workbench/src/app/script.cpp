@@ -216,7 +216,7 @@ Script ParseScript(const std::string& json_text, const std::string& origin,
   json document;
   try {
     document = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(origin, "", std::string("not valid JSON: ") + e.what());
   }
   if (!document.is_object() || !document.contains("actions") || !document["actions"].is_array()) {
