@@ -4,8 +4,9 @@
 #   2. configure and build the consumer project (consumer/) against that prefix alone
 #   3. `viewaware demo` writes one demo chair; the consumer loads, calibrates and fits it
 #   4. its focal length equals what `viewaware calibrate --json` prints for the same file
-#      and lies within 2% of the demo's true focal length (898.87 px); every component got a cuboid;
-#      the offscreen frame holds the clear colour
+#      and lies within 2% of the demo's true focal length (demo seed 3: 898.87 px; the
+#      consumer gets 898.82); every component got a cuboid; the offscreen frame holds the
+#      clear colour
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
