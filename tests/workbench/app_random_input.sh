@@ -105,8 +105,11 @@ say peak_rss_kb "$(awk '/VmHWM/ {print $2}' /proc/$pid/status)"
 xdotool windowsize "$wid" 1280 800 mousemove --window "$wid" 640 790 key Escape key Escape
 sleep 3
 import -window root root.png
-regions=("dataset 10 40 230 280" "solver 10 300 230 760" "image 260 80 770 420"
-         "energy 260 480 770 760" "scene3d 805 45 1270 350" "inspector 805 420 1270 760")
+# Each region spans a whole panel, title bar included: random wheel and drags may leave a
+# view on empty space (the 3D camera far away, a plot scrolled past its data), but a panel
+# that is drawn has its title and frame; one that is not is flat.
+regions=("dataset 2 22 240 280" "solver 2 292 240 760" "image 247 22 790 430"
+         "energy 247 442 790 760" "scene3d 797 22 1278 360" "inspector 797 367 1278 760")
 for r in "${regions[@]}"; do
   read -r name x0 y0 x1 y1 <<< "$r"
   value=$(convert root.png -crop "$((x1 - x0))x$((y1 - y0))+$x0+$y0" -colorspace gray \

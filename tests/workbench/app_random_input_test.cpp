@@ -72,8 +72,8 @@ TEST_CASE("random input in a real window: no crash, no hang, bounded memory, pan
   CHECK(last_kb - quarter_kb < 200 * 1024);
   CHECK(peak_kb < 2048 * 1024);
 
-  // Every panel holds drawn content afterwards: a panel not drawn is flat (standard deviation
-  // ~0); the least varied drawn one, a 3D view zoomed out onto its dark grid, is above 5.
+  // Every panel is drawn afterwards: a panel not drawn is flat (standard deviation ~0); a
+  // drawn one has at least its title bar and frame (its view may show empty space).
   for (const char* panel : {"dataset", "solver", "image", "energy", "scene3d", "inspector"}) {
     INFO("panel " << panel);
     CHECK(std::atof(result[std::string("panel_stddev_") + panel].c_str()) > 2.0);
