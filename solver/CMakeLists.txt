@@ -6,11 +6,12 @@
 #   trace/        observers, traces, the instrumented Ceres problem
 #   calibration/  coordinate-frame calibration (App. A.1)
 #   proxies/      initial and structure-aware cuboids (§3.2)
+#   compose/      slots, 3D conjoin, warps, BFS 2D conjoin, layering (§3.3)
 #   demo/         the built-in demo generator and the evaluation against its truth: a target
 #                 of its own (viewaware::demo), so the solver library does not carry it
 # Private headers are included by their folder ("core/hexagon.h"); public ones as
 # "viewaware/<stage>.h".
-set(SOLVER_STAGES core trace calibration proxies)
+set(SOLVER_STAGES core trace calibration proxies compose)
 set(SOLVER_SOURCES "")
 foreach(stage ${SOLVER_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp")

@@ -1,0 +1,234 @@
+// Proxy-guided component compositing (§3.3, Figs. 2, 3, 6): puts components of image objects
+// photographed from different viewpoints together into one image object seen from the base
+// image's viewpoint. Per source image: calibration + structure-aware cuboids (cached per
+// annotation); slots with 3D contact points; the 3D conjoin  wc*Ec + ws*Es + wt*Et  over a
+// per-proxy scale s_i and translation t_i (Ceres, stage "conjoin"); per component an affine
+// warp A_i fitted to 200 boundary reference points lifted onto its proxy and re-projected,
+// transformed, with the base camera; the BFS 2D conjoin from the base type; layering by
+// depth with feathered seams. `direct` is the Fig. 2(b) baseline (bounding boxes, no 3D).
+//
+// Frames and units. Every image's world frame is the object frame of its own annotation
+// (origin on the footprint, z up, x = 0 the reflection plane) and its unit is its own up
+// point (world (0, 0, 1)). Parts are brought into the base frame by the identity: the
+// annotation convention makes the frames of two images of one category correspond, up to
+// each annotator's choice of unit; that residual scale mismatch is exactly what the
+// conjoin's s_i absorbs (Ec's size terms pull connected proxies to compatible sizes).
+//
+// Every intermediate stays in the Composition (slots, contact points, reference points and
+// targets, s_i / t_i, A_i, BFS order and translations, layers) so that a workbench stage
+// can draw it; the steps can be run one by one (PrepareComposition, ConjoinProxies,
+// WarpComponents, Conjoin2d, Layer) to re-solve with other weights.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "viewaware/calibration.h"
+#include "viewaware/camera.h"
+#include "viewaware/image.h"
+#include "viewaware/observer.h"
+#include "viewaware/proxies.h"
+#include "viewaware/scene.h"
+
+namespace viewaware {
+
+// ---- The compose spec ---------------------------------------------------------------------
+// {"category": "chair", "base": "chair_03.json",
+//  "parts": [{"component": "back#1", "from": "chair_17.json"},
+//            {"component": "front_leg", "from": "chair_09.json"}]}
+// Paths relative to the spec's folder. "type" without "#instance" takes every instance of
+// the type from the source and replaces every instance of it in the base. Unknown fields are
+// kept (extra) and written back by ComposeSpecToJson.
+struct ComposePart {
+  std::string component;  // "type" or "type#instance"
+  std::string from;       // as written in the spec
+  std::string from_path;  // resolved against the spec's folder
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+};
+
+struct ComposeSpec {
+  std::string path;  // the spec file (names it in errors)
+  std::string category;
+  std::string base, base_path;
+  std::vector<ComposePart> parts;
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+};
+
+// Throws InputError(path, field, reason) for a malformed spec (missing or mistyped field,
+// an empty component name). Files are checked later, by PrepareComposition.
+ComposeSpec ParseComposeSpec(const std::string& json_text, const std::string& path);
+ComposeSpec ReadComposeSpec(const std::string& path);
+std::string ComposeSpecToJson(const ComposeSpec& spec);
+
+// ---- Options -------------------------------------------------------------------------------
+struct ConjoinWeights {
+  double contact = 1.0;      // wc, per world unit^2
+  double scale = 0.5;        // ws, per (unitless) scale^2
+  double translation = 0.1;  // wt, per world unit^2
+};
+// "c=1,s=0.5,t=0.1" (any subset). False with a reason for an unknown name, a non-number or
+// a negative weight.
+bool ParseConjoinWeights(const std::string& text, ConjoinWeights* weights, std::string* why);
+
+struct ComposeOptions {
+  ConjoinWeights weights;
+  bool direct = false;             // the Fig. 2(b) baseline: no 3D reasoning
+  int reference_points = 200;      // n_i: boundary samples per component
+  int bfs_iterations = 20;         // push-onto-boundary rounds per BFS step
+  double feather_px = 3.0;         // seam feathering width (pixels); 0 = hard edges
+  int max_iterations = 100;        // conjoin LM iterations
+  SceneOptions scene;              // for loading the annotations
+  CalibrationOptions calibration;  // per source (source is set per file)
+  ProxyFitOptions fit;             // per source (spec, source, observers set per file)
+  std::vector<SolverObserver*> observers;  // of the conjoin solve (stage "conjoin")
+
+  bool IsValid(std::string* why) const;
+};
+
+// ---- Sources -------------------------------------------------------------------------------
+// One annotation, calibrated and fitted (Component::proxy filled, camera set).
+struct ComposeSource {
+  std::string path;
+  ImageObject object;
+  CalibrationSummary calibration;
+  ProxyFitSummary fit;
+};
+
+// Per-annotation cache of calibrated + fitted sources within a run (or a workbench session):
+// a dataset is fitted once, whatever the number of compose cases using it.
+class SourceCache {
+ public:
+  // Loads, calibrates and fits `path`. Throws InputError(spec_path, field, reason) when the
+  // file is missing, of another category, or fails to calibrate / fit.
+  std::shared_ptr<const ComposeSource> Get(const std::string& path, const CategorySpec& spec,
+                                           const ComposeOptions& options,
+                                           const std::string& spec_path,
+                                           const std::string& field);
+  int size() const { return static_cast<int>(sources_.size()); }
+
+ private:
+  std::map<std::string, std::shared_ptr<const ComposeSource>> sources_;
+};
+
+// ---- The composition and its intermediates -------------------------------------------------
+// A slot of a host component (§3.3): the type it connects to, one 3D contact point, the
+// size of the proxy it connects to in its own source image (the paper's ll), and the 2D
+// contact points of the contact edge (source image pixels).
+struct Slot {
+  std::string partner_type;
+  std::string partner_name;  // the partner in the source image, e.g. "front_leg#2"
+  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  // source = base frame, world units
+  Eigen::Vector3d partner_size = Eigen::Vector3d::Ones();
+  std::vector<Eigen::Vector2d> contact_points_px;        // in the source image
+  std::vector<Eigen::Vector2d> warped_contact_points_px;  // A_i applied (base image)
+};
+
+struct ComposedComponent {
+  std::string name;           // "type#instance" in the composite
+  std::string type;
+  int source = 0;             // index into Composition::sources (0 = the base)
+  int component = -1;         // index in that source's components
+  Cuboid proxy;               // its source proxy, in the base frame
+  std::vector<Slot> slots;
+  int block = -1;             // the conjoin parameter block (symmetric pairs share one)
+  bool mirrored = false;      // uses its block's t mirrored in x = 0
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();         // s_i
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // t_i
+  Cuboid conjoined;           // T_i applied to the proxy
+  // Warp: reference points a_ir (source pixels), their 3D points, targets b_ir (base pixels).
+  std::vector<Eigen::Vector2d> reference_points_px;
+  std::vector<Eigen::Vector3d> reference_points_3d;
+  std::vector<Eigen::Vector2d> target_points_px;
+  Eigen::Matrix<double, 2, 3> affine = Eigen::Matrix<double, 2, 3>::Identity();  // A_i
+  Eigen::Vector2d translation_px = Eigen::Vector2d::Zero();  // from the BFS
+  int bfs_order = -1;          // 0 = the base component; -1 = not reached
+  double depth = 0.0;          // of the conjoined proxy's centre in the base camera
+  int label = 0;               // grey level in the labels image
+  // Base-image sized: after WarpComponents the mask under A_i alone (what the BFS reads);
+  // after Layer texture (RGB) and mask under A_i and the BFS translation (what is painted).
+  Image warped_texture;
+  Image warped_mask;           // 0 / 255
+};
+
+// Matched slots: component a's slot slot_a meets component b's slot slot_b.
+struct SlotPair {
+  int a = -1, b = -1;
+  int slot_a = -1, slot_b = -1;
+};
+
+struct BfsStep {
+  int from = -1, to = -1;  // component `to` translated towards `from`
+  int pair = -1;           // index into Composition::pairs
+  Eigen::Vector2d translation_px = Eigen::Vector2d::Zero();
+  int iterations = 0;      // push-onto-boundary rounds used
+};
+
+// Ec, Es, Et as the paper writes them (no factor 1/2), weights included.
+struct ConjoinEnergies {
+  double contact = 0.0, scale = 0.0, translation = 0.0;
+  double total() const { return contact + scale + translation; }
+};
+
+struct Composition {
+  std::string spec_path;
+  CategorySpec category;
+  std::vector<std::shared_ptr<const ComposeSource>> sources;  // [0] = the base
+  Camera base_camera;
+  std::vector<ComposedComponent> components;
+  std::vector<SlotPair> pairs;
+  std::vector<BfsStep> bfs;
+  std::vector<int> paint_order;  // components, far to near
+  ConjoinEnergies before, after;
+  SolveSummary solve;            // of the conjoin (NOT_RUN for direct)
+  Image composite;               // RGBA, base-image sized, transparent outside the object
+  Image labels;                  // 1 channel, one grey level per component, 0 outside
+  std::vector<std::string> warnings;
+};
+
+// Loads (through `cache`) the base and every source, assembles the components, and builds
+// their slots and slot pairs. Throws InputError(spec.path, "parts[k].<field>", reason) for a
+// component its source lacks, a source of another category, a missing file, a part with no
+// slot to connect to, a source that fails to calibrate.
+Composition PrepareComposition(const ComposeSpec& spec, const ComposeOptions& options,
+                               SourceCache* cache);
+
+// The 3D conjoin (Eq. 2). Fills scale, translation, conjoined, depth, before/after, solve.
+// False when the solve is unusable.
+bool ConjoinProxies(const ComposeOptions& options, Composition* composition);
+
+// The energies at the components' current s_i, t_i.
+ConjoinEnergies EvaluateConjoinEnergies(const ConjoinWeights& weights,
+                                        const Composition& composition);
+
+// Reference points, targets and A_i (or, with options.direct, the bounding-box similarity),
+// warped textures, masks and slot contact points.
+void WarpComponents(const ComposeOptions& options, Composition* composition);
+
+// The BFS 2D conjoin from the base type: translation_px, bfs_order, bfs.
+void Conjoin2d(const ComposeOptions& options, Composition* composition);
+
+// Paint order by depth, feathered composite and labels.
+void Layer(const ComposeOptions& options, Composition* composition);
+
+// All of the above. Returns false when the conjoin was unusable (the composite is still made).
+bool Compose(const ComposeSpec& spec, const ComposeOptions& options, SourceCache* cache,
+             Composition* composition);
+
+// Least-squares 2D affine map from `from` to `to` (at least 3 non-collinear points; else
+// the translation between the centroids).
+Eigen::Matrix<double, 2, 3> FitAffine(const std::vector<Eigen::Vector2d>& from,
+                                      const std::vector<Eigen::Vector2d>& to);
+
+// The 3D contact point of two proxies: the centre of their intersection when they
+// intersect, else the centre of the smaller proxy's face closest to the bigger one.
+Eigen::Vector3d ContactPoint(const Cuboid& a, const Cuboid& b);
+
+// Distance between matched slot-point centres after the BFS, per slot pair (pixels).
+std::vector<double> ContactGapsPx(const Composition& composition);
+
+}  // namespace viewaware

@@ -1,0 +1,35 @@
+// Private: helpers shared by the compose stage's files.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "viewaware/compose.h"
+
+namespace viewaware::internal {
+
+// Symmetric parts (the category's Symmetry pairs of one type, plane yz) share one conjoin
+// parameter block: the second of a pair uses the block's s as is and its t mirrored in
+// x = 0, so that the conjoined pair stays symmetric. Fills ComposedComponent::block and
+// ::mirrored; returns the number of blocks.
+int AssignConjoinBlocks(Composition* composition);
+
+// Ray-box intersection: the nearest hit of the ray origin + l * direction (l > 0) with the
+// box, i.e. the point on its visible faces. False when the ray misses.
+bool IntersectRayBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                     const Cuboid& box, Eigen::Vector3d* hit);
+
+// T_i p = s (p - c) + c + t.
+inline Eigen::Vector3d TransformPoint(const ComposedComponent& part, const Eigen::Vector3d& p) {
+  return part.scale.cwiseProduct(p - part.proxy.center) + part.proxy.center + part.translation;
+}
+
+inline Eigen::Vector2d ApplyAffine(const Eigen::Matrix<double, 2, 3>& a,
+                                   const Eigen::Vector2d& p) {
+  return a.leftCols<2>() * p + a.col(2);
+}
+
+Eigen::Vector2d Centroid(const std::vector<Eigen::Vector2d>& points);
+
+}  // namespace viewaware::internal

@@ -1,0 +1,234 @@
+// The BFS 2D conjoin (§3.3, 2), layering by depth with feathered seams, and Compose().
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numeric>
+
+#include "compose/compose_internal.h"
+#include "core/cv_bridge.h"
+#include "viewaware/compose.h"
+
+namespace viewaware {
+namespace {
+
+using Eigen::Vector2d;
+
+bool MaskAt(const Image& mask, const Vector2d& p) {
+  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+  if (x < 0 || y < 0 || x >= mask.width || y >= mask.height) return false;
+  return *mask.at(x, y) >= 128;
+}
+
+// The outline of a mask: centres of its boundary pixels.
+std::vector<Vector2d> Outline(const Image& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::Mat copy = internal::MatView(mask).clone();
+  cv::findContours(copy, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<Vector2d> points;
+  for (const auto& contour : contours) {
+    for (const cv::Point& p : contour) points.emplace_back(p.x + 0.5, p.y + 0.5);
+  }
+  return points;
+}
+
+Vector2d Nearest(const std::vector<Vector2d>& points, const Vector2d& p) {
+  Vector2d best = p;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const Vector2d& q : points) {
+    const double d = (q - p).squaredNorm();
+    if (d < best_distance) {
+      best_distance = d;
+      best = q;
+    }
+  }
+  return best;
+}
+
+std::vector<Vector2d> Shifted(const std::vector<Vector2d>& points, const Vector2d& by) {
+  std::vector<Vector2d> out;
+  out.reserve(points.size());
+  for (const Vector2d& p : points) out.push_back(p + by);
+  return out;
+}
+
+}  // namespace
+
+void Conjoin2d(const ComposeOptions& options, Composition* composition) {
+  std::vector<ComposedComponent>& parts = composition->components;
+  composition->bfs.clear();
+  for (ComposedComponent& part : parts) {
+    part.translation_px = Vector2d::Zero();
+    part.bfs_order = -1;
+  }
+  if (parts.empty()) return;
+  int root = 0;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].type == composition->category.base_type) {
+      root = static_cast<int>(i);
+      break;
+    }
+  }
+  std::vector<std::vector<Vector2d>> outlines(parts.size());
+  std::vector<bool> outlined(parts.size(), false);
+  int order = 0;
+  parts[root].bfs_order = order++;
+  std::deque<int> queue = {root};
+  while (!queue.empty()) {
+    const int j = queue.front();
+    queue.pop_front();
+    for (size_t p = 0; p < composition->pairs.size(); ++p) {
+      const SlotPair& pair = composition->pairs[p];
+      if (pair.a != j && pair.b != j) continue;
+      const int i = pair.a == j ? pair.b : pair.a;
+      if (parts[i].bfs_order >= 0) continue;
+      const Slot& slot_i = parts[i].slots[pair.a == i ? pair.slot_a : pair.slot_b];
+      const Slot& slot_j = parts[j].slots[pair.a == j ? pair.slot_a : pair.slot_b];
+      BfsStep step;
+      step.from = j;
+      step.to = i;
+      step.pair = static_cast<int>(p);
+      if (!slot_i.warped_contact_points_px.empty() && !slot_j.warped_contact_points_px.empty()) {
+        const std::vector<Vector2d> target =
+            Shifted(slot_j.warped_contact_points_px, parts[j].translation_px);
+        Vector2d d = internal::Centroid(target) - internal::Centroid(slot_i.warped_contact_points_px);
+        if (!outlined[j]) {
+          outlines[j] = Outline(parts[j].warped_mask);
+          outlined[j] = true;
+        }
+        // Points outside j's silhouette move onto its boundary, by their mean push, until
+        // all are inside (or the rounds run out).
+        for (int round = 0; round < options.bfs_iterations && !outlines[j].empty(); ++round) {
+          Vector2d push = Vector2d::Zero();
+          int outside = 0;
+          for (const Vector2d& q : slot_i.warped_contact_points_px) {
+            const Vector2d at = q + d;
+            if (MaskAt(parts[j].warped_mask, at - parts[j].translation_px)) continue;
+            push += Nearest(outlines[j], at - parts[j].translation_px) +
+                    parts[j].translation_px - at;
+            ++outside;
+          }
+          if (outside == 0 || push.norm() / outside < 0.05) break;
+          d += push / outside;
+          step.iterations = round + 1;
+        }
+        parts[i].translation_px = d;
+      }
+      step.translation_px = parts[i].translation_px;
+      parts[i].bfs_order = order++;
+      composition->bfs.push_back(step);
+      queue.push_back(i);
+    }
+  }
+  for (const ComposedComponent& part : parts) {
+    if (part.bfs_order < 0) {
+      composition->warnings.push_back(part.name + " is not reached from the base by slot pairs");
+    }
+  }
+}
+
+void Layer(const ComposeOptions& options, Composition* composition) {
+  std::vector<ComposedComponent>& parts = composition->components;
+  const Camera& camera = composition->base_camera;
+  const int width = camera.width, height = camera.height;
+  for (ComposedComponent& part : parts) {
+    const Cuboid& box = options.direct ? part.proxy : part.conjoined;
+    part.depth = camera.Depth(box.center);
+  }
+  std::vector<int> order(parts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return parts[a].depth > parts[b].depth; });
+  composition->paint_order = order;
+
+  cv::Mat premultiplied(height, width, CV_32FC3, cv::Scalar::all(0));
+  cv::Mat alpha(height, width, CV_32F, cv::Scalar(0));
+  composition->labels = Image(width, height, 1);
+  cv::Mat labels = internal::MatView(composition->labels);
+  for (size_t k = 0; k < parts.size(); ++k) {
+    parts[k].label = static_cast<int>(std::lround(255.0 * (k + 1) / parts.size()));
+  }
+  for (int index : order) {
+    ComposedComponent& part = parts[index];
+    const Component& component =
+        composition->sources[part.source]->object.components[part.component];
+    Eigen::Matrix<double, 2, 3> affine = part.affine;
+    affine.col(2) += part.translation_px;
+    cv::Mat m(2, 3, CV_64F);
+    for (int r = 0; r < 2; ++r) {
+      for (int c = 0; c < 3; ++c) m.at<double>(r, c) = affine(r, c);
+    }
+    const Vector2d shift = affine.leftCols<2>() * Vector2d(0.5, 0.5) - Vector2d(0.5, 0.5);
+    m.at<double>(0, 2) += shift.x();
+    m.at<double>(1, 2) += shift.y();
+    part.warped_texture = Image(width, height, 3);
+    part.warped_mask = Image(width, height, 1);
+    cv::Mat texture = internal::MatView(part.warped_texture);
+    cv::Mat mask = internal::MatView(part.warped_mask);
+    cv::warpAffine(internal::MatView(component.texture), texture, m, texture.size(),
+                   cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+    cv::warpAffine(internal::MatView(component.mask), mask, m, mask.size(), cv::INTER_LINEAR,
+                   cv::BORDER_CONSTANT, 0);
+    cv::threshold(mask, mask, 127, 255, cv::THRESH_BINARY);
+    labels.setTo(part.label, mask);
+    cv::Mat weight;
+    if (options.feather_px > 0.0) {
+      cv::distanceTransform(mask, weight, cv::DIST_L2, 3);
+      weight = cv::min(weight / options.feather_px, 1.0);
+    } else {
+      mask.convertTo(weight, CV_32F, 1.0 / 255.0);
+    }
+    cv::Mat colour;
+    texture.convertTo(colour, CV_32FC3);
+    cv::Mat weight3;
+    cv::merge(std::vector<cv::Mat>{weight, weight, weight}, weight3);
+    cv::Mat keep = 1.0 - weight;
+    cv::Mat keep3;
+    cv::merge(std::vector<cv::Mat>{keep, keep, keep}, keep3);
+    premultiplied = colour.mul(weight3) + premultiplied.mul(keep3);
+    alpha = weight + alpha.mul(keep);
+  }
+  composition->composite = Image(width, height, 4);
+  for (int y = 0; y < height; ++y) {
+    const cv::Vec3f* p = premultiplied.ptr<cv::Vec3f>(y);
+    const float* a = alpha.ptr<float>(y);
+    for (int x = 0; x < width; ++x) {
+      std::uint8_t* out = composition->composite.at(x, y);
+      if (a[x] <= 1e-6f) continue;
+      for (int c = 0; c < 3; ++c) {
+        out[c] = cv::saturate_cast<std::uint8_t>(p[x][c] / a[x]);
+      }
+      out[3] = cv::saturate_cast<std::uint8_t>(255.0f * a[x]);
+    }
+  }
+}
+
+std::vector<double> ContactGapsPx(const Composition& composition) {
+  std::vector<double> gaps;
+  for (const SlotPair& pair : composition.pairs) {
+    const ComposedComponent& a = composition.components[pair.a];
+    const ComposedComponent& b = composition.components[pair.b];
+    const auto& pa = a.slots[pair.slot_a].warped_contact_points_px;
+    const auto& pb = b.slots[pair.slot_b].warped_contact_points_px;
+    if (pa.empty() || pb.empty()) continue;
+    gaps.push_back((internal::Centroid(pa) + a.translation_px - internal::Centroid(pb) -
+                    b.translation_px)
+                       .norm());
+  }
+  return gaps;
+}
+
+bool Compose(const ComposeSpec& spec, const ComposeOptions& options, SourceCache* cache,
+             Composition* composition) {
+  *composition = PrepareComposition(spec, options, cache);
+  bool usable = true;
+  if (!options.direct) usable = ConjoinProxies(options, composition);
+  WarpComponents(options, composition);
+  Conjoin2d(options, composition);
+  Layer(options, composition);
+  return usable;
+}
+
+}  // namespace viewaware

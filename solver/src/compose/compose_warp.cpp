@@ -1,0 +1,210 @@
+// Proxy-guided warps (§3.3, 2): reference points on each component's boundary, lifted onto
+// the visible faces of its proxy with its own camera, transformed by T_i and projected with
+// the base camera; the least-squares affine A_i. The direct baseline's similarity.
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "compose/compose_internal.h"
+#include "core/cv_bridge.h"
+#include "viewaware/compose.h"
+
+namespace viewaware {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using Affine = Eigen::Matrix<double, 2, 3>;
+
+constexpr int kMinReferencePoints = 6;  // fewer surviving points: use the proxy's corners too
+
+struct Box2d {
+  Vector2d lo, hi;
+  Vector2d center() const { return 0.5 * (lo + hi); }
+  Vector2d size() const { return hi - lo; }
+};
+
+Box2d BoundsOf(const Polygon2d& polygon) {
+  Box2d box{polygon.front(), polygon.front()};
+  for (const Vector2d& p : polygon) {
+    box.lo = box.lo.cwiseMin(p);
+    box.hi = box.hi.cwiseMax(p);
+  }
+  return box;
+}
+
+// The similarity taking box `from` onto box `to`: uniform scale (geometric mean of the width
+// and height ratios), centres matched.
+Affine BoxSimilarity(const Box2d& from, const Box2d& to) {
+  const Vector2d a = from.size().cwiseMax(1.0), b = to.size().cwiseMax(1.0);
+  const double scale = std::sqrt((b.x() / a.x()) * (b.y() / a.y()));
+  Affine affine = Affine::Zero();
+  affine(0, 0) = affine(1, 1) = scale;
+  affine.col(2) = to.center() - scale * from.center();
+  return affine;
+}
+
+const Component& SourceComponent(const Composition& c, const ComposedComponent& part) {
+  return c.sources[part.source]->object.components[part.component];
+}
+
+// Direct baseline (Fig. 2(b)): the base's own component of the same name (else the union of
+// its same-type components) gives the box; a type the base lacks follows the base type's box.
+Affine DirectAffine(const Composition& c, const ComposedComponent& part,
+                    std::vector<std::string>* warnings) {
+  if (part.source == 0) return Affine::Identity();
+  const ImageObject& base = c.sources[0]->object;
+  const ImageObject& source = c.sources[part.source]->object;
+  const Component& own = source.components[part.component];
+  auto union_of_type = [](const ImageObject& object, const std::string& type,
+                          const std::string& name, Box2d* box) {
+    bool any = false;
+    for (const Component& comp : object.components) {
+      if (comp.type != type) continue;
+      const Box2d b = BoundsOf(comp.silhouette);
+      if (comp.name() == name) {
+        *box = b;
+        return true;
+      }
+      *box = any ? Box2d{box->lo.cwiseMin(b.lo), box->hi.cwiseMax(b.hi)} : b;
+      any = true;
+    }
+    return any;
+  };
+  Box2d target;
+  if (union_of_type(base, part.type, part.name, &target)) {
+    Box2d from = BoundsOf(own.silhouette);
+    // Matched against a union of instances: compare with the source's union of the type.
+    if (base.FindComponent(part.name) < 0) union_of_type(source, part.type, "", &from);
+    return BoxSimilarity(from, target);
+  }
+  Box2d base_box, source_box;
+  if (union_of_type(base, c.category.base_type, "", &base_box) &&
+      union_of_type(source, c.category.base_type, "", &source_box)) {
+    return BoxSimilarity(source_box, base_box);
+  }
+  warnings->push_back(part.name + ": no box to paste onto in the base; left in place");
+  return Affine::Identity();
+}
+
+}  // namespace
+
+namespace internal {
+
+Vector2d Centroid(const std::vector<Vector2d>& points) {
+  Vector2d sum = Vector2d::Zero();
+  for (const Vector2d& p : points) sum += p;
+  return points.empty() ? sum : Vector2d(sum / static_cast<double>(points.size()));
+}
+
+bool IntersectRayBox(const Vector3d& origin, const Vector3d& direction, const Cuboid& box,
+                     Vector3d* hit) {
+  double near = 0.0, far = std::numeric_limits<double>::infinity();
+  const Vector3d lo = box.min_corner(), hi = box.max_corner();
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(direction[k]) < 1e-15) {
+      if (origin[k] < lo[k] || origin[k] > hi[k]) return false;
+      continue;
+    }
+    double t0 = (lo[k] - origin[k]) / direction[k];
+    double t1 = (hi[k] - origin[k]) / direction[k];
+    if (t0 > t1) std::swap(t0, t1);
+    near = std::max(near, t0);
+    far = std::min(far, t1);
+    if (near > far) return false;
+  }
+  *hit = origin + near * direction;
+  return true;
+}
+
+}  // namespace internal
+
+Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>& to) {
+  Affine affine = Affine::Identity();
+  const int n = static_cast<int>(std::min(from.size(), to.size()));
+  if (n == 0) return affine;
+  const Vector2d cf = internal::Centroid(from), ct = internal::Centroid(to);
+  // Centred: F X = G in the least-squares sense, the linear part L = X^T.
+  Eigen::MatrixXd f(n, 2), g(n, 2);
+  for (int r = 0; r < n; ++r) {
+    f.row(r) = (from[r] - cf).transpose();
+    g.row(r) = (to[r] - ct).transpose();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(f, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd singular = svd.singularValues();
+  if (n < 3 || singular(1) < 1e-9 * std::max(1.0, singular(0))) {
+    affine.col(2) = ct - cf;  // degenerate: the translation between the centroids
+    return affine;
+  }
+  const Eigen::Matrix2d linear = svd.solve(g).transpose();
+  affine.leftCols<2>() = linear;
+  affine.col(2) = ct - linear * cf;
+  return affine;
+}
+
+void WarpComponents(const ComposeOptions& options, Composition* composition) {
+  const Camera& base_camera = composition->base_camera;
+  const int width = base_camera.width, height = base_camera.height;
+  for (ComposedComponent& part : composition->components) {
+    const ImageObject& object = composition->sources[part.source]->object;
+    const Component& component = SourceComponent(*composition, part);
+    part.reference_points_px.clear();
+    part.reference_points_3d.clear();
+    part.target_points_px.clear();
+    if (options.direct) {
+      part.affine = DirectAffine(*composition, part, &composition->warnings);
+    } else {
+      const Camera& camera = *object.camera;
+      const Vector3d eye = camera.camera_center_in_world();
+      for (const Vector2d& a : SampleBoundary(component.silhouette, options.reference_points)) {
+        Vector3d hit;
+        if (!internal::IntersectRayBox(eye, camera.RayDirectionInWorld(a), part.proxy, &hit)) {
+          continue;  // outside the proxy's projected silhouette
+        }
+        const Vector3d target = internal::TransformPoint(part, hit);
+        if (base_camera.Depth(target) <= 0.0) continue;
+        part.reference_points_px.push_back(a);
+        part.reference_points_3d.push_back(hit);
+        part.target_points_px.push_back(base_camera.Project(target));
+      }
+      if (static_cast<int>(part.reference_points_px.size()) < kMinReferencePoints) {
+        composition->warnings.push_back(part.name + ": only " +
+                                        std::to_string(part.reference_points_px.size()) +
+                                        " reference points on its proxy; its corners added");
+        for (const Vector3d& corner : part.proxy.Corners()) {
+          const Vector3d target = internal::TransformPoint(part, corner);
+          if (camera.Depth(corner) <= 0.0 || base_camera.Depth(target) <= 0.0) continue;
+          part.reference_points_px.push_back(camera.Project(corner));
+          part.reference_points_3d.push_back(corner);
+          part.target_points_px.push_back(base_camera.Project(target));
+        }
+      }
+      part.affine = FitAffine(part.reference_points_px, part.target_points_px);
+    }
+    for (Slot& slot : part.slots) {
+      slot.warped_contact_points_px.clear();
+      for (const Vector2d& p : slot.contact_points_px) {
+        slot.warped_contact_points_px.push_back(internal::ApplyAffine(part.affine, p));
+      }
+    }
+    // Pixel centres are at +0.5 (camera.h); OpenCV's warpAffine maps integer indices, so
+    // conjugate by the half-pixel shift.
+    cv::Mat m(2, 3, CV_64F);
+    for (int r = 0; r < 2; ++r) {
+      for (int k = 0; k < 3; ++k) m.at<double>(r, k) = part.affine(r, k);
+    }
+    const Eigen::Vector2d shift = part.affine.leftCols<2>() * Vector2d(0.5, 0.5) - Vector2d(0.5, 0.5);
+    m.at<double>(0, 2) += shift.x();
+    m.at<double>(1, 2) += shift.y();
+    part.warped_mask = Image(width, height, 1);
+    cv::Mat out = internal::MatView(part.warped_mask);
+    cv::warpAffine(internal::MatView(component.mask), out, m, out.size(), cv::INTER_LINEAR,
+                   cv::BORDER_CONSTANT, 0);
+    cv::threshold(out, out, 127, 255, cv::THRESH_BINARY);
+    part.warped_texture = Image();
+  }
+}
+
+}  // namespace viewaware

@@ -1,0 +1,247 @@
+#include "viewaware/compose.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "compose/compose_internal.h"
+#include "test_util.h"
+#include "viewaware/file_io.h"
+#include "viewaware/trace.h"
+
+namespace viewaware {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using testing::InputErrorMessage;
+
+TEST_CASE("default compose options are valid") {
+  std::string why;
+  CHECK(ComposeOptions().IsValid(&why));
+  ComposeOptions bad;
+  bad.reference_points = 2;
+  CHECK_FALSE(bad.IsValid(&why));
+  CHECK(why == "reference_points: must be >= 3");
+}
+
+TEST_CASE("reads a compose spec, resolving paths against its folder and keeping unknown fields") {
+  const ComposeSpec spec = ParseComposeSpec(
+      R"({"category": "chair", "base": "chair_03.json", "note": "kept",
+          "parts": [{"component": "back#1", "from": "chair_17.json", "why": 7},
+                    {"component": "front_leg", "from": "/abs/chair_09.json"}]})",
+      "/data/cases/a.spec.json");
+  CHECK(spec.category == "chair");
+  CHECK(spec.base_path == "/data/cases/chair_03.json");
+  REQUIRE(spec.parts.size() == 2);
+  CHECK(spec.parts[0].component == "back#1");
+  CHECK(spec.parts[0].from_path == "/data/cases/chair_17.json");
+  CHECK(spec.parts[1].from_path == "/abs/chair_09.json");
+  CHECK(spec.extra["note"] == "kept");
+  CHECK(spec.parts[0].extra["why"] == 7);
+  const ComposeSpec again = ParseComposeSpec(ComposeSpecToJson(spec), spec.path);
+  CHECK(again.extra["note"] == "kept");
+  CHECK(again.parts[0].extra["why"] == 7);
+  CHECK(again.parts[1].from == "/abs/chair_09.json");
+}
+
+TEST_CASE("malformed compose specs name the field") {
+  CHECK(InputErrorMessage([] { ParseComposeSpec(R"({"base": "a.json", "parts": []})", "s.json"); }) ==
+        "s.json: category: missing");
+  CHECK(InputErrorMessage([] {
+          ParseComposeSpec(R"({"category": "chair", "base": "a.json", "parts": [{"from": "b.json"}]})",
+                           "s.json");
+        }) == "s.json: parts[0].component: missing");
+  CHECK(InputErrorMessage([] {
+          ParseComposeSpec(
+              R"({"category": "chair", "base": "a.json", "parts": [{"component": "leg#x", "from": "b.json"}]})",
+              "s.json");
+        }) == "s.json: parts[0].component: instance after '#' must be an integer >= 1, got \"x\"");
+  CHECK(InputErrorMessage([] {
+          ParseComposeSpec(R"({"category": "chair", "base": 3, "parts": []})", "s.json");
+        }) == "s.json: base: expected a string, got 3");
+}
+
+TEST_CASE("parses conjoin weights") {
+  ConjoinWeights w;
+  std::string why;
+  CHECK(ParseConjoinWeights("c=2,t=0.3", &w, &why));
+  CHECK(w.contact == 2.0);
+  CHECK(w.scale == 0.5);
+  CHECK(w.translation == doctest::Approx(0.3));
+  CHECK_FALSE(ParseConjoinWeights("x=1", &w, &why));
+  CHECK(why == "unknown weight \"x=1\"; expected c=, s=, t=");
+  CHECK_FALSE(ParseConjoinWeights("s=-1", &w, &why));
+  CHECK(why == "s: must be >= 0, got -1");
+}
+
+TEST_CASE("the contact point is the centre of the intersection, else of the nearest face") {
+  Cuboid a{Vector3d(0, 0, 0), Vector3d(2, 2, 2)};
+  Cuboid b{Vector3d(1.5, 0, 0), Vector3d(1, 1, 1)};  // overlaps x in [1, 2] with a's [.., 1]
+  CHECK((ContactPoint(a, b) - Vector3d(1, 0, 0)).norm() < 1e-12);
+  Cuboid c{Vector3d(0, 0, -3), Vector3d(0.5, 0.5, 2)};  // below a, smaller: its top face
+  CHECK((ContactPoint(a, c) - Vector3d(0, 0, -2)).norm() < 1e-12);
+  CHECK((ContactPoint(c, a) - Vector3d(0, 0, -2)).norm() < 1e-12);
+}
+
+TEST_CASE("recovers an exact affine map from synthetic points") {
+  Eigen::Matrix<double, 2, 3> truth;
+  truth << 1.2, -0.3, 15.0, 0.25, 0.9, -7.5;
+  std::vector<Vector2d> from, to;
+  for (int i = 0; i < 50; ++i) {
+    const Vector2d p(std::cos(i * 0.7) * 100 + 300, std::sin(i * 1.3) * 80 + 200);
+    from.push_back(p);
+    to.push_back(internal::ApplyAffine(truth, p));
+  }
+  CHECK((FitAffine(from, to) - truth).norm() < 1e-9);
+  // Collinear points: only the translation between the centroids.
+  const std::vector<Vector2d> line = {{0, 0}, {1, 1}, {2, 2}};
+  const std::vector<Vector2d> moved = {{5, 0}, {6, 1}, {7, 2}};
+  const Eigen::Matrix<double, 2, 3> shift = FitAffine(line, moved);
+  CHECK(shift.leftCols<2>().isIdentity());
+  CHECK((shift.col(2) - Vector2d(5, 0)).norm() < 1e-12);
+}
+
+TEST_CASE("a ray hits the nearest face of a box") {
+  Vector3d hit;
+  const Cuboid box{Vector3d(0, 0, 0), Vector3d(2, 2, 2)};
+  REQUIRE(internal::IntersectRayBox(Vector3d(0, -5, 0.5), Vector3d(0, 1, 0), box, &hit));
+  CHECK((hit - Vector3d(0, -1, 0.5)).norm() < 1e-12);
+  CHECK_FALSE(internal::IntersectRayBox(Vector3d(3, -5, 0), Vector3d(0, 1, 0), box, &hit));
+}
+
+// Two unit-size boxes: a host at the origin with a slot at its top (0, 0, 0.5), and a guest
+// whose own image put it 0.2 too high and saw the host twice as wide in x.
+Composition TwoBoxes() {
+  Composition c;
+  c.category.name = "test";
+  c.category.base_type = "host";
+  ComposedComponent host, guest;
+  host.name = "host#1";
+  host.type = "host";
+  host.proxy = {Vector3d(0, 0, 0), Vector3d(1, 1, 1)};
+  guest.name = "guest#1";
+  guest.type = "guest";
+  guest.proxy = {Vector3d(0, 0, 1.2), Vector3d(1, 1, 1)};
+  Slot to_guest;
+  to_guest.partner_type = "guest";
+  to_guest.partner_name = "guest#1";
+  to_guest.contact_point = Vector3d(0, 0, 0.5);
+  to_guest.partner_size = Vector3d(1, 1, 1);
+  Slot to_host;
+  to_host.partner_type = "host";
+  to_host.partner_name = "host#1";
+  to_host.contact_point = Vector3d(0, 0, 0.7);
+  to_host.partner_size = Vector3d(2, 1, 1);
+  host.slots = {to_guest};
+  guest.slots = {to_host};
+  host.block = 0;
+  guest.block = 1;
+  c.components = {host, guest};
+  c.pairs = {{0, 1, 0, 0}};
+  c.base_camera = LookAtCamera(Vector3d(0, -10, 3), Vector3d::Zero(), 800, 640, 480);
+  return c;
+}
+
+TEST_CASE("conjoin energies of two boxes, by hand") {
+  Composition c = TwoBoxes();
+  ConjoinWeights w;  // 1, 0.5, 0.1
+  // Identity: contact gap 0.2 along z -> 0.04; sizes: |l_a - ll_b|^2 = 0, |ll_a - l_b|^2 = 0
+  // (host's slot says guest is 1 wide: it is); guest's slot says host is 2 wide: |1 - 2|^2 = 1.
+  // Size terms as the paper: |s_a l_a - s_b ll_b|^2 + |s_a ll_a - s_b l_b|^2
+  //   = |(1,1,1) - (2,1,1)|^2 + |(1,1,1) - (1,1,1)|^2 = 1.
+  ConjoinEnergies e = EvaluateConjoinEnergies(w, c);
+  CHECK(e.contact == doctest::Approx(0.04 + 1.0));
+  CHECK(e.scale == 0.0);
+  CHECK(e.translation == 0.0);
+  // A guest moved down by 0.2 and a host scaled (0.8, 1, 1):
+  c.components[1].translation = Vector3d(0, 0, -0.2);
+  c.components[0].scale = Vector3d(0.8, 1, 1);
+  // contact: host's (0,0,0.5) -> (0,0,0.5); guest's (0,0,0.7) -> (0,0,0.5): 0.
+  // sizes: s_a l_a - s_b ll_b = (0.8,1,1) - (2,1,1) -> 1.44; s_a ll_a - s_b l_b = (0.8-1) -> 0.04.
+  // Es = 0.5 * 0.04 = 0.02; Et = 0.1 * 0.04 = 0.004.
+  e = EvaluateConjoinEnergies(w, c);
+  CHECK(e.contact == doctest::Approx(1.44 + 0.04));
+  CHECK(e.scale == doctest::Approx(0.02));
+  CHECK(e.translation == doctest::Approx(0.004));
+}
+
+TEST_CASE("the conjoin recovers a known offset and reports through the observer") {
+  Composition c = TwoBoxes();
+  c.components[1].slots[0].partner_size = Vector3d(1, 1, 1);  // sizes agree: offset only
+  ComposeOptions options;
+  options.weights.translation = 1e-6;  // nearly free translations: the gap must close
+  TraceRecorder recorder;
+  options.observers.push_back(&recorder);
+  REQUIRE(ConjoinProxies(options, &c));
+  // The gap of 0.2 is shared by the two translations (equal priors): 0.1 each.
+  CHECK(c.components[0].translation.z() == doctest::Approx(0.1).epsilon(1e-4));
+  CHECK(c.components[1].translation.z() == doctest::Approx(-0.1).epsilon(1e-4));
+  CHECK((c.components[0].scale - Vector3d::Ones()).norm() < 1e-6);
+  CHECK(c.before.contact == doctest::Approx(0.04));
+  CHECK(c.after.contact < 1e-9);
+  const Trace& trace = recorder.trace();
+  CHECK(trace.header.stage == "conjoin");
+  REQUIRE(trace.header.terms.size() == 3);
+  CHECK(trace.header.terms[0].name == "contact");
+  REQUIRE(trace.header.residual_blocks.size() == 3 + 2 * 2);
+  CHECK(trace.header.residual_blocks[0].constraint == "contact_point#0");
+  CHECK(trace.header.residual_blocks[0].components ==
+        std::vector<std::string>{"host#1", "guest#1"});
+  CHECK(!trace.iterations.empty());
+  // The trace's cost is Ceres's 0.5 |r|^2: the paper's energy halved.
+  CHECK(trace.iterations.front().cost == doctest::Approx(0.5 * c.before.total()));
+}
+
+TEST_CASE("the conjoin recovers a known scale from the size terms") {
+  Composition c = TwoBoxes();
+  // The guest's image saw the host at its size; the host's image saw the guest 1.5 tall.
+  c.components[1].slots[0].partner_size = Vector3d(1, 1, 1);
+  c.components[0].slots[0].partner_size = Vector3d(1, 1, 1.5);
+  c.components[1].proxy.center.z() = 1.0;
+  c.components[1].slots[0].contact_point = Vector3d(0, 0, 0.5);
+  ComposeOptions options;
+  options.weights.translation = 1e-9;  // translations free: the contact term is met by t
+  REQUIRE(ConjoinProxies(options, &c));
+  // In z: (s_a - s_b)^2 + (1.5 s_a - s_b)^2 + 0.5 ((s_a - 1)^2 + (s_b - 1)^2); its gradient
+  // vanishes at [[3.75, -2.5], [-2.5, 2.5]] s = (0.5, 0.5): s_a = 0.8, s_b = 1.0.
+  CHECK(c.components[0].scale.z() == doctest::Approx(0.8).epsilon(1e-6));
+  CHECK(c.components[1].scale.z() == doctest::Approx(1.0).epsilon(1e-6));
+  // x and y agree everywhere: untouched.
+  CHECK(c.components[0].scale.x() == doctest::Approx(1.0));
+  CHECK(c.components[1].scale.y() == doctest::Approx(1.0));
+}
+
+TEST_CASE("symmetric parts share one mirrored transformation") {
+  Composition c = TwoBoxes();
+  c.category.pairwise.push_back({ConstraintType::kSymmetry, "guest", "guest", Plane::kYZ});
+  c.category.slots.push_back({"host", "guest"});
+  ComposedComponent left = c.components[1], right = c.components[1];
+  left.name = "guest#1";
+  left.proxy.center = Vector3d(-1, 0, 1.2);
+  left.slots[0].contact_point = Vector3d(-1, 0, 0.7);
+  left.slots[0].partner_size = Vector3d(1, 1, 1);
+  right.name = "guest#2";
+  right.proxy.center = Vector3d(1, 0, 1.2);
+  right.slots[0].contact_point = Vector3d(1, 0, 0.7);
+  right.slots[0].partner_size = Vector3d(1, 1, 1);
+  Slot to_right = c.components[0].slots[0];
+  to_right.partner_name = "guest#2";
+  to_right.contact_point = Vector3d(0.6, 0, 0.5);  // asymmetric host slots
+  c.components[0].slots[0].contact_point = Vector3d(-0.4, 0, 0.5);
+  c.components[0].slots.push_back(to_right);
+  c.components = {c.components[0], left, right};
+  c.pairs = {{0, 1, 0, 0}, {0, 2, 1, 0}};
+  REQUIRE(internal::AssignConjoinBlocks(&c) == 2);
+  CHECK(c.components[1].block == c.components[2].block);
+  CHECK(c.components[2].mirrored);
+  ComposeOptions options;
+  REQUIRE(ConjoinProxies(options, &c));
+  CHECK(c.components[1].translation.x() == doctest::Approx(-c.components[2].translation.x()));
+  CHECK(c.components[1].translation.z() == doctest::Approx(c.components[2].translation.z()));
+  CHECK((c.components[1].scale - c.components[2].scale).norm() < 1e-12);
+}
+
+}  // namespace
+}  // namespace viewaware
