@@ -150,19 +150,34 @@ void Layer(const ComposeOptions& options, Composition* composition) {
   for (size_t k = 0; k < parts.size(); ++k) {
     parts[k].label = static_cast<int>(std::lround(255.0 * (k + 1) / parts.size()));
   }
+  // Two passes in depth order: first every component's whole (warped) mask, then only the
+  // pixels its own source saw (visible_mask). Pixels occluded in a source were inpainted: they
+  // show only where no other component has seen pixels of its own.
+  std::vector<cv::Mat> visible(parts.size());
+  auto paint = [&](const cv::Mat& texture, const cv::Mat& mask, int label) {
+    labels.setTo(label, mask);
+    cv::Mat weight;
+    if (options.feather_px > 0.0) {
+      cv::distanceTransform(mask, weight, cv::DIST_L2, 3);
+      weight = cv::min(weight / options.feather_px, 1.0);
+    } else {
+      mask.convertTo(weight, CV_32F, 1.0 / 255.0);
+    }
+    cv::Mat colour, weight3, keep3;
+    texture.convertTo(colour, CV_32FC3);
+    const cv::Mat keep = 1.0 - weight;
+    cv::merge(std::vector<cv::Mat>{weight, weight, weight}, weight3);
+    cv::merge(std::vector<cv::Mat>{keep, keep, keep}, keep3);
+    premultiplied = colour.mul(weight3) + premultiplied.mul(keep3);
+    alpha = weight + alpha.mul(keep);
+  };
   for (int index : order) {
     ComposedComponent& part = parts[index];
     const Component& component =
         composition->sources[part.source]->object.components[part.component];
     Eigen::Matrix<double, 2, 3> affine = part.affine;
     affine.col(2) += part.translation_px;
-    cv::Mat m(2, 3, CV_64F);
-    for (int r = 0; r < 2; ++r) {
-      for (int c = 0; c < 3; ++c) m.at<double>(r, c) = affine(r, c);
-    }
-    const Vector2d shift = affine.leftCols<2>() * Vector2d(0.5, 0.5) - Vector2d(0.5, 0.5);
-    m.at<double>(0, 2) += shift.x();
-    m.at<double>(1, 2) += shift.y();
+    const cv::Mat m = internal::WarpMatrix(affine);
     part.warped_texture = Image(width, height, 3);
     part.warped_mask = Image(width, height, 1);
     cv::Mat texture = internal::MatView(part.warped_texture);
@@ -172,23 +187,13 @@ void Layer(const ComposeOptions& options, Composition* composition) {
     cv::warpAffine(internal::MatView(component.mask), mask, m, mask.size(), cv::INTER_LINEAR,
                    cv::BORDER_CONSTANT, 0);
     cv::threshold(mask, mask, 127, 255, cv::THRESH_BINARY);
-    labels.setTo(part.label, mask);
-    cv::Mat weight;
-    if (options.feather_px > 0.0) {
-      cv::distanceTransform(mask, weight, cv::DIST_L2, 3);
-      weight = cv::min(weight / options.feather_px, 1.0);
-    } else {
-      mask.convertTo(weight, CV_32F, 1.0 / 255.0);
-    }
-    cv::Mat colour;
-    texture.convertTo(colour, CV_32FC3);
-    cv::Mat weight3;
-    cv::merge(std::vector<cv::Mat>{weight, weight, weight}, weight3);
-    cv::Mat keep = 1.0 - weight;
-    cv::Mat keep3;
-    cv::merge(std::vector<cv::Mat>{keep, keep, keep}, keep3);
-    premultiplied = colour.mul(weight3) + premultiplied.mul(keep3);
-    alpha = weight + alpha.mul(keep);
+    cv::warpAffine(internal::MatView(component.visible_mask), visible[index], m, mask.size(),
+                   cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+    cv::threshold(visible[index], visible[index], 127, 255, cv::THRESH_BINARY);
+    paint(texture, mask, part.label);
+  }
+  for (int index : order) {
+    paint(internal::MatView(parts[index].warped_texture), visible[index], parts[index].label);
   }
   composition->composite = Image(width, height, 4);
   for (int y = 0; y < height; ++y) {

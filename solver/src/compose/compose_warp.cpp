@@ -119,6 +119,19 @@ bool IntersectRayBox(const Vector3d& origin, const Vector3d& direction, const Cu
   return true;
 }
 
+cv::Mat WarpMatrix(const Affine& affine) {
+  // Pixel centres are at +0.5 (camera.h); OpenCV's warpAffine maps integer indices, so
+  // conjugate by the half-pixel shift: i' = L i + (L (0.5, 0.5) + t - (0.5, 0.5)).
+  cv::Mat m(2, 3, CV_64F);
+  for (int r = 0; r < 2; ++r) {
+    for (int k = 0; k < 3; ++k) m.at<double>(r, k) = affine(r, k);
+  }
+  const Vector2d shift = affine.leftCols<2>() * Vector2d(0.5, 0.5) - Vector2d(0.5, 0.5);
+  m.at<double>(0, 2) += shift.x();
+  m.at<double>(1, 2) += shift.y();
+  return m;
+}
+
 }  // namespace internal
 
 Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>& to) {
@@ -189,15 +202,7 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
         slot.warped_contact_points_px.push_back(internal::ApplyAffine(part.affine, p));
       }
     }
-    // Pixel centres are at +0.5 (camera.h); OpenCV's warpAffine maps integer indices, so
-    // conjugate by the half-pixel shift.
-    cv::Mat m(2, 3, CV_64F);
-    for (int r = 0; r < 2; ++r) {
-      for (int k = 0; k < 3; ++k) m.at<double>(r, k) = part.affine(r, k);
-    }
-    const Eigen::Vector2d shift = part.affine.leftCols<2>() * Vector2d(0.5, 0.5) - Vector2d(0.5, 0.5);
-    m.at<double>(0, 2) += shift.x();
-    m.at<double>(1, 2) += shift.y();
+    const cv::Mat m = internal::WarpMatrix(part.affine);
     part.warped_mask = Image(width, height, 1);
     cv::Mat out = internal::MatView(part.warped_mask);
     cv::warpAffine(internal::MatView(component.mask), out, m, out.size(), cv::INTER_LINEAR,

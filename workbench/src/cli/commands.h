@@ -25,5 +25,6 @@ void RegisterInspect(CLI::App& app, int* exit_code);
 void RegisterCalibrate(CLI::App& app, int* exit_code);
 void RegisterFit(CLI::App& app, int* exit_code);
 void RegisterEvaluate(CLI::App& app, int* exit_code);
+void RegisterCompose(CLI::App& app, int* exit_code);
 
 }  // namespace viewaware::cli

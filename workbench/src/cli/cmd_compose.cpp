@@ -1,0 +1,177 @@
+// viewaware compose SPEC.json --out OUT.png [--direct] [--no-colour] [--weights c=1,s=0.5,t=0.1]
+//                   [--trace T.jsonl] [--json]
+// Composes the components a spec names (§3.3): writes OUT.png (RGBA, transparent outside the
+// object), OUT.labels.png (one grey level per component) and OUT.json (what --json prints:
+// per component its source, s_i, t_i, A_i, BFS translation; the energies before and after).
+// All three are computed first and then each written to a temporary name and renamed.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/commands.h"
+#include "viewaware/compose.h"
+#include "viewaware/file_io.h"
+#include "viewaware/image.h"
+#include "viewaware/trace.h"
+
+namespace viewaware::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+ordered_json Vec(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+ordered_json Box(const Cuboid& box) { return {{"center", Vec(box.center)}, {"size", Vec(box.size)}}; }
+
+ordered_json EnergiesJson(const ConjoinEnergies& e) {
+  return {{"contact", e.contact}, {"scale", e.scale}, {"translation", e.translation},
+          {"total", e.total()}};
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+ordered_json CompositionJson(const Composition& c, bool direct, double time_s) {
+  ordered_json components = ordered_json::array();
+  for (const ComposedComponent& part : c.components) {
+    ordered_json slots = ordered_json::array();
+    for (const Slot& slot : part.slots) {
+      slots.push_back({{"partner_type", slot.partner_type},
+                       {"partner_name", slot.partner_name},
+                       {"contact_point", Vec(slot.contact_point)},
+                       {"partner_size", Vec(slot.partner_size)},
+                       {"contact_points_px", slot.contact_points_px.size()}});
+    }
+    ordered_json affine = {{part.affine(0, 0), part.affine(0, 1), part.affine(0, 2)},
+                           {part.affine(1, 0), part.affine(1, 1), part.affine(1, 2)}};
+    components.push_back({{"component", part.name},
+                          {"source", c.sources[part.source]->path},
+                          {"label", part.label},
+                          {"s", Vec(part.scale)},
+                          {"t", Vec(part.translation)},
+                          {"affine", affine},
+                          {"translation_px", Vec(part.translation_px)},
+                          {"bfs_order", part.bfs_order},
+                          {"depth", part.depth},
+                          {"proxy", Box(part.proxy)},
+                          {"conjoined", Box(part.conjoined)},
+                          {"reference_points", part.reference_points_px.size()},
+                          {"slots", slots}});
+  }
+  const std::vector<double> gaps = ContactGapsPx(c);
+  ordered_json pairs = ordered_json::array();
+  for (size_t k = 0; k < c.pairs.size(); ++k) {
+    pairs.push_back({{"a", c.components[c.pairs[k].a].name},
+                     {"b", c.components[c.pairs[k].b].name}});
+  }
+  ordered_json bfs = ordered_json::array();
+  for (const BfsStep& step : c.bfs) {
+    bfs.push_back({{"from", c.components[step.from].name},
+                   {"to", c.components[step.to].name},
+                   {"translation_px", Vec(step.translation_px)},
+                   {"iterations", step.iterations}});
+  }
+  ordered_json paint = ordered_json::array();
+  for (int i : c.paint_order) paint.push_back(c.components[i].name);
+  return {{"spec", c.spec_path},
+          {"category", c.category.name},
+          {"mode", direct ? "direct" : "view_aware"},
+          {"colour", false},
+          {"components", components},
+          {"slot_pairs", pairs},
+          {"bfs", bfs},
+          {"paint_order", paint},
+          {"energies", {{"before", EnergiesJson(c.before)}, {"after", EnergiesJson(c.after)}}},
+          {"summary",
+           {{"termination", c.solve.termination},
+            {"message", c.solve.message},
+            {"iterations", c.solve.iterations},
+            {"initial_cost", c.solve.initial_cost},
+            {"final_cost", c.solve.final_cost},
+            {"time_s", c.solve.time_s}}},
+          {"contact_gap_px_median", Median(gaps)},
+          {"warnings", c.warnings},
+          {"time_s", time_s}};
+}
+
+// OUT.png -> OUT.labels.png / OUT.json (the extension replaced when it is .png).
+std::string Sibling(const std::string& out, const std::string& suffix) {
+  const std::string stem =
+      out.size() > 4 && out.compare(out.size() - 4, 4, ".png") == 0 ? out.substr(0, out.size() - 4)
+                                                                     : out;
+  return stem + suffix;
+}
+
+struct ComposeArgs {
+  std::string spec, out, weights, trace;
+  bool direct = false, no_colour = false, json = false;
+};
+
+int RunCompose(const ComposeArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  ComposeOptions options;
+  options.direct = args.direct;
+  std::string why;
+  if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.weights, &why)) {
+    std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
+    return kExitBadInput;
+  }
+  TraceRecorder recorder;
+  if (!args.trace.empty()) options.observers.push_back(&recorder);
+  const ComposeSpec spec = ReadComposeSpec(args.spec);
+  SourceCache cache;
+  Composition composition;
+  const bool usable = Compose(spec, options, &cache, &composition);
+  if (!args.no_colour) {
+    std::fprintf(stderr,
+                 "note: colour optimisation is not implemented yet; the components keep their "
+                 "source colours (as with --no-colour)\n");
+  }
+  if (!args.direct) std::fprintf(stderr, "%s\n", composition.solve.BriefReport("conjoin").c_str());
+  for (const std::string& warning : composition.warnings) {
+    std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  }
+  const double time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string json = CompositionJson(composition, args.direct, time_s).dump(2);
+  // Encode everything before writing anything.
+  const std::string png = EncodePng(composition.composite);
+  const std::string labels = EncodePng(composition.labels);
+  WriteFileAtomically(args.out, png);
+  WriteFileAtomically(Sibling(args.out, ".labels.png"), labels);
+  WriteFileAtomically(Sibling(args.out, ".json"), json + "\n");
+  if (!args.trace.empty() && !args.direct) WriteTraces(args.trace, {recorder.TakeTrace()});
+  if (args.json) {
+    std::printf("%s\n", json.c_str());
+  } else {
+    std::fprintf(stderr, "wrote %s, %s, %s\n", args.out.c_str(),
+                 Sibling(args.out, ".labels.png").c_str(), Sibling(args.out, ".json").c_str());
+  }
+  return usable ? kExitOk : kExitUnusable;
+}
+
+}  // namespace
+
+void RegisterCompose(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<ComposeArgs>();
+  CLI::App* compose =
+      app.add_subcommand("compose", "compose components of several images (§3.3)");
+  compose->add_option("spec", args->spec, "compose spec (.json)")->required();
+  compose->add_option("--out", args->out, "the composite (RGBA PNG)")->required();
+  compose->add_flag("--direct", args->direct, "baseline: paste by bounding boxes, no 3D");
+  compose->add_flag("--no-colour,--no-color", args->no_colour, "skip colour optimisation");
+  compose->add_option("--weights", args->weights, "e.g. c=1,s=0.5,t=0.1 (any subset)");
+  compose->add_option("--trace", args->trace, "write the conjoin trace (JSONL)");
+  compose->add_flag("--json", args->json, "print one JSON object on stdout");
+  compose->callback(
+      [args, exit_code] { *exit_code = RunGuarded([&] { return RunCompose(*args); }); });
+}
+
+}  // namespace viewaware::cli
