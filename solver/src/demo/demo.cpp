@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "demo/demo_annotation.h"
+#include "demo/demo_compose.h"
 #include "demo/demo_mesh.h"
 #include "demo/demo_models.h"
 #include "demo/demo_random.h"
@@ -444,6 +445,7 @@ std::vector<DemoFileSummary> GenerateDemoDataset(const DemoOptions& options,
       written.push_back({category, stem, static_cast<int>(image.truth.parts.size())});
       if (progress && !progress(static_cast<int>(written.size()), total)) return written;
     }
+    internal::WriteDemoComposeCases(options, category, folder, written);  // composites/
   }
   return written;
 }

@@ -26,5 +26,6 @@ void RegisterCalibrate(CLI::App& app, int* exit_code);
 void RegisterFit(CLI::App& app, int* exit_code);
 void RegisterEvaluate(CLI::App& app, int* exit_code);
 void RegisterCompose(CLI::App& app, int* exit_code);
+void RegisterEvaluateCompose(CLI::App& app, int* exit_code);
 
 }  // namespace viewaware::cli

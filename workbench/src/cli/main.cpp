@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   viewaware::cli::RegisterFit(app, &exit_code);
   viewaware::cli::RegisterEvaluate(app, &exit_code);
   viewaware::cli::RegisterCompose(app, &exit_code);
+  viewaware::cli::RegisterEvaluateCompose(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,188 @@
+#include "demo/demo_compose.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "demo/demo_mesh.h"
+#include "demo/demo_models.h"
+#include "demo/demo_random.h"
+#include "demo/demo_raster.h"
+#include "viewaware/category.h"
+#include "viewaware/file_io.h"
+#include "viewaware/image.h"
+
+namespace viewaware::internal {
+namespace {
+
+using Eigen::Vector3d;
+using nlohmann::ordered_json;
+
+constexpr std::uint64_t kSceneStream = 1;  // demo.cpp's scene stream: the same objects
+
+struct Sample {
+  std::string stem;
+  DemoObject object;
+  DemoTruth truth;  // camera and annotated parts
+};
+
+std::string Name(const std::string& type, int instance) {
+  return type + "#" + std::to_string(instance);
+}
+
+// Annotated instances of `type` in an image.
+std::set<int> Instances(const Sample& sample, const std::string& type) {
+  std::set<int> instances;
+  for (const DemoPartTruth& part : sample.truth.parts) {
+    if (part.component == type) instances.insert(part.instance);
+  }
+  return instances;
+}
+
+bool Annotated(const Sample& sample, const DemoPart& part) {
+  return Instances(sample, part.component).count(part.instance) > 0;
+}
+
+const DemoPart* FindPart(const DemoObject& object, const std::string& type, int instance) {
+  for (const DemoPart& part : object.parts) {
+    if (part.component == type && part.instance == instance) return &part;
+  }
+  return nullptr;
+}
+
+// `part` scaled per axis and moved so that its box becomes `target`.
+DemoPart FittedInto(const DemoPart& part, const Cuboid& target) {
+  const Cuboid own = part.Bounds();
+  const Vector3d scale = target.size.cwiseQuotient(own.size.cwiseMax(1e-9));
+  DemoPart fitted = part;
+  for (DemoPrimitive& primitive : fitted.primitives) {
+    for (Vector3d& p : primitive.positions) {
+      p = (p - own.center).cwiseProduct(scale) + target.center;
+    }
+    for (Vector3d& n : primitive.normals) {
+      n = n.cwiseQuotient(scale.cwiseMax(1e-9)).normalized();
+    }
+    if (primitive.is_box) {
+      primitive.box.center = (primitive.box.center - own.center).cwiseProduct(scale) + target.center;
+      primitive.box.size = primitive.box.size.cwiseProduct(scale);
+    }
+    primitive.circles.clear();
+  }
+  return fitted;
+}
+
+struct Swap {
+  std::string type;
+  int source = -1;  // index into the samples
+};
+
+}  // namespace
+
+int WriteDemoComposeCases(const DemoOptions& options, const std::string& category,
+                          const std::string& folder, const std::vector<DemoFileSummary>& written) {
+  std::vector<Sample> samples;
+  for (size_t k = 0; k < written.size(); ++k) {
+    if (written[k].category != category) continue;
+    Sample sample;
+    sample.stem = written[k].stem;
+    const int index = static_cast<int>(samples.size()) + 1;  // images are numbered from 1
+    DemoRandom random(DemoImageSeed(options.seed, category, index, kSceneStream));
+    sample.object = BuildDemoObject(category, StrataOfImage(options.seed, category, index), &random);
+    sample.truth = ReadDemoTruth(folder + "/" + sample.stem + ".truth.json");
+    samples.push_back(std::move(sample));
+  }
+  const int n = static_cast<int>(samples.size());
+  if (n < 2) return 0;
+  const CategorySpec spec = LoadCategorySpec(category);
+  std::vector<std::string> types;  // swappable: every type but the base
+  for (const ComponentType& type : spec.types) {
+    if (type.name != spec.base_type) types.push_back(type.name);
+  }
+  int cases = 0;
+  for (int c = 0; c < std::min(kDemoComposeCases, n) && !types.empty(); ++c) {
+    const int base = c % n;
+    std::vector<Swap> swaps;
+    // Up to two types the base shows, each from the next image showing the same instances.
+    for (size_t t = 0; t < types.size() && swaps.size() < 2; ++t) {
+      const std::string& type = types[(c + t) % types.size()];
+      const std::set<int> wanted = Instances(samples[base], type);
+      if (wanted.empty()) continue;
+      for (int step = 1; step < n; ++step) {
+        const int source = (base + step + static_cast<int>(swaps.size())) % n;
+        if (source == base || Instances(samples[source], type) != wanted) continue;
+        bool all_there = true;
+        for (int instance : wanted) all_there &= FindPart(samples[source].object, type, instance) != nullptr;
+        if (!all_there) continue;
+        swaps.push_back({type, source});
+        break;
+      }
+    }
+    if (swaps.empty()) continue;
+
+    // The true composite: the base's annotated parts, the swapped ones fitted into place.
+    const Sample& b = samples[base];
+    DemoObject truth_object;
+    truth_object.category = category;
+    auto swapped = [&](const std::string& type) {
+      return std::any_of(swaps.begin(), swaps.end(), [&](const Swap& s) { return s.type == type; });
+    };
+    for (const DemoPart& part : b.object.parts) {
+      if (!Annotated(b, part)) continue;
+      if (!swapped(part.component)) {
+        truth_object.parts.push_back(part);
+        continue;
+      }
+      for (const Swap& swap : swaps) {
+        if (swap.type != part.component) continue;
+        const DemoPart* incoming = FindPart(samples[swap.source].object, part.component, part.instance);
+        truth_object.parts.push_back(FittedInto(*incoming, part.Bounds()));
+      }
+    }
+    const DemoRender render = RenderDemoObject(b.truth.camera, truth_object, DemoLighting());
+    const int width = render.color.width, height = render.color.height;
+    Image rgba(width, height, 4), labels(width, height, 1);
+    ordered_json levels = ordered_json::object();
+    std::vector<int> level_of_part(truth_object.parts.size());
+    for (size_t p = 0; p < truth_object.parts.size(); ++p) {
+      level_of_part[p] = static_cast<int>(std::lround(255.0 * (p + 1) / truth_object.parts.size()));
+      levels[Name(truth_object.parts[p].component, truth_object.parts[p].instance)] = level_of_part[p];
+    }
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const int part = render.PartAt(x, y);
+        if (part < 0) continue;
+        std::uint8_t* out = rgba.at(x, y);
+        const std::uint8_t* in = render.color.at(x, y);
+        out[0] = in[0];
+        out[1] = in[1];
+        out[2] = in[2];
+        out[3] = 255;
+        *labels.at(x, y) = static_cast<std::uint8_t>(level_of_part[part]);
+      }
+    }
+    char name[32];
+    std::snprintf(name, sizeof(name), "case_%02d", c + 1);
+    const std::string stem = folder + "/composites/" + name;
+    ordered_json spec_json;
+    spec_json["category"] = category;
+    spec_json["base"] = "../" + b.stem + ".json";
+    ordered_json parts = ordered_json::array();
+    for (const Swap& swap : swaps) {
+      parts.push_back({{"component", swap.type}, {"from", "../" + samples[swap.source].stem + ".json"}});
+    }
+    spec_json["parts"] = parts;
+    spec_json["truth"] = {{"image", std::string(name) + ".truth.png"},
+                          {"labels_image", std::string(name) + ".truth.labels.png"},
+                          {"labels", levels},
+                          {"attachment", "each imported part fitted into the true box of the part it replaces"}};
+    WritePng(stem + ".truth.png", rgba);
+    WritePng(stem + ".truth.labels.png", labels);
+    WriteFileAtomically(stem + ".spec.json", spec_json.dump(2) + "\n");
+    ++cases;
+  }
+  return cases;
+}
+
+}  // namespace viewaware::internal
