@@ -82,6 +82,11 @@ struct ComposeOptions {
   int bfs_iterations = 20;         // push-onto-boundary rounds per BFS step
   double feather_px = 3.0;         // seam feathering width (pixels); 0 = hard edges
   int max_iterations = 100;        // conjoin LM iterations
+  // Hold the base image's own components (s = 1, t = 0) in the conjoin: the imported parts
+  // move to meet them. The paper moves every proxy; with the base held the base photo's
+  // parts stay exactly where it shows them (and the BFS root is not warped). false: Eq. 2
+  // over every proxy.
+  bool hold_base = true;
   SceneOptions scene;              // for loading the annotations
   CalibrationOptions calibration;  // per source (source is set per file)
   ProxyFitOptions fit;             // per source (spec, source, observers set per file)

@@ -215,6 +215,11 @@ bool ConjoinProxies(const ComposeOptions& options, Composition* composition) {
                              {part.name});
   }
 
+  if (options.hold_base) {
+    for (const ComposedComponent& part : parts) {
+      if (part.source == 0) problem.problem().SetParameterBlockConstant(values[part.block].data());
+    }
+  }
   ceres::Solver::Options solver;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   solver.linear_solver_type = ceres::DENSE_QR;

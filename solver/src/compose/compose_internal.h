@@ -4,7 +4,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
 
 #include "viewaware/compose.h"
 
@@ -30,9 +29,6 @@ inline Eigen::Vector2d ApplyAffine(const Eigen::Matrix<double, 2, 3>& a,
                                    const Eigen::Vector2d& p) {
   return a.leftCols<2>() * p + a.col(2);
 }
-
-// The cv::warpAffine matrix of an affine map in the camera.h pixel convention.
-cv::Mat WarpMatrix(const Eigen::Matrix<double, 2, 3>& affine);
 
 Eigen::Vector2d Centroid(const std::vector<Eigen::Vector2d>& points);
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 
+#include "compose/compose_cv.h"
 #include "compose/compose_internal.h"
 #include "core/cv_bridge.h"
 #include "viewaware/compose.h"

@@ -52,25 +52,24 @@ const DemoPart* FindPart(const DemoObject& object, const std::string& type, int 
   return nullptr;
 }
 
-// `part` scaled per axis and moved so that its box becomes `target`.
-DemoPart FittedInto(const DemoPart& part, const Cuboid& target) {
+// `part`, its own size kept, moved into the place of `replaced`: centred on it in x and y;
+// in z its face towards the base part (`anchor`) on the replaced part's face (bottoms for a
+// part above the anchor, tops for one below), centred when they overlap in height.
+DemoPart PlacedAt(const DemoPart& part, const Cuboid& replaced, const Cuboid& anchor) {
   const Cuboid own = part.Bounds();
-  const Vector3d scale = target.size.cwiseQuotient(own.size.cwiseMax(1e-9));
-  DemoPart fitted = part;
-  for (DemoPrimitive& primitive : fitted.primitives) {
-    for (Vector3d& p : primitive.positions) {
-      p = (p - own.center).cwiseProduct(scale) + target.center;
-    }
-    for (Vector3d& n : primitive.normals) {
-      n = n.cwiseQuotient(scale.cwiseMax(1e-9)).normalized();
-    }
-    if (primitive.is_box) {
-      primitive.box.center = (primitive.box.center - own.center).cwiseProduct(scale) + target.center;
-      primitive.box.size = primitive.box.size.cwiseProduct(scale);
-    }
-    primitive.circles.clear();
+  Vector3d shift = replaced.center - own.center;
+  if (replaced.min_corner().z() >= anchor.center.z()) {
+    shift.z() = replaced.min_corner().z() - own.min_corner().z();
+  } else if (replaced.max_corner().z() <= anchor.center.z()) {
+    shift.z() = replaced.max_corner().z() - own.max_corner().z();
   }
-  return fitted;
+  DemoPart placed = part;
+  for (DemoPrimitive& primitive : placed.primitives) {
+    for (Vector3d& p : primitive.positions) p += shift;
+    primitive.box.center += shift;
+    for (DemoCircle& circle : primitive.circles) circle.center += shift;
+  }
+  return placed;
 }
 
 struct Swap {
@@ -128,6 +127,10 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
     auto swapped = [&](const std::string& type) {
       return std::any_of(swaps.begin(), swaps.end(), [&](const Swap& s) { return s.type == type; });
     };
+    Cuboid anchor;
+    for (const DemoPart& part : b.object.parts) {
+      if (part.component == spec.base_type) anchor = part.Bounds();
+    }
     for (const DemoPart& part : b.object.parts) {
       if (!Annotated(b, part)) continue;
       if (!swapped(part.component)) {
@@ -137,7 +140,7 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
       for (const Swap& swap : swaps) {
         if (swap.type != part.component) continue;
         const DemoPart* incoming = FindPart(samples[swap.source].object, part.component, part.instance);
-        truth_object.parts.push_back(FittedInto(*incoming, part.Bounds()));
+        truth_object.parts.push_back(PlacedAt(*incoming, part.Bounds(), anchor));
       }
     }
     const DemoRender render = RenderDemoObject(b.truth.camera, truth_object, DemoLighting());
@@ -176,7 +179,7 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
     spec_json["truth"] = {{"image", std::string(name) + ".truth.png"},
                           {"labels_image", std::string(name) + ".truth.labels.png"},
                           {"labels", levels},
-                          {"attachment", "each imported part fitted into the true box of the part it replaces"}};
+                          {"attachment", "each imported part, its own size kept, in the place of the part it replaces"}};
     WritePng(stem + ".truth.png", rgba);
     WritePng(stem + ".truth.labels.png", labels);
     WriteFileAtomically(stem + ".spec.json", spec_json.dump(2) + "\n");

@@ -138,6 +138,7 @@ Composition TwoBoxes() {
   guest.slots = {to_host};
   host.block = 0;
   guest.block = 1;
+  guest.source = 1;  // imported; the host is the base image's
   c.components = {host, guest};
   c.pairs = {{0, 1, 0, 0}};
   c.base_camera = LookAtCamera(Vector3d(0, -10, 3), Vector3d::Zero(), 800, 640, 480);
@@ -172,6 +173,7 @@ TEST_CASE("the conjoin recovers a known offset and reports through the observer"
   c.components[1].slots[0].partner_size = Vector3d(1, 1, 1);  // sizes agree: offset only
   ComposeOptions options;
   options.weights.translation = 1e-6;  // nearly free translations: the gap must close
+  options.hold_base = false;           // Eq. 2 over both proxies
   TraceRecorder recorder;
   options.observers.push_back(&recorder);
   REQUIRE(ConjoinProxies(options, &c));
@@ -194,6 +196,18 @@ TEST_CASE("the conjoin recovers a known offset and reports through the observer"
   CHECK(trace.iterations.front().cost == doctest::Approx(0.5 * c.before.total()));
 }
 
+TEST_CASE("with the base held, the imported part makes up the whole offset") {
+  Composition c = TwoBoxes();
+  c.components[1].slots[0].partner_size = Vector3d(1, 1, 1);
+  ComposeOptions options;
+  options.weights.translation = 1e-6;
+  REQUIRE(options.hold_base);
+  REQUIRE(ConjoinProxies(options, &c));
+  CHECK(c.components[0].translation.norm() == 0.0);
+  CHECK(c.components[0].scale == Vector3d::Ones());
+  CHECK(c.components[1].translation.z() == doctest::Approx(-0.2).epsilon(1e-4));
+}
+
 TEST_CASE("the conjoin recovers a known scale from the size terms") {
   Composition c = TwoBoxes();
   // The guest's image saw the host at its size; the host's image saw the guest 1.5 tall.
@@ -203,6 +217,7 @@ TEST_CASE("the conjoin recovers a known scale from the size terms") {
   c.components[1].slots[0].contact_point = Vector3d(0, 0, 0.5);
   ComposeOptions options;
   options.weights.translation = 1e-9;  // translations free: the contact term is met by t
+  options.hold_base = false;
   REQUIRE(ConjoinProxies(options, &c));
   // In z: (s_a - s_b)^2 + (1.5 s_a - s_b)^2 + 0.5 ((s_a - 1)^2 + (s_b - 1)^2); its gradient
   // vanishes at [[3.75, -2.5], [-2.5, 2.5]] s = (0.5, 0.5): s_a = 0.8, s_b = 1.0.
@@ -236,8 +251,10 @@ TEST_CASE("symmetric parts share one mirrored transformation") {
   REQUIRE(internal::AssignConjoinBlocks(&c) == 2);
   CHECK(c.components[1].block == c.components[2].block);
   CHECK(c.components[2].mirrored);
+  c.components[1].source = c.components[2].source = 1;
   ComposeOptions options;
   REQUIRE(ConjoinProxies(options, &c));
+  CHECK(c.components[1].translation.x() != 0.0);
   CHECK(c.components[1].translation.x() == doctest::Approx(-c.components[2].translation.x()));
   CHECK(c.components[1].translation.z() == doctest::Approx(c.components[2].translation.z()));
   CHECK((c.components[1].scale - c.components[2].scale).norm() < 1e-12);
