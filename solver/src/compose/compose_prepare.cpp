@@ -159,7 +159,13 @@ Composition PrepareComposition(const ComposeSpec& spec, const ComposeOptions& op
   Composition composition;
   composition.spec_path = spec.path;
   try {
-    composition.category = LoadCategorySpec(spec.category);
+    // A spec file's path is relative to the compose spec, as every path in it.
+    std::string name = spec.category;
+    const bool is_file = name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;
+    if (is_file && std::filesystem::path(name).is_relative()) {
+      name = (std::filesystem::path(spec.path).parent_path() / name).string();
+    }
+    composition.category = LoadCategorySpec(name);
   } catch (const InputError& e) {
     throw InputError(spec.path, "category", e.reason());
   }
