@@ -144,10 +144,10 @@ void Layer(const ComposeOptions& options, Composition* composition) {
                    [&](int a, int b) { return parts[a].depth > parts[b].depth; });
   composition->paint_order = order;
 
-  cv::Mat premultiplied(height, width, CV_32FC3, cv::Scalar::all(0));
-  cv::Mat alpha(height, width, CV_32F, cv::Scalar(0));
+  // Premultiplied colour and coverage, painted over per component inside its warped box.
+  std::vector<float> premultiplied(static_cast<size_t>(width) * height * 3, 0.0f);
+  std::vector<float> alpha(static_cast<size_t>(width) * height, 0.0f);
   composition->labels = Image(width, height, 1);
-  cv::Mat labels = internal::MatView(composition->labels);
   for (size_t k = 0; k < parts.size(); ++k) {
     parts[k].label = static_cast<int>(std::lround(255.0 * (k + 1) / parts.size()));
   }
@@ -155,22 +155,31 @@ void Layer(const ComposeOptions& options, Composition* composition) {
   // pixels its own source saw (visible_mask). Pixels occluded in a source were inpainted: they
   // show only where no other component has seen pixels of its own.
   std::vector<cv::Mat> visible(parts.size());
-  auto paint = [&](const cv::Mat& texture, const cv::Mat& mask, int label) {
-    labels.setTo(label, mask);
+  std::vector<cv::Rect> boxes(parts.size());
+  const float feather = static_cast<float>(options.feather_px);
+  auto paint = [&](const cv::Mat& texture, const cv::Mat& mask, const cv::Rect& roi, int label) {
+    if (roi.area() == 0) return;
     cv::Mat weight;
-    if (options.feather_px > 0.0) {
-      cv::distanceTransform(mask, weight, cv::DIST_L2, 3);
-      weight = cv::min(weight / options.feather_px, 1.0);
-    } else {
-      mask.convertTo(weight, CV_32F, 1.0 / 255.0);
+    if (feather > 0.0f) {
+      // Distance to the nearest pixel outside the mask; the box keeps a zero border.
+      cv::distanceTransform(mask(roi), weight, cv::DIST_L2, 3);
     }
-    cv::Mat colour, weight3, keep3;
-    texture.convertTo(colour, CV_32FC3);
-    const cv::Mat keep = 1.0 - weight;
-    cv::merge(std::vector<cv::Mat>{weight, weight, weight}, weight3);
-    cv::merge(std::vector<cv::Mat>{keep, keep, keep}, keep3);
-    premultiplied = colour.mul(weight3) + premultiplied.mul(keep3);
-    alpha = weight + alpha.mul(keep);
+    for (int y = 0; y < roi.height; ++y) {
+      const std::uint8_t* m = mask.ptr<std::uint8_t>(roi.y + y) + roi.x;
+      const cv::Vec3b* c = texture.ptr<cv::Vec3b>(roi.y + y) + roi.x;
+      std::uint8_t* l = composition->labels.at(roi.x, roi.y + y);
+      for (int x = 0; x < roi.width; ++x) {
+        if (m[x] == 0) continue;
+        l[x] = static_cast<std::uint8_t>(label);
+        const float w =
+            feather > 0.0f ? std::min(weight.at<float>(y, x) / feather, 1.0f) : 1.0f;
+        const size_t i = static_cast<size_t>(roi.y + y) * width + roi.x + x;
+        for (int ch = 0; ch < 3; ++ch) {
+          premultiplied[3 * i + ch] = w * c[x][ch] + (1.0f - w) * premultiplied[3 * i + ch];
+        }
+        alpha[i] = w + (1.0f - w) * alpha[i];
+      }
+    }
   };
   for (int index : order) {
     ComposedComponent& part = parts[index];
@@ -179,34 +188,42 @@ void Layer(const ComposeOptions& options, Composition* composition) {
     Eigen::Matrix<double, 2, 3> affine = part.affine;
     affine.col(2) += part.translation_px;
     const cv::Mat m = internal::WarpMatrix(affine);
+    Eigen::Vector2d lo = component.silhouette.front(), hi = lo;
+    for (const Eigen::Vector2d& p : component.silhouette) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const cv::Rect roi = internal::WarpedBounds(affine, lo, hi, width, height);
+    boxes[index] = roi;
     part.warped_texture = Image(width, height, 3);
     part.warped_mask = Image(width, height, 1);
     cv::Mat texture = internal::MatView(part.warped_texture);
     cv::Mat mask = internal::MatView(part.warped_mask);
-    cv::warpAffine(internal::MatView(component.texture), texture, m, texture.size(),
-                   cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
-    cv::warpAffine(internal::MatView(component.mask), mask, m, mask.size(), cv::INTER_LINEAR,
-                   cv::BORDER_CONSTANT, 0);
-    cv::threshold(mask, mask, 127, 255, cv::THRESH_BINARY);
-    cv::warpAffine(internal::MatView(component.visible_mask), visible[index], m, mask.size(),
-                   cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-    cv::threshold(visible[index], visible[index], 127, 255, cv::THRESH_BINARY);
-    paint(texture, mask, part.label);
+    visible[index] = cv::Mat::zeros(height, width, CV_8U);
+    internal::WarpInto(internal::MatView(component.texture), m, roi, &texture);
+    internal::WarpInto(internal::MatView(component.mask), m, roi, &mask);
+    internal::WarpInto(internal::MatView(component.visible_mask), m, roi, &visible[index]);
+    if (roi.area() > 0) {
+      cv::Mat a = mask(roi), b = visible[index](roi);
+      cv::threshold(a, a, 127, 255, cv::THRESH_BINARY);
+      cv::threshold(b, b, 127, 255, cv::THRESH_BINARY);
+    }
+    paint(texture, mask, roi, part.label);
   }
   for (int index : order) {
-    paint(internal::MatView(parts[index].warped_texture), visible[index], parts[index].label);
+    paint(internal::MatView(parts[index].warped_texture), visible[index], boxes[index],
+          parts[index].label);
   }
   composition->composite = Image(width, height, 4);
   for (int y = 0; y < height; ++y) {
-    const cv::Vec3f* p = premultiplied.ptr<cv::Vec3f>(y);
-    const float* a = alpha.ptr<float>(y);
     for (int x = 0; x < width; ++x) {
+      const size_t i = static_cast<size_t>(y) * width + x;
+      if (alpha[i] <= 1e-6f) continue;
       std::uint8_t* out = composition->composite.at(x, y);
-      if (a[x] <= 1e-6f) continue;
       for (int c = 0; c < 3; ++c) {
-        out[c] = cv::saturate_cast<std::uint8_t>(p[x][c] / a[x]);
+        out[c] = cv::saturate_cast<std::uint8_t>(premultiplied[3 * i + c] / alpha[i]);
       }
-      out[3] = cv::saturate_cast<std::uint8_t>(255.0f * a[x]);
+      out[3] = cv::saturate_cast<std::uint8_t>(255.0f * alpha[i]);
     }
   }
 }

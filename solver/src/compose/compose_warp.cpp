@@ -133,6 +133,31 @@ cv::Mat WarpMatrix(const Affine& affine) {
   return m;
 }
 
+cv::Rect WarpedBounds(const Affine& affine, const Vector2d& lo, const Vector2d& hi, int width,
+                      int height) {
+  Vector2d a = ApplyAffine(affine, lo), b = a;
+  for (const Vector2d& corner : {Vector2d(hi.x(), lo.y()), Vector2d(lo.x(), hi.y()), hi}) {
+    const Vector2d p = ApplyAffine(affine, corner);
+    a = a.cwiseMin(p);
+    b = b.cwiseMax(p);
+  }
+  const int x0 = std::max(0, static_cast<int>(std::floor(a.x())) - 2);
+  const int y0 = std::max(0, static_cast<int>(std::floor(a.y())) - 2);
+  const int x1 = std::min(width, static_cast<int>(std::ceil(b.x())) + 2);
+  const int y1 = std::min(height, static_cast<int>(std::ceil(b.y())) + 2);
+  return x1 > x0 && y1 > y0 ? cv::Rect(x0, y0, x1 - x0, y1 - y0) : cv::Rect();
+}
+
+void WarpInto(const cv::Mat& source, const cv::Mat& m, const cv::Rect& roi, cv::Mat* dst) {
+  if (roi.area() == 0) return;
+  cv::Mat shifted = m.clone();
+  shifted.at<double>(0, 2) -= roi.x;
+  shifted.at<double>(1, 2) -= roi.y;
+  cv::Mat view = (*dst)(roi);
+  cv::warpAffine(source, view, shifted, roi.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                 cv::Scalar::all(0));
+}
+
 }  // namespace internal
 
 Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>& to) {
@@ -206,9 +231,13 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
     const cv::Mat m = internal::WarpMatrix(part.affine);
     part.warped_mask = Image(width, height, 1);
     cv::Mat out = internal::MatView(part.warped_mask);
-    cv::warpAffine(internal::MatView(component.mask), out, m, out.size(), cv::INTER_LINEAR,
-                   cv::BORDER_CONSTANT, 0);
-    cv::threshold(out, out, 127, 255, cv::THRESH_BINARY);
+    const Box2d bounds = BoundsOf(component.silhouette);
+    const cv::Rect roi = internal::WarpedBounds(part.affine, bounds.lo, bounds.hi, width, height);
+    internal::WarpInto(internal::MatView(component.mask), m, roi, &out);
+    if (roi.area() > 0) {
+      cv::Mat view = out(roi);
+      cv::threshold(view, view, 127, 255, cv::THRESH_BINARY);
+    }
     part.warped_texture = Image();
   }
 }

@@ -1,0 +1,93 @@
+// The compose stage per 640x480 composite (issue 10's targets: stitching <= 20 ms; recording
+// the conjoin trace <= 1.05x the solve without observers).
+//   BM_Stitch           3D conjoin + warps + BFS 2D conjoin + layering, on prepared sources
+//   BM_Conjoin/Traced   the conjoin solve alone, without and with a TraceRecorder
+//   BM_Warp, BM_Conjoin2d, BM_Layer   the steps after it
+// The sources (a generated chair case: calibration + cuboid fit) are prepared once, outside
+// the timings, as the SourceCache does within a run.
+// Run: build/tests/bench/compose_bench
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "viewaware/compose.h"
+#include "viewaware/demo.h"
+#include "viewaware/trace.h"
+
+namespace {
+
+using namespace viewaware;
+
+const Composition& Prepared() {
+  static const Composition prepared = [] {
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "viewaware_compose_bench").string();
+    DemoOptions options;
+    options.category = "chair";
+    options.count = 4;
+    GenerateDemoDataset(options, dir);
+    SourceCache cache;
+    return PrepareComposition(ReadComposeSpec(dir + "/chair/composites/case_01.spec.json"),
+                              ComposeOptions(), &cache);
+  }();
+  return prepared;
+}
+
+void BM_Stitch(benchmark::State& state) {
+  const ComposeOptions options;
+  Prepared();  // outside the timing
+  for (auto _ : state) {
+    Composition c = Prepared();
+    ConjoinProxies(options, &c);
+    WarpComponents(options, &c);
+    Conjoin2d(options, &c);
+    Layer(options, &c);
+    benchmark::DoNotOptimize(c.composite.pixels.data());
+  }
+}
+BENCHMARK(BM_Stitch)->Unit(benchmark::kMillisecond);
+
+void Conjoin(benchmark::State& state, bool traced) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    Composition c = Prepared();
+    TraceRecorder recorder;
+    ComposeOptions options;
+    if (traced) options.observers.push_back(&recorder);
+    state.ResumeTiming();
+    ConjoinProxies(options, &c);
+    benchmark::DoNotOptimize(c.after.contact);
+  }
+}
+void BM_Conjoin(benchmark::State& state) { Conjoin(state, false); }
+void BM_ConjoinTraced(benchmark::State& state) { Conjoin(state, true); }
+BENCHMARK(BM_Conjoin)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ConjoinTraced)->Unit(benchmark::kMicrosecond);
+
+// One step after the conjoin, the earlier ones done outside the timing.
+template <int kStep>
+void Step(benchmark::State& state) {
+  const ComposeOptions options;
+  Composition conjoined = Prepared();
+  ConjoinProxies(options, &conjoined);
+  Composition warped = conjoined;
+  WarpComponents(options, &warped);
+  Composition bfs = warped;
+  Conjoin2d(options, &bfs);
+  for (auto _ : state) {
+    state.PauseTiming();
+    Composition c = kStep == 0 ? conjoined : kStep == 1 ? warped : bfs;
+    state.ResumeTiming();
+    if (kStep == 0) WarpComponents(options, &c);
+    if (kStep == 1) Conjoin2d(options, &c);
+    if (kStep == 2) Layer(options, &c);
+    benchmark::DoNotOptimize(c.components.data());
+  }
+}
+BENCHMARK_TEMPLATE(Step, 0)->Name("BM_Warp")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(Step, 1)->Name("BM_Conjoin2d")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(Step, 2)->Name("BM_Layer")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
