@@ -25,6 +25,7 @@ const Composition& Prepared() {
     DemoOptions options;
     options.category = "chair";
     options.count = 4;
+    options.compose_cases = true;
     GenerateDemoDataset(options, dir);
     SourceCache cache;
     return PrepareComposition(ReadComposeSpec(dir + "/chair/composites/case_01.spec.json"),

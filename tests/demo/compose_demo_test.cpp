@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -23,8 +25,10 @@ using testing::InputErrorMessage;
 // Four chairs and two cups, generated once for every test here.
 const std::string& DemoDir() {
   static const std::string dir = [] {
-    const std::string out = FreshDir("compose_demo");
+    // One folder per process: ctest runs the test cases in parallel processes.
+    const std::string out = FreshDir("compose_demo_" + std::to_string(::getpid()));
     DemoOptions options;
+    options.compose_cases = true;
     options.count = 4;
     options.category = "chair";
     GenerateDemoDataset(options, out);

@@ -26,6 +26,7 @@ struct DemoOptions {
   int height = 480;
   bool parallel_lines = true;  // write parallel_x|y|z line annotations from box-like parts
   bool circle_arcs = true;     // write circle_x|y|z linestrips along visible rims
+  bool compose_cases = false;  // also write <category>/composites/ (compose specs + truth)
 
   bool IsValid(std::string* why) const;
 };

@@ -445,7 +445,7 @@ std::vector<DemoFileSummary> GenerateDemoDataset(const DemoOptions& options,
       written.push_back({category, stem, static_cast<int>(image.truth.parts.size())});
       if (progress && !progress(static_cast<int>(written.size()), total)) return written;
     }
-    internal::WriteDemoComposeCases(options, category, folder, written);  // composites/
+    if (options.compose_cases) internal::WriteDemoComposeCases(options, category, folder, written);
   }
   return written;
 }

@@ -24,6 +24,7 @@ struct DemoArgs {
   std::string out;
   bool no_parallel = false;
   bool no_circles = false;
+  bool compose_cases = false;
   bool no_inspect = false;
   bool json = false;
 };
@@ -32,6 +33,7 @@ int RunDemo(const DemoArgs& args) {
   DemoOptions options = args.options;
   options.parallel_lines = !args.no_parallel;
   options.circle_arcs = !args.no_circles;
+  options.compose_cases = args.compose_cases;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("viewaware demo", "options", why);
 
@@ -104,6 +106,8 @@ void RegisterDemo(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   command->add_flag("--no-parallel-lines", args->no_parallel,
                     "write no parallel_x|y|z annotations");
+  command->add_flag("--compose-cases", args->compose_cases,
+                    "also write compose cases and their true composites (composites/)");
   command->add_flag("--no-circles", args->no_circles,
                     "write no circle_x|y|z annotations (rim arcs)");
   command->add_flag("--no-inspect", args->no_inspect, "skip loading and summarising the files");
