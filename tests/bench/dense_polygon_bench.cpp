@@ -6,7 +6,7 @@
 //   BM_ApproximatePolygon/N    convex hull + greedy hexagon of the N-point ellipse alone
 //   BM_ParseLabelMe/N          the LabelMe JSON text of the chair -> LabelMeDocument
 //   BM_BuildImageObject/N      masks (rasterising), occlusion, colours, contact graph
-//   BM_Fit/N                   what `viewaware fit` runs after loading: CalibrateImageObject
+//   BM_Fit/N                   what `viewaware fit` runs after loading: Calibrate(CalibrationInputOf(object))
 //                              (its silhouette rounds approximate every polygon), then
 //                              FitProxies
 // N = 1e3, 1e4, 1e5, 6e5 (the file), 1e6. Time grows as N log N at most.

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
         viewaware::LoadImageObject(file, spec, viewaware::SceneOptions(), &warnings);
     viewaware::CalibrationOptions calibration;
     viewaware::CalibrationSummary calibrated;
-    if (!viewaware::CalibrateImageObject(calibration, object, &calibrated)) return 1;
+    if (!viewaware::Calibrate(calibration, viewaware::CalibrationInputOf(object), &calibrated)) return 1;
     object.camera = calibrated.camera;
     std::printf("focal %.3f\n", calibrated.camera.focal);
 
