@@ -38,6 +38,7 @@
 #include <benchmark/benchmark.h>
 #include <valgrind/callgrind.h>
 
+#include "viewaware/geometry.h"
 #include "viewaware/proxies.h"
 #include "viewaware/trace.h"
 
@@ -196,11 +197,7 @@ void BM_Fit(benchmark::State& state, const Case& c, bool record) {
   for (auto _ : state) SolveOnce(&fit, options, record);
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t h = v.size() / 2;
-  return v.size() % 2 == 1 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-}
+using viewaware::Median;
 
 // Interleaved rounds: each round times `solves` plain and `solves` traced solves (the order
 // alternating between rounds), so load changes on a shared machine hit both alike.

@@ -25,6 +25,9 @@ double Perimeter(const Polygon2d& polygon);
 // `count` points spaced evenly along the closed boundary, starting at vertex 0.
 Polygon2d SampleBoundary(const Polygon2d& polygon, int count);
 
+// The median of `values` (the mean of the middle two for an even count); 0 when empty.
+double Median(std::vector<double> values);
+
 // The world's coordinate planes. kYZ (x = 0) is the reflection plane of GlobReflection;
 // kXY (z = 0) is the ground of OnGround.
 enum class Plane { kYZ, kXZ, kXY };

@@ -1,5 +1,6 @@
 #include "viewaware/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace viewaware {
@@ -124,6 +125,13 @@ const std::array<std::array<int, 2>, 12>& Cuboid::Edges() {
                                                             {2, 6},
                                                             {3, 7}}};  // along z
   return edges;
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 }  // namespace viewaware

@@ -16,14 +16,12 @@
 namespace viewaware {
 namespace {
 
-double Median(std::vector<double> values) {
+// The median of the finite, non-negative values; -1 (printed as "-") when there is none.
+double MedianOfValid(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(),
                               [](double v) { return !(v >= 0.0) || !std::isfinite(v); }),
                values.end());
-  if (values.empty()) return -1.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  return values.empty() ? -1.0 : viewaware::Median(std::move(values));
 }
 
 Polygon2d ProjectedHull(const Camera& camera, const Cuboid& cuboid) {
@@ -43,9 +41,9 @@ CuboidSetErrors SetErrors(const std::vector<double>& ious, const std::vector<dou
                           const std::vector<double>& centers, const StructureResiduals& structure,
                           double height) {
   CuboidSetErrors errors;
-  errors.median_iou = Median(ious);
-  errors.median_iou_box_like = Median(box_like_ious);
-  errors.median_center_error_pct = Median(centers);
+  errors.median_iou = MedianOfValid(ious);
+  errors.median_iou_box_like = MedianOfValid(box_like_ious);
+  errors.median_center_error_pct = MedianOfValid(centers);
   errors.on_pct = Percent(structure.on, height);
   errors.on_ground_pct = Percent(structure.on_ground, height);
   errors.symmetry_pct = Percent(structure.symmetry, height);
@@ -79,19 +77,19 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
       sym[s].push_back(sets[s]->symmetry_pct);
     }
   }
-  m.focal_error_pct = Median(focal);
-  m.rotation_error_deg = Median(rotation);
-  m.origin_px = Median(origin);
-  m.up_px = Median(up);
-  m.true_box_iou = Median(true_box_iou);
+  m.focal_error_pct = MedianOfValid(focal);
+  m.rotation_error_deg = MedianOfValid(rotation);
+  m.origin_px = MedianOfValid(origin);
+  m.up_px = MedianOfValid(up);
+  m.true_box_iou = MedianOfValid(true_box_iou);
   CuboidSetErrors* sets[2] = {&m.initial, &m.fitted};
   for (int s = 0; s < 2; ++s) {
-    sets[s]->median_iou = Median(iou[s]);
-    sets[s]->median_iou_box_like = Median(box_like[s]);
-    sets[s]->median_center_error_pct = Median(center[s]);
-    sets[s]->on_pct = Median(on[s]);
-    sets[s]->on_ground_pct = Median(ground[s]);
-    sets[s]->symmetry_pct = Median(sym[s]);
+    sets[s]->median_iou = MedianOfValid(iou[s]);
+    sets[s]->median_iou_box_like = MedianOfValid(box_like[s]);
+    sets[s]->median_center_error_pct = MedianOfValid(center[s]);
+    sets[s]->on_pct = MedianOfValid(on[s]);
+    sets[s]->on_ground_pct = MedianOfValid(ground[s]);
+    sets[s]->symmetry_pct = MedianOfValid(sym[s]);
   }
   return m;
 }
@@ -218,7 +216,7 @@ ImageEvaluation EvaluateFittedObject(const Camera& camera, const DemoTruth& trut
     center[1].push_back(c.center_error_fitted_pct);
     e.components.push_back(c);
   }
-  e.true_box_iou = Median(true_iou);
+  e.true_box_iou = MedianOfValid(true_iou);
   e.initial = SetErrors(iou[0], box_like[0], center[0], MeasureStructure(spec, object, initial),
                         e.object_height);
   e.fitted = SetErrors(iou[1], box_like[1], center[1], MeasureStructure(spec, object, fitted),

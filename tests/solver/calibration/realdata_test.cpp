@@ -23,6 +23,7 @@
 #include "calibration/calibration_internal.h"
 #include "calibration/vanishing_points.h"
 #include "viewaware/calibration.h"
+#include "viewaware/geometry.h"
 #include "viewaware/scene.h"
 
 namespace viewaware {
@@ -366,12 +367,7 @@ inline double Conditioning(const GridView& v) { return v.elevation_deg[v.best_pa
 // about a grid axis is just as bad for that pair. See the report's error-vs-conditioning table.
 constexpr double kMinElevationDeg = 8.0;
 
-inline double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+using viewaware::Median;
 
 }  // namespace realdata
 

@@ -13,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "viewaware/compose.h"
+#include "viewaware/geometry.h"
 #include "viewaware/json_writers.h"
 #include "viewaware/file_io.h"
 #include "viewaware/image.h"
@@ -30,13 +31,6 @@ ordered_json Box(const Cuboid& box) { return {{"center", Vec(box.center)}, {"siz
 ordered_json EnergiesJson(const ConjoinEnergies& e) {
   return {{"contact", e.contact}, {"scale", e.scale}, {"translation", e.translation},
           {"total", e.total()}};
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 ordered_json CompositionJson(const Composition& c, bool direct, double time_s) {

@@ -19,6 +19,7 @@
 
 #include "cli/commands.h"
 #include "viewaware/compose.h"
+#include "viewaware/geometry.h"
 #include "viewaware/errors.h"
 #include "viewaware/image.h"
 
@@ -27,13 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double Iou(const std::vector<bool>& a, const std::vector<bool>& b) {
   size_t inter = 0, uni = 0;
