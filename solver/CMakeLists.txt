@@ -7,11 +7,12 @@
 #   calibration/  coordinate-frame calibration (App. A.1)
 #   proxies/      initial and structure-aware cuboids (§3.2)
 #   compose/      slots, 3D conjoin, warps, BFS 2D conjoin, layering (§3.3)
+#   synthesis/    features, Bayesian network, MAP-EM, BIC structure search, enumeration (§4)
 #   demo/         the built-in demo generator and the evaluation against its truth: a target
 #                 of its own (viewaware::demo), so the solver library does not carry it
 # Private headers are included by their folder ("core/hexagon.h"); public ones as
 # "viewaware/<stage>.h".
-set(SOLVER_STAGES core trace calibration proxies compose)
+set(SOLVER_STAGES core trace calibration proxies compose synthesis)
 set(SOLVER_SOURCES "")
 foreach(stage ${SOLVER_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp")

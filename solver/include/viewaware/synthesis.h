@@ -1,0 +1,268 @@
+// Image object synthesis (§4): the features of a training set of fitted image objects
+// (§4.1), the Bayesian network
+//     P(R) P(V) prod_l P(N_l | R) P(S_l | R, V) P(C_l | S_l) P(D_l | S_l)
+// fitted by MAP-EM with the exact E-step of App. A.2, the BIC structure search over the
+// domain sizes of R and S_l (§4.1), and the DFS enumeration of component sets (§4.2).
+//
+// Variables (Table 1), for the component types l of a category:
+//   R    structure style, latent, 1..|R| (0-based here: 0..|R|-1)
+//   V    viewpoint cluster, observed (mean shift on the calibrated cameras)
+//   S_l  component style, latent; 0 = "no component of type l", 1..|S_l| the styles
+//   N_l  instance count, observed;  C_l geometry vector (proxy size + PDM weights), observed
+//        when N_l > 0;  D_l adjacency counts per type, observed.
+//
+// Modelling choices where the paper is silent (each also in the source):
+// - S_l = 0 <=> N_l = 0, deterministically. Presence is carried once, by P(N_l | R); the
+//   CPT P(S_l | R, V) is over the styles 1..|S_l| and applies when N_l > 0
+//   (P(S_l = 0 | N_l = 0) = 1). The paper's table would also give P(S_l = 0 | R, V), which
+//   counts absence twice and puts mass on impossible states (N_l = 0 with a style).
+// - N_l: a categorical over the counts seen in training for type l.
+// - D_l: independent categoricals per entry D_l[j] | S_l, over the values entry j takes in
+//   training (when type l is present). A categorical over whole seen vectors would cost one
+//   parameter per distinct vector per style and never generalise to an unseen combination.
+//   When N_l = 0, D_l is all zeros and contributes nothing.
+// - C_l | S_l: Gaussian, diagonal (default) or full covariance, with a conjugate prior
+//   (Normal-inverse-gamma per dimension / Normal-inverse-Wishart) centred on the training
+//   mean of C_l with variance covariance_prior_scale x its training variance: the MAP
+//   covariance of a style with few members is pulled towards that, never singular.
+// - Dirichlet(alpha) priors on every CPT row (alpha = 2: add-one smoothing).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "viewaware/category.h"
+#include "viewaware/observer.h"
+#include "viewaware/scene.h"
+
+namespace viewaware {
+
+// ---------------------------------------------------------------------------------------
+// Training data O = {O_1 .. O_K}
+
+struct TypeObservation {
+  int count = 0;                // N_l
+  Eigen::VectorXd geometry;     // C_l; empty when count == 0; one dimension per type
+  std::vector<int> adjacency;   // D_l: per type j, the type-j components touching type l
+};
+
+struct Observation {
+  std::string source;                  // the annotation it came from
+  int viewpoint = 0;                   // V, 0..TrainingSet::viewpoints - 1
+  std::vector<TypeObservation> types;  // one per TrainingSet::types
+};
+
+struct TrainingSet {
+  std::string category;
+  std::vector<std::string> types;  // component types l, in the category spec's order
+  int viewpoints = 1;              // |V|
+  std::vector<Observation> observations;
+
+  // False with "SOURCE: FIELD: REASON" for an inconsistent set (wrong sizes, a viewpoint
+  // out of range, geometry of the wrong dimension, a negative count, ...).
+  bool IsValid(std::string* why) const;
+};
+
+// ---------------------------------------------------------------------------------------
+// The network
+
+// The graph G: the domain sizes of the latent variables.
+struct BnStructure {
+  int r = 1;           // |R|
+  std::vector<int> s;  // per type: |S_l|, the styles 1..|S_l|; 0 for a type never present
+  // "R=2 seat=1 back=3 ..." (types named when given, else "S0=1 S1=3").
+  std::string ToString(const std::vector<std::string>& types = {}) const;
+  bool operator==(const BnStructure& other) const { return r == other.r && s == other.s; }
+};
+
+enum class CovarianceModel { kDiagonal, kFull };
+
+struct TypeModel {
+  std::vector<int> count_values;  // the values N_l takes in training, ascending
+  Eigen::MatrixXd p_count;        // |R| x count_values: P(N_l = count_values[i] | R)
+  std::vector<Eigen::MatrixXd> p_style;  // per V: |R| x |S_l|: P(S_l = s + 1 | R, V, N_l > 0)
+  std::vector<Eigen::VectorXd> mean;        // per style: mean of C_l
+  std::vector<Eigen::MatrixXd> covariance;  // per style (diagonal matrix for kDiagonal)
+  std::vector<std::vector<int>> adjacency_values;  // per entry j: values of D_l[j], ascending
+  std::vector<Eigen::MatrixXd> p_adjacency;  // per entry j: |S_l| x values: P(D_l[j] | S_l)
+  // The prior of C_l (empirical Bayes, from the training set).
+  Eigen::VectorXd prior_mean, prior_variance;
+};
+
+struct BnModel {
+  std::vector<std::string> types;
+  int viewpoints = 1;
+  BnStructure structure;
+  CovarianceModel covariance = CovarianceModel::kDiagonal;
+  Eigen::VectorXd p_r;  // P(R)
+  Eigen::VectorXd p_v;  // P(V)
+  std::vector<TypeModel> type_models;
+  // Prior hyperparameters (EmOptions), kept so LogPrior needs only the model.
+  double dirichlet_alpha = 2.0, mean_prior_weight = 0.01, covariance_prior_weight = 2.0;
+};
+
+// m: the number of free parameters of the model (BIC's penalty ½ m ln K):
+//   |R|-1 + |V|-1 + sum_l [ |R| (#counts_l - 1) + |R||V| (|S_l| - 1)
+//                           + |S_l| (dim_l + cov_l) + |S_l| sum_j (#values_lj - 1) ]
+// with cov_l = dim_l (diagonal) or dim_l (dim_l + 1) / 2 (full).
+int FreeParameterCount(const BnModel& model);
+
+// P(R | O_k) and P(S_l | O_k), the exact posterior of App. A.2 (given R and V the S_l
+// factorise: O(|R| sum_l |S_l|) per observation, in log space).
+struct BnPosterior {
+  Eigen::MatrixXd r;               // K x |R|
+  std::vector<Eigen::MatrixXd> s;  // per type: K x (|S_l| + 1); column 0 = no component
+  Eigen::VectorXd log_evidence;    // K: ln P(O_k | theta)
+};
+BnPosterior ComputePosterior(const BnModel& model, const TrainingSet& data);
+
+double LogLikelihood(const BnModel& model, const TrainingSet& data);  // sum_k ln P(O_k)
+double LogPrior(const BnModel& model);                                // ln P(theta | G)
+
+// ---------------------------------------------------------------------------------------
+// MAP-EM for one structure
+
+struct EmOptions {
+  int max_iterations = 200;      // EM iterations per restart
+  double tolerance = 1e-7;       // stop when the objective gains < tolerance * (1 + |objective|)
+  int restarts = 4;              // seeded k-means++ initialisations; the best objective wins
+  std::uint64_t seed = 1;        // restart i uses seed + i (deterministic)
+  double dirichlet_alpha = 2.0;  // symmetric Dirichlet on every CPT row, >= 1
+  CovarianceModel covariance = CovarianceModel::kDiagonal;
+  double mean_prior_weight = 0.01;       // kappa: pseudo-observations on a style's mean
+  double covariance_prior_weight = 2.0;  // nu: pseudo-observations on its covariance, > 0
+  double covariance_prior_scale = 0.05;  // their variance / the type's training variance, > 0
+  std::vector<SolverObserver*> observers;  // not owned; stage "em", one run per fit
+  std::string source;                      // the trace's source (the dataset)
+
+  bool IsValid(std::string* why) const;
+};
+
+struct EmSummary {
+  SolveSummary solve;  // cost = -(log_likelihood + log_prior) of the best restart
+  double log_likelihood = 0.0, log_prior = 0.0;
+  int best_restart = 0;
+  std::vector<double> objective;  // ln P(O|theta) + ln P(theta) per iteration, best restart
+  std::vector<double> restart_objectives;  // final objective of each restart
+};
+
+// Fits theta_G = argmax P(O | G, theta) P(theta | G). The observers see the best restart's
+// iterations (replayed after the restarts), as one run: header stage "em", terms
+// log_likelihood and log_prior with weight -1 (cost = -(ln P(O|theta) + ln P(theta)), which
+// decreases like every solver's), parameter block "P(R)", one residual block per observation
+// (its -ln P(O_k)). Bad options or data: false, kFailure, the reason in solve.message.
+bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure& structure,
+           BnModel* model, EmSummary* summary);
+
+// ---------------------------------------------------------------------------------------
+// Structure search (§4.1): J = ln P(O | G, theta_G) - ½ m ln K
+
+struct StructureSearchOptions {
+  EmOptions em;        // per candidate; its observers see every candidate as one run
+  int max_r = 8;       // |R| at most (and at most K)
+  int max_styles = 8;  // |S_l| at most (and at most the observations with type l)
+
+  bool IsValid(std::string* why) const;
+};
+
+struct StructureCandidate {
+  BnStructure structure;
+  int step = 0;  // greedy step that proposed it (0: the start)
+  double log_likelihood = 0.0, log_prior = 0.0, bic = 0.0;
+  int parameters = 0;
+  SolveSummary solve;
+};
+
+struct StructureSearchSummary {
+  std::vector<StructureCandidate> candidates;  // in evaluation order
+  int chosen = -1;                             // index into candidates
+  Termination termination = Termination::kNotRun;
+  std::string message;
+  double time_s = 0.0;
+  std::string BriefReport(const std::vector<std::string>& types = {}) const;
+};
+
+// Greedy ascent from |R| = 1, |S_l| = 1 (0 for absent types): each step fits every structure
+// one larger in |R| or in one |S_l| and moves to the best J while it improves. *model is the
+// chosen structure's fit. False with the reason in summary->message for bad options or data.
+bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& data,
+                     BnModel* model, StructureSearchSummary* summary);
+
+// ---------------------------------------------------------------------------------------
+// Component set enumeration (§4.2)
+
+struct EnumerationOptions {
+  double threshold = 1e-10;  // prune a branch whose probability falls below this
+  int viewpoint = -1;        // -1: enumerate V with P(V); else fixed (probabilities | V)
+  int max_sets = 100000;     // keep the most probable sets
+  long long max_leaves = 20000000;  // stop the search after this many complete assignments
+
+  bool IsValid(std::string* why) const;
+};
+
+struct ComponentSet {
+  double probability = 0.0;  // summed over the latent paths (R, S) that give this set
+  int viewpoint = 0;
+  std::vector<int> sources;  // per type: the training observation supplying it; -1: absent
+  bool is_new = true;        // not the set of any training observation
+  int components() const;    // types present
+  int source_images() const; // distinct sources
+};
+
+struct EnumerationSummary {
+  long long leaves = 0;  // complete assignments reached
+  bool truncated = false;  // max_leaves reached
+  std::string message;     // bad options
+};
+
+// DFS from R: R, V (when not fixed), then per type N_l, S_l and the training component that
+// gives C_l (and D_l): C_l takes only values of existing components, the observations with
+// N_l instances of type l, weighted P(j | S_l) = p(C_j | S_l) P(D_j | S_l) / sum over them.
+// Returns the sets ranked by probability (ties by sources).
+std::vector<ComponentSet> EnumerateComponentSets(const EnumerationOptions& options,
+                                                 const BnModel& model, const TrainingSet& data,
+                                                 EnumerationSummary* summary);
+
+// ---------------------------------------------------------------------------------------
+// Features (§4.1)
+
+struct FeatureOptions {
+  double viewpoint_radius = 0.2;  // mean shift flat kernel radius, normalised camera units
+  int key_points = 6;             // silhouette key points per component, 4..6
+  int pdm_components = 2;         // PDM principal components per viewpoint cluster, >= 1
+
+  bool IsValid(std::string* why) const;
+};
+
+// The seven calibrated parameters normalised so that one radius fits them all: the Euler
+// angles a, b, c divided by pi (period 2: wrapped in distances), ln(f / median f), and
+// t / median |t| (scale-free: 0.2 is 36 degrees, or 20 % of the focal or distance).
+std::vector<Eigen::VectorXd> NormalizedCameraParameters(const std::vector<Camera>& cameras);
+// Entries 1..3 of a normalised camera vector are periodic with period 2.
+std::vector<double> CameraParameterPeriods();  // {0, 2, 2, 2, 0, 0, 0}
+
+// Mean shift with a flat kernel: every point climbs to the mean of the points within
+// `radius` (a period > 0 wraps that coordinate) until it moves less than 1e-6 radius; modes
+// closer than radius / 2 merge. Returns each point's cluster, numbered by decreasing size
+// (ties: the cluster of the lower first point first).
+std::vector<int> MeanShiftClusters(const std::vector<Eigen::VectorXd>& points, double radius,
+                                   const std::vector<double>& periods, int* clusters);
+
+// `count` key points of a silhouette in a consistent order: its extreme points along the
+// directions at 360 / count degree steps from +x (image x right, y down: clockwise).
+std::vector<Eigen::Vector2d> SilhouetteKeyPoints(const Polygon2d& silhouette, int count);
+
+// The training set of fitted image objects (each with a camera and every component's proxy).
+// V: mean shift of the normalised cameras; C_l: the mean proxy size of the type's instances,
+// then the PDM weights of their mean normalised key points (centred, unit RMS radius) in the
+// block of the observation's viewpoint cluster (zeros elsewhere); N_l: instances; D_l[j]:
+// the components of type j that touch an instance of l in the contact graph. Throws
+// InputError (file = the object's source) for an object without a camera or a proxy, or of
+// another category.
+TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& spec,
+                            const std::vector<ImageObject>& objects);
+
+}  // namespace viewaware

@@ -1,0 +1,518 @@
+// The Bayesian network of §4.1: its value lists, densities, the exact posterior of App. A.2,
+// the log prior and the free-parameter count.
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Cholesky>
+
+#include "synthesis/bn_internal.h"
+#include "synthesis/synthesis_internal.h"
+
+namespace viewaware {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using synthesis_internal::kNegInf;
+
+namespace synthesis_internal {
+
+double LogSumExp(const double* values, int count) {
+  double top = kNegInf;
+  for (int i = 0; i < count; ++i) top = std::max(top, values[i]);
+  if (!std::isfinite(top)) return top;
+  double sum = 0.0;
+  for (int i = 0; i < count; ++i) sum += std::exp(values[i] - top);
+  return top + std::log(sum);
+}
+
+namespace {
+
+int IndexOf(const std::vector<int>& values, int value) {
+  const auto it = std::lower_bound(values.begin(), values.end(), value);
+  return it != values.end() && *it == value ? static_cast<int>(it - values.begin()) : -1;
+}
+
+// ln N(x | mean, covariance) with its factorisation computed once.
+class GaussianDensity {
+ public:
+  GaussianDensity(const VectorXd& mean, const MatrixXd& covariance, CovarianceModel model)
+      : mean_(mean), diagonal_(model == CovarianceModel::kDiagonal) {
+    const int d = static_cast<int>(mean.size());
+    double log_det = 0.0;
+    if (diagonal_) {
+      inverse_variance_ = covariance.diagonal().cwiseInverse();
+      for (int i = 0; i < d; ++i) log_det += std::log(covariance(i, i));
+    } else {
+      llt_.compute(covariance);
+      for (int i = 0; i < d; ++i) log_det += 2.0 * std::log(llt_.matrixL()(i, i));
+    }
+    constant_ = -0.5 * (d * std::log(2.0 * M_PI) + log_det);
+  }
+
+  double operator()(const VectorXd& x) const {
+    const VectorXd delta = x - mean_;
+    const double mahalanobis = diagonal_ ? delta.cwiseAbs2().dot(inverse_variance_)
+                                         : llt_.matrixL().solve(delta).squaredNorm();
+    return constant_ - 0.5 * mahalanobis;
+  }
+
+ private:
+  VectorXd mean_;
+  bool diagonal_;
+  VectorXd inverse_variance_;
+  Eigen::LLT<MatrixXd> llt_;
+  double constant_ = 0.0;
+};
+
+}  // namespace
+
+void SetValueLists(const TrainingSet& data, double variance_scale, BnModel* model) {
+  const int types = static_cast<int>(data.types.size());
+  model->types = data.types;
+  model->viewpoints = data.viewpoints;
+  model->type_models.assign(types, TypeModel());
+  for (int l = 0; l < types; ++l) {
+    TypeModel& tm = model->type_models[l];
+    std::set<int> counts;
+    std::vector<std::set<int>> adjacency(types);
+    std::vector<const VectorXd*> geometry;
+    for (const Observation& o : data.observations) {
+      const TypeObservation& t = o.types[l];
+      counts.insert(t.count);
+      if (t.count == 0) continue;
+      geometry.push_back(&t.geometry);
+      for (int j = 0; j < types; ++j) adjacency[j].insert(t.adjacency[j]);
+    }
+    tm.count_values.assign(counts.begin(), counts.end());
+    tm.adjacency_values.assign(types, {});
+    for (int j = 0; j < types; ++j) tm.adjacency_values[j].assign(adjacency[j].begin(), adjacency[j].end());
+    if (geometry.empty()) {
+      tm.adjacency_values.assign(types, {0});
+      tm.prior_mean.resize(0);
+      tm.prior_variance.resize(0);
+      continue;
+    }
+    // Empirical Bayes: the prior is centred on the training mean, its variance a fraction of
+    // the training variance (floored so a constant dimension stays proper).
+    const int d = static_cast<int>(geometry.front()->size());
+    VectorXd mean = VectorXd::Zero(d), variance = VectorXd::Zero(d);
+    for (const VectorXd* x : geometry) mean += *x;
+    mean /= static_cast<double>(geometry.size());
+    for (const VectorXd* x : geometry) variance += (*x - mean).cwiseAbs2();
+    variance /= static_cast<double>(geometry.size());
+    const double floor = 1e-9 + 1e-6 * (d > 0 ? variance.maxCoeff() : 0.0);
+    tm.prior_mean = mean;
+    tm.prior_variance = variance_scale * variance.cwiseMax(floor);
+  }
+}
+
+PreparedData Prepare(const BnModel& model, const TrainingSet& data) {
+  PreparedData prepared;
+  const int K = static_cast<int>(data.observations.size());
+  const int types = static_cast<int>(data.types.size());
+  prepared.observations = K;
+  prepared.types.resize(types);
+  for (int l = 0; l < types; ++l) {
+    const TypeModel& tm = model.type_models[l];
+    PreparedType& pt = prepared.types[l];
+    pt.dim = GeometryDim(tm);
+    pt.count_index.assign(K, -1);
+    pt.adjacency_index.assign(K, {});
+    for (int k = 0; k < K; ++k) {
+      const TypeObservation& t = data.observations[k].types[l];
+      pt.count_index[k] = IndexOf(tm.count_values, t.count);
+      if (t.count == 0) continue;
+      pt.present.push_back(k);
+      pt.adjacency_index[k].resize(types);
+      for (int j = 0; j < types; ++j) {
+        pt.adjacency_index[k][j] = IndexOf(tm.adjacency_values[j], t.adjacency[j]);
+      }
+    }
+  }
+  return prepared;
+}
+
+MatrixXd ComponentLogLikelihoods(const BnModel& model, const TrainingSet& data,
+                                 const PreparedData& prepared, int type) {
+  const TypeModel& tm = model.type_models[type];
+  const PreparedType& pt = prepared.types[type];
+  const int styles = model.structure.s[type];
+  MatrixXd e = MatrixXd::Zero(prepared.observations, styles);
+  std::vector<GaussianDensity> densities;
+  for (int s = 0; s < styles; ++s) densities.emplace_back(tm.mean[s], tm.covariance[s], model.covariance);
+  const int entries = static_cast<int>(tm.adjacency_values.size());
+  for (int k : pt.present) {
+    const TypeObservation& t = data.observations[k].types[type];
+    for (int s = 0; s < styles; ++s) {
+      double value = t.geometry.size() == pt.dim ? densities[s](t.geometry) : kNegInf;
+      for (int j = 0; j < entries && std::isfinite(value); ++j) {
+        const int index = pt.adjacency_index[k][j];
+        value = index < 0 ? kNegInf : value + std::log(tm.p_adjacency[j](s, index));
+      }
+      e(k, s) = value;
+    }
+  }
+  return e;
+}
+
+}  // namespace synthesis_internal
+
+namespace bn_internal {
+
+using synthesis_internal::ComponentLogLikelihoods;
+using synthesis_internal::LogSumExp;
+using synthesis_internal::PreparedData;
+
+double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& prepared,
+             Stats* stats, BnPosterior* posterior) {
+  const int K = prepared.observations;
+  const int R = model.structure.r;
+  const int types = static_cast<int>(model.type_models.size());
+  if (stats) *stats = EmptyStats(model, K);
+  if (posterior) {
+    posterior->r = MatrixXd::Zero(K, R);
+    posterior->s.assign(types, MatrixXd());
+    for (int l = 0; l < types; ++l) posterior->s[l] = MatrixXd::Zero(K, model.structure.s[l] + 1);
+    posterior->log_evidence = VectorXd::Zero(K);
+  }
+  // Logs of the CPTs, once.
+  const VectorXd log_r = model.p_r.array().log();
+  const VectorXd log_v = model.p_v.array().log();
+  std::vector<MatrixXd> log_count(types);
+  std::vector<std::vector<MatrixXd>> log_style(types);
+  std::vector<MatrixXd> e(types);
+  for (int l = 0; l < types; ++l) {
+    const TypeModel& tm = model.type_models[l];
+    log_count[l] = tm.p_count.array().log();
+    for (const MatrixXd& p : tm.p_style) log_style[l].push_back(p.array().log());
+    e[l] = ComponentLogLikelihoods(model, data, prepared, l);
+  }
+  double total = 0.0;
+  std::vector<double> logits(R);
+  std::vector<double> terms;
+  for (int k = 0; k < K; ++k) {
+    const Observation& o = data.observations[k];
+    const int v = o.viewpoint;
+    for (int r = 0; r < R; ++r) {
+      double value = log_r[r] + log_v[v];
+      for (int l = 0; l < types && std::isfinite(value); ++l) {
+        const int ci = prepared.types[l].count_index[k];
+        if (ci < 0) {
+          value = kNegInf;
+          break;
+        }
+        value += log_count[l](r, ci);
+        if (o.types[l].count == 0) continue;
+        // sum over S_l of P(S_l | R, V) p(C_l | S_l) P(D_l | S_l): the S_l factorise given R, V.
+        const int styles = model.structure.s[l];
+        terms.resize(styles);
+        for (int s = 0; s < styles; ++s) terms[s] = log_style[l][v](r, s) + e[l](k, s);
+        value += styles > 0 ? LogSumExp(terms.data(), styles) : kNegInf;
+      }
+      logits[r] = value;
+    }
+    const double evidence = LogSumExp(logits.data(), R);
+    total += evidence;
+    if (posterior) posterior->log_evidence[k] = evidence;
+    if (!std::isfinite(evidence)) continue;
+    for (int r = 0; r < R; ++r) {
+      const double q_r = std::exp(logits[r] - evidence);
+      if (posterior) posterior->r(k, r) = q_r;
+      if (stats) {
+        stats->r[r] += q_r;
+        for (int l = 0; l < types; ++l) stats->count[l](r, prepared.types[l].count_index[k]) += q_r;
+      }
+      if (q_r == 0.0) continue;
+      for (int l = 0; l < types; ++l) {
+        if (o.types[l].count == 0) {
+          if (posterior) posterior->s[l](k, 0) += q_r;
+          continue;
+        }
+        const int styles = model.structure.s[l];
+        terms.resize(styles);
+        for (int s = 0; s < styles; ++s) terms[s] = log_style[l][v](r, s) + e[l](k, s);
+        const double norm = LogSumExp(terms.data(), styles);
+        for (int s = 0; s < styles; ++s) {
+          const double q = q_r * std::exp(terms[s] - norm);
+          if (posterior) posterior->s[l](k, s + 1) += q;
+          if (stats) {
+            stats->style[l][v](r, s) += q;
+            stats->weight[l](k, s) += q;
+          }
+        }
+      }
+    }
+    if (stats) stats->v[v] += 1.0;
+  }
+  if (stats) AccumulateAdjacency(model, prepared, stats);
+  return total;
+}
+
+Stats EmptyStats(const BnModel& model, int observations) {
+  const int R = model.structure.r;
+  const int types = static_cast<int>(model.type_models.size());
+  Stats stats;
+  stats.r = VectorXd::Zero(R);
+  stats.v = VectorXd::Zero(model.viewpoints);
+  stats.count.resize(types);
+  stats.style.resize(types);
+  stats.weight.resize(types);
+  stats.adjacency.resize(types);
+  for (int l = 0; l < types; ++l) {
+    const TypeModel& tm = model.type_models[l];
+    const int styles = model.structure.s[l];
+    stats.count[l] = MatrixXd::Zero(R, static_cast<int>(tm.count_values.size()));
+    stats.style[l].assign(model.viewpoints, MatrixXd::Zero(R, styles));
+    stats.weight[l] = MatrixXd::Zero(observations, styles);
+    for (const std::vector<int>& values : tm.adjacency_values) {
+      stats.adjacency[l].push_back(MatrixXd::Zero(styles, static_cast<int>(values.size())));
+    }
+  }
+  return stats;
+}
+
+void AccumulateAdjacency(const BnModel& model, const PreparedData& prepared, Stats* stats) {
+  for (size_t l = 0; l < model.type_models.size(); ++l) {
+    const int styles = model.structure.s[l];
+    for (int k : prepared.types[l].present) {
+      const std::vector<int>& index = prepared.types[l].adjacency_index[k];
+      for (size_t j = 0; j < index.size(); ++j) {
+        for (int s = 0; s < styles; ++s) stats->adjacency[l][j](s, index[j]) += stats->weight[l](k, s);
+      }
+    }
+  }
+}
+
+namespace {
+
+// The mode of Dirichlet(alpha) posterior given expected counts: (n_i + alpha - 1) / (...).
+VectorXd DirichletMap(const VectorXd& counts, double alpha) {
+  const int n = static_cast<int>(counts.size());
+  VectorXd p = (counts.array() + (alpha - 1.0)).matrix();
+  const double total = p.sum();
+  if (!(total > 0.0)) return VectorXd::Constant(n, 1.0 / n);
+  return p / total;
+}
+
+MatrixXd RowsDirichletMap(const MatrixXd& counts, double alpha) {
+  MatrixXd p(counts.rows(), counts.cols());
+  for (int r = 0; r < counts.rows(); ++r) p.row(r) = DirichletMap(counts.row(r).transpose(), alpha).transpose();
+  return p;
+}
+
+double DirichletLogDensity(const VectorXd& p, double alpha) {
+  const int n = static_cast<int>(p.size());
+  if (n <= 1) return 0.0;
+  double value = std::lgamma(n * alpha) - n * std::lgamma(alpha);
+  if (alpha != 1.0) value += (alpha - 1.0) * p.array().log().sum();
+  return value;
+}
+
+double RowsDirichletLogDensity(const MatrixXd& p, double alpha) {
+  double value = 0.0;
+  for (int r = 0; r < p.rows(); ++r) value += DirichletLogDensity(p.row(r).transpose(), alpha);
+  return value;
+}
+
+double LogMultivariateGamma(double x, int d) {
+  double value = 0.25 * d * (d - 1) * std::log(M_PI);
+  for (int j = 1; j <= d; ++j) value += std::lgamma(x + 0.5 * (1 - j));
+  return value;
+}
+
+// The C_l prior of one style: Normal-inverse-gamma per dimension (diagonal) or
+// Normal-inverse-Wishart (full), both with nu pseudo-observations of variance tau^2.
+double GeometryLogPrior(const BnModel& model, const TypeModel& tm, const VectorXd& mean,
+                        const MatrixXd& covariance) {
+  const int d = static_cast<int>(mean.size());
+  const double kappa = model.mean_prior_weight, nu = model.covariance_prior_weight;
+  const VectorXd delta = mean - tm.prior_mean;
+  if (model.covariance == CovarianceModel::kDiagonal) {
+    const double a0 = 0.5 * nu;
+    double value = 0.0;
+    for (int i = 0; i < d; ++i) {
+      const double var = covariance(i, i), b0 = 0.5 * nu * tm.prior_variance[i];
+      value += -0.5 * std::log(2.0 * M_PI * var / kappa) - 0.5 * kappa * delta[i] * delta[i] / var;
+      value += a0 * std::log(b0) - std::lgamma(a0) - (a0 + 1.0) * std::log(var) - b0 / var;
+    }
+    return value;
+  }
+  const double nu0 = nu + d - 1.0;
+  const Eigen::LLT<MatrixXd> llt(covariance);
+  double log_det = 0.0;
+  for (int i = 0; i < d; ++i) log_det += 2.0 * std::log(llt.matrixL()(i, i));
+  const VectorXd psi = nu * tm.prior_variance;
+  const MatrixXd inverse = llt.solve(MatrixXd::Identity(d, d));
+  double value = -0.5 * (d * std::log(2.0 * M_PI / kappa) + log_det) -
+                 0.5 * kappa * delta.dot(inverse * delta);
+  value += 0.5 * nu0 * psi.array().log().sum() - 0.5 * nu0 * d * std::log(2.0) -
+           LogMultivariateGamma(0.5 * nu0, d) - 0.5 * (nu0 + d + 1.0) * log_det -
+           0.5 * (inverse.diagonal().array() * psi.array()).sum();
+  return value;
+}
+
+// The MAP mean and covariance of one style from weighted observations (two passes).
+void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& data, int type,
+                 const std::vector<int>& present, const Eigen::VectorXd& weight,
+                 VectorXd* mean, MatrixXd* covariance) {
+  const int d = static_cast<int>(tm.prior_mean.size());
+  const double kappa = model.mean_prior_weight, nu = model.covariance_prior_weight;
+  double n = 0.0;
+  VectorXd sum = VectorXd::Zero(d);
+  for (int k : present) {
+    n += weight[k];
+    sum += weight[k] * data.observations[k].types[type].geometry;
+  }
+  *mean = (sum + kappa * tm.prior_mean) / (n + kappa);
+  MatrixXd scatter = MatrixXd::Zero(d, d);
+  for (int k : present) {
+    const VectorXd delta = data.observations[k].types[type].geometry - *mean;
+    if (model.covariance == CovarianceModel::kDiagonal) {
+      scatter.diagonal() += weight[k] * delta.cwiseAbs2();
+    } else {
+      scatter.noalias() += weight[k] * delta * delta.transpose();
+    }
+  }
+  const VectorXd to_prior = *mean - tm.prior_mean;
+  if (model.covariance == CovarianceModel::kDiagonal) {
+    // sigma^2 = (b0 + ½ scatter + ½ kappa delta^2) / (a0 + n/2 + 3/2), a0 = nu/2, b0 = nu tau^2/2
+    const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter.diagonal() +
+                       0.5 * kappa * to_prior.cwiseAbs2();
+    *covariance = (q / (0.5 * nu + 0.5 * n + 1.5)).asDiagonal();
+  } else {
+    // Sigma = (Psi + scatter + kappa delta delta^T) / (n + nu0 + d + 2), nu0 = nu + d - 1
+    MatrixXd b = scatter + kappa * to_prior * to_prior.transpose();
+    b.diagonal() += nu * tm.prior_variance;
+    *covariance = b / (n + nu + 2.0 * d + 1.0);
+  }
+}
+
+}  // namespace
+
+void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& stats,
+           BnModel* model) {
+  const double alpha = model->dirichlet_alpha;
+  model->p_r = DirichletMap(stats.r, alpha);
+  model->p_v = DirichletMap(stats.v, alpha);
+  for (size_t l = 0; l < model->type_models.size(); ++l) {
+    TypeModel& tm = model->type_models[l];
+    const int styles = model->structure.s[l];
+    tm.p_count = RowsDirichletMap(stats.count[l], alpha);
+    tm.p_style.resize(model->viewpoints);
+    for (int v = 0; v < model->viewpoints; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], alpha);
+    tm.mean.resize(styles);
+    tm.covariance.resize(styles);
+    for (int s = 0; s < styles; ++s) {
+      GeometryMap(*model, tm, data, static_cast<int>(l), prepared.types[l].present,
+                  stats.weight[l].col(s), &tm.mean[s], &tm.covariance[s]);
+    }
+    tm.p_adjacency.resize(stats.adjacency[l].size());
+    for (size_t j = 0; j < stats.adjacency[l].size(); ++j) {
+      tm.p_adjacency[j] = RowsDirichletMap(stats.adjacency[l][j], alpha);
+    }
+  }
+}
+
+}  // namespace bn_internal
+
+double LogPrior(const BnModel& model) {
+  using bn_internal::RowsDirichletLogDensity;
+  const double alpha = model.dirichlet_alpha;
+  double value = bn_internal::DirichletLogDensity(model.p_r, alpha) +
+                 bn_internal::DirichletLogDensity(model.p_v, alpha);
+  for (size_t l = 0; l < model.type_models.size(); ++l) {
+    const TypeModel& tm = model.type_models[l];
+    value += RowsDirichletLogDensity(tm.p_count, alpha);
+    if (model.structure.s[l] == 0) continue;
+    for (const MatrixXd& p : tm.p_style) value += RowsDirichletLogDensity(p, alpha);
+    for (int s = 0; s < model.structure.s[l]; ++s) {
+      value += bn_internal::GeometryLogPrior(model, tm, tm.mean[s], tm.covariance[s]);
+    }
+    for (const MatrixXd& p : tm.p_adjacency) value += RowsDirichletLogDensity(p, alpha);
+  }
+  return value;
+}
+
+BnPosterior ComputePosterior(const BnModel& model, const TrainingSet& data) {
+  BnPosterior posterior;
+  bn_internal::EStep(model, data, synthesis_internal::Prepare(model, data), nullptr, &posterior);
+  return posterior;
+}
+
+double LogLikelihood(const BnModel& model, const TrainingSet& data) {
+  return bn_internal::EStep(model, data, synthesis_internal::Prepare(model, data), nullptr, nullptr);
+}
+
+int FreeParameterCount(const BnModel& model) {
+  const int R = model.structure.r, V = model.viewpoints;
+  int m = (R - 1) + (V - 1);
+  for (size_t l = 0; l < model.type_models.size(); ++l) {
+    const TypeModel& tm = model.type_models[l];
+    const int styles = model.structure.s[l];
+    m += R * (static_cast<int>(tm.count_values.size()) - 1);
+    if (styles == 0) continue;
+    const int d = synthesis_internal::GeometryDim(tm);
+    const int cov = model.covariance == CovarianceModel::kDiagonal ? d : d * (d + 1) / 2;
+    m += R * V * (styles - 1) + styles * (d + cov);
+    for (const std::vector<int>& values : tm.adjacency_values) {
+      m += styles * (static_cast<int>(values.size()) - 1);
+    }
+  }
+  return m;
+}
+
+std::string BnStructure::ToString(const std::vector<std::string>& types) const {
+  std::ostringstream out;
+  out << "R=" << r;
+  for (size_t l = 0; l < s.size(); ++l) {
+    out << ' ' << (l < types.size() ? types[l] : "S" + std::to_string(l)) << '=' << s[l];
+  }
+  return out.str();
+}
+
+bool TrainingSet::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& source, const std::string& field, const std::string& reason) {
+    if (why) *why = (source.empty() ? std::string("training set") : source) + ": " + field + ": " + reason;
+    return false;
+  };
+  const int L = static_cast<int>(types.size());
+  if (L == 0) return fail("", "types", "no component types");
+  if (viewpoints < 1) return fail("", "viewpoints", "must be at least 1");
+  if (observations.empty()) return fail("", "observations", "no observations");
+  std::vector<int> dims(L, -1);
+  for (const Observation& o : observations) {
+    if (static_cast<int>(o.types.size()) != L) {
+      return fail(o.source, "types", "expected " + std::to_string(L) + " entries, got " + std::to_string(o.types.size()));
+    }
+    if (o.viewpoint < 0 || o.viewpoint >= viewpoints) {
+      return fail(o.source, "viewpoint", std::to_string(o.viewpoint) + " is outside 0.." + std::to_string(viewpoints - 1));
+    }
+    for (int l = 0; l < L; ++l) {
+      const TypeObservation& t = o.types[l];
+      const std::string field = types[l];
+      if (t.count < 0) return fail(o.source, field + ".count", "negative");
+      if (static_cast<int>(t.adjacency.size()) != L) {
+        return fail(o.source, field + ".adjacency", "expected " + std::to_string(L) + " entries, got " + std::to_string(t.adjacency.size()));
+      }
+      for (int a : t.adjacency) {
+        if (a < 0) return fail(o.source, field + ".adjacency", "negative");
+        if (t.count == 0 && a != 0) return fail(o.source, field + ".adjacency", "non-zero for an absent type");
+      }
+      if (t.count == 0) {
+        if (t.geometry.size() != 0) return fail(o.source, field + ".geometry", "given for an absent type");
+        continue;
+      }
+      if (t.geometry.size() == 0) return fail(o.source, field + ".geometry", "missing for a present type");
+      if (!t.geometry.allFinite()) return fail(o.source, field + ".geometry", "not finite");
+      if (dims[l] < 0) dims[l] = static_cast<int>(t.geometry.size());
+      if (t.geometry.size() != dims[l]) {
+        return fail(o.source, field + ".geometry", "dimension " + std::to_string(t.geometry.size()) + ", others have " + std::to_string(dims[l]));
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace viewaware

@@ -1,0 +1,50 @@
+// Private pieces of the synthesis stage shared by the EM, the structure search and the
+// enumeration: the training data indexed against a model's value lists, the per-component
+// log-likelihoods ln p(C_l | S_l) + ln P(D_l | S_l), log-space helpers.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "viewaware/synthesis.h"
+
+namespace viewaware::synthesis_internal {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+// ln sum exp(v), -inf for an empty or all -inf input.
+double LogSumExp(const double* values, int count);
+
+// One type's data against a model's value lists.
+struct PreparedType {
+  int dim = 0;                        // dimension of C_l (0: never present)
+  std::vector<int> present;           // observations k with N_l > 0
+  std::vector<int> count_index;       // per k: index of N_l in count_values, -1 unseen
+  std::vector<std::vector<int>> adjacency_index;  // per k, per entry j (when present)
+};
+
+struct PreparedData {
+  int observations = 0;
+  std::vector<PreparedType> types;
+};
+
+// Fills the value lists of *model from the data (count_values, adjacency_values, the C_l
+// prior's mean and variance with variance_scale applied).
+void SetValueLists(const TrainingSet& data, double variance_scale, BnModel* model);
+
+// The dimension of C_l: of the styles' means, else of the prior (0: never present).
+inline int GeometryDim(const TypeModel& tm) {
+  return static_cast<int>(tm.mean.empty() ? tm.prior_mean.size() : tm.mean.front().size());
+}
+
+// Indexes the data against the model's value lists (data assumed valid).
+PreparedData Prepare(const BnModel& model, const TrainingSet& data);
+
+// K x |S_l|: ln p(C_l,k | s) + ln P(D_l,k | s) for the observations with type l present
+// (other rows are 0 and unused).
+Eigen::MatrixXd ComponentLogLikelihoods(const BnModel& model, const TrainingSet& data,
+                                        const PreparedData& prepared, int type);
+
+}  // namespace viewaware::synthesis_internal
