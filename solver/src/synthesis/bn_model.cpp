@@ -143,13 +143,15 @@ MatrixXd ComponentLogLikelihoods(const BnModel& model, const TrainingSet& data,
   std::vector<GaussianDensity> densities;
   for (int s = 0; s < styles; ++s) densities.emplace_back(tm.mean[s], tm.covariance[s], model.covariance);
   const int entries = static_cast<int>(tm.adjacency_values.size());
+  std::vector<MatrixXd> log_adjacency(entries);
+  for (int j = 0; j < entries; ++j) log_adjacency[j] = tm.p_adjacency[j].array().log();
   for (int k : pt.present) {
     const TypeObservation& t = data.observations[k].types[type];
     for (int s = 0; s < styles; ++s) {
       double value = t.geometry.size() == pt.dim ? densities[s](t.geometry) : kNegInf;
       for (int j = 0; j < entries && std::isfinite(value); ++j) {
         const int index = pt.adjacency_index[k][j];
-        value = index < 0 ? kNegInf : value + std::log(tm.p_adjacency[j](s, index));
+        value = index < 0 ? kNegInf : value + log_adjacency[j](s, index);
       }
       e(k, s) = value;
     }
@@ -189,9 +191,12 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
     for (const MatrixXd& p : tm.p_style) log_style[l].push_back(p.array().log());
     e[l] = ComponentLogLikelihoods(model, data, prepared, l);
   }
+  // q(S_l = s | R = r, O_k) at offset[l] + s of row r (the styles of every type side by side).
+  std::vector<int> offset(types + 1, 0);
+  for (int l = 0; l < types; ++l) offset[l + 1] = offset[l] + model.structure.s[l];
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> style_given_r(R, offset[types]);
   double total = 0.0;
   std::vector<double> logits(R);
-  std::vector<double> terms;
   for (int k = 0; k < K; ++k) {
     const Observation& o = data.observations[k];
     const int v = o.viewpoint;
@@ -207,9 +212,11 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
         if (o.types[l].count == 0) continue;
         // sum over S_l of P(S_l | R, V) p(C_l | S_l) P(D_l | S_l): the S_l factorise given R, V.
         const int styles = model.structure.s[l];
-        terms.resize(styles);
+        double* terms = &style_given_r(r, offset[l]);
         for (int s = 0; s < styles; ++s) terms[s] = log_style[l][v](r, s) + e[l](k, s);
-        value += styles > 0 ? LogSumExp(terms.data(), styles) : kNegInf;
+        const double norm = styles > 0 ? LogSumExp(terms, styles) : kNegInf;
+        for (int s = 0; s < styles; ++s) terms[s] = std::isfinite(norm) ? std::exp(terms[s] - norm) : 0.0;
+        value += norm;
       }
       logits[r] = value;
     }
@@ -231,11 +238,8 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
           continue;
         }
         const int styles = model.structure.s[l];
-        terms.resize(styles);
-        for (int s = 0; s < styles; ++s) terms[s] = log_style[l][v](r, s) + e[l](k, s);
-        const double norm = LogSumExp(terms.data(), styles);
         for (int s = 0; s < styles; ++s) {
-          const double q = q_r * std::exp(terms[s] - norm);
+          const double q = q_r * style_given_r(r, offset[l] + s);
           if (posterior) posterior->s[l](k, s + 1) += q;
           if (stats) {
             stats->style[l][v](r, s) += q;

@@ -1,0 +1,132 @@
+// The BIC structure search of §4.1.
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "solver/synthesis/synthesis_test_data.h"
+#include "viewaware/synthesis.h"
+#include "viewaware/trace.h"
+
+namespace viewaware {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+MatrixXd Row2(double a, double b, double c, double d) {
+  MatrixXd m(2, 2);
+  m << a, b, c, d;
+  return m;
+}
+
+TypeModel Type(std::vector<int> counts, MatrixXd p_count, MatrixXd p_style,
+               std::vector<VectorXd> means, int types) {
+  TypeModel t;
+  t.count_values = std::move(counts);
+  t.p_count = std::move(p_count);
+  t.p_style = {p_style, p_style};  // the same in both viewpoints
+  t.mean = std::move(means);
+  for (size_t s = 0; s < t.mean.size(); ++s) t.covariance.push_back(MatrixXd::Identity(2, 2));
+  t.adjacency_values.assign(types, {0});
+  t.p_adjacency.assign(types, MatrixXd::Ones(static_cast<int>(t.mean.size()), 1));
+  return t;
+}
+
+// A chair-like network: |R| = 2 (four-legged with a back / stool-like), |V| = 2; the seat
+// has 2 styles, the back 1 (mostly absent in R = 2), the legs 2 styles and 2 or 4 of them.
+BnModel TrueModel() {
+  BnModel m;
+  m.types = {"seat", "back", "leg"};
+  m.viewpoints = 2;
+  m.structure = {2, {2, 1, 2}};
+  m.p_r = Vector2d(0.55, 0.45);
+  m.p_v = Vector2d(0.5, 0.5);
+  m.type_models = {
+      Type({1}, MatrixXd::Ones(2, 1), Row2(0.85, 0.15, 0.15, 0.85), {Vector2d(0, 0), Vector2d(4, 0)}, 3),
+      Type({0, 1}, Row2(0.05, 0.95, 0.9, 0.1), MatrixXd::Ones(2, 1), {Vector2d(0, 3)}, 3),
+      Type({2, 4}, Row2(0.9, 0.1, 0.1, 0.9), Row2(0.9, 0.1, 0.1, 0.9), {Vector2d(0, 0), Vector2d(0, 5)}, 3)};
+  return m;
+}
+
+TEST_CASE("the default structure search options are valid") {
+  std::string why;
+  CHECK(StructureSearchOptions().IsValid(&why));
+  StructureSearchOptions options;
+  options.max_r = 0;
+  CHECK_FALSE(options.IsValid(&why));
+  CHECK(why == "StructureSearchOptions: max_r and max_styles must be at least 1");
+}
+
+TEST_CASE("BIC recovers the true domain sizes of a known network in at least 90 % of 20 seeds") {
+  const BnModel truth = TrueModel();
+  int recovered = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const TrainingSet data = testing::SampleTrainingSet(truth, 100, seed);
+    StructureSearchOptions options;
+    options.em.seed = seed;
+    BnModel model;
+    StructureSearchSummary summary;
+    REQUIRE(SearchStructure(options, data, &model, &summary));
+    const BnStructure& chosen = summary.candidates[summary.chosen].structure;
+    if (chosen == truth.structure) ++recovered;
+    else MESSAGE("seed ", seed, ": chose ", chosen.ToString(data.types));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("BIC recovery: %d / 20 seeds (%.2f s)\n", recovered, seconds);
+  CHECK(recovered >= 18);
+}
+
+TEST_CASE("the search evaluates single increments greedily and reports every candidate as one em run") {
+  const TrainingSet data = testing::SampleTrainingSet(TrueModel(), 150, 3);
+  TraceRecorder recorder;
+  struct Counter : SolverObserver {
+    int runs = 0;
+    std::vector<std::string> sources;
+    void OnStart(const TraceHeader& header) override { ++runs, sources.push_back(header.source); }
+    ObserverAction OnIteration(const IterationRecord&) override { return ObserverAction::kContinue; }
+  } counter;
+  StructureSearchOptions options;
+  options.em.observers = {&counter};
+  options.em.source = "sampled";
+  BnModel model;
+  StructureSearchSummary summary;
+  REQUIRE(SearchStructure(options, data, &model, &summary));
+  CHECK(counter.runs == static_cast<int>(summary.candidates.size()));
+  CHECK(counter.sources.front() == "sampled [R=1 seat=1 back=1 leg=1]");
+  // The start, then 4 increments (R, seat, back, leg) at step 1.
+  REQUIRE(summary.candidates.size() >= 5);
+  CHECK(summary.candidates[0].step == 0);
+  for (int i = 1; i <= 4; ++i) CHECK(summary.candidates[i].step == 1);
+  // J = ln P(O | G, theta) - ½ m ln K for every candidate; the chosen one is the largest.
+  for (const StructureCandidate& c : summary.candidates) {
+    CHECK(c.bic == doctest::Approx(c.log_likelihood - 0.5 * c.parameters * std::log(150.0)));
+    CHECK(c.bic <= summary.candidates[summary.chosen].bic);
+  }
+  CHECK(summary.termination == Termination::kConvergence);
+}
+
+TEST_CASE("an observer that stops the search keeps the best structure so far") {
+  const TrainingSet data = testing::SampleTrainingSet(TrueModel(), 60, 5);
+  struct StopAfter : SolverObserver {
+    int starts = 0;
+    void OnStart(const TraceHeader&) override { ++starts; }
+    ObserverAction OnIteration(const IterationRecord&) override {
+      return starts >= 2 ? ObserverAction::kStop : ObserverAction::kContinue;
+    }
+  } stop;
+  StructureSearchOptions options;
+  options.em.observers = {&stop};
+  BnModel model;
+  StructureSearchSummary summary;
+  REQUIRE(SearchStructure(options, data, &model, &summary));
+  CHECK(summary.termination == Termination::kUserStop);
+  CHECK(summary.candidates.size() == 2);
+  CHECK(summary.chosen == 0);
+}
+
+}  // namespace
+}  // namespace viewaware
