@@ -252,7 +252,8 @@ std::vector<int> MeanShiftClusters(const std::vector<Eigen::VectorXd>& points, d
                                    const std::vector<double>& periods, int* clusters);
 
 // `count` key points of a silhouette in a consistent order: its extreme points along the
-// directions at 360 / count degree steps from +x (image x right, y down: clockwise).
+// directions at 360 / count degree steps from +x (image x right, y down: clockwise); the
+// mean of the vertices tied for extreme (an edge facing that direction).
 std::vector<Eigen::Vector2d> SilhouetteKeyPoints(const Polygon2d& silhouette, int count);
 
 // The training set of fitted image objects (each with a camera and every component's proxy).
