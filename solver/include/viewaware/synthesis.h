@@ -33,6 +33,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "viewaware/category.h"
 #include "viewaware/observer.h"
@@ -265,5 +266,35 @@ std::vector<Eigen::Vector2d> SilhouetteKeyPoints(const Polygon2d& silhouette, in
 // another category.
 TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& spec,
                             const std::vector<ImageObject>& objects);
+
+// ---------------------------------------------------------------------------------------
+// A training folder and the model file
+
+// Every annotation of a category folder (*.json but category.json and *.truth.json, sorted),
+// loaded, calibrated and fitted with the default options (as `viewaware fit`). An annotation
+// whose calibration or fit is unusable is left out with a line in *warnings. Throws
+// InputError: not a folder, "FILE: category: 'cup', the first annotation's is 'chair'" for a
+// mixed folder, and "DIR: annotations: N usable, the structure search needs at least
+// min_images" when too few remain.
+std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
+                                             int min_images, std::vector<std::string>* warnings);
+
+// The model file (JSON, "format": "viewaware-bn", "version": 1):
+//   category, types, viewpoints, covariance ("diagonal" | "full"),
+//   prior {dirichlet_alpha, mean_prior_weight, covariance_prior_weight},
+//   structure {R, S: {type: |S_l|}}, P(R) [|R|], P(V) [|V|],
+//   components {type: {count_values, "P(N|R)" [|R|][counts], "P(S|R,V)" [|V|][|R|][|S_l|],
+//               styles [{mean, covariance}], adjacency_values [L][..], "P(D|S)" [L][|S_l|][..],
+//               prior_mean, prior_variance}},
+//   training [{source, viewpoint, components {type: {count, geometry, adjacency}}}]
+//   (the features: the enumeration picks C_l among them),
+//   search {chosen, candidates [{R, S, step, log_likelihood, log_prior, parameters, bic,
+//           iterations, termination}]} when a search summary is given.
+constexpr int kBnModelFileVersion = 1;
+nlohmann::ordered_json BnModelToJson(const BnModel& model, const TrainingSet& data,
+                                     const StructureSearchSummary* search);
+// The search candidates alone, as in the model file's "search".
+nlohmann::ordered_json StructureSearchToJson(const StructureSearchSummary& search,
+                                             const std::vector<std::string>& types);
 
 }  // namespace viewaware

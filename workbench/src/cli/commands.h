@@ -27,5 +27,6 @@ void RegisterFit(CLI::App& app, int* exit_code);
 void RegisterEvaluate(CLI::App& app, int* exit_code);
 void RegisterCompose(CLI::App& app, int* exit_code);
 void RegisterEvaluateCompose(CLI::App& app, int* exit_code);
+void RegisterTrain(CLI::App& app, int* exit_code);
 
 }  // namespace viewaware::cli

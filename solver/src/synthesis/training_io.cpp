@@ -1,0 +1,146 @@
+// A training folder (annotations -> fitted image objects) and the model file of §4.
+#include <algorithm>
+#include <filesystem>
+
+#include "viewaware/calibration.h"
+#include "viewaware/errors.h"
+#include "viewaware/proxies.h"
+#include "viewaware/synthesis.h"
+
+namespace viewaware {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using json = nlohmann::ordered_json;
+
+std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
+                                             int min_images, std::vector<std::string>* warnings) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "not a folder");
+  std::vector<std::string> paths;
+  for (const auto& entry : fs::recursive_directory_iterator(dir, ec)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() != ".json" || name == "category.json") continue;
+    if (name.size() > 11 && name.substr(name.size() - 11) == ".truth.json") continue;
+    paths.push_back(entry.path().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  std::vector<ImageObject> objects;
+  std::string first_category;
+  for (const std::string& path : paths) {
+    const CategorySpec spec = ResolveCategory(path, category);
+    if (first_category.empty()) first_category = spec.name;
+    if (spec.name != first_category) {
+      throw InputError(path, "category", "'" + spec.name + "', the first annotation's is '" + first_category + "'");
+    }
+    ImageObject object = LoadImageObject(path, spec, SceneOptions(), nullptr);
+    CalibrationOptions calibration;
+    calibration.source = path;
+    CalibrationSummary calibrated;
+    if (!Calibrate(calibration, CalibrationInputOf(object), &calibrated)) {
+      if (warnings) warnings->push_back(path + ": calibration: " + calibrated.solve.message + "; left out");
+      continue;
+    }
+    object.camera = calibrated.camera;
+    ProxyFitOptions fit;
+    fit.spec = &spec;
+    fit.source = path;
+    ProxyFitSummary summary;
+    if (!FitProxies(fit, calibrated.camera, &object, &summary)) {
+      if (warnings) warnings->push_back(path + ": proxies: " + summary.BriefReport() + "; left out");
+      continue;
+    }
+    objects.push_back(std::move(object));
+  }
+  if (static_cast<int>(objects.size()) < min_images) {
+    throw InputError(dir, "annotations", std::to_string(objects.size()) + " usable, the structure search needs at least " + std::to_string(min_images));
+  }
+  return objects;
+}
+
+namespace {
+
+json Vector(const VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
+
+json Matrix(const MatrixXd& m) {
+  json rows = json::array();
+  for (int r = 0; r < m.rows(); ++r) rows.push_back(Vector(m.row(r).transpose()));
+  return rows;
+}
+
+json StylesSizes(const BnStructure& structure, const std::vector<std::string>& types) {
+  json s = json::object();
+  for (size_t l = 0; l < types.size(); ++l) s[types[l]] = structure.s[l];
+  return s;
+}
+
+}  // namespace
+
+json StructureSearchToJson(const StructureSearchSummary& search, const std::vector<std::string>& types) {
+  json candidates = json::array();
+  for (const StructureCandidate& c : search.candidates) {
+    candidates.push_back({{"R", c.structure.r},
+                          {"S", StylesSizes(c.structure, types)},
+                          {"step", c.step},
+                          {"log_likelihood", c.log_likelihood},
+                          {"log_prior", c.log_prior},
+                          {"parameters", c.parameters},
+                          {"bic", c.bic},
+                          {"iterations", c.solve.iterations},
+                          {"termination", ToString(c.solve.termination)}});
+  }
+  return {{"chosen", search.chosen}, {"candidates", candidates}};
+}
+
+json BnModelToJson(const BnModel& model, const TrainingSet& data, const StructureSearchSummary* search) {
+  json out;
+  out["format"] = "viewaware-bn";
+  out["version"] = kBnModelFileVersion;
+  out["category"] = data.category;
+  out["types"] = model.types;
+  out["viewpoints"] = model.viewpoints;
+  out["covariance"] = model.covariance == CovarianceModel::kDiagonal ? "diagonal" : "full";
+  out["prior"] = {{"dirichlet_alpha", model.dirichlet_alpha},
+                  {"mean_prior_weight", model.mean_prior_weight},
+                  {"covariance_prior_weight", model.covariance_prior_weight}};
+  out["structure"] = {{"R", model.structure.r}, {"S", StylesSizes(model.structure, model.types)}};
+  out["P(R)"] = Vector(model.p_r);
+  out["P(V)"] = Vector(model.p_v);
+  json components = json::object();
+  for (size_t l = 0; l < model.types.size(); ++l) {
+    const TypeModel& tm = model.type_models[l];
+    json c;
+    c["count_values"] = tm.count_values;
+    c["P(N|R)"] = Matrix(tm.p_count);
+    json style = json::array();
+    for (const MatrixXd& p : tm.p_style) style.push_back(Matrix(p));
+    c["P(S|R,V)"] = style;
+    json styles = json::array();
+    for (size_t s = 0; s < tm.mean.size(); ++s) styles.push_back({{"mean", Vector(tm.mean[s])}, {"covariance", Matrix(tm.covariance[s])}});
+    c["styles"] = styles;
+    c["adjacency_values"] = tm.adjacency_values;
+    json adjacency = json::array();
+    for (const MatrixXd& p : tm.p_adjacency) adjacency.push_back(Matrix(p));
+    c["P(D|S)"] = adjacency;
+    c["prior_mean"] = Vector(tm.prior_mean);
+    c["prior_variance"] = Vector(tm.prior_variance);
+    components[model.types[l]] = c;
+  }
+  out["components"] = components;
+  json training = json::array();
+  for (const Observation& o : data.observations) {
+    json types = json::object();
+    for (size_t l = 0; l < data.types.size(); ++l) {
+      const TypeObservation& t = o.types[l];
+      types[data.types[l]] = {{"count", t.count}, {"geometry", Vector(t.geometry)}, {"adjacency", t.adjacency}};
+    }
+    training.push_back({{"source", o.source}, {"viewpoint", o.viewpoint}, {"components", types}});
+  }
+  out["training"] = training;
+  if (search) out["search"] = StructureSearchToJson(*search, model.types);
+  return out;
+}
+
+}  // namespace viewaware

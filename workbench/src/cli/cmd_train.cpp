@@ -1,0 +1,124 @@
+// viewaware train DIR --out MODEL.json [--category NAME] [--trace T.jsonl] [--json]
+//                     [--seed S] [--restarts N]
+// Image object synthesis, training (§4.1): fits every annotation of a category folder
+// (calibration, cuboids), extracts the features, searches the structure by BIC with MAP-EM
+// for each candidate, and writes the model file (viewaware/synthesis.h documents it).
+// --trace: one "em" run per candidate structure. --json prints
+//   {"chosen": {"R": r, "S": {type: size}}, "candidates": [...], "images": K, "viewpoints": V,
+//    "warnings": [...], "time_s": {"fit": .., "search": ..}}.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "viewaware/file_io.h"
+#include "viewaware/synthesis.h"
+#include "viewaware/trace.h"
+
+namespace viewaware::cli {
+namespace {
+
+// Fewer images cannot separate styles: with K < 4 every candidate beyond the start has more
+// parameters than observations.
+constexpr int kMinTrainingImages = 4;
+
+struct TrainArgs {
+  std::string dir, out, category, trace;
+  std::uint64_t seed = 1;
+  int restarts = 4;
+  bool json = false;
+};
+
+// Records every run it sees (one per candidate structure) as its own trace.
+class RunsRecorder : public SolverObserver {
+ public:
+  void OnStart(const TraceHeader& header) override {
+    traces_.emplace_back();
+    traces_.back().header = header;
+  }
+  ObserverAction OnIteration(const IterationRecord& record) override {
+    traces_.back().iterations.push_back(record);
+    return ObserverAction::kContinue;
+  }
+  void OnFinish(const SolveSummary& summary) override { traces_.back().summary = summary; }
+  const std::vector<Trace>& traces() const { return traces_; }
+
+ private:
+  std::vector<Trace> traces_;
+};
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+int RunTrain(const TrainArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> warnings;
+  const std::vector<ImageObject> objects =
+      LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings);
+  for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  const CategorySpec spec = LoadCategorySpec(objects.front().category);
+  const TrainingSet data = ExtractFeatures(FeatureOptions(), spec, objects);
+  const double fit_s = Seconds(start);
+
+  const auto search_start = std::chrono::steady_clock::now();
+  StructureSearchOptions options;
+  options.em.seed = args.seed;
+  options.em.restarts = args.restarts;
+  options.em.source = args.dir;
+  RunsRecorder recorder;
+  if (!args.trace.empty()) options.em.observers.push_back(&recorder);
+  BnModel model;
+  StructureSearchSummary search;
+  const bool ok = SearchStructure(options, data, &model, &search);
+  const double search_s = Seconds(search_start);
+  std::fprintf(stderr, "%s\n", search.BriefReport(data.types).c_str());
+  if (!args.trace.empty()) WriteTraces(args.trace, recorder.traces());
+  if (!ok) {
+    std::fprintf(stderr, "error: %s: %s\n", args.dir.c_str(), search.message.c_str());
+    return kExitUnusable;
+  }
+  WriteFileAtomically(args.out, BnModelToJson(model, data, &search).dump(1) + "\n");
+  std::fprintf(stderr, "wrote %s (%zu images, %d viewpoint clusters; fit %.2f s, search %.3f s)\n",
+               args.out.c_str(), data.observations.size(), data.viewpoints, fit_s, search_s);
+  if (args.json) {
+    nlohmann::ordered_json out = StructureSearchToJson(search, data.types);
+    const nlohmann::ordered_json candidates = out["candidates"];
+    nlohmann::ordered_json summary = {
+        {"chosen", {{"R", model.structure.r}, {"S", candidates[search.chosen]["S"]}}},
+        {"candidates", candidates},
+        {"category", data.category},
+        {"images", data.observations.size()},
+        {"viewpoints", data.viewpoints},
+        {"model", args.out},
+        {"warnings", warnings},
+        {"time_s", {{"fit", fit_s}, {"search", search_s}}}};
+    std::printf("%s\n", summary.dump(2).c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterTrain(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* train = app.add_subcommand(
+      "train", "learn a category's Bayesian network from its annotations (§4.1)");
+  train->add_option("dir", args->dir, "folder of one category's annotations (searched recursively)")
+      ->required();
+  train->add_option("--out", args->out, "the model file to write (JSON)")->required();
+  AddCategoryOption(train, &args->category);
+  train->add_option("--trace", args->trace, "write the EM of every candidate structure (JSON Lines)");
+  train->add_option("--seed", args->seed, "EM restarts' seed (deterministic)");
+  train->add_option("--restarts", args->restarts, "EM restarts per candidate structure")
+      ->check(CLI::PositiveNumber);
+  train->add_flag("--json", args->json, "print one JSON object on stdout");
+  train->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunTrain(*args); }); });
+}
+
+}  // namespace viewaware::cli
