@@ -21,7 +21,8 @@
 //   training (when type l is present). A categorical over whole seen vectors would cost one
 //   parameter per distinct vector per style and never generalise to an unseen combination.
 //   When N_l = 0, D_l is all zeros and contributes nothing.
-// - C_l | S_l: Gaussian, diagonal (default) or full covariance, with a conjugate prior
+// - C_l | S_l: Gaussian, diagonal (default; missing entries, NaN, are marginalised out: the
+//   PDM blocks of the other viewpoint clusters) or full covariance, with a conjugate prior
 //   (Normal-inverse-gamma per dimension / Normal-inverse-Wishart) centred on the training
 //   mean of C_l with variance covariance_prior_scale x its training variance: the MAP
 //   covariance of a style with few members is pulled towards that, never singular.
@@ -46,7 +47,8 @@ namespace viewaware {
 
 struct TypeObservation {
   int count = 0;                // N_l
-  Eigen::VectorXd geometry;     // C_l; empty when count == 0; one dimension per type
+  Eigen::VectorXd geometry;     // C_l; empty when count == 0; one dimension per type;
+                                // NaN entries are missing (diagonal covariance only)
   std::vector<int> adjacency;   // D_l: per type j, the type-j components touching type l
 };
 
@@ -260,7 +262,7 @@ std::vector<Eigen::Vector2d> SilhouetteKeyPoints(const Polygon2d& silhouette, in
 // The training set of fitted image objects (each with a camera and every component's proxy).
 // V: mean shift of the normalised cameras; C_l: the mean proxy size of the type's instances,
 // then the PDM weights of their mean normalised key points (centred, unit RMS radius) in the
-// block of the observation's viewpoint cluster (zeros elsewhere); N_l: instances; D_l[j]:
+// block of the observation's viewpoint cluster (NaN, missing, elsewhere); N_l: instances; D_l[j]:
 // the components of type j that touch an instance of l in the contact graph. Throws
 // InputError (file = the object's source) for an object without a camera or a proxy, or of
 // another category.

@@ -86,9 +86,14 @@ Stats InitialStats(const BnModel& model, const TrainingSet& data, const Prepared
     signature_size += static_cast<int>(tm.count_values.size()) + model.structure.s[l];
     const std::vector<int>& present = prepared.types[l].present;
     if (model.structure.s[l] == 0 || present.empty()) continue;
+    // Standardised; a missing (NaN) entry at the mean.
     const VectorXd inverse_std = tm.prior_variance.cwiseSqrt().cwiseInverse();
     std::vector<VectorXd> points;
-    for (int k : present) points.push_back(data.observations[k].types[l].geometry.cwiseProduct(inverse_std));
+    for (int k : present) {
+      VectorXd x = (data.observations[k].types[l].geometry - tm.prior_mean).cwiseProduct(inverse_std);
+      for (int i = 0; i < x.size(); ++i) x[i] = std::isnan(x[i]) ? 0.0 : x[i];
+      points.push_back(x);
+    }
     const std::vector<int> labels = KMeans(points, model.structure.s[l], rng);
     for (size_t i = 0; i < present.size(); ++i) style[l][present[i]] = labels[i];
   }
@@ -205,6 +210,15 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
     if (structure.s[l] < 0 || (structure.s[l] == 0) == present) {
       return Fail("BnStructure: " + data.types[l] + ": |S_l| must be >= 1 for a type present in the data, 0 for one never present",
                   summary);
+    }
+  }
+  if (options.covariance == CovarianceModel::kFull) {
+    for (const Observation& o : data.observations) {
+      for (int l = 0; l < L; ++l) {
+        if (o.types[l].geometry.array().isNaN().any()) {
+          return Fail(o.source + ": " + data.types[l] + ".geometry: missing (NaN) entries need the diagonal covariance model", summary);
+        }
+      }
     }
   }
   BnModel base;

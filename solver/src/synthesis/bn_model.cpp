@@ -43,7 +43,8 @@ class GaussianDensity {
     double log_det = 0.0;
     if (diagonal_) {
       inverse_variance_ = covariance.diagonal().cwiseInverse();
-      for (int i = 0; i < d; ++i) log_det += std::log(covariance(i, i));
+      log_normaliser_.resize(d);
+      for (int i = 0; i < d; ++i) log_normaliser_[i] = -0.5 * std::log(2.0 * M_PI * covariance(i, i));
     } else {
       llt_.compute(covariance);
       for (int i = 0; i < d; ++i) log_det += 2.0 * std::log(llt_.matrixL()(i, i));
@@ -51,17 +52,24 @@ class GaussianDensity {
     constant_ = -0.5 * (d * std::log(2.0 * M_PI) + log_det);
   }
 
+  // Diagonal: the missing (NaN) entries of x are marginalised out.
   double operator()(const VectorXd& x) const {
-    const VectorXd delta = x - mean_;
-    const double mahalanobis = diagonal_ ? delta.cwiseAbs2().dot(inverse_variance_)
-                                         : llt_.matrixL().solve(delta).squaredNorm();
-    return constant_ - 0.5 * mahalanobis;
+    if (diagonal_) {
+      double value = 0.0;
+      for (int i = 0; i < x.size(); ++i) {
+        if (std::isnan(x[i])) continue;
+        const double delta = x[i] - mean_[i];
+        value += log_normaliser_[i] - 0.5 * delta * delta * inverse_variance_[i];
+      }
+      return value;
+    }
+    return constant_ - 0.5 * llt_.matrixL().solve(x - mean_).squaredNorm();
   }
 
  private:
   VectorXd mean_;
   bool diagonal_;
-  VectorXd inverse_variance_;
+  VectorXd inverse_variance_, log_normaliser_;
   Eigen::LLT<MatrixXd> llt_;
   double constant_ = 0.0;
 };
@@ -96,12 +104,21 @@ void SetValueLists(const TrainingSet& data, double variance_scale, BnModel* mode
     }
     // Empirical Bayes: the prior is centred on the training mean, its variance a fraction of
     // the training variance (floored so a constant dimension stays proper).
+    // Per dimension, over the observations where it is not missing (NaN).
     const int d = static_cast<int>(geometry.front()->size());
-    VectorXd mean = VectorXd::Zero(d), variance = VectorXd::Zero(d);
-    for (const VectorXd* x : geometry) mean += *x;
-    mean /= static_cast<double>(geometry.size());
-    for (const VectorXd* x : geometry) variance += (*x - mean).cwiseAbs2();
-    variance /= static_cast<double>(geometry.size());
+    VectorXd mean = VectorXd::Zero(d), variance = VectorXd::Zero(d), n = VectorXd::Zero(d);
+    for (const VectorXd* x : geometry) {
+      for (int i = 0; i < d; ++i) {
+        if (!std::isnan((*x)[i])) mean[i] += (*x)[i], n[i] += 1.0;
+      }
+    }
+    mean = mean.cwiseQuotient(n.cwiseMax(1.0));
+    for (const VectorXd* x : geometry) {
+      for (int i = 0; i < d; ++i) {
+        if (!std::isnan((*x)[i])) variance[i] += ((*x)[i] - mean[i]) * ((*x)[i] - mean[i]);
+      }
+    }
+    variance = variance.cwiseQuotient(n.cwiseMax(1.0));
     const double floor = 1e-9 + 1e-6 * (d > 0 ? variance.maxCoeff() : 0.0);
     tm.prior_mean = mean;
     tm.prior_variance = variance_scale * variance.cwiseMax(floor);
@@ -363,6 +380,30 @@ void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& d
                  VectorXd* mean, MatrixXd* covariance) {
   const int d = static_cast<int>(tm.prior_mean.size());
   const double kappa = model.mean_prior_weight, nu = model.covariance_prior_weight;
+  if (model.covariance == CovarianceModel::kDiagonal) {
+    // Each dimension on its own, over the observations where it is not missing (NaN):
+    // mu = (sum w x + kappa mu0) / (n + kappa),
+    // sigma^2 = (b0 + ½ sum w (x - mu)^2 + ½ kappa (mu - mu0)^2) / (a0 + n/2 + 3/2),
+    // a0 = nu/2, b0 = nu tau^2/2.
+    VectorXd n = VectorXd::Zero(d), sum = VectorXd::Zero(d), scatter = VectorXd::Zero(d);
+    for (int k : present) {
+      const VectorXd& x = data.observations[k].types[type].geometry;
+      for (int i = 0; i < d; ++i) {
+        if (!std::isnan(x[i])) n[i] += weight[k], sum[i] += weight[k] * x[i];
+      }
+    }
+    *mean = (sum + kappa * tm.prior_mean).cwiseQuotient((n.array() + kappa).matrix());
+    for (int k : present) {
+      const VectorXd& x = data.observations[k].types[type].geometry;
+      for (int i = 0; i < d; ++i) {
+        if (!std::isnan(x[i])) scatter[i] += weight[k] * (x[i] - (*mean)[i]) * (x[i] - (*mean)[i]);
+      }
+    }
+    const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter +
+                       0.5 * kappa * (*mean - tm.prior_mean).cwiseAbs2();
+    *covariance = q.cwiseQuotient((0.5 * nu + 0.5 * n.array() + 1.5).matrix()).asDiagonal();
+    return;
+  }
   double n = 0.0;
   VectorXd sum = VectorXd::Zero(d);
   for (int k : present) {
@@ -373,24 +414,13 @@ void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& d
   MatrixXd scatter = MatrixXd::Zero(d, d);
   for (int k : present) {
     const VectorXd delta = data.observations[k].types[type].geometry - *mean;
-    if (model.covariance == CovarianceModel::kDiagonal) {
-      scatter.diagonal() += weight[k] * delta.cwiseAbs2();
-    } else {
-      scatter.noalias() += weight[k] * delta * delta.transpose();
-    }
+    scatter.noalias() += weight[k] * delta * delta.transpose();
   }
+  // Sigma = (Psi + scatter + kappa delta delta^T) / (n + nu0 + d + 2), nu0 = nu + d - 1
   const VectorXd to_prior = *mean - tm.prior_mean;
-  if (model.covariance == CovarianceModel::kDiagonal) {
-    // sigma^2 = (b0 + ½ scatter + ½ kappa delta^2) / (a0 + n/2 + 3/2), a0 = nu/2, b0 = nu tau^2/2
-    const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter.diagonal() +
-                       0.5 * kappa * to_prior.cwiseAbs2();
-    *covariance = (q / (0.5 * nu + 0.5 * n + 1.5)).asDiagonal();
-  } else {
-    // Sigma = (Psi + scatter + kappa delta delta^T) / (n + nu0 + d + 2), nu0 = nu + d - 1
-    MatrixXd b = scatter + kappa * to_prior * to_prior.transpose();
-    b.diagonal() += nu * tm.prior_variance;
-    *covariance = b / (n + nu + 2.0 * d + 1.0);
-  }
+  MatrixXd b = scatter + kappa * to_prior * to_prior.transpose();
+  b.diagonal() += nu * tm.prior_variance;
+  *covariance = b / (n + nu + 2.0 * d + 1.0);
 }
 
 }  // namespace
@@ -509,7 +539,7 @@ bool TrainingSet::IsValid(std::string* why) const {
         continue;
       }
       if (t.geometry.size() == 0) return fail(o.source, field + ".geometry", "missing for a present type");
-      if (!t.geometry.allFinite()) return fail(o.source, field + ".geometry", "not finite");
+      if (t.geometry.array().isInf().any()) return fail(o.source, field + ".geometry", "infinite");
       if (dims[l] < 0) dims[l] = static_cast<int>(t.geometry.size());
       if (t.geometry.size() != dims[l]) {
         return fail(o.source, field + ".geometry", "dimension " + std::to_string(t.geometry.size()) + ", others have " + std::to_string(dims[l]));

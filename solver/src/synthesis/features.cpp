@@ -17,6 +17,10 @@
 //   viewpoint changes. Principal axes: the top pdm_components eigenvectors of the cluster's
 //   shape covariance, sign fixed so the largest entry is positive; a cluster with fewer
 //   shapes than components gets zero columns (the dimension stays fixed).
+// - The PDM blocks of the other viewpoint clusters are missing (NaN), not zero as "arranged
+//   by cluster index" might read: zeros would be constants that every style's Gaussian fits
+//   with a vanishing variance, and their densities would swamp the likelihood (and BIC) as
+//   the clusters multiply. The diagonal Gaussian marginalises missing entries out exactly.
 // - Several instances of one type (legs, arms): C_l is the mean of their proxy sizes and of
 //   their normalised key points, so C_l keeps one dimension whatever N_l; N_l carries the
 //   count. D_l[j] counts the distinct type-j components touching any instance of l (for
@@ -241,7 +245,7 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
       }
       shape[k][l] /= t.count;
       for (int j = 0; j < L; ++j) t.adjacency[j] = static_cast<int>(touching[j].size());
-      t.geometry = VectorXd::Zero(3 + data.viewpoints * p);
+      t.geometry = VectorXd::Constant(3 + data.viewpoints * p, std::numeric_limits<double>::quiet_NaN());
       t.geometry.head<3>() = size / t.count;
     }
   }
@@ -257,7 +261,7 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
       VectorXd mean = VectorXd::Zero(shapes[0].size());
       for (const VectorXd& s : shapes) mean += s;
       mean /= static_cast<double>(shapes.size());
-      const MatrixXd axes = PrincipalAxes(shapes, mean, p);
+      const MatrixXd axes = PrincipalAxes(shapes, mean, p);  // zero columns: weights 0, not missing
       for (size_t m = 0; m < members.size(); ++m) {
         data.observations[members[m]].types[l].geometry.segment(3 + v * p, p) = axes.transpose() * (shapes[m] - mean);
       }

@@ -131,6 +131,29 @@ TEST_CASE("the E-step is the exact posterior of App. A.2 on a two-image toy") {
   CHECK(std::isinf(ComputePosterior(model, unseen).log_evidence[1]));
 }
 
+TEST_CASE("missing geometry entries (NaN) are marginalised out of the diagonal Gaussian") {
+  BnModel model = ToyModel();
+  TrainingSet data = ToyData();
+  const double one_dimensional = LogLikelihood(model, data);
+  // A second dimension of a, N(7, 4) in both styles: observed in image one (at 9), missing in
+  // image two. The likelihood gains image one's N(9; 7, 4) and nothing else.
+  for (VectorXd& mean : model.type_models[0].mean) mean = Vec({mean[0], 7.0});
+  for (MatrixXd& covariance : model.type_models[0].covariance) covariance = Rows({{1.0, 0.0}, {0.0, 4.0}});
+  data.observations[0].types[0].geometry = Vec({0.5, 9.0});
+  data.observations[1].types[0].geometry = Vec({1.8, std::nan("")});
+  CHECK(LogLikelihood(model, data) ==
+        doctest::Approx(one_dimensional + std::log(Normal(9.0, 7.0, 4.0))).epsilon(1e-12));
+  // The full covariance model needs complete vectors.
+  EmOptions options;
+  options.covariance = CovarianceModel::kFull;
+  BnModel fitted;
+  EmSummary summary;
+  CHECK_FALSE(FitBn(options, data, BnStructure{1, {1, 1}}, &fitted, &summary));
+  CHECK(summary.solve.message == "two: a.geometry: missing (NaN) entries need the diagonal covariance model");
+  options.covariance = CovarianceModel::kDiagonal;
+  CHECK(FitBn(options, data, BnStructure{1, {1, 1}}, &fitted, &summary));
+}
+
 TEST_CASE("the default EM options are valid; bad ones say which") {
   std::string why;
   CHECK(EmOptions().IsValid(&why));

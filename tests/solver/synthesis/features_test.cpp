@@ -150,8 +150,9 @@ TEST_CASE("features of hand-made objects: V, N_l, C_l (instances averaged) and D
   REQUIRE(legs.geometry.size() == 3 + 2 * 1);
   // The mean size of the three legs (heights 0.4, 0.6, 0.8).
   CHECK(legs.geometry[2] == doctest::Approx(0.6));
-  CHECK(legs.geometry[4] == 0.0);  // the other cluster's PDM block
-  CHECK(data.observations[2].types[1].geometry[3] == 0.0);
+  CHECK(std::isnan(legs.geometry[4]));  // the other cluster's PDM block is missing
+  CHECK_FALSE(std::isnan(legs.geometry[3]));
+  CHECK(std::isnan(data.observations[2].types[1].geometry[3]));
   // D: the seat touches 3 legs; each leg touches the seat; legs do not touch each other.
   CHECK(data.observations[0].types[0].adjacency == std::vector<int>{0, 3, 0});
   CHECK(legs.adjacency == std::vector<int>{1, 0, 0});
