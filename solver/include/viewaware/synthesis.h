@@ -167,6 +167,8 @@ struct StructureSearchOptions {
   EmOptions em;        // per candidate; its observers see every candidate as one run
   int max_r = 8;       // |R| at most (and at most K)
   int max_styles = 8;  // |S_l| at most (and at most the observations with type l)
+  int threads = 2;     // the candidates of one step are fitted in parallel; the observers
+                       // still see them one after the other, in candidate order
 
   bool IsValid(std::string* why) const;
 };

@@ -308,6 +308,13 @@ void AccumulateAdjacency(const BnModel& model, const PreparedData& prepared, Sta
 
 namespace {
 
+// ln Gamma(x) without std::lgamma's write to the global signgam (candidates are fitted on
+// several threads).
+double LogGamma(double x) {
+  int sign = 0;
+  return lgamma_r(x, &sign);
+}
+
 // The mode of Dirichlet(alpha) posterior given expected counts: (n_i + alpha - 1) / (...).
 VectorXd DirichletMap(const VectorXd& counts, double alpha) {
   const int n = static_cast<int>(counts.size());
@@ -326,7 +333,7 @@ MatrixXd RowsDirichletMap(const MatrixXd& counts, double alpha) {
 double DirichletLogDensity(const VectorXd& p, double alpha) {
   const int n = static_cast<int>(p.size());
   if (n <= 1) return 0.0;
-  double value = std::lgamma(n * alpha) - n * std::lgamma(alpha);
+  double value = LogGamma(n * alpha) - n * LogGamma(alpha);
   if (alpha != 1.0) value += (alpha - 1.0) * p.array().log().sum();
   return value;
 }
@@ -339,7 +346,7 @@ double RowsDirichletLogDensity(const MatrixXd& p, double alpha) {
 
 double LogMultivariateGamma(double x, int d) {
   double value = 0.25 * d * (d - 1) * std::log(M_PI);
-  for (int j = 1; j <= d; ++j) value += std::lgamma(x + 0.5 * (1 - j));
+  for (int j = 1; j <= d; ++j) value += LogGamma(x + 0.5 * (1 - j));
   return value;
 }
 
@@ -356,7 +363,7 @@ double GeometryLogPrior(const BnModel& model, const TypeModel& tm, const VectorX
     for (int i = 0; i < d; ++i) {
       const double var = covariance(i, i), b0 = 0.5 * nu * tm.prior_variance[i];
       value += -0.5 * std::log(2.0 * M_PI * var / kappa) - 0.5 * kappa * delta[i] * delta[i] / var;
-      value += a0 * std::log(b0) - std::lgamma(a0) - (a0 + 1.0) * std::log(var) - b0 / var;
+      value += a0 * std::log(b0) - LogGamma(a0) - (a0 + 1.0) * std::log(var) - b0 / var;
     }
     return value;
   }

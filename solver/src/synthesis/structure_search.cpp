@@ -9,12 +9,75 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <thread>
+
+#include <memory>
 
 #include "viewaware/synthesis.h"
 
 namespace viewaware {
 
 namespace {
+
+// One candidate's run, kept to be replayed to the real observers in candidate order (the
+// candidates of a step are fitted on several threads).
+class BufferedRun : public SolverObserver {
+ public:
+  void OnStart(const TraceHeader& header) override { header_ = header; }
+  ObserverAction OnIteration(const IterationRecord& record) override {
+    records_.push_back(record);
+    return ObserverAction::kContinue;
+  }
+  void OnFinish(const SolveSummary& summary) override { summary_ = summary; }
+
+  // False when an observer asked to stop.
+  bool Replay(const std::vector<SolverObserver*>& observers) const {
+    NotifyStart(observers, header_);
+    bool stopped = false;
+    for (const IterationRecord& record : records_) {
+      if (NotifyIteration(observers, record) == ObserverAction::kStop) {
+        stopped = true;
+        break;
+      }
+    }
+    SolveSummary summary = summary_;
+    if (stopped) {
+      summary.termination = Termination::kUserStop;
+      summary.message = "Stopped by an observer.";
+    }
+    NotifyFinish(observers, summary);
+    return !stopped;
+  }
+
+ private:
+  TraceHeader header_;
+  std::vector<IterationRecord> records_;
+  SolveSummary summary_;
+};
+
+struct Fitted {
+  StructureCandidate candidate;
+  BnModel model;
+  BufferedRun run;
+};
+
+// Fits one structure; the observers (if any) are replaced by a buffer.
+void FitCandidate(const StructureSearchOptions& options, const TrainingSet& data, int step, Fitted* out) {
+  const int K = static_cast<int>(data.observations.size());
+  EmOptions em = options.em;
+  em.observers.clear();
+  if (!options.em.observers.empty()) em.observers.push_back(&out->run);
+  EmSummary summary;
+  const bool usable = FitBn(em, data, out->candidate.structure, &out->model, &summary);
+  StructureCandidate& c = out->candidate;
+  c.step = step;
+  c.solve = summary.solve;
+  c.log_likelihood = summary.log_likelihood;
+  c.log_prior = summary.log_prior;
+  c.parameters = FreeParameterCount(out->model);
+  c.bic = usable ? summary.log_likelihood - 0.5 * c.parameters * std::log(static_cast<double>(K))
+                 : -std::numeric_limits<double>::infinity();
+}
 
 bool Fail(const std::string& message, StructureSearchSummary* summary) {
   summary->termination = Termination::kFailure;
@@ -26,8 +89,8 @@ bool Fail(const std::string& message, StructureSearchSummary* summary) {
 
 bool StructureSearchOptions::IsValid(std::string* why) const {
   if (!em.IsValid(why)) return false;
-  if (max_r < 1 || max_styles < 1) {
-    if (why) *why = "StructureSearchOptions: max_r and max_styles must be at least 1";
+  if (max_r < 1 || max_styles < 1 || threads < 1) {
+    if (why) *why = "StructureSearchOptions: max_r, max_styles and threads must be at least 1";
     return false;
   }
   return true;
@@ -59,30 +122,47 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
 
   std::vector<BnModel> models;  // per candidate
   bool stopped = false;
-  // Fits a structure (once), returns its candidate index, -1 when it failed.
-  auto evaluate = [&](const BnStructure& structure, int step) {
-    for (size_t i = 0; i < summary->candidates.size(); ++i) {
-      if (summary->candidates[i].structure == structure) return static_cast<int>(i);
+  // Fits the structures not seen yet (in parallel), replays their runs in order; returns each
+  // one's candidate index.
+  auto evaluate = [&](const std::vector<BnStructure>& structures, int step) {
+    std::vector<int> index(structures.size(), -1);
+    std::vector<std::unique_ptr<Fitted>> fresh;
+    for (size_t i = 0; i < structures.size(); ++i) {
+      for (size_t c = 0; c < summary->candidates.size(); ++c) {
+        if (summary->candidates[c].structure == structures[i]) index[i] = static_cast<int>(c);
+      }
+      if (index[i] >= 0) continue;
+      fresh.push_back(std::make_unique<Fitted>());
+      fresh.back()->candidate.structure = structures[i];
     }
-    StructureCandidate candidate;
-    candidate.structure = structure;
-    candidate.step = step;
-    BnModel fitted;
-    EmSummary em;
-    const bool usable = FitBn(options.em, data, structure, &fitted, &em);
-    candidate.solve = em.solve;
-    candidate.log_likelihood = em.log_likelihood;
-    candidate.log_prior = em.log_prior;
-    candidate.parameters = FreeParameterCount(fitted);
-    candidate.bic = em.log_likelihood - 0.5 * candidate.parameters * std::log(static_cast<double>(K));
-    if (em.solve.termination == Termination::kUserStop) stopped = true;
-    if (!usable) candidate.bic = -std::numeric_limits<double>::infinity();
-    summary->candidates.push_back(candidate);
-    models.push_back(std::move(fitted));
-    return static_cast<int>(summary->candidates.size()) - 1;
+    const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(fresh.size())));
+    std::vector<std::thread> workers;
+    for (int t = 0; t < threads; ++t) {
+      workers.emplace_back([&, t] {
+        for (size_t i = t; i < fresh.size(); i += threads) FitCandidate(options, data, step, fresh[i].get());
+      });
+    }
+    for (std::thread& worker : workers) worker.join();
+    // After a stop, the candidates fitted beside the stopped one are dropped (never seen);
+    // the stopped one is kept, unusable.
+    size_t next = 0;
+    for (size_t i = 0; i < structures.size(); ++i) {
+      if (index[i] >= 0) continue;
+      Fitted& f = *fresh[next++];
+      if (stopped) continue;
+      if (!options.em.observers.empty() && !f.run.Replay(options.em.observers)) {
+        stopped = true;
+        f.candidate.solve.termination = Termination::kUserStop;
+        f.candidate.bic = -std::numeric_limits<double>::infinity();
+      }
+      index[i] = static_cast<int>(summary->candidates.size());
+      summary->candidates.push_back(f.candidate);
+      models.push_back(std::move(f.model));
+    }
+    return index;
   };
 
-  int best = evaluate(current, 0);
+  int best = evaluate({current}, 0)[0];
   for (int step = 1; !stopped; ++step) {
     std::vector<BnStructure> neighbours;
     if (current.r + 1 <= std::min(options.max_r, K)) {
@@ -97,10 +177,9 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
       neighbours.push_back(next);
     }
     int step_best = -1;
-    for (const BnStructure& next : neighbours) {
-      const int index = evaluate(next, step);
+    for (int index : evaluate(neighbours, step)) {
+      if (index < 0) continue;
       if (step_best < 0 || summary->candidates[index].bic > summary->candidates[step_best].bic) step_best = index;
-      if (stopped) break;
     }
     if (step_best < 0 || !(summary->candidates[step_best].bic > summary->candidates[best].bic)) break;
     best = step_best;

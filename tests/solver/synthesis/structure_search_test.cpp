@@ -57,7 +57,7 @@ TEST_CASE("the default structure search options are valid") {
   StructureSearchOptions options;
   options.max_r = 0;
   CHECK_FALSE(options.IsValid(&why));
-  CHECK(why == "StructureSearchOptions: max_r and max_styles must be at least 1");
+  CHECK(why == "StructureSearchOptions: max_r, max_styles and threads must be at least 1");
 }
 
 TEST_CASE("BIC recovers the true domain sizes of a known network in at least 90 % of 20 seeds") {
