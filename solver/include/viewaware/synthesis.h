@@ -153,7 +153,8 @@ struct EmSummary {
 };
 
 // Fits theta_G = argmax P(O | G, theta) P(theta | G). The observers see the best restart's
-// iterations (replayed after the restarts), as one run: header stage "em", terms
+// iterations (replayed after the restarts), as one run: header stage "em", source
+// "<options.source> [R=2 seat=1 ...]" (the candidate structure), terms
 // log_likelihood and log_prior with weight -1 (cost = -(ln P(O|theta) + ln P(theta)), which
 // decreases like every solver's), parameter block "P(R)", one residual block per observation
 // (its -ln P(O_k)). Bad options or data: false, kFailure, the reason in solve.message.
