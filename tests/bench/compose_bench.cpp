@@ -3,6 +3,9 @@
 //   BM_Stitch           3D conjoin + warps + BFS 2D conjoin + layering, on prepared sources
 //   BM_Conjoin/Traced   the conjoin solve alone, without and with a TraceRecorder
 //   BM_Warp, BM_Conjoin2d, BM_Layer   the steps after it
+//   BM_Color            colour optimisation (issue 10: <= 10 ms): shifted palette, choice,
+//                       transfer; the dataset's themes and palette (preprocessing) outside
+//   BM_ColorDataset     that preprocessing: a theme per image of the folder, the palette
 // The sources (a generated chair case: calibration + cuboid fit) are prepared once, outside
 // the timings, as the SourceCache does within a run.
 // Run: build/tests/bench/compose_bench
@@ -18,19 +21,28 @@ namespace {
 
 using namespace viewaware;
 
-const Composition& Prepared() {
-  static const Composition prepared = [] {
-    const std::string dir =
+const std::string& Dir() {
+  static const std::string dir = [] {
+    const std::string out =
         (std::filesystem::temp_directory_path() / "viewaware_compose_bench").string();
     DemoOptions options;
     options.category = "chair";
     options.count = 4;
     options.compose_cases = true;
-    GenerateDemoDataset(options, dir);
-    SourceCache cache;
-    return PrepareComposition(ReadComposeSpec(dir + "/chair/composites/case_01.spec.json"),
-                              ComposeOptions(), &cache);
+    GenerateDemoDataset(options, out);
+    return out;
   }();
+  return dir;
+}
+
+SourceCache& Cache() {
+  static SourceCache cache;
+  return cache;
+}
+
+const Composition& Prepared() {
+  static const Composition prepared = PrepareComposition(
+      ReadComposeSpec(Dir() + "/chair/composites/case_01.spec.json"), ComposeOptions(), &Cache());
   return prepared;
 }
 
@@ -88,6 +100,34 @@ void Step(benchmark::State& state) {
 BENCHMARK_TEMPLATE(Step, 0)->Name("BM_Warp")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(Step, 1)->Name("BM_Conjoin2d")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(Step, 2)->Name("BM_Layer")->Unit(benchmark::kMillisecond);
+
+void BM_Color(benchmark::State& state) {
+  const ComposeOptions options;
+  Composition bfs = Prepared();
+  ConjoinProxies(options, &bfs);
+  WarpComponents(options, &bfs);
+  Conjoin2d(options, &bfs);
+  const auto dataset = Cache().Colors(Dir() + "/chair", bfs.category, options);
+  const auto model = MakeHueTemplateModel(options.color_options);
+  for (auto _ : state) {
+    state.PauseTiming();
+    Composition c = bfs;
+    state.ResumeTiming();
+    OptimizeColors(options.color_options, dataset, *model, &c);
+    benchmark::DoNotOptimize(c.color.objective);
+  }
+}
+BENCHMARK(BM_Color)->Unit(benchmark::kMillisecond);
+
+void BM_ColorDataset(benchmark::State& state) {
+  const ComposeOptions options;
+  const CategorySpec& category = Prepared().category;
+  for (auto _ : state) {
+    SourceCache cache;  // empty: every annotation of the folder loaded
+    benchmark::DoNotOptimize(cache.Colors(Dir() + "/chair", category, options)->palette.lab.size());
+  }
+}
+BENCHMARK(BM_ColorDataset)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

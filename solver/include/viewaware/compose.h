@@ -30,6 +30,7 @@
 
 #include "viewaware/calibration.h"
 #include "viewaware/camera.h"
+#include "viewaware/color.h"
 #include "viewaware/image.h"
 #include "viewaware/observer.h"
 #include "viewaware/proxies.h"
@@ -87,12 +88,24 @@ struct ComposeOptions {
   // parts stay exactly where it shows them (and the BFS root is not warped). false: Eq. 2
   // over every proxy.
   bool hold_base = true;
+  bool color = true;               // colour optimisation (color.h), before layering
+  ColorOptions color_options;
   SceneOptions scene;              // for loading the annotations
   CalibrationOptions calibration;  // per source (source is set per file)
   ProxyFitOptions fit;             // per source (spec, source, observers set per file)
   std::vector<SolverObserver*> observers;  // of the conjoin solve (stage "conjoin")
 
   bool IsValid(std::string* why) const;
+};
+
+// ---- Colour data ---------------------------------------------------------------------------
+// The preprocessing stage of the colour optimisation: a theme per image of a dataset and the
+// palette of all themes. The dataset of a composition is the folder of its base annotation
+// (every LabelMe annotation of the category in it).
+struct ColorDataset {
+  std::string folder;
+  std::vector<ColorSet> themes;  // ColorSet::source = the annotation
+  ColorSet palette;
 };
 
 // ---- Sources -------------------------------------------------------------------------------
@@ -116,8 +129,14 @@ class SourceCache {
                                            const std::string& field);
   int size() const { return static_cast<int>(sources_.size()); }
 
+  // The themes of every annotation in `folder` (a file that is no LabelMe annotation of
+  // `spec` is skipped) and their palette; computed once per folder.
+  std::shared_ptr<const ColorDataset> Colors(const std::string& folder, const CategorySpec& spec,
+                                             const ComposeOptions& options);
+
  private:
   std::map<std::string, std::shared_ptr<const ComposeSource>> sources_;
+  std::map<std::string, std::shared_ptr<const ColorDataset>> colors_;
 };
 
 // ---- The composition and its intermediates -------------------------------------------------
@@ -158,6 +177,30 @@ struct ComposedComponent {
   // after Layer texture (RGB) and mask under A_i and the BFS translation (what is painted).
   Image warped_texture;
   Image warped_mask;           // 0 / 255
+  // Source-image sized: its texture after the colour transfer (empty: the source's own).
+  Image recolored_texture;
+};
+
+// The colour chosen for one component type (every instance takes it).
+struct ColorChoice {
+  std::string type;
+  Eigen::Vector3d own_lab = Eigen::Vector3d::Zero();     // its major colour (the largest part's)
+  Eigen::Vector3d chosen_lab = Eigen::Vector3d::Zero();
+  int palette_index = -1;   // in the shifted palette; -1: kept (the base type sets the hue)
+  double weight = 0.0;      // its share of the composite's pixels
+  double gain = 0.0;        // objective with the chosen colour minus with its own (others chosen)
+};
+
+struct CompositionColor {
+  bool applied = false;
+  std::string model;                             // CompatibilityModel::Name()
+  std::shared_ptr<const ColorDataset> dataset;   // themes and palette
+  ColorSet shifted;                              // the palette with the base hue
+  double base_hue_deg = 0.0;                     // L*a*b* hue of the base's major colour
+  std::vector<ColorChoice> choices;
+  double compatibility_before = 0.0, compatibility_after = 0.0;  // of the composite's theme
+  double objective = 0.0;   // compatibility_after - fidelity penalty
+  int rounds = 0;           // coordinate-ascent rounds used
 };
 
 // Matched slots: component a's slot slot_a meets component b's slot slot_b.
@@ -192,6 +235,7 @@ struct Composition {
   SolveSummary solve;            // of the conjoin (NOT_RUN for direct)
   Image composite;               // RGBA, base-image sized, transparent outside the object
   Image labels;                  // 1 channel, one grey level per component, 0 outside
+  CompositionColor color;
   std::vector<std::string> warnings;
 };
 
@@ -217,10 +261,17 @@ void WarpComponents(const ComposeOptions& options, Composition* composition);
 // The BFS 2D conjoin from the base type: translation_px, bfs_order, bfs.
 void Conjoin2d(const ComposeOptions& options, Composition* composition);
 
+// Colour optimisation (color.h): chooses a colour per type from the dataset's palette shifted
+// to the base type's hue, and fills recolored_texture and composition->color. Needs the
+// warped masks (after WarpComponents).
+void OptimizeColors(const ColorOptions& options, std::shared_ptr<const ColorDataset> dataset,
+                    const CompatibilityModel& model, Composition* composition);
+
 // Paint order by depth, feathered composite and labels.
 void Layer(const ComposeOptions& options, Composition* composition);
 
-// All of the above. Returns false when the conjoin was unusable (the composite is still made).
+// All of the above (colour when options.color: the dataset through the cache, the model from
+// options.color_options.model_path). Returns false when the conjoin was unusable (the composite is still made).
 bool Compose(const ComposeSpec& spec, const ComposeOptions& options, SourceCache* cache,
              Composition* composition);
 

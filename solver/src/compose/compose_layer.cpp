@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 
@@ -200,7 +201,9 @@ void Layer(const ComposeOptions& options, Composition* composition) {
     cv::Mat texture = internal::MatView(part.warped_texture);
     cv::Mat mask = internal::MatView(part.warped_mask);
     visible[index] = cv::Mat::zeros(height, width, CV_8U);
-    internal::WarpInto(internal::MatView(component.texture), m, roi, &texture);
+    const Image& source_texture =
+        part.recolored_texture.empty() ? component.texture : part.recolored_texture;
+    internal::WarpInto(internal::MatView(source_texture), m, roi, &texture);
     internal::WarpInto(internal::MatView(component.mask), m, roi, &mask);
     internal::WarpInto(internal::MatView(component.visible_mask), m, roi, &visible[index]);
     if (roi.area() > 0) {
@@ -250,6 +253,16 @@ bool Compose(const ComposeSpec& spec, const ComposeOptions& options, SourceCache
   if (!options.direct) usable = ConjoinProxies(options, composition);
   WarpComponents(options, composition);
   Conjoin2d(options, composition);
+  if (options.color) {
+    const std::string folder = std::filesystem::path(spec.base_path).parent_path().string();
+    const std::unique_ptr<CompatibilityModel> model =
+        options.color_options.model_path.empty()
+            ? MakeHueTemplateModel(options.color_options)
+            : ReadCompatibilityModel(options.color_options.model_path);
+    OptimizeColors(options.color_options,
+                   cache->Colors(folder.empty() ? "." : folder, composition->category, options),
+                   *model, composition);
+  }
   Layer(options, composition);
   return usable;
 }

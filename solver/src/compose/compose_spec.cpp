@@ -137,6 +137,7 @@ bool ComposeOptions::IsValid(std::string* why) const {
   if (bfs_iterations < 0) return fail("bfs_iterations: must be >= 0");
   if (!(feather_px >= 0)) return fail("feather_px: must be >= 0");
   if (max_iterations < 1) return fail("max_iterations: must be >= 1");
+  if (!color_options.IsValid(why)) return false;
   return true;
 }
 

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
 
+#include "viewaware/color.h"  // LabFromRgb, RgbFromLab
 #include "viewaware/errors.h"
 #include "viewaware/json_text.h"
 #include "viewaware/file_io.h"
@@ -137,44 +138,6 @@ Image RasterisePolygon(const Polygon2d& polygon, int width, int height) {
     }
   }
   return mask;
-}
-
-// sRGB (D65) and CIE L*a*b*, with OpenCV's constants (cv::COLOR_RGB2Lab on floats), computed
-// exactly instead of through OpenCV's interpolation tables, whose first use costs more than
-// the whole colour clustering of an image.
-constexpr double kWhiteX = 0.950456, kWhiteZ = 1.088754;
-
-double LinearFromSrgb(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
-double SrgbFromLinear(double c) {
-  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-}
-double LabF(double t) { return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0; }
-double LabFInverse(double f) { return f > 0.206893 ? f * f * f : (f - 16.0 / 116.0) / 7.787; }
-
-// rgb in 0..1.
-Eigen::Vector3d LabFromRgb(const Eigen::Vector3d& rgb) {
-  const Eigen::Vector3d linear(LinearFromSrgb(rgb[0]), LinearFromSrgb(rgb[1]),
-                               LinearFromSrgb(rgb[2]));
-  const double x = (0.412453 * linear[0] + 0.357580 * linear[1] + 0.180423 * linear[2]) / kWhiteX;
-  const double y = 0.212671 * linear[0] + 0.715160 * linear[1] + 0.072169 * linear[2];
-  const double z = (0.019334 * linear[0] + 0.119193 * linear[1] + 0.950227 * linear[2]) / kWhiteZ;
-  const double fx = LabF(x), fy = LabF(y), fz = LabF(z);
-  const double l = y > 0.008856 ? 116.0 * fy - 16.0 : 903.3 * y;
-  return {l, 500.0 * (fx - fy), 200.0 * (fy - fz)};
-}
-
-// rgb in 0..1, not clamped.
-Eigen::Vector3d RgbFromLab(const Eigen::Vector3d& lab) {
-  const double y = lab[0] <= 8.0 ? lab[0] / 903.3 : std::pow((lab[0] + 16.0) / 116.0, 3.0);
-  const double fy = lab[0] <= 8.0 ? 7.787 * y + 16.0 / 116.0 : (lab[0] + 16.0) / 116.0;
-  const double x = kWhiteX * LabFInverse(lab[1] / 500.0 + fy);
-  const double z = kWhiteZ * LabFInverse(fy - lab[2] / 200.0);
-  const Eigen::Vector3d linear(3.240479 * x - 1.53715 * y - 0.498535 * z,
-                               -0.969256 * x + 1.875991 * y + 0.041556 * z,
-                               0.055648 * x - 0.204043 * y + 1.057311 * z);
-  return {SrgbFromLinear(linear[0]), SrgbFromLinear(linear[1]), SrgbFromLinear(linear[2])};
 }
 
 // Dominant colour by k-means with k = 2 (§3.1) in CIE L*a*b*, a perceptual space, on an even

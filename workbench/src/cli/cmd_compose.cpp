@@ -1,17 +1,19 @@
 // viewaware compose SPEC.json --out OUT.png [--direct] [--no-colour] [--weights c=1,s=0.5,t=0.1]
-//                   [--trace T.jsonl] [--json]
+//                   [--color-model M.json] [--trace T.jsonl] [--json]
 // Composes the components a spec names (§3.3): writes OUT.png (RGBA, transparent outside the
 // object), OUT.labels.png (one grey level per component) and OUT.json (what --json prints:
 // per component its source, s_i, t_i, A_i, BFS translation; the energies before and after).
 // All three are computed first and then each written to a temporary name and renamed.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli/commands.h"
+#include "viewaware/color.h"
 #include "viewaware/compose.h"
 #include "viewaware/geometry.h"
 #include "viewaware/json_writers.h"
@@ -31,6 +33,47 @@ ordered_json Box(const Cuboid& box) { return {{"center", Vec(box.center)}, {"siz
 ordered_json EnergiesJson(const ConjoinEnergies& e) {
   return {{"contact", e.contact}, {"scale", e.scale}, {"translation", e.translation},
           {"total", e.total()}};
+}
+
+ordered_json ColorSetJson(const ColorSet& set) {
+  ordered_json colors = ordered_json::array();
+  for (size_t k = 0; k < set.lab.size(); ++k) {
+    const Eigen::Vector3d rgb = Rgb255FromLab(set.lab[k]);
+    colors.push_back({{"lab", Vec(set.lab[k])},
+                      {"rgb", {std::lround(rgb[0]), std::lround(rgb[1]), std::lround(rgb[2])}},
+                      {"weight", set.weights[k]}});
+  }
+  ordered_json out = {{"colors", colors}};
+  if (!set.source.empty()) out["source"] = set.source;
+  return out;
+}
+
+// The colour step's outputs (themes, palette, shifted palette, chosen colours with their
+// scores), for the workbench's colour panel.
+ordered_json ColorJson(const CompositionColor& color) {
+  if (!color.applied) return false;
+  ordered_json themes = ordered_json::array();
+  for (const ColorSet& theme : color.dataset->themes) themes.push_back(ColorSetJson(theme));
+  ordered_json choices = ordered_json::array();
+  for (const ColorChoice& choice : color.choices) {
+    choices.push_back({{"type", choice.type},
+                       {"own", ColorSetJson({"", {choice.own_lab}, {1.0}})["colors"][0]},
+                       {"chosen", ColorSetJson({"", {choice.chosen_lab}, {1.0}})["colors"][0]},
+                       {"palette_index", choice.palette_index},
+                       {"weight", choice.weight},
+                       {"gain", choice.gain}});
+  }
+  return {{"model", color.model},
+          {"dataset", color.dataset->folder},
+          {"themes", themes},
+          {"palette", ColorSetJson(color.dataset->palette)},
+          {"base_hue_deg", color.base_hue_deg},
+          {"shifted_palette", ColorSetJson(color.shifted)},
+          {"choices", choices},
+          {"compatibility_before", color.compatibility_before},
+          {"compatibility_after", color.compatibility_after},
+          {"objective", color.objective},
+          {"rounds", color.rounds}};
 }
 
 ordered_json CompositionJson(const Composition& c, bool direct, double time_s) {
@@ -78,7 +121,7 @@ ordered_json CompositionJson(const Composition& c, bool direct, double time_s) {
   return {{"spec", c.spec_path},
           {"category", c.category.name},
           {"mode", direct ? "direct" : "view_aware"},
-          {"color", false},
+          {"color", ColorJson(c.color)},
           {"components", components},
           {"slot_pairs", pairs},
           {"bfs", bfs},
@@ -99,7 +142,7 @@ std::string Sibling(const std::string& out, const std::string& suffix) {
 }
 
 struct ComposeArgs {
-  std::string spec, out, weights, trace;
+  std::string spec, out, weights, trace, color_model;
   bool direct = false, no_colour = false, json = false;
 };
 
@@ -107,6 +150,8 @@ int RunCompose(const ComposeArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   ComposeOptions options;
   options.direct = args.direct;
+  options.color = !args.no_colour;
+  options.color_options.model_path = args.color_model;
   std::string why;
   if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.weights, &why)) {
     std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
@@ -118,10 +163,10 @@ int RunCompose(const ComposeArgs& args) {
   SourceCache cache;
   Composition composition;
   const bool usable = Compose(spec, options, &cache, &composition);
-  if (!args.no_colour) {
-    std::fprintf(stderr,
-                 "note: colour optimisation is not implemented yet; the components keep their "
-                 "source colours (as with --no-colour)\n");
+  if (composition.color.applied) {
+    std::fprintf(stderr, "colour: %s, compatibility %.3f -> %.3f\n",
+                 composition.color.model.c_str(), composition.color.compatibility_before,
+                 composition.color.compatibility_after);
   }
   if (!args.direct) std::fprintf(stderr, "%s\n", composition.solve.BriefReport("conjoin").c_str());
   for (const std::string& warning : composition.warnings) {
@@ -156,6 +201,8 @@ void RegisterCompose(CLI::App& app, int* exit_code) {
   compose->add_option("--out", args->out, "the composite (RGBA PNG)")->required();
   compose->add_flag("--direct", args->direct, "baseline: paste by bounding boxes, no 3D");
   compose->add_flag("--no-colour,--no-color", args->no_colour, "skip colour optimisation");
+  compose->add_option("--color-model,--colour-model", args->color_model,
+                      "compatibility model file (linear; default: hue templates)");
   compose->add_option("--weights", args->weights, "e.g. c=1,s=0.5,t=0.1 (any subset)");
   compose->add_option("--trace", args->trace, "write the conjoin trace (JSONL)");
   compose->add_flag("--json", args->json, "print one JSON object on stdout");
