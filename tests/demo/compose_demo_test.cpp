@@ -11,6 +11,7 @@
 #include "test_util.h"
 #include "viewaware/category.h"
 #include "viewaware/compose.h"
+#include "viewaware/compose_evaluation.h"
 #include "viewaware/demo.h"
 #include "viewaware/file_io.h"
 #include "viewaware/image.h"
@@ -148,19 +149,8 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
   CHECK(view_aware.components[view_aware.bfs.front().from].type == "seat");
   // Whole-object IoU against the truth.
   const Image truth = ReadImage(DemoDir() + "/chair/composites/case_01.truth.png", true);
-  auto iou = [&](const Image& rgba) {
-    long inter = 0, uni = 0;
-    for (int y = 0; y < truth.height; ++y) {
-      for (int x = 0; x < truth.width; ++x) {
-        const bool a = rgba.at(x, y)[3] >= 128, b = truth.at(x, y)[3] >= 128;
-        inter += a && b;
-        uni += a || b;
-      }
-    }
-    return static_cast<double>(inter) / uni;
-  };
-  const double va = iou(view_aware.composite);
-  MESSAGE("case_01 IoU: view-aware " << va << ", direct " << iou(direct.composite));
+  const double va = SilhouetteIoU(view_aware.composite, truth);
+  MESSAGE("case_01 IoU: view-aware " << va << ", direct " << SilhouetteIoU(direct.composite, truth));
   CHECK(va > 0.6);
   // Slot-point centres meet after the 2D conjoin (a few pixels at most).
   for (double gap : ContactGapsPx(view_aware)) CHECK(gap < 8.0);
