@@ -12,6 +12,7 @@
 
 #include "test_util.h"
 #include "viewaware/calibration.h"
+#include "viewaware/category.h"
 #include "viewaware/file_io.h"
 #include "viewaware/proxies.h"
 #include "viewaware/trace.h"
@@ -324,6 +325,107 @@ TEST_CASE("bad options and usage exit with code 2") {
   CHECK(run.err.find("noise") != std::string::npos);
   run = RunCli("frobnicate");
   CHECK(run.exit_code == 2);
+}
+
+// ---- compose: bad specs (issue 10, "Bad input") ------------------------------------------
+// Four chairs with compose cases and a cup, generated once; a broken chair whose up point
+// lies on its origin (calibration fails) and a chair category without the back's slot.
+const std::string& ComposeDir() {
+  static const std::string dir = [] {
+    const std::string out = ProcessDir("cli_compose");
+    Run run = RunCli("demo --out " + out + " --category chair --count 4 --compose-cases");
+    REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+    run = RunCli("demo --out " + out + " --category cup --count 1");
+    REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+    nlohmann::json doc = nlohmann::json::parse(ReadFileToString(out + "/chair/chair_02.json"));
+    nlohmann::json origin;
+    for (const auto& shape : doc["shapes"]) {
+      if (shape["label"] == "origin") origin = shape["points"];
+    }
+    for (auto& shape : doc["shapes"]) {
+      if (shape["label"] == "up") shape["points"] = origin;
+    }
+    doc["imagePath"] = "chair_02.png";
+    WriteFileAtomically(out + "/chair/broken.json", doc.dump());
+    nlohmann::json chair = nlohmann::json::parse(CategorySpecToJson(LoadCategorySpec("chair")));
+    nlohmann::json slots = nlohmann::json::array();
+    for (const auto& slot : chair["slots"]) {
+      if (slot.dump().find("\"back\"") == std::string::npos) slots.push_back(slot);
+    }
+    chair["slots"] = slots;
+    WriteFileAtomically(out + "/chair/no_back_slot.category.json", chair.dump());
+    return out;
+  }();
+  return dir;
+}
+
+TEST_CASE("compose: a bad spec exits 2 with one line naming the spec, the field and the reason, "
+          "and writes nothing") {
+  const std::string chair = ComposeDir() + "/chair/";
+  struct Case {
+    const char* name;
+    std::string category, part, expected;  // expected: the whole line after "error: SPEC: "
+    bool prefix_only;
+  };
+  const std::vector<Case> cases = {
+      {"lacks", "chair", R"({"component": "back#2", "from": "chair_02.json"})",
+       "parts[0].component: chair_02.json has no component \"back#2\" (it has: ", true},
+      {"category", "chair", R"({"component": "back", "from": "../cup/cup_01.json"})",
+       "parts[0].from: " + ComposeDir() + "/cup/cup_01.json is a cup, not a chair", false},
+      {"missing", "chair", R"({"component": "back", "from": "nowhere.json"})",
+       "parts[0].from: no such file: " + chair + "nowhere.json", false},
+      {"noslot", "no_back_slot.category.json",
+       R"({"component": "back", "from": "chair_02.json"})",
+       "parts[0].component: back#1 from chair_02.json has no slot to connect to in the "
+       "composite",
+       false},
+      {"calibrate", "chair", R"({"component": "back", "from": "broken.json"})",
+       "parts[0].from: " + chair + "broken.json: ", true},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    const std::string spec = chair + c.name + ".spec.json";
+    WriteFileAtomically(spec, R"({"category": ")" + c.category +
+                                  R"(", "base": "chair_01.json", "parts": [)" + c.part + "]}");
+    const std::string out = ProcessDir(std::string("cli_compose_out_") + c.name);
+    const Run run = RunCli("compose " + spec + " --out " + out + "/c.png --json --trace " + out +
+                           "/t.jsonl");
+    CHECK(run.exit_code == 2);
+    const std::string head = "error: " + spec + ": " + c.expected;
+    if (c.prefix_only) {
+      CHECK(run.err.rfind(head, 0) == 0);
+    } else {
+      CHECK(run.err == head + "\n");
+    }
+    CHECK(run.err.find('\n') == run.err.size() - 1);  // one line
+    CHECK(run.out.empty());
+    CHECK(std::filesystem::is_empty(out));  // no composite, labels, JSON, trace or temporary
+  }
+}
+
+TEST_CASE("compose writes the composite, labels and JSON with the colour step's outputs") {
+  const std::string out = ProcessDir("cli_compose_ok");
+  const std::string spec = ComposeDir() + "/chair/composites/case_01.spec.json";
+  Run run = RunCli("compose " + spec + " --out " + out + "/c.png --json");
+  REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+  const nlohmann::json doc = nlohmann::json::parse(run.out);
+  CHECK(doc["mode"] == "view_aware");
+  const nlohmann::json& color = doc["color"];
+  CHECK(color["model"] == "hue_templates");
+  CHECK(color["themes"].size() == 4);               // one per chair of the folder
+  CHECK(color["themes"][0]["colors"].size() == 5);  // 5-colour themes
+  CHECK(color["palette"]["colors"].size() == 20);   // 4 x 5 theme colours, fewer than 40
+  CHECK(color["shifted_palette"]["colors"].size() == 20);
+  for (const auto& choice : color["choices"]) {
+    // The seat (the base type) keeps its colour; every other type takes a palette colour.
+    CHECK((choice["palette_index"].get<int>() < 0) == (choice["type"] == "seat"));
+  }
+  CHECK(std::filesystem::exists(out + "/c.labels.png"));
+  CHECK(std::filesystem::exists(out + "/c.json"));
+  // --no-colour: no colour step.
+  run = RunCli("compose " + spec + " --out " + out + "/n.png --json --no-colour");
+  REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+  CHECK(nlohmann::json::parse(run.out)["color"] == false);
 }
 
 }  // namespace
