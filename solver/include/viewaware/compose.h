@@ -80,6 +80,10 @@ struct ComposeOptions {
   ConjoinWeights weights;
   bool direct = false;             // the Fig. 2(b) baseline: no 3D reasoning
   int reference_points = 200;      // n_i: boundary samples per component
+  double corner_weight = 1.0;      // the proxy's 8 corners in the A_i fit, their total weight
+                                   // relative to the boundary points' (compose_warp.cpp); 0 = none
+  double similarity_spread_px = 10.0;  // A_i regularised towards a similarity below this
+                                      // spread of the points (FitAffine); 0 = plain
   int bfs_iterations = 20;         // push-onto-boundary rounds per BFS step
   double feather_px = 3.0;         // seam feathering width (pixels); 0 = hard edges
   int max_iterations = 100;        // conjoin LM iterations
@@ -275,10 +279,14 @@ void Layer(const ComposeOptions& options, Composition* composition);
 bool Compose(const ComposeSpec& spec, const ComposeOptions& options, SourceCache* cache,
              Composition* composition);
 
-// Least-squares 2D affine map from `from` to `to` (at least 3 non-collinear points; else
-// the translation between the centroids).
+// Least-squares 2D affine map from `from` to `to`, each pair weighted (weights missing or
+// shorter: 1) (at least 3 non-collinear points; else the translation between the centroids).
+// similarity_spread_px > 0: regularised towards the least-squares similarity, so that along
+// a direction in which `from` spreads less than that the map keeps the similarity's scale.
 Eigen::Matrix<double, 2, 3> FitAffine(const std::vector<Eigen::Vector2d>& from,
-                                      const std::vector<Eigen::Vector2d>& to);
+                                      const std::vector<Eigen::Vector2d>& to,
+                                      const std::vector<double>& weights = {},
+                                      double similarity_spread_px = 0.0);
 
 // The 3D contact point of two proxies: the centre of their intersection when they
 // intersect, else the centre of the smaller proxy's face closest to the bigger one.

@@ -134,6 +134,7 @@ bool ComposeOptions::IsValid(std::string* why) const {
     return fail("weights: must be >= 0");
   }
   if (reference_points < 3) return fail("reference_points: must be >= 3");
+  if (!(corner_weight >= 0)) return fail("corner_weight: must be >= 0");
   if (bfs_iterations < 0) return fail("bfs_iterations: must be >= 0");
   if (!(feather_px >= 0)) return fail("feather_px: must be >= 0");
   if (max_iterations < 1) return fail("max_iterations: must be >= 1");

@@ -160,16 +160,28 @@ void WarpInto(const cv::Mat& source, const cv::Mat& m, const cv::Rect& roi, cv::
 
 }  // namespace internal
 
-Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>& to) {
+Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>& to,
+                 const std::vector<double>& weights, double similarity_spread_px) {
   Affine affine = Affine::Identity();
   const int n = static_cast<int>(std::min(from.size(), to.size()));
   if (n == 0) return affine;
-  const Vector2d cf = internal::Centroid(from), ct = internal::Centroid(to);
-  // Centred: F X = G in the least-squares sense, the linear part L = X^T.
+  auto weight = [&](int r) { return r < static_cast<int>(weights.size()) ? weights[r] : 1.0; };
+  Vector2d cf = Vector2d::Zero(), ct = Vector2d::Zero();
+  double total = 0.0;
+  for (int r = 0; r < n; ++r) {
+    cf += weight(r) * from[r];
+    ct += weight(r) * to[r];
+    total += weight(r);
+  }
+  if (!(total > 0.0)) return affine;
+  cf /= total;
+  ct /= total;
+  // Centred and weighted: W F X = W G in the least-squares sense, the linear part L = X^T.
   Eigen::MatrixXd f(n, 2), g(n, 2);
   for (int r = 0; r < n; ++r) {
-    f.row(r) = (from[r] - cf).transpose();
-    g.row(r) = (to[r] - ct).transpose();
+    const double w = std::sqrt(weight(r));
+    f.row(r) = w * (from[r] - cf).transpose();
+    g.row(r) = w * (to[r] - ct).transpose();
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(f, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd singular = svd.singularValues();
@@ -177,7 +189,22 @@ Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>&
     affine.col(2) = ct - cf;  // degenerate: the translation between the centroids
     return affine;
   }
-  const Eigen::Matrix2d linear = svd.solve(g).transpose();
+  Eigen::Matrix2d linear = svd.solve(g).transpose();
+  if (similarity_spread_px > 0.0) {
+    // The least-squares similarity (Umeyama in 2D): L_s = scale * rotation.
+    const Eigen::Matrix2d cross = g.transpose() * f;  // sum w (to - ct)(from - cf)^T
+    const double a = cross(0, 0) + cross(1, 1), b = cross(1, 0) - cross(0, 1);
+    const double spread = f.squaredNorm();
+    Eigen::Matrix2d similarity;
+    similarity << a, -b, b, a;
+    similarity /= std::max(spread, 1e-12);
+    // Tikhonov towards it: min sum w |L f - g|^2 + lambda |L - L_s|^2, lambda = total weight
+    // * similarity_spread_px^2: directions along which the points spread less than that
+    // keep the similarity's scale instead of a collapsed (or flipped) one.
+    const double lambda = total * similarity_spread_px * similarity_spread_px;
+    linear = (g.transpose() * f + lambda * similarity) *
+             (f.transpose() * f + lambda * Eigen::Matrix2d::Identity()).inverse();
+  }
   affine.leftCols<2>() = linear;
   affine.col(2) = ct - linear * cf;
   return affine;
@@ -220,7 +247,24 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
           part.target_points_px.push_back(base_camera.Project(target));
         }
       }
-      part.affine = FitAffine(part.reference_points_px, part.target_points_px);
+      // The proxy's corners join the boundary points. The boundary points lie on the edges
+      // of the proxy that outline it in ITS camera; seen from the base camera other edges
+      // outline it, and those points fall inside the target outline: for a thin part seen
+      // from another side (a leg, a pole) their affine map collapses its width. The eight
+      // corners, projected by each camera, carry the whole box's change of view; together
+      // they weigh corner_weight times the boundary points.
+      std::vector<Vector2d> from = part.reference_points_px, to = part.target_points_px;
+      std::vector<double> weights(from.size(), 1.0);
+      const double corner_weight =
+          options.corner_weight * std::max<size_t>(from.size(), 1) / 8.0;
+      for (const Vector3d& corner : part.proxy.Corners()) {
+        const Vector3d target = internal::TransformPoint(part, corner);
+        if (camera.Depth(corner) <= 0.0 || base_camera.Depth(target) <= 0.0) continue;
+        from.push_back(camera.Project(corner));
+        to.push_back(base_camera.Project(target));
+        weights.push_back(corner_weight);
+      }
+      part.affine = FitAffine(from, to, weights, options.similarity_spread_px);
     }
     for (Slot& slot : part.slots) {
       slot.warped_contact_points_px.clear();

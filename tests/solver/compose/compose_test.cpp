@@ -103,6 +103,27 @@ TEST_CASE("recovers an exact affine map from synthetic points") {
   CHECK((shift.col(2) - Vector2d(5, 0)).norm() < 1e-12);
 }
 
+TEST_CASE("weights and the similarity prior of the affine fit, by hand") {
+  // A thin, tall part whose two edges swap sides (seen from its other side): the plain fit
+  // flips its width (x-scale -1); regularised towards the similarity (scale 9999/10001,
+  // no rotation) with lambda = 4 * 10^2 it keeps it:
+  //   L00 = (-1 + 400 * 9999/10001) / (1 + 400),  L11 = (10000 + 400 * 9999/10001) / 10400.
+  const std::vector<Vector2d> from = {{0, 0}, {1, 0}, {0, 100}, {1, 100}};
+  const std::vector<Vector2d> to = {{1, 0}, {0, 0}, {1, 100}, {0, 100}};
+  CHECK(FitAffine(from, to)(0, 0) == doctest::Approx(-1.0));
+  const Eigen::Matrix<double, 2, 3> prior = FitAffine(from, to, {}, 10.0);
+  const double s = 9999.0 / 10001.0;
+  CHECK(prior(0, 0) == doctest::Approx((-1 + 400 * s) / 401.0));
+  CHECK(prior(1, 1) == doctest::Approx((10000 + 400 * s) / 10400.0));
+  CHECK(std::abs(prior(0, 1)) < 1e-12);
+  // Weights: a pair of weight 0 does not count.
+  std::vector<Vector2d> f = {{0, 0}, {10, 0}, {0, 10}, {5, 5}}, t = {{0, 0}, {20, 0}, {0, 20}, {99, -99}};
+  const Eigen::Matrix<double, 2, 3> weighted = FitAffine(f, t, {1, 1, 1, 0});
+  CHECK(weighted(0, 0) == doctest::Approx(2.0));
+  CHECK(weighted(1, 1) == doctest::Approx(2.0));
+  CHECK(std::abs(weighted(0, 2)) < 1e-9);
+}
+
 TEST_CASE("a ray hits the nearest face of a box") {
   Vector3d hit;
   const Cuboid box{Vector3d(0, 0, 0), Vector3d(2, 2, 2)};
