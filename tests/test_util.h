@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "viewaware/errors.h"
@@ -32,6 +33,21 @@ std::string InputErrorMessage(Body&& body) {
   }
   FAIL_CHECK("expected an InputError");
   return "";
+}
+
+// A LabelMe annotation's JSON with its up point moved onto its origin (a frame that does not
+// calibrate) and its imagePath set to `image_path`.
+inline std::string WithUpOnOrigin(const std::string& labelme_json, const std::string& image_path) {
+  nlohmann::json doc = nlohmann::json::parse(labelme_json);
+  nlohmann::json origin;
+  for (const auto& shape : doc["shapes"]) {
+    if (shape["label"] == "origin") origin = shape["points"];
+  }
+  for (auto& shape : doc["shapes"]) {
+    if (shape["label"] == "up") shape["points"] = origin;
+  }
+  doc["imagePath"] = image_path;
+  return doc.dump();
 }
 
 }  // namespace viewaware::testing

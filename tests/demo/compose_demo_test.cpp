@@ -88,20 +88,9 @@ TEST_CASE("bad compose specs: one line naming the spec, the field and the reason
                        "parts": [{"component": "wing", "from": "chair_02.json"}]})");
   CHECK(ErrorOf(spec) == spec + ": parts[0].component: \"wing\" is not a component type of chair");
   // A source whose frame does not calibrate: its up point on its origin.
-  std::string text = ReadFileToString(dir + "chair_02.json");
-  const std::string broken = dir + "broken.json";
-  {
-    nlohmann::json doc = nlohmann::json::parse(text);
-    nlohmann::json origin;
-    for (const auto& shape : doc["shapes"]) {
-      if (shape["label"] == "origin") origin = shape["points"];
-    }
-    for (auto& shape : doc["shapes"]) {
-      if (shape["label"] == "up") shape["points"] = origin;
-    }
-    doc["imagePath"] = "chair_02.png";
-    WriteFileAtomically(broken, doc.dump());
-  }
+  WriteFileAtomically(dir + "broken.json",
+                      testing::WithUpOnOrigin(ReadFileToString(dir + "chair_02.json"),
+                                              "chair_02.png"));
   spec = WriteSpec("calibrate.spec.json",
                    R"({"category": "chair", "base": "chair_01.json",
                        "parts": [{"component": "back", "from": "broken.json"}]})");

@@ -337,16 +337,9 @@ const std::string& ComposeDir() {
     REQUIRE_MESSAGE(run.exit_code == 0, run.err);
     run = RunCli("demo --out " + out + " --category cup --count 1");
     REQUIRE_MESSAGE(run.exit_code == 0, run.err);
-    nlohmann::json doc = nlohmann::json::parse(ReadFileToString(out + "/chair/chair_02.json"));
-    nlohmann::json origin;
-    for (const auto& shape : doc["shapes"]) {
-      if (shape["label"] == "origin") origin = shape["points"];
-    }
-    for (auto& shape : doc["shapes"]) {
-      if (shape["label"] == "up") shape["points"] = origin;
-    }
-    doc["imagePath"] = "chair_02.png";
-    WriteFileAtomically(out + "/chair/broken.json", doc.dump());
+    WriteFileAtomically(out + "/chair/broken.json",
+                        testing::WithUpOnOrigin(ReadFileToString(out + "/chair/chair_02.json"),
+                                                "chair_02.png"));
     nlohmann::json chair = nlohmann::json::parse(CategorySpecToJson(LoadCategorySpec("chair")));
     nlohmann::json slots = nlohmann::json::array();
     for (const auto& slot : chair["slots"]) {

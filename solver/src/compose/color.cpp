@@ -147,6 +147,18 @@ Bounds MaskBounds(const Image& mask) {
   return b;
 }
 
+// Calls visit(x, y, lab) for every pixel of `rgb` inside `mask`.
+template <typename Visit>
+void ForEachMaskedLab(const Image& rgb, const Image& mask, Visit visit) {
+  const Bounds b = MaskBounds(mask);
+  for (int y = b.y0; y < b.y1; ++y) {
+    const std::uint8_t* m = mask.at(0, y);
+    for (int x = b.x0; x < b.x1; ++x) {
+      if (m[x] != 0) visit(x, y, Tables().Lab(rgb.at(x, y)));
+    }
+  }
+}
+
 }  // namespace
 
 bool ColorOptions::IsValid(std::string* why) const {
@@ -355,17 +367,11 @@ ColorSet ShiftPalette(const ColorSet& palette, const Eigen::Vector3d& base_lab, 
 LabStatistics MaskedLabStatistics(const Image& rgb, const Image& mask) {
   LabStatistics stats;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
-  const Bounds b = MaskBounds(mask);
-  for (int y = b.y0; y < b.y1; ++y) {
-    const std::uint8_t* m = mask.at(0, y);
-    for (int x = b.x0; x < b.x1; ++x) {
-      if (m[x] == 0) continue;
-      const Eigen::Vector3d lab = Tables().Lab(rgb.at(x, y));
-      sum += lab;
-      sum2 += lab.cwiseProduct(lab);
-      ++stats.count;
-    }
-  }
+  ForEachMaskedLab(rgb, mask, [&](int, int, const Eigen::Vector3d& lab) {
+    sum += lab;
+    sum2 += lab.cwiseProduct(lab);
+    ++stats.count;
+  });
   if (stats.count == 0) return stats;
   stats.mean = sum / stats.count;
   stats.stddev = (sum2 / stats.count - stats.mean.cwiseProduct(stats.mean)).cwiseMax(0.0).cwiseSqrt();
@@ -377,15 +383,9 @@ Image TransferLabStatistics(const Image& rgb, const Image& mask, const LabStatis
   Image out = rgb;
   Eigen::Vector3d ratio;
   for (int k = 0; k < 3; ++k) ratio[k] = from.stddev[k] > 1e-9 ? to.stddev[k] / from.stddev[k] : 1.0;
-  const Bounds b = MaskBounds(mask);
-  for (int y = b.y0; y < b.y1; ++y) {
-    const std::uint8_t* m = mask.at(0, y);
-    for (int x = b.x0; x < b.x1; ++x) {
-      if (m[x] == 0) continue;
-      const Eigen::Vector3d lab = Tables().Lab(rgb.at(x, y));
-      Tables().Rgb((lab - from.mean).cwiseProduct(ratio) + to.mean, out.at(x, y));
-    }
-  }
+  ForEachMaskedLab(rgb, mask, [&](int x, int y, const Eigen::Vector3d& lab) {
+    Tables().Rgb((lab - from.mean).cwiseProduct(ratio) + to.mean, out.at(x, y));
+  });
   return out;
 }
 
