@@ -11,6 +11,7 @@
 #include "test_util.h"
 #include "viewaware/category.h"
 #include "viewaware/compose.h"
+#include "viewaware/compose_evaluation.h"
 #include "viewaware/demo.h"
 #include "viewaware/file_io.h"
 #include "viewaware/image.h"
@@ -87,20 +88,9 @@ TEST_CASE("bad compose specs: one line naming the spec, the field and the reason
                        "parts": [{"component": "wing", "from": "chair_02.json"}]})");
   CHECK(ErrorOf(spec) == spec + ": parts[0].component: \"wing\" is not a component type of chair");
   // A source whose frame does not calibrate: its up point on its origin.
-  std::string text = ReadFileToString(dir + "chair_02.json");
-  const std::string broken = dir + "broken.json";
-  {
-    nlohmann::json doc = nlohmann::json::parse(text);
-    nlohmann::json origin;
-    for (const auto& shape : doc["shapes"]) {
-      if (shape["label"] == "origin") origin = shape["points"];
-    }
-    for (auto& shape : doc["shapes"]) {
-      if (shape["label"] == "up") shape["points"] = origin;
-    }
-    doc["imagePath"] = "chair_02.png";
-    WriteFileAtomically(broken, doc.dump());
-  }
+  WriteFileAtomically(dir + "broken.json",
+                      testing::WithUpOnOrigin(ReadFileToString(dir + "chair_02.json"),
+                                              "chair_02.png"));
   spec = WriteSpec("calibrate.spec.json",
                    R"({"category": "chair", "base": "chair_01.json",
                        "parts": [{"component": "back", "from": "broken.json"}]})");
@@ -148,19 +138,8 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
   CHECK(view_aware.components[view_aware.bfs.front().from].type == "seat");
   // Whole-object IoU against the truth.
   const Image truth = ReadImage(DemoDir() + "/chair/composites/case_01.truth.png", true);
-  auto iou = [&](const Image& rgba) {
-    long inter = 0, uni = 0;
-    for (int y = 0; y < truth.height; ++y) {
-      for (int x = 0; x < truth.width; ++x) {
-        const bool a = rgba.at(x, y)[3] >= 128, b = truth.at(x, y)[3] >= 128;
-        inter += a && b;
-        uni += a || b;
-      }
-    }
-    return static_cast<double>(inter) / uni;
-  };
-  const double va = iou(view_aware.composite);
-  MESSAGE("case_01 IoU: view-aware " << va << ", direct " << iou(direct.composite));
+  const double va = SilhouetteIoU(view_aware.composite, truth);
+  MESSAGE("case_01 IoU: view-aware " << va << ", direct " << SilhouetteIoU(direct.composite, truth));
   CHECK(va > 0.6);
   // Slot-point centres meet after the 2D conjoin (a few pixels at most).
   for (double gap : ContactGapsPx(view_aware)) CHECK(gap < 8.0);
