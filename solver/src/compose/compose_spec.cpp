@@ -58,9 +58,10 @@ ComposeSpec ParseComposeSpec(const std::string& json_text, const std::string& pa
     if (hash == 0) throw InputError(path, field + ".component", "no type before '#'");
     if (hash != std::string::npos) {
       const std::string instance = part.component.substr(hash + 1);
+      // Digits, not all zeros (no std::stoi: it throws out_of_range past INT_MAX).
       const bool digits = !instance.empty() &&
                           instance.find_first_not_of("0123456789") == std::string::npos;
-      if (!digits || std::stoi(instance) < 1) {
+      if (!digits || instance.find_first_not_of('0') == std::string::npos) {
         throw InputError(path, field + ".component",
                          "instance after '#' must be an integer >= 1, got \"" + instance + "\"");
       }
