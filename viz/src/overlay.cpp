@@ -71,20 +71,16 @@ bool ImagePanel(const char* id, const ImageTexture& texture, const ImVec2& size,
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton(id, extent,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
-  if (!state->fitted) {
-    state->view = ImageView::Fit(texture.width(), texture.height(), {origin.x, origin.y},
-                                 {extent.x, extent.y});
-    state->fitted = true;
-  }
+  state->Follow(texture.width(), texture.height(), {origin.x, origin.y}, {extent.x, extent.y});
   const ImGuiIO& io = ImGui::GetIO();
   const bool hovered = ImGui::IsItemHovered();
   const Eigen::Vector2d mouse(io.MousePos.x, io.MousePos.y);
   if (hovered && io.MouseWheel != 0.0f) {
-    state->view.ZoomAt(mouse, std::pow(1.15, static_cast<double>(io.MouseWheel)));
+    state->ZoomAt(mouse, std::pow(1.15, static_cast<double>(io.MouseWheel)));
   }
   if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
                                 ImGui::IsMouseDragging(ImGuiMouseButton_Right))) {
-    state->view.Pan({io.MouseDelta.x, io.MouseDelta.y});
+    state->Pan({io.MouseDelta.x, io.MouseDelta.y});
   }
   ImDrawList* draw_list = ImGui::GetWindowDrawList();
   draw_list->PushClipRect(origin, ImVec2(origin.x + extent.x, origin.y + extent.y), true);

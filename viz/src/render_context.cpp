@@ -8,6 +8,7 @@
 #include <EGL/eglext.h>
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -247,6 +248,14 @@ class GlfwContext final : public RenderContext {
   bool PollEvents() override {
     glfwPollEvents();
     return glfwWindowShouldClose(window_) != 0;
+  }
+  bool WaitEvents(double timeout_s) override {
+    glfwWaitEventsTimeout(std::max(1e-3, timeout_s));
+    return glfwWindowShouldClose(window_) != 0;
+  }
+  void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
+  void SetMinimumSize(int width, int height) override {
+    glfwSetWindowSizeLimits(window_, width, height, GLFW_DONT_CARE, GLFW_DONT_CARE);
   }
   void* native_window() const override { return window_; }
 

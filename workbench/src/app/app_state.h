@@ -123,6 +123,8 @@ struct AppState {
   int bar_count = 0;
   viz::ImageViewState image_view;
   viz::OrbitCamera orbit;
+  bool fit_scene_view = true;  // frame the 3D view on the scene once it has bounds (on open)
+  bool reset_scene_view = false;  // the reset-view action: default angles, then frame
   bool show_polygons = true, show_frame = true, show_contacts = true, show_cuboids = true;
   std::string inspector_tab = "residuals";  // the selected tab's panel name
   bool select_inspector_tab = false;
@@ -140,6 +142,13 @@ struct AppState {
   // Messages.
   std::vector<std::string> errors;  // shown one at a time in a modal popup
   std::string status;               // the active solver's brief report
+  struct Message {
+    std::string text;
+    double time_s = 0.0;  // clock_s when posted
+  };
+  std::vector<Message> messages;  // the session's messages and errors, oldest first (PostMessage)
+  bool show_message_log = false;  // the Messages window
+  double clock_s = 0.0;           // seconds of frames so far (headless: 1/60 a frame)
   FileDialogState file_dialog;
   TourState tour;
   bool quit_requested = false;

@@ -113,7 +113,8 @@ int RunWindow(const CommandLine& c, const app::Script& script, Workbench* workbe
     app::EnqueueScript(script, &workbench->state());
   }
   for (int frame = 0; c.frames <= 0 || frame < c.frames; ++frame) {
-    if (workbench->ShouldClose()) break;
+    // An interactive window waits for input when nothing moves; --frames N draws N frames.
+    if (workbench->ShouldClose(/*wait=*/c.frames <= 0)) break;
     const bool last = c.frames > 0 && frame == c.frames - 1;
     workbench->Frame(last && !c.screenshot.empty());
   }

@@ -100,28 +100,25 @@ void DrawNoImage(const AppState& state, ImDrawList* draw, const ImVec2& min, con
   draw->AddText(ImVec2(min.x + 12, min.y + 12), IM_COL32(200, 200, 200, 255), text);
 }
 
-// The canvas button: fits the image on the first frame (and on a double click), zooms with
-// the wheel about the mouse, pans with the right button. Returns whether it is hovered.
+// The canvas button: fits the image to the panel every frame until the user zooms (the wheel,
+// about the mouse) or pans (the right button); a double click or F fits it again. Returns
+// whether it is hovered.
 bool ImageCanvas(AppState* state, const ImVec2& min, const ImVec2& size) {
   ImGui::InvisibleButton("canvas", size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   const bool hovered = ImGui::IsItemHovered();
   viz::ImageViewState& view_state = state->image_view;
-  if (!view_state.fitted) {
-    view_state.view = viz::ImageView::Fit(state->object->image.width, state->object->image.height,
-                                          Eigen::Vector2d(min.x, min.y),
-                                          Eigen::Vector2d(size.x, size.y));
-    view_state.fitted = true;
-  }
+  view_state.Follow(state->object->image.width, state->object->image.height,
+                    Eigen::Vector2d(min.x, min.y), Eigen::Vector2d(size.x, size.y));
   const ImGuiIO& io = ImGui::GetIO();
   if (hovered && io.MouseWheel != 0.0f) {
-    view_state.view.ZoomAt(Eigen::Vector2d(io.MousePos.x, io.MousePos.y),
+    view_state.ZoomAt(Eigen::Vector2d(io.MousePos.x, io.MousePos.y),
                            std::pow(1.1, io.MouseWheel));
   }
   if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
-    view_state.view.Pan(Eigen::Vector2d(io.MouseDelta.x, io.MouseDelta.y));
+    view_state.Pan(Eigen::Vector2d(io.MouseDelta.x, io.MouseDelta.y));
   }
-  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view_state.fitted = false;
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) view_state.FitView();
   return hovered;
 }
 

@@ -9,6 +9,25 @@
 #include "viewaware/viz/overlay.h"
 
 namespace viewaware::app {
+namespace {
+
+void DrawSceneToolbar(AppState* state) {
+  if (ImGui::SmallButton("Fit view (F)")) state->fit_scene_view = true;
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Reset view")) state->reset_scene_view = true;
+}
+
+// Frames the scene when asked (on open, F, Reset view) and once it has bounds: the camera
+// starts outside the object, whatever its size.
+void FrameScene(AppState* state, const viz::Scene3d& scene, double aspect) {
+  if (!state->fit_scene_view && !state->reset_scene_view) return;
+  const Eigen::AlignedBox3d bounds = viz::SceneBounds(scene);
+  const bool framed = state->reset_scene_view ? state->orbit.ResetView(bounds, aspect)
+                                              : state->orbit.FitView(bounds, aspect);
+  if (framed) state->fit_scene_view = state->reset_scene_view = false;
+}
+
+}  // namespace
 
 void DrawScenePanel(AppState* state, GpuResources* gpu) {
   viz::Scene3d scene;
@@ -45,6 +64,9 @@ void DrawScenePanel(AppState* state, GpuResources* gpu) {
     scene.source_image = &state->object->image;
     scene.source_image_id = state->object_id;
   }
+  DrawSceneToolbar(state);
+  const ImVec2 size = ImGui::GetContentRegionAvail();
+  FrameScene(state, scene, size.x / std::max(1.0f, size.y));
   const int hovered = viz::Scene3dWidget("scene", &gpu->scene, scene, &state->orbit, ImVec2(-1, -1));
   if (hovered >= 0 && static_cast<size_t>(hovered) < names.size()) {
     state->hovered_component = hovered;

@@ -185,6 +185,7 @@ void ValidateCamera3d(const ActionChecker& check) {
 void ApplyCamera3d(const json& action, ActionContext* context) {
   std::string why;
   viz::OrbitCameraFromJson(action["camera"], &context->state->orbit, &why);
+  context->state->fit_scene_view = context->state->reset_scene_view = false;  // the script's view
 }
 
 void ValidatePanels(const ActionChecker& check) { check.Panels("panels"); }

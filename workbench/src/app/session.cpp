@@ -23,6 +23,7 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 void AddError(AppState* state, const std::string& message) {
   state->errors.push_back(message);
+  state->messages.push_back({"error: " + message, state->clock_s});
 }
 
 void ClearStages(AppState* state) {
@@ -141,7 +142,7 @@ void PollDemo(AppState* state) {
       SelectEntry(state, 0);
     }
     if (cancelled) {
-      state->status = "demo generation cancelled after " + std::to_string(done) + " images";
+      PostMessage(state, "demo generation cancelled after " + std::to_string(done) + " images");
     }
   }
 }
@@ -214,7 +215,8 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
     return false;
   }
   state->selected_component = state->hovered_component = -1;
-  state->image_view.fitted = false;
+  state->image_view.FitView();
+  state->fit_scene_view = true;
   state->active_stage = Stages().front().name;
   RunStage(state, Stages().front().name);
   return true;
@@ -497,6 +499,23 @@ std::vector<std::string> ComponentNames(const AppState& state) {
     if (!names.empty()) break;
   }
   return names;
+}
+
+void PostMessage(AppState* state, const std::string& text) {
+  state->messages.push_back({text, state->clock_s});
+}
+
+const AppState::Message* RecentMessage(const AppState& state) {
+  if (state.messages.empty()) return nullptr;
+  const AppState::Message& last = state.messages.back();
+  return state.clock_s - last.time_s < kMessageSeconds ? &last : nullptr;
+}
+
+double NextTimedChange(const AppState& state) {
+  constexpr double kIdleWake = 10.0;  // seconds; nothing changes on its own, wake rarely anyway
+  const AppState::Message* recent = RecentMessage(state);
+  if (recent == nullptr) return kIdleWake;
+  return std::clamp(recent->time_s + kMessageSeconds - state.clock_s + 0.05, 0.01, kIdleWake);
 }
 
 int FindComponentByName(const AppState& state, const std::string& name) {

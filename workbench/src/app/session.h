@@ -73,6 +73,15 @@ std::vector<Cuboid> DisplayCuboids(const AppState& state);
 // Component names of the open object, else of the decoded trace's parameter blocks.
 std::vector<std::string> ComponentNames(const AppState& state);
 
+// A message the status bar shows for kMessageSeconds (over the solver's status), kept in the
+// message log (View > Messages) after that.
+constexpr double kMessageSeconds = 5.0;
+void PostMessage(AppState* state, const std::string& text);
+// The message the status bar shows now, or null when none is recent.
+const AppState::Message* RecentMessage(const AppState& state);
+// Seconds until the UI changes on its own (a message expires); a window idles that long.
+double NextTimedChange(const AppState& state);
+
 // Index of a component by name in the open object, or -1.
 int FindComponentByName(const AppState& state, const std::string& name);
 

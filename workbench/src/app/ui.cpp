@@ -84,12 +84,39 @@ void DrawStatusBar(AppState* state, const Rect& rect) {
     ImGui::BeginDisabled(state->demo_progress->cancel);
     if (ImGui::SmallButton("Cancel")) CancelDemo(state);
     ImGui::EndDisabled();
+  } else if (const AppState::Message* message = RecentMessage(*state)) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.85f, 0.4f, 1.0f));
+    ImGui::TextUnformatted(message->text.c_str());
+    ImGui::PopStyleColor();
   } else {
     const std::string text = state->status.empty() ? std::string("ready") : state->status;
     ImGui::TextUnformatted(text.c_str());
   }
+  if (!state->messages.empty()) {
+    const std::string label = "messages (" + std::to_string(state->messages.size()) + ")";
+    ImGui::SameLine(std::max(0.0f, rect.w - ImGui::CalcTextSize(label.c_str()).x - 24.0f));
+    if (ImGui::SmallButton(label.c_str())) state->show_message_log = !state->show_message_log;
+  }
   ImGui::End();
   ImGui::PopStyleVar();
+}
+
+// Every message of the session, newest last, with its time.
+void DrawMessageLog(AppState* state) {
+  if (!state->show_message_log) return;
+  const ImVec2 size = ImGui::GetMainViewport()->Size;
+  ImGui::SetNextWindowSize(ImVec2(std::min(640.0f, size.x - 40), std::min(300.0f, size.y - 80)),
+                           ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(size.x - 20, size.y - 40), ImGuiCond_Appearing, ImVec2(1, 1));
+  if (ImGui::Begin("Messages", &state->show_message_log, ImGuiWindowFlags_NoSavedSettings)) {
+    for (const AppState::Message& message : state->messages) {
+      ImGui::TextDisabled("%7.1f s", message.time_s);
+      ImGui::SameLine();
+      ImGui::TextWrapped("%s", message.text.c_str());
+    }
+    if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
+  }
+  ImGui::End();
 }
 
 void DrawErrorPopup(AppState* state) {
@@ -236,6 +263,7 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
   state->hovered_bar = -1;
   DrawInspector(state, gpu, layout.inspector);
   DrawStatusBar(state, Rect{0, h - status_h, w, status_h});
+  DrawMessageLog(state);
   DrawFileDialog(state);
   DrawErrorPopup(state);
 }

@@ -89,6 +89,7 @@ void Workbench::Frame(bool capture) {
     // A window's real frame time drives Play.
     PollStages(&state, ImGui::GetIO().DeltaTime);
   }
+  state.clock_s += state.headless ? dt : ImGui::GetIO().DeltaTime;
   DrawWorkbench(&state, gpu_.get());
   imgui_->EndFrame();
   const bool take = capture || (pending_capture_ && state.wait_frames <= 1) ||
@@ -115,7 +116,7 @@ void Workbench::Frame(bool capture) {
     if (!WriteCapture(state.capture_dir.empty() ? "." : state.capture_dir, name, last_capture_, &why)) {
       state.errors.push_back(why);
     } else {
-      state.status = "saved " + name;
+      PostMessage(&state, "saved " + name);
     }
   }
 }
@@ -155,8 +156,29 @@ int Workbench::RunQueuedActions(const std::string& out_dir, std::string* why, in
   return captures_written_;
 }
 
-bool Workbench::ShouldClose() {
-  return state_->quit_requested || context_->PollEvents();
+bool Workbench::Animating() const {
+  if (!Idle() || state_->save_capture_requested) return true;
+  for (const auto& slot : state_->stages) {
+    if (slot->playing || slot->rerun_pending || slot->runner.busy()) return true;
+  }
+  if (state_->tour.active && state_->tour.step != state_->tour.applied_step) return true;
+  const ImGuiIO& io = ImGui::GetIO();
+  for (bool down : io.MouseDown) {
+    if (down) return true;
+  }
+  return false;
+}
+
+bool Workbench::ShouldClose(bool wait) {
+  if (state_->quit_requested) return true;
+  // Frames to draw after an event: ImGui settles hover and popups over a couple of frames.
+  constexpr int kSettleFrames = 3;
+  if (!wait || Animating() || settle_frames_ > 0) {
+    settle_frames_ = std::max(0, settle_frames_ - 1);
+    return context_->PollEvents();
+  }
+  settle_frames_ = kSettleFrames;
+  return context_->WaitEvents(NextTimedChange(*state_));
 }
 
 bool WriteCapture(const std::string& out_dir, const std::string& name, const Image& image,

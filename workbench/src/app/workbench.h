@@ -47,7 +47,14 @@ class Workbench {
   int RunQueuedActions(const std::string& out_dir, std::string* why, int max_frames = 100000);
   bool Idle() const;  // no queued action, no running solve, no pending capture
 
-  bool ShouldClose();  // window closed or File > Quit
+  // Handles the window's events; true once the window was closed or File > Quit chosen.
+  // `wait`: when nothing moves (no solve, playback, demo generation, queued action, drag or
+  // timed message), sleeps until an event arrives instead of drawing frames: an idle window
+  // uses no CPU. A few frames follow each event so that ImGui's hover state settles.
+  bool ShouldClose(bool wait = false);
+  // Something changes without input: a solve, playback, the demo generator, a queued action
+  // or capture, or a mouse button held down.
+  bool Animating() const;
 
  private:
   Workbench() = default;
@@ -64,6 +71,8 @@ class Workbench {
   int captures_written_ = 0;
   std::string capture_error_;
   size_t reported_errors_ = 0;
+  int settle_frames_ = 0;  // frames still to draw after the last event
+  std::string title_;      // the window title last set
 };
 
 // Writes `image` to out_dir/name (folders created). False with `why` on failure.

@@ -33,9 +33,26 @@ struct ImageView {
 };
 
 // UI state of an interactive image panel (owned by the caller).
+// Until the user zooms or pans, the image is fitted to the panel every frame (so it follows
+// a resized window); after that their view is kept until the fit-view action (FitView()).
 struct ImageViewState {
   ImageView view;
-  bool fitted = false;  // false: fit on the next frame, then keep the user's zoom and pan
+  bool zoomed = false;  // the user zoomed or panned since the last fit
+
+  // The view of this frame: fitted to the rectangle unless zoomed.
+  void Follow(int width, int height, const Eigen::Vector2d& rect_min,
+              const Eigen::Vector2d& rect_size) {
+    if (!zoomed) view = ImageView::Fit(width, height, rect_min, rect_size);
+  }
+  void ZoomAt(const Eigen::Vector2d& pivot_on_screen, double factor) {
+    view.ZoomAt(pivot_on_screen, factor);
+    zoomed = true;
+  }
+  void Pan(const Eigen::Vector2d& delta_on_screen) {
+    view.Pan(delta_on_screen);
+    zoomed = true;
+  }
+  void FitView() { zoomed = false; }
 };
 
 // An RGB or RGBA Image uploaded as a texture of the current render context. Create, use

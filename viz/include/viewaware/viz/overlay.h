@@ -50,8 +50,8 @@ struct OverlayPolygon {
   std::string label;  // drawn at the centroid when not empty, e.g. "front_leg#2"
 };
 
-// An interactive image panel of `size` (-1: the available extent): fits the image on the
-// first frame (state->fitted), then wheel zooms about the mouse and left/right drag pans.
+// An interactive image panel of `size` (-1: the available extent): fits the image every
+// frame until the user zooms or pans (state->zoomed), wheel zooms about the mouse and left/right drag pans.
 // Draws the image; overlays drawn afterwards through state->view stay registered. Returns
 // true while hovered; `mouse_in_image` (may be null) receives the mouse in image pixels.
 bool ImagePanel(const char* id, const ImageTexture& texture, const ImVec2& size,

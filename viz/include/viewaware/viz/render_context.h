@@ -59,6 +59,14 @@ class RenderContext {
 
   // Window only: polls events; true once the user asked to close the window.
   virtual bool PollEvents() { return false; }
+  // Window only: sleeps until an event arrives or `timeout_s` has passed (an idle window
+  // draws nothing and uses no CPU), then handles the events; true once the user asked to
+  // close the window. Offscreen: returns false at once.
+  virtual bool WaitEvents(double timeout_s) { return (void)timeout_s, false; }
+  // Window only: the window's title (the open file).
+  virtual void SetTitle(const std::string& title) { (void)title; }
+  // Window only: the smallest size the user can resize the window to.
+  virtual void SetMinimumSize(int width, int height) { (void)width, (void)height; }
 
   // The render target's pixels: RGBA (4 channels), top row first.
   Image Capture();
