@@ -106,7 +106,7 @@ TEST_CASE("panels and actions are tables: names unique, stage tabs and actions i
   }
   CHECK(names ==
         "open select run stage iteration play calibration handle weights camera3d show hide "
-        "hover frames tour_step capture");
+        "hover frames tour_step capture command");
 }
 
 }  // namespace

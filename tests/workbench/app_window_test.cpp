@@ -5,7 +5,11 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "app_test_util.h"
 #include "viewaware/file_io.h"
@@ -81,6 +85,75 @@ TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
   const viz::CompareResult result = viz::CheckSnapshot("window_ui", framebuffer, options);
   INFO(result.message);
   CHECK(result.passed);
+}
+
+}  // namespace
+}  // namespace viewaware::app
+
+namespace viewaware::app {
+namespace {
+
+// The user's session, a shell script run inside Xvfb: once the solves have finished, 5 s of
+// CPU with nothing touched (cpu.txt: CPU seconds before and after, from /proc/PID/stat); then
+// a value typed into the focal prior (Ctrl+click, 1e9, Enter), Down for the next image and
+// Ctrl+Q to quit.
+constexpr const char* kIdleSession = R"sh(
+cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) / t}' /proc/$1/stat; }
+"$1" --backend glfw --size 1280x800 --script session.json --out . --state-out state.json \
+    > workbench.log 2>&1 &
+pid=$!
+i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
+sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
+xdotool mousemove 60 506 keydown ctrl click 1 keyup ctrl; sleep 0.5
+xdotool type 1e9; xdotool key Return; sleep 3; import -window root typed.png
+xdotool key Down; sleep 3; xdotool key ctrl+q
+i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done
+kill $pid 2> /dev/null
+wait $pid
+)sh";
+
+TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as a user expects") {
+  if (std::system("command -v xvfb-run > /dev/null && command -v xdotool > /dev/null") != 0) {
+    MESSAGE("xvfb-run or xdotool missing: skipped");
+    return;
+  }
+  {
+    AppState state;
+    state.headless = true;
+    testing::OpenTestDemo(&state);
+    REQUIRE(!state.dataset.empty());
+  }
+  const std::string dir = testing::FreshDir("app_window_idle");
+  WriteFileAtomically(dir + "/session.json", R"({"actions": [
+      {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
+      {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
+  WriteFileAtomically(dir + "/session.sh", kIdleSession);
+  const std::string command = "cd '" + dir +
+                              "' && env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -a -s '-screen 0 "
+                              "1280x800x24' sh session.sh '" WORKBENCH_BIN "'";
+  REQUIRE(std::system(command.c_str()) == 0);  // the workbench quit on Ctrl+Q, with status 0
+
+  double t0 = 0.0, t1 = 0.0;
+  {
+    std::ifstream cpu(dir + "/cpu.txt");
+    REQUIRE(static_cast<bool>(cpu >> t0 >> t1));
+  }
+  const double cores = (t1 - t0) / 5.0;
+  MESSAGE("idle window: " << cores << " cores (CPU seconds per second, 5 s, demo chair open)");
+  std::printf("idle window CPU: %.4f cores\n", cores);
+  CHECK(cores <= 0.05);
+
+  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir + "/state.json"));
+  INFO(report.dump(2));
+  CHECK(report["errors"].empty());
+  // 1e9 typed into the focal prior clamps to its upper limit, and solves once, on Enter.
+  CHECK(report["focal_prior"].get<double>() == doctest::Approx(10000.0));
+  // Calibrations: opening the folder (its first image), `select`, the committed focal prior
+  // (once, not once per typed character: that would be 6), the next image (Down).
+  CHECK(report["solves_started"]["calibration"].get<int>() == 4);
+  CHECK(report["selected_entry"].get<int>() == 1);
+  CHECK(report["undo"].get<int>() == 0);  // a new image starts a new history
+  CHECK(report["title"].get<std::string>().find("chair_02.json - ViewAware Workbench") == 0);
 }
 
 }  // namespace

@@ -50,6 +50,7 @@ void ImGuiFrame::BeginFrame(int width, int height, const InputState& input) {
   ImGui_ImplOpenGL3_NewFrame();
   if (glfw_backend_) {
     ImGui_ImplGlfw_NewFrame();
+    ReplayKeyPresses();
   } else {
     ImGuiIO& io = ImGui::GetIO();
     io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
@@ -63,6 +64,25 @@ void ImGuiFrame::BeginFrame(int width, int height, const InputState& input) {
   }
   ImGui::NewFrame();
   in_frame_ = true;
+}
+
+// A key pressed and released within one batch of events is down for this frame (ImGui 1.86
+// reads key state, not key events), then up again at the next.
+void ImGuiFrame::ReplayKeyPresses() {
+  ImGuiIO& io = ImGui::GetIO();
+  const int count = IM_ARRAYSIZE(io.KeysDown);
+  for (int key : replayed_keys_) io.KeysDown[key] = false;
+  replayed_keys_.clear();
+  bool ctrl = false, shift = false;
+  for (const KeyPress& press : context_->TakeKeyPresses()) {
+    if (press.key < 0 || press.key >= count || io.KeysDown[press.key]) continue;
+    io.KeysDown[press.key] = true;
+    replayed_keys_.push_back(press.key);
+    ctrl = ctrl || press.ctrl;
+    shift = shift || press.shift;
+  }
+  io.KeyCtrl = ctrl || io.KeysDown[GLFW_KEY_LEFT_CONTROL] || io.KeysDown[GLFW_KEY_RIGHT_CONTROL];
+  io.KeyShift = shift || io.KeysDown[GLFW_KEY_LEFT_SHIFT] || io.KeysDown[GLFW_KEY_RIGHT_SHIFT];
 }
 
 void ImGuiFrame::EndFrame() {

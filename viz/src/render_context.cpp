@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include "osmesa_backend.h"
 
@@ -211,6 +212,14 @@ class GlfwContext final : public RenderContext {
     }
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(options.vsync ? 1 : 0);
+    // Installed before ImGui's backend, which chains to it.
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetKeyCallback(window_, [](GLFWwindow* window, int key, int, int action, int mods) {
+      if (action != GLFW_PRESS) return;
+      auto* self = static_cast<GlfwContext*>(glfwGetWindowUserPointer(window));
+      self->presses_.push_back(
+          {key, (mods & GLFW_MOD_CONTROL) != 0, (mods & GLFW_MOD_SHIFT) != 0});
+    });
     internal::ForgetGlOwner(this);
     if (!internal::LoadGlFor(this, GlfwLoad)) {
       if (why) *why = "glfw: glad could not load GL 3.3 through glfwGetProcAddress";
@@ -253,6 +262,7 @@ class GlfwContext final : public RenderContext {
     glfwWaitEventsTimeout(std::max(1e-3, timeout_s));
     return glfwWindowShouldClose(window_) != 0;
   }
+  std::vector<KeyPress> TakeKeyPresses() override { return std::exchange(presses_, {}); }
   void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
   void SetMinimumSize(int width, int height) override {
     glfwSetWindowSizeLimits(window_, width, height, GLFW_DONT_CARE, GLFW_DONT_CARE);
@@ -261,6 +271,7 @@ class GlfwContext final : public RenderContext {
 
  private:
   GLFWwindow* window_ = nullptr;
+  std::vector<KeyPress> presses_;
 };
 
 template <typename T>

@@ -16,6 +16,7 @@
 
 #include "app/stage.h"
 #include "app/stage_runner.h"
+#include "app/undo.h"
 #include "viewaware/category.h"
 #include "viewaware/demo.h"
 #include "viewaware/scene.h"
@@ -49,6 +50,7 @@ struct StageSlot {
   std::unique_ptr<const StageOutput> output;  // the last finished solve's, until reset
   viz::LinePlotState energy_plot;
   bool rerun_pending = false;     // re-solve once the current solve has stopped
+  int solves_started = 0;         // RunStage calls so far
   const std::string& name() const { return stage->name; }
 };
 
@@ -69,6 +71,7 @@ struct FileDialogState {
   std::string kind;       // "annotation", "dataset", "trace"
   std::string directory;  // the folder being listed
   char path[1024] = {};   // the chosen path
+  bool save = false;      // a save dialog (kinds save_*, capture, plot_*)
 };
 
 struct TourStep {
@@ -92,6 +95,7 @@ struct AppState {
   std::string demo_dir;        // where the built-in demo dataset lives (or is generated)
   DemoOptions demo_options;    // what "Open built-in demo" generates (see AppDemoOptions)
   std::string capture_dir;     // where "Save capture" writes ("" = the working folder)
+  std::string category;        // --category / the picker: overrides category.json ("" = none)
 
   // The open data.
   std::vector<DatasetEntry> dataset;
@@ -131,6 +135,12 @@ struct AppState {
 
   bool bars_log_scale = false;     // residual bar chart y axis
 
+  UndoHistory history;  // handle drags and option edits (undo.h)
+  std::optional<EditSnapshot> edit_before;  // when the slider being edited was grabbed
+  std::vector<std::string> recent_files;  // most recent first (File > Open recent)
+  char dataset_filter[128] = {};          // the dataset list's filter box
+  bool scroll_to_selected = false;        // the dataset list scrolls to the selected row
+
   // Script actions waiting to be applied (scripts, tour steps); see script.h.
   struct PendingAction {
     nlohmann::json action;
@@ -152,7 +162,9 @@ struct AppState {
   FileDialogState file_dialog;
   TourState tour;
   bool quit_requested = false;
-  bool save_capture_requested = false;
+  bool save_capture_requested = false;  // write the next frame to save_capture_path
+  std::string save_capture_path;        // "" = capture_dir/workbench_capture_N.png
+  std::string save_capture_panel;       // crop to this panel ("" = the whole window)
   int saved_captures = 0;
 
   // Demo generation progress (GUI: on a thread).

@@ -25,7 +25,7 @@ using app::Workbench;
 
 struct CommandLine {
   std::string input, script_path, out_dir, backend = "auto", size = "1280x800", demo_dir;
-  std::string screenshot;
+  std::string screenshot, category, state_out;
   bool headless = false, tour = false;
   int frames = 0;
   int width = 0, height = 0;  // parsed from size
@@ -49,6 +49,11 @@ std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* c) {
   cli.add_flag("--tour", c->tour, "Run the guided tour (headless: one PNG per step into --out)");
   cli.add_option("--frames", c->frames, "Window mode: render this many frames, then exit");
   cli.add_option("--screenshot", c->screenshot, "Window mode: write the last frame's framebuffer");
+  cli.add_option("--category", c->category,
+                 "The category of every opened annotation (a built-in name or a spec file), "
+                 "instead of the category.json beside it");
+  cli.add_option("--state-out", c->state_out,
+                 "On exit, write the options, messages and solve count as JSON (for tests)");
   cli.add_option("--demo-dir", c->demo_dir,
                  "Where the built-in demo dataset lives or is generated");
   try {
@@ -118,6 +123,7 @@ int RunWindow(const CommandLine& c, const app::Script& script, Workbench* workbe
     const bool last = c.frames > 0 && frame == c.frames - 1;
     workbench->Frame(last && !c.screenshot.empty());
   }
+  if (!c.state_out.empty()) app::WriteStateReport(c.state_out, *workbench);
   if (c.screenshot.empty()) return 0;
   std::string error;
   const std::filesystem::path path(c.screenshot);
@@ -146,6 +152,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<Workbench> workbench = CreateWorkbench(c);
   if (!workbench) return 1;
   app::AppState& state = workbench->state();
+  state.category = c.category;
+  workbench->context().SetMinimumSize(app::kMinimumWidth, app::kMinimumHeight);
   if (!c.input.empty()) {
     if (app::OpenPath(&state, c.input) && !state.dataset.empty() && !state.object) {
       app::SelectEntry(&state, 0);

@@ -2,9 +2,11 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cctype>
 
 #include "app/panels.h"
 #include "app/session.h"
+#include "viewaware/category.h"
 #include "viewaware/errors.h"
 #include "viewaware/labelme.h"
 
@@ -51,26 +53,82 @@ viz::ImageTexture* ThumbnailFor(GpuResources* gpu, const DatasetEntry& entry) {
   }
 }
 
+// The category picker: the spec beside each file, or one built-in category for all of them
+// (as --category). Changing it re-reads the folder and re-opens the selected image.
+void CategoryPicker(AppState* state) {
+  const std::string current = state->category.empty() ? "category.json" : state->category;
+  ImGui::SetNextItemWidth(-1.0f);
+  if (!ImGui::BeginCombo("##category", ("category: " + current).c_str())) return;
+  std::vector<std::string> choices = {""};
+  for (const std::string& name : BuiltinCategoryNames()) choices.push_back(name);
+  std::string chosen = state->category;
+  bool changed = false;
+  for (const std::string& name : choices) {
+    if (ImGui::Selectable(name.empty() ? "category.json beside each file" : name.c_str(),
+                          name == state->category)) {
+      chosen = name;
+      changed = chosen != state->category;
+    }
+  }
+  ImGui::EndCombo();
+  if (!changed) return;
+  state->category = chosen;
+  const std::string open = state->annotation_path;
+  const int selected = state->selected_entry;
+  if (!state->dataset_dir.empty()) OpenDataset(state, state->dataset_dir);
+  if (!open.empty()) {
+    const int index = FindEntry(*state, open);
+    if (index >= 0) {
+      SelectEntry(state, index);
+    } else {
+      OpenAnnotation(state, open);
+      state->selected_entry = selected;
+    }
+  }
+}
+
+bool MatchesFilter(const DatasetEntry& entry, const std::string& filter) {
+  if (filter.empty()) return true;
+  const auto lower = [](std::string text) {
+    for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return text;
+  };
+  const std::string needle = lower(filter);
+  return lower(entry.stem).find(needle) != std::string::npos ||
+         lower(entry.category).find(needle) != std::string::npos;
+}
+
 }  // namespace
 
 void DrawDatasetPanel(AppState* state, GpuResources* gpu) {
+  CategoryPicker(state);
   if (state->dataset.empty()) {
     ImGui::TextWrapped("No dataset open. File > Open dataset folder, or the built-in demo.");
     if (ImGui::Button("Open the built-in demo")) EnsureDemoDataset(state);
     return;
   }
-  ImGui::TextDisabled("%d annotations", static_cast<int>(state->dataset.size()));
+  ImGui::SetNextItemWidth(-1.0f);
+  ImGui::InputTextWithHint("##filter", "filter (name or category)", state->dataset_filter,
+                           sizeof(state->dataset_filter));
+  int shown = 0;
+  for (const DatasetEntry& entry : state->dataset) shown += MatchesFilter(entry, state->dataset_filter);
+  ImGui::TextDisabled("%d of %d annotations", shown, static_cast<int>(state->dataset.size()));
   ImGui::BeginChild("entries");
   // Thumbnails upload lazily, a few per frame, so opening a big folder stays responsive.
   int uploads = 0;
+  const float row_h = 2.0f * ImGui::GetTextLineHeight() + 6.0f;
   for (size_t i = 0; i < state->dataset.size(); ++i) {
     const DatasetEntry& entry = state->dataset[i];
+    if (!MatchesFilter(entry, state->dataset_filter)) continue;
     ImGui::PushID(static_cast<int>(i));
     const bool selected = static_cast<int>(i) == state->selected_entry;
     const ImVec2 row = ImGui::GetCursorScreenPos();
-    const float row_h = 50.0f;
     if (ImGui::Selectable("##row", selected, 0, ImVec2(0, row_h))) {
       SelectEntry(state, static_cast<int>(i));
+    }
+    if (selected && state->scroll_to_selected) {
+      ImGui::SetScrollHereY();
+      state->scroll_to_selected = false;
     }
     const bool visible = ImGui::IsItemVisible();
     viz::ImageTexture* thumb = nullptr;
@@ -79,17 +137,23 @@ void DrawDatasetPanel(AppState* state, GpuResources* gpu) {
       thumb = ThumbnailFor(gpu, entry);
     }
     ImDrawList* draw = ImGui::GetWindowDrawList();
+    float text_x = row.x + 4;
     if (thumb != nullptr) {
-      const float th = std::min(row_h - 2.0f, static_cast<float>(thumb->height()));
+      const float th = row_h - 2.0f;
       const float tw = th * thumb->width() / std::max(1, thumb->height());
       draw->AddImage(thumb->imgui_id(), ImVec2(row.x + 2, row.y + 1),
                      ImVec2(row.x + 2 + tw, row.y + 1 + th));
+      text_x = row.x + tw + 8;
+    } else {
+      text_x = row.x + row_h * 4.0f / 3.0f + 8;
     }
-    draw->AddText(ImVec2(row.x + kThumbWidth + 10, row.y + 8), ImGui::GetColorU32(ImGuiCol_Text),
-                  entry.stem.c_str());
+    draw->AddText(ImVec2(text_x, row.y + 2), ImGui::GetColorU32(ImGuiCol_Text), entry.stem.c_str());
     const std::string category = entry.category.empty() ? "(no category)" : entry.category;
-    draw->AddText(ImVec2(row.x + kThumbWidth + 10, row.y + 26),
-                  ImGui::GetColorU32(ImGuiCol_TextDisabled), category.c_str());
+    // On the selected row's blue the disabled grey is unreadable: the text colour, dimmed.
+    const ImU32 second = selected ? IM_COL32(225, 230, 240, 255)
+                                  : ImGui::GetColorU32(ImGuiCol_TextDisabled);
+    draw->AddText(ImVec2(text_x, row.y + 4 + ImGui::GetTextLineHeight()), second,
+                  category.c_str());
     ImGui::PopID();
   }
   ImGui::EndChild();

@@ -8,6 +8,7 @@
 #include "app/panels.h"
 #include "app/session.h"
 #include "app/stage_calibration.h"
+#include "app/undo.h"
 #include "viewaware/viz/overlay.h"
 
 namespace viewaware::app {
@@ -47,6 +48,7 @@ bool FrameHandles(AppState* state, const viz::ImageView& view, ImDrawList* draw,
   }
   if (panel.dragging == FrameHandle::kNone && canvas_hovered && hovered != FrameHandle::kNone &&
       ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    PushUndo(state, TakeSnapshot(*state));  // the frame before the drag
     panel.dragging = hovered;
   }
   if (panel.dragging != FrameHandle::kNone) {

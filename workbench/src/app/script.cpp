@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "app/commands.h"
 #include "app/panels.h"
 #include "app/session.h"
 #include "app/tour.h"
@@ -302,6 +303,20 @@ void ApplyCapture(const json& action, ActionContext* context) {
   context->effect->frames = 2;
 }
 
+void ValidateCommand(const ActionChecker& check) {
+  check.String("name", true);
+  const std::string name = check.action()["name"].get<std::string>();
+  if (FindCommand(name) == nullptr) {
+    check.Fail("name", "unknown command '" + name + "': valid commands are " + CommandNames());
+  }
+}
+
+// A menu command or keyboard shortcut, by name (commands.h); a file dialog it opens stays open.
+void ApplyCommand(const json& action, ActionContext* context) {
+  RunCommand(context->state, *FindCommand(action["name"].get<std::string>()));
+  context->effect->frames = 2;
+}
+
 // The app's actions: the document and its stages, then (after the stages' own) the views.
 const ScriptAction kDocumentActions[] = {
     {"open", ValidateOpen, ApplyOpen},
@@ -319,6 +334,7 @@ const ScriptAction kViewActions[] = {
     {"frames", ValidateFrames, ApplyFrames},
     {"tour_step", ValidateTourStep, ApplyTourStep},
     {"capture", ValidateCapture, ApplyCapture},
+    {"command", ValidateCommand, ApplyCommand},
 };
 
 std::vector<ScriptAction> MakeScriptActions() {

@@ -22,6 +22,7 @@
 //   frames      count: frames to render before the next action
 //   tour_step   index                                             shows that tour step
 //   capture     name: relative .png path inside --out  [view: "ui" or a panel name]
+//   command     name: a menu command / shortcut of commands.h (undo, redo, fit_view, ...)
 // A malformed script fails before anything runs, naming the action and the field:
 //   "tour.json: actions[3].name: capture name must be relative".
 // Each action is one ScriptAction (script_action.h): the app's in script.cpp, a stage's

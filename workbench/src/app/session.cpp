@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "app/commands.h"
 #include "viewaware/demo.h"
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
@@ -21,10 +22,7 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-void AddError(AppState* state, const std::string& message) {
-  state->errors.push_back(message);
-  state->messages.push_back({"error: " + message, state->clock_s});
-}
+void AddError(AppState* state, const std::string& message) { ReportError(state, message); }
 
 void ClearStages(AppState* state) {
   for (auto& slot : state->stages) ResetStage(state, slot->name());
@@ -149,9 +147,34 @@ void PollDemo(AppState* state) {
 
 bool OpenPath(AppState* state, const std::string& path) {
   std::error_code error;
-  if (fs::is_directory(path, error)) return OpenDataset(state, path);
-  if (EndsWith(path, ".jsonl")) return OpenTrace(state, path);
-  return OpenAnnotation(state, path);
+  if (!fs::exists(path, error)) {
+    CloseDocument(state);
+    AddError(state, FormatInputError(path, "", "no such file"));
+    return false;
+  }
+  bool opened = false;
+  if (fs::is_directory(path, error)) {
+    opened = OpenDataset(state, path);
+  } else if (EndsWith(path, ".jsonl")) {
+    opened = OpenTrace(state, path);
+  } else {
+    opened = OpenAnnotation(state, path);
+  }
+  if (opened) AddRecentFile(state, path);
+  return opened;
+}
+
+void CloseDocument(AppState* state) {
+  ClearStages(state);
+  state->object.reset();
+  state->spec.reset();
+  state->camera.reset();
+  state->warnings.clear();
+  state->annotation_path.clear();
+  state->trace_path.clear();
+  state->status.clear();
+  state->selected_component = state->hovered_component = -1;
+  ClearHistory(state);
 }
 
 bool OpenDataset(AppState* state, const std::string& dir) {
@@ -173,7 +196,7 @@ bool OpenDataset(AppState* state, const std::string& dir) {
     entry.path = p.string();
     entry.stem = p.stem().string();
     try {
-      entry.category = ResolveCategory(entry.path, "").name;
+      entry.category = ResolveCategory(entry.path, state->category).name;
     } catch (const InputError&) {
       entry.category = "";
     }
@@ -197,9 +220,9 @@ bool OpenDataset(AppState* state, const std::string& dir) {
 }
 
 bool OpenAnnotation(AppState* state, const std::string& path) {
-  ClearStages(state);
+  CloseDocument(state);
   try {
-    CategorySpec spec = ResolveCategory(path, "");
+    CategorySpec spec = ResolveCategory(path, state->category);
     std::vector<std::string> warnings;
     ImageObject object = LoadImageObject(path, spec, SceneOptions(), &warnings);
     state->object = std::move(object);
@@ -335,6 +358,7 @@ void RunStage(AppState* state, const std::string& name) {
   slot.follow = true;
   slot.playing = false;
   slot.iteration = 0;
+  ++slot.solves_started;
   slot.output.reset();
   slot.energy_plot.auto_fit = true;
   slot.runner.Start(slot.stage->make_stage(), std::move(input), state->headless);
@@ -499,6 +523,11 @@ std::vector<std::string> ComponentNames(const AppState& state) {
     if (!names.empty()) break;
   }
   return names;
+}
+
+void ReportError(AppState* state, const std::string& message) {
+  state->errors.push_back(message);
+  state->messages.push_back({"error: " + message, state->clock_s});
 }
 
 void PostMessage(AppState* state, const std::string& text) {

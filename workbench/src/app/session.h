@@ -31,9 +31,13 @@ void CancelDemo(AppState* state);  // stops after the image being written; keeps
 void PollDemo(AppState* state);
 
 // Opens by kind: a folder (dataset), a .jsonl (trace) or a .json (annotation). Errors become
-// state->errors entries (InputError messages); returns false on error.
+// state->errors entries (InputError messages; "PATH: no such file" for a missing path) and
+// leave nothing of the previous document shown; returns false on error. Annotations take
+// their category from state->category when set, else from category.json beside them.
 bool OpenPath(AppState* state, const std::string& path);
 bool OpenDataset(AppState* state, const std::string& dir);
+// Closes the open annotation or trace: no image, no solver state, no status line.
+void CloseDocument(AppState* state);
 bool OpenAnnotation(AppState* state, const std::string& path);
 bool OpenTrace(AppState* state, const std::string& path);
 // Selects entry `index` of the dataset and opens it; then calibrates it.
@@ -77,6 +81,8 @@ std::vector<std::string> ComponentNames(const AppState& state);
 // message log (View > Messages) after that.
 constexpr double kMessageSeconds = 5.0;
 void PostMessage(AppState* state, const std::string& text);
+// An error: the modal popup, and the message log.
+void ReportError(AppState* state, const std::string& message);
 // The message the status bar shows now, or null when none is recent.
 const AppState::Message* RecentMessage(const AppState& state);
 // Seconds until the UI changes on its own (a message expires); a window idles that long.

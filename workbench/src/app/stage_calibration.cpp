@@ -91,14 +91,16 @@ void OptionsUi(AppState* state) {
   float prior = static_cast<float>(o.focal_prior);
   float weight = static_cast<float>(o.focal_prior_weight);
   ImGui::PushItemWidth(-118.0f);
-  changed |= ImGui::DragFloat("focal prior", &prior, 5.0f, 0.0f, 10000.0f, "%.0f px");
+  changed |= OptionEdited(state, ImGui::DragFloat("focal prior", &prior, 5.0f, 0.0f, 10000.0f,
+                                                 "%.0f px", ImGuiSliderFlags_AlwaysClamp));
   HelpMarker(
       "The weak focal prior (pixels); 0 = 1.2 x the larger image side. Used when no "
       "parallel lines fix f.");
-  changed |= ImGui::SliderFloat("prior weight", &weight, 0.0f, 2.0f, "%.2f");
+  changed |= OptionEdited(state, ImGui::SliderFloat("prior weight", &weight, 0.0f, 2.0f, "%.2f",
+                                                   ImGuiSliderFlags_AlwaysClamp));
   HelpMarker("Weight of the focal prior residual.");
   ImGui::PopItemWidth();
-  changed |= ImGui::Checkbox("hold focal", &o.hold_focal);
+  changed |= OptionCheckbox(state, "hold focal", &o.hold_focal);
   HelpMarker("Keep f at the prior (needs a prior > 0).");
   o.focal_prior = prior, o.focal_prior_weight = weight;
   if (o.hold_focal && o.focal_prior <= 0.0 && state->camera) o.focal_prior = state->camera->focal;
@@ -264,6 +266,7 @@ void ApplyHandleAction(const nlohmann::json& action, ActionContext* context) {
     state->errors.push_back("handle: no annotation is open");
     return;
   }
+  PushUndo(state, TakeSnapshot(*state));
   CoordinateFrame& frame = state->object->frame;
   const Eigen::Vector2d to(action["to"][0].get<double>(), action["to"][1].get<double>());
   const std::string name = action["name"].get<std::string>();

@@ -108,34 +108,72 @@ void ResolveWhenLive(AppState* state) {
 
 // ---- The solver panel's options: the weights and the constraint toggles.
 
+// Whether the open category has constraints of `type` (every type when none is open).
+bool CategoryHas(const AppState& state, ConstraintType type) {
+  if (!state.spec) return true;
+  for (const UnaryConstraint& c : state.spec->unary) {
+    if (c.constraint == type) return true;
+  }
+  for (const PairwiseConstraint& c : state.spec->pairwise) {
+    if (c.constraint == type) return true;
+  }
+  return false;
+}
+
+// A toggle per constraint type the category has; true when one changed.
+bool ConstraintToggles(AppState* state) {
+  ProxyFitOptions& o = ProxyFitState(state).options;
+  const std::pair<ConstraintType, bool*> toggles[] = {
+      {ConstraintType::kGlobReflection, &o.glob_reflection}, {ConstraintType::kOnGround, &o.on_ground},
+      {ConstraintType::kSymmetry, &o.symmetry}, {ConstraintType::kOn, &o.on},
+      {ConstraintType::kSide, &o.side}};
+  ImGui::TextDisabled("constraints");
+  bool changed = false, first = true;
+  for (const auto& [type, value] : toggles) {
+    if (!CategoryHas(*state, type)) continue;
+    const char* label = ToString(type);
+    const float width = ImGui::CalcTextSize(label).x + ImGui::GetFrameHeight() + 16.0f;
+    if (!first && ImGui::GetItemRectMax().x + width < ImGui::GetWindowPos().x +
+                                                          ImGui::GetWindowContentRegionMax().x) {
+      ImGui::SameLine();
+    }
+    first = false;
+    changed |= OptionCheckbox(state, label, value);
+  }
+  if (first) {
+    ImGui::TextDisabled("(none in category %s)", state->spec->name.c_str());
+  } else {
+    HelpMarker("Untick a constraint to drop its residual blocks from the fit. Only the "
+               "constraints the category's spec has are shown.");
+  }
+  return changed;
+}
+
 void OptionsUi(AppState* state) {
   ProxyFitOptions& o = ProxyFitState(state).options;
   bool changed = false;
   float wf = static_cast<float>(o.fit_weight), wu = static_cast<float>(o.unary_weight);
   float wp = static_cast<float>(o.pair_weight);
+  constexpr ImGuiSliderFlags kFlags = ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp;
   ImGui::PushItemWidth(-70.0f);
-  changed |= ImGui::SliderFloat("wf", &wf, 0.001f, 10.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
+  changed |= OptionEdited(state, ImGui::SliderFloat("wf", &wf, 0.001f, 10.0f, "%.3f", kFlags));
   HelpMarker(
       "Weight of Efitting (§3.2): projected corners against the initial cuboids', "
       "per normalised-image unit^2 (pixels / f). Paper: 0.03.");
-  changed |= ImGui::SliderFloat("wu", &wu, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  changed |= OptionEdited(state, ImGui::SliderFloat("wu", &wu, 0.01f, 100.0f, "%.2f", kFlags));
   HelpMarker(
       "Weight of Eunary (§3.2): GlobReflection and OnGround, per world unit^2. "
       "Paper: 10.");
-  changed |= ImGui::SliderFloat("wp", &wp, 0.01f, 100.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  changed |= OptionEdited(state, ImGui::SliderFloat("wp", &wp, 0.01f, 100.0f, "%.2f", kFlags));
   HelpMarker("Weight of Epair, eq. (1): Symmetry, On and Side, per world unit^2. Paper: 3.");
   ImGui::PopItemWidth();
   o.fit_weight = wf, o.unary_weight = wu, o.pair_weight = wp;
-  ImGui::TextDisabled("constraints");
-  changed |= ImGui::Checkbox("GlobReflection", &o.glob_reflection);
-  ImGui::SameLine();
-  changed |= ImGui::Checkbox("OnGround", &o.on_ground);
-  changed |= ImGui::Checkbox("Symmetry", &o.symmetry);
-  ImGui::SameLine();
-  changed |= ImGui::Checkbox("On", &o.on);
-  ImGui::SameLine();
-  changed |= ImGui::Checkbox("Side", &o.side);
-  HelpMarker("Untick a constraint to drop its residual blocks from the fit.");
+  if (ImGui::SmallButton("Reset to the paper's weights")) {
+    PushUndo(state, TakeSnapshot(*state));
+    ResetToPaperWeights(state);
+    changed = true;
+  }
+  changed |= ConstraintToggles(state);
   if (changed) ResolveWhenLive(state);
 }
 
@@ -270,6 +308,14 @@ StageDescriptor ProxyFitStage() {
   d.parameters_tab = CuboidTable;
   d.actions = {{"weights", ValidateWeightsAction, ApplyWeightsAction}};
   return d;
+}
+
+void ResetToPaperWeights(AppState* state) {
+  ProxyFitOptions& o = ProxyFitState(state).options;
+  const ProxyFitOptions paper;
+  o.fit_weight = paper.fit_weight, o.unary_weight = paper.unary_weight;
+  o.pair_weight = paper.pair_weight;
+  o.glob_reflection = o.on_ground = o.symmetry = o.on = o.side = true;
 }
 
 ProxyFitData& ProxyFitState(AppState* state) { return state->data<ProxyFitData>(kProxyFitStage); }

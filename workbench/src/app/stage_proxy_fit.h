@@ -34,6 +34,8 @@ struct ProxyFitData : StageData {
 
 ProxyFitData& ProxyFitState(AppState* state);
 const ProxyFitData& ProxyFitState(const AppState& state);
+// wf, wu, wp as the paper gives them (0.03, 10, 3) and every constraint on.
+void ResetToPaperWeights(AppState* state);
 // The last finished fit's output, or null.
 const ProxyFitOutput* ProxyFitResult(const AppState& state);
 

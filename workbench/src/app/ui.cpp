@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "app/commands.h"
 #include "app/panels.h"
 #include "app/session.h"
 #include "app/tour.h"
@@ -25,27 +26,36 @@ bool BeginPanel(AppState* state, const PanelDescriptor& panel, const Rect& rect)
   return ImGui::Begin(panel.title.c_str(), nullptr, kPanelFlags | panel.flags);
 }
 
-void OpenFileDialog(AppState* state, const std::string& kind) {
-  FileDialogState& dialog = state->file_dialog;
-  dialog.open = true;
-  dialog.kind = kind;
-  if (dialog.directory.empty()) {
-    dialog.directory = state->dataset_dir.empty() ? fs::current_path().string() : state->dataset_dir;
-  }
-  dialog.path[0] = '\0';
-}
-
 void DrawMenuBar(AppState* state) {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
-    if (ImGui::MenuItem("Open annotation...")) OpenFileDialog(state, "annotation");
-    if (ImGui::MenuItem("Open dataset folder...")) OpenFileDialog(state, "dataset");
-    if (ImGui::MenuItem("Open trace...")) OpenFileDialog(state, "trace");
-    if (ImGui::MenuItem("Open built-in demo")) EnsureDemoDataset(state);
+    for (const char* name : {"open_annotation", "open_dataset", "open_trace", "open_demo"}) {
+      CommandMenuItem(state, name);
+    }
+    if (ImGui::BeginMenu("Open recent", !state->recent_files.empty())) {
+      for (const std::string& path : state->recent_files) {
+        if (ImGui::MenuItem(path.c_str())) {
+          const std::string chosen = path;  // OpenPath reorders the list
+          OpenPath(state, chosen);
+          break;
+        }
+      }
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
-    if (ImGui::MenuItem("Save capture")) state->save_capture_requested = true;
+    for (const char* name : {"save_annotation", "save_trace", "save_plot_png", "save_plot_csv",
+                             "save_capture"}) {
+      CommandMenuItem(state, name);
+    }
     ImGui::Separator();
-    if (ImGui::MenuItem("Quit")) state->quit_requested = true;
+    CommandMenuItem(state, "quit");
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    CommandMenuItem(state, "undo");
+    CommandMenuItem(state, "redo");
+    ImGui::Separator();
+    CommandMenuItem(state, "reset_weights");
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
@@ -57,10 +67,19 @@ void DrawMenuBar(AppState* state) {
     ImGui::MenuItem("coordinate frame", nullptr, &state->show_frame);
     ImGui::MenuItem("contact graph", nullptr, &state->show_contacts);
     ImGui::MenuItem("cuboids", nullptr, &state->show_cuboids);
+    ImGui::Separator();
+    for (const char* name : {"fit_view", "reset_view", "messages"}) CommandMenuItem(state, name);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Solve")) {
+    for (const char* name : {"play", "previous_iteration", "next_iteration", "previous_image",
+                             "next_image"}) {
+      CommandMenuItem(state, name);
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Tour")) {
-    if (ImGui::MenuItem("Start the guided tour")) StartTour(state);
+    CommandMenuItem(state, "tour");
     ImGui::EndMenu();
   }
   ImGui::EndMainMenuBar();
@@ -146,7 +165,7 @@ void DrawFileDialog(AppState* state) {
   const ImVec2 center = ImGui::GetMainViewport()->GetCenter();
   ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_Appearing);
-  const std::string title = "Open " + dialog.kind + "###open";
+  const std::string title = std::string(dialog.save ? "Save" : "Open") + " " + dialog.kind + "###file";
   if (!ImGui::Begin(title.c_str(), &dialog.open, ImGuiWindowFlags_NoSavedSettings)) {
     ImGui::End();
     return;
@@ -169,7 +188,7 @@ void DrawFileDialog(AppState* state) {
       if (ImGui::Selectable((name + "/").c_str())) dialog.directory = entry.path().string();
     } else {
       const std::string ext = entry.path().extension().string();
-      const bool wanted = dialog.kind == "trace" ? ext == ".jsonl" : ext == ".json";
+      const bool wanted = dialog.save || (dialog.kind == "trace" ? ext == ".jsonl" : ext == ".json");
       if (wanted && ImGui::Selectable(name.c_str())) {
         std::snprintf(dialog.path, sizeof(dialog.path), "%s", entry.path().string().c_str());
       }
@@ -178,7 +197,12 @@ void DrawFileDialog(AppState* state) {
   ImGui::EndChild();
   ImGui::InputText("path", dialog.path, sizeof(dialog.path));
   ImGui::SameLine();
-  if (ImGui::Button("Open") && dialog.path[0] != '\0') {
+  if (dialog.save) {
+    if (ImGui::Button("Save") && dialog.path[0] != '\0') {
+      dialog.open = false;
+      SaveAs(state, dialog.kind, dialog.path);
+    }
+  } else if (ImGui::Button("Open") && dialog.path[0] != '\0') {
     dialog.open = false;
     if (dialog.kind == "dataset") {
       if (OpenDataset(state, dialog.path) && !state->dataset.empty()) SelectEntry(state, 0);
@@ -246,9 +270,25 @@ void DrawInspector(AppState* state, GpuResources* gpu, const Rect& inspector) {
 
 }  // namespace
 
+void OpenFileDialog(AppState* state, const std::string& kind) {
+  FileDialogState& dialog = state->file_dialog;
+  dialog.open = true;
+  dialog.kind = kind;
+  dialog.save = kind.rfind("save_", 0) == 0 || kind == "capture" || kind.rfind("plot_", 0) == 0;
+  dialog.path[0] = '\0';
+  if (dialog.save) {
+    const std::string suggested = SuggestedPath(*state, kind);
+    std::snprintf(dialog.path, sizeof(dialog.path), "%s", suggested.c_str());
+    dialog.directory = fs::path(suggested).parent_path().string();
+  } else if (dialog.directory.empty()) {
+    dialog.directory = state->dataset_dir.empty() ? fs::current_path().string() : state->dataset_dir;
+  }
+}
+
 void DrawWorkbench(AppState* state, GpuResources* gpu) {
   const ImGuiIO& io = ImGui::GetIO();
   const float w = io.DisplaySize.x, h = io.DisplaySize.y;
+  HandleShortcuts(state);
   DrawMenuBar(state);
   const float status_h = 26.0f;
   const Layout layout = ComputeLayout(*state, ImGui::GetFrameHeight(), w, h, status_h);

@@ -7,7 +7,10 @@
 
 #include "app/panels.h"
 #include "app/session.h"
+#include "app/stage_calibration.h"
+#include "app/stage_proxy_fit.h"
 #include "app/tour.h"
+#include "viewaware/file_io.h"
 #include "viewaware/errors.h"
 
 namespace viewaware::app {
@@ -109,16 +112,46 @@ void Workbench::Frame(bool capture) {
     }
     pending_capture_.reset();
   }
-  if (state.save_capture_requested) {
-    state.save_capture_requested = false;
-    const std::string name = "workbench_capture_" + std::to_string(++state.saved_captures) + ".png";
-    std::string why;
-    if (!WriteCapture(state.capture_dir.empty() ? "." : state.capture_dir, name, last_capture_, &why)) {
-      state.errors.push_back(why);
-    } else {
-      PostMessage(&state, "saved " + name);
-    }
+  if (state.save_capture_requested) SaveRequestedCapture();
+  UpdateTitle();
+}
+
+// File > Save capture / Save energy plot as PNG: the frame just drawn (or a panel of it).
+void Workbench::SaveRequestedCapture() {
+  AppState& state = *state_;
+  state.save_capture_requested = false;
+  std::string path = state.save_capture_path;
+  state.save_capture_path.clear();
+  if (path.empty()) {
+    path = (fs::path(state.capture_dir.empty() ? "." : state.capture_dir) /
+            ("workbench_capture_" + std::to_string(state.saved_captures + 1) + ".png"))
+               .string();
   }
+  std::optional<std::string> panel;
+  if (!state.save_capture_panel.empty()) panel = state.save_capture_panel;
+  state.save_capture_panel.clear();
+  try {
+    std::error_code error;
+    if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), error);
+    WritePng(path, CropToPanel(last_capture_, panel));
+  } catch (const InputError& e) {
+    ReportError(&state, e.what());
+    return;
+  }
+  ++state.saved_captures;
+  PostMessage(&state, "saved " + path);
+}
+
+// The window title names the open file.
+void Workbench::UpdateTitle() {
+  const AppState& state = *state_;
+  const std::string& open = !state.annotation_path.empty() ? state.annotation_path : state.trace_path;
+  const std::string title =
+      open.empty() ? "ViewAware Workbench"
+                   : fs::path(open).filename().string() + " - ViewAware Workbench (" + open + ")";
+  if (title == title_) return;
+  title_ = title;
+  context_->SetTitle(title);
 }
 
 Image Workbench::CropToPanel(const Image& frame, const std::optional<std::string>& panel) const {
@@ -179,6 +212,28 @@ bool Workbench::ShouldClose(bool wait) {
   }
   settle_frames_ = kSettleFrames;
   return context_->WaitEvents(NextTimedChange(*state_));
+}
+
+void WriteStateReport(const std::string& path, const Workbench& workbench) {
+  const AppState& state = workbench.state();
+  nlohmann::json messages = nlohmann::json::array();
+  for (const AppState::Message& message : state.messages) messages.push_back(message.text);
+  nlohmann::json solves = nlohmann::json::object();
+  for (const auto& slot : state.stages) solves[slot->name()] = slot->solves_started;
+  const ProxyFitOptions& fit = ProxyFitState(state).options;
+  const CalibrationOptions& calibration = CalibrationState(state).options;
+  const nlohmann::json report = {
+      {"title", workbench.title()},
+      {"annotation", state.annotation_path},
+      {"errors", state.errors},
+      {"messages", messages},
+      {"solves_started", solves},
+      {"focal_prior", calibration.focal_prior},
+      {"focal_prior_weight", calibration.focal_prior_weight},
+      {"weights", {fit.fit_weight, fit.unary_weight, fit.pair_weight}},
+      {"undo", state.history.undo.size()},
+      {"selected_entry", state.selected_entry}};
+  WriteFileAtomically(path, report.dump(2) + "\n");
 }
 
 bool WriteCapture(const std::string& out_dir, const std::string& name, const Image& image,

@@ -33,6 +33,7 @@ class Workbench {
   ~Workbench();
 
   AppState& state() { return *state_; }
+  const AppState& state() const { return *state_; }
   viz::RenderContext& context() { return *context_; }
 
   // One frame: polls solves, applies the next queued action when due, draws the UI and
@@ -55,10 +56,13 @@ class Workbench {
   // Something changes without input: a solve, playback, the demo generator, a queued action
   // or capture, or a mouse button held down.
   bool Animating() const;
+  const std::string& title() const { return title_; }  // the window's, as last set
 
  private:
   Workbench() = default;
   void ApplyDueActions();
+  void SaveRequestedCapture();
+  void UpdateTitle();
 
   std::unique_ptr<viz::RenderContext> context_;
   std::unique_ptr<viz::ImGuiFrame> imgui_;
@@ -74,6 +78,13 @@ class Workbench {
   int settle_frames_ = 0;  // frames still to draw after the last event
   std::string title_;      // the window title last set
 };
+
+// The smallest window the layout fits in (the window cannot be made smaller).
+constexpr int kMinimumWidth = 640, kMinimumHeight = 400;
+
+// What a test of a real window reads back: the options, the window title, the messages and
+// errors, and how many solves each stage started.
+void WriteStateReport(const std::string& path, const Workbench& workbench);
 
 // Writes `image` to out_dir/name (folders created). False with `why` on failure.
 bool WriteCapture(const std::string& out_dir, const std::string& name, const Image& image,

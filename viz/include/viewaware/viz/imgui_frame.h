@@ -7,6 +7,8 @@
 // The built-in font (ProggyClean) is used; no imgui.ini is read or written.
 #pragma once
 
+#include <vector>
+
 #include "viewaware/viz/render_context.h"
 
 struct ImGuiContext;
@@ -45,11 +47,14 @@ class ImGuiFrame {
   ImGuiContext* imgui_context() const { return imgui_; }
 
  private:
+  void ReplayKeyPresses();
+
   RenderContext* context_;
   ImGuiFrameOptions options_;
   ImGuiContext* imgui_ = nullptr;
   bool glfw_backend_ = false;
   bool in_frame_ = false;
+  std::vector<int> replayed_keys_;  // held down for one frame after an early release
 };
 
 }  // namespace viewaware::viz

@@ -35,6 +35,12 @@ struct ContextOptions {
   bool IsValid(std::string* why) const;
 };
 
+// A key that went down (GLFW key code), with the modifiers held.
+struct KeyPress {
+  int key = 0;
+  bool ctrl = false, shift = false;
+};
+
 class RenderContext {
  public:
   virtual ~RenderContext() = default;
@@ -63,6 +69,9 @@ class RenderContext {
   // draws nothing and uses no CPU), then handles the events; true once the user asked to
   // close the window. Offscreen: returns false at once.
   virtual bool WaitEvents(double timeout_s) { return (void)timeout_s, false; }
+  // Window only: the keys pressed since the last call. A press and its release can arrive in
+  // one batch of events (a fast typist, xdotool): ImGuiFrame replays them so none is lost.
+  virtual std::vector<KeyPress> TakeKeyPresses() { return {}; }
   // Window only: the window's title (the open file).
   virtual void SetTitle(const std::string& title) { (void)title; }
   // Window only: the smallest size the user can resize the window to.

@@ -1,0 +1,277 @@
+#include "app/commands.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "app/session.h"
+#include "app/stage_calibration.h"
+#include "app/stage_proxy_fit.h"
+#include "app/tour.h"
+#include "app/undo.h"
+#include "viewaware/errors.h"
+#include "viewaware/file_io.h"
+#include "viewaware/json_writers.h"
+#include "viewaware/labelme.h"
+
+namespace viewaware::app {
+namespace fs = std::filesystem;
+namespace {
+
+// GLFW key codes (glfw3.h) of the keys that are not letters.
+constexpr int kKeySpace = 32, kKeyRight = 262, kKeyLeft = 263, kKeyDown = 264, kKeyUp = 265;
+
+bool HasObject(const AppState& state) { return state.object.has_value(); }
+bool HasTrace(const AppState& state) { return !state.active().trace.iterations.empty(); }
+bool HasDataset(const AppState& state) { return !state.dataset.empty(); }
+
+void TogglePlay(AppState* state) {
+  StageSlot& s = state->active();
+  const int count = static_cast<int>(s.trace.iterations.size());
+  s.playing = !s.playing;
+  if (s.playing && s.iteration >= count - 1) s.iteration = 0;
+  s.follow = false;
+  s.play_accumulator = 0.0;
+}
+
+void StepIteration(AppState* state, int delta) {
+  SetIteration(state, state->active_stage, state->active().iteration + delta);
+}
+
+// The next image in the list as filtered, `delta` rows away.
+void StepImage(AppState* state, int delta) {
+  const int n = static_cast<int>(state->dataset.size());
+  if (n == 0) return;
+  const int from = state->selected_entry < 0 ? (delta > 0 ? -1 : n) : state->selected_entry;
+  SelectEntry(state, std::clamp(from + delta, 0, n - 1));
+  state->scroll_to_selected = true;
+}
+
+void FitViews(AppState* state) {
+  state->image_view.FitView();
+  state->fit_scene_view = true;
+}
+
+const std::vector<Command>& MakeCommands() {
+  static const std::vector<Command> commands = {
+      {"open_annotation", "Open annotation...", "Ctrl+O", 'O', true, false,
+       [](AppState* s) { OpenFileDialog(s, "annotation"); }},
+      {"open_dataset", "Open dataset folder...", "", 0, false, false,
+       [](AppState* s) { OpenFileDialog(s, "dataset"); }},
+      {"open_trace", "Open trace...", "", 0, false, false,
+       [](AppState* s) { OpenFileDialog(s, "trace"); }},
+      {"open_demo", "Open built-in demo", "", 0, false, false,
+       [](AppState* s) { EnsureDemoDataset(s); }},
+      {"save_annotation", "Save annotation...", "Ctrl+S", 'S', true, false,
+       [](AppState* s) { OpenFileDialog(s, "save_annotation"); }, HasObject},
+      {"save_trace", "Save trace...", "", 0, false, false,
+       [](AppState* s) { OpenFileDialog(s, "save_trace"); }, HasTrace},
+      {"save_plot_png", "Save energy plot as PNG...", "", 0, false, false,
+       [](AppState* s) { OpenFileDialog(s, "plot_png"); }, HasTrace},
+      {"save_plot_csv", "Save energy plot as CSV...", "", 0, false, false,
+       [](AppState* s) { OpenFileDialog(s, "plot_csv"); }, HasTrace},
+      {"save_capture", "Save capture...", "", 0, false, false,
+       [](AppState* s) { OpenFileDialog(s, "capture"); }},
+      {"quit", "Quit", "Ctrl+Q", 'Q', true, false, [](AppState* s) { s->quit_requested = true; }},
+      {"undo", "Undo", "Ctrl+Z", 'Z', true, false, Undo, CanUndo},
+      {"redo", "Redo", "Ctrl+Shift+Z", 'Z', true, true, Redo, CanRedo},
+      {"reset_weights", "Reset to the paper's weights", "", 0, false, false,
+       [](AppState* s) {
+         PushUndo(s, TakeSnapshot(*s));
+         ResetToPaperWeights(s);
+         if (s->live_resolve && s->camera) RequestResolve(s, kProxyFitStage);
+       }},
+      {"play", "Play / pause", "Space", kKeySpace, false, false, TogglePlay, HasTrace},
+      {"previous_iteration", "Previous iteration", "Left", kKeyLeft, false, false,
+       [](AppState* s) { StepIteration(s, -1); }, HasTrace},
+      {"next_iteration", "Next iteration", "Right", kKeyRight, false, false,
+       [](AppState* s) { StepIteration(s, 1); }, HasTrace},
+      {"previous_image", "Previous image", "Up", kKeyUp, false, false,
+       [](AppState* s) { StepImage(s, -1); }, HasDataset},
+      {"next_image", "Next image", "Down", kKeyDown, false, false,
+       [](AppState* s) { StepImage(s, 1); }, HasDataset},
+      {"fit_view", "Fit view", "F", 'F', false, false, FitViews},
+      {"reset_view", "Reset 3D view", "", 0, false, false,
+       [](AppState* s) { s->reset_scene_view = true; }},
+      {"messages", "Messages", "", 0, false, false,
+       [](AppState* s) { s->show_message_log = !s->show_message_log; }},
+      {"tour", "Start the guided tour", "", 0, false, false, StartTour},
+  };
+  return commands;
+}
+
+// The annotation as `viewaware fit --out` writes it: the LabelMe file with the frame as
+// edited, the camera, the focal source and the cuboids; unknown fields kept.
+void WriteAnnotation(const AppState& state, const std::string& path) {
+  LabelMeDocument document = ReadLabelMe(state.annotation_path);
+  const CoordinateFrame& frame = state.object->frame;
+  const auto points_of = [&frame](const std::string& label) -> std::vector<Eigen::Vector2d> {
+    if (label == "origin") return {frame.origin};
+    if (label == "up") return {frame.up};
+    for (int i = 0; i < 3; ++i) {
+      if (label == std::string("axis_") + "xyz"[i]) return {frame.axes[i].from, frame.axes[i].to};
+    }
+    return {};
+  };
+  for (LabelMeShape& shape : document.shapes) {
+    std::vector<Eigen::Vector2d> points = points_of(shape.label);
+    if (!points.empty() && points.size() == shape.points.size()) shape.points = points;
+  }
+  // The image stays found from the new folder.
+  const fs::path image = document.ResolvedImagePath();
+  if (!image.empty()) {
+    document.image_path = fs::relative(fs::absolute(image),
+                                       fs::absolute(fs::path(path)).parent_path()).string();
+  }
+  const CalibrationOutput* calibration = CalibrationResult(state);
+  if (calibration != nullptr && calibration->usable) {
+    document.extra["viewaware_camera"] = CameraToJson(calibration->summary.camera);
+    document.extra["viewaware_focal_source"] = ToString(calibration->summary.focal_source);
+  }
+  const ProxyFitOutput* fit = ProxyFitResult(state);
+  if (fit != nullptr) {
+    const std::vector<Cuboid>& boxes = fit->usable ? fit->proxies : fit->initial;
+    nlohmann::json cuboids = nlohmann::json::array();
+    for (size_t i = 0; i < boxes.size() && i < state.object->components.size(); ++i) {
+      const auto v = [](const Eigen::Vector3d& x) { return nlohmann::json{x.x(), x.y(), x.z()}; };
+      nlohmann::json entry = {{"component", state.object->components[i].name()},
+                              {"center", v(boxes[i].center)},
+                              {"size", v(boxes[i].size)}};
+      if (i < fit->init.size()) {
+        entry["init_method"] = ToString(fit->init[i].init_method);
+        entry["gauge"] = fit->init[i].gauge;
+        entry["initial_center"] = v(fit->init[i].cuboid.center);
+        entry["initial_size"] = v(fit->init[i].cuboid.size);
+      }
+      cuboids.push_back(entry);
+    }
+    document.extra["viewaware_cuboids"] = cuboids;
+  }
+  WriteLabelMe(path, document);
+}
+
+// The active stage's energy per iteration: iteration, cost, accepted, one column per term.
+void WritePlotCsv(const AppState& state, const std::string& path) {
+  const Trace& trace = state.active().trace;
+  std::string text = "iteration,cost,accepted";
+  for (const TermInfo& term : trace.header.terms) text += "," + term.name;
+  text += "\n";
+  char number[64];
+  for (const IterationRecord& record : trace.iterations) {
+    std::snprintf(number, sizeof(number), "%d,%.17g,%d", record.iteration, record.cost,
+                  record.accepted ? 1 : 0);
+    text += number;
+    for (size_t t = 0; t < trace.header.terms.size(); ++t) {
+      std::snprintf(number, sizeof(number), ",%.17g",
+                    t < record.terms.size() ? record.terms[t] : NAN);
+      text += number;
+    }
+    text += "\n";
+  }
+  WriteFileAtomically(path, text);
+}
+
+std::string Stem(const AppState& state) {
+  return state.annotation_path.empty() ? "workbench" : fs::path(state.annotation_path).stem().string();
+}
+
+}  // namespace
+
+const std::vector<Command>& Commands() { return MakeCommands(); }
+
+const Command* FindCommand(const std::string& name) {
+  for (const Command& command : Commands()) {
+    if (name == command.name) return &command;
+  }
+  return nullptr;
+}
+
+std::string CommandNames() {
+  std::string names;
+  for (const Command& command : Commands()) names += (names.empty() ? "" : ", ") + std::string(command.name);
+  return names;
+}
+
+void RunCommand(AppState* state, const Command& command) {
+  if (command.enabled == nullptr || command.enabled(*state)) command.run(state);
+}
+
+void CommandMenuItem(AppState* state, const char* name) {
+  const Command* command = FindCommand(name);
+  if (command == nullptr) return;
+  const bool enabled = command->enabled == nullptr || command->enabled(*state);
+  if (ImGui::MenuItem(command->label, command->shortcut[0] ? command->shortcut : nullptr, false,
+                      enabled)) {
+    command->run(state);
+  }
+}
+
+void HandleShortcuts(AppState* state) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput || state->file_dialog.open) return;
+  for (const Command& command : Commands()) {
+    if (command.key == 0 || io.KeyCtrl != command.ctrl || io.KeyShift != command.shift) continue;
+    if (ImGui::IsKeyPressed(command.key, /*repeat=*/!command.ctrl)) {
+      RunCommand(state, command);
+      return;
+    }
+  }
+}
+
+bool SaveAs(AppState* state, const std::string& kind, const std::string& path) {
+  try {
+    if (kind == "save_annotation") {
+      if (!state->object) throw InputError(path, "", "no annotation open");
+      WriteAnnotation(*state, path);
+    } else if (kind == "save_trace") {
+      std::vector<Trace> traces;
+      for (const auto& slot : state->stages) {
+        if (!slot->trace.iterations.empty()) traces.push_back(slot->trace);
+      }
+      WriteTraces(path, traces);
+    } else if (kind == "plot_csv") {
+      WritePlotCsv(*state, path);
+    } else if (kind == "capture" || kind == "plot_png") {
+      state->save_capture_requested = true;  // the frame loop writes the next frame
+      state->save_capture_path = path;
+      state->save_capture_panel = kind == "plot_png" ? "energy" : "";
+      return true;
+    }
+  } catch (const InputError& e) {
+    ReportError(state, e.what());
+    return false;
+  } catch (const std::exception& e) {
+    ReportError(state, FormatInputError(path, "", e.what()));
+    return false;
+  }
+  PostMessage(state, "saved " + path);
+  return true;
+}
+
+std::string SuggestedPath(const AppState& state, const std::string& kind) {
+  const fs::path folder = !state.capture_dir.empty() ? fs::path(state.capture_dir)
+                          : !state.annotation_path.empty()
+                              ? fs::path(state.annotation_path).parent_path()
+                              : fs::current_path();
+  const std::string stem = Stem(state);
+  if (kind == "save_annotation") return (folder / (stem + ".fit.json")).string();
+  if (kind == "save_trace") return (folder / (stem + ".trace.jsonl")).string();
+  if (kind == "plot_png") return (folder / (stem + "_energy.png")).string();
+  if (kind == "plot_csv") return (folder / (stem + "_energy.csv")).string();
+  return (folder / ("workbench_capture_" + std::to_string(state.saved_captures + 1) + ".png"))
+      .string();
+}
+
+void AddRecentFile(AppState* state, const std::string& path) {
+  std::error_code error;
+  const std::string absolute = fs::absolute(path, error).lexically_normal().string();
+  auto& recent = state->recent_files;
+  recent.erase(std::remove(recent.begin(), recent.end(), absolute), recent.end());
+  recent.insert(recent.begin(), absolute);
+  if (recent.size() > 8) recent.resize(8);
+}
+
+}  // namespace viewaware::app

@@ -1,0 +1,59 @@
+#include "app/undo.h"
+
+#include "app/app_state.h"
+#include "app/session.h"
+#include "app/stage_calibration.h"
+#include "app/stage_proxy_fit.h"
+
+namespace viewaware::app {
+namespace {
+
+void Restore(AppState* state, const EditSnapshot& snapshot) {
+  if (state->object) state->object->frame = snapshot.frame;
+  CalibrationState(state).options = snapshot.calibration;
+  ProxyFitState(state).options = snapshot.proxy_fit;
+  CalibrationInputChanged(state);  // re-calibrates, and re-fits after it
+}
+
+// Moves the top of `from` into effect, the current state onto `to`.
+void Swap(AppState* state, std::vector<EditSnapshot>* from, std::vector<EditSnapshot>* to) {
+  if (from->empty() || !state->object) return;
+  to->push_back(TakeSnapshot(*state));
+  const EditSnapshot snapshot = from->back();
+  from->pop_back();
+  Restore(state, snapshot);
+}
+
+}  // namespace
+
+EditSnapshot TakeSnapshot(const AppState& state) {
+  EditSnapshot snapshot;
+  if (state.object) snapshot.frame = state.object->frame;
+  snapshot.calibration = CalibrationState(state).options;
+  snapshot.proxy_fit = ProxyFitState(state).options;
+  return snapshot;
+}
+
+void PushUndo(AppState* state, const EditSnapshot& before) {
+  state->history.undo.push_back(before);
+  state->history.redo.clear();
+}
+
+bool CanUndo(const AppState& state) { return !state.history.undo.empty() && state.object; }
+bool CanRedo(const AppState& state) { return !state.history.redo.empty() && state.object; }
+
+void Undo(AppState* state) {
+  if (!CanUndo(*state)) return;
+  Swap(state, &state->history.undo, &state->history.redo);
+  PostMessage(state, "undone");
+}
+
+void Redo(AppState* state) {
+  if (!CanRedo(*state)) return;
+  Swap(state, &state->history.redo, &state->history.undo);
+  PostMessage(state, "redone");
+}
+
+void ClearHistory(AppState* state) { state->history = UndoHistory(); }
+
+}  // namespace viewaware::app
