@@ -7,9 +7,13 @@
 #include <regex>
 #include <sstream>
 
+#include "app/commands.h"
 #include "app/panels.h"
+#include "app/script.h"
 #include "app_test_util.h"
 #include "viewaware/file_io.h"
+#include "viewaware/labelme.h"
+#include "viewaware/trace.h"
 
 namespace viewaware::app {
 namespace {
@@ -137,6 +141,139 @@ TEST_CASE("the 3D view opens framed on the real cookie tin, from outside the box
     off_screen += !(p.x() >= 0 && p.y() >= 0 && p.x() <= w && p.y() <= h);
   }
   CHECK(off_screen > 0);
+}
+
+TEST_CASE("a missing file says no such file and leaves nothing of the previous image shown") {
+  AppState state;
+  state.headless = true;
+  testing::OpenTestDemo(&state);
+  REQUIRE(SelectEntry(&state, 0));
+  FinishStages(&state);
+  REQUIRE(state.object);
+  REQUIRE(!state.status.empty());
+  const std::string missing = testing::AppDemoDir() + "/chair/no_such_chair.json";
+  CHECK_FALSE(OpenPath(&state, missing));
+  REQUIRE(state.errors.size() == 1);
+  CHECK(state.errors[0] == missing + ": no such file");
+  CHECK_FALSE(state.object);
+  CHECK_FALSE(state.camera);
+  CHECK(state.status.empty());
+  CHECK(state.annotation_path.empty());
+  for (const auto& slot : state.stages) CHECK(slot->trace.iterations.empty());
+}
+
+TEST_CASE("--category: an annotation without category.json opens with the category given") {
+  AppState state;
+  state.headless = true;
+  testing::OpenTestDemo(&state);
+  const std::string dir = testing::FreshDir("app_view_category");
+  const std::string chair = state.dataset[FindEntry(state, "chair_01")].path;
+  LabelMeDocument document = ReadLabelMe(chair);
+  document.image_path = fs::absolute(document.ResolvedImagePath()).string();
+  WriteLabelMe(dir + "/chair.json", document);
+  CHECK_FALSE(OpenAnnotation(&state, dir + "/chair.json"));
+  REQUIRE(!state.errors.empty());
+  CHECK(state.errors.back().find("no category.json beside the file") != std::string::npos);
+  state.errors.clear();
+  state.category = "chair";
+  CHECK(OpenAnnotation(&state, dir + "/chair.json"));
+  CHECK(state.errors.empty());
+  CHECK(state.spec->name == "chair");
+}
+
+TEST_CASE("undo and redo restore a handle drag and a weight edit, and re-solve") {
+  auto workbench = testing::HeadlessWorkbench();
+  REQUIRE(workbench);
+  AppState& state = workbench->state();
+  testing::OpenTestDemo(&state);
+  const Script script = ParseScript(R"({"actions": [
+      {"action": "select", "image": "chair_01"},
+      {"action": "handle", "name": "up", "to": [300, 40]},
+      {"action": "weights", "pair": 30}]})", "undo.json", "");
+  const Eigen::Vector2d up_before = [&] {
+    AppState probe;
+    probe.headless = true;
+    testing::OpenTestDemo(&probe);
+    SelectEntry(&probe, FindEntry(probe, "chair_01"));
+    return probe.object->frame.up;
+  }();
+  EnqueueScript(script, &state);
+  std::string why;
+  REQUIRE(workbench->RunQueuedActions(testing::FreshDir("app_view_undo"), &why) == 0);
+  REQUIRE(state.object->frame.up.isApprox(Eigen::Vector2d(300, 40)));
+  REQUIRE(ProxyFitState(state).options.pair_weight == doctest::Approx(30.0));
+  REQUIRE(FindCommand("undo") != nullptr);
+  const int solves = state.slot(kCalibrationStage).solves_started;
+  // The weights action is not an undoable edit (a script sets it); the handle drag is.
+  RunCommand(&state, *FindCommand("undo"));
+  FinishStages(&state);
+  CHECK(state.object->frame.up.isApprox(up_before));
+  CHECK(state.slot(kCalibrationStage).solves_started == solves + 1);
+  RunCommand(&state, *FindCommand("redo"));
+  FinishStages(&state);
+  CHECK(state.object->frame.up.isApprox(Eigen::Vector2d(300, 40)));
+  // Reset to the paper's weights, then undo it.
+  RunCommand(&state, *FindCommand("reset_weights"));
+  CHECK(ProxyFitState(state).options.pair_weight == doctest::Approx(3.0));
+  CHECK(ProxyFitState(state).options.fit_weight == doctest::Approx(0.03));
+  RunCommand(&state, *FindCommand("undo"));
+  FinishStages(&state);
+  CHECK(ProxyFitState(state).options.pair_weight == doctest::Approx(30.0));
+}
+
+TEST_CASE("save from the GUI: the annotation as fit --out writes it, the trace, the plot CSV") {
+  AppState state;
+  state.headless = true;
+  testing::OpenTestDemo(&state);
+  REQUIRE(SelectEntry(&state, FindEntry(state, "chair_01")));
+  FinishStages(&state);
+  state.object->frame.up = Eigen::Vector2d(301, 41);  // an edited handle
+  const std::string dir = testing::FreshDir("app_view_save");
+  REQUIRE(SaveAs(&state, "save_annotation", dir + "/chair.fit.json"));
+  const LabelMeDocument saved = ReadLabelMe(dir + "/chair.fit.json");
+  const LabelMeDocument original = ReadLabelMe(state.annotation_path);
+  CHECK(saved.extra.contains("viewaware_camera"));
+  CHECK(saved.extra["viewaware_cuboids"].size() == state.object->components.size());
+  CHECK(saved.extra["version"] == original.extra["version"]);  // unknown fields kept
+  CHECK(saved.shapes.size() == original.shapes.size());
+  for (const LabelMeShape& shape : saved.shapes) {
+    if (shape.label == "up") CHECK(shape.points[0].isApprox(Eigen::Vector2d(301, 41)));
+  }
+  // The image is found from the new folder.
+  CHECK(fs::exists(saved.ResolvedImagePath()));
+  CHECK(state.messages.back().text == "saved " + dir + "/chair.fit.json");
+
+  REQUIRE(SaveAs(&state, "save_trace", dir + "/chair.trace.jsonl"));
+  const std::vector<Trace> traces = ReadTraces(dir + "/chair.trace.jsonl");
+  REQUIRE(traces.size() == 2);
+  CHECK(traces[1].iterations.size() == state.slot(kProxyFitStage).trace.iterations.size());
+
+  state.active_stage = kProxyFitStage;
+  REQUIRE(SaveAs(&state, "plot_csv", dir + "/energy.csv"));
+  std::ifstream csv(dir + "/energy.csv");
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  CHECK(header.rfind("iteration,cost,accepted,", 0) == 0);
+  const double cost = std::stod(first.substr(first.find(',') + 1));
+  CHECK(cost == doctest::Approx(state.slot(kProxyFitStage).trace.iterations[0].cost));
+  // A folder that cannot be written: an error, no crash.
+  CHECK_FALSE(SaveAs(&state, "plot_csv", "/proc/no/energy.csv"));
+  CHECK(!state.errors.empty());
+}
+
+TEST_CASE("a message stays in the status bar for five seconds and in the log after") {
+  AppState state;
+  state.clock_s = 10.0;
+  PostMessage(&state, "saved x.png");
+  REQUIRE(RecentMessage(state) != nullptr);
+  CHECK(NextTimedChange(state) == doctest::Approx(kMessageSeconds + 0.05));
+  state.clock_s = 10.0 + kMessageSeconds - 0.1;
+  CHECK(RecentMessage(state) != nullptr);
+  state.clock_s = 10.0 + kMessageSeconds + 0.1;
+  CHECK(RecentMessage(state) == nullptr);
+  CHECK(state.messages.size() == 1);  // the log keeps it
+  CHECK(NextTimedChange(state) == doctest::Approx(10.0));
 }
 
 }  // namespace
