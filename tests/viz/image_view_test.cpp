@@ -58,7 +58,7 @@ TEST_CASE("an image panel fits, then zooms about the mouse and keeps the picked 
   // The mouse rests on the seat: find where that is once the panel has fitted the image.
   Eigen::Vector2d under;
   rig.RenderWindow(1, input, [&] { ImagePanel("image", texture, ImVec2(-1, -1), &state); });
-  REQUIRE(state.fitted);
+  REQUIRE_FALSE(state.zoomed);  // fitted to the panel every frame until zoomed
   CHECK(state.view.zoom == doctest::Approx(284.0 / 480.0));  // 300 - 2 * 8 high
   const Eigen::Vector2d seat = state.view.ScreenFromImage(camera.Project({0.1, -0.1, 0.475}));
   input.mouse_x = static_cast<float>(seat.x());

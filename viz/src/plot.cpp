@@ -73,20 +73,35 @@ void DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, Ax
   double step = NiceStep(hi - lo, target);
   if (scale != AxisScale::kLinear) step = std::max(1.0, std::round(step));  // whole decades
   const double first = std::ceil(lo / step) * step;
+  // Tick positions (in axis units) and their labels.
+  std::vector<std::pair<double, std::string>> ticks;
   for (double c = first; c <= hi + 1e-9 * step; c += step) {
-    const float y = static_cast<float>(area.max.y - (c - lo) / (hi - lo) * area.height());
-    draw_list->AddLine(ImVec2(area.min.x, y), ImVec2(area.max.x, y), grid, 1.0f);
-    std::string label;
     if (scale == AxisScale::kLog10) {
       char buffer[32];
       std::snprintf(buffer, sizeof(buffer), "1e%d", static_cast<int>(std::lround(c)));
-      label = buffer;
+      ticks.push_back({c, buffer});
     } else {
-      label = FormatValue(ScaleInverse(scale, c, threshold));
+      ticks.push_back({c, FormatValue(ScaleInverse(scale, c, threshold))});
     }
+  }
+  // A log axis over less than a decade or two would show one label or none: the ends too.
+  if (scale == AxisScale::kLog10 && ticks.size() < 2) {
+    const float min_gap = 1.2f * ImGui::GetTextLineHeight();
+    for (double c : {lo, hi}) {
+      bool clear = true;
+      for (const auto& tick : ticks) {
+        clear = clear && std::abs(tick.first - c) / (hi - lo) * area.height() > min_gap;
+      }
+      if (clear) ticks.push_back({c, FormatValue(std::pow(10.0, c))});
+    }
+  }
+  for (const auto& [c, label] : ticks) {
+    const float y = static_cast<float>(area.max.y - (c - lo) / (hi - lo) * area.height());
+    draw_list->AddLine(ImVec2(area.min.x, y), ImVec2(area.max.x, y), grid, 1.0f);
     const ImVec2 size = ImGui::CalcTextSize(label.c_str());
-    draw_list->AddText(ImVec2(area.min.x - size.x - 6.0f, std::floor(y - 0.5f * size.y)), text,
-                       label.c_str());
+    const float label_y = std::clamp(std::floor(y - 0.5f * size.y), area.min.y - 0.5f * size.y,
+                                     area.max.y - 0.5f * size.y);
+    draw_list->AddText(ImVec2(area.min.x - size.x - 6.0f, label_y), text, label.c_str());
   }
 }
 
@@ -678,7 +693,10 @@ int BarChart(const char* id, const std::vector<Bar>& bars, const BarChartOptions
              terms, term_colors, {});
   const int hovered_bar = SlotUnderMouse(hovered, area, ImGui::GetIO().MousePos,
                                          static_cast<int>(bars.size()));
-  DrawBars(draw_list, area, bars, options, range, hovered_bar);
+  const int lit = hovered_bar >= 0 ? hovered_bar
+                  : options.highlighted < static_cast<int>(bars.size()) ? options.highlighted
+                                                                        : -1;
+  DrawBars(draw_list, area, bars, options, range, lit);
   draw_list->AddRect(area.min, area.max, ImGui::GetColorU32(ImGuiCol_Border));
   DrawAxisLabelBelow(draw_list, area, "residual block");
   if (hovered_bar >= 0) ShowBarTooltip(bars[hovered_bar], hovered_bar);

@@ -42,6 +42,7 @@ struct StageSlot {
   int seen_version = -1;          // runner version copied into `trace`
   Trace trace;                    // the solve being shown (live, finished or replayed)
   bool from_file = false;         // replayed from a .jsonl
+  std::optional<Trace> recorded;  // the replayed file's run, kept beside a new solve of it
   int iteration = 0;              // cursor into trace.iterations
   bool follow = true;             // the cursor follows new iterations while solving
   bool playing = false;

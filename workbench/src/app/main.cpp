@@ -6,6 +6,7 @@
 // Exit codes: 0 success, 1 the run failed (e.g. no context), 2 bad input or usage.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -153,7 +154,8 @@ int main(int argc, char** argv) {
   if (!workbench) return 1;
   app::AppState& state = workbench->state();
   state.category = c.category;
-  workbench->context().SetMinimumSize(app::kMinimumWidth, app::kMinimumHeight);
+  workbench->context().SetMinimumSize(std::min(app::kMinimumWidth, c.width),
+                                      std::min(app::kMinimumHeight, c.height));
   if (!c.input.empty()) {
     if (app::OpenPath(&state, c.input) && !state.dataset.empty() && !state.object) {
       app::SelectEntry(&state, 0);

@@ -36,7 +36,9 @@ void DrawResidualsTab(AppState* state, GpuResources*) {
              "current iteration, coloured by term. Hover a bar to highlight its constraint's "
              "components in the image and 3D views.");
   ImGui::SameLine();
-  if (dominant >= 0 && sum > 0.0) {
+  if (sum < kRoundOffCost) {
+    ImGui::Text("converged to round-off: every residual ~0 (sum %.1e)", sum);
+  } else if (dominant >= 0 && sum > 0.0) {
     std::string who;
     for (const auto& c : blocks[dominant].components) who += (who.empty() ? "" : ", ") + c;
     ImGui::Text("dominant: %s (%s) %.0f%%", blocks[dominant].constraint.c_str(), who.c_str(),
@@ -44,6 +46,7 @@ void DrawResidualsTab(AppState* state, GpuResources*) {
   }
   viz::BarChartOptions options;
   options.y_scale = state->bars_log_scale ? viz::AxisScale::kLog10 : viz::AxisScale::kLinear;
+  options.highlighted = state->forced_hovered_bar;  // a tour step's bar, in a window too
   const ImVec2 at = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   options.size = ImVec2(avail.x, std::max(60.0f, avail.y - 4.0f));

@@ -73,7 +73,11 @@ void Scrubber(AppState* state, StageSlot* slot) {
   } else {
     ImGui::TextDisabled(s.runner.running() ? "solving..." : "not run");
   }
-  if (s.from_file) ImGui::TextDisabled("replaying a trace file");
+  if (s.from_file) {
+    ImGui::TextDisabled("replaying a trace file");
+    HelpMarker("Changing a weight re-solves; the file's run stays in the energy plot as "
+               "\"recorded\".");
+  }
 }
 
 }  // namespace
@@ -129,6 +133,12 @@ void DrawEnergyPanel(AppState* state, GpuResources*) {
     for (double v : terms[t]) any = any || v > 0.0;
     if (!any) continue;
     series.push_back({term.name, nullptr, terms[t].data(), n, 0, nullptr});
+  }
+  std::vector<double> recorded;
+  if (slot.recorded) {
+    for (const IterationRecord& record : slot.recorded->iterations) recorded.push_back(record.cost);
+    series.push_back({"recorded", nullptr, recorded.data(), static_cast<int>(recorded.size()),
+                      IM_COL32(150, 150, 150, 255), nullptr});
   }
   viz::LinePlotOptions options;
   options.size = ImVec2(-1.0f, -1.0f);

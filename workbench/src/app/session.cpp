@@ -353,6 +353,12 @@ void RunStage(AppState* state, const std::string& name) {
     AddError(state, name + ": " + why);
     return;
   }
+  if (slot.from_file) {
+    // A weight touched while replaying: the file's run stays, beside the new one.
+    slot.recorded = std::move(slot.trace);
+    PostMessage(state, name + ": re-solving; the recorded run from the file stays in the "
+                              "energy plot as \"recorded\"");
+  }
   slot.rerun_pending = false;
   slot.from_file = false;
   slot.follow = true;
@@ -389,6 +395,7 @@ void ResetStage(AppState* state, const std::string& name) {
   slot.energy_plot = viz::LinePlotState();
   slot.rerun_pending = false;
   slot.from_file = false;
+  slot.recorded.reset();
   if (slot.stage->reset) slot.stage->reset(state);
 }
 
@@ -438,6 +445,10 @@ void UpdateStatus(AppState* state) {
                     std::to_string(active.trace.iterations.size());
   } else if (active.output) {
     state->status = active.output->brief_report;
+    if (!active.trace.iterations.empty() &&
+        active.trace.iterations.back().cost < kRoundOffCost) {
+      state->status = "converged to round-off (cost ~0): " + state->status;
+    }
   } else if (!active.trace.iterations.empty()) {
     const SolveSummary& s = active.trace.summary;
     state->status = active.trace.header.stage + ": " + ToString(s.termination) + " after " +

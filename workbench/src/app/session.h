@@ -77,6 +77,9 @@ std::vector<Cuboid> DisplayCuboids(const AppState& state);
 // Component names of the open object, else of the decoded trace's parameter blocks.
 std::vector<std::string> ComponentNames(const AppState& state);
 
+// A cost below this is floating-point round-off, not a residual: "converged to round-off".
+constexpr double kRoundOffCost = 1e-20;
+
 // A message the status bar shows for kMessageSeconds (over the solver's status), kept in the
 // message log (View > Messages) after that.
 constexpr double kMessageSeconds = 5.0;

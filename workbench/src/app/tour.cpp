@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include "app/panels.h"
+#include "app/stage_proxy_fit.h"
 #include "viewaware/errors.h"
 
 namespace viewaware::app {
@@ -52,6 +53,7 @@ void LoadTour(AppState* state) {
 
 void StartTour(AppState* state) {
   LoadTour(state);
+  ResetToPaperWeights(state);  // the steps' text quotes the paper's weights
   state->tour.active = true;
   state->tour.step = 0;
   state->tour.applied_step = -1;
@@ -64,6 +66,15 @@ void ShowTourStep(AppState* state, int index) {
   state->tour.step = std::clamp(index, 0, static_cast<int>(state->tour.steps.size()) - 1);
   state->tour.applied_step = state->tour.step;
   state->set_shown("tour", true);
+}
+
+void EndTour(AppState* state) {
+  state->tour.active = false;
+  state->set_shown("tour", false);
+  state->pending_actions.clear();
+  // Nothing the steps highlighted stays highlighted.
+  state->forced_hovered_bar = state->hovered_bar = -1;
+  state->selected_component = state->hovered_component = -1;
 }
 
 void PollTour(AppState* state) {
@@ -97,6 +108,10 @@ void DrawTourPanel(AppState* state, GpuResources*) {
     return;
   }
   const TourStep& step = tour.steps[tour.step];
+  // The text scrolls; Back / Next / End tour stay at the bottom of the panel, in one place
+  // whatever the step's length.
+  const float buttons_h = state->headless ? 0.0f : ImGui::GetFrameHeightWithSpacing() + 4.0f;
+  ImGui::BeginChild("tour_text", ImVec2(0, -buttons_h));
   ImGui::TextDisabled("Step %d of %d", tour.step + 1, static_cast<int>(tour.steps.size()));
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.85f, 0.4f, 1.0f));
   ImGui::TextWrapped("%s", step.title.c_str());
@@ -107,8 +122,9 @@ void DrawTourPanel(AppState* state, GpuResources*) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   ImGui::TextWrapped("Paper: %s", step.reference.c_str());
   ImGui::PopStyleColor();
-  ImGui::Spacing();
+  ImGui::EndChild();
   if (!state->headless) {
+    ImGui::Separator();
     ImGui::BeginDisabled(tour.step == 0);
     if (ImGui::Button("< Back")) --tour.step;
     ImGui::EndDisabled();
@@ -117,10 +133,7 @@ void DrawTourPanel(AppState* state, GpuResources*) {
     if (ImGui::Button("Next >")) ++tour.step;
     ImGui::EndDisabled();
     ImGui::SameLine();
-    if (ImGui::Button("End tour")) {
-      tour.active = false;
-      state->set_shown("tour", false);
-    }
+    if (ImGui::Button("End tour")) EndTour(state);
   }
 }
 

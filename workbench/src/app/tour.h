@@ -19,10 +19,13 @@ const std::string& EmbeddedTourJson();  // generated from workbench/tours/tour.j
 // InputError naming the step and field.
 std::vector<TourStep> ParseTour(const std::string& json_text, const std::string& origin);
 
-// Loads the embedded tour, shows its panel and applies step 0.
+// Loads the embedded tour, resets the weights to the paper's, shows its panel and applies
+// step 0.
 void StartTour(AppState* state);
 // Shows step `index` (its actions are the caller's business: a script or PollTour).
 void ShowTourStep(AppState* state, int index);
+// Hides the tour and clears what its steps highlighted (bar, component).
+void EndTour(AppState* state);
 // GUI: when Next / Back changed the step, queues that step's actions.
 void PollTour(AppState* state);
 // The headless tour: per step, tour_step + its actions + a capture of the whole UI.

@@ -28,11 +28,13 @@ bool BeginPanel(AppState* state, const PanelDescriptor& panel, const Rect& rect)
 
 void DrawMenuBar(AppState* state) {
   if (!ImGui::BeginMainMenuBar()) return;
+  // Five rows, two separators, then Quit: where it always was (the random-input test's
+  // driver clicks it there).
   if (ImGui::BeginMenu("File")) {
-    for (const char* name : {"open_annotation", "open_dataset", "open_trace", "open_demo"}) {
+    for (const char* name : {"open_annotation", "open_dataset", "open_trace"}) {
       CommandMenuItem(state, name);
     }
-    if (ImGui::BeginMenu("Open recent", !state->recent_files.empty())) {
+    if (ImGui::BeginMenu("Open recent")) {
       for (const std::string& path : state->recent_files) {
         if (ImGui::MenuItem(path.c_str())) {
           const std::string chosen = path;  // OpenPath reorders the list
@@ -40,12 +42,17 @@ void DrawMenuBar(AppState* state) {
           break;
         }
       }
+      if (!state->recent_files.empty()) ImGui::Separator();
+      CommandMenuItem(state, "open_demo");
       ImGui::EndMenu();
     }
     ImGui::Separator();
-    for (const char* name : {"save_annotation", "save_trace", "save_plot_png", "save_plot_csv",
-                             "save_capture"}) {
-      CommandMenuItem(state, name);
+    if (ImGui::BeginMenu("Save")) {
+      for (const char* name : {"save_annotation", "save_trace", "save_plot_png", "save_plot_csv",
+                               "save_capture"}) {
+        CommandMenuItem(state, name);
+      }
+      ImGui::EndMenu();
     }
     ImGui::Separator();
     CommandMenuItem(state, "quit");
@@ -110,6 +117,10 @@ void DrawStatusBar(AppState* state, const Rect& rect) {
   } else {
     const std::string text = state->status.empty() ? std::string("ready") : state->status;
     ImGui::TextUnformatted(text.c_str());
+    if (text.find("; E ") != std::string::npos) {
+      HelpMarker("cost is what Ceres minimises, 0.5 x the sum of squared residuals; E is the "
+                 "paper's energy, the sum itself: E = 2 x cost.");
+    }
   }
   if (!state->messages.empty()) {
     const std::string label = "messages (" + std::to_string(state->messages.size()) + ")";
@@ -220,34 +231,72 @@ struct Layout {
   Rect inspector;
 };
 
+// One column of the layout: its windows top to bottom, each with its share of the height;
+// hidden ones give their share to the others (no hole).
+struct Cell {
+  std::string name;  // a window, or "inspector"
+  float share;
+  bool shown;
+};
+
+void PlaceColumn(const std::vector<Cell>& cells, float x, float top, float width, float height,
+                 Layout* layout) {
+  float total = 0.0f;
+  for (const Cell& cell : cells) total += cell.shown ? cell.share : 0.0f;
+  float y = top;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (!cells[i].shown) continue;
+    const float h = std::floor(height * cells[i].share / total);
+    const bool last = std::none_of(cells.begin() + i + 1, cells.end(),
+                                   [](const Cell& c) { return c.shown; });
+    const Rect rect{x, y, width, last ? top + height - y : h};
+    if (cells[i].name == "inspector") {
+      layout->inspector = rect;
+    } else {
+      layout->windows.push_back({cells[i].name, rect});
+    }
+    y += h;
+  }
+}
+
 Layout ComputeLayout(const AppState& state, float top, float w, float h, float status_h) {
   const float body_h = h - top - status_h;
-  const float col_a = std::floor(0.19f * w), col_b = std::floor(0.43f * w);
-  const float col_c = w - col_a - col_b;
-  const float top_h = std::floor(0.56f * body_h);
-  const float dataset_h = std::floor(0.36f * body_h);
-  const float scene_h = std::floor(0.46f * body_h);
   const bool touring = state.shown("tour") && state.tour.active;
-  const float tour_extra = touring ? 0.12f * body_h : 0.0f;
+  bool any_tab = false;
+  for (const PanelDescriptor& panel : Panels()) {
+    any_tab = any_tab || (panel.place == PanelPlace::kInspectorTab && state.shown(panel.name));
+  }
+  const std::vector<Cell> left = {{touring ? "tour" : "dataset", touring ? 0.48f : 0.36f,
+                                   state.shown(touring ? "tour" : "dataset")},
+                                  {"solver", touring ? 0.52f : 0.64f, state.shown("solver")}};
+  const std::vector<Cell> middle = {{"image", 0.56f, state.shown("image")},
+                                    {"energy", 0.44f, state.shown("energy")}};
+  const std::vector<Cell> right = {{"scene3d", 0.46f, state.shown("scene3d")},
+                                   {"inspector", 0.54f, any_tab}};
+  const auto shown = [](const std::vector<Cell>& cells) {
+    return std::any_of(cells.begin(), cells.end(), [](const Cell& c) { return c.shown; });
+  };
+  // Column widths: an empty column's width goes to the others, in proportion.
+  float share[3] = {0.19f, 0.43f, 0.38f};
+  const bool has[3] = {shown(left), shown(middle), shown(right)};
+  float total = 0.0f;
+  for (int i = 0; i < 3; ++i) total += has[i] ? share[i] : 0.0f;
   Layout layout;
-  if (!touring) layout.windows.push_back({"dataset", Rect{0, top, col_a, dataset_h}});
-  if (touring) layout.windows.push_back({"tour", Rect{0, top, col_a, dataset_h + tour_extra}});
-  layout.windows.push_back(
-      {"solver", Rect{0, top + dataset_h + tour_extra, col_a, body_h - dataset_h - tour_extra}});
-  layout.windows.push_back({"image", Rect{col_a, top, col_b, top_h}});
-  layout.windows.push_back({"energy", Rect{col_a, top + top_h, col_b, body_h - top_h}});
-  layout.windows.push_back({"scene3d", Rect{col_a + col_b, top, col_c, scene_h}});
-  layout.inspector = Rect{col_a + col_b, top + scene_h, col_c, body_h - scene_h};
+  float x = 0.0f;
+  const std::vector<Cell>* columns[3] = {&left, &middle, &right};
+  for (int i = 0; i < 3; ++i) {
+    if (!has[i]) continue;
+    const bool last = (i == 2) || (i == 1 && !has[2]) || (i == 0 && !has[1] && !has[2]);
+    const float width = last ? w - x : std::floor(w * share[i] / std::max(total, 1e-3f));
+    PlaceColumn(*columns[i], x, top, width, body_h, &layout);
+    x += width;
+  }
   return layout;
 }
 
 // The inspector: one tab per shown inspector-tab panel, in table order.
 void DrawInspector(AppState* state, GpuResources* gpu, const Rect& inspector) {
-  bool any_tab = false;
-  for (const PanelDescriptor& panel : Panels()) {
-    any_tab = any_tab || (panel.place == PanelPlace::kInspectorTab && state->shown(panel.name));
-  }
-  if (!any_tab) return;
+  if (!inspector.valid()) return;  // every tab hidden
   ImGui::SetNextWindowPos(ImVec2(inspector.x, inspector.y), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(inspector.w, inspector.h), ImGuiCond_Always);
   if (ImGui::Begin("Inspector", nullptr, kPanelFlags) && ImGui::BeginTabBar("inspector_tabs")) {

@@ -80,6 +80,7 @@ struct BarChartOptions {
   ImVec2 size = ImVec2(-1.0f, 200.0f);
   AxisScale y_scale = AxisScale::kLinear;
   double symlog_threshold = 1.0;
+  int highlighted = -1;  // a bar drawn as hovered while the mouse is elsewhere (a tour step)
 };
 
 // One bar per residual block, coloured by term, with a legend of terms. Hover names the
