@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/panels.h"
 #include "app/script.h"
+#include "app/tour.h"
 #include "app_test_util.h"
 #include "viewaware/file_io.h"
 #include "viewaware/labelme.h"
@@ -260,6 +261,80 @@ TEST_CASE("save from the GUI: the annotation as fit --out writes it, the trace, 
   // A folder that cannot be written: an error, no crash.
   CHECK_FALSE(SaveAs(&state, "plot_csv", "/proc/no/energy.csv"));
   CHECK(!state.errors.empty());
+}
+
+TEST_CASE("the tour starts from the paper's weights and End tour leaves nothing highlighted") {
+  AppState state;
+  state.headless = true;
+  testing::OpenTestDemo(&state);
+  REQUIRE(SelectEntry(&state, 0));
+  FinishStages(&state);
+  ProxyFitState(&state).options.pair_weight = 100.0;
+  StartTour(&state);
+  CHECK(ProxyFitState(state).options.pair_weight == doctest::Approx(3.0));
+  state.forced_hovered_bar = 2;
+  state.selected_component = 1;
+  EndTour(&state);
+  CHECK_FALSE(state.tour.active);
+  CHECK(HighlightedBar(state) == -1);
+  CHECK(HighlightedComponents(state).empty());
+}
+
+TEST_CASE("re-solving a replayed trace keeps the recorded run beside the new one") {
+  AppState state;
+  state.headless = true;
+  testing::OpenTestDemo(&state);
+  REQUIRE(SelectEntry(&state, 0));
+  FinishStages(&state);
+  const std::string trace = testing::FreshDir("app_view_replay") + "/run.jsonl";
+  REQUIRE(SaveAs(&state, "save_trace", trace));
+  REQUIRE(OpenTrace(&state, trace));
+  StageSlot& fit = state.slot(kProxyFitStage);
+  REQUIRE(fit.from_file);
+  const size_t recorded = fit.trace.iterations.size();
+  ProxyFitState(&state).options.pair_weight = 30.0;
+  RequestResolve(&state, kProxyFitStage);
+  FinishStages(&state);
+  REQUIRE(fit.recorded);
+  CHECK(fit.recorded->iterations.size() == recorded);
+  CHECK_FALSE(fit.from_file);
+  CHECK(fit.trace.header.terms[fit.trace.TermIndex("pair")].weight == doctest::Approx(30.0));
+  CHECK(state.messages.back().text.find("recorded") != std::string::npos);
+}
+
+TEST_CASE("a hidden panel leaves no hole: its neighbours take its place") {
+  auto workbench = testing::HeadlessWorkbench(1280, 800);
+  REQUIRE(workbench);
+  AppState& state = workbench->state();
+  workbench->Frame();
+  const Rect image = state.panels.at("image").rect, energy = state.panels.at("energy").rect;
+  REQUIRE(image.valid());
+  state.set_shown("energy", false);
+  state.set_shown("dataset", false);
+  workbench->Frame();
+  const Rect tall = state.panels.at("image").rect;
+  CHECK(tall.y == image.y);
+  CHECK(tall.h == doctest::Approx(energy.y + energy.h - image.y));
+  CHECK(state.panels.at("solver").rect.y == image.y);  // the solver fills the left column
+  CHECK_FALSE(state.panels.at("energy").rect.valid());
+}
+
+TEST_CASE("the cookie tin: only its category's constraint, and converged to round-off") {
+  const std::string tin = CookieTinAnnotation();
+  if (tin.empty()) {
+    MESSAGE("skipped: the cookie-tin photo is not in ../shared/realdata or /work/shared");
+    return;
+  }
+  AppState state;
+  state.headless = true;
+  REQUIRE(OpenAnnotation(&state, tin));
+  FinishStages(&state);
+  state.active_stage = kProxyFitStage;
+  PollStages(&state, 0.0);
+  INFO(state.status);
+  CHECK(state.status.rfind("converged to round-off", 0) == 0);
+  REQUIRE(state.spec);
+  CHECK(state.spec->pairwise.empty());  // no Symmetry / On / Side toggles to show
 }
 
 TEST_CASE("a message stays in the status bar for five seconds and in the log after") {
