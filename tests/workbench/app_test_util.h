@@ -31,6 +31,14 @@ inline void OpenTestDemo(app::AppState* state) {
   state->headless = headless;
 }
 
+// A headless state on the test demo with image `index` open, calibrated and fitted.
+inline void OpenTestDemoImage(app::AppState* state, int index = 0) {
+  state->headless = true;
+  OpenTestDemo(state);
+  REQUIRE(app::SelectEntry(state, index));
+  app::FinishStages(state);
+}
+
 // A headless workbench (egl, else osmesa) of 1280 x 800 on the test demo dataset.
 inline std::unique_ptr<app::Workbench> HeadlessWorkbench(int width = 1280, int height = 800) {
   app::WorkbenchOptions options;

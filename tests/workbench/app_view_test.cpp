@@ -146,10 +146,7 @@ TEST_CASE("the 3D view opens framed on the real cookie tin, from outside the box
 
 TEST_CASE("a missing file says no such file and leaves nothing of the previous image shown") {
   AppState state;
-  state.headless = true;
-  testing::OpenTestDemo(&state);
-  REQUIRE(SelectEntry(&state, 0));
-  FinishStages(&state);
+  testing::OpenTestDemoImage(&state);
   REQUIRE(state.object);
   REQUIRE(!state.status.empty());
   const std::string missing = testing::AppDemoDir() + "/chair/no_such_chair.json";
@@ -224,10 +221,8 @@ TEST_CASE("undo and redo restore a handle drag and a weight edit, and re-solve")
 
 TEST_CASE("save from the GUI: the annotation as fit --out writes it, the trace, the plot CSV") {
   AppState state;
-  state.headless = true;
-  testing::OpenTestDemo(&state);
-  REQUIRE(SelectEntry(&state, FindEntry(state, "chair_01")));
-  FinishStages(&state);
+  testing::OpenTestDemoImage(&state);  // chair_01
+  REQUIRE(state.dataset[state.selected_entry].stem == "chair_01");
   state.object->frame.up = Eigen::Vector2d(301, 41);  // an edited handle
   const std::string dir = testing::FreshDir("app_view_save");
   REQUIRE(SaveAs(&state, "save_annotation", dir + "/chair.fit.json"));
@@ -265,10 +260,7 @@ TEST_CASE("save from the GUI: the annotation as fit --out writes it, the trace, 
 
 TEST_CASE("the tour starts from the paper's weights and End tour leaves nothing highlighted") {
   AppState state;
-  state.headless = true;
-  testing::OpenTestDemo(&state);
-  REQUIRE(SelectEntry(&state, 0));
-  FinishStages(&state);
+  testing::OpenTestDemoImage(&state);
   ProxyFitState(&state).options.pair_weight = 100.0;
   StartTour(&state);
   CHECK(ProxyFitState(state).options.pair_weight == doctest::Approx(3.0));
@@ -282,10 +274,7 @@ TEST_CASE("the tour starts from the paper's weights and End tour leaves nothing 
 
 TEST_CASE("re-solving a replayed trace keeps the recorded run beside the new one") {
   AppState state;
-  state.headless = true;
-  testing::OpenTestDemo(&state);
-  REQUIRE(SelectEntry(&state, 0));
-  FinishStages(&state);
+  testing::OpenTestDemoImage(&state);
   const std::string trace = testing::FreshDir("app_view_replay") + "/run.jsonl";
   REQUIRE(SaveAs(&state, "save_trace", trace));
   REQUIRE(OpenTrace(&state, trace));
