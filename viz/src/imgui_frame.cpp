@@ -66,23 +66,29 @@ void ImGuiFrame::BeginFrame(int width, int height, const InputState& input) {
   in_frame_ = true;
 }
 
-// A key pressed and released within one batch of events is down for this frame (ImGui 1.86
-// reads key state, not key events), then up again at the next.
+// A key pressed and released within one batch of events is down for one frame (ImGui 1.86
+// reads key state, not key events), then up again at the next; one such press a frame, with
+// its own modifiers (Ctrl+Z then Q in one batch is not Ctrl+Q).
 void ImGuiFrame::ReplayKeyPresses() {
   ImGuiIO& io = ImGui::GetIO();
   const int count = IM_ARRAYSIZE(io.KeysDown);
   for (int key : replayed_keys_) io.KeysDown[key] = false;
   replayed_keys_.clear();
+  for (const KeyPress& press : context_->TakeKeyPresses()) pending_keys_.push_back(press);
   bool ctrl = false, shift = false;
-  for (const KeyPress& press : context_->TakeKeyPresses()) {
-    if (press.key < 0 || press.key >= count || io.KeysDown[press.key]) continue;
+  while (!pending_keys_.empty()) {
+    const KeyPress press = pending_keys_.front();
+    pending_keys_.pop_front();
+    if (press.key < 0 || press.key >= count || io.KeysDown[press.key]) continue;  // still held
     io.KeysDown[press.key] = true;
     replayed_keys_.push_back(press.key);
-    ctrl = ctrl || press.ctrl;
-    shift = shift || press.shift;
+    ctrl = press.ctrl, shift = press.shift;
+    break;
   }
-  io.KeyCtrl = ctrl || io.KeysDown[GLFW_KEY_LEFT_CONTROL] || io.KeysDown[GLFW_KEY_RIGHT_CONTROL];
-  io.KeyShift = shift || io.KeysDown[GLFW_KEY_LEFT_SHIFT] || io.KeysDown[GLFW_KEY_RIGHT_SHIFT];
+  const bool held_ctrl = io.KeysDown[GLFW_KEY_LEFT_CONTROL] || io.KeysDown[GLFW_KEY_RIGHT_CONTROL];
+  const bool held_shift = io.KeysDown[GLFW_KEY_LEFT_SHIFT] || io.KeysDown[GLFW_KEY_RIGHT_SHIFT];
+  io.KeyCtrl = replayed_keys_.empty() ? held_ctrl : ctrl;
+  io.KeyShift = replayed_keys_.empty() ? held_shift : shift;
 }
 
 void ImGuiFrame::EndFrame() {

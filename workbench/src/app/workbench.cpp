@@ -195,6 +195,7 @@ bool Workbench::Animating() const {
     if (slot->playing || slot->rerun_pending || slot->runner.busy()) return true;
   }
   if (state_->tour.active && state_->tour.step != state_->tour.applied_step) return true;
+  if (ImGui::GetCurrentContext() == nullptr || imgui_->input_pending()) return true;
   const ImGuiIO& io = ImGui::GetIO();
   for (bool down : io.MouseDown) {
     if (down) return true;

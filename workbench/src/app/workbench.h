@@ -75,7 +75,7 @@ class Workbench {
   int captures_written_ = 0;
   std::string capture_error_;
   size_t reported_errors_ = 0;
-  int settle_frames_ = 0;  // frames still to draw after the last event
+  int settle_frames_ = 3;  // frames still to draw after the last event (and at the start)
   std::string title_;      // the window title last set
 };
 

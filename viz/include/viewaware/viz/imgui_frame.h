@@ -7,6 +7,7 @@
 // The built-in font (ProggyClean) is used; no imgui.ini is read or written.
 #pragma once
 
+#include <deque>
 #include <vector>
 
 #include "viewaware/viz/render_context.h"
@@ -45,6 +46,8 @@ class ImGuiFrame {
   void EndFrame();
 
   ImGuiContext* imgui_context() const { return imgui_; }
+  // Key presses not yet replayed (window): the caller draws frames until there are none.
+  bool input_pending() const { return !pending_keys_.empty(); }
 
  private:
   void ReplayKeyPresses();
@@ -55,6 +58,7 @@ class ImGuiFrame {
   bool glfw_backend_ = false;
   bool in_frame_ = false;
   std::vector<int> replayed_keys_;  // held down for one frame after an early release
+  std::deque<KeyPress> pending_keys_;  // presses still to replay, one a frame
 };
 
 }  // namespace viewaware::viz
