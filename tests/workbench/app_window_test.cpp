@@ -106,8 +106,8 @@ i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
 sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
 xdotool mousemove 60 506 keydown ctrl click 1 keyup ctrl; sleep 0.5
 xdotool type 1e9; xdotool key Return; sleep 3; import -window root typed.png
-xdotool key Down; sleep 3; xdotool key ctrl+q
-i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done
+xdotool key Down; sleep 5; xdotool key ctrl+q
+i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
 kill $pid 2> /dev/null
 wait $pid
 )sh";

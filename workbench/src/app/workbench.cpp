@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -209,6 +210,11 @@ bool Workbench::ShouldClose(bool wait) {
   constexpr int kSettleFrames = 3;
   if (!wait || Animating() || settle_frames_ > 0) {
     settle_frames_ = std::max(0, settle_frames_ - 1);
+    // While something moves: at most 60 frames a second (Xvfb has no vsync), waking for input.
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_frame_).count();
+    last_frame_ = now;
+    if (wait && since < 1.0 / 60.0) return context_->WaitEvents(1.0 / 60.0 - since);
     return context_->PollEvents();
   }
   settle_frames_ = kSettleFrames;

@@ -4,6 +4,7 @@
 // the same UI code path deterministically.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -77,6 +78,7 @@ class Workbench {
   size_t reported_errors_ = 0;
   int settle_frames_ = 3;  // frames still to draw after the last event (and at the start)
   std::string title_;      // the window title last set
+  std::chrono::steady_clock::time_point last_frame_;  // when ShouldClose last let a frame run
 };
 
 // The smallest window the layout fits in (the window cannot be made smaller).
