@@ -129,8 +129,10 @@ TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as
       {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
   WriteFileAtomically(dir + "/session.sh", kIdleSession);
   const std::string command = "cd '" + dir +
-                              "' && env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -a -s '-screen 0 "
+                              "' && env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -n 97 -s '-screen 0 "
                               "1280x800x24' sh session.sh '" WORKBENCH_BIN "'";
+  // Its own display number: two concurrent `xvfb-run -a` may pick the same one, and xdotool
+  // would type into the other test's window.
   REQUIRE(std::system(command.c_str()) == 0);  // the workbench quit on Ctrl+Q, with status 0
 
   double t0 = 0.0, t1 = 0.0;
