@@ -16,6 +16,7 @@
 
 #include "app/stage.h"
 #include "app/stage_runner.h"
+#include "app/undo.h"
 #include "viewaware/category.h"
 #include "viewaware/demo.h"
 #include "viewaware/scene.h"
@@ -41,6 +42,7 @@ struct StageSlot {
   int seen_version = -1;          // runner version copied into `trace`
   Trace trace;                    // the solve being shown (live, finished or replayed)
   bool from_file = false;         // replayed from a .jsonl
+  std::optional<Trace> recorded;  // the replayed file's run, kept beside a new solve of it
   int iteration = 0;              // cursor into trace.iterations
   bool follow = true;             // the cursor follows new iterations while solving
   bool playing = false;
@@ -49,6 +51,7 @@ struct StageSlot {
   std::unique_ptr<const StageOutput> output;  // the last finished solve's, until reset
   viz::LinePlotState energy_plot;
   bool rerun_pending = false;     // re-solve once the current solve has stopped
+  int solves_started = 0;         // RunStage calls so far
   const std::string& name() const { return stage->name; }
 };
 
@@ -69,6 +72,7 @@ struct FileDialogState {
   std::string kind;       // "annotation", "dataset", "trace"
   std::string directory;  // the folder being listed
   char path[1024] = {};   // the chosen path
+  bool save = false;      // a save dialog (kinds save_*, capture, plot_*)
 };
 
 struct TourStep {
@@ -92,6 +96,7 @@ struct AppState {
   std::string demo_dir;        // where the built-in demo dataset lives (or is generated)
   DemoOptions demo_options;    // what "Open built-in demo" generates (see AppDemoOptions)
   std::string capture_dir;     // where "Save capture" writes ("" = the working folder)
+  std::string category;        // --category / the picker: overrides category.json ("" = none)
 
   // The open data.
   std::vector<DatasetEntry> dataset;
@@ -123,11 +128,19 @@ struct AppState {
   int bar_count = 0;
   viz::ImageViewState image_view;
   viz::OrbitCamera orbit;
+  bool fit_scene_view = true;  // frame the 3D view on the scene once it has bounds (on open)
+  bool reset_scene_view = false;  // the reset-view action: default angles, then frame
   bool show_polygons = true, show_frame = true, show_contacts = true, show_cuboids = true;
   std::string inspector_tab = "residuals";  // the selected tab's panel name
   bool select_inspector_tab = false;
 
   bool bars_log_scale = false;     // residual bar chart y axis
+
+  UndoHistory history;  // handle drags and option edits (undo.h)
+  std::optional<EditSnapshot> edit_before;  // when the slider being edited was grabbed
+  std::vector<std::string> recent_files;  // most recent first (File > Open recent)
+  char dataset_filter[128] = {};          // the dataset list's filter box
+  bool scroll_to_selected = false;        // the dataset list scrolls to the selected row
 
   // Script actions waiting to be applied (scripts, tour steps); see script.h.
   struct PendingAction {
@@ -140,10 +153,19 @@ struct AppState {
   // Messages.
   std::vector<std::string> errors;  // shown one at a time in a modal popup
   std::string status;               // the active solver's brief report
+  struct Message {
+    std::string text;
+    double time_s = 0.0;  // clock_s when posted
+  };
+  std::vector<Message> messages;  // the session's messages and errors, oldest first (PostMessage)
+  bool show_message_log = false;  // the Messages window
+  double clock_s = 0.0;           // seconds of frames so far (headless: 1/60 a frame)
   FileDialogState file_dialog;
   TourState tour;
   bool quit_requested = false;
-  bool save_capture_requested = false;
+  bool save_capture_requested = false;  // write the next frame to save_capture_path
+  std::string save_capture_path;        // "" = capture_dir/workbench_capture_N.png
+  std::string save_capture_panel;       // crop to this panel ("" = the whole window)
   int saved_captures = 0;
 
   // Demo generation progress (GUI: on a thread).

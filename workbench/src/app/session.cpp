@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "app/commands.h"
 #include "viewaware/demo.h"
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
@@ -21,9 +22,7 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-void AddError(AppState* state, const std::string& message) {
-  state->errors.push_back(message);
-}
+void AddError(AppState* state, const std::string& message) { ReportError(state, message); }
 
 void ClearStages(AppState* state) {
   for (auto& slot : state->stages) ResetStage(state, slot->name());
@@ -141,16 +140,41 @@ void PollDemo(AppState* state) {
       SelectEntry(state, 0);
     }
     if (cancelled) {
-      state->status = "demo generation cancelled after " + std::to_string(done) + " images";
+      PostMessage(state, "demo generation cancelled after " + std::to_string(done) + " images");
     }
   }
 }
 
 bool OpenPath(AppState* state, const std::string& path) {
   std::error_code error;
-  if (fs::is_directory(path, error)) return OpenDataset(state, path);
-  if (EndsWith(path, ".jsonl")) return OpenTrace(state, path);
-  return OpenAnnotation(state, path);
+  if (!fs::exists(path, error)) {
+    CloseDocument(state);
+    AddError(state, FormatInputError(path, "", "no such file"));
+    return false;
+  }
+  bool opened = false;
+  if (fs::is_directory(path, error)) {
+    opened = OpenDataset(state, path);
+  } else if (EndsWith(path, ".jsonl")) {
+    opened = OpenTrace(state, path);
+  } else {
+    opened = OpenAnnotation(state, path);
+  }
+  if (opened) AddRecentFile(state, path);
+  return opened;
+}
+
+void CloseDocument(AppState* state) {
+  ClearStages(state);
+  state->object.reset();
+  state->spec.reset();
+  state->camera.reset();
+  state->warnings.clear();
+  state->annotation_path.clear();
+  state->trace_path.clear();
+  state->status.clear();
+  state->selected_component = state->hovered_component = -1;
+  ClearHistory(state);
 }
 
 bool OpenDataset(AppState* state, const std::string& dir) {
@@ -172,7 +196,7 @@ bool OpenDataset(AppState* state, const std::string& dir) {
     entry.path = p.string();
     entry.stem = p.stem().string();
     try {
-      entry.category = ResolveCategory(entry.path, "").name;
+      entry.category = ResolveCategory(entry.path, state->category).name;
     } catch (const InputError&) {
       entry.category = "";
     }
@@ -196,9 +220,9 @@ bool OpenDataset(AppState* state, const std::string& dir) {
 }
 
 bool OpenAnnotation(AppState* state, const std::string& path) {
-  ClearStages(state);
+  CloseDocument(state);
   try {
-    CategorySpec spec = ResolveCategory(path, "");
+    CategorySpec spec = ResolveCategory(path, state->category);
     std::vector<std::string> warnings;
     ImageObject object = LoadImageObject(path, spec, SceneOptions(), &warnings);
     state->object = std::move(object);
@@ -214,7 +238,8 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
     return false;
   }
   state->selected_component = state->hovered_component = -1;
-  state->image_view.fitted = false;
+  state->image_view.FitView();
+  state->fit_scene_view = true;
   state->active_stage = Stages().front().name;
   RunStage(state, Stages().front().name);
   return true;
@@ -328,11 +353,18 @@ void RunStage(AppState* state, const std::string& name) {
     AddError(state, name + ": " + why);
     return;
   }
+  if (slot.from_file) {
+    // A weight touched while replaying: the file's run stays, beside the new one.
+    slot.recorded = std::move(slot.trace);
+    PostMessage(state, name + ": re-solving; the recorded run from the file stays in the "
+                              "energy plot as \"recorded\"");
+  }
   slot.rerun_pending = false;
   slot.from_file = false;
   slot.follow = true;
   slot.playing = false;
   slot.iteration = 0;
+  ++slot.solves_started;
   slot.output.reset();
   slot.energy_plot.auto_fit = true;
   slot.runner.Start(slot.stage->make_stage(), std::move(input), state->headless);
@@ -363,6 +395,7 @@ void ResetStage(AppState* state, const std::string& name) {
   slot.energy_plot = viz::LinePlotState();
   slot.rerun_pending = false;
   slot.from_file = false;
+  slot.recorded.reset();
   if (slot.stage->reset) slot.stage->reset(state);
 }
 
@@ -412,6 +445,10 @@ void UpdateStatus(AppState* state) {
                     std::to_string(active.trace.iterations.size());
   } else if (active.output) {
     state->status = active.output->brief_report;
+    if (!active.trace.iterations.empty() &&
+        active.trace.iterations.back().cost < kRoundOffCost) {
+      state->status = "converged to round-off (cost ~0): " + state->status;
+    }
   } else if (!active.trace.iterations.empty()) {
     const SolveSummary& s = active.trace.summary;
     state->status = active.trace.header.stage + ": " + ToString(s.termination) + " after " +
@@ -497,6 +534,28 @@ std::vector<std::string> ComponentNames(const AppState& state) {
     if (!names.empty()) break;
   }
   return names;
+}
+
+void ReportError(AppState* state, const std::string& message) {
+  state->errors.push_back(message);
+  state->messages.push_back({"error: " + message, state->clock_s});
+}
+
+void PostMessage(AppState* state, const std::string& text) {
+  state->messages.push_back({text, state->clock_s});
+}
+
+const AppState::Message* RecentMessage(const AppState& state) {
+  if (state.messages.empty()) return nullptr;
+  const AppState::Message& last = state.messages.back();
+  return state.clock_s - last.time_s < kMessageSeconds ? &last : nullptr;
+}
+
+double NextTimedChange(const AppState& state) {
+  constexpr double kIdleWake = 10.0;  // seconds; nothing changes on its own, wake rarely anyway
+  const AppState::Message* recent = RecentMessage(state);
+  if (recent == nullptr) return kIdleWake;
+  return std::clamp(recent->time_s + kMessageSeconds - state.clock_s + 0.05, 0.01, kIdleWake);
 }
 
 int FindComponentByName(const AppState& state, const std::string& name) {

@@ -31,9 +31,13 @@ void CancelDemo(AppState* state);  // stops after the image being written; keeps
 void PollDemo(AppState* state);
 
 // Opens by kind: a folder (dataset), a .jsonl (trace) or a .json (annotation). Errors become
-// state->errors entries (InputError messages); returns false on error.
+// state->errors entries (InputError messages; "PATH: no such file" for a missing path) and
+// leave nothing of the previous document shown; returns false on error. Annotations take
+// their category from state->category when set, else from category.json beside them.
 bool OpenPath(AppState* state, const std::string& path);
 bool OpenDataset(AppState* state, const std::string& dir);
+// Closes the open annotation or trace: no image, no solver state, no status line.
+void CloseDocument(AppState* state);
 bool OpenAnnotation(AppState* state, const std::string& path);
 bool OpenTrace(AppState* state, const std::string& path);
 // Selects entry `index` of the dataset and opens it; then calibrates it.
@@ -72,6 +76,20 @@ const StageSlot* CuboidSource(const AppState& state, std::vector<Cuboid>* cuboid
 std::vector<Cuboid> DisplayCuboids(const AppState& state);
 // Component names of the open object, else of the decoded trace's parameter blocks.
 std::vector<std::string> ComponentNames(const AppState& state);
+
+// A cost below this is floating-point round-off, not a residual: "converged to round-off".
+constexpr double kRoundOffCost = 1e-20;
+
+// A message the status bar shows for kMessageSeconds (over the solver's status), kept in the
+// message log (View > Messages) after that.
+constexpr double kMessageSeconds = 5.0;
+void PostMessage(AppState* state, const std::string& text);
+// An error: the modal popup, and the message log.
+void ReportError(AppState* state, const std::string& message);
+// The message the status bar shows now, or null when none is recent.
+const AppState::Message* RecentMessage(const AppState& state);
+// Seconds until the UI changes on its own (a message expires); a window idles that long.
+double NextTimedChange(const AppState& state);
 
 // Index of a component by name in the open object, or -1.
 int FindComponentByName(const AppState& state, const std::string& name);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "app/commands.h"
 #include "app/panels.h"
 #include "app/session.h"
 #include "app/tour.h"
@@ -25,27 +26,43 @@ bool BeginPanel(AppState* state, const PanelDescriptor& panel, const Rect& rect)
   return ImGui::Begin(panel.title.c_str(), nullptr, kPanelFlags | panel.flags);
 }
 
-void OpenFileDialog(AppState* state, const std::string& kind) {
-  FileDialogState& dialog = state->file_dialog;
-  dialog.open = true;
-  dialog.kind = kind;
-  if (dialog.directory.empty()) {
-    dialog.directory = state->dataset_dir.empty() ? fs::current_path().string() : state->dataset_dir;
-  }
-  dialog.path[0] = '\0';
-}
-
 void DrawMenuBar(AppState* state) {
   if (!ImGui::BeginMainMenuBar()) return;
+  // Five rows, two separators, then Quit: where it always was (the random-input test's
+  // driver clicks it there).
   if (ImGui::BeginMenu("File")) {
-    if (ImGui::MenuItem("Open annotation...")) OpenFileDialog(state, "annotation");
-    if (ImGui::MenuItem("Open dataset folder...")) OpenFileDialog(state, "dataset");
-    if (ImGui::MenuItem("Open trace...")) OpenFileDialog(state, "trace");
-    if (ImGui::MenuItem("Open built-in demo")) EnsureDemoDataset(state);
+    for (const char* name : {"open_annotation", "open_dataset", "open_trace"}) {
+      CommandMenuItem(state, name);
+    }
+    if (ImGui::BeginMenu("Open recent")) {
+      for (const std::string& path : state->recent_files) {
+        if (ImGui::MenuItem(path.c_str())) {
+          const std::string chosen = path;  // OpenPath reorders the list
+          OpenPath(state, chosen);
+          break;
+        }
+      }
+      if (!state->recent_files.empty()) ImGui::Separator();
+      CommandMenuItem(state, "open_demo");
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
-    if (ImGui::MenuItem("Save capture")) state->save_capture_requested = true;
+    if (ImGui::BeginMenu("Save")) {
+      for (const char* name : {"save_annotation", "save_trace", "save_plot_png", "save_plot_csv",
+                               "save_capture"}) {
+        CommandMenuItem(state, name);
+      }
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
-    if (ImGui::MenuItem("Quit")) state->quit_requested = true;
+    CommandMenuItem(state, "quit");
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    CommandMenuItem(state, "undo");
+    CommandMenuItem(state, "redo");
+    ImGui::Separator();
+    CommandMenuItem(state, "reset_weights");
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
@@ -57,10 +74,19 @@ void DrawMenuBar(AppState* state) {
     ImGui::MenuItem("coordinate frame", nullptr, &state->show_frame);
     ImGui::MenuItem("contact graph", nullptr, &state->show_contacts);
     ImGui::MenuItem("cuboids", nullptr, &state->show_cuboids);
+    ImGui::Separator();
+    for (const char* name : {"fit_view", "reset_view", "messages"}) CommandMenuItem(state, name);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Solve")) {
+    for (const char* name : {"play", "previous_iteration", "next_iteration", "previous_image",
+                             "next_image"}) {
+      CommandMenuItem(state, name);
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Tour")) {
-    if (ImGui::MenuItem("Start the guided tour")) StartTour(state);
+    CommandMenuItem(state, "tour");
     ImGui::EndMenu();
   }
   ImGui::EndMainMenuBar();
@@ -84,12 +110,43 @@ void DrawStatusBar(AppState* state, const Rect& rect) {
     ImGui::BeginDisabled(state->demo_progress->cancel);
     if (ImGui::SmallButton("Cancel")) CancelDemo(state);
     ImGui::EndDisabled();
+  } else if (const AppState::Message* message = RecentMessage(*state)) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.85f, 0.4f, 1.0f));
+    ImGui::TextUnformatted(message->text.c_str());
+    ImGui::PopStyleColor();
   } else {
     const std::string text = state->status.empty() ? std::string("ready") : state->status;
     ImGui::TextUnformatted(text.c_str());
+    if (text.find("; E ") != std::string::npos) {
+      HelpMarker("cost is what Ceres minimises, 0.5 x the sum of squared residuals; E is the "
+                 "paper's energy, the sum itself: E = 2 x cost.");
+    }
+  }
+  if (!state->messages.empty()) {
+    const std::string label = "messages (" + std::to_string(state->messages.size()) + ")";
+    ImGui::SameLine(std::max(0.0f, rect.w - ImGui::CalcTextSize(label.c_str()).x - 24.0f));
+    if (ImGui::SmallButton(label.c_str())) state->show_message_log = !state->show_message_log;
   }
   ImGui::End();
   ImGui::PopStyleVar();
+}
+
+// Every message of the session, newest last, with its time.
+void DrawMessageLog(AppState* state) {
+  if (!state->show_message_log) return;
+  const ImVec2 size = ImGui::GetMainViewport()->Size;
+  ImGui::SetNextWindowSize(ImVec2(std::min(640.0f, size.x - 40), std::min(300.0f, size.y - 80)),
+                           ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(size.x - 20, size.y - 40), ImGuiCond_Appearing, ImVec2(1, 1));
+  if (ImGui::Begin("Messages", &state->show_message_log, ImGuiWindowFlags_NoSavedSettings)) {
+    for (const AppState::Message& message : state->messages) {
+      ImGui::TextDisabled("%7.1f s", message.time_s);
+      ImGui::SameLine();
+      ImGui::TextWrapped("%s", message.text.c_str());
+    }
+    if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
+  }
+  ImGui::End();
 }
 
 void DrawErrorPopup(AppState* state) {
@@ -119,7 +176,7 @@ void DrawFileDialog(AppState* state) {
   const ImVec2 center = ImGui::GetMainViewport()->GetCenter();
   ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_Appearing);
-  const std::string title = "Open " + dialog.kind + "###open";
+  const std::string title = std::string(dialog.save ? "Save" : "Open") + " " + dialog.kind + "###file";
   if (!ImGui::Begin(title.c_str(), &dialog.open, ImGuiWindowFlags_NoSavedSettings)) {
     ImGui::End();
     return;
@@ -142,7 +199,7 @@ void DrawFileDialog(AppState* state) {
       if (ImGui::Selectable((name + "/").c_str())) dialog.directory = entry.path().string();
     } else {
       const std::string ext = entry.path().extension().string();
-      const bool wanted = dialog.kind == "trace" ? ext == ".jsonl" : ext == ".json";
+      const bool wanted = dialog.save || (dialog.kind == "trace" ? ext == ".jsonl" : ext == ".json");
       if (wanted && ImGui::Selectable(name.c_str())) {
         std::snprintf(dialog.path, sizeof(dialog.path), "%s", entry.path().string().c_str());
       }
@@ -151,7 +208,12 @@ void DrawFileDialog(AppState* state) {
   ImGui::EndChild();
   ImGui::InputText("path", dialog.path, sizeof(dialog.path));
   ImGui::SameLine();
-  if (ImGui::Button("Open") && dialog.path[0] != '\0') {
+  if (dialog.save) {
+    if (ImGui::Button("Save") && dialog.path[0] != '\0') {
+      dialog.open = false;
+      SaveAs(state, dialog.kind, dialog.path);
+    }
+  } else if (ImGui::Button("Open") && dialog.path[0] != '\0') {
     dialog.open = false;
     if (dialog.kind == "dataset") {
       if (OpenDataset(state, dialog.path) && !state->dataset.empty()) SelectEntry(state, 0);
@@ -169,34 +231,72 @@ struct Layout {
   Rect inspector;
 };
 
+// One column of the layout: its windows top to bottom, each with its share of the height;
+// hidden ones give their share to the others (no hole).
+struct Cell {
+  std::string name;  // a window, or "inspector"
+  float share;
+  bool shown;
+};
+
+void PlaceColumn(const std::vector<Cell>& cells, float x, float top, float width, float height,
+                 Layout* layout) {
+  float total = 0.0f;
+  for (const Cell& cell : cells) total += cell.shown ? cell.share : 0.0f;
+  float y = top;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (!cells[i].shown) continue;
+    const float h = std::floor(height * cells[i].share / total);
+    const bool last = std::none_of(cells.begin() + i + 1, cells.end(),
+                                   [](const Cell& c) { return c.shown; });
+    const Rect rect{x, y, width, last ? top + height - y : h};
+    if (cells[i].name == "inspector") {
+      layout->inspector = rect;
+    } else {
+      layout->windows.push_back({cells[i].name, rect});
+    }
+    y += h;
+  }
+}
+
 Layout ComputeLayout(const AppState& state, float top, float w, float h, float status_h) {
   const float body_h = h - top - status_h;
-  const float col_a = std::floor(0.19f * w), col_b = std::floor(0.43f * w);
-  const float col_c = w - col_a - col_b;
-  const float top_h = std::floor(0.56f * body_h);
-  const float dataset_h = std::floor(0.36f * body_h);
-  const float scene_h = std::floor(0.46f * body_h);
   const bool touring = state.shown("tour") && state.tour.active;
-  const float tour_extra = touring ? 0.12f * body_h : 0.0f;
+  bool any_tab = false;
+  for (const PanelDescriptor& panel : Panels()) {
+    any_tab = any_tab || (panel.place == PanelPlace::kInspectorTab && state.shown(panel.name));
+  }
+  const std::vector<Cell> left = {{touring ? "tour" : "dataset", touring ? 0.48f : 0.36f,
+                                   state.shown(touring ? "tour" : "dataset")},
+                                  {"solver", touring ? 0.52f : 0.64f, state.shown("solver")}};
+  const std::vector<Cell> middle = {{"image", 0.56f, state.shown("image")},
+                                    {"energy", 0.44f, state.shown("energy")}};
+  const std::vector<Cell> right = {{"scene3d", 0.46f, state.shown("scene3d")},
+                                   {"inspector", 0.54f, any_tab}};
+  const auto shown = [](const std::vector<Cell>& cells) {
+    return std::any_of(cells.begin(), cells.end(), [](const Cell& c) { return c.shown; });
+  };
+  // Column widths: an empty column's width goes to the others, in proportion.
+  float share[3] = {0.19f, 0.43f, 0.38f};
+  const bool has[3] = {shown(left), shown(middle), shown(right)};
+  float total = 0.0f;
+  for (int i = 0; i < 3; ++i) total += has[i] ? share[i] : 0.0f;
   Layout layout;
-  if (!touring) layout.windows.push_back({"dataset", Rect{0, top, col_a, dataset_h}});
-  if (touring) layout.windows.push_back({"tour", Rect{0, top, col_a, dataset_h + tour_extra}});
-  layout.windows.push_back(
-      {"solver", Rect{0, top + dataset_h + tour_extra, col_a, body_h - dataset_h - tour_extra}});
-  layout.windows.push_back({"image", Rect{col_a, top, col_b, top_h}});
-  layout.windows.push_back({"energy", Rect{col_a, top + top_h, col_b, body_h - top_h}});
-  layout.windows.push_back({"scene3d", Rect{col_a + col_b, top, col_c, scene_h}});
-  layout.inspector = Rect{col_a + col_b, top + scene_h, col_c, body_h - scene_h};
+  float x = 0.0f;
+  const std::vector<Cell>* columns[3] = {&left, &middle, &right};
+  for (int i = 0; i < 3; ++i) {
+    if (!has[i]) continue;
+    const bool last = (i == 2) || (i == 1 && !has[2]) || (i == 0 && !has[1] && !has[2]);
+    const float width = last ? w - x : std::floor(w * share[i] / std::max(total, 1e-3f));
+    PlaceColumn(*columns[i], x, top, width, body_h, &layout);
+    x += width;
+  }
   return layout;
 }
 
 // The inspector: one tab per shown inspector-tab panel, in table order.
 void DrawInspector(AppState* state, GpuResources* gpu, const Rect& inspector) {
-  bool any_tab = false;
-  for (const PanelDescriptor& panel : Panels()) {
-    any_tab = any_tab || (panel.place == PanelPlace::kInspectorTab && state->shown(panel.name));
-  }
-  if (!any_tab) return;
+  if (!inspector.valid()) return;  // every tab hidden
   ImGui::SetNextWindowPos(ImVec2(inspector.x, inspector.y), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(inspector.w, inspector.h), ImGuiCond_Always);
   if (ImGui::Begin("Inspector", nullptr, kPanelFlags) && ImGui::BeginTabBar("inspector_tabs")) {
@@ -219,9 +319,25 @@ void DrawInspector(AppState* state, GpuResources* gpu, const Rect& inspector) {
 
 }  // namespace
 
+void OpenFileDialog(AppState* state, const std::string& kind) {
+  FileDialogState& dialog = state->file_dialog;
+  dialog.open = true;
+  dialog.kind = kind;
+  dialog.save = kind.rfind("save_", 0) == 0 || kind == "capture" || kind.rfind("plot_", 0) == 0;
+  dialog.path[0] = '\0';
+  if (dialog.save) {
+    const std::string suggested = SuggestedPath(*state, kind);
+    std::snprintf(dialog.path, sizeof(dialog.path), "%s", suggested.c_str());
+    dialog.directory = fs::path(suggested).parent_path().string();
+  } else if (dialog.directory.empty()) {
+    dialog.directory = state->dataset_dir.empty() ? fs::current_path().string() : state->dataset_dir;
+  }
+}
+
 void DrawWorkbench(AppState* state, GpuResources* gpu) {
   const ImGuiIO& io = ImGui::GetIO();
   const float w = io.DisplaySize.x, h = io.DisplaySize.y;
+  HandleShortcuts(state);
   DrawMenuBar(state);
   const float status_h = 26.0f;
   const Layout layout = ComputeLayout(*state, ImGui::GetFrameHeight(), w, h, status_h);
@@ -236,6 +352,7 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
   state->hovered_bar = -1;
   DrawInspector(state, gpu, layout.inspector);
   DrawStatusBar(state, Rect{0, h - status_h, w, status_h});
+  DrawMessageLog(state);
   DrawFileDialog(state);
   DrawErrorPopup(state);
 }

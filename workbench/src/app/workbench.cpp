@@ -2,12 +2,16 @@
 
 #include <imgui.h>
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
 #include "app/panels.h"
 #include "app/session.h"
+#include "app/stage_calibration.h"
+#include "app/stage_proxy_fit.h"
 #include "app/tour.h"
+#include "viewaware/file_io.h"
 #include "viewaware/errors.h"
 
 namespace viewaware::app {
@@ -89,6 +93,7 @@ void Workbench::Frame(bool capture) {
     // A window's real frame time drives Play.
     PollStages(&state, ImGui::GetIO().DeltaTime);
   }
+  state.clock_s += state.headless ? dt : ImGui::GetIO().DeltaTime;
   DrawWorkbench(&state, gpu_.get());
   imgui_->EndFrame();
   const bool take = capture || (pending_capture_ && state.wait_frames <= 1) ||
@@ -108,16 +113,46 @@ void Workbench::Frame(bool capture) {
     }
     pending_capture_.reset();
   }
-  if (state.save_capture_requested) {
-    state.save_capture_requested = false;
-    const std::string name = "workbench_capture_" + std::to_string(++state.saved_captures) + ".png";
-    std::string why;
-    if (!WriteCapture(state.capture_dir.empty() ? "." : state.capture_dir, name, last_capture_, &why)) {
-      state.errors.push_back(why);
-    } else {
-      state.status = "saved " + name;
-    }
+  if (state.save_capture_requested) SaveRequestedCapture();
+  UpdateTitle();
+}
+
+// File > Save capture / Save energy plot as PNG: the frame just drawn (or a panel of it).
+void Workbench::SaveRequestedCapture() {
+  AppState& state = *state_;
+  state.save_capture_requested = false;
+  std::string path = state.save_capture_path;
+  state.save_capture_path.clear();
+  if (path.empty()) {
+    path = (fs::path(state.capture_dir.empty() ? "." : state.capture_dir) /
+            ("workbench_capture_" + std::to_string(state.saved_captures + 1) + ".png"))
+               .string();
   }
+  std::optional<std::string> panel;
+  if (!state.save_capture_panel.empty()) panel = state.save_capture_panel;
+  state.save_capture_panel.clear();
+  try {
+    std::error_code error;
+    if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), error);
+    WritePng(path, CropToPanel(last_capture_, panel));
+  } catch (const InputError& e) {
+    ReportError(&state, e.what());
+    return;
+  }
+  ++state.saved_captures;
+  PostMessage(&state, "saved " + path);
+}
+
+// The window title names the open file.
+void Workbench::UpdateTitle() {
+  const AppState& state = *state_;
+  const std::string& open = !state.annotation_path.empty() ? state.annotation_path : state.trace_path;
+  const std::string title =
+      open.empty() ? "ViewAware Workbench"
+                   : fs::path(open).filename().string() + " - ViewAware Workbench (" + open + ")";
+  if (title == title_) return;
+  title_ = title;
+  context_->SetTitle(title);
 }
 
 Image Workbench::CropToPanel(const Image& frame, const std::optional<std::string>& panel) const {
@@ -155,8 +190,57 @@ int Workbench::RunQueuedActions(const std::string& out_dir, std::string* why, in
   return captures_written_;
 }
 
-bool Workbench::ShouldClose() {
-  return state_->quit_requested || context_->PollEvents();
+bool Workbench::Animating() const {
+  if (!Idle() || state_->save_capture_requested) return true;
+  for (const auto& slot : state_->stages) {
+    if (slot->playing || slot->rerun_pending || slot->runner.busy()) return true;
+  }
+  if (state_->tour.active && state_->tour.step != state_->tour.applied_step) return true;
+  if (ImGui::GetCurrentContext() == nullptr || imgui_->input_pending()) return true;
+  const ImGuiIO& io = ImGui::GetIO();
+  for (bool down : io.MouseDown) {
+    if (down) return true;
+  }
+  return false;
+}
+
+bool Workbench::ShouldClose(bool wait) {
+  if (state_->quit_requested) return true;
+  // Frames to draw after an event: ImGui settles hover and popups over a couple of frames.
+  constexpr int kSettleFrames = 3;
+  if (!wait || Animating() || settle_frames_ > 0) {
+    settle_frames_ = std::max(0, settle_frames_ - 1);
+    // While something moves: at most 60 frames a second (Xvfb has no vsync), waking for input.
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_frame_).count();
+    last_frame_ = now;
+    if (wait && since < 1.0 / 60.0) return context_->WaitEvents(1.0 / 60.0 - since);
+    return context_->PollEvents();
+  }
+  settle_frames_ = kSettleFrames;
+  return context_->WaitEvents(NextTimedChange(*state_));
+}
+
+void WriteStateReport(const std::string& path, const Workbench& workbench) {
+  const AppState& state = workbench.state();
+  nlohmann::json messages = nlohmann::json::array();
+  for (const AppState::Message& message : state.messages) messages.push_back(message.text);
+  nlohmann::json solves = nlohmann::json::object();
+  for (const auto& slot : state.stages) solves[slot->name()] = slot->solves_started;
+  const ProxyFitOptions& fit = ProxyFitState(state).options;
+  const CalibrationOptions& calibration = CalibrationState(state).options;
+  const nlohmann::json report = {
+      {"title", workbench.title()},
+      {"annotation", state.annotation_path},
+      {"errors", state.errors},
+      {"messages", messages},
+      {"solves_started", solves},
+      {"focal_prior", calibration.focal_prior},
+      {"focal_prior_weight", calibration.focal_prior_weight},
+      {"weights", {fit.fit_weight, fit.unary_weight, fit.pair_weight}},
+      {"undo", state.history.undo.size()},
+      {"selected_entry", state.selected_entry}};
+  WriteFileAtomically(path, report.dump(2) + "\n");
 }
 
 bool WriteCapture(const std::string& out_dir, const std::string& name, const Image& image,

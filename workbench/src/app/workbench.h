@@ -4,6 +4,7 @@
 // the same UI code path deterministically.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +34,7 @@ class Workbench {
   ~Workbench();
 
   AppState& state() { return *state_; }
+  const AppState& state() const { return *state_; }
   viz::RenderContext& context() { return *context_; }
 
   // One frame: polls solves, applies the next queued action when due, draws the UI and
@@ -47,11 +49,21 @@ class Workbench {
   int RunQueuedActions(const std::string& out_dir, std::string* why, int max_frames = 100000);
   bool Idle() const;  // no queued action, no running solve, no pending capture
 
-  bool ShouldClose();  // window closed or File > Quit
+  // Handles the window's events; true once the window was closed or File > Quit chosen.
+  // `wait`: when nothing moves (no solve, playback, demo generation, queued action, drag or
+  // timed message), sleeps until an event arrives instead of drawing frames: an idle window
+  // uses no CPU. A few frames follow each event so that ImGui's hover state settles.
+  bool ShouldClose(bool wait = false);
+  // Something changes without input: a solve, playback, the demo generator, a queued action
+  // or capture, or a mouse button held down.
+  bool Animating() const;
+  const std::string& title() const { return title_; }  // the window's, as last set
 
  private:
   Workbench() = default;
   void ApplyDueActions();
+  void SaveRequestedCapture();
+  void UpdateTitle();
 
   std::unique_ptr<viz::RenderContext> context_;
   std::unique_ptr<viz::ImGuiFrame> imgui_;
@@ -64,7 +76,17 @@ class Workbench {
   int captures_written_ = 0;
   std::string capture_error_;
   size_t reported_errors_ = 0;
+  int settle_frames_ = 3;  // frames still to draw after the last event (and at the start)
+  std::string title_;      // the window title last set
+  std::chrono::steady_clock::time_point last_frame_;  // when ShouldClose last let a frame run
 };
+
+// The smallest window the layout fits in (the window cannot be made smaller).
+constexpr int kMinimumWidth = 640, kMinimumHeight = 400;
+
+// What a test of a real window reads back: the options, the window title, the messages and
+// errors, and how many solves each stage started.
+void WriteStateReport(const std::string& path, const Workbench& workbench);
 
 // Writes `image` to out_dir/name (folders created). False with `why` on failure.
 bool WriteCapture(const std::string& out_dir, const std::string& name, const Image& image,

@@ -7,6 +7,9 @@
 // The built-in font (ProggyClean) is used; no imgui.ini is read or written.
 #pragma once
 
+#include <deque>
+#include <vector>
+
 #include "viewaware/viz/render_context.h"
 
 struct ImGuiContext;
@@ -43,13 +46,19 @@ class ImGuiFrame {
   void EndFrame();
 
   ImGuiContext* imgui_context() const { return imgui_; }
+  // Key presses not yet replayed (window): the caller draws frames until there are none.
+  bool input_pending() const { return !pending_keys_.empty(); }
 
  private:
+  void ReplayKeyPresses();
+
   RenderContext* context_;
   ImGuiFrameOptions options_;
   ImGuiContext* imgui_ = nullptr;
   bool glfw_backend_ = false;
   bool in_frame_ = false;
+  std::vector<int> replayed_keys_;  // held down for one frame after an early release
+  std::deque<KeyPress> pending_keys_;  // presses still to replay, one a frame
 };
 
 }  // namespace viewaware::viz
