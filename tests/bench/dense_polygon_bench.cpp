@@ -8,7 +8,8 @@
 //   BM_BuildImageObject/N      masks (rasterising), occlusion, colours, contact graph
 //   BM_Fit/N                   what `viewaware fit` runs after loading: Calibrate(CalibrationInputOf(object))
 //                              (its silhouette rounds approximate every polygon), then
-//                              FitProxies
+//                              FitProxies; ApproximatePolygon computes each component's outline
+//                              once (its cache of dense results) as in one process
 // N = 1e3, 1e4, 1e5, 6e5 (the file), 1e6. Time grows as N log N at most.
 //
 // Run: build/tests/bench/dense_polygon_bench
@@ -101,7 +102,12 @@ void BM_ApproximatePolygon(benchmark::State& state) {
   for (const LabelMeShape& shape : document.shapes) {
     if (shape.label == "seat") seat = shape.points;
   }
-  for (auto _ : state) benchmark::DoNotOptimize(internal::ApproximatePolygon(seat, 6));
+  // ApproximatePolygon keeps its last dense results: each iteration moves the seat by a
+  // nanopixel so that it computes as in a fresh process.
+  for (auto _ : state) {
+    for (Eigen::Vector2d& p : seat) p.x() += 1e-9;
+    benchmark::DoNotOptimize(internal::ApproximatePolygon(seat, 6));
+  }
 }
 
 void BM_ParseLabelMe(benchmark::State& state) {
@@ -123,6 +129,11 @@ void BM_Fit(benchmark::State& state) {
   ImageObject object =
       BuildImageObject(document, TheChair().image, TheChair().spec, SceneOptions(), nullptr);
   for (auto _ : state) {
+    state.PauseTiming();  // a new seat outline (see BM_ApproximatePolygon)
+    for (Component& component : object.components) {
+      for (Eigen::Vector2d& p : component.silhouette) p.x() += 1e-9;
+    }
+    state.ResumeTiming();
     CalibrationOptions calibration;
     CalibrationSummary calibrated;
     if (!Calibrate(calibration, CalibrationInputOf(object), &calibrated)) {

@@ -3,8 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
-#include <queue>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -26,42 +27,112 @@ bool IntersectLines(const Eigen::Vector2d& p, const Eigen::Vector2d& r, const Ei
   return true;
 }
 
-// Greedy minimum-area enclosing polygon, in O(n log n): the hull in a doubly linked list, the
-// candidates of both kinds (remove an edge by extending its neighbours; drop a vertex) in two
-// min-heaps keyed by (area, vertex id). A step changes only the candidates next to it; the old
-// heap entries of those go stale (a version counter per vertex) and are skipped when popped.
-// Vertex ids keep the hull's order, so (area, id) breaks ties exactly as a scan from the
-// first vertex would: the result is the one of the plain O(n^2) rescanning loop.
-class GreedyOutline {
+constexpr double kNever = std::numeric_limits<double>::infinity();
+
+// A 4-ary min-heap over the ids 0..n-1 keyed by (key, id), with each id's slot kept so that
+// a key changes in place (O(log n)): no stale entries, one slot per id, the keys in the slots
+// (a node's four children share a cache line). A key of infinity (or NaN, stored as
+// infinity) means "no candidate".
+class IndexedHeap {
  public:
-  explicit GreedyOutline(Polygon2d hull) : points_(std::move(hull)) {
-    const int n = static_cast<int>(points_.size());
-    count_ = n;
-    prev_.resize(n);
-    next_.resize(n);
-    edge_version_.assign(n, 0);
-    vertex_version_.assign(n, 0);
-    alive_.assign(n, 1);
+  explicit IndexedHeap(const std::vector<double>& keys) {
+    const int n = static_cast<int>(keys.size());
+    heap_.resize(n);
+    slot_.resize(n);
     for (int i = 0; i < n; ++i) {
-      prev_[i] = (i + n - 1) % n;
-      next_[i] = (i + 1) % n;
+      heap_[i] = {keys[i] < kNever ? keys[i] : kNever, i};
+      slot_[i] = i;
     }
-    for (int i = 0; i < n; ++i) {
-      PushEdge(i);
-      PushVertex(i);
+    for (int i = n / kArity; i >= 0 && n > 0; --i) SiftDown(i);
+  }
+
+  // The id of the least finite key; -1 when none is left.
+  int Top() const { return heap_.empty() || !(heap_[0].key < kNever) ? -1 : heap_[0].id; }
+  double Key(int id) const { return heap_[slot_[id]].key; }
+
+  void Set(int id, double key) {
+    if (!(key < kNever)) key = kNever;
+    Entry& entry = heap_[slot_[id]];
+    const double old = entry.key;
+    entry.key = key;
+    if (key < old) {
+      SiftUp(slot_[id]);
+    } else if (key > old) {
+      SiftDown(slot_[id]);
     }
   }
 
+ private:
+  static constexpr int kArity = 4;
+  struct Entry {
+    double key;
+    int id;
+  };
+  static bool Less(const Entry& a, const Entry& b) {
+    return a.key < b.key || (a.key == b.key && a.id < b.id);
+  }
+  void Place(int slot, const Entry& entry) {
+    heap_[slot] = entry;
+    slot_[entry.id] = slot;
+  }
+  void SiftUp(int slot) {
+    const Entry entry = heap_[slot];
+    while (slot > 0) {
+      const int parent = (slot - 1) / kArity;
+      if (!Less(entry, heap_[parent])) break;
+      Place(slot, heap_[parent]);
+      slot = parent;
+    }
+    Place(slot, entry);
+  }
+  void SiftDown(int slot) {
+    const int n = static_cast<int>(heap_.size());
+    const Entry entry = heap_[slot];
+    for (;;) {
+      const int first = kArity * slot + 1;
+      if (first >= n) break;
+      int best = first;
+      for (int c = first + 1; c < std::min(n, first + kArity); ++c) {
+        if (Less(heap_[c], heap_[best])) best = c;
+      }
+      if (!Less(heap_[best], entry)) break;
+      Place(slot, heap_[best]);
+      slot = best;
+    }
+    Place(slot, entry);
+  }
+
+  std::vector<Entry> heap_;
+  std::vector<int> slot_;
+};
+
+// Greedy minimum-area enclosing polygon, in O(n log n): the hull in a doubly linked list, the
+// candidates of both kinds (remove an edge by extending its neighbours; drop a vertex) in two
+// indexed min-heaps keyed by (area, vertex id). A step changes only the candidates next to
+// it, whose keys are updated in place; a removed vertex's keys become infinity. Vertex ids
+// keep the hull's order, so (area, id) breaks ties exactly as a scan from the first vertex
+// would: the result is the one of the plain O(n^2) rescanning loop.
+class GreedyOutline {
+ public:
+  explicit GreedyOutline(Polygon2d hull)
+      : points_(std::move(hull)),
+        prev_(Ring(points_.size(), -1)),
+        next_(Ring(points_.size(), +1)),
+        alive_(points_.size(), 1),
+        count_(static_cast<int>(points_.size())),
+        edges_(Keys(&GreedyOutline::EdgeArea)),
+        vertices_(Keys(&GreedyOutline::VertexArea)) {}
+
   // One step; false when no candidate is left.
   bool Step() {
-    const Candidate* edge = Top(&edges_, edge_version_);
-    const Candidate* vertex = Top(&vertices_, vertex_version_);
-    if (edge && (!vertex || vertex->area >= 0.25 * edge->area)) {
-      Eigen::Vector2d point;
-      EdgeRemoval(edge->id, &point);  // computed again: the same value as when pushed
-      RemoveEdge(edge->id, point);
-    } else if (vertex) {
-      DropVertex(vertex->id);
+    const int edge = edges_.Top();
+    const int vertex = vertices_.Top();
+    if (edge >= 0 && (vertex < 0 || vertices_.Key(vertex) >= 0.25 * edges_.Key(edge))) {
+      Eigen::Vector2d point = Eigen::Vector2d::Zero();
+      EdgeRemoval(edge, &point);  // computed again: the same value as its key
+      RemoveEdge(edge, point);
+    } else if (vertex >= 0) {
+      DropVertex(vertex);
     } else {
       return false;
     }
@@ -80,18 +151,18 @@ class GreedyOutline {
   }
 
  private:
-  // 16 bytes: the heaps hold a few entries per vertex (the stale ones until popped).
-  struct Candidate {
-    double area;
-    int id;
-    unsigned version;
-  };
-  struct Later {
-    bool operator()(const Candidate& a, const Candidate& b) const {
-      return a.area > b.area || (a.area == b.area && a.id > b.id);
-    }
-  };
-  using Heap = std::priority_queue<Candidate, std::vector<Candidate>, Later>;
+  // The cyclic neighbour of every index at `step` (+1 next, -1 previous).
+  static std::vector<int> Ring(size_t size, int step) {
+    const int n = static_cast<int>(size);
+    std::vector<int> ring(n);
+    for (int i = 0; i < n; ++i) ring[i] = (i + n + step) % n;
+    return ring;
+  }
+  std::vector<double> Keys(double (GreedyOutline::*area)(int) const) const {
+    std::vector<double> keys(points_.size());
+    for (size_t i = 0; i < keys.size(); ++i) keys[i] = (this->*area)(static_cast<int>(i));
+    return keys;
+  }
 
   // Removing edge (id, next) by extending edges (prev, id) and (next, next of next): the
   // area it adds and where the extended edges meet; infinity when they do not.
@@ -100,37 +171,18 @@ class GreedyOutline {
     const Eigen::Vector2d& a = points_[id];
     const Eigen::Vector2d& b = points_[next_[id]];
     const Eigen::Vector2d& next = points_[next_[next_[id]]];
-    constexpr double kNever = std::numeric_limits<double>::infinity();
     if (!IntersectLines(prev, a - prev, next, b - next, x)) return kNever;
     // The meeting point must lie beyond a (along prev->a) and beyond b (along next->b).
     if ((*x - a).dot(a - prev) < 0.0 || (*x - b).dot(b - next) < 0.0) return kNever;
     return std::abs(Cross(a, *x, b)) * 0.5;
   }
-
-  void PushEdge(int id) {
-    ++edge_version_[id];
+  double EdgeArea(int id) const {
     Eigen::Vector2d x;
-    const double added = EdgeRemoval(id, &x);
-    if (!(added < std::numeric_limits<double>::infinity())) return;
-    edges_.push({added, id, edge_version_[id]});
+    return EdgeRemoval(id, &x);
   }
-
   // Dropping vertex id (loses area: the polygon no longer encloses).
-  void PushVertex(int id) {
-    ++vertex_version_[id];
-    const double lost = std::abs(Cross(points_[prev_[id]], points_[id], points_[next_[id]])) * 0.5;
-    if (!(lost < std::numeric_limits<double>::infinity())) return;
-    vertices_.push({lost, id, vertex_version_[id]});
-  }
-
-  // The best current candidate of a heap, its stale entries discarded; null when empty.
-  const Candidate* Top(Heap* heap, const std::vector<unsigned>& version) {
-    while (!heap->empty()) {
-      const Candidate& top = heap->top();
-      if (alive_[top.id] && top.version == version[top.id]) return &top;
-      heap->pop();
-    }
-    return nullptr;
+  double VertexArea(int id) const {
+    return std::abs(Cross(points_[prev_[id]], points_[id], points_[next_[id]])) * 0.5;
   }
 
   void Unlink(int id) {
@@ -138,14 +190,16 @@ class GreedyOutline {
     prev_[next_[id]] = prev_[id];
     alive_[id] = 0;
     --count_;
+    edges_.Set(id, kNever);
+    vertices_.Set(id, kNever);
   }
 
   // Recomputes the candidates whose neighbourhood includes vertex `id`: edges starting up to
   // two vertices before it and one after, vertices one either side.
   void Refresh(int id) {
     const int p = prev_[id], pp = prev_[p], n = next_[id];
-    for (int e : {pp, p, id, n}) PushEdge(e);
-    for (int v : {p, id, n}) PushVertex(v);
+    for (int e : {pp, p, id, n}) edges_.Set(e, EdgeArea(e));
+    for (int v : {p, id, n}) vertices_.Set(v, VertexArea(v));
   }
 
   void RemoveEdge(int id, Eigen::Vector2d point) {
@@ -162,17 +216,18 @@ class GreedyOutline {
 
   Polygon2d points_;
   std::vector<int> prev_, next_;
-  std::vector<unsigned> edge_version_, vertex_version_;
   std::vector<char> alive_;
   int count_ = 0;
-  Heap edges_, vertices_;
+  IndexedHeap edges_, vertices_;
 };
 
 }  // namespace
 
 Polygon2d ConvexHull(const Polygon2d& points) {
   Polygon2d sorted = points;
-  std::sort(sorted.begin(), sorted.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  // A merge sort: an outline traced around a shape comes in x order up then down (organ-pipe
+  // data), which drives std::sort's introsort into its heap-sort fallback (3x slower).
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
@@ -191,14 +246,62 @@ Polygon2d ConvexHull(const Polygon2d& points) {
   return hull;
 }
 
-Polygon2d ApproximatePolygon(const Polygon2d& polygon, int max_sides) {
-  max_sides = std::max(3, max_sides);
+namespace {
+
+Polygon2d ComputeApproximatePolygon(const Polygon2d& polygon, int max_sides) {
   Polygon2d hull = ConvexHull(polygon);
   if (static_cast<int>(hull.size()) <= max_sides) return hull;
   GreedyOutline outline(std::move(hull));
   while (outline.size() > max_sides && outline.Step()) {
   }
   return outline.Polygon();
+}
+
+// The last few results for dense polygons (a mask tracer's outline): the calibration's
+// silhouette rounds and the proxies' initialisation ask for the same component's outline
+// several times, and at 600 000 points one greedy pass takes about a second. A hit compares
+// the whole input (a memcmp, ~1 % of a pass), so the result is the one computed.
+class DenseOutlineCache {
+ public:
+  static constexpr size_t kMinPoints = 20000;  // smaller polygons are computed each time
+  static constexpr size_t kEntries = 4;
+
+  Polygon2d Get(const Polygon2d& polygon, int max_sides) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const Entry& entry : entries_) {
+        if (entry.max_sides == max_sides && entry.input.size() == polygon.size() &&
+            std::memcmp(entry.input.data(), polygon.data(),
+                        polygon.size() * sizeof(Eigen::Vector2d)) == 0) {
+          return entry.output;
+        }
+      }
+    }
+    Polygon2d output = ComputeApproximatePolygon(polygon, max_sides);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (entries_.size() == kEntries) entries_.erase(entries_.begin());
+    entries_.push_back({max_sides, polygon, output});
+    return output;
+  }
+
+ private:
+  struct Entry {
+    int max_sides;
+    Polygon2d input, output;
+  };
+  std::mutex mutex_;
+  std::vector<Entry> entries_;  // oldest first
+};
+
+}  // namespace
+
+Polygon2d ApproximatePolygon(const Polygon2d& polygon, int max_sides) {
+  max_sides = std::max(3, max_sides);
+  if (polygon.size() < DenseOutlineCache::kMinPoints) {
+    return ComputeApproximatePolygon(polygon, max_sides);
+  }
+  static DenseOutlineCache cache;
+  return cache.Get(polygon, max_sides);
 }
 
 std::array<Eigen::Vector3d, 3> VanishingPointsInImage(const Camera& camera) {

@@ -117,6 +117,30 @@ TEST_CASE("hexagon: a 200 000-point circle gives about the hexagon of the same c
   CHECK(SignedArea(coarse) == doctest::Approx(SignedArea(dense)).epsilon(0.01));
 }
 
+TEST_CASE("hexagon: a dense outline asked again gives its result; another of its size, its own") {
+  // ApproximatePolygon keeps its last dense results (>= 20 000 points): a hit needs the same
+  // points, so an outline moved by 50 px gets the hexagon moved by 50 px, not the cached one.
+  Polygon2d ellipse;
+  for (int i = 0; i < 30000; ++i) {
+    const double a = 2.0 * M_PI * i / 30000;
+    ellipse.push_back({320.0 + 150.0 * std::cos(a), 240.0 + 90.0 * std::sin(a)});
+  }
+  Polygon2d moved = ellipse;
+  for (Eigen::Vector2d& p : moved) p.x() += 50.0;
+  const Polygon2d first = internal::ApproximatePolygon(ellipse, 6);
+  const Polygon2d again = internal::ApproximatePolygon(ellipse, 6);
+  const Polygon2d other = internal::ApproximatePolygon(moved, 6);
+  const Polygon2d four = internal::ApproximatePolygon(ellipse, 4);
+  REQUIRE(first.size() == 6);
+  REQUIRE(again == first);
+  REQUIRE(other.size() == 6);
+  REQUIRE(four.size() == 4);
+  for (size_t i = 0; i < first.size(); ++i) {
+    CHECK(other[i].x() == doctest::Approx(first[i].x() + 50.0).epsilon(1e-9));
+    CHECK(other[i].y() == doctest::Approx(first[i].y()).epsilon(1e-9));
+  }
+}
+
 TEST_CASE("hexagon: the hull of a box's projected corners is a hexagon, kept exactly") {
   const Camera camera = testing::ChairCamera();
   const Cuboid box = testing::Box(0.0, 0.0, 0.48, 0.5, 0.5, 0.06);
