@@ -95,6 +95,19 @@ struct CalibrationOptions {
   // lines. On by default since they are weighted by their own noise estimate: measured on
   // the demo at 1.5 px, the focal median went from 5.8 to 4.6 % (exact data stay at 0.00 %).
   bool extra_lines_all_axes = true;
+  // f's uncertainty (CalibrationSummary::focal_sigma): focal_determined is false when
+  // sigma_f / f (in log f) exceeds this. Measured on the demo at 1.5 px noise: 19 of 132
+  // images above 0.2, their median focal error 13.5 % against 4.2 % for the rest.
+  // <= 0: no bound.
+  double max_focal_relative_sigma = 0.2;
+  // The lens's distortion (OpenCV's model and order k1, k2, p1, p2, k3, in coordinates
+  // normalised by the calibrated f, principal point at the image centre; all zero: none).
+  // The annotation (frame, lines, circles, silhouettes) is undistorted before App. A.1; as
+  // the normalisation needs f, calibration and undistortion alternate until f settles
+  // (distortion_rounds at most, from the plain calibration of the raw annotation). The
+  // summary's camera carries the coefficients, so that it projects through the distortion.
+  std::array<double, 5> distortion{};
+  int distortion_rounds = 6;
   double silhouette_min_edge_px = 30.0;   // shorter hexagon edges are not used
   double silhouette_max_fit_px = 1.0;     // outline points this close to an edge support it
   double silhouette_min_coverage = 0.85;  // fraction of the edge supported by the outline
@@ -142,7 +155,20 @@ std::vector<Eigen::Vector2d> ImagedCircle(const Camera& camera, const FittedCirc
 struct CalibrationSummary {
   Camera camera;
   FocalSource focal_source = FocalSource::kPrior;
-  bool focal_determined = false;  // f fixed by data or the user; false: only the default prior
+  // f fixed by data or the user; false: only the default prior, a degenerate configuration,
+  // or a 68 % interval wider than CalibrationOptions::max_focal_relative_sigma allows.
+  bool focal_determined = false;
+  // f's uncertainty from the Jacobian at the solution (pixels): the posterior covariance
+  // sigma^2 (J^T J)^-1 of the weighted residuals (the focal prior's row included: it is the
+  // MAP term of the solve), sigma the annotation's noise estimate
+  // (CalibrationResiduals::annotation_noise_px), in log f; focal_sigma = f * sigma_log_f and
+  // the 68 % interval f * exp(-+sigma_log_f) (positive, asymmetric as the valley is). It
+  // covers the noise of the clicks only: a lens's distortion (CalibrationOptions::distortion)
+  // or a wrong focal cue is not in it. Held f: 0 and [f, f]. Only the prior (kPrior): the
+  // prior's own width, focal_prior_sigma (0.3 when that is off).
+  double focal_sigma = 0.0;
+  std::array<double, 2> focal_interval_68{};
+  bool distortion_corrected = false;  // the annotation was undistorted (options.distortion)
   double min_singular_value = 0.0;           // of the residual Jacobian, focal prior included
   double min_singular_value_no_prior = 0.0;  // the same without the focal prior residual
   CalibrationResiduals residuals;
@@ -150,7 +176,7 @@ struct CalibrationSummary {
   SolveSummary solve;             // the final Levenberg-Marquardt solve
   std::vector<std::string> warnings;
 
-  // A few lines: source of f, camera, residuals, solve, warnings.
+  // A few lines: f with its interval and source, camera, residuals, solve, warnings.
   std::string BriefReport() const;
 };
 

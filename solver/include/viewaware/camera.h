@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <Eigen/Geometry>
 
 namespace viewaware {
@@ -21,6 +22,9 @@ struct Camera {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // t, world units
   int width = 0;                                          // image size, pixels
   int height = 0;
+  // Lens distortion, OpenCV's model and order (k1, k2, p1, p2, k3) in coordinates
+  // normalised by f, about the principal point; all zero (the default): a pinhole.
+  std::array<double, 5> distortion{};
 
   Eigen::Vector2d principal_point() const { return {0.5 * width, 0.5 * height}; }
   Eigen::Matrix3d K() const;
@@ -30,10 +34,17 @@ struct Camera {
   Eigen::Vector3d camera_center_in_world() const;        // -R^T t
 
   Eigen::Vector3d ToCamera(const Eigen::Vector3d& point_in_world) const;
-  // Pixel position of a world point. Undefined (non-finite) at depth 0; check Depth first.
+  // Pixel position of a world point, through the distortion. Undefined (non-finite) at depth
+  // 0; check Depth first.
   Eigen::Vector2d Project(const Eigen::Vector3d& point_in_world) const;
+  bool HasDistortion() const;
+  // A pinhole pixel (the image of the ray without distortion) through the distortion, and
+  // back (OpenCV's iterative cv::undistortPoints). Identity without distortion.
+  Eigen::Vector2d Distort(const Eigen::Vector2d& pinhole_pixel) const;
+  Eigen::Vector2d Undistort(const Eigen::Vector2d& pixel) const;
   double Depth(const Eigen::Vector3d& point_in_world) const;  // z in the camera frame
-  // The ray through a pixel, in world coordinates: origin = camera centre, unit direction.
+  // The ray through a (distorted) pixel, in world coordinates: origin = camera centre, unit
+  // direction.
   Eigen::Vector3d RayDirectionInWorld(const Eigen::Vector2d& pixel) const;
 
   bool IsFinite() const;

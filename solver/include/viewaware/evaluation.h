@@ -7,6 +7,7 @@
 // annotated polygon, both in pixels.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,11 @@ struct ImageEvaluation {
   double origin_px = 0.0, up_px = 0.0;  // |estimated - true| projections of (0,0,0), (0,0,1)
   double object_height = 0.0;           // world units
   FocalSource focal_source = FocalSource::kPrior;  // the calibration's
+  // f's uncertainty against the truth (CalibrationSummary::focal_sigma): the true f inside
+  // the 68 % interval, and inside the 2-sigma one (f * exp(-+2 sigma_log_f)).
+  double focal = 0.0, true_focal = 0.0, focal_sigma = 0.0;
+  std::array<double, 2> focal_interval_68{};
+  bool focal_in_68 = false, focal_in_2sigma = false;
   // The IoU ceiling: median IoU of the TRUE boxes, projected with the true camera, against
   // the polygons. Parts that are not boxes (cylinders, turned legs) keep it below 1, and no
   // cuboid proxy can be expected to beat it by much.
@@ -85,6 +91,7 @@ struct EvaluationOptions {
   ProxyFitOptions fit;         // spec and initial are ignored (taken per image)
   double focal_prior = 0;      // > 0: the calibration's focal prior (pixels), as --focal
   bool hold_focal = false;     // hold f at focal_prior (needs focal_prior > 0)
+  std::array<double, 5> distortion{};  // the lens's, as CalibrationOptions::distortion
   std::string category;        // "": category.json beside each annotation
 };
 
@@ -98,6 +105,9 @@ struct EvaluationMedians {
   int images = 0, failed = 0;
   double focal_error_pct = 0, rotation_error_deg = 0, origin_px = 0, up_px = 0;
   double true_box_iou = 0;          // median of ImageEvaluation::true_box_iou
+  // The calibration of f's uncertainty: the share of the evaluated images whose true f lies
+  // inside the 68 % interval (ideally 0.68) and inside 2 sigma (ideally 0.95).
+  double focal_coverage_68 = 0, focal_coverage_2sigma = 0;
   CuboidSetErrors initial, fitted;  // medians of the per-image figures
 };
 

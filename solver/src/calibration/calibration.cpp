@@ -501,6 +501,55 @@ struct CalibrationProblem {
     if (max_singular_value != nullptr) *max_singular_value = svd.singularValues().maxCoeff();
     return svd.singularValues().minCoeff();
   }
+
+  // The variance of log f per unit click variance (annotation_noise_px^2): the sandwich
+  // A^-1 (J^T S J) A^-1, A = J^T J, of every weighted data and prior residual (scaled
+  // parameters, log f first; the pose's and circles' parameters marginalised), S the
+  // variance of each weighted row over the clicks': 1 for the clicks and the prior (its MAP
+  // weight is in click units), and for an extra line (extra_weight * max(extra_px,
+  // annotation_px) / annotation_px)^2. That is, the solve may weight the silhouette edges by
+  // their own noise estimate, but their uncertainty is never taken as below the clicks': from
+  // two or three edges per axis that estimate has almost no redundancy (two edges fit any
+  // vanishing point) and came out 3 to 16 times too small on the demo. Infinite when a null
+  // direction of A moves f.
+  double FocalLogVariance(double annotation_px, double extra_px) {
+    std::vector<ceres::ResidualBlockId> blocks = data_blocks;
+    blocks.insert(blocks.end(), prior_blocks.begin(), prior_blocks.end());
+    Eigen::VectorXd residuals;
+    Eigen::MatrixXd jacobian;
+    constexpr double kUnknown = std::numeric_limits<double>::infinity();
+    if (!DenseJacobian(blocks, /*focal_free=*/true, &residuals, &jacobian)) return kUnknown;
+    Eigen::VectorXd row_variance = Eigen::VectorXd::Ones(jacobian.rows());
+    const double extra_scale =
+        annotation_px > 0.0 ? extra_weight * std::max(extra_px, annotation_px) / annotation_px
+                            : extra_weight;
+    int row = 0;
+    for (ceres::ResidualBlockId block : data_blocks) {
+      const bool extra = std::find(extra_blocks.begin(), extra_blocks.end(), block) !=
+                         extra_blocks.end();
+      const int rows = problem.problem().GetCostFunctionForResidualBlock(block)->num_residuals();
+      for (int k = 0; k < rows; ++k, ++row) {
+        if (extra) row_variance[row] = extra_scale * extra_scale;
+      }
+    }
+    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(normal, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::VectorXd& values = svd.singularValues();
+    if (values.size() == 0 || !(values[0] > 0.0)) return kUnknown;
+    // a = A^+ e_f; a null direction that moves f leaves f unknown, one that does not (a
+    // circle's own gauge) is left out.
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(values.size());
+    for (int k = 0; k < values.size(); ++k) {
+      const double v0 = svd.matrixV()(0, k);
+      if (values[k] > 1e-12 * values[0]) {
+        a += svd.matrixV().col(k) * (v0 / values[k]);
+      } else if (v0 * v0 > 1e-12) {
+        return kUnknown;
+      }
+    }
+    const Eigen::VectorXd ja = jacobian * a;
+    return ja.cwiseProduct(ja).dot(row_variance);
+  }
 };
 
 ceres::Solver::Options SolverOptions(int max_iterations) {
@@ -645,6 +694,13 @@ bool CalibrationOptions::IsValid(std::string* why) const {
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (max_starts < 1) return fail("max_starts must be >= 1");
   if (noise_rounds < 1) return fail("noise_rounds must be >= 1");
+  if (!std::isfinite(max_focal_relative_sigma)) {
+    return fail("max_focal_relative_sigma must be finite (<= 0: no bound)");
+  }
+  for (double k : distortion) {
+    if (!std::isfinite(k)) return fail("distortion coefficients must be finite");
+  }
+  if (distortion_rounds < 1) return fail("distortion_rounds must be >= 1");
   if (!(silhouette_min_edge_px >= 0.0) || !(silhouette_max_fit_px > 0.0) ||
       !(silhouette_min_coverage >= 0.0 && silhouette_min_coverage <= 1.0) ||
       !(silhouette_box_like >= 0.0 && silhouette_box_like <= 1.0) || silhouette_rounds < 0) {
@@ -718,8 +774,14 @@ void EvaluateA1Equations(const Camera& camera, const CoordinateFrame& frame,
 }
 
 std::string CalibrationSummary::BriefReport() const {
-  std::string report = "calibration: f = " + Format("%.2f px", camera.focal) + " from " +
-                       ToString(focal_source) +
+  std::string report = "calibration: f = " + Format("%.2f px", camera.focal) +
+                       Format(" (68 %% interval [%.1f, %.1f] px", focal_interval_68[0],
+                              focal_interval_68[1]) +
+                       Format(", sigma %.1f px; ", focal_sigma) +
+                       (distortion_corrected ? "the annotation undistorted)"
+                                             : "annotation noise only: no lens distortion "
+                                               "given)") +
+                       " from " + ToString(focal_source) +
                        (focal_determined ? "" : " (f UNDETERMINED by the data)");
   report += Format(", euler_zyx = (%.3f, %.3f, %.3f) deg", camera.euler_zyx[0] * kDegrees,
                    camera.euler_zyx[1] * kDegrees, camera.euler_zyx[2] * kDegrees);
@@ -917,6 +979,33 @@ void JudgeFocal(bool user_prior, double focal_prior, double max_singular_value,
   }
 }
 
+// sigma_f and the 68 % interval (CalibrationSummary::focal_sigma), and the bound on it for
+// focal_determined.
+void FocalUncertainty(const CalibrationOptions& options, CalibrationProblem* p,
+                      CalibrationSummary* summary) {
+  const double f = summary->camera.focal;
+  double sigma_log = 0.0;  // held: exact
+  if (summary->focal_source == FocalSource::kPrior) {
+    sigma_log = options.focal_prior_sigma > 0.0 ? options.focal_prior_sigma : 0.3;
+  } else if (summary->focal_source != FocalSource::kFixed) {
+    const double sigma_px = summary->residuals.annotation_noise_px;
+    sigma_log = sigma_px * std::sqrt(p->FocalLogVariance(sigma_px, summary->residuals.extra_noise_px));
+    // An undetermined f (a null direction): as wide as the prior allows.
+    if (!std::isfinite(sigma_log)) sigma_log = options.focal_prior_sigma > 0.0 ? options.focal_prior_sigma : 0.3;
+  }
+  summary->focal_sigma = Finite(f * sigma_log);
+  summary->focal_interval_68 = {Finite(f * std::exp(-sigma_log)), Finite(f * std::exp(sigma_log))};
+  if (summary->focal_determined && summary->focal_source != FocalSource::kFixed &&
+      options.max_focal_relative_sigma > 0.0 && sigma_log > options.max_focal_relative_sigma) {
+    summary->focal_determined = false;
+    summary->warnings.push_back(
+        Format("f is poorly determined: its 68 %% interval [%.0f, %.0f] px", summary->focal_interval_68[0],
+               summary->focal_interval_68[1]) +
+        Format(" is wider than +-%.0f %% (max_focal_relative_sigma)",
+               100.0 * options.max_focal_relative_sigma));
+  }
+}
+
 // What the solution says about itself: sensitivity with and without the focal prior, the
 // fitted circles, the residuals, the noise estimates, whether f is determined.
 void Summarize(const CalibrationOptions& options, const CoordinateFrame& frame, const Lines& lines,
@@ -933,6 +1022,7 @@ void Summarize(const CalibrationOptions& options, const CoordinateFrame& frame, 
   FillResiduals(summary->camera, frame, lines, circle_residuals, options, &summary->residuals);
   p->EstimateNoise(&summary->residuals.annotation_noise_px, &summary->residuals.extra_noise_px);
   JudgeFocal(user_prior, focal_prior, max_singular_value, summary);
+  FocalUncertainty(options, p, summary);
 }
 
 // One plain solve (no reweighting): check the input, choose the cues and the starts, refine,
@@ -1237,11 +1327,11 @@ CalibrationInput CalibrationInputOf(const ImageObject& object) {
   return input;
 }
 
-bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
-               CalibrationSummary* summary) {
-  assert(summary != nullptr && "Calibrate needs a summary to write to");
-  std::string why;
-  if (!options.IsValid(&why)) return FailOnOptions(why, summary);
+namespace {
+
+// Calibrate on a pinhole annotation (options.distortion is not looked at).
+bool CalibratePinhole(const CalibrationOptions& options, const CalibrationInput& input,
+                      CalibrationSummary* summary) {
   const CoordinateFrame& frame = input.frame;
   std::array<bool, 3> needed{};
   for (int i = 0; i < 3; ++i)
@@ -1255,6 +1345,7 @@ bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
   CalibrationOptions quiet = options;
   quiet.observers.clear();
   quiet.focal_prior_sigma = 0.0;
+  quiet.max_focal_relative_sigma = 0.0;  // the rounds judge f as before the interval existed
   CalibrationSummary plain;
   if (!internal::CalibrateFrame(quiet, frame, input.width, input.height, &plain)) {
     return internal::CalibrateFrame(options, frame, input.width, input.height, summary);
@@ -1282,6 +1373,85 @@ bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
                                 " z edges of box-like silhouettes used as lines");
   }
   return ok;
+}
+
+bool HasDistortion(const std::array<double, 5>& distortion) {
+  Camera lens;
+  lens.distortion = distortion;
+  return lens.HasDistortion();
+}
+
+// Every point of the annotation through camera.Undistort (the camera's f normalises).
+CalibrationInput Undistorted(const CalibrationInput& input, const Camera& camera) {
+  CalibrationInput out = input;
+  auto undistort = [&](Eigen::Vector2d* p) { *p = camera.Undistort(*p); };
+  auto segment = [&](Segment2d* s) {
+    undistort(&s->from);
+    undistort(&s->to);
+  };
+  CoordinateFrame& frame = out.frame;
+  undistort(&frame.origin);
+  undistort(&frame.up);
+  for (int i = 0; i < 3; ++i) {
+    segment(&frame.axes[i]);
+    for (Segment2d& line : frame.parallel[i]) segment(&line);
+    for (auto& circle : frame.circles[i]) {
+      for (Eigen::Vector2d& p : circle) undistort(&p);
+    }
+  }
+  for (Polygon2d& silhouette : out.silhouettes) {
+    for (Eigen::Vector2d& p : silhouette) undistort(&p);
+  }
+  return out;
+}
+
+// With a lens's distortion: the annotation undistorted with the current f, calibrated, again
+// with the new f, until f settles (1e-6 relative) or distortion_rounds; the rounds quiet, the
+// observers on the last. A held f needs one round.
+bool CalibrateDistorted(const CalibrationOptions& options, const CalibrationInput& input,
+                        CalibrationSummary* summary) {
+  CalibrationOptions quiet = options;
+  quiet.observers.clear();
+  Camera lens;
+  lens.width = input.width;
+  lens.height = input.height;
+  lens.distortion = options.distortion;
+  if (options.hold_focal) {
+    lens.focal = options.focal_prior;
+  } else {
+    CalibrationSummary raw;  // the first f: the raw annotation's
+    if (!CalibratePinhole(quiet, input, &raw)) return CalibratePinhole(options, input, summary);
+    lens.focal = raw.camera.focal;
+  }
+  int rounds = 1;
+  for (; rounds < options.distortion_rounds && !options.hold_focal; ++rounds) {
+    CalibrationSummary attempt;
+    if (!CalibratePinhole(quiet, Undistorted(input, lens), &attempt)) break;
+    const double change = std::abs(attempt.camera.focal / lens.focal - 1.0);
+    lens.focal = attempt.camera.focal;
+    if (change < 1e-6) break;
+  }
+  const bool ok = CalibratePinhole(options, Undistorted(input, lens), summary);
+  summary->distortion_corrected = true;
+  summary->camera.distortion = options.distortion;
+  summary->warnings.push_back(
+      Format("lens distortion k1 %.4g, k2 %.4g, p1 %.4g", options.distortion[0],
+             options.distortion[1], options.distortion[2]) +
+      Format(", p2 %.4g, k3 %.4g: the annotation undistorted with f = ", options.distortion[3],
+             options.distortion[4]) +
+      Format("%.2f px (%.0f rounds)", lens.focal, rounds));
+  return ok;
+}
+
+}  // namespace
+
+bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
+               CalibrationSummary* summary) {
+  assert(summary != nullptr && "Calibrate needs a summary to write to");
+  std::string why;
+  if (!options.IsValid(&why)) return FailOnOptions(why, summary);
+  if (HasDistortion(options.distortion)) return CalibrateDistorted(options, input, summary);
+  return CalibratePinhole(options, input, summary);
 }
 
 std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,

@@ -89,16 +89,72 @@ double Camera::Depth(const Eigen::Vector3d& point_in_world) const {
 
 Eigen::Vector2d Camera::Project(const Eigen::Vector3d& point_in_world) const {
   const Eigen::Vector3d p = ToCamera(point_in_world);
-  return {focal * p.x() / p.z() + 0.5 * width, focal * p.y() / p.z() + 0.5 * height};
+  return Distort({focal * p.x() / p.z() + 0.5 * width, focal * p.y() / p.z() + 0.5 * height});
+}
+
+bool Camera::HasDistortion() const {
+  for (double k : distortion) {
+    if (k != 0.0) return true;
+  }
+  return false;
+}
+
+namespace {
+
+// OpenCV's model on normalised coordinates: the tangential part and the radial factor.
+void DistortionTerms(const std::array<double, 5>& d, const Eigen::Vector2d& x,
+                     Eigen::Vector2d* tangential, double* radial) {
+  const double r2 = x.squaredNorm();
+  *radial = 1.0 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
+  const double xy = x.x() * x.y();
+  *tangential = {2.0 * d[2] * xy + d[3] * (r2 + 2.0 * x.x() * x.x()),
+                 d[2] * (r2 + 2.0 * x.y() * x.y()) + 2.0 * d[3] * xy};
+}
+
+}  // namespace
+
+Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& pinhole_pixel) const {
+  if (!HasDistortion()) return pinhole_pixel;
+  const Eigen::Vector2d c = principal_point();
+  const Eigen::Vector2d x = (pinhole_pixel - c) / focal;
+  Eigen::Vector2d tangential;
+  double radial = 1.0;
+  DistortionTerms(distortion, x, &tangential, &radial);
+  return c + focal * (x * radial + tangential);
+}
+
+// cv::undistortPoints's fixed-point iteration x = (x_d - tangential(x)) / radial(x), run to
+// convergence (OpenCV stops after 5 steps by default) rather than linked: calib3d, where it
+// lives since OpenCV 4, would load with every command. tests/bench/realdata_report checks it
+// against cv::undistortPoints on the circle grid's coefficients.
+Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& pixel) const {
+  if (!HasDistortion()) return pixel;
+  const Eigen::Vector2d c = principal_point();
+  const Eigen::Vector2d distorted = (pixel - c) / focal;
+  Eigen::Vector2d x = distorted;
+  for (int k = 0; k < 200; ++k) {
+    Eigen::Vector2d tangential;
+    double radial = 1.0;
+    DistortionTerms(distortion, x, &tangential, &radial);
+    const Eigen::Vector2d next = (distorted - tangential) / radial;
+    const bool settled = (next - x).norm() < 1e-15;
+    x = next;
+    if (settled) break;
+  }
+  return c + focal * x;
 }
 
 Eigen::Vector3d Camera::RayDirectionInWorld(const Eigen::Vector2d& pixel) const {
-  const Eigen::Vector3d in_cam((pixel.x() - 0.5 * width) / focal,
-                               (pixel.y() - 0.5 * height) / focal, 1.0);
+  const Eigen::Vector2d pinhole = Undistort(pixel);
+  const Eigen::Vector3d in_cam((pinhole.x() - 0.5 * width) / focal,
+                               (pinhole.y() - 0.5 * height) / focal, 1.0);
   return (cam_from_world_rotation().transpose() * in_cam).normalized();
 }
 
 bool Camera::IsFinite() const {
+  for (double k : distortion) {
+    if (!std::isfinite(k)) return false;
+  }
   return std::isfinite(focal) && euler_zyx.allFinite() && translation.allFinite();
 }
 

@@ -55,6 +55,7 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
   EvaluationMedians m;
   m.category = category;
   std::vector<double> focal, rotation, origin, up, true_box_iou;
+  int inside_68 = 0, inside_2sigma = 0;
   std::vector<double> iou[2], box_like[2], center[2], on[2], ground[2], sym[2];
   for (const ImageEvaluation* image : images) {
     ++m.images;
@@ -63,6 +64,8 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
       continue;
     }
     focal.push_back(image->focal_error_pct);
+    inside_68 += image->focal_in_68 ? 1 : 0;
+    inside_2sigma += image->focal_in_2sigma ? 1 : 0;
     rotation.push_back(image->rotation_error_deg);
     origin.push_back(image->origin_px);
     up.push_back(image->up_px);
@@ -78,6 +81,10 @@ EvaluationMedians Summarise(const std::vector<const ImageEvaluation*>& images,
     }
   }
   m.focal_error_pct = MedianOfValid(focal);
+  if (!focal.empty()) {
+    m.focal_coverage_68 = static_cast<double>(inside_68) / focal.size();
+    m.focal_coverage_2sigma = static_cast<double>(inside_2sigma) / focal.size();
+  }
   m.rotation_error_deg = MedianOfValid(rotation);
   m.origin_px = MedianOfValid(origin);
   m.up_px = MedianOfValid(up);
@@ -239,6 +246,7 @@ ImageEvaluation EvaluateAnnotation(const std::string& annotation_path,
     calibration.source = annotation_path;
     calibration.focal_prior = options.focal_prior;
     calibration.hold_focal = options.hold_focal && options.focal_prior > 0.0;
+    calibration.distortion = options.distortion;
     CalibrationSummary calibrated;
     if (!Calibrate(calibration, CalibrationInputOf(object), &calibrated)) {
       failed.error = "calibration failed: " + calibrated.solve.message;
@@ -259,6 +267,14 @@ ImageEvaluation EvaluateAnnotation(const std::string& annotation_path,
     ImageEvaluation e = EvaluateFittedObject(calibrated.camera, truth, spec, object, initial);
     e.annotation = annotation_path;
     e.focal_source = calibrated.focal_source;
+    e.focal = calibrated.camera.focal;
+    e.true_focal = truth.camera.focal;
+    e.focal_sigma = calibrated.focal_sigma;
+    e.focal_interval_68 = calibrated.focal_interval_68;
+    const double sigma_log = std::log(calibrated.focal_interval_68[1] / e.focal);
+    e.focal_in_68 = e.true_focal >= e.focal_interval_68[0] && e.true_focal <= e.focal_interval_68[1];
+    e.focal_in_2sigma = std::isfinite(sigma_log) &&
+                        std::abs(std::log(e.true_focal / e.focal)) <= 2.0 * sigma_log;
     e.fit_report = summary.BriefReport();
     for (size_t i = 0; i < e.components.size(); ++i) {
       e.components[i].init_method = summary.init[i].init_method;

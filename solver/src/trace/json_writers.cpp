@@ -21,11 +21,13 @@ ojson Array(const std::array<double, N>& values) {
 }  // namespace
 
 ojson CameraToJson(const Camera& camera) {
-  return {{"focal", Number(camera.focal)},
-          {"euler_zyx", Vector(camera.euler_zyx)},
-          {"translation", Vector(camera.translation)},
-          {"width", camera.width},
-          {"height", camera.height}};
+  ojson out = {{"focal", Number(camera.focal)},
+               {"euler_zyx", Vector(camera.euler_zyx)},
+               {"translation", Vector(camera.translation)},
+               {"width", camera.width},
+               {"height", camera.height}};
+  if (camera.HasDistortion()) out["distortion"] = Array(camera.distortion);  // k1 k2 p1 p2 k3
+  return out;
 }
 
 ojson SolveSummaryToJson(const SolveSummary& summary) {
@@ -43,6 +45,9 @@ ojson CalibrationSummaryToJson(const CalibrationSummary& summary) {
   out["camera"] = CameraToJson(summary.camera);
   out["focal_source"] = ToString(summary.focal_source);
   out["focal_determined"] = summary.focal_determined;
+  out["focal_sigma"] = Number(summary.focal_sigma);
+  out["focal_interval_68"] = Array(summary.focal_interval_68);
+  out["distortion_corrected"] = summary.distortion_corrected;
   out["min_singular_value"] = Number(summary.min_singular_value);
   out["min_singular_value_no_prior"] = Number(summary.min_singular_value_no_prior);
   out["residuals"] = {{"a1_equations", Array(r.a1_equations)},

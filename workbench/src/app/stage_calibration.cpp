@@ -34,9 +34,14 @@ class Calibration : public Stage {
       // The CLI's entry point (`viewaware calibrate` / `fit`): silhouette edges included, so
       // the workbench steps through the same solve the command line runs.
       out->usable = Calibrate(options, CalibrationInputOf(input.object), &out->summary);
-      out->brief_report = ClockFreeReport(kCalibrationStage, out->summary.solve) +
-                          "; f = " + std::to_string(static_cast<int>(out->summary.camera.focal)) +
-                          " px (" + ToString(out->summary.focal_source) + ")";
+      const CalibrationSummary& s = out->summary;
+      out->brief_report = ClockFreeReport(kCalibrationStage, s.solve) + "; f = " +
+                          std::to_string(static_cast<int>(std::lround(s.camera.focal))) +
+                          " px, 68 % [" +
+                          std::to_string(static_cast<int>(std::lround(s.focal_interval_68[0]))) +
+                          ", " +
+                          std::to_string(static_cast<int>(std::lround(s.focal_interval_68[1]))) +
+                          "] (" + ToString(s.focal_source) + ")";
     } catch (const InputError& e) {
       out->error = e.what();
       out->brief_report = std::string(kCalibrationStage) + ": " + out->error;
@@ -100,6 +105,15 @@ void OptionsUi(AppState* state) {
   ImGui::PopItemWidth();
   changed |= ImGui::Checkbox("hold focal", &o.hold_focal);
   HelpMarker("Keep f at the prior (needs a prior > 0).");
+  ImGui::PushItemWidth(-118.0f);
+  changed |= ImGui::InputScalarN("distortion", ImGuiDataType_Double, o.distortion.data(), 5,
+                                 nullptr, nullptr, "%.4g");
+  ImGui::PopItemWidth();
+  HelpMarker(
+      "The lens's distortion k1, k2, p1, p2, k3 (OpenCV's model and order, principal point at "
+      "the image centre; all 0: none). The annotation is undistorted before App. A.1 and the "
+      "overlays are drawn through the distortion. Without it, f's interval covers the "
+      "annotation's noise only.");
   o.focal_prior = prior, o.focal_prior_weight = weight;
   if (o.hold_focal && o.focal_prior <= 0.0 && state->camera) o.focal_prior = state->camera->focal;
   if (changed) CalibrationInputChanged(state);
@@ -109,8 +123,17 @@ void OptionsUi(AppState* state) {
 
 // Focal source and conditioning of the finished solve.
 void DrawFocalSource(const CalibrationSummary& summary) {
+  ImGui::Text("f = %.1f px, 68 %% interval [%.1f, %.1f] px (sigma %.1f px)", summary.camera.focal,
+              summary.focal_interval_68[0], summary.focal_interval_68[1], summary.focal_sigma);
+  HelpMarker(
+      "From the Jacobian at the solution: the posterior covariance of the weighted residuals "
+      "(the focal prior's row included), scaled by the annotation's noise estimate, in log f. "
+      "Shaded on the focal valley below.");
+  if (!summary.distortion_corrected) {
+    ImGui::TextDisabled("the interval covers annotation noise only (no lens distortion given)");
+  }
   ImGui::Text("focal source: %s%s", ToString(summary.focal_source).c_str(),
-              summary.focal_determined ? "" : "  (only the default prior: f is free)");
+              summary.focal_determined ? "" : "  (f not determined: prior, degenerate or too wide)");
   HelpMarker(
       "App. A.1's seven equations are dependent: origin, up and the three axis lines "
       "leave a one-parameter family (f, R(f)). f comes from parallel lines "
@@ -189,11 +212,18 @@ void DrawFocalValley(CalibrationData* data, const std::optional<Camera>& camera)
   for (double& c : floored) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
   for (double& c : frame_only) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
   frame_only.resize(n, NAN);
-  const std::vector<viz::PlotSeries> series = {
+  std::vector<double> interval(data->valley_interval_costs);
+  for (double& c : interval) c = std::isfinite(c) ? std::max(c, 1e-12) : NAN;
+  interval.resize(n, NAN);
+  std::vector<viz::PlotSeries> series = {
       {"frame + lines + circles", data->valley_focals.data(), floored.data(), n,
        IM_COL32(255, 200, 80, 255), nullptr},
       {"frame alone", data->valley_focals.data(), frame_only.data(), n, IM_COL32(90, 190, 255, 255),
        nullptr}};
+  if (data->valley_interval[1] > data->valley_interval[0]) {
+    series.push_back({"68 % interval of f", data->valley_focals.data(), interval.data(), n,
+                      IM_COL32(120, 230, 140, 255), nullptr});
+  }
   viz::LinePlotOptions options;
   options.size = ImVec2(-1.0f, std::max(60.0f, ImGui::GetContentRegionAvail().y));
   options.y_scale = viz::AxisScale::kLog10;
@@ -232,6 +262,12 @@ void DrawCalibrationTab(AppState* state, GpuResources*) {
 
 void ValidateOptionsAction(const ActionChecker& check) {
   check.Number("focal_prior"), check.Number("focal_prior_weight"), check.Boolean("hold_focal");
+  if (check.Has("distortion")) {
+    const nlohmann::json& d = check.action()["distortion"];
+    bool numbers = d.is_array() && d.size() == 5;
+    for (size_t i = 0; numbers && i < 5; ++i) numbers = d[i].is_number();
+    if (!numbers) check.Fail("distortion", "expected [k1, k2, p1, p2, k3], five numbers");
+  }
 }
 
 void ApplyOptionsAction(const nlohmann::json& action, ActionContext* context) {
@@ -239,6 +275,7 @@ void ApplyOptionsAction(const nlohmann::json& action, ActionContext* context) {
   o.focal_prior = action.value("focal_prior", o.focal_prior);
   o.focal_prior_weight = action.value("focal_prior_weight", o.focal_prior_weight);
   o.hold_focal = action.value("hold_focal", o.hold_focal);
+  o.distortion = action.value("distortion", o.distortion);
   CalibrationInputChanged(context->state);
 }
 
@@ -351,13 +388,39 @@ void UpdateFocalValley(AppState* state) {
   const double center = state->camera ? state->camera->focal : 1.2 * std::max(w, h);
   std::vector<double> focals;
   for (int i = 0; i <= 48; ++i) focals.push_back(center * std::pow(10.0, -0.6 + 1.2 * i / 48.0));
+  // The calibration's 68 % interval, sampled densely enough to show as a band.
+  const CalibrationOutput* result = CalibrationResult(*state);
+  data.valley_interval = {};
+  data.valley_interval_costs.clear();
+  if (result != nullptr && result->usable) {
+    data.valley_interval = result->summary.focal_interval_68;
+    const auto& [low, high] = data.valley_interval;
+    for (int i = 0; i <= 8 && high > low; ++i) focals.push_back(low + (high - low) * i / 8.0);
+    std::sort(focals.begin(), focals.end());
+  }
+  // The valley of the annotation as calibrated: undistorted through the camera's lens.
+  CoordinateFrame frame = state->object->frame;
+  if (state->camera && state->camera->HasDistortion()) {
+    const Camera& lens = *state->camera;
+    auto undistort = [&](Eigen::Vector2d* p) { *p = lens.Undistort(*p); };
+    undistort(&frame.origin);
+    undistort(&frame.up);
+    for (int i = 0; i < 3; ++i) {
+      undistort(&frame.axes[i].from);
+      undistort(&frame.axes[i].to);
+      for (Segment2d& line : frame.parallel[i]) undistort(&line.from), undistort(&line.to);
+      for (auto& arc : frame.circles[i]) {
+        for (Eigen::Vector2d& p : arc) undistort(&p);
+      }
+    }
+  }
   // The frame alone (origin, up, axes: App. A.1) leaves f free; the lines and circles fix it.
-  CoordinateFrame frame_only = state->object->frame;
+  CoordinateFrame frame_only = frame;
   for (auto& lines : frame_only.parallel) lines.clear();
   for (auto& arcs : frame_only.circles) arcs.clear();
   std::vector<FocalValleyPoint> frame_valley;
   try {
-    data.valley = FocalValley(data.options, state->object->frame, w, h, focals);
+    data.valley = FocalValley(data.options, frame, w, h, focals);
     frame_valley = FocalValley(data.options, frame_only, w, h, focals);
   } catch (const InputError& e) {
     state->errors.push_back(e.what());
@@ -369,6 +432,9 @@ void UpdateFocalValley(AppState* state) {
     data.valley_costs.push_back(point.valid ? point.frame_cost + point.line_cost : NAN);
     const bool alone = i < frame_valley.size() && frame_valley[i].valid;
     data.valley_frame_costs.push_back(alone ? frame_valley[i].frame_cost : NAN);
+    const bool inside =
+        point.focal >= data.valley_interval[0] && point.focal <= data.valley_interval[1];
+    data.valley_interval_costs.push_back(inside && point.valid ? data.valley_costs.back() : NAN);
   }
   data.valley_plot.auto_fit = true;
 }

@@ -1,10 +1,11 @@
 // The calibration stage (§3.2, App. A.1): the camera from the annotated coordinate frame,
 // refined with the parallel lines, circle arcs and silhouette edges (Calibrate on
 // CalibrationInputOf(object), the CLI's entry point). Input: the open image object. Applies: AppState::camera. Next:
-// proxy_fit. Adds the Calibration inspector tab (focal source, the seven A.1 residuals, the
-// focal valley) and the script actions "calibration" (options) and "handle" (a frame drag).
+// proxy_fit. Adds the Calibration inspector tab (focal source, f with its 68 % interval, the
+// seven A.1 residuals, the focal valley with the interval shaded) and the script actions "calibration" (options) and "handle" (a frame drag).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,10 @@ struct CalibrationData : StageData {
   std::vector<double> valley_focals;
   std::vector<double> valley_costs;        // frame + line cost per focal, for the plot
   std::vector<double> valley_frame_costs;  // the frame alone (parallel lines dropped)
+  // The calibration's 68 % interval of f (CalibrationSummary::focal_interval_68), shaded on
+  // the valley: the valley's costs inside it, NaN outside; empty before a calibration.
+  std::array<double, 2> valley_interval{};
+  std::vector<double> valley_interval_costs;
   viz::LinePlotState valley_plot;
   bool valley_dirty = true;
 };

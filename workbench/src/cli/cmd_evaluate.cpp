@@ -1,7 +1,9 @@
 // viewaware evaluate DIR [--json] [--category NAME] [--focal F] [--hold-focal] [--weights ...]
 // Every annotation with a <stem>.truth.json beside it: calibration errors and, for the
 // initial and the structure-aware cuboids, projected IoU, centre error and structure
-// residuals (% of object height); a row per image, then medians per category and overall.
+// residuals (% of object height); a row per image, then medians per category and overall,
+// and the share of images whose true f lies inside the calibration's 68 % and 2-sigma
+// intervals.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -39,6 +41,8 @@ nlohmann::json MediansToJson(const EvaluationMedians& m) {
           {"origin_px", m.origin_px},
           {"up_px", m.up_px},
           {"true_box_iou", m.true_box_iou},
+          {"focal_coverage_68", m.focal_coverage_68},
+          {"focal_coverage_2sigma", m.focal_coverage_2sigma},
           {"initial", SetToJson(m.initial)},
           {"fitted", SetToJson(m.fitted)}};
 }
@@ -63,6 +67,12 @@ nlohmann::json ImageToJson(const ImageEvaluation& e) {
           {"up_px", e.up_px},
           {"object_height", e.object_height},
           {"focal_source", ToString(e.focal_source)},
+          {"focal", e.focal},
+          {"true_focal", e.true_focal},
+          {"focal_sigma", e.focal_sigma},
+          {"focal_interval_68", e.focal_interval_68},
+          {"focal_in_68", e.focal_in_68},
+          {"focal_in_2sigma", e.focal_in_2sigma},
           {"true_box_iou", e.true_box_iou},
           {"initial", SetToJson(e.initial)},
           {"fitted", SetToJson(e.fitted)},
@@ -94,6 +104,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   EvaluationOptions options;
   options.focal_prior = args.focal.focal;
   options.hold_focal = args.focal.hold;
+  options.distortion = args.focal.distortion;
   options.category = args.category;
   std::string why;
   if (!args.weights.empty() && !ParseProxyWeights(args.weights, &options.fit, &why)) {
@@ -138,6 +149,10 @@ int RunEvaluate(const EvaluateArgs& args) {
     PrintRow("all (" + std::to_string(m.images) + ", " + std::to_string(m.failed) + " failed)",
              m.focal_error_pct, m.rotation_error_deg, m.origin_px, m.up_px, m.true_box_iou,
              m.initial, m.fitted);
+    std::printf("focal interval coverage (true f inside): 68 %% interval %.0f %%, 2 sigma %.0f %% "
+                "of %d images\n",
+                100.0 * m.focal_coverage_68, 100.0 * m.focal_coverage_2sigma,
+                m.images - m.failed);
   }
   return result.overall.failed == 0 ? kExitOk : kExitUnusable;
 }

@@ -3,8 +3,11 @@
 //   --category NAME|SPEC   the category (else category.json beside the annotation)
 //   --focal F              a focal length prior, pixels (weak: the annotation can move f)
 //   --hold-focal           hold f at --focal F instead (focal_source "fixed")
+//   --distortion K1,K2,P1,P2,K3   the lens's distortion (OpenCV's model and order, principal
+//                          point at the image centre): the annotation is undistorted first
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,10 +27,15 @@ void AddCategoryOption(CLI::App* command, std::string* category);
 struct FocalArgs {
   double focal = 0.0;  // 0: not given
   bool hold = false;
+  std::array<double, 5> distortion{};  // k1 k2 p1 p2 k3; zero: not given
 };
-// --focal (finite, > 0) and --hold-focal; --hold-focal without --focal is a usage error.
+// --focal (finite, > 0), --hold-focal and --distortion; --hold-focal without --focal is a
+// usage error, and so is a --distortion that is not five finite numbers.
 void AddFocalOptions(CLI::App* command, FocalArgs* args);
-// focal_prior and hold_focal of the calibration from the flags.
+// The five coefficients of a --distortion value; false with the reason.
+bool ParseDistortion(const std::string& text, std::array<double, 5>* coefficients,
+                     std::string* why);
+// focal_prior, hold_focal and distortion of the calibration from the flags.
 void ApplyFocal(const FocalArgs& args, CalibrationOptions* options);
 
 // An annotation read as every command reads it: the file's own checks (ReadLabelMe), then
