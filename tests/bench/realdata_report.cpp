@@ -9,6 +9,7 @@
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <array>
 #include <cstdio>
 
 namespace {
@@ -152,6 +153,102 @@ void ReportGrid() {
 
 }  // namespace
 
+// The circle grid through Calibrate, as `viewaware calibrate [--distortion ...]` runs it: per
+// view an annotation of the stored (distorted) centres, in our pixel convention (+0.5): the
+// origin at centre 0, axis_x along row 0, axis_y along the first column, every other row and
+// column as parallel_x / parallel_y lines from its first centre to its last (the clicked
+// ends). The board is flat, so z (its normal) has no image: axis_z and up are the author's
+// projection of (0, 0, 3 s) (x, y, z right-handed: behind the board), a virtual annotation that only the frame's equations see (the
+// frame alone leaves f free: f comes from the rows' and columns' vanishing points). Each view
+// raw and with the author's coefficients: f, its 68 % interval, the truth inside it.
+void ReportGridCalibration() {
+  GridCalibration g;
+  if (!LoadGridCalibration(testing::SourcePath(kCircleGridXml), &g)) return;
+  const double truth = g.k(0, 0);
+  std::array<double, 5> lens;
+  for (int i = 0; i < 5; ++i) lens[i] = g.dist[i];
+  const Eigen::Vector2d half(0.5, 0.5);
+  std::printf("\n   Calibrate per view (raw | --distortion %.4f,%.4f,%.4f,%.4f,%.4f), author's "
+              "f = %.2f:\n",
+              lens[0], lens[1], lens[2], lens[3], lens[4], truth);
+  std::printf("   view     f raw  68 %% interval    in  det |  f undist  68 %% interval    in  "
+              "det\n");
+  int counts[2][3] = {{0, 0, 0}, {0, 0, 0}};  // views, inside 68 %, inside 2 sigma
+  std::vector<double> errors[2];
+  for (size_t v = 0; v < g.image_points.size(); ++v) {
+    const std::vector<Eigen::Vector2d>& p = g.image_points[v];
+    auto at = [&](int i, int j) { return p[i * g.board_width + j] + half; };
+    CalibrationInput input;
+    input.width = g.width;
+    input.height = g.height;
+    CoordinateFrame& frame = input.frame;
+    frame.origin = at(0, 0);
+    frame.up = ProjectGrid(g, static_cast<int>(v), Eigen::Vector3d(0.0, 0.0, 3.0 * g.square)) + half;
+    frame.axes[0] = {frame.origin, at(0, g.board_width - 1)};
+    frame.axes[1] = {frame.origin, at(g.board_height - 1 - (g.board_height - 1) % 2, 0)};
+    frame.axes[2] = {frame.origin, frame.up};
+    for (int i = 1; i < g.board_height; ++i) frame.parallel[0].push_back({at(i, 0), at(i, g.board_width - 1)});
+    for (int parity = 0; parity < 2; ++parity) {
+      const int last = g.board_height - 1 - ((g.board_height - 1 - parity) % 2);
+      for (int j = parity == 0 ? 1 : 0; j < g.board_width; ++j) {
+        frame.parallel[1].push_back({at(parity, j), at(last, j)});
+      }
+    }
+    std::printf("   %4zu", v + 1);
+    for (int corrected = 0; corrected < 2; ++corrected) {
+      CalibrationOptions options;
+      if (corrected) options.distortion = lens;
+      CalibrationSummary s;
+      bool ok = false;
+      try {
+        ok = Calibrate(options, input, &s);
+      } catch (const InputError& e) {  // the virtual z axis along x or y in this view
+        std::printf("  (%s)", e.what());
+        break;
+      }
+      const double f = s.camera.focal, sigma_log = std::log(s.focal_interval_68[1] / f);
+      const bool in68 = truth >= s.focal_interval_68[0] && truth <= s.focal_interval_68[1];
+      const bool in2 = std::abs(std::log(truth / f)) <= 2.0 * sigma_log;
+      std::printf("  %8.1f [%6.1f, %6.1f] %4s %4s %s", f, s.focal_interval_68[0],
+                  s.focal_interval_68[1], in68 ? "yes" : "no", s.focal_determined ? "yes" : "no",
+                  corrected ? "" : "|");
+      if (!ok) std::printf("(failed) ");
+      ++counts[corrected][0];
+      counts[corrected][1] += in68;
+      counts[corrected][2] += in2;
+      errors[corrected].push_back(std::abs(f / truth - 1.0) * 100.0);
+    }
+    std::printf("\n");
+  }
+  for (int corrected = 0; corrected < 2; ++corrected) {
+    std::printf("   %s: median |f error| %.2f %%; truth inside the 68 %% interval in %d / %d "
+                "views, inside 2 sigma in %d / %d\n",
+                corrected ? "with the distortion" : "raw", Median(errors[corrected]),
+                counts[corrected][1], counts[corrected][0], counts[corrected][2],
+                counts[corrected][0]);
+  }
+  // Camera::Undistort (the CLI's) against cv::undistortPoints run to convergence.
+  Camera camera;
+  camera.focal = truth;
+  camera.width = g.width;
+  camera.height = g.height;
+  camera.distortion = lens;
+  cv::Mat k = (cv::Mat_<double>(3, 3) << truth, 0, 0.5 * g.width, 0, truth, 0.5 * g.height, 0, 0, 1);
+  cv::Mat d(1, 5, CV_64F, lens.data());
+  double worst = 0.0;
+  for (const auto& view : g.image_points) {
+    std::vector<cv::Point2d> src, dst;
+    for (const Eigen::Vector2d& q : view) src.emplace_back(q.x(), q.y());
+    cv::undistortPoints(src, dst, k, d, cv::noArray(), k,
+                        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-15));
+    for (size_t i = 0; i < view.size(); ++i) {
+      const Eigen::Vector2d ours = camera.Undistort(view[i]);
+      worst = std::max(worst, std::hypot(ours.x() - dst[i].x, ours.y() - dst[i].y));
+    }
+  }
+  std::printf("   Camera::Undistort vs cv::undistortPoints (200 iterations): max %.2e px\n", worst);
+}
+
 int main() {
   if (!std::filesystem::exists(testing::SourcePath("../shared/realdata"))) {
     std::printf("../shared/realdata is not beside the checkout: nothing to report\n");
@@ -160,5 +257,6 @@ int main() {
   ReportTin("refined annotation", kCookieTin);
   ReportTin("original hand annotation", kCookieTinHand);
   ReportGrid();
+  ReportGridCalibration();
   return 0;
 }

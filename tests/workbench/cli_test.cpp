@@ -97,6 +97,40 @@ const std::vector<std::string> kCameraKeys = {"focal", "euler_zyx", "translation
 const std::vector<std::string> kSummaryKeys = {"termination", "message",    "iterations",
                                                "initial_cost", "final_cost", "time_s"};
 
+TEST_CASE("calibrate --json gives f with its interval, --distortion undistorts, bad values are named") {
+  const std::string chair = DemoDir() + "/chair/chair_01.json";
+  const Run plain = RunCli("calibrate " + chair + " --json");
+  REQUIRE(plain.exit_code == 0);
+  const auto out = nlohmann::ordered_json::parse(plain.out);
+  const double f = out["camera"]["focal"].get<double>();
+  CHECK(out["focal_interval_68"][0].get<double>() < f);
+  CHECK(out["focal_interval_68"][1].get<double>() > f);
+  CHECK(out["focal_sigma"].get<double>() > 0.0);
+  CHECK(out["distortion_corrected"] == false);
+  CHECK(plain.err.find("annotation noise only") != std::string::npos);
+  const Run lens = RunCli("calibrate " + chair + " --json --distortion=-0.05,0,0,0,0");
+  REQUIRE(lens.exit_code == 0);
+  const auto corrected = nlohmann::ordered_json::parse(lens.out);
+  CHECK(corrected["distortion_corrected"] == true);
+  CHECK(corrected["camera"]["distortion"][0].get<double>() == -0.05);
+  CHECK(corrected["camera"]["focal"].get<double>() != doctest::Approx(f).epsilon(1e-6));
+  const std::pair<const char*, const char*> bad[] = {
+      {"1,2", "--distortion: expected 5 comma-separated coefficients k1,k2,p1,p2,k3, got 2: 1,2"},
+      {"0,x,0,0,0", "--distortion: coefficient 2 (k2) is not a finite number: 'x'"},
+      {"0,0,0,0,inf", "--distortion: coefficient 5 (k3) is not a finite number: 'inf'"},
+      {"0,0,0,0,0,0",
+       "--distortion: expected 5 comma-separated coefficients k1,k2,p1,p2,k3, got more: "
+       "0,0,0,0,0,0"}};
+  for (const auto& [value, message] : bad) {
+    for (const char* command : {"calibrate ", "fit "}) {
+      const Run run = RunCli(std::string(command) + chair + " --distortion=" + value);
+      INFO(command << value << ": " << run.err);
+      CHECK(run.exit_code == 2);
+      CHECK(run.err.find(message) != std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("calibrate --json prints the documented keys in order, enums spelled as in traces") {
   const std::string trace = ProcessDir("cli_calibrate") + "/calibration.jsonl";
   const Run run =
@@ -104,7 +138,8 @@ TEST_CASE("calibrate --json prints the documented keys in order, enums spelled a
   CHECK(run.exit_code == 0);
   const auto out = nlohmann::ordered_json::parse(run.out);  // throws on anything extra
   CHECK(Keys(out) == std::vector<std::string>{"camera", "focal_source", "focal_determined",
-                                              "min_singular_value",
+                                              "focal_sigma", "focal_interval_68",
+                                              "distortion_corrected", "min_singular_value",
                                               "min_singular_value_no_prior", "residuals",
                                               "summary", "warnings"});
   CHECK(Keys(out["camera"]) == kCameraKeys);

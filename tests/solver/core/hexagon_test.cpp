@@ -117,7 +117,7 @@ TEST_CASE("hexagon: a 200 000-point circle gives about the hexagon of the same c
   CHECK(SignedArea(coarse) == doctest::Approx(SignedArea(dense)).epsilon(0.01));
 }
 
-TEST_CASE("hexagon: a dense outline asked again gives its result; another of its size, its own") {
+TEST_CASE("hexagon: a dense outline asked again gives its result, another of its size its own") {
   // ApproximatePolygon keeps its last dense results (>= 20 000 points): a hit needs the same
   // points, so an outline moved by 50 px gets the hexagon moved by 50 px, not the cached one.
   Polygon2d ellipse;
