@@ -163,7 +163,8 @@ TEST_CASE("fit --json prints the camera, cuboids and summary with their document
   CHECK(run.exit_code == 0);
   const auto out = nlohmann::ordered_json::parse(run.out);
   CHECK(Keys(out) == std::vector<std::string>{"camera", "category", "cuboids", "energies",
-                                              "file", "focal_source", "summary"});
+                                              "file", "focal_interval_68", "focal_sigma",
+                                              "focal_source", "summary"});
   CHECK(Keys(out["camera"]) ==
         std::vector<std::string>{"euler_zyx", "focal", "height", "translation", "width"});
   CHECK(Keys(out["summary"]) ==

@@ -119,7 +119,8 @@ TEST_CASE("hexagon: a 200 000-point circle gives about the hexagon of the same c
 
 TEST_CASE("hexagon: a dense outline asked again gives its result, another of its size its own") {
   // ApproximatePolygon keeps its last dense results (>= 20 000 points): a hit needs the same
-  // points, so an outline moved by 50 px gets the hexagon moved by 50 px, not the cached one.
+  // points, so an outline moved by 50 px gets a hexagon of its own that encloses it (an
+  // ellipse's greedy hexagon is not unique: the moved one need not be the first one moved).
   Polygon2d ellipse;
   for (int i = 0; i < 30000; ++i) {
     const double a = 2.0 * M_PI * i / 30000;
@@ -135,10 +136,19 @@ TEST_CASE("hexagon: a dense outline asked again gives its result, another of its
   REQUIRE(again == first);
   REQUIRE(other.size() == 6);
   REQUIRE(four.size() == 4);
-  for (size_t i = 0; i < first.size(); ++i) {
-    CHECK(other[i].x() == doctest::Approx(first[i].x() + 50.0).epsilon(1e-9));
-    CHECK(other[i].y() == doctest::Approx(first[i].y()).epsilon(1e-9));
-  }
+  auto encloses = [](const Polygon2d& convex, const Polygon2d& points) {
+    for (size_t i = 0; i < convex.size(); ++i) {
+      const Eigen::Vector2d a = convex[i], b = convex[(i + 1) % convex.size()];
+      for (const Eigen::Vector2d& p : points) {
+        if ((b - a).x() * (p - a).y() - (b - a).y() * (p - a).x() < -1e-6) return false;
+      }
+    }
+    return true;
+  };
+  CHECK(encloses(first, ellipse));
+  CHECK(encloses(other, moved));
+  CHECK(!encloses(first, moved));
+  CHECK(SignedArea(other) == doctest::Approx(SignedArea(first)).epsilon(0.01));
 }
 
 TEST_CASE("hexagon: the hull of a box's projected corners is a hexagon, kept exactly") {

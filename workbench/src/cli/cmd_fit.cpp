@@ -107,6 +107,8 @@ int RunFit(const FitArgs& args) {
         {"category", spec.name},
         {"camera", camera_json},
         {"focal_source", ToString(calibrated.focal_source)},
+        {"focal_sigma", calibrated.focal_sigma},
+        {"focal_interval_68", calibrated.focal_interval_68},
         {"cuboids", cuboids},
         {"energies",
          {{"before", EnergiesToJson(summary.before)}, {"after", EnergiesToJson(summary.after)}}},
