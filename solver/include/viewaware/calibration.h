@@ -190,6 +190,11 @@ struct CalibrationInput {
 // The object's frame, its components' silhouettes and its image size.
 CalibrationInput CalibrationInputOf(const ImageObject& object);
 
+// The annotated frame (origin, up, axes, parallel lines, circles) with every point through
+// camera.Undistort: what App. A.1 sees when the lens's distortion is known. Both the
+// calibration and the workbench's focal valley use it.
+CoordinateFrame UndistortedFrame(const CoordinateFrame& frame, const Camera& camera);
+
 // The one calibration entry point (`viewaware calibrate`, `viewaware fit`, the workbench, the
 // evaluation). Bad options: returns false with termination kFailure and the reason in
 // summary->solve.message ("CalibrationOptions: ..."). Bad input throws InputError (file =

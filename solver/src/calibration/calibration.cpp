@@ -1316,6 +1316,25 @@ std::array<std::vector<Segment2d>, 3> SilhouetteLines(const CalibrationOptions& 
 
 }  // namespace internal
 
+CoordinateFrame UndistortedFrame(const CoordinateFrame& frame, const Camera& camera) {
+  CoordinateFrame out = frame;
+  auto undistort = [&](Eigen::Vector2d* p) { *p = camera.Undistort(*p); };
+  auto segment = [&](Segment2d* s) {
+    undistort(&s->from);
+    undistort(&s->to);
+  };
+  undistort(&out.origin);
+  undistort(&out.up);
+  for (int i = 0; i < 3; ++i) {
+    segment(&out.axes[i]);
+    for (Segment2d& line : out.parallel[i]) segment(&line);
+    for (auto& circle : out.circles[i]) {
+      for (Eigen::Vector2d& p : circle) undistort(&p);
+    }
+  }
+  return out;
+}
+
 CalibrationInput CalibrationInputOf(const ImageObject& object) {
   CalibrationInput input;
   input.frame = object.frame;
@@ -1384,23 +1403,9 @@ bool HasDistortion(const std::array<double, 5>& distortion) {
 // Every point of the annotation through camera.Undistort (the camera's f normalises).
 CalibrationInput Undistorted(const CalibrationInput& input, const Camera& camera) {
   CalibrationInput out = input;
-  auto undistort = [&](Eigen::Vector2d* p) { *p = camera.Undistort(*p); };
-  auto segment = [&](Segment2d* s) {
-    undistort(&s->from);
-    undistort(&s->to);
-  };
-  CoordinateFrame& frame = out.frame;
-  undistort(&frame.origin);
-  undistort(&frame.up);
-  for (int i = 0; i < 3; ++i) {
-    segment(&frame.axes[i]);
-    for (Segment2d& line : frame.parallel[i]) segment(&line);
-    for (auto& circle : frame.circles[i]) {
-      for (Eigen::Vector2d& p : circle) undistort(&p);
-    }
-  }
+  out.frame = UndistortedFrame(input.frame, camera);
   for (Polygon2d& silhouette : out.silhouettes) {
-    for (Eigen::Vector2d& p : silhouette) undistort(&p);
+    for (Eigen::Vector2d& p : silhouette) p = camera.Undistort(p);
   }
   return out;
 }

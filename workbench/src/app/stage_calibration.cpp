@@ -403,20 +403,7 @@ void UpdateFocalValley(AppState* state) {
   }
   // The valley of the annotation as calibrated: undistorted through the camera's lens.
   CoordinateFrame frame = state->object->frame;
-  if (state->camera && state->camera->HasDistortion()) {
-    const Camera& lens = *state->camera;
-    auto undistort = [&](Eigen::Vector2d* p) { *p = lens.Undistort(*p); };
-    undistort(&frame.origin);
-    undistort(&frame.up);
-    for (int i = 0; i < 3; ++i) {
-      undistort(&frame.axes[i].from);
-      undistort(&frame.axes[i].to);
-      for (Segment2d& line : frame.parallel[i]) undistort(&line.from), undistort(&line.to);
-      for (auto& arc : frame.circles[i]) {
-        for (Eigen::Vector2d& p : arc) undistort(&p);
-      }
-    }
-  }
+  if (state->camera && state->camera->HasDistortion()) frame = UndistortedFrame(frame, *state->camera);
   // The frame alone (origin, up, axes: App. A.1) leaves f free; the lines and circles fix it.
   CoordinateFrame frame_only = frame;
   for (auto& lines : frame_only.parallel) lines.clear();
