@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "test_util.h"
+#include "workbench/cli_run.h"
 #include "viewaware/calibration.h"
 #include "viewaware/category.h"
 #include "viewaware/file_io.h"
@@ -20,31 +21,9 @@
 namespace viewaware {
 namespace {
 
-struct Run {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// ctest runs each TEST_CASE in its own process, several at once: folders carry the pid.
-std::string ProcessDir(const std::string& name) {
-  return testing::FreshDir(name + "_" + std::to_string(::getpid()));
-}
-
-Run RunCli(const std::string& arguments) {
-  static const std::string err_dir = ProcessDir("cli_stderr");
-  const std::string err_path = err_dir + "/stderr.txt";
-  const std::string command = std::string(VIEWAWARE_CLI) + " " + arguments + " 2>" + err_path;
-  Run run;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) run.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = ReadFileToString(err_path);
-  return run;
-}
+using testing::ProcessDir;
+using testing::Run;
+using testing::RunCli;
 
 // The demo data is made once per test binary run.
 const std::string& DemoDir() {

@@ -9,31 +9,23 @@
 #include <string>
 
 #include "test_util.h"
+#include "workbench/cli_run.h"
 #include "viewaware/file_io.h"
 #include "viewaware/trace.h"
 
 namespace viewaware {
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing::Run;
+using testing::RunCli;
 
-// Runs the CLI with stdout and stderr to files in `dir`.
-Result Cli(const std::string& dir, const std::string& arguments) {
-  const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
-  const int status = std::system((std::string(VIEWAWARE_CLI) + " " + arguments + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFileToString(out), ReadFileToString(err)};
-}
-
-std::string Dir(const std::string& name) { return testing::FreshDir(name + "_" + std::to_string(::getpid())); }
+std::string Dir(const std::string& name) { return testing::ProcessDir(name); }
 
 TEST_CASE("train writes a versioned model, one em trace per candidate, and the search as JSON") {
   const std::string dir = Dir("cli_train");
-  REQUIRE(Cli(dir, "demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
+  REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
   const std::string model_path = dir + "/chair_model.json", trace_path = dir + "/em.jsonl";
-  const Result run = Cli(dir, "train " + dir + "/data/chair --out " + model_path + " --trace " + trace_path + " --json");
+  const Run run = RunCli("train " + dir + "/data/chair --out " + model_path + " --trace " + trace_path + " --json");
   REQUIRE_MESSAGE(run.exit_code == 0, run.err);
   const nlohmann::json out = nlohmann::json::parse(run.out);
   CHECK(out["chosen"]["R"].get<int>() >= 1);
@@ -55,14 +47,14 @@ TEST_CASE("train writes a versioned model, one em trace per candidate, and the s
 
 TEST_CASE("train refuses too few images and mixed categories with one line, writing nothing") {
   const std::string dir = Dir("cli_train_bad");
-  REQUIRE(Cli(dir, "demo --out " + dir + "/data --category chair --count 2 --seed 4").exit_code == 0);
+  REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 2 --seed 4").exit_code == 0);
   const std::string chairs = dir + "/data/chair";
-  Result run = Cli(dir, "train " + chairs + " --out " + dir + "/m.json");
+  Run run = RunCli("train " + chairs + " --out " + dir + "/m.json");
   CHECK(run.exit_code == 2);
   CHECK(run.err == "error: " + chairs + ": annotations: 2 usable, the structure search needs at least 4\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
-  REQUIRE(Cli(dir, "demo --out " + dir + "/data --category cup --count 2 --seed 4").exit_code == 0);
-  run = Cli(dir, "train " + dir + "/data --out " + dir + "/m.json");
+  REQUIRE(RunCli("demo --out " + dir + "/data --category cup --count 2 --seed 4").exit_code == 0);
+  run = RunCli("train " + dir + "/data --out " + dir + "/m.json");
   CHECK(run.exit_code == 2);
   CHECK(run.err == "error: " + dir + "/data/cup/cup_01.json: category: 'cup', the first annotation's is 'chair'\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
