@@ -2,6 +2,7 @@
 // the log prior and the free-parameter count.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -46,8 +47,8 @@ class GaussianDensity {
       log_normaliser_.resize(d);
       for (int i = 0; i < d; ++i) log_normaliser_[i] = -0.5 * std::log(2.0 * M_PI * covariance(i, i));
     } else {
-      llt_.compute(covariance);
-      for (int i = 0; i < d; ++i) log_det += 2.0 * std::log(llt_.matrixL()(i, i));
+      llt_.emplace(covariance);
+      for (int i = 0; i < d; ++i) log_det += 2.0 * std::log(llt_->matrixL()(i, i));
     }
     constant_ = -0.5 * (d * std::log(2.0 * M_PI) + log_det);
   }
@@ -63,14 +64,17 @@ class GaussianDensity {
       }
       return value;
     }
-    return constant_ - 0.5 * llt_.matrixL().solve(x - mean_).squaredNorm();
+    return constant_ - 0.5 * llt_->matrixL().solve(x - mean_).squaredNorm();
   }
 
  private:
   VectorXd mean_;
   bool diagonal_;
   VectorXd inverse_variance_, log_normaliser_;
-  Eigen::LLT<MatrixXd> llt_;
+  // Only for the full covariance. Engaged only once computed: Eigen 3.4 leaves a default
+  // LLT's m_info uninitialised and its move constructor reads it (UBSan: invalid enum load
+  // when a vector of densities reallocates).
+  std::optional<Eigen::LLT<MatrixXd>> llt_;
   double constant_ = 0.0;
 };
 

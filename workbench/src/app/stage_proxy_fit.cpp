@@ -284,7 +284,10 @@ void ApplyWeightsAction(const nlohmann::json& action, ActionContext* context) {
   o.fit_weight = action.value("fit", o.fit_weight);
   o.unary_weight = action.value("unary", o.unary_weight);
   o.pair_weight = action.value("pair", o.pair_weight);
-  for (const auto& [name, value] : action.value("constraints", nlohmann::json::object()).items()) {
+  // Named: items() refers to the json it iterates, and a range-for keeps only the proxy alive
+  // (ASan: stack-use-after-scope when the object was a temporary).
+  const nlohmann::json constraints = action.value("constraints", nlohmann::json::object());
+  for (const auto& [name, value] : constraints.items()) {
     ConstraintType type;
     ConstraintTypeFromString(name, &type);
     *ConstraintToggle(&o, type) = value.get<bool>();
