@@ -19,6 +19,21 @@ cd "$out" || exit 2
 result="$out/result.txt"
 : > "$result"
 say() { echo "$1 $2" >> "$result"; }
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat" 2>/dev/null || echo 0; }
+# Until the process has caught up with its input: an idle window uses no CPU, so two
+# consecutive half-seconds with under 2 ticks each mean every queued event has been drawn.
+# A slow machine (a sanitizer build, a loaded CI host) can be many seconds behind the
+# events xdotool sent; fixed sleeps then grab a stale frame or click a menu not yet open.
+# Gives up after $2 seconds (a running playback never idles) and carries on.
+wait_idle() {
+  local pid=$1 limit=$(( ${2:-60} * 2 )) quiet=0 a b i
+  a=$(cpu_ticks "$pid")
+  for ((i = 0; i < limit && quiet < 2; i++)); do
+    sleep 0.5; b=$(cpu_ticks "$pid")
+    if [ $((b - a)) -lt 2 ]; then quiet=$((quiet + 1)); else quiet=0; fi
+    a=$b
+  done
+}
 
 "$wb" --backend glfw --size 1280x800 --demo-dir "$demo" "$demo" > workbench.log 2>&1 &
 pid=$!
@@ -90,6 +105,7 @@ while [ "$sent" -lt "$events" ]; do
   done
   xdotool "$script" 2>> xdotool.log
   batch=$((batch + 1))
+  wait_idle "$pid" 30  # the batch is handled, not only queued, before the next one
   if ! kill -0 "$pid" 2>/dev/null; then
     say events_sent "$sent"; say alive 0
     wait "$pid"; say exit_status $?
@@ -102,8 +118,9 @@ say alive 1
 say peak_rss_kb "$(awk '/VmHWM/ {print $2}' /proc/$pid/status)"
 
 # Back to 1280x800, the pointer parked on the status bar; every panel must be drawn.
+wait_idle "$pid" 120
 xdotool windowsize "$wid" 1280 800 mousemove --window "$wid" 640 790 key Escape key Escape
-sleep 3
+sleep 3; wait_idle "$pid" 60
 import -window root root.png
 # Each region spans a whole panel, title bar included: random wheel and drags may leave a
 # view on empty space (the 3D camera far away, a plot scrolled past its data), but a panel
@@ -118,9 +135,10 @@ for r in "${regions[@]}"; do
 done
 
 # File > Quit (the menu's last item); a hung or wedged UI does not get there.
-xdotool mousemove --window "$wid" 25 9 click 1 sleep 1
+xdotool mousemove --window "$wid" 25 9 sleep 0.3 click 1 sleep 1; wait_idle "$pid" 30
 import -window root menu.png
-xdotool mousemove --window "$wid" 40 "${QUIT_Y:-127}" sleep 0.3 click 1
+xdotool mousemove --window "$wid" 40 "${QUIT_Y:-127}" sleep 0.3; wait_idle "$pid" 30
+xdotool click 1
 for _ in $(seq 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
 if kill -0 "$pid" 2>/dev/null; then
   say exit_status hung

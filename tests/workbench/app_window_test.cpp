@@ -104,9 +104,19 @@ cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) / t}' /proc/$1/stat; }
 pid=$!
 i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
 sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
-xdotool mousemove 60 506 keydown ctrl click 1 keyup ctrl; sleep 0.5
-xdotool type 1e9; xdotool key Return; sleep 3; import -window root typed.png
-xdotool key Down; sleep 5; xdotool key ctrl+q
+# Each input waits until the window has drawn the last one (it idles at no CPU), so a slow
+# machine (a sanitizer build, a loaded CI host) cannot merge them into one frame.
+settle() {
+  sleep 0.3; a=$(cpu $pid); n=0
+  while [ $n -lt 120 ]; do
+    sleep 0.5; b=$(cpu $pid); n=$((n + 1))
+    awk -v a="$a" -v b="$b" 'BEGIN { exit !(b - a < 0.02) }' && return 0; a=$b
+  done
+}
+xdotool mousemove 60 506; settle; xdotool keydown ctrl; settle; xdotool click 1; settle
+xdotool keyup ctrl; settle
+xdotool type --delay 100 1e9; settle; xdotool key Return; settle; import -window root typed.png
+xdotool key Down; settle; xdotool key ctrl+q
 i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
 kill $pid 2> /dev/null
 wait $pid
