@@ -25,7 +25,7 @@ Image EmbeddedImage() {
     for (int x = 0; x < image.width; ++x) {
       std::uint8_t* p = image.at(x, y);
       const bool seat = x >= 10 && x < 50 && y >= 10 && y < 30;
-      const bool leg = (x >= 12 && x < 16 || x >= 44 && x < 48) && y >= 30 && y < 60;
+      const bool leg = ((x >= 12 && x < 16) || (x >= 44 && x < 48)) && y >= 30 && y < 60;
       p[0] = seat ? 120 : leg ? 60 : static_cast<std::uint8_t>(150 + x);
       p[1] = seat ? 70 : leg ? 40 : static_cast<std::uint8_t>(150 + y / 2);
       p[2] = seat ? 30 : leg ? 20 : 180;
