@@ -275,7 +275,8 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
 // ---------------------------------------------------------------------------------------
 // A training folder and the model file
 
-// Every annotation of a category folder (*.json but category.json and *.truth.json, sorted),
+// Every annotation of a category folder (*.json but category.json, *.truth.json, compose specs
+// *.spec.json and model files, sorted),
 // loaded, calibrated and fitted with the default options (as `viewaware fit`). An annotation
 // whose calibration or fit is unusable is left out with a line in *warnings. Throws
 // InputError: not a folder, "FILE: category: 'cup', the first annotation's is 'chair'" for a
@@ -301,5 +302,23 @@ nlohmann::ordered_json BnModelToJson(const BnModel& model, const TrainingSet& da
 // The search candidates alone, as in the model file's "search".
 nlohmann::ordered_json StructureSearchToJson(const StructureSearchSummary& search,
                                              const std::vector<std::string>& types);
+
+// The model file read back: what BnModelToJson wrote. data.category is the file's category;
+// the training sources are as written (train writes them relative to the model file's folder).
+struct BnModelFile {
+  BnModel model;
+  TrainingSet data;
+  bool has_search = false;
+  StructureSearchSummary search;  // candidates and chosen (when has_search)
+};
+// Every field is checked before use (JSON type; sizes against the types, |R|, |S_l|, |V| and
+// the geometry's dimension; probabilities in [0, 1], each CPT row summing to 1 within 1e-6;
+// covariances symmetric positive definite, diagonal for "diagonal"; value lists ascending;
+// training consistent with the model). Unknown fields are refused. Throws
+// InputError(path, FIELD, REASON), FIELD the JSON path ("components.seat.P(S|R,V)[0][1]");
+// a file of another format or version names "format" / "version" before anything else.
+// BnModelToJson of the result writes the same text again.
+BnModelFile ParseBnModelFile(const std::string& text, const std::string& path);
+BnModelFile ReadBnModelFile(const std::string& path);
 
 }  // namespace viewaware

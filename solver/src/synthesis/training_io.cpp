@@ -1,6 +1,7 @@
 // A training folder (annotations -> fitted image objects) and the model file of §4.
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "viewaware/calibration.h"
 #include "viewaware/errors.h"
@@ -13,6 +14,22 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using json = nlohmann::ordered_json;
 
+namespace {
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A model file begins {"format": "viewaware-bn", ...} (BnModelToJson's first key).
+bool IsModelFile(const std::string& path) {
+  std::ifstream in(path);
+  char head[64] = {};
+  in.read(head, sizeof(head) - 1);
+  return std::string(head).find("\"viewaware-bn\"") != std::string::npos;
+}
+
+}  // namespace
+
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
                                              int min_images, std::vector<std::string>* warnings) {
   namespace fs = std::filesystem;
@@ -23,7 +40,8 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     if (!entry.is_regular_file()) continue;
     const std::string name = entry.path().filename().string();
     if (entry.path().extension() != ".json" || name == "category.json") continue;
-    if (name.size() > 11 && name.substr(name.size() - 11) == ".truth.json") continue;
+    if (EndsWith(name, ".truth.json") || EndsWith(name, ".spec.json")) continue;  // truth, compose cases
+    if (IsModelFile(entry.path().string())) continue;  // a model trained on the folder
     paths.push_back(entry.path().string());
   }
   std::sort(paths.begin(), paths.end());

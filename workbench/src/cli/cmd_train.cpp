@@ -8,6 +8,7 @@
 //    "warnings": [...], "time_s": {"fit": .., "search": ..}}.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +53,17 @@ class RunsRecorder : public SolverObserver {
   std::vector<Trace> traces_;
 };
 
+// The training set with its sources relative to the model file's folder, as the model file
+// stores them (synthesize finds them from there, whatever its working folder).
+TrainingSet SourcesRelativeTo(const std::string& model_path, TrainingSet data) {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::absolute(model_path).parent_path();
+  for (Observation& o : data.observations) {
+    o.source = fs::absolute(o.source).lexically_normal().lexically_relative(folder).string();
+  }
+  return data;
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -83,7 +95,7 @@ int RunTrain(const TrainArgs& args) {
     std::fprintf(stderr, "error: %s: %s\n", args.dir.c_str(), search.message.c_str());
     return kExitUnusable;
   }
-  WriteFileAtomically(args.out, BnModelToJson(model, data, &search).dump(1) + "\n");
+  WriteFileAtomically(args.out, BnModelToJson(model, SourcesRelativeTo(args.out, data), &search).dump(1) + "\n");
   std::fprintf(stderr, "wrote %s (%zu images, %d viewpoint clusters; fit %.2f s, search %.3f s)\n",
                args.out.c_str(), data.observations.size(), data.viewpoints, fit_s, search_s);
   if (args.json) {
