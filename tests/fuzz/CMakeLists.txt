@@ -1,7 +1,7 @@
 # libFuzzer targets, one per reader, built with clang, ASan and UBSan
 # (-DVIEWAWARE_BUILD_FUZZERS=ON; tests/fuzz/build.sh configures build-fuzz/ so).
 # Each links libFuzzer's main; the corpus of each is tests/fuzz/corpus/<name>/.
-set(VIEWAWARE_FUZZ_TARGETS labelme category trace compose)
+set(VIEWAWARE_FUZZ_TARGETS labelme category trace compose model)
 foreach(name ${VIEWAWARE_FUZZ_TARGETS})
   add_executable(fuzz_${name} "${name}_fuzzer.cpp")
   target_link_libraries(fuzz_${name} PRIVATE viewaware::solver)

@@ -44,7 +44,8 @@ namespace viewaware {
 //            {"component": "front_leg", "from": "chair_09.json"}]}
 // Paths relative to the spec's folder. "type" without "#instance" takes every instance of
 // the type from the source and replaces every instance of it in the base. Unknown fields are
-// kept (extra) and written back by ComposeSpecToJson.
+// kept (extra) and written back by ComposeSpecToJson. "without": ["arm", ...] (in extra)
+// leaves those types out of the composite, the base's own instances included.
 struct ComposePart {
   std::string component;  // "type" or "type#instance"
   std::string from;       // as written in the spec

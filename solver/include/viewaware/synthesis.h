@@ -37,6 +37,8 @@
 #include <nlohmann/json.hpp>
 
 #include "viewaware/category.h"
+#include "viewaware/compose.h"
+#include "viewaware/image.h"
 #include "viewaware/observer.h"
 #include "viewaware/scene.h"
 
@@ -205,6 +207,7 @@ struct EnumerationOptions {
   int viewpoint = -1;        // -1: enumerate V with P(V); else fixed (probabilities | V)
   int max_sets = 100000;     // keep the most probable sets
   long long max_leaves = 20000000;  // stop the search after this many complete assignments
+                                    // (or 8 x as many nodes visited)
 
   bool IsValid(std::string* why) const;
 };
@@ -320,5 +323,38 @@ struct BnModelFile {
 // BnModelToJson of the result writes the same text again.
 BnModelFile ParseBnModelFile(const std::string& text, const std::string& path);
 BnModelFile ReadBnModelFile(const std::string& path);
+
+// ---------------------------------------------------------------------------------------
+// Batch synthesis (§4.2, Fig. 13): component sets to compose specs, shards, histograms
+
+// A training source as the model file names it, resolved against the model file's folder.
+std::string ResolveModelSource(const std::string& model_path, const std::string& source);
+
+// The compose spec (compose.h) of a component set: base = the training image supplying the
+// category's base type (when the set has none: its first present type's), so the composite
+// is seen with that image's camera; every other present type imported whole ("seat", all its
+// instances) from its source; the types the set lacks but the base image has left out
+// ("without"). spec.path = model_path (errors name the model file); paths as in the model,
+// resolved against its folder.
+ComposeSpec SynthesisComposeSpec(const BnModelFile& file, const std::string& model_path,
+                                 const std::string& base_type, const ComponentSet& set);
+
+// Whether the set's components can be assembled (where the paper is silent: the BN draws
+// each C_l, D_l from its own source and nothing ties them together): the graph over its
+// present types, with an edge l - j when the category pairs them in `slots` and each one's
+// source has a contact with the other type (D_l[j] > 0 in l's source, D_j[l] > 0 in j's), is
+// connected. An imported part with no such partner has no slot to connect to (compose.h).
+bool ComponentSetConnects(const CategorySpec& spec, const TrainingSet& data, const ComponentSet& set);
+
+// "I/N" with 1 <= I <= N: the I-th of N equal parts. False with the reason otherwise.
+bool ParseShard(const std::string& text, int* index, int* count, std::string* why);
+// The items [*begin, *end) of the index-th (1-based) of `count` equal parts of 0..total-1:
+// consecutive, disjoint, their union everything, sizes differing by at most one.
+void ShardRange(int total, int index, int count, int* begin, int* end);
+
+// Fig. 13: two bar charts side by side, the number of objects per component count and per
+// source image count (RGB, 960 x 400).
+Image DrawSynthesisHistograms(const std::vector<int>& components_per_object,
+                              const std::vector<int>& sources_per_object);
 
 }  // namespace viewaware

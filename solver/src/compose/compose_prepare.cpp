@@ -179,6 +179,21 @@ Composition PrepareComposition(const ComposeSpec& spec, const ComposeOptions& op
 
   // Which base components stay; which source components come in.
   std::vector<bool> keep(base.object.components.size(), true);
+  // "without": types the composite leaves out, every instance, the base's own included (a
+  // synthesised component set lacking a type its base image has). Kept in spec.extra.
+  if (spec.extra.contains("without")) {
+    const nlohmann::ordered_json& without = spec.extra.at("without");
+    if (!without.is_array()) throw InputError(spec.path, "without", "expected an array of component types");
+    for (size_t k = 0; k < without.size(); ++k) {
+      const std::string field = "without[" + std::to_string(k) + "]";
+      if (!without[k].is_string() || category.FindType(without[k].get<std::string>()) == nullptr) {
+        throw InputError(spec.path, field, without[k].dump() + " is not a component type of " + category.name);
+      }
+      for (size_t c = 0; c < keep.size(); ++c) {
+        if (base.object.components[c].type == without[k].get<std::string>()) keep[c] = false;
+      }
+    }
+  }
   struct Imported {
     int source, component, part;
   };

@@ -24,6 +24,8 @@ using synthesis_internal::LogSumExp;
 
 namespace {
 
+constexpr long long kNodesPerLeaf = 8;  // the node budget: max_leaves x this
+
 struct Choice {
   int observation = -1;
   double probability = 0.0;
@@ -83,6 +85,8 @@ class Search {
   bool Keep(double p) const { return p > 0.0 && p >= options_.threshold && !truncated_; }
 
   void Visit(int l, double p) {
+    // A deep tree pruned only near its leaves would visit many nodes and reach no leaf.
+    if (++nodes_ >= options_.max_leaves * kNodesPerLeaf) truncated_ = true;
     if (l == L_) {
       std::vector<int> key(1, v_);
       key.insert(key.end(), sources_.begin(), sources_.end());
@@ -120,7 +124,7 @@ class Search {
   std::vector<int> sources_;
   int r_ = 0, v_ = 0;
   std::map<std::vector<int>, double> sets_;  // (V, sources) -> probability
-  long long leaves_ = 0;
+  long long leaves_ = 0, nodes_ = 0;
   bool truncated_ = false;
 };
 
@@ -134,7 +138,7 @@ bool EnumerationOptions::IsValid(std::string* why) const {
   if (!(threshold >= 0.0 && threshold < 1.0)) return fail("threshold must be in [0, 1)");
   if (viewpoint < -1) return fail("viewpoint must be -1 (enumerate) or a cluster index");
   if (max_sets < 1) return fail("max_sets must be at least 1");
-  if (max_leaves < 1) return fail("max_leaves must be at least 1");
+  if (max_leaves < 1 || max_leaves > 1000000000000000LL) return fail("max_leaves must be in 1..1e15");
   return true;
 }
 

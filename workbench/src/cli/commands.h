@@ -28,5 +28,6 @@ void RegisterEvaluate(CLI::App& app, int* exit_code);
 void RegisterCompose(CLI::App& app, int* exit_code);
 void RegisterEvaluateCompose(CLI::App& app, int* exit_code);
 void RegisterTrain(CLI::App& app, int* exit_code);
+void RegisterSynthesize(CLI::App& app, int* exit_code);
 
 }  // namespace viewaware::cli
