@@ -18,6 +18,13 @@ struct GpuResources {
   std::map<std::string, std::unique_ptr<viz::ImageTexture>> thumbnails;  // by annotation path
   std::map<std::string, std::string> thumbnail_errors;
   viz::Scene3dRenderer scene;
+  // A stage's own textures (conjoin: the composite, the source images), by its key, with the
+  // version of the pixels uploaded.
+  struct KeyedTexture {
+    viz::ImageTexture texture;
+    std::uint64_t version = 0;
+  };
+  std::map<std::string, std::unique_ptr<KeyedTexture>> stage_textures;
 };
 
 }  // namespace viewaware::app

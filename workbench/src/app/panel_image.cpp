@@ -274,6 +274,7 @@ std::vector<int> HighlightedComponents(const AppState& state) {
 }
 
 void DrawImagePanel(AppState* state, GpuResources* gpu) {
+  if (const auto view = state->active().stage->image_view) return view(state, gpu);
   ImDrawList* draw = ImGui::GetWindowDrawList();
   DrawLayerToggles(state);
   const ImVec2 image_min = ImGui::GetCursorScreenPos();

@@ -30,6 +30,7 @@ void FrameScene(AppState* state, const viz::Scene3d& scene, double aspect) {
 }  // namespace
 
 void DrawScenePanel(AppState* state, GpuResources* gpu) {
+  if (const auto view = state->active().stage->scene_view) return view(state, gpu);
   viz::Scene3d scene;
   std::vector<Cuboid> cuboids;
   const StageSlot* source = CuboidSource(*state, &cuboids);

@@ -24,6 +24,14 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 void AddError(AppState* state, const std::string& message) { ReportError(state, message); }
 
+// The stage that opens `path` as a document of its own (a compose spec), or null.
+const StageDescriptor* StageAcceptingFile(const std::string& path) {
+  for (const StageDescriptor& stage : Stages()) {
+    if (stage.accepts_file && stage.open_file && stage.accepts_file(path)) return &stage;
+  }
+  return nullptr;
+}
+
 void ClearStages(AppState* state) {
   for (auto& slot : state->stages) ResetStage(state, slot->name());
   state->hovered_bar = state->forced_hovered_bar = -1;
@@ -157,6 +165,8 @@ bool OpenPath(AppState* state, const std::string& path) {
     opened = OpenDataset(state, path);
   } else if (EndsWith(path, ".jsonl")) {
     opened = OpenTrace(state, path);
+  } else if (const StageDescriptor* stage = StageAcceptingFile(path)) {
+    opened = stage->open_file(state, path);
   } else {
     opened = OpenAnnotation(state, path);
   }
@@ -189,7 +199,7 @@ bool OpenDataset(AppState* state, const std::string& dir) {
     const fs::path p = it->path();
     const std::string name = p.filename().string();
     if (!it->is_regular_file() || p.extension() != ".json" || name == "category.json" ||
-        EndsWith(name, ".truth.json")) {
+        EndsWith(name, ".truth.json") || EndsWith(name, ".spec.json")) {
       continue;
     }
     DatasetEntry entry;

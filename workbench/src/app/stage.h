@@ -90,6 +90,14 @@ struct StageDescriptor {
   void (*parameters_tab)(AppState* state) = nullptr;  // null: one row per labelled parameter
   std::vector<PanelDescriptor> tabs;                  // inspector tabs of its own
   std::vector<ScriptAction> actions;                  // script actions of its own
+  // A document kind of its own (conjoin: compose specs): OpenPath hands a file to the first
+  // stage whose accepts_file says yes; open_file opens it (false, with an error, on failure).
+  bool (*accepts_file)(const std::string& path) = nullptr;
+  bool (*open_file)(AppState* state, const std::string& path) = nullptr;
+  // While the stage is active, the image and 3D view panels draw these instead of the open
+  // annotation's views (null: the app's views).
+  void (*image_view)(AppState* state, GpuResources* gpu) = nullptr;
+  void (*scene_view)(AppState* state, GpuResources* gpu) = nullptr;
   std::string next;  // the stage to run after a usable solve ("" = none)
 };
 

@@ -3,6 +3,7 @@
 
 #include "app/app_state.h"
 #include "app/stage_calibration.h"
+#include "app/stage_conjoin.h"
 #include "app/stage_proxy_fit.h"
 
 namespace viewaware::app {
@@ -11,6 +12,7 @@ const std::vector<StageDescriptor>& Stages() {
   static const std::vector<StageDescriptor> stages = {
       CalibrationStage(),  // §3.2, App. A.1: the camera from the coordinate frame
       ProxyFitStage(),     // §3.2: structure-aware 3D proxy fitting
+      ConjoinStage(),      // §3.3: compositing, the 3D conjoin of proxies from several images
   };
   return stages;
 }
