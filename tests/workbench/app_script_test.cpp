@@ -47,7 +47,8 @@ TEST_CASE("malformed actions name the index, the field and the reason") {
   CHECK(ScriptError(R"({"actions": [{"action": "jump"}]})").rfind(
             "tour.json: actions[0].action: unknown action 'jump': valid actions are open", 0) == 0);
   CHECK(ScriptError(R"({"actions": [{"action": "run", "stage": "em"}]})") ==
-        "tour.json: actions[0].stage: unknown stage 'em': valid stages are calibration, proxy_fit");
+        "tour.json: actions[0].stage: unknown stage 'em': valid stages are calibration, proxy_fit, "
+        "conjoin");
   CHECK(ScriptError(R"({"actions": [{"action": "show", "panels": ["image", "plots"]}]})")
             .rfind("tour.json: actions[0].panels[1]: unknown panel \"plots\"", 0) == 0);
   CHECK(ScriptError(R"({"actions": [{"action": "weights", "pair": -1}]})") ==

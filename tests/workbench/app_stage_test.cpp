@@ -23,7 +23,7 @@ TEST_CASE("a stage is found by name in the registry") {
   CHECK(FindStage("calibration")->next == "proxy_fit");
   CHECK(FindStage("em") == nullptr);
   CHECK(FindStage("") == nullptr);
-  CHECK(StageNames() == "calibration, proxy_fit");
+  CHECK(StageNames() == "calibration, proxy_fit, conjoin");
   for (const StageDescriptor& stage : Stages()) {
     INFO(stage.name);
     CHECK((stage.make_stage != nullptr));
@@ -45,6 +45,8 @@ TEST_CASE("every registered stage's name is the stage name of the trace it recor
   REQUIRE(state.stages.size() == Stages().size());
   for (const auto& slot : state.stages) {
     INFO(slot->name());
+    // conjoin composes parts of several images: app_conjoin_test.cpp runs it.
+    if (slot->stage->input == StageInputKind::kCompositeSpec) continue;
     REQUIRE(!slot->trace.iterations.empty());
     CHECK(slot->trace.header.stage == slot->name());
     CHECK(slot->output->usable);
@@ -81,18 +83,21 @@ TEST_CASE("a stage that cannot run yet says why, naming itself") {
 }
 
 TEST_CASE("an unknown stage name in a script gives the one-line error naming it") {
-  CHECK(ScriptError(R"({"actions": [{"action": "stage", "name": "conjoin"}]})") ==
-        "s.json: actions[0].name: unknown stage 'conjoin': valid stages are calibration, proxy_fit");
+  CHECK(ScriptError(R"({"actions": [{"action": "stage", "name": "em"}]})") ==
+        "s.json: actions[0].name: unknown stage 'em': valid stages are calibration, proxy_fit, "
+        "conjoin");
   CHECK(ScriptError(R"({"actions": [{"action": "frames", "count": 1},
         {"action": "iteration", "stage": "em", "value": 0}]})") ==
-        "s.json: actions[1].stage: unknown stage 'em': valid stages are calibration, proxy_fit");
+        "s.json: actions[1].stage: unknown stage 'em': valid stages are calibration, proxy_fit, "
+        "conjoin");
   CHECK(ScriptError(R"({"actions": [{"action": "run"}]})") ==
         "s.json: actions[0].stage: missing: expected a string");
 }
 
 TEST_CASE("panels and actions are tables: names unique, stage tabs and actions included") {
   CHECK(PanelNames() ==
-        "dataset, image, scene3d, solver, energy, residuals, parameters, calibration, tour");
+        "dataset, image, scene3d, solver, energy, residuals, parameters, calibration, conjoin, "
+        "colour, tour");
   REQUIRE(FindPanel("calibration") != nullptr);
   CHECK(FindPanel("calibration")->place == PanelPlace::kInspectorTab);
   CHECK(FindPanel("tour")->shown == false);
@@ -105,7 +110,8 @@ TEST_CASE("panels and actions are tables: names unique, stage tabs and actions i
     names += (names.empty() ? "" : " ") + std::string(action.name);
   }
   CHECK(names ==
-        "open select run stage iteration play calibration handle weights camera3d show hide "
+        "open select run stage iteration play calibration handle weights compose pick "
+        "compose_view camera3d show hide "
         "hover frames tour_step capture command");
 }
 

@@ -50,6 +50,14 @@ ImVec2 Screen(const viz::ImageView& view, const Vector2d& p) {
 
 std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
 
+// Text on a dark backdrop, its top-left at `at` (screen pixels).
+void Caption(ImDrawList* draw, const ImVec2& at, ImU32 color, const std::string& text) {
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  draw->AddRectFilled(ImVec2(at.x - 3, at.y - 1), ImVec2(at.x + size.x + 3, at.y + size.y + 1),
+                      IM_COL32(20, 20, 24, 210));
+  draw->AddText(at, color, text.c_str());
+}
+
 void CenteredText(const char* text) {
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const ImVec2 size = ImGui::CalcTextSize(text);
@@ -232,10 +240,10 @@ void DrawWarp(AppState* state, GpuResources* gpu, const Composition& c, ImDrawLi
   dots.point_radius = 2.0f;
   viz::DrawPoints(draw, left, part.reference_points_px, IM_COL32(255, 220, 60, 255), dots);
   viz::DrawPoints(draw, right, part.target_points_px, IM_COL32(80, 220, 255, 255), dots);
-  draw->AddText(ImVec2(min.x + 6, min.y + 4), IM_COL32(255, 220, 60, 255),
-                ("reference points a_ir, " + Stem(source.path)).c_str());
-  draw->AddText(ImVec2(right_min.x + 6, min.y + 4), IM_COL32(80, 220, 255, 255),
-                "targets b_ir, base");
+  Caption(draw, ImVec2(min.x + 6, min.y + 4), IM_COL32(255, 220, 60, 255),
+          "reference points a_ir, " + Stem(source.path));
+  Caption(draw, ImVec2(right_min.x + 6, min.y + 4), IM_COL32(80, 220, 255, 255),
+          "targets b_ir, base");
 }
 
 void ImageToolbar(AppState* state, const Composition* c) {
@@ -279,10 +287,16 @@ void ImageToolbar(AppState* state, const Composition* c) {
 }  // namespace
 
 void DrawConjoinImageView(AppState* state, GpuResources* gpu) {
+  ConjoinData& data = ConjoinState(state);
+  if (!data.tabs_offered) {
+    // The stage's tabs are hidden until it is first active (View menu: conjoin, colour).
+    state->set_shown("conjoin", true);
+    state->set_shown("colour", true);
+    data.tabs_offered = true;
+  }
   const Composition* c = TheComposition(*state);
   ImageToolbar(state, c);
   if (NoComposition(*state)) return;
-  ConjoinData& data = ConjoinState(state);
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const ImVec2 min = ImGui::GetCursorScreenPos();
   ImVec2 size = ImGui::GetContentRegionAvail();
@@ -305,8 +319,8 @@ void DrawConjoinImageView(AppState* state, GpuResources* gpu) {
       DrawFitted(draw, texture, image.width, image.height, CompositePoints(*c), min, size);
   if (data.view == ComposeView::kComposite) DrawCompositeOverlays(data, *c, draw, view);
   if (data.view == ComposeView::kBeforeColor && out.composite_before_color.empty()) {
-    draw->AddText(ImVec2(min.x + 6, min.y + 4), IM_COL32(230, 230, 230, 255),
-                  "colour is off: the composite as painted");
+    Caption(draw, ImVec2(min.x + 6, min.y + 4), IM_COL32(230, 230, 230, 255),
+            "colour is off: the composite as painted");
   }
   draw->PopClipRect();
   if (hovered) {
@@ -341,7 +355,7 @@ void DrawConjoinSceneView(AppState* state, GpuResources* gpu) {
     bounds.extend(cuboid.max_corner());
   }
   const double extent = bounds.isEmpty() ? 1.0 : bounds.sizes().maxCoeff();
-  const Vector3d beside = data.ghosts_beside ? Vector3d(1.4 * bounds.sizes().x() + 0.2 * extent, 0, 0)
+  const Vector3d beside = data.ghosts_beside ? Vector3d(1.3 * bounds.sizes().x() + 0.4 * extent, 0, 0)
                                              : Vector3d::Zero();
   const std::vector<int> highlighted = HighlightedComponents(*state);
   viz::Scene3d scene;
@@ -564,13 +578,28 @@ void Swatches(const char* id, const std::vector<Vector3d>& lab, float swatch, in
 void BeforeAfter(AppState* state, GpuResources* gpu, const ConjoinOutput& out) {
   const ConjoinData& data = ConjoinState(*state);
   const Image& after = out.composition->composite;
+  // The object's box (with a margin), as texture coordinates.
+  const std::vector<Vector2d> points = CompositePoints(*out.composition);
+  Vector2d lo(0, 0), hi(after.width, after.height);
+  if (!points.empty()) {
+    lo = hi = points.front();
+    for (const Vector2d& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const Vector2d margin = 0.1 * (hi - lo) + Vector2d::Constant(4.0);
+    lo = (lo - margin).cwiseMax(Vector2d::Zero());
+    hi = (hi + margin).cwiseMin(Vector2d(after.width, after.height));
+  }
+  const ImVec2 uv0(static_cast<float>(lo.x() / after.width), static_cast<float>(lo.y() / after.height));
+  const ImVec2 uv1(static_cast<float>(hi.x() / after.width), static_cast<float>(hi.y() / after.height));
+  const double aspect = (hi.x() - lo.x()) / std::max(1.0, hi.y() - lo.y());
   const float height = std::max(60.0f, ImGui::GetContentRegionAvail().y - 4.0f);
-  const float width = std::min(height * after.width / std::max(1, after.height),
+  const float width = std::min(static_cast<float>(height * aspect),
                                ImGui::GetContentRegionAvail().x / 2.0f - 8.0f);
-  const ImVec2 size(width, width * after.height / std::max(1, after.width));
-  ImGui::Image(KeyedTexture(gpu, "conjoin_before", data.output_version, out.composite_before_color).imgui_id(), size);
+  const ImVec2 size(width, static_cast<float>(width / aspect));
+  ImGui::Image(KeyedTexture(gpu, "conjoin_before", data.output_version, out.composite_before_color).imgui_id(),
+               size, uv0, uv1);
   ImGui::SameLine();
-  ImGui::Image(KeyedTexture(gpu, "conjoin_composite", data.output_version, after).imgui_id(), size);
+  ImGui::Image(KeyedTexture(gpu, "conjoin_composite", data.output_version, after).imgui_id(), size,
+               uv0, uv1);
 }
 
 }  // namespace

@@ -275,8 +275,9 @@ StageDescriptor ConjoinStage() {
   d.reset = Reset;
   d.decode = Decode;
   d.options_ui = OptionsUi;
-  d.tabs = {{"conjoin", "Conjoin", PanelPlace::kInspectorTab, DrawConjoinTab},
-            {"colour", "Colour", PanelPlace::kInspectorTab, DrawColourTab}};
+  // Hidden until the stage is first shown (ConjoinData::tabs_offered).
+  d.tabs = {{"conjoin", "Conjoin", PanelPlace::kInspectorTab, DrawConjoinTab, false},
+            {"colour", "Colour", PanelPlace::kInspectorTab, DrawColourTab, false}};
   d.actions = {{"compose", ValidateComposeAction, ApplyComposeAction},
                {"pick", ValidatePickAction, ApplyPickAction},
                {"compose_view", ValidateViewAction, ApplyViewAction}};
@@ -394,6 +395,19 @@ bool PickPart(AppState* state, const std::string& type, const std::string& from,
     std::error_code error;
     if (!fs::is_regular_file(path, error)) {
       *why = from + ": no such image in the dataset";
+      return false;
+    }
+    bool has_type = false;
+    try {
+      for (const LabelMeShape& shape : ReadLabelMe(path).shapes) {
+        has_type |= shape.shape_type == "polygon" && shape.label == type;
+      }
+    } catch (const InputError& e) {
+      *why = e.what();
+      return false;
+    }
+    if (!has_type) {
+      *why = fs::path(path).stem().string() + " has no component of type '" + type + "'";
       return false;
     }
     ComposePart part;
