@@ -8,6 +8,7 @@
 
 #include "app/script.h"
 #include "app/stage_conjoin.h"
+#include "app/tour.h"
 #include "app_conjoin_test.h"
 #include "app_test_util.h"
 #include "viewaware/file_io.h"
@@ -229,6 +230,32 @@ TEST_CASE("a solve of the compose stage on the worker thread is cancelled and co
   REQUIRE(out != nullptr);  // finished one way or the other, and collected
   const Termination t = out->composition->solve.termination;
   CHECK((t == Termination::kUserStop || t == Termination::kConvergence));
+}
+
+TEST_CASE("the tour's §3.3 steps compose chair_02's back and front legs onto chair_01") {
+  AppState state;
+  state.headless = true;
+  state.demo_dir = testing::AppDemoDir();
+  int steps = 0;
+  for (const TourStep& step : ParseTour(EmbeddedTourJson(), "tour.json")) {
+    if (step.reference.find("§3.3") == std::string::npos) continue;
+    ++steps;
+    for (const std::string& text : step.actions_json) {
+      ScriptInput input;
+      ApplyAction(nlohmann::json::parse(text), "", &state, &input);
+      FinishStages(&state);
+    }
+  }
+  CHECK(steps == 3);
+  REQUIRE(state.errors.empty());
+  CHECK(state.active_stage == kConjoinStage);
+  CHECK(ConjoinState(state).view == ComposeView::kComposite);
+  CHECK(state.shown("colour"));
+  const Composition& c = Composed(state);
+  for (const ComposedComponent& part : c.components) {
+    const std::string from = StemOf(c.sources[part.source]->path);
+    CHECK(from == (part.type == "back" || part.type == "front_leg" ? "chair_02" : "chair_01"));
+  }
 }
 
 }  // namespace

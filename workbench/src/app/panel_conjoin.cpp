@@ -345,6 +345,8 @@ void DrawConjoinSceneView(AppState* state, GpuResources* gpu) {
   HelpMarker("The source proxies (before the 3D conjoin) are drawn ghosted, beside the "
              "conjoined ones or in place.");
   if (NoComposition(*state)) return;
+  if (data.frame_next) state->fit_scene_view = true;  // a new base: frame its composition
+  data.frame_next = false;
   const Composition& c = *TheComposition(*state);
   const StageSlot& slot = state->slot(kConjoinStage);
   std::vector<Vector3d> scales, translations;

@@ -6,14 +6,19 @@
 //   open        path (relative to the script's folder) | demo: true   open file / folder / trace
 //               [category, count]: with demo, only that part of the demo dataset
 //   select      image: stem or index | component: name or null
-//   run         stage: calibration | proxy_fit                    runs it (to the end, headless)
-//   stage       name: calibration | proxy_fit                     makes it the active stage
+//   run         stage: calibration | proxy_fit | conjoin          runs it (to the end, headless)
+//   stage       name: calibration | proxy_fit | conjoin           makes it the active stage
 //   iteration   value: integer | "first" | "last"  [stage]        moves the cursor
 //   play        [rate]: iterations per second                     starts Play
 //   weights     [fit] [unary] [pair] [constraints: {On: false, ...}]   re-solves when live
 //   calibration [focal_prior] [focal_prior_weight] [hold_focal]   re-calibrates when live
 //   handle      name: origin | up | axis_x | axis_y | axis_z, to: [x, y] (image pixels)
 //               moves a frame handle as a drag-and-release would
+//   compose     [contact] [scale] [translation] (weights, clamped to 0.001..100) [colour]
+//               [direct] [hold_base]                               re-composites when live
+//   pick        type, from: stem or path | null (the base's own)   swaps a component in
+//   compose_view [view: composite | before_colour | warp] [component: name] [bfs_steps: n |
+//               "all"] [targets] [slot_points] [bfs] [ghosts_beside]
 //   camera3d    camera: {target, distance, yaw_deg, pitch_deg, fov_y_deg}
 //   show, hide  panels: [names]  (dataset, image, scene3d, solver, energy, residuals,
 //               parameters, calibration, tour); showing a tab selects it

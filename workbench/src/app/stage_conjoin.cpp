@@ -116,7 +116,10 @@ void Apply(AppState* state, const StageOutput& output) {
   }
 }
 
-void Reset(AppState* state) { ++ConjoinState(state).output_version; }
+void Reset(AppState* state) {
+  ++ConjoinState(state).output_version;
+  ConjoinState(state).frame_next = true;
+}
 
 DecodedRecord Decode(const AppState& state, const StageSlot& slot, int iteration) {
   DecodedRecord record;

@@ -55,6 +55,7 @@ struct ConjoinData : StageData {
   int bfs_steps = -1;        // the BFS scrubber: the first bfs_steps steps applied; -1 = all
   bool show_targets = true, show_slot_points = true, show_bfs = true;
   bool ghosts_beside = true;  // 3D view: the source proxies beside the conjoined ones
+  bool frame_next = true;     // the 3D view frames the next composition it shows (after a reset)
   bool tabs_offered = false;  // its inspector tabs were shown once, when it was first active
   // The picker: per component type, the dataset's images that have it (by annotation path).
   std::string types_dataset;  // the dataset_dir they were read from
