@@ -70,7 +70,9 @@ void CenteredText(const char* text) {
 bool NoComposition(const AppState& state) {
   if (TheComposition(state) != nullptr) return false;
   const StageSlot& slot = state.slot(kConjoinStage);
+  const ConjoinOutput* out = ConjoinResult(state);
   CenteredText(slot.runner.running() ? "composing..."
+               : out != nullptr ? "The picks did not compose: the error names the spec's field."
                : InputAvailable(state, StageInputKind::kCompositeSpec)
                    ? "Not composed yet: press Run (or open a compose spec)."
                    : "Open an image of a dataset (or a compose spec) to compose.");
