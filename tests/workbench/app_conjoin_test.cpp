@@ -222,7 +222,12 @@ TEST_CASE("a solve of the compose stage on the worker thread is cancelled and co
   AppState state;
   OpenCase(&state);
   state.headless = false;  // the worker thread
+  const Composition* before = &Composed(state);
   RunStage(&state, kConjoinStage);
+  // Until the new output is collected the views show the last one.
+  CHECK(ConjoinResult(state) == nullptr);
+  REQUIRE(DisplayedConjoin(state) != nullptr);
+  CHECK(DisplayedConjoin(state)->composition.get() == before);
   state.slot(kConjoinStage).runner.Cancel();
   state.slot(kConjoinStage).runner.Join();
   PollStages(&state, 0.0);

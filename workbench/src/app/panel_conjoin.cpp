@@ -27,7 +27,7 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 const Composition* TheComposition(const AppState& state) {
-  const ConjoinOutput* out = ConjoinResult(state);
+  const ConjoinOutput* out = DisplayedConjoin(state);
   return out && out->composition ? out->composition.get() : nullptr;
 }
 
@@ -312,7 +312,7 @@ void DrawConjoinImageView(AppState* state, GpuResources* gpu) {
     draw->PopClipRect();
     return;
   }
-  const ConjoinOutput& out = *ConjoinResult(*state);
+  const ConjoinOutput& out = *DisplayedConjoin(*state);
   const bool before = data.view == ComposeView::kBeforeColor && !out.composite_before_color.empty();
   const Image& image = before ? out.composite_before_color : c->composite;
   viz::ImageTexture& texture =
@@ -609,7 +609,7 @@ void BeforeAfter(AppState* state, GpuResources* gpu, const ConjoinOutput& out) {
 }  // namespace
 
 void DrawColourTab(AppState* state, GpuResources* gpu) {
-  const ConjoinOutput* out = ConjoinResult(*state);
+  const ConjoinOutput* out = DisplayedConjoin(*state);
   if (out == nullptr || !out->composition) {
     ImGui::TextDisabled("Not composed yet.");
     return;

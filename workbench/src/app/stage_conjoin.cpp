@@ -108,6 +108,7 @@ void Apply(AppState* state, const StageOutput& output) {
   ConjoinData& data = ConjoinState(state);
   ++data.output_version;
   const ConjoinOutput& out = As<ConjoinOutput>(output);
+  data.shown = std::make_shared<const ConjoinOutput>(out);
   const int steps = out.composition ? static_cast<int>(out.composition->bfs.size()) : 0;
   if (data.bfs_steps > steps) data.bfs_steps = -1;
   if (out.composition) {
@@ -118,6 +119,7 @@ void Apply(AppState* state, const StageOutput& output) {
 
 void Reset(AppState* state) {
   ++ConjoinState(state).output_version;
+  ConjoinState(state).shown.reset();
   ConjoinState(state).frame_next = true;
 }
 
@@ -318,6 +320,11 @@ const ConjoinData& ConjoinState(const AppState& state) {
 
 const ConjoinOutput* ConjoinResult(const AppState& state) {
   return state.output<ConjoinOutput>(kConjoinStage);
+}
+
+const ConjoinOutput* DisplayedConjoin(const AppState& state) {
+  if (const ConjoinOutput* out = ConjoinResult(state)) return out;
+  return state.slot(kConjoinStage).runner.busy() ? ConjoinState(state).shown.get() : nullptr;
 }
 
 bool IsComposeSpecFile(const std::string& path) {

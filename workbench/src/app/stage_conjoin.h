@@ -55,6 +55,8 @@ struct ConjoinData : StageData {
   int bfs_steps = -1;        // the BFS scrubber: the first bfs_steps steps applied; -1 = all
   bool show_targets = true, show_slot_points = true, show_bfs = true;
   bool ghosts_beside = true;  // 3D view: the source proxies beside the conjoined ones
+  // The last output, shown while a re-solve runs (a weight drag does not blank the views).
+  std::shared_ptr<const ConjoinOutput> shown;
   bool frame_next = true;     // the 3D view frames the next composition it shows (after a reset)
   bool tabs_offered = false;  // its inspector tabs were shown once, when it was first active
   // The picker: per component type, the dataset's images that have it (by annotation path).
@@ -66,6 +68,8 @@ ConjoinData& ConjoinState(AppState* state);
 const ConjoinData& ConjoinState(const AppState& state);
 // The last finished composition, or null.
 const ConjoinOutput* ConjoinResult(const AppState& state);
+// What the views show: the last finished output, or while a re-solve runs the one before it.
+const ConjoinOutput* DisplayedConjoin(const AppState& state);
 
 // True when `path` is a compose spec (a JSON object with "base" and "parts"): what
 // `workbench SPEC.json` and the open action hand to OpenComposeSpec.
