@@ -4,6 +4,13 @@ add_executable(viewaware ${CLI_SOURCES})
 target_include_directories(viewaware PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(viewaware PRIVATE viewaware::solver viewaware::demo CLI11::CLI11)
 viewaware_warnings(viewaware)
+# Start-up (issue 12, part 2): the CLI links its dependencies statically
+# (third_party/cmake/ViewAwareStaticDeps.cmake) into a position-dependent executable, which
+# the loader maps without relocating it, and records only the shared libraries it calls.
+if(VIEWAWARE_STATIC_DEPS_FOUND)
+  set_target_properties(viewaware PROPERTIES VIEWAWARE_STATIC_DEPS ON)
+  target_link_options(viewaware PRIVATE -no-pie -Wl,--as-needed -Wl,-O1)
+endif()
 
 if(TARGET viewaware::viz)
   file(GLOB APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/app/*.cpp")

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include <jpeglib.h>
+#include <opencv2/core/utility.hpp>
 #include <png.h>
 
 #include "viewaware/errors.h"
@@ -124,5 +125,7 @@ std::string EncodePng(const Image& image) {
 void WritePng(const std::string& path, const Image& image) {
   WriteFileAtomically(path, EncodePng(image));
 }
+
+void SetImageThreads(int threads) { cv::setNumThreads(threads); }
 
 }  // namespace viewaware

@@ -6,12 +6,16 @@
 #include "cli/commands.h"
 #include <CLI/CLI.hpp>
 
+#include "viewaware/image.h"
+
 int main(int argc, char** argv) {
   // Every annotation allocates and frees image-sized buffers (the image, a mask and a visible
   // mask per component): served from the heap and reused, instead of fresh mmaps whose pages
   // fault in again for each one, `evaluate` of the demo takes half the time.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // No OpenCV thread pool: a command's images are small, and starting it costs more.
+  viewaware::SetImageThreads(0);
   CLI::App app{"viewaware: view-aware image object compositing (Chen et al. 2016)"};
   app.require_subcommand(1);
   int exit_code = viewaware::cli::kExitOk;
