@@ -61,12 +61,20 @@ endif()
 
 file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/workbench/*_test.cpp")
 list(FILTER CLI_TEST_SOURCES EXCLUDE REGEX ".*/app_[^/]*_test\\.cpp$")
+if(NOT TARGET workbench)
+  list(FILTER CLI_TEST_SOURCES EXCLUDE REGEX ".*/cli_workbench_test\\.cpp$")
+endif()
 if(CLI_TEST_SOURCES)
   viewaware_add_test(cli_tests
     SOURCES test_main.cpp ${CLI_TEST_SOURCES}
     LIBS viewaware::solver)
   target_compile_definitions(cli_tests PRIVATE VIEWAWARE_CLI="$<TARGET_FILE:viewaware>")
   add_dependencies(cli_tests viewaware)
+  # The workbench's command line shares the CLI's option parsing (cli_workbench_test.cpp).
+  if(TARGET workbench)
+    target_compile_definitions(cli_tests PRIVATE WORKBENCH_BIN="$<TARGET_FILE:workbench>")
+    add_dependencies(cli_tests workbench)
+  endif()
 endif()
 
 # The workbench app: unit tests (scripts, tour, stages), snapshot goldens rendered headless

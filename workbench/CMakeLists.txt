@@ -35,7 +35,9 @@ if(TARGET viewaware::viz)
     target_sources(workbench_app PRIVATE "${TOUR_CPP}")
     viewaware_warnings(workbench_app)
 
-    add_executable(workbench "${CMAKE_CURRENT_SOURCE_DIR}/src/app/main.cpp")
+    # --distortion is parsed by the CLI's code, so both say the same.
+    add_executable(workbench "${CMAKE_CURRENT_SOURCE_DIR}/src/app/main.cpp"
+                             "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/distortion.cpp")
     target_link_libraries(workbench PRIVATE viewaware::workbench_app CLI11::CLI11)
     viewaware_warnings(workbench)
   endif()

@@ -8,6 +8,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "test_util.h"
@@ -101,12 +102,17 @@ TEST_CASE("calibrate --json gives f with its interval, --distortion undistorts, 
       {"0,0,0,0,0,0",
        "--distortion: expected 5 comma-separated coefficients k1,k2,p1,p2,k3, got more: "
        "0,0,0,0,0,0"}};
+  // Every command that calibrates, with the same message (compose calibrates its sources;
+  // the spec is not read before the options are checked).
   for (const auto& [value, message] : bad) {
-    for (const char* command : {"calibrate ", "fit "}) {
-      const Run run = RunCli(std::string(command) + chair + " --distortion=" + value);
+    for (const std::string& command :
+         {"calibrate " + chair, "fit " + chair, "evaluate " + DemoDir(),
+          "compose " + DemoDir() + "/no_such.spec.json --out " + DemoDir() + "/c.png"}) {
+      const Run run = RunCli(command + " --distortion=" + value);
       INFO(command << value << ": " << run.err);
       CHECK(run.exit_code == 2);
-      CHECK(run.err.find(message) != std::string::npos);
+      CHECK(run.err == std::string("viewaware: ") + message + "\n");
+      CHECK(run.out.empty());
     }
   }
 }
@@ -300,6 +306,59 @@ TEST_CASE("every command says that shapes is missing, and escapes a binary file'
                          ": not a LabelMe JSON file: binary data at byte 0 (the file starts "
                          "with '\\x89PNG  \\x1a ')\n");
   }
+}
+
+TEST_CASE("every command names a coordinate that no double holds, at load") {
+  for (const char* number : {"1e400", "-1e999"}) {
+    CAPTURE(number);
+    int shape = -1;
+    std::string label;
+    const std::string file = EditedChair("cli_overflow", false, [&](nlohmann::ordered_json* doc) {
+      std::tie(shape, label) = FirstPolygon(*doc);
+      (*doc)["shapes"][shape]["points"][1][0] = "OVERFLOW";
+    });
+    std::string text = ReadFileToString(file);
+    text.replace(text.find("\"OVERFLOW\""), 10, number);
+    WriteFileAtomically(file, text);
+    const std::string expected = "error: " + file + ": shapes[" + std::to_string(shape) +
+                                 "].points[1]: '" + label +
+                                 "': a coordinate is not a finite number (number overflow "
+                                 "parsing '" + number + "')\n";
+    for (const char* command : {"inspect", "calibrate", "fit"}) {
+      CAPTURE(command);
+      const Run run = RunCli(std::string(command) + " " + file + " --category chair --json");
+      CHECK(run.exit_code == 2);
+      CHECK(run.err == expected);
+      CHECK(run.out.empty());
+    }
+  }
+}
+
+TEST_CASE("evaluate prints f's interval coverage only when the annotations carry noise") {
+  // The demo without noise: the intervals have no width; the line says so instead.
+  Run run = RunCli("evaluate " + DemoDir());
+  REQUIRE(run.exit_code == 0);
+  const std::string caveat = "focal interval coverage: not meaningful here: the annotations carry "
+                             "no noise (median sigma_f ";
+  const size_t at = run.out.find(caveat);
+  REQUIRE(at != std::string::npos);
+  const std::string line = run.out.substr(at, run.out.find('\n', at) - at);
+  CHECK(line.size() > caveat.size());
+  CHECK(line.substr(line.size() - 52) == "% of f); see it on noisy data, e.g. demo --noise 1.5");
+  CHECK(run.out.find("68 % interval") == std::string::npos);
+  CHECK(run.out.find("nan") == std::string::npos);
+  run = RunCli("evaluate " + DemoDir() + " --json");
+  REQUIRE(run.exit_code == 0);
+  CHECK(nlohmann::json::parse(run.out)["overall"].contains("focal_coverage_68"));
+  // With noise on the clicks: the coverage.
+  const std::string noisy = ProcessDir("cli_noisy");
+  REQUIRE(RunCli("demo --out " + noisy + " --category chair --count 2 --seed 3 --noise 1.5")
+              .exit_code == 0);
+  run = RunCli("evaluate " + noisy);
+  REQUIRE(run.exit_code == 0);
+  CHECK(run.out.find("focal interval coverage (true f inside): 68 % interval ") !=
+        std::string::npos);
+  CHECK(run.out.find("not meaningful") == std::string::npos);
 }
 
 TEST_CASE("--focal is a prior and --hold-focal holds it, in calibrate, fit and evaluate") {

@@ -1,4 +1,5 @@
 #include "viewaware/image.h"
+#include "viewaware/image_threads.h"
 
 #include <csetjmp>
 #include <cstdio>

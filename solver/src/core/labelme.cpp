@@ -43,6 +43,12 @@ std::string PointField(size_t shape, size_t point) {
 // annotations (their areas and projections would lose every digit).
 constexpr double kMaxImageSizes = 100.0;
 
+// The reason for a coordinate that is not a finite number, in every place that finds one.
+std::string NotFiniteReason(const std::string& label) {
+  return (label.empty() ? std::string() : "'" + label + "': ") +
+         "a coordinate is not a finite number";
+}
+
 std::string FormatNumber(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%g", value);
@@ -83,6 +89,11 @@ ParsedLabelMe ParseLabelMeJson(const std::string& text, const std::string& origi
   ParsedLabelMe parsed;
   std::string root_key, shape_key;  // the last key at depth 1 (the file) and 3 (a shape)
   size_t shapes_seen = 0;           // elements of "shapes" begun so far
+  // Where the parser is inside a shape's "points" (for a number no double holds): the
+  // shape's label when read already, and the points begun so far.
+  std::string shape_label;
+  bool in_points = false;
+  size_t points_seen = 0;
   auto callback = [&](int depth, nlohmann::detail::parse_event_t event, json& value) {
     using Event = nlohmann::detail::parse_event_t;
     if (event == Event::key && (depth == 1 || depth == 3)) {
@@ -91,6 +102,19 @@ ParsedLabelMe ParseLabelMeJson(const std::string& text, const std::string& origi
     if (depth == 2 && root_key == "shapes" &&
         (event == Event::object_start || event == Event::array_start || event == Event::value)) {
       ++shapes_seen;
+      shape_label.clear();
+    }
+    if (depth == 3 && root_key == "shapes" && event == Event::value && shape_key == "label" &&
+        value.is_string()) {
+      shape_label = value.get<std::string>();
+    }
+    if (depth == 3 && root_key == "shapes" && shape_key == "points" &&
+        (event == Event::array_start || event == Event::array_end)) {
+      in_points = event == Event::array_start;
+      points_seen = 0;
+    }
+    if (depth == 4 && in_points && (event == Event::array_start || event == Event::value)) {
+      ++points_seen;
     }
     if (depth == 3 && event == Event::array_end && root_key == "shapes" &&
         shape_key == "points" && shapes_seen > 0) {
@@ -105,7 +129,12 @@ ParsedLabelMe ParseLabelMeJson(const std::string& text, const std::string& origi
     throw InputError(origin, "", "malformed JSON: " + DescribeJsonParseError(error));
   } catch (const nlohmann::json::exception& error) {  // e.g. a number beyond a double
     const std::string what = error.what();
-    throw InputError(origin, "", "malformed JSON: " + what.substr(what.find("] ") + 2));
+    const std::string reason = what.substr(what.find("] ") + 2);
+    if (in_points && shapes_seen > 0 && points_seen > 0) {  // a coordinate such as 1e400
+      throw InputError(origin, PointField(shapes_seen - 1, points_seen - 1),
+                       NotFiniteReason(shape_label) + " (" + reason + ")");
+    }
+    throw InputError(origin, "", "malformed JSON: " + reason);
   }
   return parsed;
 }
@@ -230,8 +259,7 @@ void CheckCoordinates(const LabelMeDocument& document, int width, int height) {
     for (size_t k = 0; k < shape.points.size(); ++k) {
       const Eigen::Vector2d& p = shape.points[k];
       if (!p.allFinite()) {
-        throw InputError(document.path, PointField(i, k),
-                         "'" + shape.label + "': a coordinate is not a finite number");
+        throw InputError(document.path, PointField(i, k), NotFiniteReason(shape.label));
       }
       if (limit > 0.0 && (std::abs(p.x()) > limit || std::abs(p.y()) > limit)) {
         throw InputError(document.path, PointField(i, k),

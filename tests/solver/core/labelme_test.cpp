@@ -96,9 +96,24 @@ std::string SeatWithPoint(const std::string& point) {
 }
 
 TEST_CASE("LabelMe rejects non-finite and absurd coordinates at load, naming shape and point") {
-  // 1e999 overflows a double: the JSON reader refuses it.
+  // 1e999 overflows a double: the JSON reader refuses it, and the message names the point.
   CHECK(InputErrorMessage([] { ParseLabelMe(SeatWithPoint("[1e999, 5]"), "a.json"); }) ==
-        "a.json: malformed JSON: number overflow parsing '1e999'");
+        "a.json: shapes[0].points[1]: 'seat': a coordinate is not a finite number (number "
+        "overflow parsing '1e999')");
+  CHECK(InputErrorMessage([] { ParseLabelMe(SeatWithPoint("[5, -1e400]"), "a.json"); }) ==
+        "a.json: shapes[0].points[1]: 'seat': a coordinate is not a finite number (number "
+        "overflow parsing '-1e400')");
+  // The label after the points: the point is still named.
+  CHECK(InputErrorMessage([] {
+          ParseLabelMe(R"({"imagePath": "a.png", "shapes": [{"shape_type": "polygon"},
+                         {"points": [[1, 2], [3, 4], [1e999, 0]], "label": "seat"}]})",
+                       "a.json");
+        }) == "a.json: shapes[1].points[2]: a coordinate is not a finite number (number "
+              "overflow parsing '1e999')");
+  // Elsewhere it is malformed JSON, as before.
+  CHECK(InputErrorMessage([] {
+          ParseLabelMe(R"({"imagePath": "a.png", "imageWidth": 1e999, "shapes": []})", "a.json");
+        }) == "a.json: malformed JSON: number overflow parsing '1e999'");
   // A document built in memory is checked alike.
   LabelMeDocument built = ParseLabelMe(SeatWithPoint("[1, 5]"), "a.json");
   built.shapes[0].points[2].y() = std::numeric_limits<double>::quiet_NaN();

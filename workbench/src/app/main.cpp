@@ -1,12 +1,14 @@
 // workbench [FILE.json | DIR | TRACE.jsonl]           GUI; nothing = the built-in demo
 // workbench --headless --script S.json --out DIR [--backend osmesa|egl] [--size WxH]
 // workbench --headless --tour --out DIR               the guided tour, one PNG per step
+// workbench --distortion K1,K2,P1,P2,K3 ...            the lens's distortion (as `viewaware`)
 // workbench --tour                                    the guided tour in a window
 // workbench --script S.json --frames N --screenshot out.png    scripted window session
 // Exit codes: 0 success, 1 the run failed (e.g. no context), 2 bad input or usage.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,8 +17,10 @@
 
 #include "app/script.h"
 #include "app/session.h"
+#include "app/stage_calibration.h"
 #include "app/tour.h"
 #include "app/workbench.h"
+#include "cli/distortion.h"
 #include "viewaware/errors.h"
 
 namespace {
@@ -30,6 +34,7 @@ struct CommandLine {
   bool headless = false, tour = false;
   int frames = 0;
   int width = 0, height = 0;  // parsed from size
+  std::array<double, 5> distortion{};  // --distortion: the calibration panel's, from the start
 };
 
 bool ParseSize(const std::string& text, int* width, int* height) {
@@ -53,6 +58,9 @@ std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* c) {
   cli.add_option("--category", c->category,
                  "The category of every opened annotation (a built-in name or a spec file), "
                  "instead of the category.json beside it");
+  viewaware::cli::AddDistortionOption(&cli, &c->distortion,
+                                      "every annotation opened is undistorted before it is "
+                                      "calibrated (the calibration panel's distortion)");
   cli.add_option("--state-out", c->state_out,
                  "On exit, write the options, messages and solve count as JSON (for tests)");
   cli.add_option("--demo-dir", c->demo_dir,
@@ -109,6 +117,7 @@ int RunHeadless(const CommandLine& c, const app::Script& script, Workbench* work
     return 2;
   }
   std::cerr << "workbench: wrote " << written << " capture(s) into " << c.out_dir << "\n";
+  if (!c.state_out.empty()) app::WriteStateReport(c.state_out, *workbench);
   return 0;
 }
 
@@ -154,6 +163,7 @@ int main(int argc, char** argv) {
   if (!workbench) return 1;
   app::AppState& state = workbench->state();
   state.category = c.category;
+  app::CalibrationState(&state).options.distortion = c.distortion;
   workbench->context().SetMinimumSize(std::min(app::kMinimumWidth, c.width),
                                       std::min(app::kMinimumHeight, c.height));
   if (!c.input.empty()) {

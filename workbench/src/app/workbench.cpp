@@ -237,6 +237,7 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
       {"solves_started", solves},
       {"focal_prior", calibration.focal_prior},
       {"focal_prior_weight", calibration.focal_prior_weight},
+      {"distortion", calibration.distortion},
       {"weights", {fit.fit_weight, fit.unary_weight, fit.pair_weight}},
       {"undo", state.history.undo.size()},
       {"selected_entry", state.selected_entry}};

@@ -1,10 +1,12 @@
 // viewaware compose SPEC.json --out OUT.png [--direct] [--no-colour] [--weights c=1,s=0.5,t=0.1]
-//                   [--color-model M.json] [--trace T.jsonl] [--json]
+//                   [--color-model M.json] [--distortion K1,K2,P1,P2,K3] [--trace T.jsonl]
+//                   [--json]
 // Composes the components a spec names (§3.3): writes OUT.png (RGBA, transparent outside the
 // object), OUT.labels.png (one grey level per component) and OUT.json (what --json prints:
 // per component its source, s_i, t_i, A_i, BFS translation; the energies before and after).
 // All three are computed first and then each written to a temporary name and renamed.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/distortion.h"
 #include "viewaware/color.h"
 #include "viewaware/compose.h"
 #include "viewaware/geometry.h"
@@ -143,6 +146,7 @@ std::string Sibling(const std::string& out, const std::string& suffix) {
 
 struct ComposeArgs {
   std::string spec, out, weights, trace, color_model;
+  std::array<double, 5> distortion{};  // the sources' lens (all taken with one camera)
   bool direct = false, no_colour = false, json = false;
 };
 
@@ -152,6 +156,7 @@ int RunCompose(const ComposeArgs& args) {
   options.direct = args.direct;
   options.color = !args.no_colour;
   options.color_options.model_path = args.color_model;
+  options.calibration.distortion = args.distortion;
   std::string why;
   if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.weights, &why)) {
     std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
@@ -204,6 +209,8 @@ void RegisterCompose(CLI::App& app, int* exit_code) {
   compose->add_option("--color-model,--colour-model", args->color_model,
                       "compatibility model file (linear; default: hue templates)");
   compose->add_option("--weights", args->weights, "e.g. c=1,s=0.5,t=0.1 (any subset)");
+  AddDistortionOption(compose, &args->distortion,
+                      "every source's annotation is undistorted before it is calibrated");
   compose->add_option("--trace", args->trace, "write the conjoin trace (JSONL)");
   compose->add_flag("--json", args->json, "print one JSON object on stdout");
   compose->callback(

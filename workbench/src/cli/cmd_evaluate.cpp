@@ -4,9 +4,11 @@
 // residuals (% of object height); a row per image, then medians per category and overall,
 // and the share of images whose true f lies inside the calibration's 68 % and 2-sigma
 // intervals.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "cli/options.h"
@@ -100,6 +102,34 @@ void PrintRow(const std::string& name, double focal, double rotation, double ori
               Cell(b.on_ground_pct).c_str(), Cell(b.symmetry_pct).c_str());
 }
 
+// Below this median sigma_f / f the annotations carry no noise to speak of (the noise-free
+// demo: 1e-5; real clicks, or the demo at --noise 1.5: 2 to 50 %): f's intervals have no width,
+// and whether the truth falls inside them is rounding.
+constexpr double kNoiseFreeRelativeSigma = 1e-3;
+
+// The share of images whose true f lies inside its interval: the calibration of sigma_f
+// itself, which means something only when the annotations carry noise.
+void PrintFocalCoverage(const DatasetEvaluation& result) {
+  std::vector<double> relative_sigma;
+  for (const ImageEvaluation& e : result.images) {
+    if (e.ok && e.focal > 0.0) relative_sigma.push_back(e.focal_sigma / e.focal);
+  }
+  if (relative_sigma.empty()) return;
+  std::nth_element(relative_sigma.begin(), relative_sigma.begin() + relative_sigma.size() / 2,
+                   relative_sigma.end());
+  const double median = relative_sigma[relative_sigma.size() / 2];
+  const EvaluationMedians& m = result.overall;
+  if (median < kNoiseFreeRelativeSigma) {
+    std::printf("focal interval coverage: not meaningful here: the annotations carry no noise "
+                "(median sigma_f %.2g %% of f); see it on noisy data, e.g. demo --noise 1.5\n",
+                100.0 * median);
+    return;
+  }
+  std::printf("focal interval coverage (true f inside): 68 %% interval %.0f %%, 2 sigma %.0f %% "
+              "of %d images\n",
+              100.0 * m.focal_coverage_68, 100.0 * m.focal_coverage_2sigma, m.images - m.failed);
+}
+
 int RunEvaluate(const EvaluateArgs& args) {
   EvaluationOptions options;
   options.focal_prior = args.focal.focal;
@@ -149,10 +179,7 @@ int RunEvaluate(const EvaluateArgs& args) {
     PrintRow("all (" + std::to_string(m.images) + ", " + std::to_string(m.failed) + " failed)",
              m.focal_error_pct, m.rotation_error_deg, m.origin_px, m.up_px, m.true_box_iou,
              m.initial, m.fitted);
-    std::printf("focal interval coverage (true f inside): 68 %% interval %.0f %%, 2 sigma %.0f %% "
-                "of %d images\n",
-                100.0 * m.focal_coverage_68, 100.0 * m.focal_coverage_2sigma,
-                m.images - m.failed);
+    PrintFocalCoverage(result);
   }
   return result.overall.failed == 0 ? kExitOk : kExitUnusable;
 }

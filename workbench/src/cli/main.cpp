@@ -6,7 +6,7 @@
 #include "cli/commands.h"
 #include <CLI/CLI.hpp>
 
-#include "viewaware/image.h"
+#include "viewaware/image_threads.h"
 
 int main(int argc, char** argv) {
   // Every annotation allocates and frees image-sized buffers (the image, a mask and a visible

@@ -4,9 +4,6 @@
 #include <filesystem>
 
 namespace viewaware::cli {
-namespace {
-constexpr const char* kDistortionNames[5] = {"k1", "k2", "p1", "p2", "k3"};
-}  // namespace
 
 void AddCategoryOption(CLI::App* command, std::string* category) {
   command->add_option("--category", *category,
@@ -29,47 +26,8 @@ void AddFocalOptions(CLI::App* command, FocalArgs* args) {
   focal->check(finite_positive);
   command->add_flag("--hold-focal", args->hold, "hold f at --focal F (focal_source fixed)")
       ->needs(focal);
-  command
-      ->add_option_function<std::string>(
-          "--distortion",
-          [args](const std::string& text) {
-            std::string why;
-            if (!ParseDistortion(text, &args->distortion, &why)) throw CLI::ValidationError("--distortion", why);
-          },
-          "the lens's distortion k1,k2,p1,p2,k3 (OpenCV's model and order, principal point at "
-          "the image centre): the annotation is undistorted before calibrating")
-      ->type_name("K1,K2,P1,P2,K3");
-}
-
-bool ParseDistortion(const std::string& text, std::array<double, 5>* coefficients,
-                     std::string* why) {
-  std::array<double, 5> parsed{};
-  size_t start = 0;
-  int count = 0;
-  for (;;) {
-    const size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
-    if (count == 5) {
-      *why = "expected 5 comma-separated coefficients k1,k2,p1,p2,k3, got more: " + text;
-      return false;
-    }
-    double value = 0.0;
-    if (item.empty() || !CLI::detail::lexical_cast(item, value) || !std::isfinite(value)) {
-      *why = "coefficient " + std::to_string(count + 1) + " (" + kDistortionNames[count] +
-             ") is not a finite number: '" + item + "'";
-      return false;
-    }
-    parsed[count++] = value;
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (count != 5) {
-    *why = "expected 5 comma-separated coefficients k1,k2,p1,p2,k3, got " + std::to_string(count) +
-           ": " + text;
-    return false;
-  }
-  *coefficients = parsed;
-  return true;
+  AddDistortionOption(command, &args->distortion,
+                      "the annotation is undistorted before calibrating");
 }
 
 void ApplyFocal(const FocalArgs& args, CalibrationOptions* options) {

@@ -14,6 +14,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/distortion.h"
+
 #include "viewaware/calibration.h"
 #include "viewaware/category.h"
 #include "viewaware/image.h"
@@ -32,9 +34,6 @@ struct FocalArgs {
 // --focal (finite, > 0), --hold-focal and --distortion; --hold-focal without --focal is a
 // usage error, and so is a --distortion that is not five finite numbers.
 void AddFocalOptions(CLI::App* command, FocalArgs* args);
-// The five coefficients of a --distortion value; false with the reason.
-bool ParseDistortion(const std::string& text, std::array<double, 5>* coefficients,
-                     std::string* why);
 // focal_prior, hold_focal and distortion of the calibration from the flags.
 void ApplyFocal(const FocalArgs& args, CalibrationOptions* options);
 
