@@ -1,10 +1,12 @@
 #include "viewaware/image.h"
+#include "viewaware/image_threads.h"
 
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
 
 #include <jpeglib.h>
+#include <opencv2/core/utility.hpp>
 #include <png.h>
 
 #include "viewaware/errors.h"
@@ -124,5 +126,7 @@ std::string EncodePng(const Image& image) {
 void WritePng(const std::string& path, const Image& image) {
   WriteFileAtomically(path, EncodePng(image));
 }
+
+void SetImageThreads(int threads) { cv::setNumThreads(threads); }
 
 }  // namespace viewaware
