@@ -2,10 +2,14 @@
 // the 3D view frames the scene, messages stay, typed values clamp, a missing file says so.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/panels.h"
@@ -15,6 +19,7 @@
 #include "viewaware/file_io.h"
 #include "viewaware/labelme.h"
 #include "viewaware/trace.h"
+#include "viewaware/viz/capture.h"
 
 namespace viewaware::app {
 namespace {
@@ -338,6 +343,172 @@ TEST_CASE("a message stays in the status bar for five seconds and in the log aft
   CHECK(RecentMessage(state) == nullptr);
   CHECK(state.messages.size() == 1);  // the log keeps it
   CHECK(NextTimedChange(state) == doctest::Approx(10.0));
+}
+
+
+// The overlap of two rectangles, in square pixels.
+float OverlapArea(const Rect& a, const Rect& b) {
+  const float w = std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x);
+  const float h = std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y);
+  return w > 0.0f && h > 0.0f ? w * h : 0.0f;
+}
+
+bool Inside(const Rect& inner, const Rect& outer) {
+  return inner.x >= outer.x && inner.y >= outer.y && inner.x + inner.w <= outer.x + outer.w &&
+         inner.y + inner.h <= outer.y + outer.h;
+}
+
+TEST_CASE("the window stays at least 640 x 400, and there no two panels overlap") {
+  auto workbench = testing::HeadlessWorkbench(1280, 800);
+  REQUIRE(workbench);
+  AppState& state = workbench->state();
+  testing::OpenTestDemoImage(&state);
+  workbench->SetMinimumSize(kMinimumWidth, kMinimumHeight);
+  workbench->context().Resize(300, 200);  // a smaller request is clamped by the next frame
+  workbench->Frame();
+  workbench->Frame();
+  CHECK(workbench->context().width() == kMinimumWidth);
+  CHECK(workbench->context().height() == kMinimumHeight);
+  const Rect screen{0.0f, 0.0f, static_cast<float>(kMinimumWidth),
+                    static_cast<float>(kMinimumHeight)};
+  std::vector<std::pair<std::string, Rect>> drawn;
+  for (const auto& [name, view] : state.panels) {
+    if (view.rect.valid()) drawn.push_back({name, view.rect});
+  }
+  REQUIRE(drawn.size() == 6);  // dataset, solver, image, energy, 3D view, one inspector tab
+  for (size_t i = 0; i < drawn.size(); ++i) {
+    CAPTURE(drawn[i].first);
+    CHECK(Inside(drawn[i].second, screen));
+    for (size_t k = i + 1; k < drawn.size(); ++k) {
+      CAPTURE(drawn[k].first);
+      CHECK(OverlapArea(drawn[i].second, drawn[k].second) < 1.0f);
+    }
+  }
+}
+
+// Runs `actions` (a JSON array's text) on `workbench` and renders two more frames.
+void RunActions(Workbench* workbench, const std::string& actions, const std::string& out) {
+  EnqueueScript(ParseScript("{\"actions\": " + actions + "}", "test.json", ""),
+                &workbench->state());
+  std::string why;
+  REQUIRE(workbench->RunQueuedActions(out, &why) >= 0);
+  workbench->Frame();
+  workbench->Frame();
+}
+
+TEST_CASE("every cell of the calibration table is readable, from the minimum window up") {
+  // Window size, and the cells: one column per equation (a label and seven equations, for
+  // the solution and the cursor) where the inspector is wide enough, else one row per
+  // equation (its name, solution, cursor).
+  for (const auto& [w, h, cells] : {std::tuple{1280, 800, 16}, std::tuple{1600, 1000, 16},
+                                    std::tuple{640, 400, 21}, std::tuple{1024, 640, 21}}) {
+    CAPTURE(w);
+    auto workbench = testing::HeadlessWorkbench(w, h);
+    REQUIRE(workbench);
+    AppState& state = workbench->state();
+    testing::OpenTestDemo(&state);
+    RunActions(workbench.get(), R"([{"action": "select", "image": "chair_01"},
+        {"action": "stage", "name": "calibration"}, {"action": "iteration", "value": "last"},
+        {"action": "show", "panels": ["calibration"]}])",
+               testing::FreshDir("app_view_a1"));
+    CHECK(state.table_cells == cells);
+    CHECK(state.clipped_cells == 0);
+  }
+}
+
+TEST_CASE("the tour's Back / Next / End tour stay in view at 1280 x 800, in one place") {
+  auto workbench = testing::HeadlessWorkbench(1280, 800);
+  REQUIRE(workbench);
+  AppState& state = workbench->state();
+  testing::OpenTestDemo(&state);
+  StartTour(&state);
+  const int steps = static_cast<int>(state.tour.steps.size());
+  REQUIRE(steps >= 5);
+  const Rect screen{0.0f, 0.0f, 1280.0f, 800.0f};
+  std::map<std::string, Rect> first;
+  const std::string out = testing::FreshDir("app_view_tour");
+  for (int step = 0; step < steps; ++step) {
+    CAPTURE(step);
+    std::string actions = R"([{"action": "tour_step", "index": )" + std::to_string(step) + "}";
+    for (const std::string& action : state.tour.steps[step].actions_json) actions += ", " + action;
+    RunActions(workbench.get(), actions + "]", out);
+    REQUIRE(state.tour.step == step);
+    const Rect panel = state.panels.at("tour").rect;
+    REQUIRE(panel.valid());
+    for (const char* name : {"tour_back", "tour_next", "tour_end"}) {
+      CAPTURE(name);
+      REQUIRE(state.item_rects.count(name) == 1);
+      const Rect button = state.item_rects.at(name);
+      CHECK(button.valid());
+      CHECK(Inside(button, screen));
+      CHECK(Inside(button, panel));  // not below the panel's fold
+      if (step == 0) first[name] = button;
+      CHECK(button.x == first[name].x);
+      CHECK(button.y == first[name].y);
+      CHECK(button.w == first[name].w);
+    }
+  }
+}
+
+TEST_CASE("File > Save capture and Save energy plot as PNG write whole PNGs, a bad path says why") {
+  auto workbench = testing::HeadlessWorkbench(1280, 800);
+  REQUIRE(workbench);
+  AppState& state = workbench->state();
+  testing::OpenTestDemoImage(&state);
+  state.active_stage = kProxyFitStage;
+  workbench->Frame();
+  workbench->Frame();
+  const std::string dir = testing::FreshDir("app_view_save_png");
+  // An older file at the path is replaced whole.
+  WriteFileAtomically(dir + "/capture.png", "not a png");
+  REQUIRE(SaveAs(&state, "capture", dir + "/capture.png"));
+  workbench->Frame();
+  const Image capture = ReadImage(dir + "/capture.png");
+  CHECK(capture.width == 1280);
+  CHECK(capture.height == 800);
+  CHECK(testing::RegionStddev(capture, 0, 0, 1280, 800) > 8.0);
+  CHECK(state.messages.back().text == "saved " + dir + "/capture.png");
+
+  REQUIRE(SaveAs(&state, "plot_png", dir + "/energy.png"));
+  workbench->Frame();
+  const Rect energy = state.panels.at("energy").rect;
+  const Image plot = ReadImage(dir + "/energy.png");
+  CHECK(plot.width == static_cast<int>(energy.w));
+  CHECK(plot.height == static_cast<int>(energy.h));
+  CHECK(testing::RegionStddev(plot, 0, 0, plot.width, plot.height) > 8.0);
+  // The energy panel's pixels: the same as that part of the whole capture.
+  const Image crop = workbench->CropToPanel(capture, std::string("energy"));
+  viz::CompareOptions compare;
+  compare.channel_threshold = 16;
+  compare.max_fraction = 0.01;
+  const viz::CompareResult same = viz::CompareImages(crop, plot, compare);
+  INFO(same.message);
+  CHECK(same.passed);
+  CHECK(state.messages.back().text == "saved " + dir + "/energy.png");
+  // Written to a temporary file, then renamed: nothing else is left in the folder.
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    files.push_back(entry.path().filename().string());
+  }
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"capture.png", "energy.png"});
+
+  // A folder that is a file: one line naming the path and the reason, and no file.
+  const std::string bad = dir + "/capture.png/inside.png";
+  REQUIRE(SaveAs(&state, "capture", bad));  // the frame loop writes (or fails) next frame
+  workbench->Frame();
+  REQUIRE(!state.errors.empty());
+  CHECK(state.errors.back().rfind(bad + ": cannot create its folder: ", 0) == 0);
+  CHECK(state.errors.back().find('\n') == std::string::npos);
+  CHECK_FALSE(fs::exists(bad));
+  CHECK(ReadImage(dir + "/capture.png").width == 1280);  // the file in the way is untouched
+  // The plot hidden: an error, not the whole window in its place.
+  state.set_shown("energy", false);
+  workbench->Frame();
+  REQUIRE(SaveAs(&state, "plot_png", dir + "/hidden.png"));
+  workbench->Frame();
+  CHECK(state.errors.back() == dir + "/hidden.png: the energy panel is not shown");
+  CHECK_FALSE(fs::exists(dir + "/hidden.png"));
 }
 
 }  // namespace

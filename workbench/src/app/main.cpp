@@ -154,8 +154,8 @@ int main(int argc, char** argv) {
   if (!workbench) return 1;
   app::AppState& state = workbench->state();
   state.category = c.category;
-  workbench->context().SetMinimumSize(std::min(app::kMinimumWidth, c.width),
-                                      std::min(app::kMinimumHeight, c.height));
+  workbench->SetMinimumSize(std::min(app::kMinimumWidth, c.width),
+                            std::min(app::kMinimumHeight, c.height));
   if (!c.input.empty()) {
     if (app::OpenPath(&state, c.input) && !state.dataset.empty() && !state.object) {
       app::SelectEntry(&state, 0);

@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
 
 #include "app/app_state.h"
 #include "app/session.h"
@@ -125,87 +130,159 @@ void OptionsUi(AppState* state) {
 
 // Focal source and conditioning of the finished solve.
 void DrawFocalSource(const CalibrationSummary& summary) {
-  ImGui::Text("f = %.1f px, 68 %% interval [%.1f, %.1f] px (sigma %.1f px)", summary.camera.focal,
-              summary.focal_interval_68[0], summary.focal_interval_68[1], summary.focal_sigma);
+  // Every line wraps: in a narrow inspector (the 640 x 400 window) nothing is cut off.
+  FlowText({Printf("f = %.1f px,", summary.camera.focal),
+            Printf("68 %% interval [%.1f, %.1f] px", summary.focal_interval_68[0],
+                   summary.focal_interval_68[1]),
+            Printf("(sigma %.1f px)", summary.focal_sigma)},
+           HelpMarkerWidth());
   HelpMarker(
       "From the Jacobian at the solution: the posterior covariance of the weighted residuals "
       "(the focal prior's row included), scaled by the annotation's noise estimate, in log f. "
       "Shaded on the focal valley below.");
   if (!summary.distortion_corrected) {
-    ImGui::TextDisabled("the interval covers annotation noise only (no lens distortion given)");
+    TextDisabledWrapped("the interval covers annotation noise only (no distortion given)");
   }
-  ImGui::Text("focal source: %s%s", ToString(summary.focal_source).c_str(),
-              summary.focal_determined ? "" : "  (f not determined: prior, degenerate or too wide)");
+  std::vector<std::string> source = {"focal source:", ToString(summary.focal_source)};
+  if (!summary.focal_determined) {
+    source.push_back("(f not determined: prior, degenerate or too wide)");
+  }
+  FlowText(source, HelpMarkerWidth());
   HelpMarker(
       "App. A.1's seven equations are dependent: origin, up and the three axis lines "
       "leave a one-parameter family (f, R(f)). f comes from parallel lines "
       "(vanishing_points), rim ellipses (circles), box edges (silhouettes), the focal "
       "prior (prior) or is held (fixed). The smallest singular value of the residual "
       "Jacobian without the prior is ~0 when the frame alone leaves f free.");
-  ImGui::TextDisabled("min singular value %.3g (without the prior %.3g)",
+  TextDisabledWrapped("min singular value %.3g (without the prior %.3g)",
                       summary.min_singular_value, summary.min_singular_value_no_prior);
 }
 
+// "-6.3e-4": %.1e without the exponent's sign '+' and leading zeros (7 characters, not 8).
+std::string ShortExponent(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1e", value);
+  const char* e = std::strchr(text, 'e');
+  if (e == nullptr) return text;  // inf, nan
+  return std::string(text, static_cast<size_t>(e + 1 - text)) + std::to_string(std::atoi(e + 1));
+}
+
 // The seven A.1 equations: at the solution (CalibrationSummary::residuals) and, while
-// scrubbing or dragging a handle, for the displayed camera and the current frame.
-void DrawA1Table(const Camera& camera, const CoordinateFrame& frame,
+// scrubbing or dragging a handle, for the displayed camera and the current frame. One column
+// per equation when the panel is wide enough for every cell, each column as wide as its
+// widest text; else transposed (one row per equation), so no cell is ever cut off.
+void DrawA1Table(AppState* state, const Camera& camera, const CoordinateFrame& frame,
                  const CalibrationSummary* summary) {
-  std::array<double, 7> equations{}, relative{};
-  EvaluateA1Equations(camera, frame, &equations, &relative);
-  static constexpr const char* kNames[8] = {"",       "x axis", "y axis", "z axis",
-                                            "orig u", "orig v", "up u",   "up v"};
-  const auto cell = [](double value) {
-    ImGui::TableNextColumn();
-    const bool large = std::abs(value) > 1e-3;
-    ImGui::TextColored(large ? ImVec4(1.0f, 0.5f, 0.4f, 1.0f) : ImVec4(0.6f, 0.9f, 0.6f, 1.0f),
-                       "%.1e", value);
+  std::array<double, 7> relative{};
+  {
+    std::array<double, 7> equations{};
+    EvaluateA1Equations(camera, frame, &equations, &relative);
+  }
+  static constexpr const char* kNames[7] = {"x axis", "y axis", "z axis", "orig u",
+                                            "orig v", "up u",   "up v"};
+  struct Row {
+    const char* name;
+    std::array<double, 7> values;
+    std::array<std::string, 7> text;
   };
-  if (ImGui::BeginTable("a1", 8, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) {
-    ImGui::TableSetupColumn(kNames[0], ImGuiTableColumnFlags_WidthFixed);
-    for (int i = 1; i < 8; ++i) ImGui::TableSetupColumn(kNames[i]);
+  std::vector<Row> rows;
+  if (summary != nullptr) rows.push_back({"solution", summary->residuals.a1_relative, {}});
+  rows.push_back({"cursor", relative, {}});
+  for (Row& row : rows) {
+    for (int i = 0; i < 7; ++i) row.text[i] = ShortExponent(row.values[i]);
+  }
+  const auto cell = [state](const Row& row, int i) {
+    ImGui::TableNextColumn();
+    const bool large = std::abs(row.values[i]) > 1e-3;
+    TableCellText(state, row.text[i].c_str(),
+                  large ? ImVec4(1.0f, 0.5f, 0.4f, 1.0f) : ImVec4(0.6f, 0.9f, 0.6f, 1.0f));
+  };
+  const auto text_width = [](const std::string& text) {
+    return ImGui::CalcTextSize(text.c_str()).x;
+  };
+  // Narrow cell padding: at 1280 x 800 the eight columns fit the inspector with it.
+  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(3.0f, ImGui::GetStyle().CellPadding.y));
+  // The width of the one-column-per-equation table: its columns' widest texts, the cells'
+  // padding and the borders.
+  const float padding = 2.0f * ImGui::GetStyle().CellPadding.x + 1.0f;
+  float across = padding + 1.0f;
+  for (const Row& row : rows) across = std::max(across, text_width(row.name) + padding + 1.0f);
+  for (int i = 0; i < 7; ++i) {
+    float widest = text_width(kNames[i]);
+    for (const Row& row : rows) widest = std::max(widest, text_width(row.text[i]));
+    across += widest + padding;
+  }
+  const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit;
+  if (across <= ImGui::GetContentRegionAvail().x) {
+    if (ImGui::BeginTable("a1", 8, flags)) {
+      ImGui::TableSetupColumn("");
+      for (const char* name : kNames) ImGui::TableSetupColumn(name);
+      ImGui::TableHeadersRow();
+      for (const Row& row : rows) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        TableCellText(state, row.name);
+        for (int i = 0; i < 7; ++i) cell(row, i);
+      }
+      ImGui::EndTable();
+    }
+  } else if (ImGui::BeginTable("a1_rows", 1 + static_cast<int>(rows.size()), flags)) {
+    ImGui::TableSetupColumn("");
+    for (const Row& row : rows) ImGui::TableSetupColumn(row.name);
     ImGui::TableHeadersRow();
-    if (summary != nullptr) {
+    for (int i = 0; i < 7; ++i) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted("solution");
-      for (double value : summary->residuals.a1_relative) cell(value);
+      TableCellText(state, kNames[i]);
+      for (const Row& row : rows) cell(row, i);
     }
-    ImGui::TableNextRow();
-    ImGui::TableNextColumn();
-    ImGui::TextUnformatted("cursor");
-    for (double value : relative) cell(value);
     ImGui::EndTable();
   }
-  ImGui::TextDisabled("A.1 equations, each relative to the sum of |its terms|");
+  ImGui::PopStyleVar();
+  TextDisabledWrapped("A.1 equations, each relative to the sum of |its terms|");
 }
 
-// Pixel residuals and warnings of the finished solve.
+// Pixel residuals of the finished solve.
 void DrawPixelResiduals(const CalibrationSummary& summary) {
   const CalibrationResiduals& r = summary.residuals;
-  ImGui::Text("px: origin %.2f  up %.2f  axes %.2f %.2f %.2f  lines %.2f %.2f %.2f  rms %.2f",
-              r.origin_px, r.up_px, r.axis_px[0], r.axis_px[1], r.axis_px[2], r.line_rms_px[0],
-              r.line_rms_px[1], r.line_rms_px[2], r.rms_px);
+  // Wider than the panel at 1280 x 800: wrapped between its fields.
+  FlowText({Printf("px: origin %.2f", r.origin_px), Printf("up %.2f", r.up_px),
+            Printf("axes %.2f %.2f %.2f", r.axis_px[0], r.axis_px[1], r.axis_px[2]),
+            Printf("lines %.2f %.2f %.2f", r.line_rms_px[0], r.line_rms_px[1], r.line_rms_px[2]),
+            Printf("rms %.2f", r.rms_px)});
   if (r.circle_rms_px[0] > 0.0 || r.circle_rms_px[1] > 0.0 || r.circle_rms_px[2] > 0.0) {
-    ImGui::Text("px: circles %.2f %.2f %.2f", r.circle_rms_px[0], r.circle_rms_px[1],
-                r.circle_rms_px[2]);
+    FlowText({Printf("px: circles %.2f %.2f %.2f", r.circle_rms_px[0], r.circle_rms_px[1],
+                     r.circle_rms_px[2])});
   }
-  // Wrapped: a warning names its numbers and reason in a sentence wider than the panel.
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
-  for (const std::string& warning : summary.warnings) {
-    ImGui::TextWrapped("warning: %s", warning.c_str());
-  }
-  ImGui::PopStyleColor();
 }
 
-// The focal valley: the frame plus the cues that fix f, against the frame alone.
-void DrawFocalValley(CalibrationData* data, const std::optional<Camera>& camera) {
+// The finished solve's warnings, below the focal valley; `height` only measures them.
+float DrawWarnings(const CalibrationSummary* summary, bool draw = true) {
+  if (summary == nullptr) return 0.0f;
+  float height = 0.0f;
+  // Wrapped: a warning names its numbers and reason in a sentence wider than the panel.
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
+  for (const std::string& warning : summary->warnings) {
+    const std::string text = "warning: " + warning;
+    height += ImGui::CalcTextSize(text.c_str(), nullptr, false, ImGui::GetContentRegionAvail().x).y +
+              ImGui::GetStyle().ItemSpacing.y;
+    if (draw) ImGui::TextWrapped("%s", text.c_str());
+  }
+  ImGui::PopStyleColor();
+  return height;
+}
+
+// The focal valley: the frame plus the cues that fix f, against the frame alone. It fills the
+// panel but `below` (at least 100 px high).
+void DrawFocalValley(CalibrationData* data, const std::optional<Camera>& camera, float below) {
   if (data->valley_focals.empty()) return;
   const int n = static_cast<int>(data->valley_focals.size());
   double lo = INFINITY, hi = 0.0;
   for (double c : data->valley_costs) {
     if (std::isfinite(c)) lo = std::min(lo, c), hi = std::max(hi, c);
   }
-  ImGui::Text("best residual against f (focal valley): min %.3g, max %.3g", lo, hi);
+  FlowText({"best residual against f (focal valley):", Printf("min %.3g, max %.3g", lo, hi)},
+           HelpMarkerWidth());
   HelpMarker(
       "For each f: the closed-form R(f) and t, refined with f held (FocalValley). The "
       "frame alone is flat in f: it does not fix f. The parallel / box-edge lines and "
@@ -227,7 +304,7 @@ void DrawFocalValley(CalibrationData* data, const std::optional<Camera>& camera)
                       IM_COL32(120, 230, 140, 255), nullptr});
   }
   viz::LinePlotOptions options;
-  options.size = ImVec2(-1.0f, std::max(60.0f, ImGui::GetContentRegionAvail().y));
+  options.size = ImVec2(-1.0f, std::max(100.0f, ImGui::GetContentRegionAvail().y - below));
   options.y_scale = viz::AxisScale::kLog10;
   options.x_label = "focal length (px)";
   options.markers = false;
@@ -247,17 +324,20 @@ void DrawCalibrationTab(AppState* state, GpuResources*) {
                                                                      : nullptr;
   if (summary != nullptr) DrawFocalSource(*summary);
   if (camera) {
-    ImGui::Text("f %.1f px  euler (%.3f, %.3f, %.3f)  t (%.3f, %.3f, %.3f)", camera->focal,
-                camera->euler_zyx[0], camera->euler_zyx[1], camera->euler_zyx[2],
-                camera->translation[0], camera->translation[1], camera->translation[2]);
-    DrawA1Table(*camera, state->object->frame, summary);
+    FlowText({Printf("f %.1f px", camera->focal),
+              Printf("euler (%.3f, %.3f, %.3f)", camera->euler_zyx[0], camera->euler_zyx[1],
+                     camera->euler_zyx[2]),
+              Printf("t (%.3f, %.3f, %.3f)", camera->translation[0], camera->translation[1],
+                     camera->translation[2])});
+    DrawA1Table(state, *camera, state->object->frame, summary);
     if (summary != nullptr) DrawPixelResiduals(*summary);
   } else {
     ImGui::TextDisabled("Not calibrated yet.");
   }
   CalibrationData& data = CalibrationState(state);
   if (data.valley_dirty && data.dragging == FrameHandle::kNone) UpdateFocalValley(state);
-  DrawFocalValley(&data, camera);
+  DrawFocalValley(&data, camera, DrawWarnings(summary, /*draw=*/false));
+  DrawWarnings(summary);
 }
 
 // ---- Script actions.

@@ -109,9 +109,8 @@ void DrawTourPanel(AppState* state, GpuResources*) {
   }
   const TourStep& step = tour.steps[tour.step];
   // The text scrolls; Back / Next / End tour stay at the bottom of the panel, in one place
-  // whatever the step's length.
-  const float buttons_h = state->headless ? 0.0f : ImGui::GetFrameHeightWithSpacing() + 4.0f;
-  ImGui::BeginChild("tour_text", ImVec2(0, -buttons_h));
+  // whatever the step's length (headless too: the captures show what the window shows).
+  ImGui::BeginChild("tour_text", ImVec2(0, -(ImGui::GetFrameHeightWithSpacing() + 4.0f)));
   ImGui::TextDisabled("Step %d of %d", tour.step + 1, static_cast<int>(tour.steps.size()));
   ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.85f, 0.4f, 1.0f));
   ImGui::TextWrapped("%s", step.title.c_str());
@@ -123,18 +122,22 @@ void DrawTourPanel(AppState* state, GpuResources*) {
   ImGui::TextWrapped("Paper: %s", step.reference.c_str());
   ImGui::PopStyleColor();
   ImGui::EndChild();
-  if (!state->headless) {
-    ImGui::Separator();
-    ImGui::BeginDisabled(tour.step == 0);
-    if (ImGui::Button("< Back")) --tour.step;
+  ImGui::Separator();
+  // Each button's rectangle goes to state->item_rects (a test checks they stay in view).
+  const auto button = [state](const char* label, const char* name, bool enabled) {
+    ImGui::BeginDisabled(!enabled);
+    const bool pressed = ImGui::Button(label);
     ImGui::EndDisabled();
-    ImGui::SameLine();
-    ImGui::BeginDisabled(tour.step + 1 >= static_cast<int>(tour.steps.size()));
-    if (ImGui::Button("Next >")) ++tour.step;
-    ImGui::EndDisabled();
-    ImGui::SameLine();
-    if (ImGui::Button("End tour")) EndTour(state);
-  }
+    const ImVec2 min = ImGui::GetItemRectMin(), size = ImGui::GetItemRectSize();
+    state->item_rects[name] = Rect{min.x, min.y, size.x, size.y};
+    return pressed;
+  };
+  const int count = static_cast<int>(tour.steps.size());
+  if (button("< Back", "tour_back", tour.step > 0)) --tour.step;
+  ImGui::SameLine();
+  if (button("Next >", "tour_next", tour.step + 1 < count)) ++tour.step;
+  ImGui::SameLine();
+  if (button("End tour", "tour_end", true)) EndTour(state);
 }
 
 }  // namespace viewaware::app

@@ -343,6 +343,8 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
   const Layout layout = ComputeLayout(*state, ImGui::GetFrameHeight(), w, h, status_h);
   for (auto& [name, view] : state->panels) view.rect = Rect();
   state->hovered_component = -1;
+  state->item_rects.clear();
+  state->table_cells = state->clipped_cells = 0;
   for (const auto& [name, rect] : layout.windows) {
     const PanelDescriptor* panel = FindPanel(name);
     if (!state->shown(name)) continue;

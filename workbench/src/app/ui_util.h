@@ -3,7 +3,11 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "app/app_state.h"
 #include "app/undo.h"
@@ -21,6 +25,65 @@ inline void HelpMarker(const char* text) {
     ImGui::PopTextWrapPos();
     ImGui::EndTooltip();
   }
+}
+
+// ImGui::TextDisabled, wrapped to the panel.
+inline void TextDisabledWrapped(const char* format, ...) IM_FMTARGS(1);
+inline void TextDisabledWrapped(const char* format, ...) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  va_list args;
+  va_start(args, format);
+  ImGui::TextWrappedV(format, args);
+  va_end(args);
+  ImGui::PopStyleColor();
+}
+
+// printf into a std::string.
+inline std::string Printf(const char* format, ...) IM_FMTARGS(1);
+inline std::string Printf(const char* format, ...) {
+  char text[1024];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(text, sizeof(text), format, args);
+  va_end(args);
+  return text;
+}
+
+// The width of the HelpMarker drawn after an item.
+inline float HelpMarkerWidth() {
+  return ImGui::CalcTextSize("(?)").x + ImGui::GetStyle().ItemSpacing.x;
+}
+
+// Fields of a line laid out left to right, a field that does not fit starting a new line:
+// in a narrow panel the line wraps between fields, never inside a number (ImGui's own
+// wrapping breaks after a '.'). A field wider than the panel wraps at its spaces. `reserve`:
+// room kept after the last field, e.g. HelpMarkerWidth() when a HelpMarker follows.
+inline void FlowText(const std::vector<std::string>& fields, float reserve = 0.0f) {
+  const float right = ImGui::GetWindowContentRegionMax().x;  // window-local
+  const float gap = ImGui::CalcTextSize("  ").x;
+  for (size_t i = 0; i < fields.size(); ++i) {
+    const bool last = i + 1 == fields.size();
+    const float width = ImGui::CalcTextSize(fields[i].c_str()).x + (last ? reserve : 0.0f);
+    if (i > 0) {
+      ImGui::SameLine(0.0f, gap);
+      if (ImGui::GetCursorPosX() + width > right) ImGui::NewLine();
+    }
+    ImGui::PushTextWrapPos(std::max(right - (last ? reserve : 0.0f), ImGui::GetCursorPosX() + gap));
+    ImGui::TextUnformatted(fields[i].c_str());
+    ImGui::PopTextWrapPos();
+  }
+}
+
+// A table cell's text. Counted in state->table_cells, and in state->clipped_cells when the
+// cell (or the window) is too narrow for it: a test can tell that every cell is readable.
+inline void TableCellText(AppState* state, const char* text,
+                          const ImVec4& color = ImGui::GetStyleColorVec4(ImGuiCol_Text)) {
+  const float room = std::min(ImGui::GetContentRegionAvail().x,
+                              ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x -
+                                  ImGui::GetCursorScreenPos().x);
+  ++state->table_cells;
+  if (ImGui::CalcTextSize(text).x > room + 0.5f) ++state->clipped_cells;
+  ImGui::TextColored(color, "%s", text);
 }
 
 // After a slider or drag of an option that re-solves: whether to solve now. A mouse drag

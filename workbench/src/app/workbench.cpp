@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -86,6 +87,10 @@ void Workbench::Frame(bool capture) {
   PollStages(&state, dt);
   UpdateScriptInput(state, &input_);
 
+  if (context_->width() < minimum_width_ || context_->height() < minimum_height_) {
+    context_->Resize(std::max(context_->width(), minimum_width_),
+                     std::max(context_->height(), minimum_height_));
+  }
   const float clear[4] = {0.08f, 0.08f, 0.09f, 1.0f};
   context_->BeginFrame(clear);
   imgui_->BeginFrame(context_->width(), context_->height(), input_.input);
@@ -131,9 +136,14 @@ void Workbench::SaveRequestedCapture() {
   std::optional<std::string> panel;
   if (!state.save_capture_panel.empty()) panel = state.save_capture_panel;
   state.save_capture_panel.clear();
+  if (panel && !state.panels[*panel].rect.valid()) {
+    // Not the whole window instead of a hidden plot.
+    ReportError(&state, FormatInputError(path, "", "the " + *panel + " panel is not shown"));
+    return;
+  }
   try {
-    std::error_code error;
-    if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), error);
+    // Written to a temporary file beside it, then renamed (WriteFileAtomically): a failed
+    // save leaves no file and an older one whole.
     WritePng(path, CropToPanel(last_capture_, panel));
   } catch (const InputError& e) {
     ReportError(&state, e.what());
@@ -141,6 +151,11 @@ void Workbench::SaveRequestedCapture() {
   }
   ++state.saved_captures;
   PostMessage(&state, "saved " + path);
+}
+
+void Workbench::SetMinimumSize(int width, int height) {
+  minimum_width_ = width, minimum_height_ = height;
+  context_->SetMinimumSize(width, height);
 }
 
 // The window title names the open file.
@@ -231,6 +246,7 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
   const CalibrationOptions& calibration = CalibrationState(state).options;
   const nlohmann::json report = {
       {"title", workbench.title()},
+      {"framebuffer", {workbench.context().width(), workbench.context().height()}},
       {"annotation", state.annotation_path},
       {"errors", state.errors},
       {"messages", messages},

@@ -36,6 +36,7 @@ class Workbench {
   AppState& state() { return *state_; }
   const AppState& state() const { return *state_; }
   viz::RenderContext& context() { return *context_; }
+  const viz::RenderContext& context() const { return *context_; }
 
   // One frame: polls solves, applies the next queued action when due, draws the UI and
   // renders it. `capture`: also read the frame back (before a window swaps).
@@ -58,6 +59,9 @@ class Workbench {
   // or capture, or a mouse button held down.
   bool Animating() const;
   const std::string& title() const { return title_; }  // the window's, as last set
+  // The smallest window: a hint to the window manager, and enforced by the frame loop itself
+  // (Frame resizes a smaller window back up; with no window manager nothing else would).
+  void SetMinimumSize(int width, int height);
 
  private:
   Workbench() = default;
@@ -78,6 +82,7 @@ class Workbench {
   size_t reported_errors_ = 0;
   int settle_frames_ = 3;  // frames still to draw after the last event (and at the start)
   std::string title_;      // the window title last set
+  int minimum_width_ = 0, minimum_height_ = 0;  // SetMinimumSize
   std::chrono::steady_clock::time_point last_frame_;  // when ShouldClose last let a frame run
 };
 
