@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The workbench in a real GLFW window under random input (run inside xvfb-run by
-# app_random_input_test.cpp; needs xdotool and ImageMagick):
+# The workbench in a real GLFW window under random input (run on an Xvfb screen of its own,
+# xvfb_run.sh, by app_random_input_test.cpp; needs xdotool and ImageMagick):
 #   app_random_input.sh WORKBENCH DEMO_DIR OUT_DIR EVENTS SEED
 # Opens DEMO_DIR in a 1280x800 window, sends EVENTS random events from bash's RANDOM seeded
 # with SEED (clicks, drags, wheel, keys and resizes anywhere below the menu bar, and clicks

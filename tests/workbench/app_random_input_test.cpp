@@ -31,9 +31,8 @@ std::map<std::string, std::string> ReadResult(const std::string& path) {
 }
 
 TEST_CASE("random input in a real window: no crash, no hang, bounded memory, panels drawn") {
-  if (std::system("command -v xvfb-run > /dev/null && command -v xdotool > /dev/null && "
-                  "command -v import > /dev/null") != 0) {
-    MESSAGE("xvfb-run, xdotool or ImageMagick missing: skipped");
+  if (!testing::HavePrograms("Xvfb xdotool import")) {
+    MESSAGE("Xvfb, xdotool or ImageMagick missing: skipped");
     return;
   }
   {
@@ -46,10 +45,11 @@ TEST_CASE("random input in a real window: no crash, no hang, bounded memory, pan
   const int seed = EnvInt("VIEWAWARE_RANDOM_SEED", 13);
   const std::string dir = testing::FreshDir("app_random_input");
   const std::string command =
-      "env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -a -s '-screen 0 1280x800x24' bash '" +
-      testing::SourcePath("tests/workbench/app_random_input.sh") + "' '" WORKBENCH_BIN "' '" +
-      testing::AppDemoDir() + "' '" + dir + "' " + std::to_string(events) + " " +
-      std::to_string(seed);
+      testing::InXvfb("1280x800", "bash '" +
+                                      testing::SourcePath("tests/workbench/app_random_input.sh") +
+                                      "' '" WORKBENCH_BIN "' '" + testing::AppDemoDir() + "' '" +
+                                      dir + "' " + std::to_string(events) + " " +
+                                      std::to_string(seed));
   const int status = std::system(command.c_str());
   std::map<std::string, std::string> result = ReadResult(dir + "/result.txt");
   INFO("driver status " << status << "; see " << dir << " (result.txt, workbench.log)");

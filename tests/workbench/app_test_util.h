@@ -1,8 +1,13 @@
 // Helpers for the workbench app tests: a headless workbench on the demo dataset.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "app/session.h"
@@ -56,6 +61,38 @@ inline std::unique_ptr<app::Workbench> HeadlessWorkbench(int width = 1280, int h
   }
   FAIL("no offscreen context: " << why);
   return nullptr;
+}
+
+// Whether every program of `programs` (separated by spaces) is on PATH.
+inline bool HavePrograms(const std::string& programs) {
+  std::string command = "true";
+  std::string name;
+  for (std::istringstream in(programs); in >> name;) command += " && command -v " + name;
+  return std::system((command + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+// The shell command line running `command` on a fresh Xvfb screen of `size` (WxH) whose
+// display number the server picks (tests/workbench/xvfb_run.sh): concurrent runs never share
+// a display. DISPLAY is unset around it.
+inline std::string InXvfb(const std::string& size, const std::string& command) {
+  return "env -u DISPLAY LP_NUM_THREADS=2 sh '" + SourcePath("tests/workbench/xvfb_run.sh") +
+         "' " + size + " " + command;
+}
+
+// Standard deviation of the grey level inside a rectangle: a drawn panel is not flat.
+inline double RegionStddev(const Image& image, int x0, int y0, int x1, int y1) {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int y = std::max(y0, 0); y < y1 && y < image.height; ++y) {
+    for (int x = std::max(x0, 0); x < x1 && x < image.width; ++x) {
+      const std::uint8_t* p = image.at(x, y);
+      const double g = (p[0] + p[1] + p[2]) / 3.0;
+      sum += g, sum2 += g * g, ++n;
+    }
+  }
+  if (n == 0) return 0.0;
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
 }
 
 }  // namespace viewaware::testing

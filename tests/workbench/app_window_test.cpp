@@ -1,6 +1,7 @@
 // The workbench in a real GLFW window under Xvfb: a scripted session for a fixed number of
 // frames, its framebuffer read back (--screenshot) and the X screen grabbed from outside
-// (ImageMagick's import -window root). DISPLAY is set only inside xvfb-run's child.
+// (ImageMagick's import -window root). Each test has an Xvfb screen of its own
+// (testing::InXvfb); DISPLAY is set only inside it.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -18,25 +19,9 @@
 namespace viewaware::app {
 namespace {
 
-// Standard deviation of the grey level inside a rectangle: a drawn panel is not flat.
-double RegionStddev(const Image& image, int x0, int y0, int x1, int y1) {
-  double sum = 0.0, sum2 = 0.0;
-  int n = 0;
-  for (int y = y0; y < y1 && y < image.height; ++y) {
-    for (int x = x0; x < x1 && x < image.width; ++x) {
-      const std::uint8_t* p = image.at(x, y);
-      const double g = (p[0] + p[1] + p[2]) / 3.0;
-      sum += g, sum2 += g * g, ++n;
-    }
-  }
-  if (n == 0) return 0.0;
-  const double mean = sum / n;
-  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
-}
-
 TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
-  if (std::system("command -v xvfb-run > /dev/null && command -v import > /dev/null") != 0) {
-    MESSAGE("xvfb-run or ImageMagick import missing: skipped");
+  if (!testing::HavePrograms("Xvfb import")) {
+    MESSAGE("Xvfb or ImageMagick import missing: skipped");
     return;
   }
   // The demo dataset, generated headless first so the window session only reads it.
@@ -55,11 +40,13 @@ TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
   // The root window is grabbed once the script has run (its last action writes ready.png),
   // not after a fixed sleep: on a loaded machine the session may take longer to get there.
   const std::string command =
-      "cd '" + dir + "' && env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -a -s '-screen 0 1280x800x24' "
-      "sh -c '\"" WORKBENCH_BIN "\" --backend glfw --size 1280x800 --script session.json "
-      "--out . --frames 400 --screenshot framebuffer.png > workbench.log 2>&1 & pid=$!; "
-      "i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done; "
-      "sleep 0.5; import -window root root.png; wait $pid'";
+      "cd '" + dir + "' && " +
+      testing::InXvfb("1280x800",
+                      "sh -c '\"" WORKBENCH_BIN "\" --backend glfw --size 1280x800 "
+                      "--script session.json --out . --frames 400 --screenshot framebuffer.png "
+                      "> workbench.log 2>&1 & pid=$!; "
+                      "i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; "
+                      "i=$((i+1)); done; sleep 0.5; import -window root root.png; wait $pid'");
   REQUIRE(std::system(command.c_str()) == 0);
 
   const Image framebuffer = ReadImage(dir + "/framebuffer.png", true);
@@ -72,8 +59,8 @@ TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
                              {260, 480, 770, 760}, {805, 420, 1270, 760}};
   for (const auto& r : regions) {
     INFO("region " << r[0] << "," << r[1] << " - " << r[2] << "," << r[3]);
-    CHECK(RegionStddev(framebuffer, r[0], r[1], r[2], r[3]) > 8.0);
-    CHECK(RegionStddev(root, r[0], r[1], r[2], r[3]) > 8.0);
+    CHECK(testing::RegionStddev(framebuffer, r[0], r[1], r[2], r[3]) > 8.0);
+    CHECK(testing::RegionStddev(root, r[0], r[1], r[2], r[3]) > 8.0);
   }
   // And the framebuffer matches the window golden within a loose tolerance.
   viz::SnapshotOptions options;
@@ -113,8 +100,8 @@ wait $pid
 )sh";
 
 TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as a user expects") {
-  if (std::system("command -v xvfb-run > /dev/null && command -v xdotool > /dev/null") != 0) {
-    MESSAGE("xvfb-run or xdotool missing: skipped");
+  if (!testing::HavePrograms("Xvfb xdotool import")) {
+    MESSAGE("Xvfb, xdotool or ImageMagick import missing: skipped");
     return;
   }
   {
@@ -128,11 +115,9 @@ TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as
       {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
       {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
   WriteFileAtomically(dir + "/session.sh", kIdleSession);
-  const std::string command = "cd '" + dir +
-                              "' && env -u DISPLAY LP_NUM_THREADS=2 xvfb-run -n 97 -s '-screen 0 "
-                              "1280x800x24' sh session.sh '" WORKBENCH_BIN "'";
-  // Its own display number: two concurrent `xvfb-run -a` may pick the same one, and xdotool
-  // would type into the other test's window.
+  // A display of its own (InXvfb): xdotool must never type into another test's window.
+  const std::string command =
+      "cd '" + dir + "' && " + testing::InXvfb("1280x800", "sh session.sh '" WORKBENCH_BIN "'");
   REQUIRE(std::system(command.c_str()) == 0);  // the workbench quit on Ctrl+Q, with status 0
 
   double t0 = 0.0, t1 = 0.0;
@@ -156,6 +141,73 @@ TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as
   CHECK(report["selected_entry"].get<int>() == 1);
   CHECK(report["undo"].get<int>() == 0);  // a new image starts a new history
   CHECK(report["title"].get<std::string>().find("chair_02.json - ViewAware Workbench") == 0);
+}
+
+}  // namespace
+}  // namespace viewaware::app
+
+namespace viewaware::app {
+namespace {
+
+// A window asked to shrink to 300 x 200: the size hint the window manager reads
+// (WM_NORMAL_HINTS) and the window's size after the request (xwininfo); Xvfb runs no window
+// manager, so only the workbench itself can keep the window at its minimum.
+constexpr const char* kShrinkSession = R"sh(
+"$1" --backend glfw --size 1280x800 --script session.json --out . --state-out state.json \
+    > workbench.log 2>&1 &
+pid=$!
+i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
+wid=$(xdotool search --sync --onlyvisible --name 'ViewAware Workbench' | head -1)
+xprop -id "$wid" WM_NORMAL_HINTS > hints.txt
+xdotool windowsize "$wid" 300 200; sleep 2
+xwininfo -id "$wid" > geometry.txt
+import -window root small.png
+xdotool key ctrl+q
+i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
+kill $pid 2> /dev/null
+wait $pid
+)sh";
+
+// "Width: 640" of xwininfo's output (-1 when absent).
+int XwininfoField(const std::string& text, const std::string& field) {
+  const size_t at = text.find(field + ": ");
+  return at == std::string::npos ? -1 : std::atoi(text.c_str() + at + field.size() + 2);
+}
+
+TEST_CASE("a real window asked to shrink below 640 x 400 stays at 640 x 400") {
+  if (!testing::HavePrograms("Xvfb xdotool xprop xwininfo import")) {
+    MESSAGE("Xvfb, xdotool, xprop, xwininfo or ImageMagick import missing: skipped");
+    return;
+  }
+  {
+    AppState state;
+    state.headless = true;
+    testing::OpenTestDemo(&state);
+    REQUIRE(!state.dataset.empty());
+  }
+  const std::string dir = testing::FreshDir("app_window_minimum");
+  WriteFileAtomically(dir + "/session.json", R"({"actions": [
+      {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
+      {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
+  WriteFileAtomically(dir + "/session.sh", kShrinkSession);
+  const std::string command =
+      "cd '" + dir + "' && " + testing::InXvfb("1280x800", "sh session.sh '" WORKBENCH_BIN "'");
+  REQUIRE(std::system(command.c_str()) == 0);
+
+  const std::string hints = ReadFileToString(dir + "/hints.txt");
+  INFO(hints);
+  CHECK(hints.find("program specified minimum size: 640 by 400") != std::string::npos);
+  const std::string geometry = ReadFileToString(dir + "/geometry.txt");
+  INFO(geometry);
+  CHECK(XwininfoField(geometry, "Width") == kMinimumWidth);
+  CHECK(XwininfoField(geometry, "Height") == kMinimumHeight);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir + "/state.json"));
+  CHECK(report["framebuffer"] == nlohmann::json::array({kMinimumWidth, kMinimumHeight}));
+  CHECK(report["errors"].empty());
+  // The grab's top-left 640 x 400 holds the drawn UI (the rest of the screen is Xvfb's black).
+  const Image root = ReadImage(dir + "/small.png");
+  CHECK(testing::RegionStddev(root, 0, 0, kMinimumWidth, kMinimumHeight) > 8.0);
+  CHECK(testing::RegionStddev(root, kMinimumWidth + 10, 0, 1280, 800) < 1.0);
 }
 
 }  // namespace
