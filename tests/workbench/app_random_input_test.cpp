@@ -35,12 +35,7 @@ TEST_CASE("random input in a real window: no crash, no hang, bounded memory, pan
     MESSAGE("Xvfb, xdotool or ImageMagick missing: skipped");
     return;
   }
-  {
-    AppState state;
-    state.headless = true;
-    testing::OpenTestDemo(&state);
-    REQUIRE(!state.dataset.empty());
-  }
+  testing::EnsureTestDemo();
   const int events = EnvInt("VIEWAWARE_RANDOM_EVENTS", 1000);
   const int seed = EnvInt("VIEWAWARE_RANDOM_SEED", 13);
   const std::string dir = testing::FreshDir("app_random_input");

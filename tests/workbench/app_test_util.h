@@ -15,6 +15,7 @@
 #include "app/stage_proxy_fit.h"
 #include "app/workbench.h"
 #include "test_util.h"
+#include "viewaware/viz/capture.h"
 
 namespace viewaware::testing {
 
@@ -34,6 +35,15 @@ inline void OpenTestDemo(app::AppState* state) {
   state->headless = true;
   app::EnsureDemoDataset(state);
   state->headless = headless;
+}
+
+// Generates the test demo dataset (headless) when missing, so that a window session only
+// reads it.
+inline void EnsureTestDemo() {
+  app::AppState state;
+  state.headless = true;
+  OpenTestDemo(&state);
+  REQUIRE(!state.dataset.empty());
 }
 
 // A headless state on the test demo with image `index` open, calibrated and fitted.
@@ -77,6 +87,17 @@ inline bool HavePrograms(const std::string& programs) {
 inline std::string InXvfb(const std::string& size, const std::string& command) {
   return "env -u DISPLAY LP_NUM_THREADS=2 sh '" + SourcePath("tests/workbench/xvfb_run.sh") +
          "' " + size + " " + command;
+}
+
+// Whether `actual` matches `expected` but for at most `max_fraction` of its pixels (channel
+// differences above 16).
+inline bool SimilarImages(const Image& expected, const Image& actual, double max_fraction) {
+  viz::CompareOptions options;
+  options.channel_threshold = 16;
+  options.max_fraction = max_fraction;
+  const viz::CompareResult result = viz::CompareImages(expected, actual, options);
+  INFO(result.message);
+  return result.passed;
 }
 
 // Standard deviation of the grey level inside a rectangle: a drawn panel is not flat.

@@ -19,7 +19,6 @@
 #include "viewaware/file_io.h"
 #include "viewaware/labelme.h"
 #include "viewaware/trace.h"
-#include "viewaware/viz/capture.h"
 
 namespace viewaware::app {
 namespace {
@@ -435,6 +434,7 @@ TEST_CASE("the tour's Back / Next / End tour stay in view at 1280 x 800, in one 
     REQUIRE(state.tour.step == step);
     const Rect panel = state.panels.at("tour").rect;
     REQUIRE(panel.valid());
+    CHECK(state.clipped_cells == 0);  // e.g. the calibration table the first step shows
     for (const char* name : {"tour_back", "tour_next", "tour_end"}) {
       CAPTURE(name);
       REQUIRE(state.item_rects.count(name) == 1);
@@ -478,12 +478,7 @@ TEST_CASE("File > Save capture and Save energy plot as PNG write whole PNGs, a b
   CHECK(testing::RegionStddev(plot, 0, 0, plot.width, plot.height) > 8.0);
   // The energy panel's pixels: the same as that part of the whole capture.
   const Image crop = workbench->CropToPanel(capture, std::string("energy"));
-  viz::CompareOptions compare;
-  compare.channel_threshold = 16;
-  compare.max_fraction = 0.01;
-  const viz::CompareResult same = viz::CompareImages(crop, plot, compare);
-  INFO(same.message);
-  CHECK(same.passed);
+  CHECK(testing::SimilarImages(crop, plot, 0.01));
   CHECK(state.messages.back().text == "saved " + dir + "/energy.png");
   // Written to a temporary file, then renamed: nothing else is left in the folder.
   std::vector<std::string> files;

@@ -24,13 +24,7 @@ TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
     MESSAGE("Xvfb or ImageMagick import missing: skipped");
     return;
   }
-  // The demo dataset, generated headless first so the window session only reads it.
-  {
-    AppState state;
-    state.headless = true;
-    testing::OpenTestDemo(&state);
-    REQUIRE(!state.dataset.empty());
-  }
+  testing::EnsureTestDemo();
   const std::string dir = testing::FreshDir("app_window");
   WriteFileAtomically(dir + "/session.json", R"({"actions": [
       {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
@@ -99,26 +93,30 @@ kill $pid 2> /dev/null
 wait $pid
 )sh";
 
+// Runs the shell script `session` (its $1: the workbench; $2: the demo folder) in `dir` on
+// an Xvfb screen of its own (InXvfb: xdotool never types into another test's window), with
+// session.json beside it: the demo folder opened, its first image selected, then ready.png
+// written. True when the script exited with status 0.
+bool RunWindowSession(const std::string& dir, const std::string& session) {
+  testing::EnsureTestDemo();
+  WriteFileAtomically(dir + "/session.json", R"({"actions": [
+      {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
+      {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
+  WriteFileAtomically(dir + "/session.sh", session);
+  const std::string command =
+      "cd '" + dir + "' && " +
+      testing::InXvfb("1280x800",
+                      "sh session.sh '" WORKBENCH_BIN "' '" + testing::AppDemoDir() + "'");
+  return std::system(command.c_str()) == 0;
+}
+
 TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as a user expects") {
   if (!testing::HavePrograms("Xvfb xdotool import")) {
     MESSAGE("Xvfb, xdotool or ImageMagick import missing: skipped");
     return;
   }
-  {
-    AppState state;
-    state.headless = true;
-    testing::OpenTestDemo(&state);
-    REQUIRE(!state.dataset.empty());
-  }
   const std::string dir = testing::FreshDir("app_window_idle");
-  WriteFileAtomically(dir + "/session.json", R"({"actions": [
-      {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
-      {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
-  WriteFileAtomically(dir + "/session.sh", kIdleSession);
-  // A display of its own (InXvfb): xdotool must never type into another test's window.
-  const std::string command =
-      "cd '" + dir + "' && " + testing::InXvfb("1280x800", "sh session.sh '" WORKBENCH_BIN "'");
-  REQUIRE(std::system(command.c_str()) == 0);  // the workbench quit on Ctrl+Q, with status 0
+  REQUIRE(RunWindowSession(dir, kIdleSession));  // the workbench quit on Ctrl+Q, with status 0
 
   double t0 = 0.0, t1 = 0.0;
   {
@@ -179,20 +177,8 @@ TEST_CASE("a real window asked to shrink below 640 x 400 stays at 640 x 400") {
     MESSAGE("Xvfb, xdotool, xprop, xwininfo or ImageMagick import missing: skipped");
     return;
   }
-  {
-    AppState state;
-    state.headless = true;
-    testing::OpenTestDemo(&state);
-    REQUIRE(!state.dataset.empty());
-  }
   const std::string dir = testing::FreshDir("app_window_minimum");
-  WriteFileAtomically(dir + "/session.json", R"({"actions": [
-      {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
-      {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
-  WriteFileAtomically(dir + "/session.sh", kShrinkSession);
-  const std::string command =
-      "cd '" + dir + "' && " + testing::InXvfb("1280x800", "sh session.sh '" WORKBENCH_BIN "'");
-  REQUIRE(std::system(command.c_str()) == 0);
+  REQUIRE(RunWindowSession(dir, kShrinkSession));
 
   const std::string hints = ReadFileToString(dir + "/hints.txt");
   INFO(hints);
@@ -208,6 +194,48 @@ TEST_CASE("a real window asked to shrink below 640 x 400 stays at 640 x 400") {
   const Image root = ReadImage(dir + "/small.png");
   CHECK(testing::RegionStddev(root, 0, 0, kMinimumWidth, kMinimumHeight) > 8.0);
   CHECK(testing::RegionStddev(root, kMinimumWidth + 10, 0, 1280, 800) < 1.0);
+}
+
+// The guided tour in a window: its first step shows the calibration table (its cells were
+// once one character wide in a window, never headless); quit with Ctrl+Q after a while.
+constexpr const char* kTourSession = R"sh(
+"$1" --backend glfw --size 1280x800 --tour --demo-dir "$2" --state-out state.json \
+    > workbench.log 2>&1 &
+pid=$!
+xdotool search --sync --onlyvisible --name 'ViewAware Workbench' > /dev/null
+sleep 10; import -window root tour.png
+# The pointer onto the status bar: a few frames more. An idle window must already show what
+# they show (an ImGui table lays itself out over two frames: a window that stops drawing at
+# once shows the first, its columns one character wide).
+xdotool mousemove 640 790; sleep 2; import -window root tour_redrawn.png
+xdotool key ctrl+q
+i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
+kill $pid 2> /dev/null
+wait $pid
+)sh";
+
+TEST_CASE("the tour in a real window idles on a settled frame: its calibration table readable") {
+  if (!testing::HavePrograms("Xvfb xdotool import")) {
+    MESSAGE("Xvfb, xdotool or ImageMagick import missing: skipped");
+    return;
+  }
+  const std::string dir = testing::FreshDir("app_window_tour");
+  REQUIRE(RunWindowSession(dir, kTourSession));
+  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir + "/state.json"));
+  INFO(report.dump(2));
+  CHECK(report["errors"].empty());
+  CHECK(report["tour_step"] == 0);
+  CHECK(report["table_cells"] == 16);  // solution and cursor: a label and seven equations each
+  CHECK(report["clipped_cells"] == 0);
+  const Image idle = ReadImage(dir + "/tour.png"), redrawn = ReadImage(dir + "/tour_redrawn.png");
+  // The inspector (the calibration tab: its text, table and focal valley).
+  Image idle_inspector(480, 380, 3), redrawn_inspector(480, 380, 3);
+  for (int y = 0; y < 380; ++y) {
+    std::copy(idle.at(798, 410 + y), idle.at(798, 410 + y) + 480 * 3, idle_inspector.at(0, y));
+    std::copy(redrawn.at(798, 410 + y), redrawn.at(798, 410 + y) + 480 * 3,
+              redrawn_inspector.at(0, y));
+  }
+  CHECK(testing::SimilarImages(redrawn_inspector, idle_inspector, 0.002));
 }
 
 }  // namespace

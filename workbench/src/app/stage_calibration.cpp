@@ -202,21 +202,28 @@ void DrawA1Table(AppState* state, const Camera& camera, const CoordinateFrame& f
   };
   // Narrow cell padding: at 1280 x 800 the eight columns fit the inspector with it.
   ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(3.0f, ImGui::GetStyle().CellPadding.y));
-  // The width of the one-column-per-equation table: its columns' widest texts, the cells'
-  // padding and the borders.
-  const float padding = 2.0f * ImGui::GetStyle().CellPadding.x + 1.0f;
-  float across = padding + 1.0f;
-  for (const Row& row : rows) across = std::max(across, text_width(row.name) + padding + 1.0f);
+  // Each column's width is its widest text, given to ImGui: a fixed column of a table that is
+  // not resizable keeps the width it is given every frame, whatever was measured before (a
+  // table first drawn while the solve ran, in a window, kept one-character columns).
+  std::array<float, 7> widest{};  // per equation: its name, its values
+  float names = 0.0f, values = 0.0f, labels = 0.0f;
   for (int i = 0; i < 7; ++i) {
-    float widest = text_width(kNames[i]);
-    for (const Row& row : rows) widest = std::max(widest, text_width(row.text[i]));
-    across += widest + padding;
+    widest[i] = text_width(kNames[i]);
+    for (const Row& row : rows) widest[i] = std::max(widest[i], text_width(row.text[i]));
+    names = std::max(names, text_width(kNames[i]));
+    values = std::max(values, widest[i]);
   }
+  for (const Row& row : rows) labels = std::max(labels, text_width(row.name));
+  // The one-column-per-equation table's width: its columns, their padding and borders.
+  const float padding = 2.0f * ImGui::GetStyle().CellPadding.x + 1.0f;
+  float across = labels + padding + 1.0f;
+  for (float width : widest) across += width + padding;
   const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit;
+  const ImGuiTableColumnFlags fixed = ImGuiTableColumnFlags_WidthFixed;
   if (across <= ImGui::GetContentRegionAvail().x) {
     if (ImGui::BeginTable("a1", 8, flags)) {
-      ImGui::TableSetupColumn("");
-      for (const char* name : kNames) ImGui::TableSetupColumn(name);
+      ImGui::TableSetupColumn("", fixed, labels);
+      for (int i = 0; i < 7; ++i) ImGui::TableSetupColumn(kNames[i], fixed, widest[i]);
       ImGui::TableHeadersRow();
       for (const Row& row : rows) {
         ImGui::TableNextRow();
@@ -227,8 +234,10 @@ void DrawA1Table(AppState* state, const Camera& camera, const CoordinateFrame& f
       ImGui::EndTable();
     }
   } else if (ImGui::BeginTable("a1_rows", 1 + static_cast<int>(rows.size()), flags)) {
-    ImGui::TableSetupColumn("");
-    for (const Row& row : rows) ImGui::TableSetupColumn(row.name);
+    ImGui::TableSetupColumn("", fixed, names);
+    for (const Row& row : rows) {
+      ImGui::TableSetupColumn(row.name, fixed, std::max(values, text_width(row.name)));
+    }
     ImGui::TableHeadersRow();
     for (int i = 0; i < 7; ++i) {
       ImGui::TableNextRow();

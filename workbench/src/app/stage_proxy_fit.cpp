@@ -1,6 +1,7 @@
 #include "app/stage_proxy_fit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -224,14 +225,35 @@ void CuboidTable(AppState* state) {
   // How each initial cuboid was lifted (absent when replaying a trace file).
   const ProxyFitOutput* output = ProxyFitResult(*state);
   const std::vector<int> highlighted = HighlightedComponents(*state);
+  // Each column as wide as its widest text, given to ImGui (a fixed column of a table that
+  // is not resizable keeps it every frame: in the window's tour the measured widths had
+  // collapsed to one character); scrolled sideways when the inspector is narrower.
+  static constexpr const char* kHeaders[8] = {"component", "init", "cx", "cy",
+                                              "cz",        "sx",   "sy", "sz"};
+  std::array<float, 8> widths{};
+  for (int k = 0; k < 8; ++k) widths[k] = ImGui::CalcTextSize(kHeaders[k]).x;
+  for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {
+    widths[0] = std::max(widths[0], ImGui::CalcTextSize(blocks[i].name.c_str()).x);
+    if (output && i < output->init.size()) {
+      widths[1] = std::max(widths[1], ImGui::CalcTextSize(ToString(output->init[i].init_method)).x);
+    }
+    for (int k = 0; k < 6; ++k) {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.3f", k < 3 ? now[i].center[k] : now[i].size[k - 3]);
+      widths[2 + k] = std::max(widths[2 + k], ImGui::CalcTextSize(text).x);
+    }
+  }
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
-                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
-  if (!ImGui::BeginTable("cuboids", 8, flags)) return;
-  ImGui::TableSetupScrollFreeze(0, 1);
-  ImGui::TableSetupColumn("component", ImGuiTableColumnFlags_WidthFixed);
-  ImGui::TableSetupColumn("init", ImGuiTableColumnFlags_WidthFixed);
-  for (const char* h : {"cx", "cy", "cz", "sx", "sy", "sz"}) {
-    ImGui::TableSetupColumn(h, ImGuiTableColumnFlags_WidthStretch);
+                                ImGuiTableFlags_ScrollX | ImGuiTableFlags_ScrollY |
+                                ImGuiTableFlags_SizingFixedFit;
+  // Narrow cell padding, as the calibration table's: more of the table in view at 1280 x 800.
+  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(3.0f, ImGui::GetStyle().CellPadding.y));
+  const bool drawn = ImGui::BeginTable("cuboids", 8, flags);
+  ImGui::PopStyleVar();
+  if (!drawn) return;
+  ImGui::TableSetupScrollFreeze(1, 1);
+  for (int k = 0; k < 8; ++k) {
+    ImGui::TableSetupColumn(kHeaders[k], ImGuiTableColumnFlags_WidthFixed, widths[k]);
   }
   ImGui::TableHeadersRow();
   for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {

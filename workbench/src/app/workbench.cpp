@@ -223,7 +223,12 @@ bool Workbench::ShouldClose(bool wait) {
   if (state_->quit_requested) return true;
   // Frames to draw after an event: ImGui settles hover and popups over a couple of frames.
   constexpr int kSettleFrames = 3;
-  if (!wait || Animating() || settle_frames_ > 0) {
+  // And after the last frame that changed something: a table that appeared in it sizes its
+  // columns over the next frames; the window must not idle on the first (one-character
+  // columns on screen until the next event).
+  const bool animating = Animating();
+  if (animating) settle_frames_ = kSettleFrames + 1;
+  if (!wait || animating || settle_frames_ > 0) {
     settle_frames_ = std::max(0, settle_frames_ - 1);
     // While something moves: at most 60 frames a second (Xvfb has no vsync), waking for input.
     const auto now = std::chrono::steady_clock::now();
@@ -255,7 +260,10 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
       {"focal_prior_weight", calibration.focal_prior_weight},
       {"weights", {fit.fit_weight, fit.unary_weight, fit.pair_weight}},
       {"undo", state.history.undo.size()},
-      {"selected_entry", state.selected_entry}};
+      {"selected_entry", state.selected_entry},
+      {"tour_step", state.tour.active ? state.tour.step : -1},
+      {"table_cells", state.table_cells},
+      {"clipped_cells", state.clipped_cells}};
   WriteFileAtomically(path, report.dump(2) + "\n");
 }
 
