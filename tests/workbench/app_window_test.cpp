@@ -76,7 +76,7 @@ namespace {
 
 // The user's session, a shell script run inside Xvfb: once the solves have finished, 5 s of
 // CPU with nothing touched (cpu.txt: CPU seconds before and after, from /proc/PID/stat); then
-// a value typed into the focal prior (Ctrl+click, 1e9, Enter), Down for the next image and
+// a value typed into the focal prior (Ctrl held, a click, 1e9, Enter), Down for the next image and
 // Ctrl+Q to quit.
 constexpr const char* kIdleSession = R"sh(
 cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) / t}' /proc/$1/stat; }
@@ -85,7 +85,7 @@ cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) / t}' /proc/$1/stat; }
 pid=$!
 i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
 sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
-xdotool mousemove 60 506 keydown ctrl click 1 keyup ctrl; sleep 0.5
+xdotool mousemove 60 506 keydown ctrl sleep 0.3 click 1 sleep 0.3 keyup ctrl; sleep 0.5
 xdotool type 1e9; xdotool key Return; sleep 3; import -window root typed.png
 xdotool key Down; sleep 5; xdotool key ctrl+q
 i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
