@@ -102,7 +102,9 @@ say alive 1
 say peak_rss_kb "$(awk '/VmHWM/ {print $2}' /proc/$pid/status)"
 
 # Back to 1280x800, the pointer parked on the status bar; every panel must be drawn.
-xdotool windowsize "$wid" 1280 800 mousemove --window "$wid" 640 790 key Escape key Escape
+# Escape closes menus, dialogs and the error popup (one error at a time).
+xdotool windowsize "$wid" 1280 800 mousemove --window "$wid" 640 790
+for _ in 1 2 3 4 5 6; do xdotool key Escape; sleep 0.2; done
 sleep 3
 import -window root root.png
 # Each region spans a whole panel, title bar included: random wheel and drags may leave a

@@ -162,7 +162,9 @@ void DrawErrorPopup(AppState* state) {
     if (state->errors.size() > 1) {
       ImGui::TextDisabled("(%d more)", static_cast<int>(state->errors.size()) - 1);
     }
-    if (ImGui::Button("OK", ImVec2(120, 0))) {
+    // OK, or Escape as in any dialog.
+    const bool escape = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false);
+    if (ImGui::Button("OK", ImVec2(120, 0)) || escape) {
       state->errors.erase(state->errors.begin());
       ImGui::CloseCurrentPopup();
     }
