@@ -160,7 +160,9 @@ xprop -id "$wid" WM_NORMAL_HINTS > hints.txt
 xdotool windowsize "$wid" 300 200; sleep 2
 xwininfo -id "$wid" > geometry.txt
 import -window root small.png
-xdotool key ctrl+q
+# No window manager: the keys go to the window under the pointer (Xvfb starts it at the
+# screen's centre, the corner of the shrunk window).
+xdotool mousemove 100 100; sleep 0.3; xdotool key ctrl+q
 i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
 kill $pid 2> /dev/null
 wait $pid
