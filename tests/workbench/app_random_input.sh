@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The workbench in a real GLFW window under random input (run inside xvfb-run by
-# app_random_input_test.cpp; needs xdotool and ImageMagick):
+# The workbench in a real GLFW window under random input (run on an Xvfb screen of its own,
+# xvfb_run.sh, by app_random_input_test.cpp; needs xdotool and ImageMagick):
 #   app_random_input.sh WORKBENCH DEMO_DIR OUT_DIR EVENTS SEED
 # Opens DEMO_DIR in a 1280x800 window, sends EVENTS random events from bash's RANDOM seeded
 # with SEED (clicks, drags, wheel, keys and resizes anywhere below the menu bar, and clicks
@@ -119,7 +119,9 @@ say peak_rss_kb "$(awk '/VmHWM/ {print $2}' /proc/$pid/status)"
 
 # Back to 1280x800, the pointer parked on the status bar; every panel must be drawn.
 wait_idle "$pid" 120
-xdotool windowsize "$wid" 1280 800 mousemove --window "$wid" 640 790 key Escape key Escape
+# Escape closes menus, dialogs and the error popup (one error at a time).
+xdotool windowsize "$wid" 1280 800 mousemove --window "$wid" 640 790
+for _ in 1 2 3 4 5 6; do xdotool key Escape; sleep 0.2; done
 sleep 3; wait_idle "$pid" 60
 import -window root root.png
 # Each region spans a whole panel, title bar included: random wheel and drags may leave a

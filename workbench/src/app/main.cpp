@@ -164,8 +164,8 @@ int main(int argc, char** argv) {
   app::AppState& state = workbench->state();
   state.category = c.category;
   app::CalibrationState(&state).options.distortion = c.distortion;
-  workbench->context().SetMinimumSize(std::min(app::kMinimumWidth, c.width),
-                                      std::min(app::kMinimumHeight, c.height));
+  workbench->SetMinimumSize(std::min(app::kMinimumWidth, c.width),
+                            std::min(app::kMinimumHeight, c.height));
   if (!c.input.empty()) {
     if (app::OpenPath(&state, c.input) && !state.dataset.empty() && !state.object) {
       app::SelectEntry(&state, 0);

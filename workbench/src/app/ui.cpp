@@ -162,7 +162,9 @@ void DrawErrorPopup(AppState* state) {
     if (state->errors.size() > 1) {
       ImGui::TextDisabled("(%d more)", static_cast<int>(state->errors.size()) - 1);
     }
-    if (ImGui::Button("OK", ImVec2(120, 0))) {
+    // OK, or Escape as in any dialog.
+    const bool escape = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false);
+    if (ImGui::Button("OK", ImVec2(120, 0)) || escape) {
       state->errors.erase(state->errors.begin());
       ImGui::CloseCurrentPopup();
     }
@@ -343,6 +345,8 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
   const Layout layout = ComputeLayout(*state, ImGui::GetFrameHeight(), w, h, status_h);
   for (auto& [name, view] : state->panels) view.rect = Rect();
   state->hovered_component = -1;
+  state->item_rects.clear();
+  state->table_cells = state->clipped_cells = 0;
   for (const auto& [name, rect] : layout.windows) {
     const PanelDescriptor* panel = FindPanel(name);
     if (!state->shown(name)) continue;

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -86,6 +87,10 @@ void Workbench::Frame(bool capture) {
   PollStages(&state, dt);
   UpdateScriptInput(state, &input_);
 
+  if (context_->width() < minimum_width_ || context_->height() < minimum_height_) {
+    context_->Resize(std::max(context_->width(), minimum_width_),
+                     std::max(context_->height(), minimum_height_));
+  }
   const float clear[4] = {0.08f, 0.08f, 0.09f, 1.0f};
   context_->BeginFrame(clear);
   imgui_->BeginFrame(context_->width(), context_->height(), input_.input);
@@ -131,9 +136,14 @@ void Workbench::SaveRequestedCapture() {
   std::optional<std::string> panel;
   if (!state.save_capture_panel.empty()) panel = state.save_capture_panel;
   state.save_capture_panel.clear();
+  if (panel && !state.panels[*panel].rect.valid()) {
+    // Not the whole window instead of a hidden plot.
+    ReportError(&state, FormatInputError(path, "", "the " + *panel + " panel is not shown"));
+    return;
+  }
   try {
-    std::error_code error;
-    if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), error);
+    // Written to a temporary file beside it, then renamed (WriteFileAtomically): a failed
+    // save leaves no file and an older one whole.
     WritePng(path, CropToPanel(last_capture_, panel));
   } catch (const InputError& e) {
     ReportError(&state, e.what());
@@ -141,6 +151,11 @@ void Workbench::SaveRequestedCapture() {
   }
   ++state.saved_captures;
   PostMessage(&state, "saved " + path);
+}
+
+void Workbench::SetMinimumSize(int width, int height) {
+  minimum_width_ = width, minimum_height_ = height;
+  context_->SetMinimumSize(width, height);
 }
 
 // The window title names the open file.
@@ -208,7 +223,12 @@ bool Workbench::ShouldClose(bool wait) {
   if (state_->quit_requested) return true;
   // Frames to draw after an event: ImGui settles hover and popups over a couple of frames.
   constexpr int kSettleFrames = 3;
-  if (!wait || Animating() || settle_frames_ > 0) {
+  // And after the last frame that changed something: a table that appeared in it sizes its
+  // columns over the next frames; the window must not idle on the first (one-character
+  // columns on screen until the next event).
+  const bool animating = Animating();
+  if (animating) settle_frames_ = kSettleFrames + 1;
+  if (!wait || animating || settle_frames_ > 0) {
     settle_frames_ = std::max(0, settle_frames_ - 1);
     // While something moves: at most 60 frames a second (Xvfb has no vsync), waking for input.
     const auto now = std::chrono::steady_clock::now();
@@ -231,6 +251,7 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
   const CalibrationOptions& calibration = CalibrationState(state).options;
   const nlohmann::json report = {
       {"title", workbench.title()},
+      {"framebuffer", {workbench.context().width(), workbench.context().height()}},
       {"annotation", state.annotation_path},
       {"errors", state.errors},
       {"messages", messages},
@@ -240,7 +261,10 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
       {"distortion", calibration.distortion},
       {"weights", {fit.fit_weight, fit.unary_weight, fit.pair_weight}},
       {"undo", state.history.undo.size()},
-      {"selected_entry", state.selected_entry}};
+      {"selected_entry", state.selected_entry},
+      {"tour_step", state.tour.active ? state.tour.step : -1},
+      {"table_cells", state.table_cells},
+      {"clipped_cells", state.clipped_cells}};
   WriteFileAtomically(path, report.dump(2) + "\n");
 }
 
