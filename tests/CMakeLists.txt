@@ -15,6 +15,16 @@ function(viewaware_add_test name)
   if(NOT labels)
     set(labels unit)
   endif()
+  # doctest_discover_tests splits the listed names at ';' (a CMake list): a TEST_CASE named
+  # "a; b" became the ctest entry "a", which ran 0 cases and passed. Refuse such names here.
+  foreach(source ${ARG_SOURCES})
+    get_filename_component(path "${source}" ABSOLUTE)
+    file(STRINGS "${path}" bad REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(bad)
+      message(FATAL_ERROR "${path}: a TEST_CASE name contains ';', which ctest's discovery "
+                          "cuts there (the test would run 0 cases): ${bad}")
+    endif()
+  endforeach()
   doctest_discover_tests(${name} TEST_PREFIX "${name}: "
     PROPERTIES LABELS "${labels}" ENVIRONMENT "LP_NUM_THREADS=2")
 endfunction()

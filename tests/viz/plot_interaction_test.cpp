@@ -57,7 +57,7 @@ TEST_CASE("a line plot of 100 000 points draws at most 4 vertices per pixel colu
   CHECK(state.drawn_points == 100000);
 }
 
-TEST_CASE("a click in the plot sets the cursor; a click on the legend toggles a series") {
+TEST_CASE("a click in the plot sets the cursor, a click on the legend toggles a series") {
   HeadlessImGui imgui;
   std::vector<double> a(101), b(101);
   for (int i = 0; i <= 100; ++i) a[i] = i, b[i] = 100 - i;

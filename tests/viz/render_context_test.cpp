@@ -24,7 +24,7 @@ TEST_CASE("context kinds round-trip through their names") {
   CHECK_FALSE(ContextKindFromString("OSMesa", &kind));
 }
 
-TEST_CASE("the default context options are valid; a zero size is not") {
+TEST_CASE("the default context options are valid, a zero size is not") {
   std::string why;
   CHECK(ContextOptions{}.IsValid(&why));
   ContextOptions options;

@@ -139,7 +139,7 @@ TEST_CASE("the compose action sets the weights, clamped as the sliders are, and 
   }
 }
 
-TEST_CASE("picking a part swaps it in and re-composites; a type the image lacks is refused") {
+TEST_CASE("picking a part swaps it in and re-composites, a type the image lacks is refused") {
   AppState state;
   OpenCase(&state);
   std::string why;
@@ -167,7 +167,7 @@ TEST_CASE("picking a part swaps it in and re-composites; a type the image lacks 
   }
 }
 
-TEST_CASE("the colour step's before and after composites differ; with colour off there is no before") {
+TEST_CASE("the colour step's before and after composites differ, with colour off there is no before") {
   AppState state;
   OpenCase(&state);
   const ConjoinOutput& out = *ConjoinResult(state);

@@ -257,7 +257,7 @@ TEST_CASE("a camera's distortion round trip: Undistort inverts Distort, Project 
   Camera camera = OrbitCamera(700.0, 30.0 * kDeg, 20.0 * kDeg, 4.0, 0.0);
   camera.distortion = {-0.092, 0.185, 0.001, -0.002, -0.14};
   REQUIRE(camera.HasDistortion());
-  for (const Eigen::Vector2d p : {Eigen::Vector2d(10.0, 20.0), Eigen::Vector2d(1000.0, 700.0),
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(10.0, 20.0), Eigen::Vector2d(1000.0, 700.0),
                                   Eigen::Vector2d(512.0, 384.0), Eigen::Vector2d(300.0, 650.0)}) {
     CHECK((camera.Distort(camera.Undistort(p)) - p).norm() < 1e-9);
     CHECK((camera.Undistort(camera.Distort(p)) - p).norm() < 1e-9);
@@ -672,7 +672,7 @@ TEST_CASE("the focal valley has its minimum at the true f when parallel lines ex
   CHECK(valley[4].line_cost > 1.0);
 }
 
-TEST_CASE("a given focal prior resolves the gauge; hold_focal keeps f fixed") {
+TEST_CASE("a given focal prior resolves the gauge, hold_focal keeps f fixed") {
   const Camera truth = OrbitCamera(900.0, 30 * kDeg, 30 * kDeg, 5.0, 0.0);
   CalibrationOptions options;
   options.focal_prior = 900.0;

@@ -237,7 +237,7 @@ int CountBlocks(const TraceHeader& header, const std::string& constraint) {
   return count;
 }
 
-TEST_CASE("proxy_fit: residual blocks carry their term and components; toggles remove them") {
+TEST_CASE("proxy_fit: residual blocks carry their term and components, toggles remove them") {
   const Camera camera = testing::ChairCamera();
   const auto parts = testing::ChairParts();
   const CategorySpec spec = testing::ChairSpec();

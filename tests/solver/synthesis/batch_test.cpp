@@ -32,7 +32,7 @@ TEST_CASE("shards are consecutive, disjoint, cover the batch and differ in size 
   CHECK(end == 6);
 }
 
-TEST_CASE("a shard is I/N with 1 <= I <= N; anything else says why") {
+TEST_CASE("a shard is I/N with 1 <= I <= N, anything else says why") {
   int i = 0, n = 0;
   std::string why;
   CHECK(ParseShard("2/4", &i, &n, &why));

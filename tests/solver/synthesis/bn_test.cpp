@@ -154,7 +154,7 @@ TEST_CASE("missing geometry entries (NaN) are marginalised out of the diagonal G
   CHECK(FitBn(options, data, BnStructure{1, {1, 1}}, &fitted, &summary));
 }
 
-TEST_CASE("the default EM options are valid; bad ones say which") {
+TEST_CASE("the default EM options are valid, bad ones say which") {
   std::string why;
   CHECK(EmOptions().IsValid(&why));
   EmOptions options;
