@@ -1124,6 +1124,9 @@ bool SolveWithNoiseWeights(const CalibrationOptions& options, const CoordinateFr
   std::vector<std::string> notes;
   for (int k = 0; k < options.noise_rounds; ++k) {
     round = NoiseWeighted(options, round, current, ok, &notes);
+    // The reweighted rounds judge f's uncertainty with the user's prior width (only the
+    // first, plain solve runs without it): a prior-only f's interval is that prior's.
+    round.focal_prior_sigma = options.focal_prior_sigma;
     if (k + 1 == options.noise_rounds) round.observers = options.observers;
     ok = SolveFrame(round, frame, width, height, &current);
   }

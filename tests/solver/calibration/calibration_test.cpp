@@ -679,9 +679,19 @@ TEST_CASE("a given focal prior resolves the gauge, hold_focal keeps f fixed") {
   CalibrationSummary summary;
   REQUIRE(internal::CalibrateFrame(options, RenderFrame(truth), kWidth, kHeight, &summary));
   CHECK(summary.focal_source == FocalSource::kPrior);
-  CHECK(summary.focal_determined);
   CHECK(FocalError(summary.camera, truth) < 1e-6);
   CHECK(RotationError(summary.camera, truth) < 1e-4);
+  // The prior resolves the gauge but the frame says nothing about f: its 68 % interval is
+  // the prior's own width, exp(-+0.3), wider than max_focal_relative_sigma (0.2) allows.
+  CHECK_FALSE(summary.focal_determined);
+  CHECK(summary.focal_interval_68[0] == doctest::Approx(900.0 * std::exp(-0.3)));
+  CHECK(summary.focal_interval_68[1] == doctest::Approx(900.0 * std::exp(0.3)));
+  // A prior the user is sure of (10 %) is inside the bound: f is determined, by the user.
+  options.focal_prior_sigma = 0.1;
+  REQUIRE(internal::CalibrateFrame(options, RenderFrame(truth), kWidth, kHeight, &summary));
+  CHECK(summary.focal_determined);
+  CHECK(summary.focal_sigma == doctest::Approx(90.0));
+  options.focal_prior_sigma = 0.3;
 
   options.focal_prior = 1500.0;
   options.hold_focal = true;
