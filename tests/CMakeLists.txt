@@ -94,7 +94,7 @@ if(TARGET viewaware::workbench_app)
     SOURCES test_main.cpp workbench/app_script_test.cpp workbench/app_session_test.cpp
             workbench/app_stage_test.cpp
             workbench/app_replay_test.cpp workbench/app_view_test.cpp
-            workbench/app_conjoin_test.cpp
+            workbench/app_conjoin_test.cpp workbench/app_desktop_test.cpp
     LIBS viewaware::workbench_app)
   # The replay test runs `viewaware fit --trace` and `workbench --headless` end to end.
   target_compile_definitions(app_unit_tests PRIVATE VIEWAWARE_CLI="$<TARGET_FILE:viewaware>"

@@ -64,8 +64,9 @@ std::string FormatValue(double value) {
   return buffer;
 }
 
-// Grid lines and labels of a y axis whose coordinates (after scaling) span [lo, hi].
-void DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, AxisScale scale,
+// Grid lines and labels of a y axis whose coordinates (after scaling) span [lo, hi]. Returns
+// the labels drawn.
+std::vector<std::string> DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, AxisScale scale,
                double threshold) {
   const ImU32 grid = ImGui::GetColorU32(ImGuiCol_Border, 0.6f);
   const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
@@ -95,7 +96,9 @@ void DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, Ax
       if (clear) ticks.push_back({c, FormatValue(std::pow(10.0, c))});
     }
   }
+  std::vector<std::string> labels;
   for (const auto& [c, label] : ticks) {
+    labels.push_back(label);
     const float y = static_cast<float>(area.max.y - (c - lo) / (hi - lo) * area.height());
     draw_list->AddLine(ImVec2(area.min.x, y), ImVec2(area.max.x, y), grid, 1.0f);
     const ImVec2 size = ImGui::CalcTextSize(label.c_str());
@@ -103,6 +106,7 @@ void DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, Ax
                                      area.max.y - 0.5f * size.y);
     draw_list->AddText(ImVec2(area.min.x - size.x - 6.0f, label_y), text, label.c_str());
   }
+  return labels;
 }
 
 // An x axis' label, centred below its tick labels.
@@ -113,14 +117,16 @@ void DrawAxisLabelBelow(ImDrawList* draw_list, const Rect& area, const char* lab
       ImGui::GetColorU32(ImGuiCol_Text), label);
 }
 
-void DrawXAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, bool integers,
-               const char* label) {
+// Returns the tick labels drawn.
+std::vector<std::string> DrawXAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi,
+                                   bool integers, const char* label) {
   const ImU32 grid = ImGui::GetColorU32(ImGuiCol_Border, 0.6f);
   const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
   const int target = std::max(2, static_cast<int>(area.width() / 90.0f));
   double step = NiceStep(hi - lo, target);
   if (integers) step = std::max(1.0, std::round(step));
   const double first = std::ceil(lo / step) * step;
+  std::vector<std::string> labels;
   for (double c = first; c <= hi + 1e-9 * step; c += step) {
     const float x = static_cast<float>(area.min.x + (c - lo) / (hi - lo) * area.width());
     draw_list->AddLine(ImVec2(x, area.min.y), ImVec2(x, area.max.y), grid, 1.0f);
@@ -128,8 +134,10 @@ void DrawXAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, bo
     const ImVec2 size = ImGui::CalcTextSize(tick.c_str());
     draw_list->AddText(ImVec2(std::floor(x - 0.5f * size.x), area.max.y + 3.0f), text,
                        tick.c_str());
+    labels.push_back(tick);
   }
   if (label != nullptr && label[0] != '\0') DrawAxisLabelBelow(draw_list, area, label);
+  return labels;
 }
 
 double SeriesX(const PlotSeries& s, int i) { return s.xs ? s.xs[i] : static_cast<double>(i); }
@@ -421,15 +429,17 @@ void DragCursorOrPan(const PlotInput& input, const PlotMapping& map, LinePlotSta
 }
 
 // The background, the axes with their grids and labels, and the legend.
-void DrawPlotFrame(ImDrawList* draw_list, const WidgetLayout& layout, const LinePlotState& state,
+void DrawPlotFrame(ImDrawList* draw_list, const WidgetLayout& layout, LinePlotState* plot,
                    const LinePlotOptions& options, const std::vector<LegendItem>& legend,
                    const std::vector<std::string>& names, const std::vector<ImU32>& colors) {
   const Rect& frame = layout.frame;
   const Rect& area = layout.area;
   draw_list->AddRectFilled(frame.min, frame.max, ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
   draw_list->AddRectFilled(area.min, area.max, ImGui::GetColorU32(ImGuiCol_WindowBg));
-  DrawYAxis(draw_list, area, state.y_min, state.y_max, options.y_scale, options.symlog_threshold);
-  DrawXAxis(draw_list, area, state.x_min, state.x_max, true, options.x_label);
+  const LinePlotState& state = *plot;
+  plot->y_tick_labels =
+      DrawYAxis(draw_list, area, state.y_min, state.y_max, options.y_scale, options.symlog_threshold);
+  plot->x_tick_labels = DrawXAxis(draw_list, area, state.x_min, state.x_max, true, options.x_label);
   if (options.y_label != nullptr && options.y_label[0] != '\0') {
     draw_list->AddText(ImVec2(frame.min.x + 4.0f, frame.min.y + 3.0f),
                        ImGui::GetColorU32(ImGuiCol_Text), options.y_label);
@@ -566,7 +576,7 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
   DragCursorOrPan(input, before_input, state, cursor, &result);
 
   const PlotMapping map = MapVisibleRange(layout.area, *state);
-  DrawPlotFrame(draw_list, layout, *state, options, legend, names, colors);
+  DrawPlotFrame(draw_list, layout, state, options, legend, names, colors);
   draw_list->PushClipRect(layout.area.min, layout.area.max, true);
   state->drawn_points = 0;
   for (size_t k = 0; k < series.size(); ++k) {

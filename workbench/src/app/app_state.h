@@ -126,6 +126,7 @@ struct AppState {
   std::map<std::string, PanelView> panels;  // by panel name, one per entry of Panels()
   Rect bar_chart_rect;
   std::map<std::string, Rect> item_rects;  // named widgets of the last frame (the tour's buttons)
+  std::map<std::string, std::string> item_tooltips;  // tooltips of named widgets shown then
   // Table cells drawn in the last frame by TableCellText, and those too narrow for their text.
   int table_cells = 0, clipped_cells = 0;
   int bar_count = 0;

@@ -41,12 +41,19 @@ void StepIteration(AppState* state, int delta) {
   SetIteration(state, state->active_stage, state->active().iteration + delta);
 }
 
-// The next image in the list as filtered, `delta` rows away.
+// The next image in the list as filtered, `delta` rows away: hidden entries are skipped.
+// From an entry the filter hides (or none), the first shown row after it (Down) or before
+// it (Up).
 void StepImage(AppState* state, int delta) {
-  const int n = static_cast<int>(state->dataset.size());
+  const std::vector<int> rows = FilteredEntries(*state);
+  const int n = static_cast<int>(rows.size());
   if (n == 0) return;
-  const int from = state->selected_entry < 0 ? (delta > 0 ? -1 : n) : state->selected_entry;
-  SelectEntry(state, std::clamp(from + delta, 0, n - 1));
+  const int selected = state->selected_entry;
+  int at = static_cast<int>(std::lower_bound(rows.begin(), rows.end(), selected) - rows.begin());
+  if (selected < 0 && delta < 0) at = n;  // nothing selected: Up starts from the end
+  const bool shown = at < n && rows[at] == selected;
+  const int target = shown || delta < 0 ? at + delta : at + delta - 1;
+  SelectEntry(state, rows[std::clamp(target, 0, n - 1)]);
   state->scroll_to_selected = true;
 }
 

@@ -87,17 +87,6 @@ void CategoryPicker(AppState* state) {
   }
 }
 
-bool MatchesFilter(const DatasetEntry& entry, const std::string& filter) {
-  if (filter.empty()) return true;
-  const auto lower = [](std::string text) {
-    for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return text;
-  };
-  const std::string needle = lower(filter);
-  return lower(entry.stem).find(needle) != std::string::npos ||
-         lower(entry.category).find(needle) != std::string::npos;
-}
-
 }  // namespace
 
 void DrawDatasetPanel(AppState* state, GpuResources* gpu) {
@@ -110,27 +99,33 @@ void DrawDatasetPanel(AppState* state, GpuResources* gpu) {
   ImGui::SetNextItemWidth(-1.0f);
   ImGui::InputTextWithHint("##filter", "filter (name or category)", state->dataset_filter,
                            sizeof(state->dataset_filter));
-  int shown = 0;
-  for (const DatasetEntry& entry : state->dataset) shown += MatchesFilter(entry, state->dataset_filter);
-  ImGui::TextDisabled("%d of %d annotations", shown, static_cast<int>(state->dataset.size()));
+  const std::vector<int> rows = FilteredEntries(*state);
+  ImGui::TextDisabled("%d of %d annotations", static_cast<int>(rows.size()),
+                      static_cast<int>(state->dataset.size()));
   ImGui::BeginChild("entries");
+  // The list's and its visible rows' rectangles go to state->item_rects (for tests).
+  const ImVec2 list_min = ImGui::GetWindowPos(), list_size = ImGui::GetWindowSize();
+  state->item_rects["dataset_list"] = Rect{list_min.x, list_min.y, list_size.x, list_size.y};
   // Thumbnails upload lazily, a few per frame, so opening a big folder stays responsive.
   int uploads = 0;
   const float row_h = 2.0f * ImGui::GetTextLineHeight() + 6.0f;
-  for (size_t i = 0; i < state->dataset.size(); ++i) {
+  for (const int i : rows) {
     const DatasetEntry& entry = state->dataset[i];
-    if (!MatchesFilter(entry, state->dataset_filter)) continue;
-    ImGui::PushID(static_cast<int>(i));
-    const bool selected = static_cast<int>(i) == state->selected_entry;
+    ImGui::PushID(i);
+    const bool selected = i == state->selected_entry;
     const ImVec2 row = ImGui::GetCursorScreenPos();
     if (ImGui::Selectable("##row", selected, 0, ImVec2(0, row_h))) {
-      SelectEntry(state, static_cast<int>(i));
+      SelectEntry(state, i);
     }
     if (selected && state->scroll_to_selected) {
       ImGui::SetScrollHereY();
       state->scroll_to_selected = false;
     }
     const bool visible = ImGui::IsItemVisible();
+    if (visible) {
+      const ImVec2 size = ImGui::GetItemRectSize();
+      state->item_rects["dataset_row_" + std::to_string(i)] = Rect{row.x, row.y, size.x, size.y};
+    }
     viz::ImageTexture* thumb = nullptr;
     if (visible && (gpu->thumbnails.count(entry.path) || uploads < 4)) {
       if (!gpu->thumbnails.count(entry.path)) ++uploads;
@@ -148,6 +143,10 @@ void DrawDatasetPanel(AppState* state, GpuResources* gpu) {
       text_x = row.x + row_h * 4.0f / 3.0f + 8;
     }
     draw->AddText(ImVec2(text_x, row.y + 2), ImGui::GetColorU32(ImGuiCol_Text), entry.stem.c_str());
+    if (selected && visible) {
+      const float right = row.x + ImGui::GetItemRectSize().x;
+      state->item_rects["dataset_selected_text"] = Rect{text_x, row.y, right - text_x, row_h};
+    }
     const std::string category = entry.category.empty() ? "(no category)" : entry.category;
     // On the selected row's blue the disabled grey is unreadable: the text colour, dimmed.
     const ImU32 second = selected ? IM_COL32(225, 230, 240, 255)

@@ -1,6 +1,7 @@
 #include "app/session.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -253,6 +254,25 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
   state->active_stage = Stages().front().name;
   RunStage(state, Stages().front().name);
   return true;
+}
+
+bool MatchesFilter(const DatasetEntry& entry, const std::string& filter) {
+  if (filter.empty()) return true;
+  const auto lower = [](std::string text) {
+    for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return text;
+  };
+  const std::string needle = lower(filter);
+  return lower(entry.stem).find(needle) != std::string::npos ||
+         lower(entry.category).find(needle) != std::string::npos;
+}
+
+std::vector<int> FilteredEntries(const AppState& state) {
+  std::vector<int> rows;
+  for (size_t i = 0; i < state.dataset.size(); ++i) {
+    if (MatchesFilter(state.dataset[i], state.dataset_filter)) rows.push_back(static_cast<int>(i));
+  }
+  return rows;
 }
 
 bool SelectEntry(AppState* state, int index) {

@@ -43,6 +43,11 @@ bool OpenTrace(AppState* state, const std::string& path);
 // Selects entry `index` of the dataset and opens it; then calibrates it.
 bool SelectEntry(AppState* state, int index);
 int FindEntry(const AppState& state, const std::string& stem_or_path);  // -1 when absent
+// Whether the dataset filter box's text matches the entry: a case-insensitive substring of
+// its stem or its category ("" matches all).
+bool MatchesFilter(const DatasetEntry& entry, const std::string& filter);
+// The indices of the entries the dataset list shows under its filter, in order.
+std::vector<int> FilteredEntries(const AppState& state);
 
 // The stage functions take a registered stage's name (kCalibrationStage, kProxyFitStage).
 // Starts a stage on the open document (synchronously in headless mode). Errors (e.g. no

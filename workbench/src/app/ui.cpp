@@ -119,7 +119,8 @@ void DrawStatusBar(AppState* state, const Rect& rect) {
     ImGui::TextUnformatted(text.c_str());
     if (text.find("; E ") != std::string::npos) {
       HelpMarker("cost is what Ceres minimises, 0.5 x the sum of squared residuals; E is the "
-                 "paper's energy, the sum itself: E = 2 x cost.");
+                 "paper's energy, the sum itself: E = 2 x cost.",
+                 state, "status_energy_help");
     }
   }
   if (!state->messages.empty()) {
@@ -268,9 +269,10 @@ Layout ComputeLayout(const AppState& state, float top, float w, float h, float s
   for (const PanelDescriptor& panel : Panels()) {
     any_tab = any_tab || (panel.place == PanelPlace::kInspectorTab && state.shown(panel.name));
   }
-  const std::vector<Cell> left = {{touring ? "tour" : "dataset", touring ? 0.48f : 0.36f,
+  // The dataset's share shows six rows of its list at 1280 x 800.
+  const std::vector<Cell> left = {{touring ? "tour" : "dataset", touring ? 0.48f : 0.44f,
                                    state.shown(touring ? "tour" : "dataset")},
-                                  {"solver", touring ? 0.52f : 0.64f, state.shown("solver")}};
+                                  {"solver", touring ? 0.52f : 0.56f, state.shown("solver")}};
   const std::vector<Cell> middle = {{"image", 0.56f, state.shown("image")},
                                     {"energy", 0.44f, state.shown("energy")}};
   const std::vector<Cell> right = {{"scene3d", 0.46f, state.shown("scene3d")},
@@ -346,6 +348,7 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
   for (auto& [name, view] : state->panels) view.rect = Rect();
   state->hovered_component = -1;
   state->item_rects.clear();
+  state->item_tooltips.clear();
   state->table_cells = state->clipped_cells = 0;
   for (const auto& [name, rect] : layout.windows) {
     const PanelDescriptor* panel = FindPanel(name);

@@ -14,11 +14,19 @@
 
 namespace viewaware::app {
 
-// A "(?)" marker with a tooltip, after the previous item.
-inline void HelpMarker(const char* text) {
+// A "(?)" marker with a tooltip, after the previous item. With `state` and `name`, its
+// rectangle goes to state->item_rects[name] and, while hovered, its text to
+// state->item_tooltips[name] (for tests).
+inline void HelpMarker(const char* text, AppState* state = nullptr, const char* name = nullptr) {
   ImGui::SameLine();
   ImGui::TextDisabled("(?)");
+  const bool record = state != nullptr && name != nullptr;
+  if (record) {
+    const ImVec2 min = ImGui::GetItemRectMin(), size = ImGui::GetItemRectSize();
+    state->item_rects[name] = Rect{min.x, min.y, size.x, size.y};
+  }
   if (ImGui::IsItemHovered()) {
+    if (record) state->item_tooltips[name] = text;
     ImGui::BeginTooltip();
     ImGui::PushTextWrapPos(ImGui::GetFontSize() * 32.0f);
     ImGui::TextUnformatted(text);

@@ -55,6 +55,7 @@ struct LinePlotState {
   std::vector<bool> hidden;             // per series, toggled by clicking the legend
   bool dragging_cursor = false;
   int drawn_points = 0;                 // output: line vertices emitted last frame
+  std::vector<std::string> x_tick_labels, y_tick_labels;  // output: the axes' labels last frame
 };
 
 struct LinePlotResult {
