@@ -94,7 +94,7 @@ settle() {
     awk -v a="$a" -v b="$b" 'BEGIN { exit !(b - a < 0.02) }' && return 0; a=$b
   done
 }
-xdotool mousemove 60 506; settle; xdotool keydown ctrl; settle; xdotool click 1; settle
+xdotool mousemove 60 566; settle; xdotool keydown ctrl; settle; xdotool click 1; settle
 xdotool keyup ctrl; settle
 xdotool type --delay 100 1e9; settle; xdotool key Return; settle; import -window root typed.png
 xdotool key Down; settle; xdotool key ctrl+q
