@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <regex>
 #include <set>
 #include <string>
@@ -52,6 +53,16 @@ void RunActions(Workbench* workbench, const std::string& actions) {
   REQUIRE(workbench->RunQueuedActions(testing::FreshDir("app_desktop_out"), &why) >= 0);
   workbench->Frame();
   workbench->Frame();
+}
+
+// A headless 1280 x 800 workbench on the test demo, chair_01 fitted, the proxy fit shown.
+std::unique_ptr<Workbench> FittedChairWorkbench() {
+  auto workbench = testing::HeadlessWorkbench(1280, 800);
+  REQUIRE(workbench);
+  testing::OpenTestDemo(&workbench->state());
+  RunActions(workbench.get(), R"([{"action": "select", "image": "chair_01"},
+      {"action": "stage", "name": "proxy_fit"}])");
+  return workbench;
 }
 
 // The dataset rows drawn (visible) in the last frame, by entry index.
@@ -259,12 +270,8 @@ TEST_CASE("the dataset list shows six rows at 1280 x 800, the selected row's tex
 }
 
 TEST_CASE("the energy plot labels two ticks on each axis, a log axis within a decade too") {
-  auto workbench = testing::HeadlessWorkbench(1280, 800);
-  REQUIRE(workbench);
+  auto workbench = FittedChairWorkbench();
   AppState& state = workbench->state();
-  testing::OpenTestDemo(&state);
-  RunActions(workbench.get(), R"([{"action": "select", "image": "chair_01"},
-      {"action": "stage", "name": "proxy_fit"}])");
   viz::LinePlotState& plot = state.active().energy_plot;
   REQUIRE(state.active().trace.iterations.size() >= 2);
   CHECK(plot.x_tick_labels.size() >= 2);
@@ -288,12 +295,8 @@ TEST_CASE("the energy plot labels two ticks on each axis, a log axis within a de
 }
 
 TEST_CASE("the status bar's (?) beside E says E = 2 x cost, and the numbers agree") {
-  auto workbench = testing::HeadlessWorkbench(1280, 800);
-  REQUIRE(workbench);
+  auto workbench = FittedChairWorkbench();
   AppState& state = workbench->state();
-  testing::OpenTestDemo(&state);
-  RunActions(workbench.get(), R"([{"action": "select", "image": "chair_01"},
-      {"action": "stage", "name": "proxy_fit"}])");
   const std::string number = "([-+0-9.eE]+)";
   std::smatch cost, energy;
   INFO(state.status);
