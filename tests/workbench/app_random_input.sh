@@ -47,8 +47,8 @@ keys=(Tab Return Escape space BackSpace Delete Left Right Up Down Home End Page_
       a b c q w x z 0 1 5 9 period minus ctrl+a ctrl+c ctrl+v ctrl+z shift+Tab F1 F10)
 # Aimed clicks (at 1280x800): Run, Step, Reset, Cancel, Play, the stage combo, dataset
 # entries, live re-solve, the wf / wu / wp sliders, the inspector tabs, the 3D view.
-aims=("22 349" "62 349" "110 349" "163 349" "26 372" "120 326" "115 90" "115 145" "115 200"
-      "115 255" "18 456" "80 506" "80 529" "80 552" "835 402" "915 402" "1002 402" "1030 250")
+aims=("22 410" "62 410" "110 410" "163 410" "26 433" "120 387" "115 90" "115 145" "115 200"
+      "115 255" "18 517" "80 567" "80 590" "80 613" "835 402" "915 402" "1002 402" "1030 250")
 # No subshells in the loop (forks are slow on a loaded machine): R and P are set in place.
 rnd() { R=$(( (RANDOM * 32768 + RANDOM) % $1 )); }
 point() { rnd "$width"; P="$R"; rnd $((height - 22)); P="$P $((22 + R))"; }
@@ -127,7 +127,7 @@ import -window root root.png
 # Each region spans a whole panel, title bar included: random wheel and drags may leave a
 # view on empty space (the 3D camera far away, a plot scrolled past its data), but a panel
 # that is drawn has its title and frame; one that is not is flat.
-regions=("dataset 2 22 240 280" "solver 2 292 240 760" "image 247 22 790 430"
+regions=("dataset 2 22 240 340" "solver 2 354 240 760" "image 247 22 790 430"
          "energy 247 442 790 760" "scene3d 797 22 1278 360" "inspector 797 367 1278 760")
 for r in "${regions[@]}"; do
   read -r name x0 y0 x1 y1 <<< "$r"
