@@ -79,14 +79,33 @@ namespace {
 // a value typed into the focal prior (Ctrl held, a click, 1e9, Enter), Down for the next image and
 // Ctrl+Q to quit.
 constexpr const char* kIdleSession = R"sh(
-cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) / t}' /proc/$1/stat; }
 "$1" --backend glfw --size 1280x800 --script session.json --out . --state-out state.json \
     > workbench.log 2>&1 &
 pid=$!
 i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
-sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
-# Each input waits until the window has drawn the last one (it idles at no CPU), so a slow
-# machine (a sanitizer build, a loaded CI host) cannot merge them into one frame.
+settle; sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
+xdotool mousemove 60 566; settle; xdotool keydown ctrl; settle; xdotool click 1; settle
+xdotool keyup ctrl; settle
+xdotool type --delay 100 1e9; settle; xdotool key Return; settle; import -window root typed.png
+xdotool key Down; settle
+quit
+)sh";
+
+// Runs the shell script `session` (its $1: the workbench; $2: the demo folder) in `dir` on
+// an Xvfb screen of its own (InXvfb: xdotool never types into another test's window), with
+// session.json beside it: the demo folder opened, its first image selected, then ready.png
+// written. True when the script exited with status 0.
+// What every session script starts with. cpu PID: its CPU seconds. settle: until the
+// workbench ($pid) has drawn the last input: an idle window uses no CPU, so a quiet
+// half-second means it has caught up (at most 60 s); a slow machine (the sanitizer build, a
+// loaded CI host) would otherwise merge inputs sent after fixed sleeps into one frame, or
+// miss them. quit: Ctrl+Q once settled, and if the workbench is still there 10 s later,
+// File > Quit with the mouse (quit.txt says which); the script's status is then the
+// workbench's (killed: not 0). After the shrink test's resize, about one Ctrl+Q in four is
+// lost under load while the mouse still works (not understood yet: the window has the
+// focus and the pointer); the fallback keeps that from failing tests about other things.
+constexpr const char* kSessionPrelude = R"sh(
+cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) / t}' /proc/$1/stat; }
 settle() {
   sleep 0.3; a=$(cpu $pid); n=0
   while [ $n -lt 120 ]; do
@@ -94,25 +113,29 @@ settle() {
     awk -v a="$a" -v b="$b" 'BEGIN { exit !(b - a < 0.02) }' && return 0; a=$b
   done
 }
-xdotool mousemove 60 566; settle; xdotool keydown ctrl; settle; xdotool click 1; settle
-xdotool keyup ctrl; settle
-xdotool type --delay 100 1e9; settle; xdotool key Return; settle; import -window root typed.png
-xdotool key Down; settle; xdotool key ctrl+q
-i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
-kill $pid 2> /dev/null
-wait $pid
+quit() {
+  # Ctrl held across frames, as a hand holds it (xdotool's "key ctrl+q" sends all four
+  # events within a few ms: a slow frame then gets them in one batch, and Ctrl+Q is lost).
+  settle; xdotool keydown ctrl; settle; xdotool key q; settle; xdotool keyup ctrl
+  echo ctrl+q > quit.txt
+  i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done
+  if kill -0 $pid 2> /dev/null; then
+    echo "menu (Ctrl+Q lost)" > quit.txt
+    xdotool mousemove 25 9; settle; xdotool click 1; settle
+    xdotool mousemove 40 127; settle; xdotool click 1
+    i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 200 ]; do sleep 0.1; i=$((i+1)); done
+  fi
+  kill $pid 2> /dev/null
+  wait $pid
+}
 )sh";
 
-// Runs the shell script `session` (its $1: the workbench; $2: the demo folder) in `dir` on
-// an Xvfb screen of its own (InXvfb: xdotool never types into another test's window), with
-// session.json beside it: the demo folder opened, its first image selected, then ready.png
-// written. True when the script exited with status 0.
 bool RunWindowSession(const std::string& dir, const std::string& session) {
   testing::EnsureTestDemo();
   WriteFileAtomically(dir + "/session.json", R"({"actions": [
       {"action": "open", "path": ")" + testing::AppDemoDir() + R"("},
       {"action": "select", "image": 0}, {"action": "capture", "name": "ready.png"}]})");
-  WriteFileAtomically(dir + "/session.sh", session);
+  WriteFileAtomically(dir + "/session.sh", std::string(kSessionPrelude) + session);
   const std::string command =
       "cd '" + dir + "' && " +
       testing::InXvfb("1280x800",
@@ -127,6 +150,7 @@ TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as
   }
   const std::string dir = testing::FreshDir("app_window_idle");
   REQUIRE(RunWindowSession(dir, kIdleSession));  // the workbench quit on Ctrl+Q, with status 0
+  CHECK(ReadFileToString(dir + "/quit.txt") == "ctrl+q\n");  // not the menu fallback
 
   double t0 = 0.0, t1 = 0.0;
   {
@@ -167,15 +191,13 @@ pid=$!
 i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
 wid=$(xdotool search --sync --onlyvisible --name 'ViewAware Workbench' | head -1)
 xprop -id "$wid" WM_NORMAL_HINTS > hints.txt
-xdotool windowsize "$wid" 300 200; sleep 2
+xdotool windowsize "$wid" 300 200; sleep 1; settle; sleep 1
 xwininfo -id "$wid" > geometry.txt
 import -window root small.png
 # No window manager: the keys go to the window under the pointer (Xvfb starts it at the
 # screen's centre, the corner of the shrunk window).
-xdotool mousemove 100 100; sleep 0.3; xdotool key ctrl+q
-i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
-kill $pid 2> /dev/null
-wait $pid
+xdotool mousemove 100 100; settle
+quit
 )sh";
 
 // "Width: 640" of xwininfo's output (-1 when absent).
@@ -215,15 +237,12 @@ constexpr const char* kTourSession = R"sh(
     > workbench.log 2>&1 &
 pid=$!
 xdotool search --sync --onlyvisible --name 'ViewAware Workbench' > /dev/null
-sleep 10; import -window root tour.png
+sleep 5; settle; sleep 1; import -window root tour.png
 # The pointer onto the status bar: a few frames more. An idle window must already show what
 # they show (an ImGui table lays itself out over two frames: a window that stops drawing at
 # once shows the first, its columns one character wide).
-xdotool mousemove 640 790; sleep 2; import -window root tour_redrawn.png
-xdotool key ctrl+q
-i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
-kill $pid 2> /dev/null
-wait $pid
+xdotool mousemove 640 790; settle; sleep 1; import -window root tour_redrawn.png
+quit
 )sh";
 
 TEST_CASE("the tour in a real window idles on a settled frame: its calibration table readable") {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -212,6 +213,7 @@ void CommandMenuItem(AppState* state, const char* name) {
   const bool enabled = command->enabled == nullptr || command->enabled(*state);
   if (ImGui::MenuItem(command->label, command->shortcut[0] ? command->shortcut : nullptr, false,
                       enabled)) {
+    if (std::string(name) == "quit") std::fprintf(stderr, "quit: the %s menu item\n", command->label);
     command->run(state);
   }
 }
@@ -222,6 +224,9 @@ void HandleShortcuts(AppState* state) {
   for (const Command& command : Commands()) {
     if (command.key == 0 || io.KeyCtrl != command.ctrl || io.KeyShift != command.shift) continue;
     if (ImGui::IsKeyPressed(command.key, /*repeat=*/!command.ctrl)) {
+      // Which way a quit came, for the random-input test's log (an open defect: it sometimes
+      // quits part-way through random events).
+      if (std::string(command.name) == "quit") std::fprintf(stderr, "quit: %s shortcut\n", command.shortcut);
       RunCommand(state, command);
       return;
     }
