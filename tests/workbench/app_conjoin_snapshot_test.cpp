@@ -31,12 +31,8 @@ TEST_CASE("the compose stage's views of a demo compose case") {
   std::string why;
   REQUIRE(workbench->RunQueuedActions(out, &why) == 4);
   CHECK(workbench->state().errors.empty());
-  viz::SnapshotOptions options;
-  options.golden_dir = testing::SourcePath("captures/workbench");
-  options.output_dir = out;
-  options.renderer = workbench->context().RendererString();
-  options.compare.channel_threshold = 16;
-  options.compare.max_fraction = 0.004;
+  const viz::SnapshotOptions options =
+      testing::WorkbenchSnapshotOptions(out, workbench->context().RendererString());
   for (const char* name : {"conjoin_slots3d", "conjoin_warp", "conjoin_bfs", "conjoin_palette"}) {
     const viz::CompareResult result =
         viz::CheckSnapshot(name, ReadImage(out + "/" + name + ".png", true), options);

@@ -25,12 +25,8 @@ void CheckScript(const std::string& actions, const std::vector<std::string>& cap
   EnqueueScript(script, &workbench->state());
   std::string why;
   REQUIRE(workbench->RunQueuedActions(out, &why) == static_cast<int>(captures.size()));
-  viz::SnapshotOptions options;
-  options.golden_dir = testing::SourcePath("captures/workbench");
-  options.output_dir = out;
-  options.renderer = workbench->context().RendererString();
-  options.compare.channel_threshold = 16;
-  options.compare.max_fraction = 0.004;
+  const viz::SnapshotOptions options =
+      testing::WorkbenchSnapshotOptions(out, workbench->context().RendererString());
   for (const std::string& name : captures) {
     const Image actual = ReadImage(out + "/" + name + ".png", true);
     const viz::CompareResult result = viz::CheckSnapshot(name, actual, options);

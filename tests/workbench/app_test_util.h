@@ -116,4 +116,17 @@ inline double RegionStddev(const Image& image, int x0, int y0, int x1, int y1) {
   return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
 }
 
+// The workbench goldens' comparison (captures/workbench): 16 levels per channel on at most
+// 0.4 % of the pixels, the outputs beside the test's other files in `out`.
+inline viz::SnapshotOptions WorkbenchSnapshotOptions(const std::string& out,
+                                                     const std::string& renderer) {
+  viz::SnapshotOptions options;
+  options.golden_dir = SourcePath("captures/workbench");
+  options.output_dir = out;
+  options.renderer = renderer;
+  options.compare.channel_threshold = 16;
+  options.compare.max_fraction = 0.004;
+  return options;
+}
+
 }  // namespace viewaware::testing

@@ -79,10 +79,7 @@ namespace {
 // a value typed into the focal prior (Ctrl held, a click, 1e9, Enter), Down for the next image and
 // Ctrl+Q to quit.
 constexpr const char* kIdleSession = R"sh(
-"$1" --backend glfw --size 1280x800 --script session.json --out . --state-out state.json \
-    > workbench.log 2>&1 &
-pid=$!
-i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
+start "$1"
 settle; sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
 xdotool mousemove 60 566; settle; xdotool keydown ctrl; settle; xdotool click 1; settle
 xdotool keyup ctrl; settle
@@ -95,7 +92,8 @@ quit
 // an Xvfb screen of its own (InXvfb: xdotool never types into another test's window), with
 // session.json beside it: the demo folder opened, its first image selected, then ready.png
 // written. True when the script exited with status 0.
-// What every session script starts with. cpu PID: its CPU seconds. settle: until the
+// What every session script starts with. start WORKBENCH: the workbench ($pid) on
+// session.json, until it has written ready.png. cpu PID: its CPU seconds. settle: until the
 // workbench ($pid) has drawn the last input: an idle window uses no CPU, so a quiet
 // half-second means it has caught up (at most 60 s); a slow machine (the sanitizer build, a
 // loaded CI host) would otherwise merge inputs sent after fixed sleeps into one frame, or
@@ -105,6 +103,12 @@ quit
 // lost under load while the mouse still works (not understood yet: the window has the
 // focus and the pointer); the fallback keeps that from failing tests about other things.
 constexpr const char* kSessionPrelude = R"sh(
+start() {
+  "$1" --backend glfw --size 1280x800 --script session.json --out . --state-out state.json \
+      > workbench.log 2>&1 &
+  pid=$!
+  i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
+}
 cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($14 + $15) / t}' /proc/$1/stat; }
 settle() {
   sleep 0.3; a=$(cpu $pid); n=0
@@ -185,10 +189,7 @@ namespace {
 // (WM_NORMAL_HINTS) and the window's size after the request (xwininfo); Xvfb runs no window
 // manager, so only the workbench itself can keep the window at its minimum.
 constexpr const char* kShrinkSession = R"sh(
-"$1" --backend glfw --size 1280x800 --script session.json --out . --state-out state.json \
-    > workbench.log 2>&1 &
-pid=$!
-i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
+start "$1"
 wid=$(xdotool search --sync --onlyvisible --name 'ViewAware Workbench' | head -1)
 xprop -id "$wid" WM_NORMAL_HINTS > hints.txt
 xdotool windowsize "$wid" 300 200; sleep 1; settle; sleep 1
