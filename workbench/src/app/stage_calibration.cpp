@@ -131,10 +131,10 @@ void OptionsUi(AppState* state) {
 // Focal source and conditioning of the finished solve.
 void DrawFocalSource(const CalibrationSummary& summary) {
   // Every line wraps: in a narrow inspector (the 640 x 400 window) nothing is cut off.
-  FlowText({Printf("f = %.1f px,", summary.camera.focal),
-            Printf("68 %% interval [%.1f, %.1f] px", summary.focal_interval_68[0],
+  FlowText({Format("f = %.1f px,", summary.camera.focal),
+            Format("68 %% interval [%.1f, %.1f] px", summary.focal_interval_68[0],
                    summary.focal_interval_68[1]),
-            Printf("(sigma %.1f px)", summary.focal_sigma)},
+            Format("(sigma %.1f px)", summary.focal_sigma)},
            HelpMarkerWidth());
   HelpMarker(
       "From the Jacobian at the solution: the posterior covariance of the weighted residuals "
@@ -255,12 +255,12 @@ void DrawA1Table(AppState* state, const Camera& camera, const CoordinateFrame& f
 void DrawPixelResiduals(const CalibrationSummary& summary) {
   const CalibrationResiduals& r = summary.residuals;
   // Wider than the panel at 1280 x 800: wrapped between its fields.
-  FlowText({Printf("px: origin %.2f", r.origin_px), Printf("up %.2f", r.up_px),
-            Printf("axes %.2f %.2f %.2f", r.axis_px[0], r.axis_px[1], r.axis_px[2]),
-            Printf("lines %.2f %.2f %.2f", r.line_rms_px[0], r.line_rms_px[1], r.line_rms_px[2]),
-            Printf("rms %.2f", r.rms_px)});
+  FlowText({Format("px: origin %.2f", r.origin_px), Format("up %.2f", r.up_px),
+            Format("axes %.2f %.2f %.2f", r.axis_px[0], r.axis_px[1], r.axis_px[2]),
+            Format("lines %.2f %.2f %.2f", r.line_rms_px[0], r.line_rms_px[1], r.line_rms_px[2]),
+            Format("rms %.2f", r.rms_px)});
   if (r.circle_rms_px[0] > 0.0 || r.circle_rms_px[1] > 0.0 || r.circle_rms_px[2] > 0.0) {
-    FlowText({Printf("px: circles %.2f %.2f %.2f", r.circle_rms_px[0], r.circle_rms_px[1],
+    FlowText({Format("px: circles %.2f %.2f %.2f", r.circle_rms_px[0], r.circle_rms_px[1],
                      r.circle_rms_px[2])});
   }
 }
@@ -290,7 +290,7 @@ void DrawFocalValley(CalibrationData* data, const std::optional<Camera>& camera,
   for (double c : data->valley_costs) {
     if (std::isfinite(c)) lo = std::min(lo, c), hi = std::max(hi, c);
   }
-  FlowText({"best residual against f (focal valley):", Printf("min %.3g, max %.3g", lo, hi)},
+  FlowText({"best residual against f (focal valley):", Format("min %.3g, max %.3g", lo, hi)},
            HelpMarkerWidth());
   HelpMarker(
       "For each f: the closed-form R(f) and t, refined with f held (FocalValley). The "
@@ -333,10 +333,10 @@ void DrawCalibrationTab(AppState* state, GpuResources*) {
                                                                      : nullptr;
   if (summary != nullptr) DrawFocalSource(*summary);
   if (camera) {
-    FlowText({Printf("f %.1f px", camera->focal),
-              Printf("euler (%.3f, %.3f, %.3f)", camera->euler_zyx[0], camera->euler_zyx[1],
+    FlowText({Format("f %.1f px", camera->focal),
+              Format("euler (%.3f, %.3f, %.3f)", camera->euler_zyx[0], camera->euler_zyx[1],
                      camera->euler_zyx[2]),
-              Printf("t (%.3f, %.3f, %.3f)", camera->translation[0], camera->translation[1],
+              Format("t (%.3f, %.3f, %.3f)", camera->translation[0], camera->translation[1],
                      camera->translation[2])});
     DrawA1Table(state, *camera, state->object->frame, summary);
     if (summary != nullptr) DrawPixelResiduals(*summary);

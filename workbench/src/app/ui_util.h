@@ -11,6 +11,7 @@
 
 #include "app/app_state.h"
 #include "app/undo.h"
+#include "text_format.h"
 
 namespace viewaware::app {
 
@@ -46,16 +47,6 @@ inline void TextDisabledWrapped(const char* format, ...) {
   ImGui::PopStyleColor();
 }
 
-// printf into a std::string.
-inline std::string Printf(const char* format, ...) IM_FMTARGS(1);
-inline std::string Printf(const char* format, ...) {
-  char text[1024];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(text, sizeof(text), format, args);
-  va_end(args);
-  return text;
-}
 
 // The width of the HelpMarker drawn after an item.
 inline float HelpMarkerWidth() {

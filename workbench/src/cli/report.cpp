@@ -1,9 +1,9 @@
 #include "cli/report.h"
 
 #include <algorithm>
-#include <cstdarg>
 #include <cstdio>
 
+#include "text_format.h"
 #include "viewaware/demo.h"
 
 namespace viewaware::cli {
@@ -16,15 +16,6 @@ json PointJson(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
 
 json SegmentJson(const Segment2d& s) { return json::array({PointJson(s.from), PointJson(s.to)}); }
 
-std::string Format(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string Format(const char* format, ...) {
-  char buffer[1024];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof(buffer), format, args);
-  va_end(args);
-  return buffer;
-}
 
 std::string HexColor(const Eigen::Vector3d& rgb) {
   return Format("#%02x%02x%02x", static_cast<int>(rgb.x() + 0.5), static_cast<int>(rgb.y() + 0.5),
