@@ -28,3 +28,7 @@ target_compile_definitions(realdata_report PRIVATE VIEWAWARE_SOURCE_DIR="${PROJE
 if(TARGET dense_polygon_bench)
   target_include_directories(dense_polygon_bench PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
 endif()
+# The synthesis benchmark samples its scaling data from a learnt network (the tests' sampler).
+if(TARGET synthesis_bench)
+  target_include_directories(synthesis_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+endif()

@@ -152,6 +152,7 @@ struct EmSummary {
   int best_restart = 0;
   std::vector<double> objective;  // ln P(O|theta) + ln P(theta) per iteration, best restart
   std::vector<double> restart_objectives;  // final objective of each restart
+  int iterations_all_restarts = 0;         // E-steps over every restart (the cost of the fit)
 };
 
 // Fits theta_G = argmax P(O | G, theta) P(theta | G). The observers see the best restart's
@@ -181,7 +182,8 @@ struct StructureCandidate {
   int step = 0;  // greedy step that proposed it (0: the start)
   double log_likelihood = 0.0, log_prior = 0.0, bic = 0.0;
   int parameters = 0;
-  SolveSummary solve;
+  SolveSummary solve;               // of the best restart
+  int iterations_all_restarts = 0;  // E-steps over every restart
 };
 
 struct StructureSearchSummary {

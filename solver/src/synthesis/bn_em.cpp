@@ -237,6 +237,7 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
   for (int restart = 0; restart < options.restarts; ++restart) {
     Run run = RunEm(options, base, data, prepared, restart, record);
     summary->restart_objectives.push_back(run.objective.back());
+    summary->iterations_all_restarts += static_cast<int>(run.objective.size());
     if (restart == 0 || run.objective.back() > best.objective.back()) {
       best = std::move(run);
       summary->best_restart = restart;

@@ -53,19 +53,23 @@ class GaussianDensity {
     constant_ = -0.5 * (d * std::log(2.0 * M_PI) + log_det);
   }
 
-  // Diagonal: the missing (NaN) entries of x are marginalised out.
+  // Full covariance: x has no missing entries.
   double operator()(const VectorXd& x) const {
-    if (diagonal_) {
-      double value = 0.0;
-      for (int i = 0; i < x.size(); ++i) {
-        if (std::isnan(x[i])) continue;
-        const double delta = x[i] - mean_[i];
-        value += log_normaliser_[i] - 0.5 * delta * delta * inverse_variance_[i];
-      }
-      return value;
-    }
     return constant_ - 0.5 * llt_->matrixL().solve(x - mean_).squaredNorm();
   }
+
+  // Diagonal: the `count` observed entries (index[i], value[i]); the missing ones are
+  // marginalised out.
+  double Observed(const int* index, const double* value, int count) const {
+    double sum = 0.0;
+    for (int i = 0; i < count; ++i) {
+      const double delta = value[i] - mean_[index[i]];
+      sum += log_normaliser_[index[i]] - 0.5 * delta * delta * inverse_variance_[index[i]];
+    }
+    return sum;
+  }
+
+  bool diagonal() const { return diagonal_; }
 
  private:
   VectorXd mean_;
@@ -141,10 +145,18 @@ PreparedData Prepare(const BnModel& model, const TrainingSet& data) {
     pt.dim = GeometryDim(tm);
     pt.count_index.assign(K, -1);
     pt.adjacency_index.assign(K, {});
+    pt.observed_begin.assign(K + 1, 0);
     for (int k = 0; k < K; ++k) {
       const TypeObservation& t = data.observations[k].types[l];
       pt.count_index[k] = IndexOf(tm.count_values, t.count);
+      pt.observed_begin[k + 1] = pt.observed_begin[k];
       if (t.count == 0) continue;
+      for (int i = 0; i < t.geometry.size(); ++i) {
+        if (std::isnan(t.geometry[i])) continue;
+        pt.observed_index.push_back(i);
+        pt.observed_value.push_back(t.geometry[i]);
+        ++pt.observed_begin[k + 1];
+      }
       pt.present.push_back(k);
       pt.adjacency_index[k].resize(types);
       for (int j = 0; j < types; ++j) {
@@ -168,8 +180,14 @@ MatrixXd ComponentLogLikelihoods(const BnModel& model, const TrainingSet& data,
   for (int j = 0; j < entries; ++j) log_adjacency[j] = tm.p_adjacency[j].array().log();
   for (int k : pt.present) {
     const TypeObservation& t = data.observations[k].types[type];
+    const int begin = pt.observed_begin[k], observed = pt.observed_begin[k + 1] - begin;
     for (int s = 0; s < styles; ++s) {
-      double value = t.geometry.size() == pt.dim ? densities[s](t.geometry) : kNegInf;
+      double value = kNegInf;
+      if (t.geometry.size() == pt.dim) {
+        value = densities[s].diagonal()
+                    ? densities[s].Observed(&pt.observed_index[begin], &pt.observed_value[begin], observed)
+                    : densities[s](t.geometry);
+      }
       for (int j = 0; j < entries && std::isfinite(value); ++j) {
         const int index = pt.adjacency_index[k][j];
         value = index < 0 ? kNegInf : value + log_adjacency[j](s, index);
@@ -187,6 +205,7 @@ namespace bn_internal {
 using synthesis_internal::ComponentLogLikelihoods;
 using synthesis_internal::LogSumExp;
 using synthesis_internal::PreparedData;
+using synthesis_internal::PreparedType;
 
 double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& prepared,
              Stats* stats, BnPosterior* posterior) {
@@ -387,8 +406,9 @@ double GeometryLogPrior(const BnModel& model, const TypeModel& tm, const VectorX
 
 // The MAP mean and covariance of one style from weighted observations (two passes).
 void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& data, int type,
-                 const std::vector<int>& present, const Eigen::VectorXd& weight,
-                 VectorXd* mean, MatrixXd* covariance) {
+                 const PreparedType& pt, const Eigen::VectorXd& weight, VectorXd* mean,
+                 MatrixXd* covariance) {
+  const std::vector<int>& present = pt.present;
   const int d = static_cast<int>(tm.prior_mean.size());
   const double kappa = model.mean_prior_weight, nu = model.covariance_prior_weight;
   if (model.covariance == CovarianceModel::kDiagonal) {
@@ -398,16 +418,15 @@ void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& d
     // a0 = nu/2, b0 = nu tau^2/2.
     VectorXd n = VectorXd::Zero(d), sum = VectorXd::Zero(d), scatter = VectorXd::Zero(d);
     for (int k : present) {
-      const VectorXd& x = data.observations[k].types[type].geometry;
-      for (int i = 0; i < d; ++i) {
-        if (!std::isnan(x[i])) n[i] += weight[k], sum[i] += weight[k] * x[i];
+      for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
+        n[pt.observed_index[e]] += weight[k], sum[pt.observed_index[e]] += weight[k] * pt.observed_value[e];
       }
     }
     *mean = (sum + kappa * tm.prior_mean).cwiseQuotient((n.array() + kappa).matrix());
     for (int k : present) {
-      const VectorXd& x = data.observations[k].types[type].geometry;
-      for (int i = 0; i < d; ++i) {
-        if (!std::isnan(x[i])) scatter[i] += weight[k] * (x[i] - (*mean)[i]) * (x[i] - (*mean)[i]);
+      for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
+        const int i = pt.observed_index[e];
+        scatter[i] += weight[k] * (pt.observed_value[e] - (*mean)[i]) * (pt.observed_value[e] - (*mean)[i]);
       }
     }
     const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter +
@@ -450,7 +469,7 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
     tm.mean.resize(styles);
     tm.covariance.resize(styles);
     for (int s = 0; s < styles; ++s) {
-      GeometryMap(*model, tm, data, static_cast<int>(l), prepared.types[l].present,
+      GeometryMap(*model, tm, data, static_cast<int>(l), prepared.types[l],
                   stats.weight[l].col(s), &tm.mean[s], &tm.covariance[s]);
     }
     tm.p_adjacency.resize(stats.adjacency[l].size());

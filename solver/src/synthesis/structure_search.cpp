@@ -72,6 +72,7 @@ void FitCandidate(const StructureSearchOptions& options, const TrainingSet& data
   StructureCandidate& c = out->candidate;
   c.step = step;
   c.solve = summary.solve;
+  c.iterations_all_restarts = summary.iterations_all_restarts;
   c.log_likelihood = summary.log_likelihood;
   c.log_prior = summary.log_prior;
   c.parameters = FreeParameterCount(out->model);

@@ -23,6 +23,13 @@ struct PreparedType {
   std::vector<int> present;           // observations k with N_l > 0
   std::vector<int> count_index;       // per k: index of N_l in count_values, -1 unseen
   std::vector<std::vector<int>> adjacency_index;  // per k, per entry j (when present)
+  // The observed (non-NaN) entries of C_l per k, compressed row by row: observation k's are
+  // observed_index / observed_value[observed_begin[k] .. observed_begin[k + 1]). A feature
+  // vector holds one viewpoint cluster's PDM block of |V| (the others are missing), so the
+  // densities and the M-step visit these instead of all dim entries of every vector.
+  std::vector<int> observed_begin;    // K + 1 offsets
+  std::vector<int> observed_index;
+  std::vector<double> observed_value;
 };
 
 struct PreparedData {
