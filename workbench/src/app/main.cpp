@@ -167,7 +167,9 @@ int main(int argc, char** argv) {
   workbench->SetMinimumSize(std::min(app::kMinimumWidth, c.width),
                             std::min(app::kMinimumHeight, c.height));
   if (!c.input.empty()) {
-    if (app::OpenPath(&state, c.input) && !state.dataset.empty() && !state.object) {
+    // A folder opens its first image; a file (annotation, spec, model, trace) opens itself.
+    if (app::OpenPath(&state, c.input) && std::filesystem::is_directory(c.input) &&
+        !state.dataset.empty() && !state.object) {
       app::SelectEntry(&state, 0);
     }
   } else if (script.actions.empty() && !c.tour) {

@@ -38,6 +38,8 @@ Image Thumbnail(const Image& image) {
   return out;
 }
 
+}  // namespace
+
 viz::ImageTexture* ThumbnailFor(GpuResources* gpu, const DatasetEntry& entry) {
   auto it = gpu->thumbnails.find(entry.path);
   if (it != gpu->thumbnails.end()) return it->second.get();
@@ -52,6 +54,8 @@ viz::ImageTexture* ThumbnailFor(GpuResources* gpu, const DatasetEntry& entry) {
     return nullptr;
   }
 }
+
+namespace {
 
 // The category picker: the spec beside each file, or one built-in category for all of them
 // (as --category). Changing it re-reads the folder and re-opens the selected image.

@@ -26,6 +26,9 @@ void DrawResidualsTab(AppState* state, GpuResources* gpu);
 void DrawParametersTab(AppState* state, GpuResources* gpu);  // the active stage's parameters
 void DrawTourPanel(AppState* state, GpuResources* gpu);
 
+// The dataset list's thumbnail of an annotation's image (uploaded once; null when unreadable).
+viz::ImageTexture* ThumbnailFor(GpuResources* gpu, const DatasetEntry& entry);
+
 // Shared by the image view and the 3D view: components to highlight this frame (the hovered
 // residual block's components, else the hovered component, else the selected one).
 std::vector<int> HighlightedComponents(const AppState& state);

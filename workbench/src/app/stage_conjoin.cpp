@@ -346,6 +346,11 @@ bool OpenComposeSpec(AppState* state, const std::string& path) {
     ReportError(state, e.what());
     return false;
   }
+  return OpenComposeSpec(state, spec);
+}
+
+bool OpenComposeSpec(AppState* state, const ComposeSpec& spec) {
+  const std::string& path = spec.path;
   if (!OpenDataset(state, Folder(spec.base_path))) return false;
   int entry = -1;
   for (size_t i = 0; i < state->dataset.size() && entry < 0; ++i) {

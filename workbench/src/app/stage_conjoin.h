@@ -77,6 +77,8 @@ bool IsComposeSpecFile(const std::string& path);
 // Opens the spec's base in its dataset folder (calibrated and fitted like any image), takes
 // its parts as the picks and runs the stage. Errors go to state->errors.
 bool OpenComposeSpec(AppState* state, const std::string& path);
+// The same for a spec in memory (the BN gallery's synthesised sets); paths absolute.
+bool OpenComposeSpec(AppState* state, const ComposeSpec& spec);
 
 // The picks as a compose spec on the open image (the spec the stage runs).
 ComposeSpec PickedSpec(const AppState& state);

@@ -4,6 +4,7 @@
 #include "app/app_state.h"
 #include "app/stage_calibration.h"
 #include "app/stage_conjoin.h"
+#include "app/stage_em.h"
 #include "app/stage_proxy_fit.h"
 
 namespace viewaware::app {
@@ -13,6 +14,7 @@ const std::vector<StageDescriptor>& Stages() {
       CalibrationStage(),  // §3.2, App. A.1: the camera from the coordinate frame
       ProxyFitStage(),     // §3.2: structure-aware 3D proxy fitting
       ConjoinStage(),      // §3.3: compositing, the 3D conjoin of proxies from several images
+      EmStage(),           // §4.1, App. A.2: the BN's MAP-EM per candidate structure, BIC search
   };
   return stages;
 }

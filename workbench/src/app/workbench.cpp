@@ -10,6 +10,7 @@
 #include "app/panels.h"
 #include "app/session.h"
 #include "app/stage_calibration.h"
+#include "app/stage_em.h"
 #include "app/stage_proxy_fit.h"
 #include "app/tour.h"
 #include "viewaware/file_io.h"
@@ -51,7 +52,8 @@ bool Workbench::Idle() const {
   bool running = false;
   for (const auto& slot : state_->stages) running = running || slot->runner.running();
   return state_->pending_actions.empty() && !pending_capture_ && state_->wait_frames == 0 &&
-         !running && !(state_->demo_progress && state_->demo_progress->running);
+         !running && !(state_->demo_progress && state_->demo_progress->running) &&
+         !GalleryBusy(*state_);
 }
 
 void Workbench::ApplyDueActions() {
@@ -63,7 +65,7 @@ void Workbench::ApplyDueActions() {
     for (const auto& slot : state.stages) {
       if (slot->runner.busy() || slot->rerun_pending) return true;
     }
-    return state.demo_progress != nullptr;
+    return state.demo_progress != nullptr || GalleryBusy(state);
   };
   while (!state.pending_actions.empty() && !busy()) {
     AppState::PendingAction pending = std::move(state.pending_actions.front());
