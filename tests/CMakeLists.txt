@@ -94,7 +94,7 @@ if(TARGET viewaware::workbench_app)
     SOURCES test_main.cpp workbench/app_script_test.cpp workbench/app_session_test.cpp
             workbench/app_stage_test.cpp
             workbench/app_replay_test.cpp workbench/app_view_test.cpp
-            workbench/app_conjoin_test.cpp workbench/app_desktop_test.cpp
+            workbench/app_conjoin_test.cpp workbench/app_desktop_test.cpp workbench/app_bn_test.cpp
     LIBS viewaware::workbench_app)
   # The replay test runs `viewaware fit --trace` and `workbench --headless` end to end.
   target_compile_definitions(app_unit_tests PRIVATE VIEWAWARE_CLI="$<TARGET_FILE:viewaware>"
@@ -102,6 +102,7 @@ if(TARGET viewaware::workbench_app)
   add_dependencies(app_unit_tests viewaware workbench)
   viewaware_add_test(app_snapshot_tests
     SOURCES test_main.cpp workbench/app_snapshot_test.cpp workbench/app_conjoin_snapshot_test.cpp
+            workbench/app_bn_snapshot_test.cpp
     LIBS viewaware::workbench_app LABELS snapshot)
   viewaware_add_test(app_window_tests
     SOURCES test_main.cpp workbench/app_window_test.cpp workbench/app_random_input_test.cpp

@@ -213,9 +213,9 @@ TEST_CASE("the compose stage's script actions validate their fields") {
   CHECK(error(R"({"action": "pick", "type": "back"})") ==
         "s.json: actions[0].from: expected an image of the dataset (stem or path), or null for "
         "the base's own");
-  CHECK(error(R"({"action": "run", "stage": "em"})") ==
-        "s.json: actions[0].stage: unknown stage 'em': valid stages are calibration, proxy_fit, "
-        "conjoin");
+  CHECK(error(R"({"action": "run", "stage": "lsq"})") ==
+        "s.json: actions[0].stage: unknown stage 'lsq': valid stages are calibration, proxy_fit, "
+        "conjoin, em");
 }
 
 TEST_CASE("a solve of the compose stage on the worker thread is cancelled and collected") {

@@ -21,9 +21,11 @@ TEST_CASE("a stage is found by name in the registry") {
   CHECK(fit->name == "proxy_fit");
   REQUIRE(FindStage("calibration") != nullptr);
   CHECK(FindStage("calibration")->next == "proxy_fit");
-  CHECK(FindStage("em") == nullptr);
+  REQUIRE(FindStage("em") != nullptr);
+  CHECK(FindStage("em")->input == StageInputKind::kDataset);
+  CHECK(FindStage("lsq") == nullptr);
   CHECK(FindStage("") == nullptr);
-  CHECK(StageNames() == "calibration, proxy_fit, conjoin");
+  CHECK(StageNames() == "calibration, proxy_fit, conjoin, em");
   for (const StageDescriptor& stage : Stages()) {
     INFO(stage.name);
     CHECK((stage.make_stage != nullptr));
@@ -45,8 +47,9 @@ TEST_CASE("every registered stage's name is the stage name of the trace it recor
   REQUIRE(state.stages.size() == Stages().size());
   for (const auto& slot : state.stages) {
     INFO(slot->name());
-    // conjoin composes parts of several images: app_conjoin_test.cpp runs it.
-    if (slot->stage->input == StageInputKind::kCompositeSpec) continue;
+    // conjoin composes parts of several images (app_conjoin_test.cpp runs it), em trains on
+    // a category folder (app_bn_test.cpp).
+    if (slot->stage->input != StageInputKind::kImageObject) continue;
     REQUIRE(!slot->trace.iterations.empty());
     CHECK(slot->trace.header.stage == slot->name());
     CHECK(slot->output->usable);
@@ -83,13 +86,13 @@ TEST_CASE("a stage that cannot run yet says why, naming itself") {
 }
 
 TEST_CASE("an unknown stage name in a script gives the one-line error naming it") {
-  CHECK(ScriptError(R"({"actions": [{"action": "stage", "name": "em"}]})") ==
-        "s.json: actions[0].name: unknown stage 'em': valid stages are calibration, proxy_fit, "
-        "conjoin");
+  CHECK(ScriptError(R"({"actions": [{"action": "stage", "name": "lsq"}]})") ==
+        "s.json: actions[0].name: unknown stage 'lsq': valid stages are calibration, proxy_fit, "
+        "conjoin, em");
   CHECK(ScriptError(R"({"actions": [{"action": "frames", "count": 1},
-        {"action": "iteration", "stage": "em", "value": 0}]})") ==
-        "s.json: actions[1].stage: unknown stage 'em': valid stages are calibration, proxy_fit, "
-        "conjoin");
+        {"action": "iteration", "stage": "lsq", "value": 0}]})") ==
+        "s.json: actions[1].stage: unknown stage 'lsq': valid stages are calibration, proxy_fit, "
+        "conjoin, em");
   CHECK(ScriptError(R"({"actions": [{"action": "run"}]})") ==
         "s.json: actions[0].stage: missing: expected a string");
 }
@@ -97,7 +100,7 @@ TEST_CASE("an unknown stage name in a script gives the one-line error naming it"
 TEST_CASE("panels and actions are tables: names unique, stage tabs and actions included") {
   CHECK(PanelNames() ==
         "dataset, image, scene3d, solver, energy, residuals, parameters, calibration, conjoin, "
-        "colour, tour");
+        "colour, gallery, cpts, tour");
   REQUIRE(FindPanel("calibration") != nullptr);
   CHECK(FindPanel("calibration")->place == PanelPlace::kInspectorTab);
   CHECK(FindPanel("tour")->shown == false);
@@ -111,7 +114,7 @@ TEST_CASE("panels and actions are tables: names unique, stage tabs and actions i
   }
   CHECK(names ==
         "open select run stage iteration play calibration handle weights compose pick "
-        "compose_view camera3d show hide "
+        "compose_view bn gallery gallery_open camera3d show hide "
         "hover frames tour_step capture command");
 }
 

@@ -110,7 +110,7 @@ void Bars(AppState* state, const BnResult& result, const ImVec2& size) {
   const double span = std::max(hi - lo, 1e-9);
   const double floor = lo - 0.15 * span;  // the shortest bar keeps a visible height
   const float left = origin.x + 62.0f, right = origin.x + size.x - 10.0f;
-  const float top = origin.y + 20.0f, bottom = origin.y + size.y - 20.0f;
+  const float top = origin.y + 36.0f, bottom = origin.y + size.y - 20.0f;
   draw->AddRectFilled(ImVec2(left, top), ImVec2(right, bottom), IM_COL32(28, 28, 32, 255));
   char label[64];
   std::snprintf(label, sizeof(label), "%.5g", hi);
@@ -130,7 +130,8 @@ void Bars(AppState* state, const BnResult& result, const ImVec2& size) {
       draw->AddRectFilled(ImVec2(x0, y), ImVec2(x1, bottom), chosen ? kChosen : kBar);
       if (i == data.candidate) draw->AddRect(ImVec2(x0 - 1, y - 1), ImVec2(x1 + 1, bottom + 1), IM_COL32_WHITE, 0, 0, 2.0f);
       if (chosen) {
-        draw->AddText(ImVec2(std::max(left, (x0 + x1) / 2 - 24), std::max(top, y - 15)), kChosen, "chosen");
+        const float w = ImGui::CalcTextSize("chosen").x;
+        draw->AddText(ImVec2(std::clamp((x0 + x1 - w) / 2, left, right - w), y - 16), kChosen, "chosen");
         data.drawn_chosen_bar = i;
       }
     } else {
@@ -330,7 +331,7 @@ void DrawBnGalleryTab(AppState* state, GpuResources* gpu) {
     ImGui::TextDisabled(GalleryBusy(*state) ? "compositing..." : "No component set above the threshold connects.");
     return;
   }
-  const float cell = 118.0f;
+  const float cell = 128.0f;
   const int per_row = std::max(1, static_cast<int>(ImGui::GetContentRegionAvail().x / (cell + 8.0f)));
   for (int i = 0; i < static_cast<int>(data.gallery.size()); ++i) {
     const GalleryItem& item = data.gallery[i];
@@ -353,7 +354,7 @@ void DrawBnGalleryTab(AppState* state, GpuResources* gpu) {
     }
     if (hovered) draw->AddRect(at, ImVec2(at.x + cell, at.y + cell * 0.75f), kChosen, 0, 0, 2.0f);
     ImGui::Text("#%d p=%.2e", i + 1, item.set.probability);
-    ImGui::TextDisabled("%d parts %d imgs%s", item.set.components(), item.set.source_images(),
+    ImGui::TextDisabled("%d parts %d src%s", item.set.components(), item.set.source_images(),
                         item.set.is_new ? " new" : "");
     ImGui::PopID();
     ImGui::EndGroup();

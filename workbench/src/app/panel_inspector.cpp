@@ -36,7 +36,7 @@ void DrawResidualsTab(AppState* state, GpuResources*) {
              "current iteration, coloured by term. Hover a bar to highlight its constraint's "
              "components in the image and 3D views.");
   ImGui::SameLine();
-  if (sum < kRoundOffCost) {
+  if (std::abs(sum) < kRoundOffCost) {  // EM costs may be negative: densities
     ImGui::Text("converged to round-off: every residual ~0 (sum %.1e)", sum);
   } else if (dominant >= 0 && sum > 0.0) {
     std::string who;

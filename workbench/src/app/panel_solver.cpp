@@ -143,7 +143,9 @@ void DrawEnergyPanel(AppState* state, GpuResources*) {
   viz::LinePlotOptions options;
   options.size = ImVec2(-1.0f, -1.0f);
   options.size.y = std::max(80.0f, ImGui::GetContentRegionAvail().y);
-  options.y_scale = viz::AxisScale::kLog10;
+  // EM's cost, -(ln P(O|theta) + ln P(theta)) of densities, may be negative: symlog then.
+  const bool positive = std::none_of(total.begin(), total.end(), [](double v) { return v < 0.0; });
+  options.y_scale = positive ? viz::AxisScale::kLog10 : viz::AxisScale::kSymlog;
   options.y_label = "cost";
   int cursor = slot.iteration;
   const viz::LinePlotResult result = viz::LinePlot("energy", series, options, &slot.energy_plot, &cursor);

@@ -476,7 +476,7 @@ void UpdateStatus(AppState* state) {
   } else if (active.output) {
     state->status = active.output->brief_report;
     if (!active.trace.iterations.empty() &&
-        active.trace.iterations.back().cost < kRoundOffCost) {
+        std::abs(active.trace.iterations.back().cost) < kRoundOffCost) {
       state->status = "converged to round-off (cost ~0): " + state->status;
     }
   } else if (!active.trace.iterations.empty()) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iterator>
 
@@ -94,7 +95,7 @@ class Em : public Stage {
     result->file.has_search = true;
     const bool ok = SearchStructure(options, result->file.data, &result->file.model, &result->file.search);
     result->traces = traces.Take();
-    out->brief_report = std::string(kEmStage) + ": " + result->file.search.BriefReport(result->file.data.types);
+    out->brief_report = ClockFreeSearchReport(result->file);
     if (!ok) return out;
     result->posterior = ComputePosterior(result->file.model, result->file.data);
     out->usable = true;
@@ -102,6 +103,21 @@ class Em : public Stage {
     return out;
   }
 };
+
+}  // namespace
+
+std::string ClockFreeSearchReport(const BnModelFile& file) {
+  const StructureSearchSummary& search = file.search;
+  std::string report = std::string(kEmStage) + ": structure search " + ToString(search.termination) + ", " +
+                       std::to_string(search.candidates.size()) + " candidates";
+  if (search.chosen < 0) return report + ": " + search.message;
+  const StructureCandidate& c = search.candidates[search.chosen];
+  char text[96];
+  std::snprintf(text, sizeof(text), ", chosen %d: J = %.6g, m = %d: ", search.chosen, c.bic, c.parameters);
+  return report + text + c.structure.ToString(file.data.types);
+}
+
+namespace {
 
 // The category folder to train on: the open image's, else the dataset's.
 std::string TrainingFolder(const AppState& state) {
@@ -143,6 +159,9 @@ void Apply(AppState* state, const StageOutput& output) {
   SelectCandidate(state, -1);
   StartGallery(state);
 }
+
+// The BN's parameters are no image's cameras or cuboids: nothing for the image and 3D views.
+DecodedRecord Decode(const AppState&, const StageSlot&, int) { return DecodedRecord(); }
 
 // The network outlives the document's resets: the selected candidate goes back in the slot.
 void Reset(AppState* state) {
@@ -321,6 +340,7 @@ StageDescriptor EmStage() {
   d.make_input = MakeInput;
   d.apply = Apply;
   d.reset = Reset;
+  d.decode = Decode;
   d.options_ui = OptionsUi;
   d.tabs = {{"gallery", "Gallery", PanelPlace::kInspectorTab, DrawBnGalleryTab, false},
             {"cpts", "CPTs", PanelPlace::kInspectorTab, DrawBnCptTab, false}};

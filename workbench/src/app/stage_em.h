@@ -126,6 +126,10 @@ bool GalleryBusy(const AppState& state);
 // Opens gallery item `index`'s spec in the compose stage.
 bool OpenGalleryItem(AppState* state, int index, std::string* why);
 
+// StructureSearchSummary::BriefReport without the wall-clock time (the status bar):
+// "em: structure search CONVERGENCE, 15 candidates, chosen 1: J = 532.111, m = 310: R=2 ...".
+std::string ClockFreeSearchReport(const BnModelFile& file);
+
 // Per candidate: ln P(O|theta) + ln P(theta) at each EM iteration (-cost).
 std::vector<double> MapObjective(const Trace& trace);
 

@@ -1,0 +1,43 @@
+// Snapshot goldens of the BN stage (captures/workbench/bn_*.png): the EM curves of every
+// candidate above the J bars, the posterior heat map with a hovered image, the gallery of
+// synthesised objects. Rendered from eight demo chairs (app_bn_test.h). UPDATE_SNAPSHOTS=1
+// regenerates them.
+#include <doctest/doctest.h>
+
+#include "app/script.h"
+#include "app_bn_test.h"
+#include "app_test_util.h"
+#include "viewaware/viz/capture.h"
+
+namespace viewaware::app {
+namespace {
+
+TEST_CASE("the BN stage's views of a demo chair model") {
+  auto workbench = testing::HeadlessWorkbench();
+  REQUIRE(workbench);
+  const std::string out = testing::FreshDir("app_snapshot_bn");
+  const std::string actions = R"([
+      {"action": "open", "path": ")" + testing::BnModelPath() + R"("},
+      {"action": "iteration", "value": 1},
+      {"action": "capture", "name": "bn_curves.png", "view": "image"},
+      {"action": "bn", "hover_image": "chair_03"},
+      {"action": "capture", "name": "bn_posterior.png", "view": "scene3d"},
+      {"action": "gallery", "count": 6},
+      {"action": "show", "panels": ["gallery"]},
+      {"action": "capture", "name": "bn_gallery.png", "view": "gallery"}])";
+  EnqueueScript(ParseScript("{\"actions\": " + actions + "}", "bn.json", ""), &workbench->state());
+  std::string why;
+  REQUIRE(workbench->RunQueuedActions(out, &why) == 3);
+  CHECK(workbench->state().errors.empty());
+  const viz::SnapshotOptions options =
+      testing::WorkbenchSnapshotOptions(out, workbench->context().RendererString());
+  for (const char* name : {"bn_curves", "bn_posterior", "bn_gallery"}) {
+    const viz::CompareResult result =
+        viz::CheckSnapshot(name, ReadImage(out + "/" + name + ".png", true), options);
+    INFO(name << ": " << result.message);
+    CHECK(result.passed);
+  }
+}
+
+}  // namespace
+}  // namespace viewaware::app

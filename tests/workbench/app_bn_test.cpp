@@ -1,0 +1,212 @@
+// The BN stage "em" (issue 11, item 7): a model file opens the BN panel, re-trained on its
+// features with one EM trace per candidate; J bars, the posterior heat map, the gallery of
+// synthesised objects and its link into the compose stage; bad input.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app/script.h"
+#include "app/stage_conjoin.h"
+#include "app/stage_em.h"
+#include "app_bn_test.h"
+#include "app_test_util.h"
+#include "viewaware/errors.h"
+#include "viewaware/file_io.h"
+
+namespace viewaware::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs `actions` (a JSON array's text) and draws two more frames.
+void Run(Workbench* workbench, const std::string& actions) {
+  EnqueueScript(ParseScript("{\"actions\": " + actions + "}", "bn.json", ""), &workbench->state());
+  std::string why;
+  REQUIRE(workbench->RunQueuedActions(testing::FreshDir("app_bn"), &why) >= 0);
+  workbench->Frame();
+  workbench->Frame();
+}
+
+std::unique_ptr<Workbench> OpenModel() {
+  auto workbench = testing::HeadlessWorkbench();
+  REQUIRE(workbench);
+  Run(workbench.get(), R"([{"action": "open", "path": ")" + testing::BnModelPath() + R"("}])");
+  REQUIRE(workbench->state().errors.empty());
+  REQUIRE(EmState(workbench->state()).result);
+  return workbench;
+}
+
+TEST_CASE("a model file opens the BN panel: one EM curve per candidate, the file's chosen structure") {
+  auto workbench = OpenModel();
+  const AppState& state = workbench->state();
+  const BnResult& result = *EmState(state).result;
+  const BnModelFile file = ReadBnModelFile(testing::BnModelPath());
+  CHECK(state.active_stage == kEmStage);
+  CHECK(state.dataset.size() == testing::kBnDemoImages);  // the training images' folder
+  const auto& candidates = result.file.search.candidates;
+  REQUIRE(candidates.size() >= 2);
+  CHECK(result.traces.size() == candidates.size());
+  CHECK(EmState(state).drawn_curves == static_cast<int>(candidates.size()));
+  CHECK(EmState(state).drawn_bars == static_cast<int>(candidates.size()));
+  // Re-trained with train's seed and restarts: the file's search again.
+  CHECK(result.file.search.chosen == file.search.chosen);
+  CHECK(result.file.model.structure == file.model.structure);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    CAPTURE(i);
+    const Trace& trace = result.traces[i];
+    CHECK(trace.header.stage == "em");
+    CHECK(trace.header.source.find(candidates[i].structure.ToString(result.file.data.types)) != std::string::npos);
+    // MAP-EM never decreases its objective.
+    const std::vector<double> objective = MapObjective(trace);
+    REQUIRE(!objective.empty());
+    for (size_t k = 1; k < objective.size(); ++k) CHECK(objective[k] >= objective[k - 1] - 1e-9 * std::abs(objective[k]));
+    CHECK(objective.back() == doctest::Approx(candidates[i].log_likelihood + candidates[i].log_prior).epsilon(1e-9));
+  }
+  // The slot shows the chosen candidate's trace, the cursor at its end.
+  const StageSlot& slot = state.slot(kEmStage);
+  CHECK(slot.trace.iterations.size() == result.traces[result.file.search.chosen].iterations.size());
+  CHECK(slot.iteration == static_cast<int>(slot.trace.iterations.size()) - 1);
+  CHECK(state.status.rfind("em: structure search CONVERGENCE, " + std::to_string(candidates.size()) + " candidates", 0) == 0);
+}
+
+TEST_CASE("the chosen bar is the argmax of J, and selecting a candidate scrubs its trace") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  const BnResult& result = *EmState(state).result;
+  const auto& candidates = result.file.search.candidates;
+  const auto best = std::max_element(candidates.begin(), candidates.end(),
+                                     [](const auto& a, const auto& b) { return a.bic < b.bic; });
+  CHECK(EmState(state).drawn_chosen_bar == static_cast<int>(best - candidates.begin()));
+  CHECK(result.file.search.chosen == static_cast<int>(best - candidates.begin()));
+  const int other = result.file.search.chosen == 0 ? 1 : 0;
+  Run(workbench.get(), R"([{"action": "bn", "candidate": )" + std::to_string(other) +
+                           R"(}, {"action": "iteration", "value": "first"}])");
+  CHECK(EmState(state).candidate == other);
+  CHECK(state.slot(kEmStage).trace.header.source == result.traces[other].header.source);
+  CHECK(state.slot(kEmStage).iteration == 0);
+  Run(workbench.get(), R"([{"action": "bn", "candidate": 99}])");
+  REQUIRE(state.errors.size() == 1);
+  CHECK(state.errors[0] == "bn: no candidate 99: the search has " + std::to_string(candidates.size()));
+}
+
+TEST_CASE("the posterior: one row per training image, each a distribution, and a row shows its image") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  const BnResult& result = *EmState(state).result;
+  const BnPosterior& posterior = result.posterior;
+  REQUIRE(posterior.r.rows() == testing::kBnDemoImages);
+  CHECK(posterior.r.cols() == result.file.model.structure.r);
+  for (int k = 0; k < testing::kBnDemoImages; ++k) {
+    CHECK(posterior.r.row(k).sum() == doctest::Approx(1.0));
+    for (const Eigen::MatrixXd& s : posterior.s) CHECK(s.row(k).sum() == doctest::Approx(1.0));
+  }
+  CHECK(EmState(state).drawn_rows == testing::kBnDemoImages);
+  Run(workbench.get(), R"([{"action": "bn", "hover_image": "chair_03"}])");
+  CHECK(EmState(state).forced_image == 2);
+  Run(workbench.get(), R"([{"action": "bn", "hover_image": "chair_99"}])");
+  REQUIRE(state.errors.size() == 1);
+  CHECK(state.errors[0] == "bn: no training image \"chair_99\" in the network");
+}
+
+TEST_CASE("the gallery: the most probable connected sets, and opening one composes its spec") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  Run(workbench.get(), R"([{"action": "gallery", "count": 4}])");
+  const EmData& data = EmState(state);
+  REQUIRE(data.gallery.size() == 4);
+  const CategorySpec chair = LoadCategorySpec("chair");
+  for (size_t i = 0; i < data.gallery.size(); ++i) {
+    CAPTURE(i);
+    const GalleryItem& item = data.gallery[i];
+    if (i > 0) CHECK(item.set.probability <= data.gallery[i - 1].set.probability);
+    CHECK(ComponentSetConnects(chair, data.result->file.data, item.set));
+    CHECK(item.error == "");
+    CHECK_FALSE(item.composite.empty());
+  }
+  Run(workbench.get(), R"([{"action": "gallery", "viewpoint": 0}])");
+  REQUIRE_FALSE(data.gallery.empty());
+  for (const GalleryItem& item : data.gallery) CHECK(item.set.viewpoint == 0);
+  const ComposeSpec spec = data.gallery[1].spec;
+  Run(workbench.get(), R"([{"action": "gallery_open", "index": 1}])");
+  REQUIRE(state.errors.empty());
+  CHECK(state.active_stage == kConjoinStage);
+  CHECK(fs::equivalent(state.annotation_path, spec.base_path));
+  const ConjoinData& conjoin = ConjoinState(state);
+  REQUIRE(conjoin.parts.size() == spec.parts.size());
+  for (size_t i = 0; i < spec.parts.size(); ++i) {
+    CHECK(conjoin.parts[i].component == spec.parts[i].component);
+    CHECK(conjoin.parts[i].from_path == spec.parts[i].from_path);
+  }
+  CHECK(conjoin.spec_extra.value("without", nlohmann::ordered_json::array()) ==
+        spec.extra.value("without", nlohmann::ordered_json::array()));
+  REQUIRE(ConjoinResult(state) != nullptr);
+  CHECK(ConjoinResult(state)->usable);
+  // The network stays: back to the em stage, the curves are there.
+  Run(workbench.get(), R"([{"action": "stage", "name": "em"}])");
+  CHECK(EmState(state).drawn_curves == static_cast<int>(EmState(state).result->traces.size()));
+  CHECK_FALSE(state.slot(kEmStage).trace.iterations.empty());
+  Run(workbench.get(), R"([{"action": "gallery", "viewpoint": 99}])");
+  REQUIRE(state.errors.size() == 1);
+  CHECK(state.errors[0] == "gallery: viewpoint 99 is outside 0.." +
+                               std::to_string(EmState(state).result->file.data.viewpoints - 1) +
+                               " (the model's viewpoint clusters)");
+}
+
+TEST_CASE("em trains on the open image's category folder without a model file") {
+  AppState state;
+  state.headless = true;
+  REQUIRE(OpenPath(&state, testing::BnDemoDir() + "/chair"));
+  REQUIRE(SelectEntry(&state, 0));
+  FinishStages(&state);
+  state.active_stage = kEmStage;
+  RunStage(&state, kEmStage);
+  FinishStages(&state);
+  REQUIRE(state.errors.empty());
+  REQUIRE(EmState(state).result);
+  CHECK(EmState(state).result->file.data.observations.size() == testing::kBnDemoImages);
+  CHECK(EmState(state).result->traces.size() == EmState(state).result->file.search.candidates.size());
+  // The same features and search as the model file's.
+  const BnModelFile file = ReadBnModelFile(testing::BnModelPath());
+  CHECK(EmState(state).result->file.model.structure == file.model.structure);
+}
+
+TEST_CASE("bad model files and BN actions: one line naming the file, the field and the reason") {
+  const std::string dir = testing::FreshDir("app_bn_bad");
+  nlohmann::ordered_json model = nlohmann::ordered_json::parse(ReadFileToString(testing::BnModelPath()));
+  model["version"] = 2;
+  const std::string path = dir + "/v2.json";
+  WriteFileAtomically(path, model.dump());
+  AppState state;
+  state.headless = true;
+  CHECK_FALSE(OpenPath(&state, path));
+  REQUIRE(state.errors.size() == 1);
+  CHECK(state.errors[0] == path + ": version: 2, this build reads version 1 (train the model again)");
+  CHECK_FALSE(EmState(state).result);
+  model["version"] = 1;
+  model["P(R)"] = {0.5, 0.7};
+  WriteFileAtomically(path, model.dump());
+  state.errors.clear();
+  CHECK_FALSE(OpenPath(&state, path));
+  REQUIRE(state.errors.size() == 1);
+  CHECK(state.errors[0].rfind(path + ": P(R)", 0) == 0);
+  const auto fails = [](const std::string& action) {
+    try {
+      ParseScript("{\"actions\": [" + action + "]}", "bn.json", "");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(fails(R"({"action": "bn", "candidate": "best"})") ==
+        "bn.json: actions[0].candidate: expected a candidate index or \"chosen\"");
+  CHECK(fails(R"({"action": "gallery", "count": 0})") == "bn.json: actions[0].count: expected 1..64 objects");
+  CHECK(fails(R"({"action": "gallery", "viewpoint": "front"})") ==
+        "bn.json: actions[0].viewpoint: expected a viewpoint cluster (0..|V|-1) or \"all\"");
+  CHECK(fails(R"({"action": "gallery_open"})") == "bn.json: actions[0].index: missing: expected a number");
+}
+
+}  // namespace
+}  // namespace viewaware::app
