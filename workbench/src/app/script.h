@@ -6,8 +6,8 @@
 //   open        path (relative to the script's folder) | demo: true   open file / folder / trace
 //               [category, count]: with demo, only that part of the demo dataset
 //   select      image: stem or index | component: name or null
-//   run         stage: calibration | proxy_fit | conjoin          runs it (to the end, headless)
-//   stage       name: calibration | proxy_fit | conjoin           makes it the active stage
+//   run         stage: calibration | proxy_fit | conjoin | em     runs it (to the end, headless)
+//   stage       name: calibration | proxy_fit | conjoin | em      makes it the active stage
 //   iteration   value: integer | "first" | "last"  [stage]        moves the cursor
 //   play        [rate]: iterations per second                     starts Play
 //   weights     [fit] [unary] [pair] [constraints: {On: false, ...}]   re-solves when live
@@ -19,9 +19,14 @@
 //   pick        type, from: stem or path | null (the base's own)   swaps a component in
 //   compose_view [view: composite | before_colour | warp] [component: name] [bfs_steps: n |
 //               "all"] [targets] [slot_points] [bfs] [ghosts_beside]
+//   bn          [candidate: index | "chosen"] [hover_image: index | stem | null]
+//               the BN stage (stage_em.h): the candidate in the slot, the heat map row shown
+//   gallery     [viewpoint: cluster | "all"] [count: 1..64]     re-synthesises the gallery
+//   gallery_open index                                           opens that object in conjoin
 //   camera3d    camera: {target, distance, yaw_deg, pitch_deg, fov_y_deg}
 //   show, hide  panels: [names]  (dataset, image, scene3d, solver, energy, residuals,
-//               parameters, calibration, tour); showing a tab selects it
+//               parameters, calibration, conjoin, colour, gallery, cpts, tour); showing a
+//               tab selects it
 //   hover       bar: index | constraint: name [involving: component] | component: name
 //               | x, y (screen pixels) | {} to clear
 //   frames      count: frames to render before the next action
