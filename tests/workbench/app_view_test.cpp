@@ -420,6 +420,8 @@ TEST_CASE("the tour's Back / Next / End tour stay in view at 1280 x 800, in one 
   REQUIRE(workbench);
   AppState& state = workbench->state();
   testing::OpenTestDemo(&state);
+  // The §4 steps open 8 demo chairs: not into the shared test demo (the goldens' 10 images).
+  state.demo_dir = testing::FreshDir("app_view_tour_demo");
   StartTour(&state);
   const int steps = static_cast<int>(state.tour.steps.size());
   REQUIRE(steps >= 5);
