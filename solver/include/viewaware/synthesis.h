@@ -205,7 +205,7 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
 // Component set enumeration (§4.2)
 
 struct EnumerationOptions {
-  double threshold = 1e-10;  // prune a branch whose probability falls below this
+  double threshold = 1e-10;  // prune a branch none of whose sets, given (R, V), reaches this
   int viewpoint = -1;        // -1: enumerate V with P(V); else fixed (probabilities | V)
   int max_sets = 100000;     // keep the most probable sets
   long long max_leaves = 20000000;  // stop the search after this many complete assignments
@@ -229,9 +229,10 @@ struct EnumerationSummary {
   std::string message;     // bad options
 };
 
-// DFS from R: R, V (when not fixed), then per type N_l, S_l and the training component that
-// gives C_l (and D_l): C_l takes only values of existing components, the observations with
-// N_l instances of type l, weighted P(j | S_l) = p(C_j | S_l) P(D_j | S_l) / sum over them.
+// DFS from R: R, V (when not fixed), then per type the training component that gives C_l
+// (and D_l), S_l summed out: C_l takes only values of existing components, the observations
+// with N_l instances of type l, weighted P(j | S_l) = p(C_j | S_l) P(D_j | S_l) / sum over
+// them. A branch is pruned when no completion of it reaches options.threshold.
 // Returns the sets ranked by probability (ties by sources).
 std::vector<ComponentSet> EnumerateComponentSets(const EnumerationOptions& options,
                                                  const BnModel& model, const TrainingSet& data,
