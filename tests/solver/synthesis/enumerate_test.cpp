@@ -163,5 +163,37 @@ TEST_CASE("enumeration after training sums to one over the viewpoints without pr
   CHECK(total == doctest::Approx(1.0));
 }
 
+// The search keeps only max_sets sets and raises its threshold as it finds them; a set
+// must not be lost to that, nor reached twice (once per R), nor summed over fewer R.
+TEST_CASE("the max_sets most probable sets are the head of the whole ranking") {
+  const TrainingSet data = testing::RandomTrainingSet(16, 4, 2, 2, 5);
+  BnModel model;
+  EmSummary em;
+  REQUIRE(FitBn(EmOptions(), data, BnStructure{3, {2, 2, 1, 2}}, &model, &em));
+  EnumerationOptions all;
+  all.threshold = 0.0;
+  all.max_sets = 1000000;
+  EnumerationSummary whole, summary;
+  const std::vector<ComponentSet> ranking = EnumerateComponentSets(all, model, data, &whole);
+  REQUIRE(ranking.size() > 200);
+  double total = 0.0;
+  for (const ComponentSet& set : ranking) total += set.probability;
+  CHECK(total == doctest::Approx(1.0));
+  for (int max_sets : {1, 7, 50, 200}) {
+    CAPTURE(max_sets);
+    EnumerationOptions head = all;
+    head.max_sets = max_sets;
+    const std::vector<ComponentSet> best = EnumerateComponentSets(head, model, data, &summary);
+    REQUIRE(best.size() == static_cast<size_t>(max_sets));
+    for (int i = 0; i < max_sets; ++i) {
+      CHECK(best[i].sources == ranking[i].sources);
+      CHECK(best[i].viewpoint == ranking[i].viewpoint);
+      CHECK(best[i].probability == doctest::Approx(ranking[i].probability).epsilon(1e-12));
+    }
+    // Fewer leaves than the whole tree: the rising threshold prunes.
+    CHECK(summary.leaves < whole.leaves);
+  }
+}
+
 }  // namespace
 }  // namespace viewaware
