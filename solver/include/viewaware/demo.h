@@ -16,8 +16,9 @@
 namespace viewaware {
 
 // Bumped whenever the generator's output changes for the same options (2: circle_* rim
-// arcs), so that caches of generated datasets (the workbench's demo folder) are remade.
-constexpr int kDemoGeneratorVersion = 2;
+// arcs; 3: families), so that caches of generated datasets (the workbench's demo folder) are
+// remade.
+constexpr int kDemoGeneratorVersion = 3;
 
 struct DemoOptions {
   std::string category = "all";  // a built-in category name, or "all"
@@ -43,6 +44,10 @@ struct DemoPartTruth {
 
 struct DemoTruth {
   Camera camera;
+  // The object's structure style R (§4.1), e.g. chair "dining" | "office" | "stool"; each
+  // family has its own distribution of part styles, sizes and optional components. Empty
+  // in truth files written before families (the field is optional).
+  std::string family;
   std::vector<DemoPartTruth> parts;
 };
 

@@ -268,6 +268,7 @@ GeneratedImage GenerateImage(const DemoOptions& options, const std::string& cate
   GeneratedImage image;
   image.color = render.color;
   image.truth.camera = camera;
+  image.truth.family = object.family;
   LabelMeDocument& document = image.annotation;
   document.image_path = stem + ".png";
   document.image_width = options.width;
@@ -454,6 +455,7 @@ std::vector<DemoFileSummary> GenerateDemoDataset(const DemoOptions& options,
 std::string DemoTruthToJson(const DemoTruth& truth) {
   ordered_json root;
   root["camera"] = CameraToJson(truth.camera);
+  if (!truth.family.empty()) root["family"] = truth.family;
   ordered_json components = ordered_json::array();
   for (const DemoPartTruth& part : truth.parts) {
     components.push_back(ordered_json{{"component", part.component},
@@ -471,6 +473,7 @@ DemoTruth ParseDemoTruth(const std::string& json_text, const std::string& origin
   if (!root.is_object()) throw InputError(origin, "", "expected a JSON object at the top level");
   DemoTruth truth;
   truth.camera = ParseTruthCamera(Member(root, "camera", "camera", origin), origin);
+  if (root.contains("family")) truth.family = ReadString(root["family"], "family", origin);
   const nlohmann::json& components = Member(root, "components", "components", origin);
   if (!components.is_array()) throw InputError(origin, "components", "expected an array");
   for (size_t i = 0; i < components.size(); ++i) {

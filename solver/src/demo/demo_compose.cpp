@@ -100,8 +100,10 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
     if (type.name != spec.base_type) types.push_back(type.name);
   }
   int cases = 0;
-  for (int c = 0; c < std::min(kDemoComposeCases, n) && !types.empty(); ++c) {
-    const int base = c % n;
+  // Bases in image order; one with nothing to swap (a family without the other types) is
+  // passed over, so that every category gets its cases. Case c (0-based) is case_<c + 1>.
+  for (int base = 0; base < n && cases < kDemoComposeCases && !types.empty(); ++base) {
+    const int c = cases;
     std::vector<Swap> swaps;
     // Up to two types the base shows, each from the next image showing the same instances.
     for (size_t t = 0; t < types.size() && swaps.size() < 2; ++t) {

@@ -54,6 +54,7 @@ struct DemoPart {
 // The object of one image: its parts in a fixed order (the order of the truth file).
 struct DemoObject {
   std::string category;
+  std::string family;  // its structure style R, e.g. "dining", "office", "stool"
   std::vector<DemoPart> parts;
 };
 

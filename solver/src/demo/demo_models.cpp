@@ -142,11 +142,96 @@ std::vector<Vector2d> Shifted(std::vector<Vector2d> outline, const Vector2d& off
 }
 
 // ---------------------------------------------------------------------------------------------
+// Families: an object's structure style R (DemoObject::family). Each family has its own
+// distribution of part styles, sizes and optional components. The family is read off the
+// image's first stratum (no random number: the stream that follows is the same whatever the
+// family), optional components off what is left of it and the second stratum; each style is
+// one uniform variate (the same use of the stream as the UniformInt or Bernoulli it replaced).
+
+// A name and its probability; the weights of one list sum to 1.
+struct Weighted {
+  const char* name;
+  double weight;
+};
+
+// The index of the entry of `options` that u in [0, 1) falls in (cumulative weights).
+int WeightedIndex(const std::vector<Weighted>& options, double u, double* within = nullptr) {
+  double low = 0.0;
+  for (size_t i = 0; i + 1 < options.size(); ++i) {
+    if (u < low + options[i].weight) {
+      if (within) *within = (u - low) / options[i].weight;
+      return static_cast<int>(i);
+    }
+    low += options[i].weight;
+  }
+  if (within) *within = std::min(1.0, std::max(0.0, (u - low) / options.back().weight));
+  return static_cast<int>(options.size()) - 1;
+}
+
+std::string DrawStyle(const std::vector<Weighted>& options, DemoRandom* random) {
+  return options[WeightedIndex(options, random->Uniform01())].name;
+}
+
+// The family of one image and the rest of its first stratum, rescaled into [0, 1) within the
+// family's share (still stratified over the family's images).
+struct FamilyDraw {
+  int index = 0;
+  std::string name;
+  double within = 0.0;
+};
+
+FamilyDraw DrawFamily(const std::vector<Weighted>& families, double stratum) {
+  FamilyDraw draw;
+  draw.index = WeightedIndex(families, stratum, &draw.within);
+  draw.name = families[draw.index].name;
+  return draw;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Chair: seat faces -y, back at +y.
+
+// The chair families: dining chairs (legs and a slatted or ladder back, a carver's arms in one of
+// three), office chairs (a star or pedestal base, a tall rounded back, mostly arms) and
+// stools (legs, no back, no arms, a round seat high up).
+struct ChairFamily {
+  std::vector<Weighted> seat, back, legs, base, arm;
+  double leg_height_lo, leg_height_hi, seat_width_lo, seat_width_hi;
+};
+
+const std::vector<Weighted>& ChairFamilies() {
+  static const std::vector<Weighted> kFamilies = {{"dining", 0.5}, {"office", 0.25},
+                                                  {"stool", 0.25}};
+  return kFamilies;
+}
+
+const ChairFamily& ChairFamilyStyles(int family) {
+  static const ChairFamily kDining = {{{"box", 0.6}, {"rounded", 0.3}, {"round", 0.1}},
+                                      {{"slatted", 0.45}, {"ladder", 0.35}, {"solid", 0.1},
+                                       {"rounded", 0.1}},
+                                      {{"turned", 0.6}, {"tapered", 0.3}, {"straight", 0.1}},
+                                      {{"pedestal", 1.0}},
+                                      {{"box", 0.7}, {"rounded", 0.3}},
+                                      0.42, 0.48, 0.42, 0.50};
+  static const ChairFamily kOffice = {{{"rounded", 0.7}, {"box", 0.3}},
+                                      {{"rounded", 0.7}, {"solid", 0.3}},
+                                      {{"straight", 1.0}},
+                                      {{"star", 0.8}, {"pedestal", 0.2}},
+                                      {{"rounded", 0.8}, {"box", 0.2}},
+                                      0.40, 0.46, 0.48, 0.56};
+  static const ChairFamily kStool = {{{"round", 0.7}, {"box", 0.2}, {"rounded", 0.1}},
+                                     {{"solid", 1.0}},
+                                     {{"straight", 0.6}, {"tapered", 0.3}, {"turned", 0.1}},
+                                     {{"pedestal", 1.0}},
+                                     {{"box", 1.0}},
+                                     0.58, 0.70, 0.34, 0.42};
+  const ChairFamily* families[] = {&kDining, &kOffice, &kStool};
+  return *families[family];
+}
 
 struct ChairFrame {
   double leg_height, seat_width, seat_depth, seat_thickness;
   std::string seat_style;
+  const ChairFamily* family = nullptr;
   double seat_top() const { return leg_height + seat_thickness; }
 };
 
@@ -197,9 +282,11 @@ std::vector<std::pair<double, double>> TurnedLegProfile(double half_thickness,
 
 void AddChairLegs(const ChairFrame& chair, const DemoMaterial& material, DemoRandom* random,
                   std::vector<DemoPart>* parts) {
-  const std::string style = std::vector<std::string>{"straight", "tapered", "turned"}
-      [random->UniformInt(0, 2)];
-  const double thickness = random->Uniform(0.035, 0.055);
+  const std::string style = DrawStyle(chair.family->legs, random);
+  // Turned legs are the thickest, straight ones the thinnest.
+  const double thickness = style == "turned"    ? random->Uniform(0.05, 0.065)
+                           : style == "tapered" ? random->Uniform(0.04, 0.052)
+                                                : random->Uniform(0.03, 0.042);
   const auto profile = TurnedLegProfile(0.5 * thickness, random);
   const double hx = 0.5 * chair.seat_width, hy = 0.5 * chair.seat_depth;
   Vector2d leg_xy;
@@ -219,9 +306,10 @@ void AddChairLegs(const ChairFrame& chair, const DemoMaterial& material, DemoRan
 }
 
 DemoPart ChairBase(const ChairFrame& chair, const DemoMaterial& material, DemoRandom* random) {
-  const bool star = random->Bernoulli(0.5);
+  const bool star = DrawStyle(chair.family->base, random) == "star";
   DemoPart base = MakePart("base", 1, star ? "star" : "pedestal");
-  const double foot_radius = random->Uniform(0.18, 0.25);
+  // A star spreads wider than a pedestal's foot.
+  const double foot_radius = star ? random->Uniform(0.24, 0.3) : random->Uniform(0.16, 0.21);
   const double column_radius = random->Uniform(0.022, 0.035);
   const double plate_radius = random->Uniform(0.06, 0.1);
   if (star) {
@@ -259,15 +347,19 @@ std::vector<Vector2d> TopRoundedOutline(double half_width, double z0, double z1,
 }
 
 DemoPart ChairBack(const ChairFrame& chair, const DemoMaterial& material, DemoRandom* random) {
-  const std::string style = std::vector<std::string>{"solid", "rounded", "slatted", "ladder"}
-      [random->UniformInt(0, 3)];
+  const std::string style = DrawStyle(chair.family->back, random);
   DemoPart back = MakePart("back", 1, style);
   const bool round_seat = chair.seat_style == "round";
   const double hw = 0.5 * chair.seat_width * (round_seat ? 0.68 : random->Uniform(0.85, 1.0));
   const double hy = 0.5 * chair.seat_depth;
   const double y1 = round_seat ? 0.68 * hy : hy - random->Uniform(0.0, 0.015);
   const double y0 = y1 - random->Uniform(0.025, 0.045);
-  const double z0 = chair.seat_top(), z1 = z0 + random->Uniform(0.35, 0.55);
+  // Heights by style: a low solid panel, a slatted back, a tall ladder, an office back.
+  const double height = style == "solid"     ? random->Uniform(0.28, 0.36)
+                        : style == "slatted" ? random->Uniform(0.38, 0.46)
+                        : style == "ladder"  ? random->Uniform(0.48, 0.56)
+                                             : random->Uniform(0.58, 0.68);
+  const double z0 = chair.seat_top(), z1 = z0 + height;
   const DemoMaterial grain = WithGrain(material, kZ);
   if (style == "solid") {
     back.primitives.push_back(MakeBox({-hw, y0, z0}, {hw, y1, z1}, grain));
@@ -303,9 +395,9 @@ DemoPart ChairBack(const ChairFrame& chair, const DemoMaterial& material, DemoRa
 
 DemoPart ChairArm(const ChairFrame& chair, double back_front_y, const DemoMaterial& material,
                   DemoRandom* random) {
-  const bool rounded = random->Bernoulli(0.5);
+  const bool rounded = DrawStyle(chair.family->arm, random) == "rounded";
   DemoPart arm = MakePart("arm", 1, rounded ? "rounded" : "box");
-  const double width = random->Uniform(0.035, 0.05);
+  const double width = rounded ? random->Uniform(0.03, 0.04) : random->Uniform(0.045, 0.06);
   const double x0 = -0.5 * chair.seat_width, x1 = x0 + width;
   const double y0 = -0.5 * chair.seat_depth + random->Uniform(0.015, 0.05);
   const double y1 = back_front_y;
@@ -328,18 +420,22 @@ DemoPart ChairArm(const ChairFrame& chair, double back_front_y, const DemoMateri
 }
 
 DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
-  // 5.8 components per image (Table 2: 243 / 42): legs 80 %, arms 20 %.
-  const bool has_legs = strata.first < 0.8;
-  const bool has_arms = strata.second < 0.2;
+  // 5.8 components per image (Table 2: 243 / 42): dining chairs (6, a carver's arms in one
+  // of three), office chairs (3, arms in four of five) and stools (5).
+  const FamilyDraw family = DrawFamily(ChairFamilies(), strata.first);
   ChairFrame chair;
-  chair.leg_height = random->Uniform(0.40, 0.48);
-  chair.seat_width = random->Uniform(0.42, 0.55);
-  chair.seat_depth = random->Uniform(0.40, 0.50);
+  chair.family = &ChairFamilyStyles(family.index);
+  const bool has_legs = family.name != "office";
+  const bool has_back = family.name != "stool";
+  const bool has_arms = family.name == "dining"   ? strata.second < 0.35
+                        : family.name == "office" ? strata.second < 0.8
+                                                  : false;
+  chair.leg_height = random->Uniform(chair.family->leg_height_lo, chair.family->leg_height_hi);
+  chair.seat_width = random->Uniform(chair.family->seat_width_lo, chair.family->seat_width_hi);
+  chair.seat_depth = random->Uniform(0.85, 0.95) * chair.seat_width;
   chair.seat_thickness = random->Uniform(0.04, 0.08);
-  const std::vector<std::string> seat_styles =
-      has_arms ? std::vector<std::string>{"box", "rounded"}
-               : std::vector<std::string>{"box", "rounded", "round"};
-  chair.seat_style = seat_styles[random->UniformInt(0, seat_styles.size() - 1)];
+  chair.seat_style = DrawStyle(chair.family->seat, random);
+  if (has_arms && chair.seat_style == "round") chair.seat_style = "rounded";  // arms need a side
 
   const bool wooden = random->Bernoulli(0.6);
   const DemoMaterial frame_material =
@@ -348,16 +444,19 @@ DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
       random->Bernoulli(0.4) ? SampleMaterial(Palette::kFabric, random) : frame_material;
   DemoObject chair_object;
   chair_object.category = "chair";
+  chair_object.family = family.name;
   std::vector<DemoPart>& parts = chair_object.parts;
   parts.push_back(ChairSeat(chair, seat_material));
-  parts.push_back(ChairBack(chair, random->Bernoulli(0.3) ? seat_material : frame_material,
-                            random));
+  const bool back_like_seat = random->Bernoulli(0.3);
+  if (has_back) {
+    parts.push_back(ChairBack(chair, back_like_seat ? seat_material : frame_material, random));
+  }
   if (has_legs) {
     AddChairLegs(chair, frame_material, random, &parts);
   } else {
     parts.push_back(ChairBase(chair, SampleMaterial(Palette::kMetal, random), random));
   }
-  if (has_arms) {
+  if (has_arms) {  // only with a back (no stool has arms)
     const double back_front_y = parts[1].Bounds().min_corner().y();
     AddMirroredPair(ChairArm(chair, back_front_y, frame_material, random), &parts);
   }
@@ -367,6 +466,40 @@ DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Cup: body on the ground, handle at +y.
 
+// The cup families: mugs (a handle, no lid), teacups (short, wide, a handle), tumblers (tall,
+// narrow, no handle) and travel mugs (tall, a lid, a handle).
+struct CupFamily {
+  std::vector<Weighted> body, handle, lid;
+  double height_lo, height_hi, top_lo, top_hi;
+};
+
+const std::vector<Weighted>& CupFamilies() {
+  static const std::vector<Weighted> kFamilies = {{"mug", 0.45}, {"teacup", 0.25},
+                                                  {"tumbler", 0.12}, {"travel_mug", 0.18}};
+  return kFamilies;
+}
+
+const CupFamily& CupFamilyStyles(int family) {
+  static const CupFamily kMug = {{{"cylindrical", 0.7}, {"barrel", 0.2}, {"conical", 0.1}},
+                                 {{"torus", 0.7}, {"square", 0.3}},
+                                 {{"flat", 1.0}},
+                                 0.8, 1.0, 0.3, 0.37};
+  static const CupFamily kTeacup = {{{"conical", 0.7}, {"barrel", 0.2}, {"cylindrical", 0.1}},
+                                    {{"torus", 0.8}, {"square", 0.2}},
+                                    {{"flat", 1.0}},
+                                    0.5, 0.64, 0.38, 0.45};
+  static const CupFamily kTumbler = {{{"conical", 0.6}, {"cylindrical", 0.3}, {"barrel", 0.1}},
+                                     {{"torus", 1.0}},
+                                     {{"flat", 1.0}},
+                                     1.0, 1.2, 0.25, 0.31};
+  static const CupFamily kTravel = {{{"cylindrical", 0.6}, {"conical", 0.3}, {"barrel", 0.1}},
+                                    {{"square", 0.6}, {"torus", 0.4}},
+                                    {{"flat", 0.7}, {"dome", 0.3}},
+                                    0.95, 1.15, 0.28, 0.34};
+  const CupFamily* families[] = {&kMug, &kTeacup, &kTumbler, &kTravel};
+  return *families[family];
+}
+
 struct CupBody {
   double height;
   std::vector<LatheRing> outer;  // ascending z
@@ -374,10 +507,10 @@ struct CupBody {
   double top_radius;
 };
 
-CupBody CupBodyProfile(const std::string& style, DemoRandom* random) {
+CupBody CupBodyProfile(const std::string& style, const CupFamily& family, DemoRandom* random) {
   CupBody body;
-  body.height = random->Uniform(0.7, 1.0);
-  const double top = random->Uniform(0.28, 0.4);
+  body.height = random->Uniform(family.height_lo, family.height_hi);
+  const double top = random->Uniform(family.top_lo, family.top_hi);
   body.top_radius = top;
   const int steps = 8;
   for (int i = 0; i <= steps; ++i) {
@@ -426,9 +559,9 @@ DemoPart CupBodyPart(const std::string& style, const CupBody& body, bool lidded,
   return part;
 }
 
-DemoPart CupHandle(const CupBody& body, const std::string& body_style,
+DemoPart CupHandle(const CupBody& body, const std::string& body_style, const CupFamily& family,
                    const DemoMaterial& material, DemoRandom* random) {
-  const bool square = random->Bernoulli(0.35);
+  const bool square = DrawStyle(family.handle, random) == "square";
   DemoPart handle = MakePart("handle", 1, square ? "square" : "torus");
   const double y0 = body.max_radius;  // Side: touches the body's +y face
   const double h = body.height;
@@ -453,8 +586,9 @@ DemoPart CupHandle(const CupBody& body, const std::string& body_style,
   return handle;
 }
 
-DemoPart CupLid(const CupBody& body, const DemoMaterial& material, DemoRandom* random) {
-  const bool dome = random->Bernoulli(0.5);
+DemoPart CupLid(const CupBody& body, const CupFamily& family, const DemoMaterial& material,
+                DemoRandom* random) {
+  const bool dome = DrawStyle(family.lid, random) == "dome";
   DemoPart lid = MakePart("lid", 1, dome ? "dome" : "flat");
   const double z0 = body.height, r = body.top_radius * random->Uniform(1.0, 1.05);
   LatheFrame frame;
@@ -476,31 +610,65 @@ DemoPart CupLid(const CupBody& body, const DemoMaterial& material, DemoRandom* r
 
 DemoObject BuildCup(const DemoStrata& strata, DemoRandom* random) {
   // 2 components per image (Table 2: 44 / 22): a handle nearly always, a lid rarely.
-  const std::string style =
-      std::vector<std::string>{"cylindrical", "conical", "barrel"}[random->UniformInt(0, 2)];
-  const bool has_handle = strata.second < 0.92;
-  const bool has_lid = strata.first < 0.1;
-  const CupBody body = CupBodyProfile(style, random);
+  const FamilyDraw draw = DrawFamily(CupFamilies(), strata.first);
+  const CupFamily& family = CupFamilyStyles(draw.index);
+  const std::string style = DrawStyle(family.body, random);
+  const bool has_handle = draw.name != "tumbler";
+  const bool has_lid = draw.name == "travel_mug";
+  const CupBody body = CupBodyProfile(style, family, random);
   const DemoMaterial material = SampleMaterial(Palette::kCeramic, random);
   DemoMaterial handle_material = material;
   if (random->Bernoulli(0.3)) handle_material = SampleMaterial(Palette::kCeramic, random);
   handle_material.pattern = DemoPattern::kPlain;
   DemoObject cup;
   cup.category = "cup";
+  cup.family = draw.name;
   cup.parts.push_back(CupBodyPart(style, body, has_lid, material, random));
-  if (has_handle) cup.parts.push_back(CupHandle(body, style, handle_material, random));
-  if (has_lid) cup.parts.push_back(CupLid(body, SampleMaterial(Palette::kCeramic, random), random));
+  if (has_handle) cup.parts.push_back(CupHandle(body, style, family, handle_material, random));
+  if (has_lid) {
+    cup.parts.push_back(CupLid(body, family, SampleMaterial(Palette::kCeramic, random), random));
+  }
   return cup;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Lamp: base, pole, shade, finial stacked along z.
 
-DemoPart LampBase(const DemoMaterial& material, DemoRandom* random) {
-  const std::string style =
-      std::vector<std::string>{"disc", "dome", "box"}[random->UniformInt(0, 2)];
+// The lamp families: classic table lamps (a dome base, a turned pole, a drum shade, a finial
+// in one of four), modern ones (a box base, a straight pole, a conical shade) and floor lamps
+// (a wide disc base, a pole twice as long).
+struct LampFamily {
+  std::vector<Weighted> base, pole, shade;
+  double base_radius_lo, base_radius_hi, pole_lo, pole_hi;
+};
+
+const std::vector<Weighted>& LampFamilies() {
+  static const std::vector<Weighted> kFamilies = {{"classic", 0.45}, {"modern", 0.35},
+                                                  {"floor", 0.2}};
+  return kFamilies;
+}
+
+const LampFamily& LampFamilyStyles(int family) {
+  static const LampFamily kClassic = {{{"dome", 0.7}, {"disc", 0.2}, {"box", 0.1}},
+                                      {{"turned", 0.7}, {"tapered", 0.2}, {"straight", 0.1}},
+                                      {{"drum", 0.7}, {"dome", 0.2}, {"conical", 0.1}},
+                                      0.15, 0.2, 0.45, 0.58};
+  static const LampFamily kModern = {{{"box", 0.7}, {"disc", 0.2}, {"dome", 0.1}},
+                                     {{"straight", 0.7}, {"tapered", 0.3}},
+                                     {{"conical", 0.7}, {"dome", 0.2}, {"drum", 0.1}},
+                                     0.15, 0.2, 0.6, 0.75};
+  static const LampFamily kFloor = {{{"disc", 0.8}, {"dome", 0.2}},
+                                    {{"straight", 0.6}, {"tapered", 0.4}},
+                                    {{"conical", 0.5}, {"drum", 0.4}, {"dome", 0.1}},
+                                    0.22, 0.28, 1.1, 1.35};
+  const LampFamily* families[] = {&kClassic, &kModern, &kFloor};
+  return *families[family];
+}
+
+DemoPart LampBase(const LampFamily& family, const DemoMaterial& material, DemoRandom* random) {
+  const std::string style = DrawStyle(family.base, random);
   DemoPart base = MakePart("base", 1, style);
-  const double radius = random->Uniform(0.15, 0.23);
+  const double radius = random->Uniform(family.base_radius_lo, family.base_radius_hi);
   if (style == "disc") {
     const double h = random->Uniform(0.04, 0.08);
     base.primitives.push_back(MakeVerticalFrustum({0, 0}, 0.0, h, radius, 0.85 * radius,
@@ -520,9 +688,9 @@ DemoPart LampBase(const DemoMaterial& material, DemoRandom* random) {
   return base;
 }
 
-DemoPart LampPole(double z0, double z1, const DemoMaterial& material, DemoRandom* random) {
-  const std::string style =
-      std::vector<std::string>{"straight", "tapered", "turned"}[random->UniformInt(0, 2)];
+DemoPart LampPole(const LampFamily& family, double z0, double z1, const DemoMaterial& material,
+                  DemoRandom* random) {
+  const std::string style = DrawStyle(family.pole, random);
   DemoPart pole = MakePart("pole", 1, style);
   const double r = random->Uniform(0.012, 0.022);
   if (style == "straight") {
@@ -540,9 +708,9 @@ DemoPart LampPole(double z0, double z1, const DemoMaterial& material, DemoRandom
   return pole;
 }
 
-DemoPart LampShade(double z0, const DemoMaterial& material, DemoRandom* random) {
-  const std::string style =
-      std::vector<std::string>{"conical", "drum", "dome"}[random->UniformInt(0, 2)];
+DemoPart LampShade(const LampFamily& family, double z0, const DemoMaterial& material,
+                   DemoRandom* random) {
+  const std::string style = DrawStyle(family.shade, random);
   DemoPart shade = MakePart("shade", 1, style);
   const double h = random->Uniform(0.24, 0.36);
   const double r_bottom = random->Uniform(0.2, 0.3);
@@ -568,20 +736,25 @@ DemoPart LampShade(double z0, const DemoMaterial& material, DemoRandom* random) 
 }
 
 DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
-  // 3 components per image (Table 2: 90 / 30): base, pole and shade; a finial rarely.
-  const bool has_finial = strata.first < 0.12;
+  // 3 components per image (Table 2: 90 / 30): base, pole and shade; a finial rarely (a
+  // quarter of the classic lamps).
+  const FamilyDraw draw = DrawFamily(LampFamilies(), strata.first);
+  const LampFamily& family = LampFamilyStyles(draw.index);
+  const bool has_finial = draw.name == "classic" && draw.within < 0.25;
   const DemoMaterial stand = SampleMaterial(random->Bernoulli(0.5) ? Palette::kMetal
                                                                    : Palette::kCeramic, random);
   DemoObject lamp;
   lamp.category = "lamp";
-  lamp.parts.push_back(LampBase(stand, random));
+  lamp.family = draw.name;
+  lamp.parts.push_back(LampBase(family, stand, random));
   const double pole_bottom = lamp.parts[0].Bounds().max_corner().z();
-  const double pole_top = pole_bottom + random->Uniform(0.5, 0.75);
-  lamp.parts.push_back(LampPole(pole_bottom, pole_top,
+  const double pole_top = pole_bottom + random->Uniform(family.pole_lo, family.pole_hi);
+  lamp.parts.push_back(LampPole(family, pole_bottom, pole_top,
                                 random->Bernoulli(0.6) ? stand
                                                        : SampleMaterial(Palette::kMetal, random),
                                 random));
-  lamp.parts.push_back(LampShade(pole_top, SampleMaterial(Palette::kFabric, random), random));
+  lamp.parts.push_back(
+      LampShade(family, pole_top, SampleMaterial(Palette::kFabric, random), random));
   if (has_finial) {
     const double shade_top = lamp.parts[2].Bounds().max_corner().z();
     DemoPart finial = MakePart("finial", 1, "ball");
@@ -595,15 +768,48 @@ DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Robot: head on torso on legs or a wheeled base; arms beside the torso.
 
+// The robot families: walkers (boxy, block arms and legs), androids (round heads, tapered
+// torsos, tube arms, cylinder legs) and rovers (a wheeled base, arms in nine of ten).
+struct RobotFamily {
+  std::vector<Weighted> head, torso, arm, leg;
+  double torso_width_lo, torso_width_hi, torso_height_lo, torso_height_hi;
+};
+
+const std::vector<Weighted>& RobotFamilies() {
+  static const std::vector<Weighted> kFamilies = {{"walker", 0.4}, {"android", 0.4},
+                                                  {"rover", 0.2}};
+  return kFamilies;
+}
+
+const RobotFamily& RobotFamilyStyles(int family) {
+  static const RobotFamily kWalker = {{{"box", 0.7}, {"round", 0.2}, {"dome", 0.1}},
+                                      {{"box", 0.7}, {"tapered", 0.2}, {"barrel", 0.1}},
+                                      {{"block", 0.8}, {"tube", 0.2}},
+                                      {{"block", 0.8}, {"cylinder", 0.2}},
+                                      0.36, 0.42, 0.4, 0.5};
+  static const RobotFamily kAndroid = {{{"round", 0.6}, {"dome", 0.3}, {"box", 0.1}},
+                                       {{"tapered", 0.6}, {"barrel", 0.3}, {"box", 0.1}},
+                                       {{"tube", 0.8}, {"block", 0.2}},
+                                       {{"cylinder", 0.8}, {"block", 0.2}},
+                                       0.3, 0.35, 0.35, 0.42};
+  static const RobotFamily kRover = {{{"dome", 0.7}, {"box", 0.2}, {"round", 0.1}},
+                                     {{"barrel", 0.6}, {"box", 0.3}, {"tapered", 0.1}},
+                                     {{"tube", 0.5}, {"block", 0.5}},
+                                     {{"block", 1.0}},
+                                     0.32, 0.4, 0.38, 0.48};
+  const RobotFamily* families[] = {&kWalker, &kAndroid, &kRover};
+  return *families[family];
+}
+
 struct RobotFrame {
+  const RobotFamily* family = nullptr;
   double hip_z, torso_width, torso_depth, torso_height;
   double torso_top() const { return hip_z + torso_height; }
 };
 
 DemoPart RobotTorso(const RobotFrame& robot, const DemoMaterial& material,
                     const DemoMaterial& detail, DemoRandom* random) {
-  const std::string style =
-      std::vector<std::string>{"box", "barrel", "tapered"}[random->UniformInt(0, 2)];
+  const std::string style = DrawStyle(robot.family->torso, random);
   DemoPart torso = MakePart("torso", 1, style);
   const double hx = 0.5 * robot.torso_width, hy = 0.5 * robot.torso_depth;
   const double z0 = robot.hip_z, z1 = robot.torso_top();
@@ -628,8 +834,7 @@ DemoPart RobotTorso(const RobotFrame& robot, const DemoMaterial& material,
 
 DemoPart RobotHead(const RobotFrame& robot, const DemoMaterial& material,
                    const DemoMaterial& detail, DemoRandom* random) {
-  const std::string style =
-      std::vector<std::string>{"box", "dome", "round"}[random->UniformInt(0, 2)];
+  const std::string style = DrawStyle(robot.family->head, random);
   DemoPart head = MakePart("head", 1, style);
   const double z0 = robot.torso_top();
   const double neck = random->Uniform(0.02, 0.05);
@@ -676,7 +881,7 @@ DemoPart RobotHead(const RobotFrame& robot, const DemoMaterial& material,
 
 DemoPart RobotArm(const RobotFrame& robot, const DemoMaterial& material,
                   const DemoMaterial& detail, DemoRandom* random) {
-  const bool tube = random->Bernoulli(0.5);
+  const bool tube = DrawStyle(robot.family->arm, random) == "tube";
   DemoPart arm = MakePart("arm", 1, tube ? "tube" : "block");
   const double x1 = -0.5 * robot.torso_width;  // Side: touches the torso's -x face
   const double width = random->Uniform(0.06, 0.09);
@@ -705,7 +910,7 @@ DemoPart RobotArm(const RobotFrame& robot, const DemoMaterial& material,
 
 DemoPart RobotLeg(const RobotFrame& robot, const DemoMaterial& material,
                   const DemoMaterial& detail, DemoRandom* random) {
-  const bool cylinder = random->Bernoulli(0.5);
+  const bool cylinder = DrawStyle(robot.family->leg, random) == "cylinder";
   DemoPart leg = MakePart("leg", 1, cylinder ? "cylinder" : "block");
   const double x = -robot.torso_width * random->Uniform(0.22, 0.3);
   const double width = random->Uniform(0.07, 0.1);
@@ -747,19 +952,23 @@ DemoPart RobotBase(const RobotFrame& robot, const DemoMaterial& material,
 }
 
 DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
-  // 5.7 components per image (Table 2: 130 / 23): legs 80 %, arms 95 %.
-  const bool has_legs = strata.first < 0.8;
-  const bool has_arms = strata.second < 0.95;
+  // 5.7 components per image (Table 2: 130 / 23): walkers and androids 6, rovers 5 or 3.
+  const FamilyDraw draw = DrawFamily(RobotFamilies(), strata.first);
+  const bool has_legs = draw.name != "rover";
+  const bool has_arms = draw.name != "rover" || strata.second < 0.9;
   RobotFrame robot;
+  robot.family = &RobotFamilyStyles(draw.index);
   robot.hip_z = has_legs ? random->Uniform(0.28, 0.4) : random->Uniform(0.18, 0.26);
-  robot.torso_width = random->Uniform(0.3, 0.42);
+  robot.torso_width = random->Uniform(robot.family->torso_width_lo, robot.family->torso_width_hi);
   robot.torso_depth = random->Uniform(0.2, 0.28);
-  robot.torso_height = random->Uniform(0.35, 0.5);
+  robot.torso_height =
+      random->Uniform(robot.family->torso_height_lo, robot.family->torso_height_hi);
   const DemoMaterial body = SampleMaterial(random->Bernoulli(0.5) ? Palette::kToy
                                                                   : Palette::kMetal, random);
   const DemoMaterial detail = SampleMaterial(Palette::kToy, random);
   DemoObject object;
   object.category = "robot";
+  object.family = draw.name;
   object.parts.push_back(RobotHead(robot, body, detail, random));
   object.parts.push_back(RobotTorso(robot, body, detail, random));
   if (has_arms) AddMirroredPair(RobotArm(robot, body, detail, random), &object.parts);
@@ -774,14 +983,45 @@ DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Toy plane: fuselage along y, nose at -y, resting on the ground.
 
+// The toy plane families: propeller planes (straight wings, a fin), jets (long, swept wings,
+// no propeller) and cargo planes (a boxy fuselage, a T-tail).
+struct PlaneFamily {
+  std::vector<Weighted> fuselage, wing, tail;
+  double length_lo, length_hi;
+};
+
+const std::vector<Weighted>& PlaneFamilies() {
+  static const std::vector<Weighted> kFamilies = {{"propeller", 0.2}, {"jet", 0.45},
+                                                  {"cargo", 0.35}};
+  return kFamilies;
+}
+
+const PlaneFamily& PlaneFamilyStyles(int family) {
+  static const PlaneFamily kPropeller = {{{"round", 0.8}, {"boxy", 0.2}},
+                                         {{"straight", 0.7}, {"tapered", 0.3}},
+                                         {{"fin", 0.8}, {"t_tail", 0.2}},
+                                         1.2, 1.35};
+  static const PlaneFamily kJet = {{{"round", 0.9}, {"boxy", 0.1}},
+                                   {{"swept", 0.7}, {"tapered", 0.3}},
+                                   {{"fin", 0.6}, {"t_tail", 0.4}},
+                                   1.45, 1.6};
+  static const PlaneFamily kCargo = {{{"boxy", 0.8}, {"round", 0.2}},
+                                     {{"straight", 0.5}, {"tapered", 0.5}},
+                                     {{"t_tail", 0.8}, {"fin", 0.2}},
+                                     1.3, 1.5};
+  const PlaneFamily* families[] = {&kPropeller, &kJet, &kCargo};
+  return *families[family];
+}
+
 struct PlaneFrame {
+  const PlaneFamily* family = nullptr;
   double length, half_width, center_z, top_z;
   double nose_y() const { return -0.5 * length; }
   double tail_y() const { return 0.5 * length; }
 };
 
 DemoPart PlaneFuselage(PlaneFrame* plane, const DemoMaterial& material, DemoRandom* random) {
-  const bool boxy = random->Bernoulli(0.35);
+  const bool boxy = DrawStyle(plane->family->fuselage, random) == "boxy";
   DemoPart fuselage = MakePart("fuselage", 1, boxy ? "boxy" : "round");
   const double length = plane->length;
   if (boxy) {
@@ -818,8 +1058,7 @@ DemoPart PlaneFuselage(PlaneFrame* plane, const DemoMaterial& material, DemoRand
 
 // The wing at +x (instance 2); the caller mirrors it to make instance 1.
 DemoPart PlaneWing(const PlaneFrame& plane, const DemoMaterial& material, DemoRandom* random) {
-  const std::string style =
-      std::vector<std::string>{"straight", "tapered", "swept"}[random->UniformInt(0, 2)];
+  const std::string style = DrawStyle(plane.family->wing, random);
   DemoPart wing = MakePart("wing", 1, style);
   const double length = plane.length;
   const double root_chord = random->Uniform(0.2, 0.28) * length;
@@ -844,7 +1083,7 @@ DemoPart PlaneWing(const PlaneFrame& plane, const DemoMaterial& material, DemoRa
 }
 
 DemoPart PlaneTail(const PlaneFrame& plane, const DemoMaterial& material, DemoRandom* random) {
-  const bool t_tail = random->Bernoulli(0.5);
+  const bool t_tail = DrawStyle(plane.family->tail, random) == "t_tail";
   DemoPart tail = MakePart("tail", 1, t_tail ? "t_tail" : "fin");
   const double chord = random->Uniform(0.15, 0.22) * plane.length;
   const double height = random->Uniform(0.16, 0.26);
@@ -900,13 +1139,16 @@ DemoPart PlanePropeller(const PlaneFrame& plane, const DemoMaterial& material,
 
 DemoObject BuildToyPlane(const DemoStrata& strata, DemoRandom* random) {
   // 4.2 components per image (Table 2: 63 / 15): a propeller in one of five.
-  const bool has_propeller = strata.first < 0.2;
+  const FamilyDraw draw = DrawFamily(PlaneFamilies(), strata.first);
+  const bool has_propeller = draw.name == "propeller";
   PlaneFrame plane;
-  plane.length = random->Uniform(1.2, 1.6);
+  plane.family = &PlaneFamilyStyles(draw.index);
+  plane.length = random->Uniform(plane.family->length_lo, plane.family->length_hi);
   const DemoMaterial body = SampleMaterial(Palette::kToy, random);
   const DemoMaterial wings = random->Bernoulli(0.5) ? body : SampleMaterial(Palette::kToy, random);
   DemoObject object;
   object.category = "toy_plane";
+  object.family = draw.name;
   object.parts.push_back(PlaneFuselage(&plane, body, random));
   const DemoPart wing_at_positive_x = PlaneWing(plane, wings, random);
   object.parts.push_back(MirroredInX(wing_at_positive_x, 1));
