@@ -3,8 +3,10 @@
 # dataset into out/demo, load and inspect every file (a summary table per category), evaluate
 # calibration and cuboid fitting against the generated truth, compose one case both ways
 # (§3.3: direct and view-aware) with a side-by-side picture direct | view-aware | truth and
-# the evaluate-compose medians over every compose case, and render the workbench's guided
-# tour headlessly into out/tour (one PNG per step).
+# the evaluate-compose medians over every compose case, train the chairs' Bayesian network
+# and synthesise 24 new chairs (§4: out/synthesis/contact_sheet.png, labelled with their
+# probabilities, and the histograms of Fig. 13), and render the workbench's guided tour
+# headlessly into out/tour (one PNG per step).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/scripts/build.sh"
@@ -24,6 +26,37 @@ echo "compositing against the true composites (medians over every case, colour o
 "$build/workbench/viewaware" evaluate-compose "$out/demo" --pictures "$out/compose/pictures"
 cp "$out/compose/pictures/chair_case_01.png" "$out/compose/case_01.side_by_side.png"
 echo "direct | view-aware | truth: $out/compose/case_01.side_by_side.png" >&2
+# Synthesis (§4): learn the chairs' Bayesian network, synthesise the 24 most probable new
+# component sets, and lay them out on one contact sheet labelled with their probabilities.
+synth="$out/synthesis"
+mkdir -p "$synth"
+echo >&2
+"$build/workbench/viewaware" train "$out/demo/chair" --out "$synth/chair.model.json" --json \
+  > "$synth/train.json"
+python3 - "$synth/train.json" >&2 <<'PY'
+import json, sys
+report = json.load(open(sys.argv[1]))
+chosen = report["chosen"]
+print("learnt structure: R=%d, S=%s" % (chosen["R"], chosen["S"]))
+if "ari_family" in report:
+    print("against the truth (adjusted Rand index): family %.2f, style %.2f (median over types)"
+          % (report["ari_family"], report["ari_style"] or 0.0))
+PY
+rm -rf "$synth/chair"
+"$build/workbench/viewaware" synthesize "$synth/chair.model.json" --out "$synth/chair" --count 24
+labelled=()
+while IFS=$'\t' read -r file label; do
+  labelled+=(-label "$label" "$synth/chair/$file")
+done < <(python3 - "$synth/chair/manifest.json" <<'PY'
+import json, sys
+for o in json.load(open(sys.argv[1]))["objects"]:
+    print("%s\tp=%.2g %s" % (o["file"], o["probability"], "new" if o["new"] else "seen"))
+PY
+)
+montage "${labelled[@]}" -tile 6x -geometry 240x180+4+4 -pointsize 14 \
+  "$synth/contact_sheet.png"
+echo "synthesised chairs (probabilities as labels): $synth/contact_sheet.png" >&2
+echo "histograms (components and source images per object): $synth/chair/histograms.png" >&2
 # The tour: DISPLAY unset so it never needs a screen; EGL, else OSMesa.
 env -u DISPLAY LP_NUM_THREADS=2 "$build/workbench/workbench" --headless --tour \
   --demo-dir "$out/workbench-demo" --out "$out/tour"

@@ -16,7 +16,7 @@
 namespace viewaware {
 
 // Bumped whenever the generator's output changes for the same options (2: circle_* rim
-// arcs; 3: families), so that caches of generated datasets (the workbench's demo folder) are
+// arcs; 3: families, canonical viewpoints), so that caches of generated datasets (the workbench's demo folder) are
 // remade.
 constexpr int kDemoGeneratorVersion = 3;
 

@@ -128,20 +128,25 @@ Camera SampleCamera(const DemoObject& object, const std::vector<Vector3d>& frami
   const Vector3d center = 0.5 * (lo + hi);
   double radius = 0.0;
   for (const Vector3d& p : framing_points) radius = std::max(radius, (p - center).norm());
-  // Three-quarter views, away from the axis-aligned ones. Cups are seen from their sides, in
-  // front of or behind the handle (+y), so that the handle shows beside the body.
-  double azimuth = random->Uniform(20.0, 70.0);
+  // Three-quarter views, away from the axis-aligned ones, around a few canonical viewpoints
+  // (front left, front right) as in catalogue photographs: the synthesis network's
+  // P(S_l | R, V) needs several images per viewpoint cluster V (§4.1). Drawn over the wide
+  // ranges of generator version 2 (azimuth 20-70 degrees, elevation 10-40, focal 500-1100 px),
+  // mean shift found 9 to 17 clusters in 15 to 42 images, and BIC then kept one style per
+  // type. Cups are seen from their sides, in front of or behind the handle (+y), so that the
+  // handle shows beside the body.
+  double azimuth = random->Uniform(32.0, 48.0);
   if (object.category == "robot") {
-    azimuth = random->Uniform(15.0, 45.0);  // nearer the front: the far arm stays in view
+    azimuth = random->Uniform(22.0, 36.0);  // nearer the front: the far arm stays in view
   } else if (object.category == "cup") {
-    azimuth = random->Uniform(45.0, 78.0);
+    azimuth = random->Uniform(55.0, 70.0);
     if (random->Bernoulli(0.5)) azimuth = 180.0 - azimuth;
   }
   if (random->Bernoulli(0.5)) azimuth = -azimuth;
-  const double elevation = random->Uniform(10.0, 40.0);
-  const double focal = random->Uniform(500.0, 1100.0) * width / 640.0;
+  const double elevation = random->Uniform(18.0, 30.0);
+  const double focal = random->Uniform(720.0, 880.0) * width / 640.0;
   const double roll = random->Uniform(-2.0, 2.0);
-  const double fill = random->Uniform(0.75, 0.95);  // of the tightest framing
+  const double fill = random->Uniform(0.82, 0.9);  // of the tightest framing
   const Vector3d target = center + 0.05 * radius * Vector3d(random->Uniform(-1, 1),
                                                             random->Uniform(-1, 1),
                                                             random->Uniform(-1, 1));

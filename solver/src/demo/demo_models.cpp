@@ -143,7 +143,8 @@ std::vector<Vector2d> Shifted(std::vector<Vector2d> outline, const Vector2d& off
 
 // ---------------------------------------------------------------------------------------------
 // Families: an object's structure style R (DemoObject::family). Each family has its own
-// distribution of part styles, sizes and optional components. The family is read off the
+// distribution of part styles and optional components; a part's size depends on its style
+// alone (as C_l on S_l in the network of §4.1), so the family shows through the styles. The family is read off the
 // image's first stratum (no random number: the stream that follows is the same whatever the
 // family), optional components off what is left of it and the second stratum; each style is
 // one uniform variate (the same use of the stream as the UniformInt or Bernoulli it replaced).
@@ -192,10 +193,9 @@ FamilyDraw DrawFamily(const std::vector<Weighted>& families, double stratum) {
 
 // The chair families: dining chairs (legs and a slatted or ladder back, a carver's arms in one of
 // three), office chairs (a star or pedestal base, a tall rounded back, mostly arms) and
-// stools (legs, no back, no arms, a round seat high up).
+// stools (straight legs, a small round seat, no back, no arms).
 struct ChairFamily {
   std::vector<Weighted> seat, back, legs, base, arm;
-  double leg_height_lo, leg_height_hi, seat_width_lo, seat_width_hi;
 };
 
 const std::vector<Weighted>& ChairFamilies() {
@@ -210,20 +210,17 @@ const ChairFamily& ChairFamilyStyles(int family) {
                                        {"rounded", 0.1}},
                                       {{"turned", 0.6}, {"tapered", 0.3}, {"straight", 0.1}},
                                       {{"pedestal", 1.0}},
-                                      {{"box", 0.7}, {"rounded", 0.3}},
-                                      0.42, 0.48, 0.42, 0.50};
+                                      {{"box", 0.7}, {"rounded", 0.3}}};
   static const ChairFamily kOffice = {{{"rounded", 0.7}, {"box", 0.3}},
                                       {{"rounded", 0.7}, {"solid", 0.3}},
                                       {{"straight", 1.0}},
                                       {{"star", 0.8}, {"pedestal", 0.2}},
-                                      {{"rounded", 0.8}, {"box", 0.2}},
-                                      0.40, 0.46, 0.48, 0.56};
+                                      {{"rounded", 0.8}, {"box", 0.2}}};
   static const ChairFamily kStool = {{{"round", 0.7}, {"box", 0.2}, {"rounded", 0.1}},
                                      {{"solid", 1.0}},
                                      {{"straight", 0.6}, {"tapered", 0.3}, {"turned", 0.1}},
                                      {{"pedestal", 1.0}},
-                                     {{"box", 1.0}},
-                                     0.58, 0.70, 0.34, 0.42};
+                                     {{"box", 1.0}}};
   const ChairFamily* families[] = {&kDining, &kOffice, &kStool};
   return *families[family];
 }
@@ -430,12 +427,15 @@ DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
   const bool has_arms = family.name == "dining"   ? strata.second < 0.35
                         : family.name == "office" ? strata.second < 0.8
                                                   : false;
-  chair.leg_height = random->Uniform(chair.family->leg_height_lo, chair.family->leg_height_hi);
-  chair.seat_width = random->Uniform(chair.family->seat_width_lo, chair.family->seat_width_hi);
-  chair.seat_depth = random->Uniform(0.85, 0.95) * chair.seat_width;
-  chair.seat_thickness = random->Uniform(0.04, 0.08);
   chair.seat_style = DrawStyle(chair.family->seat, random);
   if (has_arms && chair.seat_style == "round") chair.seat_style = "rounded";  // arms need a side
+  chair.leg_height = random->Uniform(0.40, 0.48);
+  // Widths by style: a small round seat, a box one, a wide rounded (upholstered) one.
+  chair.seat_width = chair.seat_style == "round" ? random->Uniform(0.34, 0.41)
+                     : chair.seat_style == "box" ? random->Uniform(0.42, 0.49)
+                                                 : random->Uniform(0.5, 0.57);
+  chair.seat_depth = random->Uniform(0.85, 0.95) * chair.seat_width;
+  chair.seat_thickness = random->Uniform(0.04, 0.08);
 
   const bool wooden = random->Bernoulli(0.6);
   const DemoMaterial frame_material =
@@ -466,11 +466,10 @@ DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Cup: body on the ground, handle at +y.
 
-// The cup families: mugs (a handle, no lid), teacups (short, wide, a handle), tumblers (tall,
-// narrow, no handle) and travel mugs (tall, a lid, a handle).
+// The cup families: mugs (cylindrical, a handle, no lid), teacups (conical, a handle),
+// tumblers (no handle) and travel mugs (a lid, a handle).
 struct CupFamily {
   std::vector<Weighted> body, handle, lid;
-  double height_lo, height_hi, top_lo, top_hi;
 };
 
 const std::vector<Weighted>& CupFamilies() {
@@ -482,20 +481,16 @@ const std::vector<Weighted>& CupFamilies() {
 const CupFamily& CupFamilyStyles(int family) {
   static const CupFamily kMug = {{{"cylindrical", 0.7}, {"barrel", 0.2}, {"conical", 0.1}},
                                  {{"torus", 0.7}, {"square", 0.3}},
-                                 {{"flat", 1.0}},
-                                 0.8, 1.0, 0.3, 0.37};
+                                 {{"flat", 1.0}}};
   static const CupFamily kTeacup = {{{"conical", 0.7}, {"barrel", 0.2}, {"cylindrical", 0.1}},
                                     {{"torus", 0.8}, {"square", 0.2}},
-                                    {{"flat", 1.0}},
-                                    0.5, 0.64, 0.38, 0.45};
+                                    {{"flat", 1.0}}};
   static const CupFamily kTumbler = {{{"conical", 0.6}, {"cylindrical", 0.3}, {"barrel", 0.1}},
                                      {{"torus", 1.0}},
-                                     {{"flat", 1.0}},
-                                     1.0, 1.2, 0.25, 0.31};
+                                     {{"flat", 1.0}}};
   static const CupFamily kTravel = {{{"cylindrical", 0.6}, {"conical", 0.3}, {"barrel", 0.1}},
                                     {{"square", 0.6}, {"torus", 0.4}},
-                                    {{"flat", 0.7}, {"dome", 0.3}},
-                                    0.95, 1.15, 0.28, 0.34};
+                                    {{"flat", 0.7}, {"dome", 0.3}}};
   const CupFamily* families[] = {&kMug, &kTeacup, &kTumbler, &kTravel};
   return *families[family];
 }
@@ -507,10 +502,16 @@ struct CupBody {
   double top_radius;
 };
 
-CupBody CupBodyProfile(const std::string& style, const CupFamily& family, DemoRandom* random) {
+CupBody CupBodyProfile(const std::string& style, DemoRandom* random) {
+  // Proportions by style: a short wide conical (tea) cup, a cylindrical mug, a tall narrow
+  // barrel.
   CupBody body;
-  body.height = random->Uniform(family.height_lo, family.height_hi);
-  const double top = random->Uniform(family.top_lo, family.top_hi);
+  body.height = style == "conical"       ? random->Uniform(0.5, 0.64)
+                : style == "cylindrical" ? random->Uniform(0.78, 0.95)
+                                         : random->Uniform(1.02, 1.18);
+  const double top = style == "conical"       ? random->Uniform(0.38, 0.45)
+                     : style == "cylindrical" ? random->Uniform(0.31, 0.37)
+                                              : random->Uniform(0.25, 0.3);
   body.top_radius = top;
   const int steps = 8;
   for (int i = 0; i <= steps; ++i) {
@@ -615,7 +616,7 @@ DemoObject BuildCup(const DemoStrata& strata, DemoRandom* random) {
   const std::string style = DrawStyle(family.body, random);
   const bool has_handle = draw.name != "tumbler";
   const bool has_lid = draw.name == "travel_mug";
-  const CupBody body = CupBodyProfile(style, family, random);
+  const CupBody body = CupBodyProfile(style, random);
   const DemoMaterial material = SampleMaterial(Palette::kCeramic, random);
   DemoMaterial handle_material = material;
   if (random->Bernoulli(0.3)) handle_material = SampleMaterial(Palette::kCeramic, random);
@@ -636,10 +637,9 @@ DemoObject BuildCup(const DemoStrata& strata, DemoRandom* random) {
 
 // The lamp families: classic table lamps (a dome base, a turned pole, a drum shade, a finial
 // in one of four), modern ones (a box base, a straight pole, a conical shade) and floor lamps
-// (a wide disc base, a pole twice as long).
+// (a wide disc base, a long tapered pole).
 struct LampFamily {
   std::vector<Weighted> base, pole, shade;
-  double base_radius_lo, base_radius_hi, pole_lo, pole_hi;
 };
 
 const std::vector<Weighted>& LampFamilies() {
@@ -650,17 +650,14 @@ const std::vector<Weighted>& LampFamilies() {
 
 const LampFamily& LampFamilyStyles(int family) {
   static const LampFamily kClassic = {{{"dome", 0.7}, {"disc", 0.2}, {"box", 0.1}},
-                                      {{"turned", 0.7}, {"tapered", 0.2}, {"straight", 0.1}},
-                                      {{"drum", 0.7}, {"dome", 0.2}, {"conical", 0.1}},
-                                      0.15, 0.2, 0.45, 0.58};
+                                      {{"turned", 0.7}, {"straight", 0.2}, {"tapered", 0.1}},
+                                      {{"drum", 0.7}, {"dome", 0.2}, {"conical", 0.1}}};
   static const LampFamily kModern = {{{"box", 0.7}, {"disc", 0.2}, {"dome", 0.1}},
-                                     {{"straight", 0.7}, {"tapered", 0.3}},
-                                     {{"conical", 0.7}, {"dome", 0.2}, {"drum", 0.1}},
-                                     0.15, 0.2, 0.6, 0.75};
+                                     {{"straight", 0.8}, {"tapered", 0.1}, {"turned", 0.1}},
+                                     {{"conical", 0.7}, {"dome", 0.2}, {"drum", 0.1}}};
   static const LampFamily kFloor = {{{"disc", 0.8}, {"dome", 0.2}},
-                                    {{"straight", 0.6}, {"tapered", 0.4}},
-                                    {{"conical", 0.5}, {"drum", 0.4}, {"dome", 0.1}},
-                                    0.22, 0.28, 1.1, 1.35};
+                                    {{"tapered", 0.8}, {"straight", 0.2}},
+                                    {{"conical", 0.5}, {"drum", 0.4}, {"dome", 0.1}}};
   const LampFamily* families[] = {&kClassic, &kModern, &kFloor};
   return *families[family];
 }
@@ -668,7 +665,9 @@ const LampFamily& LampFamilyStyles(int family) {
 DemoPart LampBase(const LampFamily& family, const DemoMaterial& material, DemoRandom* random) {
   const std::string style = DrawStyle(family.base, random);
   DemoPart base = MakePart("base", 1, style);
-  const double radius = random->Uniform(family.base_radius_lo, family.base_radius_hi);
+  // A wide disc (a floor lamp's), a dome, a box.
+  const double radius =
+      style == "disc" ? random->Uniform(0.22, 0.28) : random->Uniform(0.15, 0.2);
   if (style == "disc") {
     const double h = random->Uniform(0.04, 0.08);
     base.primitives.push_back(MakeVerticalFrustum({0, 0}, 0.0, h, radius, 0.85 * radius,
@@ -688,9 +687,8 @@ DemoPart LampBase(const LampFamily& family, const DemoMaterial& material, DemoRa
   return base;
 }
 
-DemoPart LampPole(const LampFamily& family, double z0, double z1, const DemoMaterial& material,
+DemoPart LampPole(const std::string& style, double z0, double z1, const DemoMaterial& material,
                   DemoRandom* random) {
-  const std::string style = DrawStyle(family.pole, random);
   DemoPart pole = MakePart("pole", 1, style);
   const double r = random->Uniform(0.012, 0.022);
   if (style == "straight") {
@@ -748,8 +746,12 @@ DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
   lamp.family = draw.name;
   lamp.parts.push_back(LampBase(family, stand, random));
   const double pole_bottom = lamp.parts[0].Bounds().max_corner().z();
-  const double pole_top = pole_bottom + random->Uniform(family.pole_lo, family.pole_hi);
-  lamp.parts.push_back(LampPole(family, pole_bottom, pole_top,
+  // Lengths by style: a short turned pole, a straight one, a long tapered (floor) one.
+  const std::string pole_style = DrawStyle(family.pole, random);
+  const double pole_top = pole_bottom + (pole_style == "turned"     ? random->Uniform(0.42, 0.55)
+                                         : pole_style == "straight" ? random->Uniform(0.6, 0.78)
+                                                                    : random->Uniform(1.05, 1.3));
+  lamp.parts.push_back(LampPole(pole_style, pole_bottom, pole_top,
                                 random->Bernoulli(0.6) ? stand
                                                        : SampleMaterial(Palette::kMetal, random),
                                 random));
@@ -772,7 +774,6 @@ DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
 // torsos, tube arms, cylinder legs) and rovers (a wheeled base, arms in nine of ten).
 struct RobotFamily {
   std::vector<Weighted> head, torso, arm, leg;
-  double torso_width_lo, torso_width_hi, torso_height_lo, torso_height_hi;
 };
 
 const std::vector<Weighted>& RobotFamilies() {
@@ -785,31 +786,29 @@ const RobotFamily& RobotFamilyStyles(int family) {
   static const RobotFamily kWalker = {{{"box", 0.7}, {"round", 0.2}, {"dome", 0.1}},
                                       {{"box", 0.7}, {"tapered", 0.2}, {"barrel", 0.1}},
                                       {{"block", 0.8}, {"tube", 0.2}},
-                                      {{"block", 0.8}, {"cylinder", 0.2}},
-                                      0.36, 0.42, 0.4, 0.5};
+                                      {{"block", 0.8}, {"cylinder", 0.2}}};
   static const RobotFamily kAndroid = {{{"round", 0.6}, {"dome", 0.3}, {"box", 0.1}},
                                        {{"tapered", 0.6}, {"barrel", 0.3}, {"box", 0.1}},
                                        {{"tube", 0.8}, {"block", 0.2}},
-                                       {{"cylinder", 0.8}, {"block", 0.2}},
-                                       0.3, 0.35, 0.35, 0.42};
+                                       {{"cylinder", 0.8}, {"block", 0.2}}};
   static const RobotFamily kRover = {{{"dome", 0.7}, {"box", 0.2}, {"round", 0.1}},
                                      {{"barrel", 0.6}, {"box", 0.3}, {"tapered", 0.1}},
                                      {{"tube", 0.5}, {"block", 0.5}},
-                                     {{"block", 1.0}},
-                                     0.32, 0.4, 0.38, 0.48};
+                                     {{"block", 1.0}}};
   const RobotFamily* families[] = {&kWalker, &kAndroid, &kRover};
   return *families[family];
 }
 
 struct RobotFrame {
   const RobotFamily* family = nullptr;
+  std::string torso_style;
   double hip_z, torso_width, torso_depth, torso_height;
   double torso_top() const { return hip_z + torso_height; }
 };
 
 DemoPart RobotTorso(const RobotFrame& robot, const DemoMaterial& material,
                     const DemoMaterial& detail, DemoRandom* random) {
-  const std::string style = DrawStyle(robot.family->torso, random);
+  const std::string& style = robot.torso_style;
   DemoPart torso = MakePart("torso", 1, style);
   const double hx = 0.5 * robot.torso_width, hy = 0.5 * robot.torso_depth;
   const double z0 = robot.hip_z, z1 = robot.torso_top();
@@ -959,10 +958,14 @@ DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
   RobotFrame robot;
   robot.family = &RobotFamilyStyles(draw.index);
   robot.hip_z = has_legs ? random->Uniform(0.28, 0.4) : random->Uniform(0.18, 0.26);
-  robot.torso_width = random->Uniform(robot.family->torso_width_lo, robot.family->torso_width_hi);
+  // Proportions by torso style: a wide box, a narrow tapered chest, a barrel between.
+  robot.torso_style = DrawStyle(robot.family->torso, random);
+  const bool box = robot.torso_style == "box", tapered = robot.torso_style == "tapered";
+  robot.torso_width = box ? random->Uniform(0.37, 0.43)
+                      : tapered ? random->Uniform(0.29, 0.34) : random->Uniform(0.32, 0.38);
   robot.torso_depth = random->Uniform(0.2, 0.28);
-  robot.torso_height =
-      random->Uniform(robot.family->torso_height_lo, robot.family->torso_height_hi);
+  robot.torso_height = box ? random->Uniform(0.42, 0.5)
+                       : tapered ? random->Uniform(0.34, 0.4) : random->Uniform(0.38, 0.45);
   const DemoMaterial body = SampleMaterial(random->Bernoulli(0.5) ? Palette::kToy
                                                                   : Palette::kMetal, random);
   const DemoMaterial detail = SampleMaterial(Palette::kToy, random);
@@ -983,11 +986,10 @@ DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Toy plane: fuselage along y, nose at -y, resting on the ground.
 
-// The toy plane families: propeller planes (straight wings, a fin), jets (long, swept wings,
-// no propeller) and cargo planes (a boxy fuselage, a T-tail).
+// The toy plane families: propeller planes (straight wings, a fin), jets (swept wings, no
+// propeller) and cargo planes (a boxy fuselage, a T-tail).
 struct PlaneFamily {
   std::vector<Weighted> fuselage, wing, tail;
-  double length_lo, length_hi;
 };
 
 const std::vector<Weighted>& PlaneFamilies() {
@@ -999,16 +1001,13 @@ const std::vector<Weighted>& PlaneFamilies() {
 const PlaneFamily& PlaneFamilyStyles(int family) {
   static const PlaneFamily kPropeller = {{{"round", 0.8}, {"boxy", 0.2}},
                                          {{"straight", 0.7}, {"tapered", 0.3}},
-                                         {{"fin", 0.8}, {"t_tail", 0.2}},
-                                         1.2, 1.35};
+                                         {{"fin", 0.8}, {"t_tail", 0.2}}};
   static const PlaneFamily kJet = {{{"round", 0.9}, {"boxy", 0.1}},
                                    {{"swept", 0.7}, {"tapered", 0.3}},
-                                   {{"fin", 0.6}, {"t_tail", 0.4}},
-                                   1.45, 1.6};
+                                   {{"fin", 0.6}, {"t_tail", 0.4}}};
   static const PlaneFamily kCargo = {{{"boxy", 0.8}, {"round", 0.2}},
                                      {{"straight", 0.5}, {"tapered", 0.5}},
-                                     {{"t_tail", 0.8}, {"fin", 0.2}},
-                                     1.3, 1.5};
+                                     {{"t_tail", 0.8}, {"fin", 0.2}}};
   const PlaneFamily* families[] = {&kPropeller, &kJet, &kCargo};
   return *families[family];
 }
@@ -1143,7 +1142,7 @@ DemoObject BuildToyPlane(const DemoStrata& strata, DemoRandom* random) {
   const bool has_propeller = draw.name == "propeller";
   PlaneFrame plane;
   plane.family = &PlaneFamilyStyles(draw.index);
-  plane.length = random->Uniform(plane.family->length_lo, plane.family->length_hi);
+  plane.length = random->Uniform(1.2, 1.6);
   const DemoMaterial body = SampleMaterial(Palette::kToy, random);
   const DemoMaterial wings = random->Bernoulli(0.5) ? body : SampleMaterial(Palette::kToy, random);
   DemoObject object;

@@ -5,11 +5,17 @@
 // for each candidate, and writes the model file (viewaware/synthesis.h documents it).
 // --trace: one "em" run per candidate structure. --json prints
 //   {"chosen": {"R": r, "S": {type: size}}, "candidates": [...], "images": K, "viewpoints": V,
-//    "warnings": [...], "time_s": {"fit": .., "search": ..}}.
+//    "warnings": [...], "time_s": {"fit": .., "search": ..}}, and when every annotation has a
+//   <stem>.truth.json beside it (generated data): "ari_family" (the adjusted Rand index of
+//   the MAP R per image against the truth's "family"), "ari_style" (the median over the
+//   component types whose truth has two styles or more of the ARI of the MAP S_l against
+//   the parts' "style", over the images with that type) and "ari_style_per_type"
+//   {type: {ari, images, styles (true), learnt (distinct MAP values)}}.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -17,7 +23,10 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "viewaware/demo.h"
 #include "viewaware/file_io.h"
+#include "viewaware/geometry.h"
+#include "viewaware/rand_index.h"
 #include "viewaware/synthesis.h"
 #include "viewaware/trace.h"
 
@@ -62,6 +71,70 @@ TrainingSet SourcesRelativeTo(const std::string& model_path, TrainingSet data) {
     o.source = fs::absolute(o.source).lexically_normal().lexically_relative(folder).string();
   }
   return data;
+}
+
+// The truth file beside an annotation (stem.json -> stem.truth.json), or "" when there is none.
+std::string TruthPathOf(const std::string& annotation) {
+  namespace fs = std::filesystem;
+  fs::path path(annotation);
+  path.replace_extension(".truth.json");
+  return fs::exists(path) ? path.string() : std::string();
+}
+
+int ArgMax(const Eigen::RowVectorXd& row, int from) {
+  int best = from;
+  for (int i = from; i < row.size(); ++i) {
+    if (row[i] > row[best]) best = i;
+  }
+  return best;
+}
+
+// The learnt latent styles (MAP posterior per image) against the generator's truth: the
+// JSON fields "ari_family", "ari_style" and "ari_style_per_type", or an empty object when
+// an annotation has no truth file (or a truth file names no family).
+nlohmann::ordered_json TruthAgreement(const BnModel& model, const TrainingSet& data) {
+  std::vector<DemoTruth> truths;
+  for (const Observation& observation : data.observations) {
+    const std::string path = TruthPathOf(observation.source);
+    if (path.empty()) return nlohmann::ordered_json::object();
+    truths.push_back(ReadDemoTruth(path));
+    if (truths.back().family.empty()) return nlohmann::ordered_json::object();
+  }
+  const BnPosterior posterior = ComputePosterior(model, data);
+  std::vector<int> learnt_family;
+  std::vector<std::string> true_family;
+  for (size_t k = 0; k < truths.size(); ++k) {
+    learnt_family.push_back(ArgMax(posterior.r.row(k), 0));
+    true_family.push_back(truths[k].family);
+  }
+  nlohmann::ordered_json out;
+  out["ari_family"] = AdjustedRandIndex(learnt_family, true_family);
+  nlohmann::ordered_json per_type = nlohmann::ordered_json::object();
+  std::vector<double> informative;
+  for (size_t l = 0; l < data.types.size(); ++l) {
+    std::vector<int> learnt;
+    std::vector<std::string> truth;
+    for (size_t k = 0; k < truths.size(); ++k) {
+      if (data.observations[k].types[l].count == 0) continue;
+      for (const DemoPartTruth& part : truths[k].parts) {  // instances share their style
+        if (part.component != data.types[l]) continue;
+        learnt.push_back(ArgMax(posterior.s[l].row(k), 1));
+        truth.push_back(part.style);
+        break;
+      }
+    }
+    if (learnt.empty()) continue;
+    const double ari = AdjustedRandIndex(learnt, truth);
+    const int styles = static_cast<int>(std::set<std::string>(truth.begin(), truth.end()).size());
+    per_type[data.types[l]] = {{"ari", ari},
+                               {"images", learnt.size()},
+                               {"styles", styles},
+                               {"learnt", std::set<int>(learnt.begin(), learnt.end()).size()}};
+    if (styles >= 2) informative.push_back(ari);
+  }
+  out["ari_style"] = informative.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(Median(informative));
+  out["ari_style_per_type"] = per_type;
+  return out;
 }
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -110,6 +183,7 @@ int RunTrain(const TrainArgs& args) {
         {"model", args.out},
         {"warnings", warnings},
         {"time_s", {{"fit", fit_s}, {"search", search_s}}}};
+    summary.update(TruthAgreement(model, data));
     std::printf("%s\n", summary.dump(2).c_str());
   }
   return kExitOk;
