@@ -229,6 +229,62 @@ TEST_CASE("the default demo dataset has the image counts and component averages 
   }
 }
 
+TEST_CASE("every demo object has a family whose share, styles and components are its own") {
+  const std::string dir = FreshDir("demo_families");
+  std::map<std::string, std::map<std::string, int>> images;  // category -> family -> images
+  // category.family -> type -> images with it; category.family.type -> style -> parts
+  std::map<std::string, std::map<std::string, int>> with_type, styles;
+  for (const GeneratedFile& file : Generate(DemoOptions(), dir)) {
+    const std::string category = file.summary.category, family = file.truth.family;
+    ++images[category][family];
+    std::set<std::string> types;
+    for (const DemoPartTruth& part : file.truth.parts) {
+      types.insert(part.component);
+      if (part.instance == 1) ++styles[category + "." + family + "." + part.component][part.style];
+    }
+    for (const std::string& type : types) ++with_type[category + "." + family][type];
+  }
+  const std::map<std::string, std::map<std::string, double>> shares = {
+      {"chair", {{"dining", 0.64}, {"office", 0.18}, {"stool", 0.18}}},
+      {"cup", {{"mug", 0.45}, {"teacup", 0.25}, {"tumbler", 0.12}, {"travel_mug", 0.18}}},
+      {"lamp", {{"classic", 0.45}, {"modern", 0.35}, {"floor", 0.2}}},
+      {"robot", {{"walker", 0.4}, {"android", 0.4}, {"rover", 0.2}}},
+      {"toy_plane", {{"propeller", 0.2}, {"jet", 0.45}, {"cargo", 0.35}}}};
+  REQUIRE(images.size() == shares.size());
+  for (const auto& [category, families] : shares) {
+    INFO(category);
+    CHECK(images[category].size() == families.size());  // no other family name
+    for (const auto& [family, share] : families) {
+      INFO(family);
+      // Stratified over the image index (a Weyl sequence): within two images of the share.
+      CHECK(std::abs(images[category][family] - share * Table2ImageCount(category)) <= 2.0);
+    }
+  }
+  // Components a family lacks, and one it always has.
+  CHECK(with_type["chair.stool"].count("back") == 0);
+  CHECK(with_type["chair.stool"].count("arm") == 0);
+  CHECK(with_type["chair.office"].count("front_leg") == 0);
+  CHECK(with_type["chair.office"]["base"] == images["chair"]["office"]);
+  CHECK(with_type["chair.dining"].count("base") == 0);
+  CHECK(with_type["cup.tumbler"].count("handle") == 0);
+  CHECK(with_type["cup.mug"].count("lid") == 0);
+  CHECK(with_type["cup.travel_mug"]["lid"] == images["cup"]["travel_mug"]);
+  CHECK(with_type["lamp.modern"].count("finial") == 0);
+  CHECK(with_type["robot.rover"].count("leg") == 0);
+  CHECK(with_type["robot.walker"].count("base") == 0);
+  CHECK(with_type["toy_plane.jet"].count("propeller") == 0);
+  CHECK(with_type["toy_plane.propeller"]["propeller"] == images["toy_plane"]["propeller"]);
+  // Styles follow the family: a stool's seat is mostly round, which no office chair's is.
+  std::map<std::string, int>& stool_seats = styles["chair.stool.seat"];
+  CHECK(stool_seats["round"] > stool_seats["box"] + stool_seats["rounded"]);
+  CHECK(styles["chair.office.seat"].count("round") == 0);
+  CHECK(styles["chair.office.front_leg"].empty());
+  std::map<std::string, int>& dining_legs = styles["chair.dining.front_leg"];
+  CHECK(dining_legs["turned"] > dining_legs["straight"]);
+  CHECK(styles["lamp.floor.pole"].count("turned") == 0);
+  CHECK(styles["robot.rover.base"]["wheeled"] == images["robot"]["rover"]);
+}
+
 TEST_CASE("demo truth boxes satisfy their category spec's constraints exactly") {
   DemoOptions options;
   options.count = 6;
@@ -248,7 +304,9 @@ TEST_CASE("demo truth boxes satisfy their category spec's constraints exactly") 
   REQUIRE(checked_by_category.size() == 5);
   for (const auto& [category, checked] : checked_by_category) {
     INFO(category);
-    CHECK(checked >= 6 * 4);
+    // At least four constraints an image; cups three, as a tumbler (no handle) has only its
+    // body's GlobReflection and OnGround.
+    CHECK(checked >= 6 * (category == "cup" ? 3 : 4));
   }
   // Each image of a category varies: the base types come in several styles.
   for (const char* type : {"chair.seat", "chair.back", "cup.body", "lamp.shade", "robot.head",
@@ -459,7 +517,9 @@ TEST_CASE("the demo truth JSON round-trips and names the field it cannot read") 
   leg.box.size = {0.04, 0.04, 0.44};
   leg.style = "tapered";
   truth.parts.push_back(leg);
+  truth.family = "stool";
   const std::string text = DemoTruthToJson(truth);
+  CHECK(text.find("\"family\": \"stool\"") != std::string::npos);
   CHECK(text.find("\"camera\"") < text.find("\"components\""));
   CHECK(text.find("\"focal\"") < text.find("\"euler_zyx\""));
   CHECK(text.find("\"euler_zyx\"") < text.find("\"translation\""));
@@ -477,13 +537,23 @@ TEST_CASE("the demo truth JSON round-trips and names the field it cannot read") 
   CHECK(parsed.parts[0].box.center == leg.box.center);
   CHECK(parsed.parts[0].box.size == leg.box.size);
   CHECK(parsed.parts[0].style == "tapered");
+  CHECK(parsed.family == "stool");
   CHECK(DemoTruthToJson(parsed) == text);
+  // Truth files from before the families have none: optional, and written back without it.
+  DemoTruth without_family = truth;
+  without_family.family.clear();
+  const std::string old_text = DemoTruthToJson(without_family);
+  CHECK(old_text.find("family") == std::string::npos);
+  CHECK(ParseDemoTruth(old_text, "a.truth.json").family.empty());
 
   auto error_for = [](const std::string& json) {
     return InputErrorMessage([&] { ParseDemoTruth(json, "b.truth.json"); });
   };
   CHECK(error_for("{").find("b.truth.json: malformed JSON") == 0);
   CHECK(error_for(R"({"components": []})") == "b.truth.json: camera: missing");
+  std::string bad_family = text;
+  bad_family.replace(bad_family.find("\"stool\""), 7, "3");
+  CHECK(error_for(bad_family) == "b.truth.json: family: expected a string, got 3");
   CHECK(error_for(R"({"camera": {"focal": "x"}, "components": []})") ==
         "b.truth.json: camera.focal: expected a number, got \"x\"");
   std::string bad_size = text;

@@ -4,9 +4,13 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "test_util.h"
 #include "workbench/cli_run.h"
@@ -43,6 +47,61 @@ TEST_CASE("train writes a versioned model, one em trace per candidate, and the s
     CHECK(trace.header.stage == "em");
     CHECK_FALSE(trace.iterations.empty());
   }
+}
+
+TEST_CASE("train --json compares the learnt styles with the truth files beside the annotations") {
+  const std::string dir = Dir("cli_train_ari");
+  REQUIRE(RunCli("demo --out " + dir + "/data --category toy_plane --count 8 --seed 2").exit_code == 0);
+  const std::string data = dir + "/data/toy_plane";
+  const Run run = RunCli("train " + data + " --out " + dir + "/model.json --json");
+  REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+  const nlohmann::json out = nlohmann::json::parse(run.out);
+  REQUIRE(out.contains("ari_family"));
+  const double ari_family = out["ari_family"].get<double>();
+  CHECK(ari_family >= -1.0);
+  CHECK(ari_family <= 1.0);
+  // One entry per type present, over exactly the images whose annotation has that type.
+  const nlohmann::json& per_type = out["ari_style_per_type"];
+  std::map<std::string, int> images_with;
+  std::map<std::string, std::set<std::string>> true_styles;
+  for (const auto& entry : std::filesystem::directory_iterator(data)) {
+    const std::string path = entry.path().string();
+    if (path.size() < 11 || path.compare(path.size() - 11, 11, ".truth.json") != 0) continue;
+    const nlohmann::json truth = nlohmann::json::parse(ReadFileToString(path));
+    std::set<std::string> types;
+    for (const nlohmann::json& part : truth["components"]) {
+      types.insert(part["component"].get<std::string>());
+      true_styles[part["component"]].insert(part["style"].get<std::string>());
+    }
+    for (const std::string& type : types) ++images_with[type];
+  }
+  CHECK(per_type.size() == images_with.size());
+  std::vector<double> informative;
+  for (const auto& [type, images] : images_with) {
+    INFO(type);
+    REQUIRE(per_type.contains(type));
+    CHECK(per_type[type]["images"] == images);
+    CHECK(per_type[type]["styles"] == true_styles[type].size());
+    CHECK(per_type[type]["learnt"].get<int>() <= out["chosen"]["S"][type].get<int>());
+    if (true_styles[type].size() >= 2) informative.push_back(per_type[type]["ari"].get<double>());
+  }
+  REQUIRE_FALSE(informative.empty());
+  std::sort(informative.begin(), informative.end());
+  const size_t n = informative.size();
+  const double median = n % 2 ? informative[n / 2] : 0.5 * (informative[n / 2 - 1] + informative[n / 2]);
+  CHECK(out["ari_style"].get<double>() == doctest::Approx(median));
+
+  // Without the truth files: no ARI fields.
+  for (const auto& entry : std::filesystem::directory_iterator(data)) {
+    const std::string path = entry.path().string();
+    if (path.find(".truth.json") != std::string::npos) std::filesystem::remove(path);
+  }
+  const Run without = RunCli("train " + data + " --out " + dir + "/model2.json --json");
+  REQUIRE_MESSAGE(without.exit_code == 0, without.err);
+  const nlohmann::json plain = nlohmann::json::parse(without.out);
+  CHECK_FALSE(plain.contains("ari_family"));
+  CHECK_FALSE(plain.contains("ari_style"));
+  CHECK_FALSE(plain.contains("ari_style_per_type"));
 }
 
 TEST_CASE("train refuses too few images and mixed categories with one line, writing nothing") {

@@ -144,10 +144,11 @@ std::vector<Vector2d> Shifted(std::vector<Vector2d> outline, const Vector2d& off
 // ---------------------------------------------------------------------------------------------
 // Families: an object's structure style R (DemoObject::family). Each family has its own
 // distribution of part styles and optional components; a part's size depends on its style
-// alone (as C_l on S_l in the network of §4.1), so the family shows through the styles. The family is read off the
-// image's first stratum (no random number: the stream that follows is the same whatever the
-// family), optional components off what is left of it and the second stratum; each style is
-// one uniform variate (the same use of the stream as the UniformInt or Bernoulli it replaced).
+// alone (as C_l on S_l in the network of §4.1), so the family shows through the styles. The
+// family is read off the image's family stratum (no random number: the stream that follows
+// is the same whatever the family), optional components off what is left of it and the
+// second stratum; each style is one uniform variate (the same use of the stream as the
+// UniformInt or Bernoulli it replaced).
 
 // A name and its probability; the weights of one list sum to 1.
 struct Weighted {
@@ -173,7 +174,7 @@ std::string DrawStyle(const std::vector<Weighted>& options, DemoRandom* random) 
   return options[WeightedIndex(options, random->Uniform01())].name;
 }
 
-// The family of one image and the rest of its first stratum, rescaled into [0, 1) within the
+// The family of one image and the rest of its family stratum, rescaled into [0, 1) within the
 // family's share (still stratified over the family's images).
 struct FamilyDraw {
   int index = 0;
@@ -192,15 +193,16 @@ FamilyDraw DrawFamily(const std::vector<Weighted>& families, double stratum) {
 // Chair: seat faces -y, back at +y.
 
 // The chair families: dining chairs (legs and a slatted or ladder back, a carver's arms in one of
-// three), office chairs (a star or pedestal base, a tall rounded back, mostly arms) and
+// four), office chairs (a star or pedestal base, a tall rounded back, mostly arms) and
 // stools (straight legs, a small round seat, no back, no arms).
 struct ChairFamily {
   std::vector<Weighted> seat, back, legs, base, arm;
 };
 
 const std::vector<Weighted>& ChairFamilies() {
-  static const std::vector<Weighted> kFamilies = {{"dining", 0.5}, {"office", 0.25},
-                                                  {"stool", 0.25}};
+  // Legs 82 % (dining chairs and stools), as the 80 % of Table 2's chairs.
+  static const std::vector<Weighted> kFamilies = {{"dining", 0.64}, {"office", 0.18},
+                                                  {"stool", 0.18}};
   return kFamilies;
 }
 
@@ -418,13 +420,13 @@ DemoPart ChairArm(const ChairFrame& chair, double back_front_y, const DemoMateri
 
 DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
   // 5.8 components per image (Table 2: 243 / 42): dining chairs (6, a carver's arms in one
-  // of three), office chairs (3, arms in four of five) and stools (5).
-  const FamilyDraw family = DrawFamily(ChairFamilies(), strata.first);
+  // of four), office chairs (3, arms in four of five) and stools (5).
+  const FamilyDraw family = DrawFamily(ChairFamilies(), strata.family);
   ChairFrame chair;
   chair.family = &ChairFamilyStyles(family.index);
   const bool has_legs = family.name != "office";
   const bool has_back = family.name != "stool";
-  const bool has_arms = family.name == "dining"   ? strata.second < 0.35
+  const bool has_arms = family.name == "dining"   ? strata.second < 0.25
                         : family.name == "office" ? strata.second < 0.8
                                                   : false;
   chair.seat_style = DrawStyle(chair.family->seat, random);
@@ -611,7 +613,7 @@ DemoPart CupLid(const CupBody& body, const CupFamily& family, const DemoMaterial
 
 DemoObject BuildCup(const DemoStrata& strata, DemoRandom* random) {
   // 2 components per image (Table 2: 44 / 22): a handle nearly always, a lid rarely.
-  const FamilyDraw draw = DrawFamily(CupFamilies(), strata.first);
+  const FamilyDraw draw = DrawFamily(CupFamilies(), strata.family);
   const CupFamily& family = CupFamilyStyles(draw.index);
   const std::string style = DrawStyle(family.body, random);
   const bool has_handle = draw.name != "tumbler";
@@ -736,7 +738,7 @@ DemoPart LampShade(const LampFamily& family, double z0, const DemoMaterial& mate
 DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
   // 3 components per image (Table 2: 90 / 30): base, pole and shade; a finial rarely (a
   // quarter of the classic lamps).
-  const FamilyDraw draw = DrawFamily(LampFamilies(), strata.first);
+  const FamilyDraw draw = DrawFamily(LampFamilies(), strata.family);
   const LampFamily& family = LampFamilyStyles(draw.index);
   const bool has_finial = draw.name == "classic" && draw.within < 0.25;
   const DemoMaterial stand = SampleMaterial(random->Bernoulli(0.5) ? Palette::kMetal
@@ -952,7 +954,7 @@ DemoPart RobotBase(const RobotFrame& robot, const DemoMaterial& material,
 
 DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
   // 5.7 components per image (Table 2: 130 / 23): walkers and androids 6, rovers 5 or 3.
-  const FamilyDraw draw = DrawFamily(RobotFamilies(), strata.first);
+  const FamilyDraw draw = DrawFamily(RobotFamilies(), strata.family);
   const bool has_legs = draw.name != "rover";
   const bool has_arms = draw.name != "rover" || strata.second < 0.9;
   RobotFrame robot;
@@ -1138,7 +1140,7 @@ DemoPart PlanePropeller(const PlaneFrame& plane, const DemoMaterial& material,
 
 DemoObject BuildToyPlane(const DemoStrata& strata, DemoRandom* random) {
   // 4.2 components per image (Table 2: 63 / 15): a propeller in one of five.
-  const FamilyDraw draw = DrawFamily(PlaneFamilies(), strata.first);
+  const FamilyDraw draw = DrawFamily(PlaneFamilies(), strata.family);
   const bool has_propeller = draw.name == "propeller";
   PlaneFrame plane;
   plane.family = &PlaneFamilyStyles(draw.index);
@@ -1176,6 +1178,7 @@ DemoStrata StrataOfImage(std::uint64_t dataset_seed, const std::string& category
   DemoStrata strata;
   strata.first = fraction(first_phase + image_index * 0.6180339887498949);
   strata.second = fraction(second_phase + image_index * 0.4142135623730950);
+  strata.family = fraction(0.01 + (image_index - 1) * 0.6180339887498949);
   return strata;
 }
 

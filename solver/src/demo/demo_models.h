@@ -22,9 +22,14 @@ const std::vector<std::string>& DemoCategoryNames();
 // two numbers in [0, 1) per image, stratified over the image index (Weyl sequences with a
 // seed-dependent phase), so that any run of images has close to the component counts of
 // Table 2 rather than the luck of independent coin flips.
+// The family (the structure style R) is read off a third, `family`: the same Weyl sequence
+// measured from image 1, which every seed puts at 0.01, so the first images of every
+// dataset are of the same families (the first three chairs are dining chairs: the tour and
+// the compose cases take their backs and legs).
 struct DemoStrata {
   double first = 0.0;
   double second = 0.0;
+  double family = 0.0;
 };
 DemoStrata StrataOfImage(std::uint64_t dataset_seed, const std::string& category,
                          int image_index);
