@@ -43,7 +43,10 @@ if "ari_family" in report:
           % (report["ari_family"], report["ari_style"] or 0.0))
 PY
 rm -rf "$synth/chair"
-"$build/workbench/viewaware" synthesize "$synth/chair.model.json" --out "$synth/chair" --count 24
+# --threshold 1e-6: the 24 most probable sets are far above it, and the enumeration then takes
+# a fraction of a second (at the default 1e-10, some 40 s on this model).
+"$build/workbench/viewaware" synthesize "$synth/chair.model.json" --out "$synth/chair" --count 24 \
+  --threshold 1e-6
 labelled=()
 while IFS=$'\t' read -r file label; do
   labelled+=(-label "$label" "$synth/chair/$file")
@@ -53,7 +56,7 @@ for o in json.load(open(sys.argv[1]))["objects"]:
     print("%s\tp=%.2g %s" % (o["file"], o["probability"], "new" if o["new"] else "seen"))
 PY
 )
-montage "${labelled[@]}" -tile 6x -geometry 240x180+4+4 -pointsize 14 \
+montage "${labelled[@]}" -tile 6x -geometry 240x180+4+4 -font DejaVu-Sans -pointsize 14 \
   "$synth/contact_sheet.png"
 echo "synthesised chairs (probabilities as labels): $synth/contact_sheet.png" >&2
 echo "histograms (components and source images per object): $synth/chair/histograms.png" >&2
