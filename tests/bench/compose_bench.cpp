@@ -6,6 +6,11 @@
 //   BM_Color            colour optimisation (issue 10: <= 10 ms): shifted palette, choice,
 //                       transfer; the dataset's themes and palette (preprocessing) outside
 //   BM_ColorDataset     that preprocessing: a theme per image of the folder, the palette
+//   BM_ComposeFitted/Cache  what `viewaware compose` does on fitted sources (issue 10: the
+//                       whole process <= 150 ms): Compose() with colour, a fresh SourceCache
+//                       each time, the sources and themes from a warm on-disk fit cache
+//                       (ComposeOptions::cache_dir); /NoCache: the same calibrating and
+//                       fitting every source and loading every image of the folder
 // The sources (a generated chair case: calibration + cuboid fit) are prepared once, outside
 // the timings, as the SourceCache does within a run.
 // Run: build/tests/bench/compose_bench
@@ -128,6 +133,28 @@ void BM_ColorDataset(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ColorDataset)->Unit(benchmark::kMillisecond);
+
+void ComposeFitted(benchmark::State& state, bool disk_cache) {
+  const ComposeSpec spec = ReadComposeSpec(Dir() + "/chair/composites/case_01.spec.json");
+  ComposeOptions options;
+  if (disk_cache) {
+    options.cache_dir =
+        (std::filesystem::temp_directory_path() / "viewaware_compose_bench_cache").string();
+    SourceCache warm;
+    Composition c;
+    Compose(spec, options, &warm, &c);  // fills the cache, outside the timing
+  }
+  for (auto _ : state) {
+    SourceCache cache;
+    Composition c;
+    Compose(spec, options, &cache, &c);
+    benchmark::DoNotOptimize(c.composite.pixels.data());
+  }
+}
+void BM_ComposeFittedCache(benchmark::State& state) { ComposeFitted(state, true); }
+void BM_ComposeFittedNoCache(benchmark::State& state) { ComposeFitted(state, false); }
+BENCHMARK(BM_ComposeFittedCache)->Name("BM_ComposeFitted/Cache")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ComposeFittedNoCache)->Name("BM_ComposeFitted/NoCache")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

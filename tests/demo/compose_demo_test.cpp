@@ -145,5 +145,81 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
   for (double gap : ContactGapsPx(view_aware)) CHECK(gap < 8.0);
 }
 
+// The on-disk fit cache (ComposeOptions::cache_dir): a second run reads every source and
+// theme from it and composes the same pixels; an edited annotation misses; a corrupt entry
+// is ignored and rewritten.
+TEST_CASE("the fit cache: a dataset is fitted once across runs, corrupt entries ignored") {
+  const std::string path = DemoDir() + "/chair/composites/case_01.spec.json";
+  const ComposeSpec spec = ReadComposeSpec(path);
+  ComposeOptions uncached;
+  SourceCache fresh;
+  Composition reference;
+  REQUIRE(Compose(spec, uncached, &fresh, &reference));
+  CHECK(fresh.disk_hits() == 0);
+  CHECK(fresh.disk_writes() == 0);
+
+  ComposeOptions options;
+  options.cache_dir = FreshDir("fit_cache_" + std::to_string(::getpid()));
+  Composition first, second;
+  SourceCache cache1, cache2;
+  REQUIRE(Compose(spec, options, &cache1, &first));
+  CHECK(cache1.disk_hits() == 0);
+  const int sources = cache1.size();
+  const int themes = static_cast<int>(first.color.dataset->themes.size());
+  CHECK(cache1.disk_writes() == sources + themes);
+  REQUIRE(Compose(spec, options, &cache2, &second));
+  CHECK(cache2.disk_hits() == sources + themes);
+  CHECK(cache2.disk_writes() == 0);
+  for (const auto& source : second.sources) CHECK(source->from_disk_cache);
+  // Restored sources compose the very same pixels as fitted ones.
+  CHECK(second.composite.pixels == reference.composite.pixels);
+  CHECK(second.labels.pixels == reference.labels.pixels);
+  CHECK(first.composite.pixels == reference.composite.pixels);
+  // compose's fast PNG writer round-trips (RGBA; the 1-channel labels decode as grey RGB).
+  const Image decoded = DecodeImage(EncodeCompositePng(second.composite), "composite");
+  CHECK(decoded.channels == 4);
+  CHECK(decoded.pixels == second.composite.pixels);
+  const Image labels = DecodeImage(EncodeCompositePng(second.labels), "labels");
+  REQUIRE(labels.pixels.size() == 3 * second.labels.pixels.size());
+  int differing = 0;
+  for (size_t i = 0; i < second.labels.pixels.size(); ++i) {
+    differing += labels.pixels[3 * i] != second.labels.pixels[i];
+  }
+  CHECK(differing == 0);
+  for (size_t s = 0; s < second.sources.size(); ++s) {
+    const ImageObject& restored = second.sources[s]->object;
+    const ImageObject& fitted = reference.sources[s]->object;
+    CHECK(restored.camera->focal == fitted.camera->focal);
+    for (size_t c = 0; c < fitted.components.size(); ++c) {
+      CHECK(restored.components[c].proxy->center == fitted.components[c].proxy->center);
+      CHECK(restored.components[c].texture.pixels == fitted.components[c].texture.pixels);
+      CHECK(restored.components[c].major_color_lab == fitted.components[c].major_color_lab);
+    }
+  }
+
+  // Every entry corrupted: each is ignored (a miss), recomputed and rewritten.
+  int corrupted = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(options.cache_dir)) {
+    WriteFileAtomically(entry.path().string(), corrupted % 2 ? "{\"format\": 3" : "{}");
+    ++corrupted;
+  }
+  CHECK(corrupted == sources + themes);
+  SourceCache cache3;
+  Composition third;
+  REQUIRE(Compose(spec, options, &cache3, &third));
+  CHECK(cache3.disk_hits() == 0);
+  CHECK(cache3.disk_writes() == sources + themes);
+  CHECK(third.composite.pixels == reference.composite.pixels);
+
+  // Another option (here the calibration's focal prior weight) is another key: a miss for
+  // the sources, the themes (which do not depend on it) still hit.
+  options.calibration.focal_prior_weight = 0.2;
+  SourceCache cache4;
+  Composition fourth;
+  REQUIRE(Compose(spec, options, &cache4, &fourth));
+  CHECK(cache4.disk_hits() == themes);
+  CHECK(cache4.disk_writes() == sources);
+}
+
 }  // namespace
 }  // namespace viewaware

@@ -95,6 +95,12 @@ struct ComposeOptions {
   bool hold_base = true;
   bool color = true;               // colour optimisation (color.h), before layering
   ColorOptions color_options;
+  // The on-disk fit cache (compose_cache.h): a folder for one file per annotation with its
+  // calibrated camera, proxies, major colours, inpainted texture pixels and colour theme,
+  // keyed by a hash of the annotation's and its image's bytes, the category, these options
+  // and the build. "" (the default): none, every source is calibrated and fitted anew.
+  // `viewaware compose` uses DefaultComposeCacheDir() unless --no-cache.
+  std::string cache_dir;
   SceneOptions scene;              // for loading the annotations
   CalibrationOptions calibration;  // per source (source is set per file)
   ProxyFitOptions fit;             // per source (spec, source, observers set per file)
@@ -120,6 +126,10 @@ struct ComposeSource {
   ImageObject object;
   CalibrationSummary calibration;
   ProxyFitSummary fit;
+  // Restored from the on-disk fit cache: `calibration` holds only the camera and `fit` is
+  // empty (NOT_RUN); the object's camera, proxies, major colours and textures are the ones
+  // the original run computed.
+  bool from_disk_cache = false;
 };
 
 // Per-annotation cache of calibrated + fitted sources within a run (or a workbench session):
@@ -133,6 +143,10 @@ class SourceCache {
                                            const std::string& spec_path,
                                            const std::string& field);
   int size() const { return static_cast<int>(sources_.size()); }
+  // Of the sources and themes computed by this cache: how many came from the on-disk cache
+  // (ComposeOptions::cache_dir) and how many were computed and written to it.
+  int disk_hits() const { return disk_hits_; }
+  int disk_writes() const { return disk_writes_; }
 
   // The themes of every annotation in `folder` (a file that is no LabelMe annotation of
   // `spec` is skipped) and their palette; computed once per folder.
@@ -142,7 +156,12 @@ class SourceCache {
  private:
   std::map<std::string, std::shared_ptr<const ComposeSource>> sources_;
   std::map<std::string, std::shared_ptr<const ColorDataset>> colors_;
+  int disk_hits_ = 0, disk_writes_ = 0;
 };
+
+// The fit cache's folder by default: $VIEWAWARE_COMPOSE_CACHE, else
+// $XDG_CACHE_HOME/viewaware/compose, else ~/.cache/viewaware/compose ("" without a home).
+std::string DefaultComposeCacheDir();
 
 // ---- The composition and its intermediates -------------------------------------------------
 // A slot of a host component (§3.3): the type it connects to, one 3D contact point, the
@@ -292,6 +311,11 @@ Eigen::Matrix<double, 2, 3> FitAffine(const std::vector<Eigen::Vector2d>& from,
 // The 3D contact point of two proxies: the centre of their intersection when they
 // intersect, else the centre of the smaller proxy's face closest to the bigger one.
 Eigen::Vector3d ContactPoint(const Cuboid& a, const Cuboid& b);
+
+// A PNG of a composite or its labels (1, 3 or 4 channels) at zlib's fastest level: compose
+// writes three images per run and EncodePng's default level was a third of its CPU time.
+// "" when it cannot be encoded.
+std::string EncodeCompositePng(const Image& image);
 
 // Distance between matched slot-point centres after the BFS, per slot pair (pixels).
 std::vector<double> ContactGapsPx(const Composition& composition);

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
+#include "compose/compose_cache.h"
 #include "core/cv_bridge.h"
 #include "viewaware/compose.h"
 #include "viewaware/errors.h"
@@ -58,21 +60,39 @@ std::shared_ptr<const ColorDataset> SourceCache::Colors(const std::string& folde
   if (found != colors_.end()) return found->second;
   auto dataset = std::make_shared<ColorDataset>();
   dataset->folder = key;
+  const bool use_disk = !options.cache_dir.empty();
   for (const std::string& path : AnnotationsIn(key)) {
-    const auto source = sources_.find(path);
-    if (source != sources_.end()) {
-      dataset->themes.push_back(ThemeOf(source->second->object, options.color_options));
-      continue;
+    std::string disk_key;
+    if (use_disk) {
+      try {
+        disk_key = internal::ThemeCacheKey(internal::ReadAnnotationBytes(path), spec, options);
+      } catch (const InputError&) {
+        continue;  // not an annotation (or unreadable): not part of the colour data
+      }
+      if (std::optional<ColorSet> theme = internal::ReadThemeCache(options.cache_dir, disk_key)) {
+        theme->source = path;
+        dataset->themes.push_back(std::move(*theme));
+        ++disk_hits_;
+        continue;
+      }
     }
+    const auto source = sources_.find(path);
     try {
-      // The major colours are not needed here: two samples each keep the load cheap.
-      SceneOptions scene = options.scene;
-      scene.color_samples = 2;
-      scene.kmeans_attempts = 1;
-      dataset->themes.push_back(
-          ThemeOf(LoadImageObject(path, spec, scene, nullptr), options.color_options));
+      if (source != sources_.end()) {
+        dataset->themes.push_back(ThemeOf(source->second->object, options.color_options));
+      } else {
+        // The major colours are not needed here: two samples each keep the load cheap.
+        SceneOptions scene = options.scene;
+        scene.color_samples = 2;
+        scene.kmeans_attempts = 1;
+        dataset->themes.push_back(
+            ThemeOf(LoadImageObject(path, spec, scene, nullptr), options.color_options));
+      }
     } catch (const InputError&) {
-      // Not an annotation of this category (or unreadable): not part of the colour data.
+      continue;  // not an annotation of this category (or unreadable): not part of the colour data
+    }
+    if (use_disk && internal::WriteThemeCache(options.cache_dir, disk_key, dataset->themes.back())) {
+      ++disk_writes_;
     }
   }
   dataset->palette = BuildPalette(dataset->themes, options.color_options);

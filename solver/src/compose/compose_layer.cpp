@@ -1,4 +1,5 @@
 // The BFS 2D conjoin (§3.3, 2), layering by depth with feathered seams, and Compose().
+#include <png.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -265,6 +266,40 @@ bool Compose(const ComposeSpec& spec, const ComposeOptions& options, SourceCache
   }
   Layer(options, composition);
   return usable;
+}
+
+std::string EncodeCompositePng(const Image& image) {
+  if (image.empty() || image.channels < 1 || image.channels > 4 || image.channels == 2) return {};
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!png) return {};
+  png_infop info = png_create_info_struct(png);
+  std::string bytes;
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, info ? &info : nullptr);
+    return {};
+  }
+  png_set_write_fn(
+      png, &bytes,
+      [](png_structp p, png_bytep data, png_size_t size) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), size);
+      },
+      nullptr);
+  png_set_compression_level(png, 1);
+  png_set_filter(png, 0, PNG_FILTER_SUB);
+  const int type = image.channels == 4   ? PNG_COLOR_TYPE_RGBA
+                   : image.channels == 3 ? PNG_COLOR_TYPE_RGB
+                                         : PNG_COLOR_TYPE_GRAY;
+  png_set_IHDR(png, info, image.width, image.height, 8, type, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  std::vector<png_bytep> rows(image.height);
+  for (int y = 0; y < image.height; ++y) {
+    rows[y] = const_cast<png_bytep>(image.pixels.data() +
+                                    static_cast<size_t>(y) * image.width * image.channels);
+  }
+  png_set_rows(png, info, rows.data());
+  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return bytes;
 }
 
 }  // namespace viewaware

@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "compose/compose_cache.h"
 #include "compose/compose_internal.h"
 #include "viewaware/compose.h"
 #include "viewaware/errors.h"
@@ -87,6 +88,8 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   }
   auto source = std::make_shared<ComposeSource>();
   source->path = path;
+  const bool use_disk = !options.cache_dir.empty();
+  std::string disk_key;
   try {
     std::string category = spec.name;
     try {
@@ -97,6 +100,27 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
     if (Normalised(category) != Normalised(spec.name)) {
       throw InputError(spec_path, field,
                        path + " is a " + category + ", not a " + spec.name);
+    }
+    if (use_disk) {
+      // The masks and the contact graph are rebuilt from the annotation (cheap); what the
+      // entry restores is the costly part: camera, proxies, major colours, inpainting.
+      const internal::AnnotationBytes bytes = internal::ReadAnnotationBytes(path);
+      disk_key = internal::FitCacheKey(bytes, spec, options);
+      SceneOptions cheap = options.scene;
+      cheap.build_textures = false;
+      cheap.color_samples = 2;
+      cheap.kmeans_attempts = 1;
+      ImageObject object =
+          BuildImageObject(bytes.document, LoadLabelMeImage(bytes.document), spec, cheap, nullptr);
+      if (const auto cached = internal::ReadFitCache(options.cache_dir, disk_key, object)) {
+        internal::RestoreFit(*cached, &object);
+        source->object = std::move(object);
+        source->calibration.camera = cached->camera;
+        source->from_disk_cache = true;
+        ++disk_hits_;
+        sources_[key] = source;
+        return source;
+      }
     }
     // Compositing is the consumer of the inpainted textures (§3.1): build them here.
     SceneOptions scene = options.scene;
@@ -127,6 +151,7 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
                                                         : source->fit.message));
     }
   }
+  if (use_disk && internal::WriteFitCache(options.cache_dir, disk_key, *source)) ++disk_writes_;
   sources_[key] = source;
   return source;
 }

@@ -1,10 +1,14 @@
 // viewaware compose SPEC.json --out OUT.png [--direct] [--no-colour] [--weights c=1,s=0.5,t=0.1]
 //                   [--color-model M.json] [--distortion K1,K2,P1,P2,K3] [--trace T.jsonl]
-//                   [--json]
+//                   [--json] [--no-cache] [--cache-dir DIR]
 // Composes the components a spec names (§3.3): writes OUT.png (RGBA, transparent outside the
 // object), OUT.labels.png (one grey level per component) and OUT.json (what --json prints:
 // per component its source, s_i, t_i, A_i, BFS translation; the energies before and after).
 // All three are computed first and then each written to a temporary name and renamed.
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -145,18 +149,38 @@ std::string Sibling(const std::string& out, const std::string& suffix) {
 }
 
 struct ComposeArgs {
-  std::string spec, out, weights, trace, color_model;
+  std::string spec, out, weights, trace, color_model, cache_dir;
   std::array<double, 5> distortion{};  // the sources' lens (all taken with one camera)
-  bool direct = false, no_colour = false, json = false;
+  bool direct = false, no_colour = false, json = false, no_cache = false;
 };
+
+// Compositing allocates some 50 MB of image-sized buffers (masks, textures, warps), each
+// touched once; on this kind of virtual machine a 4 KB page fault costs several
+// microseconds, which made them half of compose's CPU time. The heap is made to serve every
+// allocation (no per-buffer mmap), grown in one step and backed by transparent huge pages
+// where the kernel allows it (madvise mode): about a tenth of the page faults.
+void UseHugePagesForTheHeap() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 128 << 20);
+  const auto old_top = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* volatile grow = malloc(16 << 20);  // grows the heap by 144 MB now; kept (the trim
+  free(grow);                              // threshold); volatile: not elided
+  const auto top = reinterpret_cast<uintptr_t>(sbrk(0));
+  const uintptr_t huge = uintptr_t{2} << 20;
+  const uintptr_t begin = (old_top + huge - 1) & ~(huge - 1);
+  if (top > begin) madvise(reinterpret_cast<void*>(begin), top - begin, MADV_HUGEPAGE);
+}
 
 int RunCompose(const ComposeArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  UseHugePagesForTheHeap();
   ComposeOptions options;
   options.direct = args.direct;
   options.color = !args.no_colour;
   options.color_options.model_path = args.color_model;
   options.calibration.distortion = args.distortion;
+  if (!args.no_cache) options.cache_dir = args.cache_dir.empty() ? DefaultComposeCacheDir() : args.cache_dir;
   std::string why;
   if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.weights, &why)) {
     std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
@@ -174,6 +198,10 @@ int RunCompose(const ComposeArgs& args) {
                  composition.color.compatibility_after);
   }
   if (!args.direct) std::fprintf(stderr, "%s\n", composition.solve.BriefReport("conjoin").c_str());
+  if (!options.cache_dir.empty()) {
+    std::fprintf(stderr, "fit cache %s: %d read, %d written\n", options.cache_dir.c_str(),
+                 cache.disk_hits(), cache.disk_writes());
+  }
   for (const std::string& warning : composition.warnings) {
     std::fprintf(stderr, "warning: %s\n", warning.c_str());
   }
@@ -181,8 +209,8 @@ int RunCompose(const ComposeArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string json = CompositionJson(composition, args.direct, time_s).dump(2);
   // Encode everything before writing anything.
-  const std::string png = EncodePng(composition.composite);
-  const std::string labels = EncodePng(composition.labels);
+  const std::string png = EncodeCompositePng(composition.composite);
+  const std::string labels = EncodeCompositePng(composition.labels);
   WriteFileAtomically(args.out, png);
   WriteFileAtomically(Sibling(args.out, ".labels.png"), labels);
   WriteFileAtomically(Sibling(args.out, ".json"), json + "\n");
@@ -212,6 +240,11 @@ void RegisterCompose(CLI::App& app, int* exit_code) {
   AddDistortionOption(compose, &args->distortion,
                       "every source's annotation is undistorted before it is calibrated");
   compose->add_option("--trace", args->trace, "write the conjoin trace (JSONL)");
+  compose->add_flag("--no-cache", args->no_cache,
+                    "calibrate and fit every source anew; read and write no fit cache");
+  compose->add_option("--cache-dir", args->cache_dir,
+                      "the fit cache's folder (default $VIEWAWARE_COMPOSE_CACHE, else "
+                      "~/.cache/viewaware/compose)");
   compose->add_flag("--json", args->json, "print one JSON object on stdout");
   compose->callback(
       [args, exit_code] { *exit_code = RunGuarded([&] { return RunCompose(*args); }); });
