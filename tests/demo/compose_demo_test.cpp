@@ -141,8 +141,15 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
   const double va = SilhouetteIoU(view_aware.composite, truth);
   MESSAGE("case_01 IoU: view-aware " << va << ", direct " << SilhouetteIoU(direct.composite, truth));
   CHECK(va > 0.6);
-  // Slot-point centres meet after the 2D conjoin (a few pixels at most).
-  for (double gap : ContactGapsPx(view_aware)) CHECK(gap < 8.0);
+  // Slot-point centres meet after the 2D conjoin (a few pixels at most), and half of them
+  // exactly: contact points within the contact tolerance of the partner are not pushed
+  // (pushing them too left a median of about 1.9 px here).
+  std::vector<double> gaps = ContactGapsPx(view_aware);
+  for (double gap : gaps) CHECK(gap < 8.0);
+  REQUIRE(!gaps.empty());
+  std::sort(gaps.begin(), gaps.end());
+  MESSAGE("case_01 contact gaps: median " << gaps[gaps.size() / 2] << " px");
+  CHECK(gaps[gaps.size() / 2] <= 1.0);
 }
 
 // The on-disk fit cache (ComposeOptions::cache_dir): a second run reads every source and

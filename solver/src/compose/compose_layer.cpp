@@ -102,15 +102,23 @@ void Conjoin2d(const ComposeOptions& options, Composition* composition) {
           outlined[j] = true;
         }
         // Points outside j's silhouette move onto its boundary, by their mean push, until
-        // all are inside (or the rounds run out).
+        // all are inside (or the rounds run out). "Outside" means farther from j's boundary
+        // than the scene's contact tolerance, and such a point moves to that distance: the
+        // contact points are samples of both outlines within the tolerance of each other
+        // (BuildContactGraph), so half of them lie up to that far outside the partner by
+        // construction. Pushing those onto the boundary too moved every part 1-2 px off
+        // the matched slot-point centres (the median contact gap was 1.56 px).
+        const double tolerance = options.scene.contact_tolerance_px;
         for (int round = 0; round < options.bfs_iterations && !outlines[j].empty(); ++round) {
           Vector2d push = Vector2d::Zero();
           int outside = 0;
           for (const Vector2d& q : slot_i.warped_contact_points_px) {
-            const Vector2d at = q + d;
-            if (MaskAt(parts[j].warped_mask, at - parts[j].translation_px)) continue;
-            push += Nearest(outlines[j], at - parts[j].translation_px) +
-                    parts[j].translation_px - at;
+            const Vector2d at = q + d - parts[j].translation_px;  // in j's warped frame
+            if (MaskAt(parts[j].warped_mask, at)) continue;
+            const Vector2d to_boundary = Nearest(outlines[j], at) - at;
+            const double distance = to_boundary.norm();
+            if (distance <= tolerance) continue;
+            push += to_boundary * (1.0 - tolerance / distance);
             ++outside;
           }
           if (outside == 0 || push.norm() / outside < 0.05) break;
