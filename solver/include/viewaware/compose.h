@@ -291,7 +291,9 @@ void Conjoin2d(const ComposeOptions& options, Composition* composition);
 void OptimizeColors(const ColorOptions& options, std::shared_ptr<const ColorDataset> dataset,
                     const CompatibilityModel& model, Composition* composition);
 
-// Paint order by depth, feathered composite and labels.
+// Paint order (far to near: where two warped components overlap, the one whose conjoined
+// proxy the base camera's rays meet first there is in front; otherwise, and with
+// options.direct, by the depth of the proxies' centres), feathered composite and labels.
 void Layer(const ComposeOptions& options, Composition* composition);
 
 // All of the above (colour when options.color: the dataset through the cache, the model from

@@ -57,6 +57,87 @@ std::vector<Vector2d> Shifted(const std::vector<Vector2d>& points, const Vector2
   return out;
 }
 
+// Whether component a is in front of component b where their warped masks overlap (inside
+// the boxes ra, rb): per sampled overlap pixel, the base camera's ray through it meets both
+// conjoined proxies, and the nearer hit votes. +1: a in front, -1: b in front, 0: no overlap
+// (or no pixel where the ray meets both proxies) or a tie.
+int FrontOf(const Composition& composition, int a, int b, const cv::Rect& ra, const cv::Rect& rb) {
+  const cv::Rect common = ra & rb;
+  if (common.area() == 0) return 0;
+  const ComposedComponent& pa = composition.components[a];
+  const ComposedComponent& pb = composition.components[b];
+  const Camera& camera = composition.base_camera;
+  const Eigen::Vector3d eye = camera.camera_center_in_world();
+  // About 400 samples at most, on a regular grid over the common box.
+  const int stride = std::max(1, static_cast<int>(std::sqrt(common.area() / 400.0)));
+  int votes = 0;
+  for (int y = common.y; y < common.y + common.height; y += stride) {
+    const std::uint8_t* ma = pa.warped_mask.at(0, y);
+    const std::uint8_t* mb = pb.warped_mask.at(0, y);
+    for (int x = common.x; x < common.x + common.width; x += stride) {
+      if (ma[x] == 0 || mb[x] == 0) continue;
+      const Eigen::Vector3d ray = camera.RayDirectionInWorld({x + 0.5, y + 0.5});
+      Eigen::Vector3d ha, hb;
+      if (!internal::IntersectRayBox(eye, ray, pa.conjoined, &ha) ||
+          !internal::IntersectRayBox(eye, ray, pb.conjoined, &hb)) {
+        continue;
+      }
+      votes += (ha - eye).squaredNorm() < (hb - eye).squaredNorm() ? 1 : -1;
+    }
+  }
+  return votes > 0 ? 1 : votes < 0 ? -1 : 0;
+}
+
+// Far to near. z_test: every overlapping pair ordered by FrontOf (a per-pixel z-test of the
+// conjoined proxies where the two are painted over each other), the rest and any cycle by
+// the depth of the proxies' centres; otherwise (direct: no 3D) by those depths alone. The
+// centres alone put a cup's handle, whose centre lies beyond the body's when it is seen
+// from the side, behind the body even where its proxy is in front of the body's.
+std::vector<int> PaintOrder(const Composition& composition, const std::vector<cv::Rect>& boxes,
+                            bool z_test) {
+  const std::vector<ComposedComponent>& parts = composition.components;
+  const int n = static_cast<int>(parts.size());
+  std::vector<int> by_depth(n);
+  std::iota(by_depth.begin(), by_depth.end(), 0);
+  std::stable_sort(by_depth.begin(), by_depth.end(),
+                   [&](int a, int b) { return parts[a].depth > parts[b].depth; });
+  if (!z_test) return by_depth;
+  // behind[i]: the components that must be painted before i (they are behind it).
+  std::vector<std::vector<int>> behind(n);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const int front = FrontOf(composition, a, b, boxes[a], boxes[b]);
+      if (front > 0) behind[a].push_back(b);
+      if (front < 0) behind[b].push_back(a);
+    }
+  }
+  std::vector<int> order;
+  std::vector<bool> placed(n, false);
+  while (static_cast<int>(order.size()) < n) {
+    int next = -1;
+    for (int i : by_depth) {  // the farthest component with nothing left behind it
+      if (placed[i]) continue;
+      const bool ready = std::all_of(behind[i].begin(), behind[i].end(),
+                                     [&](int j) { return placed[j]; });
+      if (ready) {
+        next = i;
+        break;
+      }
+    }
+    if (next < 0) {  // a cycle: the farthest remaining
+      for (int i : by_depth) {
+        if (!placed[i]) {
+          next = i;
+          break;
+        }
+      }
+    }
+    placed[next] = true;
+    order.push_back(next);
+  }
+  return order;
+}
+
 }  // namespace
 
 void Conjoin2d(const ComposeOptions& options, Composition* composition) {
@@ -148,11 +229,6 @@ void Layer(const ComposeOptions& options, Composition* composition) {
     const Cuboid& box = options.direct ? part.proxy : part.conjoined;
     part.depth = camera.Depth(box.center);
   }
-  std::vector<int> order(parts.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return parts[a].depth > parts[b].depth; });
-  composition->paint_order = order;
 
   // Premultiplied colour and coverage, painted over per component inside its warped box.
   std::vector<float> premultiplied(static_cast<size_t>(width) * height * 3, 0.0f);
@@ -191,7 +267,7 @@ void Layer(const ComposeOptions& options, Composition* composition) {
       }
     }
   };
-  for (int index : order) {
+  for (size_t index = 0; index < parts.size(); ++index) {
     ComposedComponent& part = parts[index];
     const Component& component =
         composition->sources[part.source]->object.components[part.component];
@@ -220,7 +296,12 @@ void Layer(const ComposeOptions& options, Composition* composition) {
       cv::threshold(a, a, 127, 255, cv::THRESH_BINARY);
       cv::threshold(b, b, 127, 255, cv::THRESH_BINARY);
     }
-    paint(texture, mask, roi, part.label);
+  }
+  const std::vector<int> order = PaintOrder(*composition, boxes, !options.direct);
+  composition->paint_order = order;
+  for (int index : order) {
+    paint(internal::MatView(parts[index].warped_texture), internal::MatView(parts[index].warped_mask),
+          boxes[index], parts[index].label);
   }
   for (int index : order) {
     paint(internal::MatView(parts[index].warped_texture), visible[index], boxes[index],

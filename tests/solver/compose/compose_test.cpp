@@ -283,3 +283,84 @@ TEST_CASE("symmetric parts share one mirrored transformation") {
 
 }  // namespace
 }  // namespace viewaware
+
+namespace viewaware {
+namespace {
+
+// A component whose silhouette is exactly the pixels whose base-camera ray meets `box`,
+// painted in one colour.
+Component BoxComponent(const std::string& type, const Cuboid& box, const Camera& camera,
+                       std::uint8_t grey) {
+  Component c;
+  c.type = type;
+  c.mask = Image(camera.width, camera.height, 1);
+  c.texture = Image(camera.width, camera.height, 3);
+  int x0 = camera.width, y0 = camera.height, x1 = 0, y1 = 0;
+  const Vector3d eye = camera.camera_center_in_world();
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) {
+      Vector3d hit;
+      if (!internal::IntersectRayBox(eye, camera.RayDirectionInWorld({x + 0.5, y + 0.5}), box,
+                                     &hit)) {
+        continue;
+      }
+      *c.mask.at(x, y) = 255;
+      for (int ch = 0; ch < 3; ++ch) c.texture.at(x, y)[ch] = grey;
+      x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
+    }
+  }
+  c.visible_mask = c.mask;
+  c.silhouette = {Vector2d(x0, y0), Vector2d(x1, y0), Vector2d(x1, y1), Vector2d(x0, y1)};
+  c.proxy = box;
+  return c;
+}
+
+TEST_CASE("layering: where two proxies overlap in the image the nearer one is painted over") {
+  // A body box and a "handle" deep along the view axis, in front of its right part: the
+  // handle's centre lies beyond the body's (10.5 against 10 from the camera), but over most
+  // of where the two overlap in the image the handle's front face (y = -1.5) is nearer than
+  // the body's (y = -1).
+  const Camera camera = LookAtCamera(Vector3d(0, -10, 0), Vector3d::Zero(), 800, 640, 480);
+  const Cuboid body_box{Vector3d(0, 0, 0), Vector3d(2, 2, 2)};
+  const Cuboid handle_box{Vector3d(0.8, 0.5, 0), Vector3d(0.6, 4.0, 0.5)};
+  auto source = std::make_shared<ComposeSource>();
+  source->object.image = Image(camera.width, camera.height, 3);
+  source->object.camera = camera;
+  source->object.components = {BoxComponent("body", body_box, camera, 50),
+                               BoxComponent("handle", handle_box, camera, 200)};
+  Composition c;
+  c.base_camera = camera;
+  c.sources = {source};
+  for (int k = 0; k < 2; ++k) {
+    ComposedComponent part;
+    part.type = source->object.components[k].type;
+    part.name = part.type + "#1";
+    part.component = k;
+    part.proxy = part.conjoined = *source->object.components[k].proxy;
+    c.components.push_back(part);
+  }
+  ComposeOptions options;
+  options.feather_px = 0;
+  Layer(options, &c);
+  CHECK(c.components[1].depth > c.components[0].depth);  // the centres: handle beyond
+  CHECK(c.paint_order == std::vector<int>{0, 1});         // handle painted last
+  // A pixel of the overlap: both masks cover it, and it shows the handle.
+  int overlap = 0, handle_on_top = 0;
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) {
+      if (*source->object.components[0].mask.at(x, y) && *source->object.components[1].mask.at(x, y)) {
+        ++overlap;
+        handle_on_top += *c.labels.at(x, y) == c.components[1].label;
+      }
+    }
+  }
+  CHECK(overlap > 100);
+  CHECK(handle_on_top == overlap);
+  // Without 3D reasoning (direct) the order is the centres' depth: the handle behind.
+  options.direct = true;
+  Layer(options, &c);
+  CHECK(c.paint_order == std::vector<int>{1, 0});
+}
+
+}  // namespace
+}  // namespace viewaware
