@@ -8,6 +8,9 @@
 
 #include "app/script.h"
 #include "app/stage_conjoin.h"
+#include "app/stage_calibration.h"
+#include "app/session.h"
+#include "app/undo.h"
 #include "app/tour.h"
 #include "app_conjoin_test.h"
 #include "app_test_util.h"
@@ -137,6 +140,32 @@ TEST_CASE("the compose action sets the weights, clamped as the sliders are, and 
   for (const ComposedComponent& part : Composed(state).components) {
     CHECK((part.scale - Eigen::Vector3d::Ones()).cwiseAbs().maxCoeff() < 0.05);
   }
+}
+
+TEST_CASE("a conjoin-weight edit is undone and redone: the weights restored, re-composed only") {
+  AppState state;
+  OpenCase(&state);
+  // What the wc slider does when it is grabbed, dragged to 5 and released.
+  PushUndo(&state, TakeConjoinSnapshot(state));
+  ConjoinState(&state).options.weights.contact = 5.0;
+  RequestResolve(&state, kConjoinStage);
+  FinishStages(&state);
+  CHECK(state.slot(kConjoinStage).trace.header.terms[0].weight == 5.0);
+  const int composed = state.slot(kConjoinStage).solves_started;
+  const int calibrated = state.slot(kCalibrationStage).solves_started;
+  REQUIRE(CanUndo(state));
+  Undo(&state);  // Ctrl+Z
+  FinishStages(&state);
+  CHECK(ConjoinState(state).options.weights.contact == 1.0);
+  CHECK(state.slot(kConjoinStage).solves_started == composed + 1);
+  CHECK(state.slot(kCalibrationStage).solves_started == calibrated);  // no re-calibration
+  CHECK(state.slot(kConjoinStage).trace.header.terms[0].weight == 1.0);
+  REQUIRE(CanRedo(state));
+  Redo(&state);  // Ctrl+Shift+Z
+  FinishStages(&state);
+  CHECK(ConjoinState(state).options.weights.contact == 5.0);
+  CHECK(state.slot(kConjoinStage).trace.header.terms[0].weight == 5.0);
+  CHECK(state.slot(kCalibrationStage).solves_started == calibrated);
 }
 
 TEST_CASE("picking a part swaps it in and re-composites, a type the image lacks is refused") {

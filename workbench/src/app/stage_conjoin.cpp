@@ -10,6 +10,7 @@
 #include "app/script.h"
 #include "app/session.h"
 #include "app/ui_util.h"
+#include "app/undo.h"
 #include <imgui.h>
 
 #include "viewaware/errors.h"
@@ -142,9 +143,15 @@ void ResolveWhenLive(AppState* state) {
 
 // ---- The solver panel's options.
 
-// A mouse drag re-solves on each change; a typed value once, when committed.
-bool Committed(bool changed) {
-  if (ImGui::IsItemDeactivatedAfterEdit()) return true;
+// A mouse drag re-solves on each change; a typed value once, when committed. The weights
+// before the drag (or the typing) go on the undo stack when it ends.
+bool Committed(AppState* state, bool changed) {
+  if (ImGui::IsItemActivated()) state->edit_before = TakeConjoinSnapshot(*state);
+  if (ImGui::IsItemDeactivatedAfterEdit()) {
+    if (state->edit_before) PushUndo(state, *state->edit_before);
+    state->edit_before.reset();
+    return true;
+  }
   return changed && ImGui::IsMouseDown(ImGuiMouseButton_Left) && !ImGui::GetIO().WantTextInput;
 }
 
@@ -156,16 +163,17 @@ void OptionsUi(AppState* state) {
   constexpr ImGuiSliderFlags kFlags = ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp;
   bool changed = false;
   ImGui::PushItemWidth(-70.0f);
-  changed |= Committed(ImGui::SliderFloat("wc", &wc, 0.001f, 100.0f, "%.3f", kFlags));
+  changed |= Committed(state, ImGui::SliderFloat("wc", &wc, 0.001f, 100.0f, "%.3f", kFlags));
   HelpMarker("Weight of Ec (§3.3, Eq. 2): matched contact points coincide and connected "
              "proxies have compatible sizes, per world unit^2. Paper: 1.");
-  changed |= Committed(ImGui::SliderFloat("ws", &ws, 0.001f, 100.0f, "%.3f", kFlags));
+  changed |= Committed(state, ImGui::SliderFloat("ws", &ws, 0.001f, 100.0f, "%.3f", kFlags));
   HelpMarker("Weight of Es = sum |s_i - 1|^2: proxies keep their size. Paper: 0.5.");
-  changed |= Committed(ImGui::SliderFloat("wt", &wt, 0.001f, 100.0f, "%.3f", kFlags));
+  changed |= Committed(state, ImGui::SliderFloat("wt", &wt, 0.001f, 100.0f, "%.3f", kFlags));
   HelpMarker("Weight of Et = sum |t_i|^2: proxies stay where their photo put them. Paper: 0.1.");
   ImGui::PopItemWidth();
   w.contact = wc, w.scale = ws, w.translation = wt;
   if (ImGui::SmallButton("Reset to the paper's weights")) {
+    PushUndo(state, TakeConjoinSnapshot(*state));
     w = ConjoinWeights();
     changed = true;
   }

@@ -3,12 +3,20 @@
 #include "app/app_state.h"
 #include "app/session.h"
 #include "app/stage_calibration.h"
+#include "app/stage_conjoin.h"
 #include "app/stage_proxy_fit.h"
 
 namespace viewaware::app {
 namespace {
 
 void Restore(AppState* state, const EditSnapshot& snapshot) {
+  ConjoinState(state).options.weights = snapshot.conjoin;
+  if (snapshot.conjoin_edit) {
+    if (state->live_resolve && InputAvailable(*state, StageInputKind::kCompositeSpec)) {
+      RequestResolve(state, kConjoinStage);
+    }
+    return;
+  }
   if (state->object) state->object->frame = snapshot.frame;
   CalibrationState(state).options = snapshot.calibration;
   ProxyFitState(state).options = snapshot.proxy_fit;
@@ -18,7 +26,7 @@ void Restore(AppState* state, const EditSnapshot& snapshot) {
 // Moves the top of `from` into effect, the current state onto `to`.
 void Swap(AppState* state, std::vector<EditSnapshot>* from, std::vector<EditSnapshot>* to) {
   if (from->empty() || !state->object) return;
-  to->push_back(TakeSnapshot(*state));
+  to->push_back(from->back().conjoin_edit ? TakeConjoinSnapshot(*state) : TakeSnapshot(*state));
   const EditSnapshot snapshot = from->back();
   from->pop_back();
   Restore(state, snapshot);
@@ -31,6 +39,13 @@ EditSnapshot TakeSnapshot(const AppState& state) {
   if (state.object) snapshot.frame = state.object->frame;
   snapshot.calibration = CalibrationState(state).options;
   snapshot.proxy_fit = ProxyFitState(state).options;
+  snapshot.conjoin = ConjoinState(state).options.weights;
+  return snapshot;
+}
+
+EditSnapshot TakeConjoinSnapshot(const AppState& state) {
+  EditSnapshot snapshot = TakeSnapshot(state);
+  snapshot.conjoin_edit = true;
   return snapshot;
 }
 

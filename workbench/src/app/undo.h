@@ -1,10 +1,12 @@
 // Undo and redo of the user's edits: frame-handle drags, weights and constraint toggles, the
-// calibration options. Each edit pushes the state before it; undo restores it and re-solves.
+// calibration options, the conjoin weights. Each edit pushes the state before it; undo
+// restores it and re-solves (a conjoin-weight edit re-composes only).
 #pragma once
 
 #include <vector>
 
 #include "viewaware/calibration.h"
+#include "viewaware/compose.h"
 #include "viewaware/proxies.h"
 #include "viewaware/scene.h"
 
@@ -17,6 +19,8 @@ struct EditSnapshot {
   CoordinateFrame frame;
   CalibrationOptions calibration;
   ProxyFitOptions proxy_fit;
+  ConjoinWeights conjoin;      // the compose stage's wc, ws, wt
+  bool conjoin_edit = false;   // an edit of those alone: undo re-composes, no re-calibration
 };
 
 struct UndoHistory {
@@ -24,6 +28,8 @@ struct UndoHistory {
 };
 
 EditSnapshot TakeSnapshot(const AppState& state);
+// The snapshot before a conjoin-weight edit (conjoin_edit set).
+EditSnapshot TakeConjoinSnapshot(const AppState& state);
 // Before an edit: `before` on the undo stack; the redo stack is cleared.
 void PushUndo(AppState* state, const EditSnapshot& before);
 bool CanUndo(const AppState& state);
