@@ -141,15 +141,92 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
   const double va = SilhouetteIoU(view_aware.composite, truth);
   MESSAGE("case_01 IoU: view-aware " << va << ", direct " << SilhouetteIoU(direct.composite, truth));
   CHECK(va > 0.6);
-  // Slot-point centres meet after the 2D conjoin: a few pixels at most (8.9 px for the worst
-  // pair of the generator-3 case_01, under 8 before), and all but one within 2 px.
-  int within_2px = 0;
-  const std::vector<double> gaps = ContactGapsPx(view_aware);
-  for (double gap : gaps) {
-    CHECK(gap < 10.0);
-    within_2px += gap < 2.0;
+  // Slot-point centres meet after the 2D conjoin (a few pixels at most: 8.9 px for the worst
+  // pair of the generator-3 case_01 before the tolerance below), and half of them exactly:
+  // contact points within the contact tolerance of the partner are not pushed (pushing them
+  // too left a median of about 1.9 px here).
+  std::vector<double> gaps = ContactGapsPx(view_aware);
+  for (double gap : gaps) CHECK(gap < 10.0);
+  REQUIRE(!gaps.empty());
+  std::sort(gaps.begin(), gaps.end());
+  MESSAGE("case_01 contact gaps: median " << gaps[gaps.size() / 2] << " px");
+  CHECK(gaps[gaps.size() / 2] <= 1.0);
+}
+
+// The on-disk fit cache (ComposeOptions::cache_dir): a second run reads every source and
+// theme from it and composes the same pixels; an edited annotation misses; a corrupt entry
+// is ignored and rewritten.
+TEST_CASE("the fit cache: a dataset is fitted once across runs, corrupt entries ignored") {
+  const std::string path = DemoDir() + "/chair/composites/case_01.spec.json";
+  const ComposeSpec spec = ReadComposeSpec(path);
+  ComposeOptions uncached;
+  SourceCache fresh;
+  Composition reference;
+  REQUIRE(Compose(spec, uncached, &fresh, &reference));
+  CHECK(fresh.disk_hits() == 0);
+  CHECK(fresh.disk_writes() == 0);
+
+  ComposeOptions options;
+  options.cache_dir = FreshDir("fit_cache_" + std::to_string(::getpid()));
+  Composition first, second;
+  SourceCache cache1, cache2;
+  REQUIRE(Compose(spec, options, &cache1, &first));
+  CHECK(cache1.disk_hits() == 0);
+  const int sources = cache1.size();
+  const int themes = static_cast<int>(first.color.dataset->themes.size());
+  CHECK(cache1.disk_writes() == sources + themes);
+  REQUIRE(Compose(spec, options, &cache2, &second));
+  CHECK(cache2.disk_hits() == sources + themes);
+  CHECK(cache2.disk_writes() == 0);
+  for (const auto& source : second.sources) CHECK(source->from_disk_cache);
+  // Restored sources compose the very same pixels as fitted ones.
+  CHECK(second.composite.pixels == reference.composite.pixels);
+  CHECK(second.labels.pixels == reference.labels.pixels);
+  CHECK(first.composite.pixels == reference.composite.pixels);
+  // compose's fast PNG writer round-trips (RGBA; the 1-channel labels decode as grey RGB).
+  const Image decoded = DecodeImage(EncodeCompositePng(second.composite), "composite");
+  CHECK(decoded.channels == 4);
+  CHECK(decoded.pixels == second.composite.pixels);
+  const Image labels = DecodeImage(EncodeCompositePng(second.labels), "labels");
+  REQUIRE(labels.pixels.size() == 3 * second.labels.pixels.size());
+  int differing = 0;
+  for (size_t i = 0; i < second.labels.pixels.size(); ++i) {
+    differing += labels.pixels[3 * i] != second.labels.pixels[i];
   }
-  CHECK(within_2px + 1 >= static_cast<int>(gaps.size()));
+  CHECK(differing == 0);
+  for (size_t s = 0; s < second.sources.size(); ++s) {
+    const ImageObject& restored = second.sources[s]->object;
+    const ImageObject& fitted = reference.sources[s]->object;
+    CHECK(restored.camera->focal == fitted.camera->focal);
+    for (size_t c = 0; c < fitted.components.size(); ++c) {
+      CHECK(restored.components[c].proxy->center == fitted.components[c].proxy->center);
+      CHECK(restored.components[c].texture.pixels == fitted.components[c].texture.pixels);
+      CHECK(restored.components[c].major_color_lab == fitted.components[c].major_color_lab);
+    }
+  }
+
+  // Every entry corrupted: each is ignored (a miss), recomputed and rewritten.
+  int corrupted = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(options.cache_dir)) {
+    WriteFileAtomically(entry.path().string(), corrupted % 2 ? "{\"format\": 3" : "{}");
+    ++corrupted;
+  }
+  CHECK(corrupted == sources + themes);
+  SourceCache cache3;
+  Composition third;
+  REQUIRE(Compose(spec, options, &cache3, &third));
+  CHECK(cache3.disk_hits() == 0);
+  CHECK(cache3.disk_writes() == sources + themes);
+  CHECK(third.composite.pixels == reference.composite.pixels);
+
+  // Another option (here the calibration's focal prior weight) is another key: a miss for
+  // the sources, the themes (which do not depend on it) still hit.
+  options.calibration.focal_prior_weight = 0.2;
+  SourceCache cache4;
+  Composition fourth;
+  REQUIRE(Compose(spec, options, &cache4, &fourth));
+  CHECK(cache4.disk_hits() == themes);
+  CHECK(cache4.disk_writes() == sources);
 }
 
 }  // namespace
