@@ -38,6 +38,15 @@ Image ReadImage(const std::string& path, bool keep_alpha = false);
 // `origin` names the data in error messages (e.g. "chair_01.json: imageData").
 Image DecodeImage(const std::string& bytes, const std::string& origin);
 
+// The size of an encoded image without decoding its pixels: an Image with width, height and
+// channels (3, as DecodeImage would give without alpha) but no pixels. A PNG's chunks are all
+// checked (CRCs, an IHDR first, an IDAT, the IEND), so a truncated or corrupted file is
+// rejected as DecodeImage rejects it; a JPEG's header is read (libjpeg reads a truncated
+// JPEG's pixels with a warning, not an error, so DecodeImage accepts those too).
+// Throws InputError(origin, "", reason) as DecodeImage does.
+Image DecodeImageHeader(const std::string& bytes, const std::string& origin);
+Image ReadImageHeader(const std::string& path);
+
 // Encodes as PNG (deterministic for the same pixels and libpng).
 std::string EncodePng(const Image& image);
 

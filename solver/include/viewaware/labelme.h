@@ -63,8 +63,10 @@ void CheckCoordinates(const LabelMeDocument& document, int width, int height);
 // Throws InputError naming the JSON file and `imagePath` / `imageData` on failure, when
 // the decoded size disagrees with imageWidth / imageHeight, and when CheckCoordinates
 // rejects a point against the image's size.
+// With `pixels` false only the size is read (DecodeImageHeader: an Image without pixels),
+// checked alike.
 struct Image;
-Image LoadLabelMeImage(const LabelMeDocument& document);
+Image LoadLabelMeImage(const LabelMeDocument& document, bool pixels = true);
 
 std::string Base64Encode(const std::string& bytes);
 // Throws InputError(origin, "", reason) on characters outside the alphabet.

@@ -43,13 +43,15 @@ struct Component {
   int instance = 1;      // LabelMe group_id
   int shape_index = -1;  // index of its polygon in the LabelMe shapes
   Polygon2d silhouette;  // S_i, image pixels
-  Image mask;            // X_i: 1 channel, image-sized, 255 inside the silhouette
-  Image visible_mask;    // X_i minus what later shapes cover
+  Image mask;            // X_i: 1 channel, image-sized, 255 inside the silhouette; empty
+                         // unless SceneOptions::build_masks
+  Image visible_mask;    // X_i minus what later shapes cover (as mask)
   int pixel_count = 0;
   int visible_pixel_count = 0;
   Image texture;  // RGB, image-sized: the component's pixels, occluded ones inpainted,
                   // black outside the mask; empty unless SceneOptions::build_textures
                   // (ComponentTexture computes it on demand)
+  // Zero (share 0) unless SceneOptions::build_colors.
   Eigen::Vector3d major_color_rgb = Eigen::Vector3d::Zero();  // mc, 0..255
   Eigen::Vector3d major_color_lab = Eigen::Vector3d::Zero();  // CIE L*a*b*
   double major_color_share = 0.0;  // fraction of visible pixels in the dominant cluster
@@ -67,7 +69,7 @@ struct ContactEdge {
 struct ImageObject {
   std::string source_path;  // the LabelMe file
   std::string category;
-  Image image;  // RGB
+  Image image;  // RGB; only its size (no pixels) when built without SceneOptions::NeedsPixels
   CoordinateFrame frame;
   std::vector<Component> components;  // in LabelMe paint order
   std::vector<ContactEdge> edges;
@@ -80,7 +82,14 @@ struct ImageObject {
 struct SceneOptions {
   double contact_tolerance_px = 2.0;  // masks closer than this touch (pixels)
   int contact_samples = 16;           // contact sample points per edge (at most)
-  bool build_textures = false;        // fill Component::texture (costly: an inpaint per part)
+  // What is built besides the geometry (silhouettes, pixel counts, the contact graph, all
+  // computed at each polygon's bounding box): a consumer that needs only the geometry
+  // (calibration, proxy fitting, the evaluation) clears build_masks and build_colors, and
+  // then LoadImageObject reads only the image's size (ImageObject::image has no pixels).
+  bool build_masks = true;            // Component::mask and visible_mask (image-sized)
+  bool build_colors = true;           // Component::major_color_* (needs the pixels)
+  bool build_textures = false;        // fill Component::texture (costly: an inpaint per part;
+                                      // needs the pixels and build_masks)
   bool inpaint_occluded = true;       // fill occluded texture pixels (OpenCV photo::inpaint)
   double inpaint_radius_px = 3.0;
   int kmeans_attempts = 3;     // k-means restarts for the major colour (k = 2)
@@ -88,6 +97,9 @@ struct SceneOptions {
   int min_polygon_pixels = 4;  // a silhouette covering fewer pixels is an error
 
   bool IsValid(std::string* why) const;
+  bool NeedsPixels() const { return build_colors || build_textures; }
+  // The options of a consumer of the geometry only (build_masks and build_colors off).
+  static SceneOptions GeometryOnly();
 };
 
 // The coordinate frame of a document. Throws InputError naming the missing or malformed
@@ -97,7 +109,12 @@ CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document);
 // Builds G from a LabelMe document and its image. Appends a line per oddity to `warnings`
 // (may be null): a label not in the spec, an instance above max_instances, a component
 // fully occluded. Throws InputError for degenerate polygons, a missing frame, a missing image.
+// `image` may be only a size (no pixels) when !options.NeedsPixels(). The rvalue overload
+// moves the image into the object instead of copying it.
 ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image,
+                             const CategorySpec& spec, const SceneOptions& options,
+                             std::vector<std::string>* warnings);
+ImageObject BuildImageObject(const LabelMeDocument& document, Image&& image,
                              const CategorySpec& spec, const SceneOptions& options,
                              std::vector<std::string>* warnings);
 
@@ -114,7 +131,8 @@ std::vector<Polygon2d> ReadAnnotationPolygons(const LabelMeDocument& document,
                                               const Image& image, const SceneOptions& options,
                                               std::vector<std::string>* warnings);
 
-// ReadLabelMe + LoadLabelMeImage + BuildImageObject.
+// ReadLabelMe + LoadLabelMeImage (its size only unless options.NeedsPixels()) +
+// BuildImageObject.
 ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,
                             const SceneOptions& options, std::vector<std::string>* warnings);
 

@@ -8,6 +8,7 @@
 #include <jpeglib.h>
 #include <opencv2/core/utility.hpp>
 #include <png.h>
+#include <zlib.h>
 
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
@@ -81,7 +82,75 @@ bool DecodeJpeg(const std::string& bytes, Image* out) {
   return true;
 }
 
+std::uint32_t BigEndian32(const unsigned char* p) {
+  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) |
+         std::uint32_t(p[3]);
+}
+
+// A PNG's size from its IHDR, after walking every chunk: each one whole and its CRC right, IHDR
+// first, at least one IDAT, and IEND last (what libpng's decoder would fail on, short of a
+// zlib stream that is corrupt under a correct CRC).
+bool PngHeader(const std::string& bytes, Image* out) {
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  size_t at = 8;
+  bool seen_idat = false;
+  for (int chunk = 0;; ++chunk) {
+    if (bytes.size() - at < 12) return false;
+    const std::uint32_t length = BigEndian32(data + at);
+    if (length > 0x7fffffffu || bytes.size() - at - 12 < length) return false;
+    const unsigned char* type = data + at + 4;
+    const std::uint32_t crc = BigEndian32(data + at + 8 + length);
+    if (crc32(crc32(0L, Z_NULL, 0), type, length + 4) != crc) return false;
+    if (chunk == 0) {
+      if (std::memcmp(type, "IHDR", 4) != 0 || length != 13) return false;
+      out->width = static_cast<int>(BigEndian32(type + 4));
+      out->height = static_cast<int>(BigEndian32(type + 8));
+      if (out->width <= 0 || out->height <= 0) return false;
+    }
+    seen_idat = seen_idat || std::memcmp(type, "IDAT", 4) == 0;
+    at += 12 + length;
+    if (std::memcmp(type, "IEND", 4) == 0) return seen_idat;
+  }
+}
+
+bool JpegHeader(const std::string& bytes, Image* out) {
+  jpeg_decompress_struct info;
+  JpegError error;
+  info.err = jpeg_std_error(&error.manager);
+  error.manager.error_exit = JpegFail;
+  if (setjmp(error.jump)) {
+    jpeg_destroy_decompress(&info);
+    return false;
+  }
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(&info, TRUE);
+  info.out_color_space = JCS_RGB;
+  jpeg_calc_output_dimensions(&info);
+  const bool rgb = info.out_color_components == 3 &&
+                   (info.num_components == 1 || info.num_components == 3);
+  out->width = static_cast<int>(info.output_width);
+  out->height = static_cast<int>(info.output_height);
+  jpeg_destroy_decompress(&info);
+  return rgb && out->width > 0 && out->height > 0;
+}
+
 }  // namespace
+
+Image DecodeImageHeader(const std::string& bytes, const std::string& origin) {
+  if (bytes.empty()) throw InputError(origin, "", "empty image data");
+  Image image;
+  const bool read = (IsPng(bytes) && PngHeader(bytes, &image)) ||
+                    (IsJpeg(bytes) && JpegHeader(bytes, &image));
+  if (!read) throw InputError(origin, "", "not a readable image (PNG or JPEG)");
+  image.channels = 3;
+  return image;
+}
+
+Image ReadImageHeader(const std::string& path) {
+  return DecodeImageHeader(ReadFileToString(path), path);
+}
 
 Image DecodeImage(const std::string& bytes, const std::string& origin) {
   if (bytes.empty()) throw InputError(origin, "", "empty image data");

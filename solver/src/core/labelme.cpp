@@ -299,15 +299,16 @@ void WriteLabelMe(const std::string& path, const LabelMeDocument& document) {
   WriteFileAtomically(path, LabelMeToJson(document));
 }
 
-Image LoadLabelMeImage(const LabelMeDocument& document) {
+Image LoadLabelMeImage(const LabelMeDocument& document, bool pixels) {
   Image image;
   if (!document.image_data.empty()) {
-    image = DecodeImage(Base64Decode(document.image_data, document.path + ": imageData"),
-                        document.path + ": imageData");
+    const std::string origin = document.path + ": imageData";
+    const std::string bytes = Base64Decode(document.image_data, origin);
+    image = pixels ? DecodeImage(bytes, origin) : DecodeImageHeader(bytes, origin);
   } else {
     const std::string path = document.ResolvedImagePath();
     try {
-      image = ReadImage(path);
+      image = pixels ? ReadImage(path) : ReadImageHeader(path);
     } catch (const InputError& e) {
       throw InputError(document.path, "imagePath",
                        "image '" + document.image_path + "': " + e.reason());

@@ -1,6 +1,7 @@
 #include "viewaware/scene.h"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -94,66 +95,138 @@ Polygon2d ShapePolygon(const LabelMeShape& shape, int index, const std::string& 
   return polygon;
 }
 
+// A mask at a bounding box inside the image: image pixel (x, y) is
+// mask(y - roi.y, x - roi.x); nothing is set outside roi. (Masks are built at their
+// polygons' bounding boxes, so that the cost follows the parts' sizes, not the image's.)
+struct Patch {
+  cv::Rect roi;
+  cv::Mat mask;  // CV_8UC1, roi-sized, 0 or 255
+};
+
+// The bounding box of a mask's non-zero pixels (empty for an empty mask).
+cv::Rect MaskBounds(const cv::Mat& mask) {
+  int x0 = mask.cols, x1 = -1, y0 = -1, y1 = -1;
+  const auto set = [](std::uint8_t value) { return value != 0; };
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* row = mask.ptr<std::uint8_t>(y);
+    const std::uint8_t* end = row + mask.cols;
+    const std::uint8_t* first = std::find_if(row, end, set);
+    if (first == end) continue;
+    const std::uint8_t* last =
+        std::find_if(std::make_reverse_iterator(end), std::make_reverse_iterator(first), set)
+            .base() - 1;
+    if (y0 < 0) y0 = y;
+    y1 = y;
+    x0 = std::min(x0, static_cast<int>(first - row));
+    x1 = std::max(x1, static_cast<int>(last - row));
+  }
+  return y1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+}
+
+// The bounding box of a patch's pixels, in image coordinates.
+cv::Rect MaskBounds(const Patch& patch) {
+  const cv::Rect bounds = MaskBounds(patch.mask);
+  return bounds.empty() ? bounds : bounds + patch.roi.tl();
+}
+
+// The patch's pixels inside `rect` (zero where the patch has none).
+cv::Mat MaskIn(const Patch& patch, const cv::Rect& rect) {
+  cv::Mat out(rect.size(), CV_8UC1, cv::Scalar(0));
+  const cv::Rect common = patch.roi & rect;
+  if (!common.empty()) patch.mask(common - patch.roi.tl()).copyTo(out(common - rect.tl()));
+  return out;
+}
+
+// The patch as an image-sized mask.
+Image FullMask(const Patch& patch, int width, int height) {
+  Image mask(width, height, 1, 0);
+  if (!patch.roi.empty()) {
+    cv::Mat target = MatView(mask)(patch.roi);
+    patch.mask.copyTo(target);
+  }
+  return mask;
+}
+
 // Rasterises a polygon in the continuous pixel convention of camera.h: a pixel is inside when
 // its centre is (even-odd rule, half-open spans), so abutting polygons share no pixel and a
 // W x H box covers exactly W x H pixels. (cv::fillPoly also paints the boundary pixels.)
 // Each edge adds its crossings to the rows it spans (bucketed by row), so the cost is the
-// number of points plus the number of crossings, not rows times points.
-Image RasterisePolygon(const Polygon2d& polygon, int width, int height) {
-  Image mask(width, height, 1, 0);
-  // Calls visit(row, x) for every crossing of an edge with a row's centre line y + 0.5 (the
-  // rows lo <= y + 0.5 < hi: the range is widened by a row each side, then each row tested
-  // exactly as the even-odd rule says).
+// number of points plus the number of crossings plus the polygon's bounding box (the patch's
+// roi, clipped to the width x height image), not rows times points.
+Patch RasterisePolygon(const Polygon2d& polygon, int width, int height) {
+  Eigen::Vector2d low = polygon[0], high = polygon[0];
+  for (const Eigen::Vector2d& p : polygon) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  // Every pixel whose centre lies inside [low, high] (ceil(low - 0.5) >= floor(low)).
+  const auto clamp = [](double value, int lo, int hi) {
+    return static_cast<int>(std::clamp(value, double(lo), double(hi)));
+  };
+  const int x0 = clamp(std::floor(low.x()), 0, width);
+  const int y0 = clamp(std::floor(low.y()), 0, height);
+  const int x1 = clamp(std::ceil(high.x()) + 1.0, x0, width);
+  const int y1 = clamp(std::ceil(high.y()) + 1.0, y0, height);
+  Patch patch{cv::Rect(x0, y0, x1 - x0, y1 - y0), cv::Mat()};
+  patch.mask = cv::Mat(patch.roi.size(), CV_8UC1, cv::Scalar(0));
+  if (patch.roi.empty()) return patch;
+  const int rows = y1 - y0;
+  // Calls visit(row - y0, x) for every crossing of an edge with a row's centre line y + 0.5
+  // (the rows lo <= y + 0.5 < hi: the range is widened by a row each side, then each row
+  // tested exactly as the even-odd rule says).
   auto for_each_crossing = [&](auto&& visit) {
     for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
       const Eigen::Vector2d& a = polygon[i];
       const Eigen::Vector2d& b = polygon[j];
       const double lo = std::min(a.y(), b.y()), hi = std::max(a.y(), b.y());
-      const int first = static_cast<int>(std::max(0.0, std::ceil(lo - 0.5) - 1.0));
-      const int last = static_cast<int>(std::min(double(height), std::ceil(hi - 0.5) + 1.0));
+      const int first = static_cast<int>(std::max(double(y0), std::ceil(lo - 0.5) - 1.0));
+      const int last = static_cast<int>(std::min(double(y1), std::ceil(hi - 0.5) + 1.0));
       for (int y = first; y < last; ++y) {
         const double yc = y + 0.5;
         if ((a.y() > yc) != (b.y() > yc)) {
-          visit(y, a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+          visit(y - y0, a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
         }
       }
     }
   };
-  // Crossings bucketed by row (counting sort): row y's are [start[y], start[y + 1]).
-  std::vector<int> start(static_cast<size_t>(height) + 1, 0);
-  for_each_crossing([&](int y, double) { ++start[y + 1]; });
-  for (int y = 0; y < height; ++y) start[y + 1] += start[y];
-  std::vector<double> crossings(start[height]);
+  // Crossings bucketed by row (counting sort): row r's are [start[r], start[r + 1]).
+  std::vector<int> start(static_cast<size_t>(rows) + 1, 0);
+  for_each_crossing([&](int r, double) { ++start[r + 1]; });
+  for (int r = 0; r < rows; ++r) start[r + 1] += start[r];
+  std::vector<double> crossings(start[rows]);
   std::vector<int> next(start.begin(), start.end() - 1);
-  for_each_crossing([&](int y, double x) { crossings[next[y]++] = x; });
-  for (int y = 0; y < height; ++y) {
-    double* row = crossings.data() + start[y];
-    const int count = start[y + 1] - start[y];
+  for_each_crossing([&](int r, double x) { crossings[next[r]++] = x; });
+  for (int r = 0; r < rows; ++r) {
+    double* row = crossings.data() + start[r];
+    const int count = start[r + 1] - start[r];
     std::sort(row, row + count);
+    std::uint8_t* out = patch.mask.ptr<std::uint8_t>(r);
     for (int k = 0; k + 1 < count; k += 2) {
       // Pixels whose centre x + 0.5 lies in [left, right).
-      const int left = std::max(0, static_cast<int>(std::ceil(row[k] - 0.5)));
-      const int right = std::min(width, static_cast<int>(std::ceil(row[k + 1] - 0.5)));
-      for (int x = left; x < right; ++x) *mask.at(x, y) = 255;
+      const int left = std::max(x0, static_cast<int>(std::ceil(row[k] - 0.5)));
+      const int right = std::min(x1, static_cast<int>(std::ceil(row[k + 1] - 0.5)));
+      if (left < right) std::memset(out + (left - x0), 255, static_cast<size_t>(right - left));
     }
   }
-  return mask;
+  return patch;
 }
 
 // Dominant colour by k-means with k = 2 (§3.1) in CIE L*a*b*, a perceptual space, on an even
 // sample of at most SceneOptions::color_samples visible pixels (every stride-th in row order
-// inside the mask's bounding box).
-void ComputeMajorColor(const Image& image, const Image& visible, const cv::Rect& bounds,
-                        const SceneOptions& options, Component* component) {
+// inside the visible mask's bounding box).
+void ComputeMajorColor(const Image& image, const Patch& visible, const SceneOptions& options,
+                       Component* component) {
   const int count = component->visible_pixel_count;
+  const cv::Rect bounds = MaskBounds(visible);
   if (count == 0 || bounds.empty()) return;
   const int stride = std::max(1, (count + options.color_samples - 1) / options.color_samples);
   std::vector<cv::Vec3f> lab;
   std::vector<Eigen::Vector3d> rgb;
   int seen = 0;
   for (int y = bounds.y; y < bounds.y + bounds.height; ++y) {
+    const std::uint8_t* row = visible.mask.ptr<std::uint8_t>(y - visible.roi.y) - visible.roi.x;
     for (int x = bounds.x; x < bounds.x + bounds.width; ++x) {
-      if (!*visible.at(x, y) || seen++ % stride != 0) continue;
+      if (!row[x] || seen++ % stride != 0) continue;
       const std::uint8_t* p = image.at(x, y);
       rgb.emplace_back(p[0], p[1], p[2]);
       const Eigen::Vector3d l = LabFromRgb(rgb.back() / 255.0);
@@ -185,26 +258,6 @@ void ComputeMajorColor(const Image& image, const Image& visible, const cv::Rect&
   }
 }
 
-// The bounding box of a mask's non-zero pixels (empty for an empty mask).
-cv::Rect MaskBounds(const Image& mask) {
-  int x0 = mask.width, x1 = -1, y0 = -1, y1 = -1;
-  const auto set = [](std::uint8_t value) { return value != 0; };
-  for (int y = 0; y < mask.height; ++y) {
-    const std::uint8_t* row = mask.at(0, y);
-    const std::uint8_t* end = row + mask.width;
-    const std::uint8_t* first = std::find_if(row, end, set);
-    if (first == end) continue;
-    const std::uint8_t* last =
-        std::find_if(std::make_reverse_iterator(end), std::make_reverse_iterator(first), set)
-            .base() - 1;
-    if (y0 < 0) y0 = y;
-    y1 = y;
-    x0 = std::min(x0, static_cast<int>(first - row));
-    x1 = std::max(x1, static_cast<int>(last - row));
-  }
-  return y1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-}
-
 }  // namespace
 
 // The component's pixels with its occluded part filled from its own visible pixels only:
@@ -213,7 +266,7 @@ cv::Rect MaskBounds(const Image& mask) {
 Image ComponentTexture(const Image& image, const Component& component,
                        const SceneOptions& options) {
   Image texture(image.width, image.height, 3, 0);
-  const cv::Rect bounds = MaskBounds(component.mask);
+  const cv::Rect bounds = MaskBounds(MatView(component.mask));
   if (bounds.empty()) return texture;
   const int margin = static_cast<int>(std::ceil(options.inpaint_radius_px)) + 2;
   const cv::Rect roi = (bounds + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
@@ -239,7 +292,8 @@ namespace {
 
 // Edges of G: components whose silhouettes touch or overlap within the tolerance, with
 // contact samples along the boundary stretch where they meet.
-void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
+void BuildContactGraph(const SceneOptions& options, const std::vector<Patch>& masks,
+                       ImageObject* object) {
   const int n = static_cast<int>(object->components.size());
   const int radius = std::max(1, static_cast<int>(std::ceil(options.contact_tolerance_px)));
   const cv::Mat disk =
@@ -250,10 +304,10 @@ void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
   std::vector<cv::Mat> grown(n);
   std::vector<cv::Rect> bounds(n), roi(n);
   for (int i = 0; i < n; ++i) {
-    bounds[i] = MaskBounds(object->components[i].mask);
+    bounds[i] = MaskBounds(masks[i]);
     bounds[i] = (bounds[i] + cv::Size(2 * radius, 2 * radius) - cv::Point(radius, radius));
     roi[i] = bounds[i] & cv::Rect(0, 0, width, height);
-    cv::dilate(MatView(object->components[i].mask)(roi[i]), grown[i], disk);
+    cv::dilate(MaskIn(masks[i], roi[i]), grown[i], disk);
   }
   auto inside = [&](int i, const Eigen::Vector2d& p) {
     const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
@@ -267,8 +321,7 @@ void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
       const cv::Rect clipped = common & cv::Rect(0, 0, width, height);
       if (clipped.empty()) continue;
       cv::Mat touching;
-      cv::bitwise_and(grown[a](clipped - roi[a].tl()), MatView(object->components[b].mask)(clipped),
-                      touching);
+      cv::bitwise_and(grown[a](clipped - roi[a].tl()), MaskIn(masks[b], clipped), touching);
       const int overlap = cv::countNonZero(touching);
       if (overlap == 0) continue;
       ContactEdge edge;
@@ -305,7 +358,7 @@ void BuildContactGraph(const SceneOptions& options, ImageObject* object) {
 // frame).
 struct CheckedPolygon {
   Polygon2d polygon;
-  Image mask;
+  Patch mask;
   int pixels = 0;
 };
 
@@ -336,7 +389,7 @@ std::optional<CheckedPolygon> ReadPolygonShape(const LabelMeDocument& document, 
     }
   }
   checked.mask = RasterisePolygon(checked.polygon, image.width, image.height);
-  checked.pixels = cv::countNonZero(MatView(checked.mask));
+  checked.pixels = checked.mask.roi.empty() ? 0 : cv::countNonZero(checked.mask.mask);
   if (checked.pixels < options.min_polygon_pixels) {
     throw InputError(origin, ShapeField(i) + ".points",
                      "polygon '" + shape.label + "' covers " + std::to_string(checked.pixels) +
@@ -346,8 +399,11 @@ std::optional<CheckedPolygon> ReadPolygonShape(const LabelMeDocument& document, 
   return checked;
 }
 
-void CheckImage(const std::string& origin, const Image& image) {
-  if (image.empty() || image.channels != 3) {
+// An RGB image, or (unless `pixels`) only the size of one.
+void CheckImage(const std::string& origin, const Image& image, bool pixels) {
+  const size_t size = static_cast<size_t>(std::max(0, image.width)) * std::max(0, image.height) * 3;
+  const bool has_pixels = size > 0 && image.pixels.size() == size;
+  if (size == 0 || image.channels != 3 || !(has_pixels || (!pixels && image.pixels.empty()))) {
     throw InputError(origin, "imagePath", "the image is empty or not RGB");
   }
 }
@@ -387,7 +443,15 @@ bool SceneOptions::IsValid(std::string* why) const {
   if (kmeans_attempts < 1) return fail("kmeans_attempts must be at least 1");
   if (color_samples < 2) return fail("color_samples must be at least 2");
   if (min_polygon_pixels < 1) return fail("min_polygon_pixels must be at least 1");
+  if (build_textures && !build_masks) return fail("build_textures needs build_masks");
   return true;
+}
+
+SceneOptions SceneOptions::GeometryOnly() {
+  SceneOptions options;
+  options.build_masks = false;
+  options.build_colors = false;
+  return options;
 }
 
 CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document) {
@@ -446,10 +510,16 @@ CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document) {
 ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image,
                              const CategorySpec& spec, const SceneOptions& options,
                              std::vector<std::string>* warnings) {
+  return BuildImageObject(document, Image(image), spec, options, warnings);
+}
+
+ImageObject BuildImageObject(const LabelMeDocument& document, Image&& image_in,
+                             const CategorySpec& spec, const SceneOptions& options,
+                             std::vector<std::string>* warnings) {
   const std::string& origin = document.path;
   std::string why;
   if (!options.IsValid(&why)) throw InputError(origin, "options", why);
-  CheckImage(origin, image);
+  CheckImage(origin, image_in, options.NeedsPixels());
   auto warn = [&](const std::string& text) {
     if (warnings) warnings->push_back(FormatInputError(origin, "", text));
   };
@@ -457,15 +527,14 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
   ImageObject object;
   object.source_path = document.path;
   object.category = spec.name;
-  object.image = image;
+  object.image = std::move(image_in);
+  const Image& image = object.image;
   object.frame = ExtractCoordinateFrame(document);
 
-  // Paint order: every polygon occludes the ones before it, known type or not. A
-  // component's mask stays in the component; only the other shapes keep theirs here.
+  // Paint order: every polygon occludes the ones before it, known type or not.
   struct Painted {
-    int shape;
-    Image mask;  // empty for a component
-    bool is_component;
+    Patch mask;
+    int component;  // its index in object.components, -1 for a shape that only occludes
   };
   std::vector<Painted> painted;
   std::map<std::string, int> first_shape_of_name;
@@ -473,22 +542,19 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
     const LabelMeShape& shape = document.shapes[i];
     std::optional<CheckedPolygon> checked = ReadPolygonShape(document, i, image, options, warn);
     if (!checked) continue;
-    Polygon2d& polygon = checked->polygon;
-    Image& mask = checked->mask;
-    const int pixels = checked->pixels;
     const ComponentType* type = spec.FindType(shape.label);
     if (!type) {
       warn(ShapeField(i) + ": label '" + shape.label + "' is not a type of category '" + spec.name +
            "'; it only occludes");
-      painted.push_back({i, std::move(mask), false});
+      painted.push_back({std::move(checked->mask), -1});
       continue;
     }
     Component component;
     component.type = shape.label;
     component.instance = shape.group_id.value_or(1);
     component.shape_index = i;
-    component.silhouette = std::move(polygon);
-    component.pixel_count = pixels;
+    component.silhouette = std::move(checked->polygon);
+    component.pixel_count = checked->pixels;
     const std::string name = component.name();
     if (const auto it = first_shape_of_name.find(name); it != first_shape_of_name.end()) {
       throw InputError(origin, ShapeField(i) + ".group_id",
@@ -500,47 +566,53 @@ ImageObject BuildImageObject(const LabelMeDocument& document, const Image& image
       warn(ShapeField(i) + ": '" + name + "' exceeds max_instances " +
            std::to_string(type->max_instances) + " of type '" + type->name + "'");
     }
-    painted.push_back({i, Image(), true});
-    component.mask = std::move(mask);
+    painted.push_back({std::move(checked->mask), static_cast<int>(object.components.size())});
     object.components.push_back(std::move(component));
   }
   if (object.components.empty()) {
     throw InputError(origin, "shapes", "no component polygons of category '" + spec.name + "'");
   }
 
-  // Visible masks: subtract everything painted later.
-  cv::Mat covered_later(image.height, image.width, CV_8UC1, cv::Scalar(0));
-  int component_index = static_cast<int>(object.components.size());
-  for (int k = static_cast<int>(painted.size()) - 1; k >= 0; --k) {
-    const Image* mask = &painted[k].mask;
-    if (painted[k].is_component) {
-      Component& component = object.components[--component_index];
-      mask = &component.mask;
-      component.visible_mask = component.mask;
-      cv::Mat visible = MatView(component.visible_mask);
-      visible.setTo(0, covered_later);
-      component.visible_pixel_count = cv::countNonZero(visible);
-      if (component.visible_pixel_count == 0) {
-        warn(ShapeField(component.shape_index) + ": '" + component.name() +
-             "' is fully occluded by later shapes");
-      }
+  // Visible masks: each component's minus every shape painted after it (where their
+  // bounding boxes meet); last to first, as the warnings have always come.
+  const int n = static_cast<int>(object.components.size());
+  std::vector<Patch> masks(n), visible(n);
+  for (size_t k = painted.size(); k-- > 0;) {
+    const int c = painted[k].component;
+    if (c < 0) continue;
+    Component& component = object.components[c];
+    masks[c] = painted[k].mask;
+    visible[c] = {masks[c].roi, masks[c].mask.clone()};
+    for (size_t later = k + 1; later < painted.size(); ++later) {
+      const Patch& cover = painted[later].mask;
+      const cv::Rect common = visible[c].roi & cover.roi;
+      if (common.empty()) continue;
+      visible[c].mask(common - visible[c].roi.tl()).setTo(0, cover.mask(common - cover.roi.tl()));
     }
-    cv::bitwise_or(covered_later, MatView(*mask), covered_later);
+    component.visible_pixel_count = cv::countNonZero(visible[c].mask);
+    if (component.visible_pixel_count == 0) {
+      warn(ShapeField(component.shape_index) + ": '" + component.name() +
+           "' is fully occluded by later shapes");
+    }
   }
 
-  for (Component& component : object.components) {
-    ComputeMajorColor(image, component.visible_mask, MaskBounds(component.visible_mask), options,
-                       &component);
+  for (int c = 0; c < n; ++c) {
+    Component& component = object.components[c];
+    if (options.build_colors) ComputeMajorColor(image, visible[c], options, &component);
+    if (options.build_masks) {
+      component.mask = FullMask(masks[c], image.width, image.height);
+      component.visible_mask = FullMask(visible[c], image.width, image.height);
+    }
     if (options.build_textures) component.texture = ComponentTexture(image, component, options);
   }
-  BuildContactGraph(options, &object);
+  BuildContactGraph(options, masks, &object);
   return object;
 }
 
 std::vector<Polygon2d> ReadAnnotationPolygons(const LabelMeDocument& document,
                                               const Image& image, const SceneOptions& options,
                                               std::vector<std::string>* warnings) {
-  CheckImage(document.path, image);
+  CheckImage(document.path, image, /*pixels=*/false);
   auto warn = [&](const std::string& text) {
     if (warnings) warnings->push_back(FormatInputError(document.path, "", text));
   };
@@ -556,8 +628,8 @@ std::vector<Polygon2d> ReadAnnotationPolygons(const LabelMeDocument& document,
 ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,
                             const SceneOptions& options, std::vector<std::string>* warnings) {
   const LabelMeDocument document = ReadLabelMe(labelme_path);
-  const Image image = LoadLabelMeImage(document);
-  return BuildImageObject(document, image, spec, options, warnings);
+  return BuildImageObject(document, LoadLabelMeImage(document, options.NeedsPixels()), spec,
+                          options, warnings);
 }
 
 CategorySpec ResolveCategory(const std::string& labelme_path, const std::string& override_name) {

@@ -241,7 +241,8 @@ ImageEvaluation EvaluateAnnotation(const std::string& annotation_path,
     const CategorySpec spec = ResolveCategory(annotation_path, options.category);
     failed.category = spec.name;
     const DemoTruth truth = ReadDemoTruth(truth_path);
-    ImageObject object = LoadImageObject(annotation_path, spec, SceneOptions(), nullptr);
+    ImageObject object =
+        LoadImageObject(annotation_path, spec, SceneOptions::GeometryOnly(), nullptr);
     CalibrationOptions calibration;
     calibration.source = annotation_path;
     calibration.focal_prior = options.focal_prior;

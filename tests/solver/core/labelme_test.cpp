@@ -198,5 +198,47 @@ TEST_CASE("the image comes from imageData when present, else from imagePath") {
         doc.path + ": imagePath: image 'garbage.png': not a readable image (PNG or JPEG)");
 }
 
+TEST_CASE("only the size is read when the pixels are not needed, checked alike") {
+  const std::string dir = testing::FreshDir("labelme_image_size");
+  const Image image(7, 5, 3, 90);
+  const std::string png = EncodePng(image);
+  WriteFileAtomically(dir + "/seven.png", png);
+  LabelMeDocument doc;
+  doc.path = dir + "/doc.json";
+  doc.image_path = "seven.png";
+  const Image size = LoadLabelMeImage(doc, /*pixels=*/false);
+  CHECK(size.width == 7);
+  CHECK(size.height == 5);
+  CHECK(size.channels == 3);
+  CHECK(size.pixels.empty());
+  LabelMeDocument embedded = doc;
+  embedded.image_path = "missing.png";
+  embedded.image_data = Base64Encode(png);
+  CHECK(LoadLabelMeImage(embedded, false).width == 7);
+
+  LabelMeDocument wrong_size = doc;
+  wrong_size.image_width = 8;
+  wrong_size.image_height = 5;
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(wrong_size, false); }) ==
+        doc.path + ": imageWidth: the annotation says 8x5 but the image is 7x5");
+
+  // A truncated file, and one byte changed inside its pixel data (the IDAT's CRC no longer
+  // matches): rejected as the full decode rejects them.
+  const std::string unreadable =
+      doc.path + ": imagePath: image 'bad.png': not a readable image (PNG or JPEG)";
+  LabelMeDocument bad = doc;
+  bad.image_path = "bad.png";
+  WriteFileAtomically(dir + "/bad.png", png.substr(0, png.size() - 20));
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(bad, false); }) == unreadable);
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(bad); }) == unreadable);
+  std::string flipped = png;
+  const size_t idat = flipped.find("IDAT");
+  REQUIRE(idat != std::string::npos);
+  flipped[idat + 6] ^= 0x5a;
+  WriteFileAtomically(dir + "/bad.png", flipped);
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(bad, false); }) == unreadable);
+  CHECK(InputErrorMessage([&] { LoadLabelMeImage(bad); }) == unreadable);
+}
+
 }  // namespace
 }  // namespace viewaware

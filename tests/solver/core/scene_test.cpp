@@ -335,6 +335,60 @@ TEST_CASE("degenerate annotations are rejected with the shape index and reason")
         "chair.json: shapes: no component polygons of category 'chair'");
 }
 
+TEST_CASE("without masks and colours the object is built from the image's size, the same") {
+  const ImageObject full = BuildChair();
+  Image size_only;
+  size_only.width = size_only.height = 100;
+  size_only.channels = 3;
+  const SceneOptions geometry = SceneOptions::GeometryOnly();
+  const ImageObject object =
+      BuildImageObject(ChairDocument(), size_only, LoadCategorySpec("chair"), geometry, nullptr);
+  CHECK(object.image.width == 100);
+  CHECK(object.image.pixels.empty());
+  REQUIRE(object.components.size() == full.components.size());
+  for (size_t i = 0; i < full.components.size(); ++i) {
+    CAPTURE(i);
+    CHECK(object.components[i].mask.empty());
+    CHECK(object.components[i].visible_mask.empty());
+    CHECK(object.components[i].pixel_count == full.components[i].pixel_count);
+    CHECK(object.components[i].visible_pixel_count == full.components[i].visible_pixel_count);
+    CHECK(object.components[i].major_color_share == 0.0);
+  }
+  REQUIRE(object.edges.size() == full.edges.size());
+  for (size_t e = 0; e < full.edges.size(); ++e) {
+    CHECK(object.edges[e].a == full.edges[e].a);
+    CHECK(object.edges[e].b == full.edges[e].b);
+    CHECK(object.edges[e].overlap_pixels == full.edges[e].overlap_pixels);
+    CHECK(object.edges[e].contact_points == full.edges[e].contact_points);
+  }
+  // Colours need the pixels; textures need the masks.
+  SceneOptions colours = geometry;
+  colours.build_colors = true;
+  CHECK(InputErrorMessage([&] {
+          BuildImageObject(ChairDocument(), size_only, LoadCategorySpec("chair"), colours,
+                           nullptr);
+        }) == "chair.json: imagePath: the image is empty or not RGB");
+  SceneOptions textures = SceneOptions();
+  textures.build_masks = false;
+  textures.build_textures = true;
+  std::string why;
+  CHECK_FALSE(textures.IsValid(&why));
+  CHECK(why == "build_textures needs build_masks");
+}
+
+TEST_CASE("a polygon reaching outside the image is masked inside it only, at its own box") {
+  LabelMeDocument doc = ChairDocument();
+  doc.shapes[2] = Box("front_leg", 2, 90, 80, 130, 140);  // 10 x 20 px inside the image
+  const ImageObject object =
+      BuildImageObject(doc, ChairImage(), LoadCategorySpec("chair"), SceneOptions(), nullptr);
+  const Component& leg = object.components[2];
+  CHECK(leg.pixel_count == 10 * 20);
+  CHECK(leg.mask.width == 100);
+  CHECK(*leg.mask.at(99, 99) == 255);
+  CHECK(*leg.mask.at(89, 99) == 0);
+  CHECK(*leg.mask.at(95, 79) == 0);
+}
+
 TEST_CASE("the category comes from category.json beside the annotation") {
   const std::string dir = testing::FreshDir("resolve_category");
   WriteFileAtomically(dir + "/category.json", R"({"category": "cup"})");

@@ -43,8 +43,8 @@ int RunCalibrate(const CalibrateArgs& args) {
   } else {
     input.frame = annotation.frame;
     input.silhouettes = annotation.polygons;
-    input.width = annotation.image.width;
-    input.height = annotation.image.height;
+    input.width = AnnotationImage(annotation).width;
+    input.height = AnnotationImage(annotation).height;
   }
   const bool usable = Calibrate(options, input, &summary);
   if (!args.trace_path.empty()) WriteTraces(args.trace_path, {recorder.trace()});

@@ -24,7 +24,10 @@ void RegisterInspect(CLI::App& app, int* exit_code) {
   command->callback([args, exit_code] {
     *exit_code = RunGuarded([&] {
       // The file's own errors first, then its category, then its image (as every command).
-      const Annotation annotation = ReadAnnotation(args->file, args->category, true);
+      // The report gives the major colours (the pixels), not the masks.
+      SceneOptions scene;
+      scene.build_masks = false;
+      const Annotation annotation = ReadAnnotation(args->file, args->category, true, scene);
       const ImageObject& object = *annotation.object;
       const std::vector<std::string>& warnings = annotation.warnings;
       if (args->json) {

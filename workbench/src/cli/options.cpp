@@ -37,7 +37,7 @@ void ApplyFocal(const FocalArgs& args, CalibrationOptions* options) {
 }
 
 Annotation ReadAnnotation(const std::string& file, const std::string& category,
-                          bool need_category) {
+                          bool need_category, const SceneOptions& scene) {
   Annotation annotation;
   annotation.document = ReadLabelMe(file);
   std::error_code ec;
@@ -46,15 +46,16 @@ Annotation ReadAnnotation(const std::string& file, const std::string& category,
   if (need_category || !category.empty() || beside) {
     annotation.spec = ResolveCategory(file, category);
   }
-  annotation.image = LoadLabelMeImage(annotation.document);
+  Image image = LoadLabelMeImage(annotation.document, annotation.spec && scene.NeedsPixels());
   if (annotation.spec) {
-    annotation.object = BuildImageObject(annotation.document, annotation.image, *annotation.spec,
-                                         SceneOptions(), &annotation.warnings);
+    annotation.object = BuildImageObject(annotation.document, std::move(image), *annotation.spec,
+                                         scene, &annotation.warnings);
     annotation.frame = annotation.object->frame;
   } else {
+    annotation.image = std::move(image);
     annotation.frame = ExtractCoordinateFrame(annotation.document);
-    annotation.polygons = ReadAnnotationPolygons(annotation.document, annotation.image,
-                                                 SceneOptions(), &annotation.warnings);
+    annotation.polygons = ReadAnnotationPolygons(annotation.document, annotation.image, scene,
+                                                 &annotation.warnings);
   }
   return annotation;
 }

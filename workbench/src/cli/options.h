@@ -41,16 +41,23 @@ void ApplyFocal(const FocalArgs& args, CalibrationOptions* options);
 // its category (when `need_category`, or when one is given or found beside the file), then
 // its image (the real size against imageWidth / imageHeight), then its polygons: the image
 // object when there is a category, else every polygon checked alike (ReadAnnotationPolygons).
+// The object is built with `scene` (by default the geometry only: then only the image's size
+// is read, and `image` has no pixels).
 struct Annotation {
   LabelMeDocument document;
   std::optional<CategorySpec> spec;
-  Image image;
+  Image image;  // the object's image when there is one (moved there), else this one
   CoordinateFrame frame;
   std::optional<ImageObject> object;  // when spec
   std::vector<Polygon2d> polygons;    // when no spec
   std::vector<std::string> warnings;
 };
 Annotation ReadAnnotation(const std::string& file, const std::string& category,
-                          bool need_category);
+                          bool need_category,
+                          const SceneOptions& scene = SceneOptions::GeometryOnly());
+// The annotation's image size: the object's image's when there is one, else `image`'s.
+inline const Image& AnnotationImage(const Annotation& annotation) {
+  return annotation.object ? annotation.object->image : annotation.image;
+}
 
 }  // namespace viewaware::cli
