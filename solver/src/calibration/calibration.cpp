@@ -241,6 +241,9 @@ struct CalibrationProblem {
   int frame_term = -1, lines_term = -1, circles_term = -1, prior_term = -1;
   std::vector<ceres::ResidualBlockId> prior_blocks, data_blocks;
   std::vector<ceres::ResidualBlockId> extra_blocks;  // the extra lines' (also in data_blocks)
+  // The segments' (axes, parallel and extra lines; also in data_blocks): two rows each, but
+  // one degree of freedom of noise (EstimateNoise).
+  std::vector<ceres::ResidualBlockId> segment_blocks;
   double extra_weight = 1.0;                        // their weight, line_weight included
   // One (centre_u, centre_v, radius) block per circle arc (calibration_costs.h,
   // CirclePointCost); a deque so the blocks' addresses stay put.
@@ -295,6 +298,7 @@ struct CalibrationProblem {
           internal::SignedAxisCost::Create(i, frame.axes[i].from, frame.axes[i].to, c,
                                            options.axis_weight),
           nullptr, {focal, euler}, frame_term, kAxisNames[i], {kAxisNames[i]}));
+      segment_blocks.push_back(data_blocks.back());
     }
   }
 
@@ -309,6 +313,7 @@ struct CalibrationProblem {
             internal::ParallelLineCost::Create(i, lines[i][k].from, lines[i][k].to, c, weight),
             nullptr, {focal, euler}, lines_term, constraint + kAxisLetters[i], {shape}));
         if (name == "extra") extra_blocks.push_back(data_blocks.back());
+        segment_blocks.push_back(data_blocks.back());
       }
     }
   }
@@ -423,6 +428,14 @@ struct CalibrationProblem {
   // matrix J (J^T J)^-1 J^T of all residuals (the focal prior's row included: it resolves
   // the gauge of f, as in the solve). Unlike a plain RMS, this is not fooled by a group that
   // its own parameters absorb (two silhouette edges fit any vanishing point exactly).
+  // A segment's two rows carry one degree of freedom of its end points' noise: both are the
+  // segment's angle error (the parallel line's (r_a, r_b) = (-x, x), the signed axis's the
+  // x and y of L / sqrt 2 (u - unit(b - a)), u - unit(b - a) across the segment), i.e. noise of
+  // covariance sigma^2 v v^T, v the unit direction in which the angle moves the two rows (the
+  // column space of the block's Jacobian). Its redundancy is then v^T (I - H) v = 1 - v^T H v,
+  // not 2 - h_aa - h_bb: counting two made the estimate of sigma about 1.4 to 1.6 times too
+  // small (the 68 % interval held the truth in 45 % of the noisy demo's images without
+  // silhouettes).
   void EstimateNoise(double* annotation_px, double* extra_px) {
     *annotation_px = *extra_px = 0.0;
     std::vector<ceres::ResidualBlockId> blocks = data_blocks;
@@ -440,6 +453,18 @@ struct CalibrationProblem {
       const double unweight = extra ? 1.0 / extra_weight : 1.0;
       const int rows = problem.problem().GetCostFunctionForResidualBlock(data_blocks[b])
                            ->num_residuals();
+      const bool segment = rows == 2 && std::find(segment_blocks.begin(), segment_blocks.end(),
+                                                  data_blocks[b]) != segment_blocks.end();
+      if (segment) {
+        const Eigen::MatrixXd j = jacobian.middleRows(row, 2).transpose();  // p x 2
+        const Eigen::Vector2d v = SegmentNoiseDirection(j, residuals.segment<2>(row));
+        const Eigen::VectorXd jv = j * v;
+        const double leverage = jv.dot(inverse.solve(jv));
+        sum[extra] += residuals.segment<2>(row).squaredNorm() * unweight * unweight;
+        redundancy[extra] += std::clamp(1.0 - leverage, 0.0, 1.0);
+        row += 2;
+        continue;
+      }
       for (int k = 0; k < rows; ++k, ++row) {
         const Eigen::VectorXd j = jacobian.row(row).transpose();
         const double leverage = j.dot(inverse.solve(j));
@@ -454,6 +479,20 @@ struct CalibrationProblem {
       const double sigma = redundancy[g] > 1e-6 ? std::sqrt(sum[g] / redundancy[g]) : 0.0;
       (g == 0 ? *annotation_px : *extra_px) = Finite(sigma);
     }
+  }
+
+  // The unit direction v of a segment's noise in its two rows: the dominant left singular
+  // vector of its Jacobian rows (j: parameters x 2); the residual's direction when the
+  // Jacobian vanishes, and (1, -1) / sqrt 2 (a parallel line's) when both do.
+  static Eigen::Vector2d SegmentNoiseDirection(const Eigen::MatrixXd& j,
+                                               const Eigen::Vector2d& residual) {
+    const Eigen::Matrix2d gram = j.transpose() * j;
+    if (gram.trace() > 1e-24) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(gram);
+      return eigen.eigenvectors().col(1);  // the larger eigenvalue's
+    }
+    if (residual.norm() > 1e-12) return residual.normalized();
+    return Eigen::Vector2d(1.0, -1.0) / std::sqrt(2.0);
   }
 
   // The residuals and the dense Jacobian of `blocks` in scaled parameters (MinSingularValue).

@@ -174,12 +174,11 @@ CalibrationInput InputOf(const CoordinateFrame& frame) {
 TEST_CASE("f's 68 % interval against the true f at 1.5 px noise, frames with parallel lines") {
   // Random cameras, frames with the box's parallel lines, 1.5 px Gaussian noise on every
   // click (200 trials: a binomial standard error of 3 %). Measured: the truth inside the
-  // 68 % interval in 99 / 200, inside 2 sigma in 153 / 200. Without silhouettes the
-  // linearised interval is about 1.4 times too narrow here (the demo, where most images have
-  // silhouette edges, meets the issue's 55-80 % and >= 90 %: tests/bench/focal_coverage.sh);
-  // the bounds hold what was measured, with three standard errors either side.
+  // 68 % interval in 132 / 200, inside 2 sigma in 185 / 200, the clicks' noise estimated
+  // at 1.498 px (rms over the trials). The issue's bounds: 55-80 % and >= 90 %.
   std::mt19937 rng(12);
   int inside_68 = 0, inside_2sigma = 0;
+  double noise_variance = 0.0;  // the mean of the clicks' noise estimates, squared
   const int trials = 200;
   for (int trial = 0; trial < trials; ++trial) {
     const Camera truth = RandomCamera(&rng);
@@ -197,12 +196,18 @@ TEST_CASE("f's 68 % interval against the true f at 1.5 px noise, frames with par
     inside_68 += truth.focal >= summary.focal_interval_68[0] &&
                  truth.focal <= summary.focal_interval_68[1];
     inside_2sigma += std::abs(std::log(truth.focal / f)) <= 2.0 * sigma_log;
+    noise_variance += std::pow(summary.residuals.annotation_noise_px, 2) / trials;
   }
   MESSAGE("true f inside the 68 % interval: " << inside_68 << " / " << trials
-                                               << ", inside 2 sigma: " << inside_2sigma);
-  CHECK(inside_68 >= 0.40 * trials);
+                                               << ", inside 2 sigma: " << inside_2sigma
+                                               << "; noise estimate (rms) "
+                                               << std::sqrt(noise_variance) << " px of 1.5");
+  // Each segment's two rows carry one degree of freedom of noise: counted as two, the
+  // estimate came out too small and the interval held the truth in 99 and 153 / 200.
+  CHECK(std::sqrt(noise_variance) == doctest::Approx(1.5).epsilon(0.1));
+  CHECK(inside_68 >= 0.55 * trials);
   CHECK(inside_68 <= 0.80 * trials);
-  CHECK(inside_2sigma >= 0.68 * trials);
+  CHECK(inside_2sigma >= 0.90 * trials);
 }
 
 TEST_CASE("f's interval: exact data narrow, held f exact, the prior alone as wide as the prior") {
