@@ -102,7 +102,9 @@ struct ProxyFitSummary {
 // Fills Component::proxy of every component of *object with its structure-aware cuboid.
 // Bad options ("ProxyFitOptions: ...") or input (too small a silhouette, an unknown category)
 // leave the proxies untouched, run no solve and explain in summary->message; returns
-// IsSolutionUsable().
+// IsSolutionUsable(). A camera with a lens's distortion (a calibration with
+// CalibrationOptions::distortion) fits on the undistorted silhouettes through the pinhole
+// camera, so that the cuboids project (Camera::Project) onto the distorted ones.
 bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
                 ProxyFitSummary* summary);
 

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -284,9 +285,10 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
 // whose calibration or fit is unusable is left out with a line in *warnings. Throws
 // InputError: not a folder, "FILE: category: 'cup', the first annotation's is 'chair'" for a
 // mixed folder, and "DIR: annotations: N usable, the structure search needs at least
-// min_images" when too few remain.
+// min_images" when too few remain. `distortion`: the lens's (CalibrationOptions::distortion).
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
-                                             int min_images, std::vector<std::string>* warnings);
+                                             int min_images, std::vector<std::string>* warnings,
+                                             const std::array<double, 5>& distortion = {});
 
 // The model file (JSON, "format": "viewaware-bn", "version": 1):
 //   category, types, viewpoints, covariance ("diagonal" | "full"),

@@ -342,11 +342,8 @@ void AddPairTerm(const ProxyFitOptions& options, const CategorySpec& spec,
   }
 }
 
-}  // namespace
-
-bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
+bool FitPinhole(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
                 ProxyFitSummary* summary) {
-  assert(object != nullptr && summary != nullptr && "FitProxies needs an object and a summary");
   *summary = ProxyFitSummary();
   std::string why;
   if (!options.IsValid(&why)) {
@@ -379,6 +376,35 @@ bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObjec
     object->components[i].proxy = internal::CuboidFromParameters(p.parameters[i].data());
   }
   return true;
+}
+
+}  // namespace
+
+// With a lens's distortion (the calibrated camera carries it), the silhouettes are undistorted
+// (Camera::Undistort) for the fit, which then sees the pinhole camera throughout (the lifting,
+// Efitting): the cuboids are world boxes, drawn through the distortion by Camera::Project.
+// The object's silhouettes are restored afterwards.
+bool FitProxies(const ProxyFitOptions& options, const Camera& camera, ImageObject* object,
+                ProxyFitSummary* summary) {
+  assert(object != nullptr && summary != nullptr && "FitProxies needs an object and a summary");
+  if (!camera.HasDistortion()) return FitPinhole(options, camera, object, summary);
+  Camera pinhole = camera;
+  pinhole.distortion = {};
+  std::vector<Polygon2d> raw;
+  for (Component& component : object->components) {
+    raw.push_back(component.silhouette);
+    for (Eigen::Vector2d& p : component.silhouette) p = camera.Undistort(p);
+  }
+  struct Restore {
+    ImageObject* object;
+    std::vector<Polygon2d>* raw;
+    ~Restore() {
+      for (size_t i = 0; i < raw->size(); ++i) {
+        object->components[i].silhouette = std::move((*raw)[i]);
+      }
+    }
+  } restore{object, &raw};
+  return FitPinhole(options, pinhole, object, summary);
 }
 
 }  // namespace viewaware

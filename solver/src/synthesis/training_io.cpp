@@ -31,7 +31,8 @@ bool IsModelFile(const std::string& path) {
 }  // namespace
 
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
-                                             int min_images, std::vector<std::string>* warnings) {
+                                             int min_images, std::vector<std::string>* warnings,
+                                             const std::array<double, 5>& distortion) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "not a folder");
@@ -56,6 +57,7 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     ImageObject object = LoadImageObject(path, spec, SceneOptions(), nullptr);
     CalibrationOptions calibration;
     calibration.source = path;
+    calibration.distortion = distortion;
     CalibrationSummary calibrated;
     if (!Calibrate(calibration, CalibrationInputOf(object), &calibrated)) {
       if (warnings) warnings->push_back(path + ": calibration: " + calibrated.solve.message + "; left out");

@@ -192,6 +192,43 @@ TEST_CASE("proxy_fit: an exact synthetic chair is recovered and its structure te
   }
 }
 
+TEST_CASE("proxy_fit: a distorted camera fits the undistorted silhouettes") {
+  // Silhouettes through a strong barrel distortion (k1 = -0.25: 20 px at the image's corners).
+  Camera lens = testing::ChairCamera();
+  lens.distortion = {-0.25, 0.05, 0.0, 0.0, 0.0};
+  const auto parts = testing::ChairParts();
+  ImageObject object = testing::MakeObject(lens, parts);
+  const std::vector<Polygon2d> drawn = [&] {
+    std::vector<Polygon2d> silhouettes;
+    for (const Component& c : object.components) silhouettes.push_back(c.silhouette);
+    return silhouettes;
+  }();
+  const CategorySpec spec = testing::ChairSpec();
+  ProxyFitOptions options;
+  options.spec = &spec;
+  auto worst_center_error = [&](const Camera& camera) {
+    ProxyFitSummary summary;
+    REQUIRE_MESSAGE(FitProxies(options, camera, &object, &summary), summary.BriefReport());
+    double worst = 0.0;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      worst = std::max(worst, (object.components[i].proxy->center - parts[i].box.center).norm());
+    }
+    return worst;
+  };
+  // Through the distortion: as exact as the pinhole chair from its own initial cuboids.
+  const double through_lens = worst_center_error(lens);
+  CHECK(through_lens < 1e-3);
+  for (size_t i = 0; i < drawn.size(); ++i) CHECK(object.components[i].silhouette == drawn[i]);
+  // The same silhouettes taken as pinhole ones put a box 3.4 mm off (7 % of a leg's width).
+  Camera pinhole = lens;
+  pinhole.distortion = {};
+  const double as_pinhole = worst_center_error(pinhole);
+  MESSAGE("worst centre error: " << through_lens << " through the lens, " << as_pinhole
+                                 << " as a pinhole");
+  CHECK(as_pinhole > 0.003);
+  CHECK(as_pinhole > 5.0 * through_lens);
+}
+
 TEST_CASE("proxy_fit: a rejected step appears in the trace as rejected") {
   const Camera camera = testing::ChairCamera();
   const auto parts = testing::ChairParts();

@@ -33,6 +33,7 @@ struct TrainArgs {
   std::uint64_t seed = 1;
   int restarts = 4;
   bool json = false;
+  std::array<double, 5> distortion{};
 };
 
 // Records every run it sees (one per candidate structure) as its own trace.
@@ -72,7 +73,7 @@ int RunTrain(const TrainArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> warnings;
   const std::vector<ImageObject> objects =
-      LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings);
+      LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings, args.distortion);
   for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   const CategorySpec spec = LoadCategorySpec(objects.front().category);
   const TrainingSet data = ExtractFeatures(FeatureOptions(), spec, objects);
@@ -125,6 +126,7 @@ void RegisterTrain(CLI::App& app, int* exit_code) {
       ->required();
   train->add_option("--out", args->out, "the model file to write (JSON)")->required();
   AddCategoryOption(train, &args->category);
+  AddDistortionOption(train, &args->distortion, "the annotations are undistorted first");
   train->add_option("--trace", args->trace, "write the EM of every candidate structure (JSON Lines)");
   train->add_option("--seed", args->seed, "EM restarts' seed (deterministic)");
   train->add_option("--restarts", args->restarts, "EM restarts per candidate structure")
