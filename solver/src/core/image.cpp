@@ -54,8 +54,10 @@ struct JpegError {
 
 void JpegFail(j_common_ptr info) { std::longjmp(reinterpret_cast<JpegError*>(info->err)->jump, 1); }
 
-// RGB (libjpeg's defaults: integer slow IDCT, fancy upsampling, as OpenCV decodes).
-bool DecodeJpeg(const std::string& bytes, Image* out) {
+// A JPEG's header read (asking for RGB), then `then(&info)`; false on any libjpeg error (the
+// error manager jumps back here) or when `then` says so.
+template <typename Then>
+bool ReadJpeg(const std::string& bytes, Then&& then) {
   jpeg_decompress_struct info;
   JpegError error;
   info.err = jpeg_std_error(&error.manager);
@@ -69,17 +71,37 @@ bool DecodeJpeg(const std::string& bytes, Image* out) {
                static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(&info, TRUE);
   info.out_color_space = JCS_RGB;
-  jpeg_start_decompress(&info);
-  if (info.output_components != 3) longjmp(error.jump, 1);
-  Image image(static_cast<int>(info.output_width), static_cast<int>(info.output_height), 3);
-  while (info.output_scanline < info.output_height) {
-    JSAMPROW row = image.at(0, static_cast<int>(info.output_scanline));
-    jpeg_read_scanlines(&info, &row, 1);
-  }
-  jpeg_finish_decompress(&info);
+  const bool ok = then(&info);
   jpeg_destroy_decompress(&info);
-  *out = std::move(image);
-  return true;
+  return ok;
+}
+
+// RGB (libjpeg's defaults: integer slow IDCT, fancy upsampling, as OpenCV decodes).
+bool DecodeJpeg(const std::string& bytes, Image* out) {
+  return ReadJpeg(bytes, [out](jpeg_decompress_struct* info) {
+    jpeg_start_decompress(info);
+    if (info->output_components != 3) return false;
+    Image image(static_cast<int>(info->output_width), static_cast<int>(info->output_height), 3);
+    while (info->output_scanline < info->output_height) {
+      JSAMPROW row = image.at(0, static_cast<int>(info->output_scanline));
+      jpeg_read_scanlines(info, &row, 1);
+    }
+    jpeg_finish_decompress(info);
+    *out = std::move(image);
+    return true;
+  });
+}
+
+// Its size only (RGB output from one or three components, as DecodeJpeg accepts).
+bool JpegHeader(const std::string& bytes, Image* out) {
+  return ReadJpeg(bytes, [out](jpeg_decompress_struct* info) {
+    jpeg_calc_output_dimensions(info);
+    out->width = static_cast<int>(info->output_width);
+    out->height = static_cast<int>(info->output_height);
+    return info->out_color_components == 3 &&
+           (info->num_components == 1 || info->num_components == 3) && out->width > 0 &&
+           out->height > 0;
+  });
 }
 
 std::uint32_t BigEndian32(const unsigned char* p) {
@@ -111,29 +133,6 @@ bool PngHeader(const std::string& bytes, Image* out) {
     at += 12 + length;
     if (std::memcmp(type, "IEND", 4) == 0) return seen_idat;
   }
-}
-
-bool JpegHeader(const std::string& bytes, Image* out) {
-  jpeg_decompress_struct info;
-  JpegError error;
-  info.err = jpeg_std_error(&error.manager);
-  error.manager.error_exit = JpegFail;
-  if (setjmp(error.jump)) {
-    jpeg_destroy_decompress(&info);
-    return false;
-  }
-  jpeg_create_decompress(&info);
-  jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(bytes.data()),
-               static_cast<unsigned long>(bytes.size()));
-  jpeg_read_header(&info, TRUE);
-  info.out_color_space = JCS_RGB;
-  jpeg_calc_output_dimensions(&info);
-  const bool rgb = info.out_color_components == 3 &&
-                   (info.num_components == 1 || info.num_components == 3);
-  out->width = static_cast<int>(info.output_width);
-  out->height = static_cast<int>(info.output_height);
-  jpeg_destroy_decompress(&info);
-  return rgb && out->width > 0 && out->height > 0;
 }
 
 }  // namespace
