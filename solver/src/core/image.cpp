@@ -8,6 +8,7 @@
 #include <jpeglib.h>
 #include <opencv2/core/utility.hpp>
 #include <png.h>
+#include <zlib.h>
 
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
@@ -53,8 +54,10 @@ struct JpegError {
 
 void JpegFail(j_common_ptr info) { std::longjmp(reinterpret_cast<JpegError*>(info->err)->jump, 1); }
 
-// RGB (libjpeg's defaults: integer slow IDCT, fancy upsampling, as OpenCV decodes).
-bool DecodeJpeg(const std::string& bytes, Image* out) {
+// A JPEG's header read (asking for RGB), then `then(&info)`; false on any libjpeg error (the
+// error manager jumps back here) or when `then` says so.
+template <typename Then>
+bool ReadJpeg(const std::string& bytes, Then&& then) {
   jpeg_decompress_struct info;
   JpegError error;
   info.err = jpeg_std_error(&error.manager);
@@ -68,20 +71,85 @@ bool DecodeJpeg(const std::string& bytes, Image* out) {
                static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(&info, TRUE);
   info.out_color_space = JCS_RGB;
-  jpeg_start_decompress(&info);
-  if (info.output_components != 3) longjmp(error.jump, 1);
-  Image image(static_cast<int>(info.output_width), static_cast<int>(info.output_height), 3);
-  while (info.output_scanline < info.output_height) {
-    JSAMPROW row = image.at(0, static_cast<int>(info.output_scanline));
-    jpeg_read_scanlines(&info, &row, 1);
-  }
-  jpeg_finish_decompress(&info);
+  const bool ok = then(&info);
   jpeg_destroy_decompress(&info);
-  *out = std::move(image);
-  return true;
+  return ok;
+}
+
+// RGB (libjpeg's defaults: integer slow IDCT, fancy upsampling, as OpenCV decodes).
+bool DecodeJpeg(const std::string& bytes, Image* out) {
+  return ReadJpeg(bytes, [out](jpeg_decompress_struct* info) {
+    jpeg_start_decompress(info);
+    if (info->output_components != 3) return false;
+    Image image(static_cast<int>(info->output_width), static_cast<int>(info->output_height), 3);
+    while (info->output_scanline < info->output_height) {
+      JSAMPROW row = image.at(0, static_cast<int>(info->output_scanline));
+      jpeg_read_scanlines(info, &row, 1);
+    }
+    jpeg_finish_decompress(info);
+    *out = std::move(image);
+    return true;
+  });
+}
+
+// Its size only (RGB output from one or three components, as DecodeJpeg accepts).
+bool JpegHeader(const std::string& bytes, Image* out) {
+  return ReadJpeg(bytes, [out](jpeg_decompress_struct* info) {
+    jpeg_calc_output_dimensions(info);
+    out->width = static_cast<int>(info->output_width);
+    out->height = static_cast<int>(info->output_height);
+    return info->out_color_components == 3 &&
+           (info->num_components == 1 || info->num_components == 3) && out->width > 0 &&
+           out->height > 0;
+  });
+}
+
+std::uint32_t BigEndian32(const unsigned char* p) {
+  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) |
+         std::uint32_t(p[3]);
+}
+
+// A PNG's size from its IHDR, after walking every chunk: each one whole and its CRC right, IHDR
+// first, at least one IDAT, and IEND last (what libpng's decoder would fail on, short of a
+// zlib stream that is corrupt under a correct CRC).
+bool PngHeader(const std::string& bytes, Image* out) {
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  size_t at = 8;
+  bool seen_idat = false;
+  for (int chunk = 0;; ++chunk) {
+    if (bytes.size() - at < 12) return false;
+    const std::uint32_t length = BigEndian32(data + at);
+    if (length > 0x7fffffffu || bytes.size() - at - 12 < length) return false;
+    const unsigned char* type = data + at + 4;
+    const std::uint32_t crc = BigEndian32(data + at + 8 + length);
+    if (crc32(crc32(0L, Z_NULL, 0), type, length + 4) != crc) return false;
+    if (chunk == 0) {
+      if (std::memcmp(type, "IHDR", 4) != 0 || length != 13) return false;
+      out->width = static_cast<int>(BigEndian32(type + 4));
+      out->height = static_cast<int>(BigEndian32(type + 8));
+      if (out->width <= 0 || out->height <= 0) return false;
+    }
+    seen_idat = seen_idat || std::memcmp(type, "IDAT", 4) == 0;
+    at += 12 + length;
+    if (std::memcmp(type, "IEND", 4) == 0) return seen_idat;
+  }
 }
 
 }  // namespace
+
+Image DecodeImageHeader(const std::string& bytes, const std::string& origin) {
+  if (bytes.empty()) throw InputError(origin, "", "empty image data");
+  Image image;
+  const bool read = (IsPng(bytes) && PngHeader(bytes, &image)) ||
+                    (IsJpeg(bytes) && JpegHeader(bytes, &image));
+  if (!read) throw InputError(origin, "", "not a readable image (PNG or JPEG)");
+  image.channels = 3;
+  return image;
+}
+
+Image ReadImageHeader(const std::string& path) {
+  return DecodeImageHeader(ReadFileToString(path), path);
+}
 
 Image DecodeImage(const std::string& bytes, const std::string& origin) {
   if (bytes.empty()) throw InputError(origin, "", "empty image data");
