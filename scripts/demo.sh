@@ -43,10 +43,9 @@ if "ari_family" in report:
           % (report["ari_family"], report["ari_style"] or 0.0))
 PY
 rm -rf "$synth/chair"
-# --threshold 1e-6: the 24 most probable sets are far above it, and the enumeration then takes
-# a fraction of a second (at the default 1e-10, some 40 s on this model).
-"$build/workbench/viewaware" synthesize "$synth/chair.model.json" --out "$synth/chair" --count 24 \
-  --threshold 1e-6
+# The paper's threshold (1e-10, the default): the enumeration keeps the 100 000 most probable
+# sets in well under a second.
+"$build/workbench/viewaware" synthesize "$synth/chair.model.json" --out "$synth/chair" --count 24
 labelled=()
 while IFS=$'\t' read -r file label; do
   labelled+=(-label "$label" "$synth/chair/$file")
