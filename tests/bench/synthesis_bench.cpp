@@ -13,8 +13,8 @@
 //                        penalty with ln K), so it finds more styles and tries more
 //                        candidates; it shows what happens to a search fed near-duplicates.
 //   BM_ExtractFeatures   the features of the 42 fitted chairs (mean shift, PDM, D_l)
-//   BM_Enumerate         the DFS enumeration on the 42-chair model, V enumerated
-//                        (target <= 0.2 s)
+//   BM_Enumerate/M       the DFS enumeration on the 42-chair model at the paper's threshold
+//                        1e-10, V enumerated, the M most probable sets kept (target <= 0.2 s)
 // The chairs (`viewaware demo`, calibration + cuboid fit) are prepared once, outside the
 // timings. The counters report the chosen structure and the sets found.
 // Run: build/tests/bench/synthesis_bench
@@ -178,15 +178,16 @@ void BM_ExtractFeatures(benchmark::State& state) {
 }
 BENCHMARK(BM_ExtractFeatures)->Unit(benchmark::kMillisecond);
 
+// Arg: max_sets (the default 100 000, and the 1 000 a batch of a few hundred needs).
 void BM_Enumerate(benchmark::State& state) {
   const TrainingSet& data = ChairFeatures();
-  BnModel model;
-  StructureSearchSummary summary;
-  SearchStructure(StructureSearchOptions(), data, &model, &summary);
+  const BnModel& model = LearntOnChairs().model;
+  EnumerationOptions options;
+  options.max_sets = static_cast<int>(state.range(0));
   EnumerationSummary enumeration;
   size_t sets = 0, fresh = 0;
   for (auto _ : state) {
-    const std::vector<ComponentSet> found = EnumerateComponentSets(EnumerationOptions(), model, data, &enumeration);
+    const std::vector<ComponentSet> found = EnumerateComponentSets(options, model, data, &enumeration);
     sets = found.size();
     fresh = static_cast<size_t>(std::count_if(found.begin(), found.end(), [](const ComponentSet& s) { return s.is_new; }));
   }
@@ -195,7 +196,7 @@ void BM_Enumerate(benchmark::State& state) {
   state.counters["leaves"] = static_cast<double>(enumeration.leaves);
   state.counters["truncated"] = enumeration.truncated ? 1 : 0;
 }
-BENCHMARK(BM_Enumerate)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Enumerate)->Arg(100000)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 // `viewaware synthesize` end to end (§4.2): the manifest against the model's own enumeration,
 // shards that partition the batch, the histograms, bad input with one line and nothing written.
+#include <algorithm>
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -55,7 +56,17 @@ TEST_CASE("synthesize writes the batch's composites, a manifest of the model's r
     if (ComponentSetConnects(chair, file.data, set)) sets.push_back(set);
   }
   REQUIRE(sets.size() >= 6);
-  CHECK(manifest["connected"] == sets.size());
+  // synthesize keeps only the head of the ranking it needs (4 x --count, at least 1 000):
+  // its connected sets are those of an enumeration keeping as many.
+  EnumerationOptions head;
+  head.max_sets = manifest["enumerated"].get<int>();
+  CHECK(head.max_sets == 1000);  // 4 x 6 is less
+  int connected_in_head = 0;
+  for (const ComponentSet& set : EnumerateComponentSets(head, file.model, file.data, &enumerated)) {
+    connected_in_head += ComponentSetConnects(chair, file.data, set) ? 1 : 0;
+  }
+  CHECK(manifest["connected"] == connected_in_head);
+  CHECK(connected_in_head <= static_cast<int>(sets.size()));
   int fresh = 0;
   std::map<std::string, int> components_tally;
   for (size_t i = 0; i < objects.size(); ++i) {

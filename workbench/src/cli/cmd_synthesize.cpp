@@ -130,11 +130,21 @@ int RunSynthesize(const SynthesizeArgs& args) {
   enumeration.threshold = args.threshold;
   enumeration.viewpoint = fixed ? args.viewpoint : -1;
   EnumerationSummary enumerated;
-  const std::vector<ComponentSet> all = EnumerateComponentSets(enumeration, file.model, data, &enumerated);
-  if (!enumerated.message.empty()) throw InputError(args.model, "enumeration", enumerated.message);
-  std::vector<ComponentSet> sets;  // the ones that can be assembled, in rank order
-  std::copy_if(all.begin(), all.end(), std::back_inserter(sets),
-               [&](const ComponentSet& set) { return ComponentSetConnects(category, data, set); });
+  std::vector<ComponentSet> all, sets;  // sets: the ones that can be assembled, in rank order
+  // The enumeration keeps its max_sets most probable sets, always the head of the whole
+  // ranking; the batch needs `count` of them that connect. Keep 4 x count (at least 1 000),
+  // four times more while too few connect, until the ranking is exhausted or 100 000 (or
+  // 4 x count) are kept. Every shard meets the same head, so the shards stay disjoint.
+  const long long most = std::max<long long>(EnumerationOptions().max_sets, 4LL * args.count);
+  for (long long keep = std::min(most, std::max<long long>(1000, 4LL * args.count));; keep = std::min(most, 4 * keep)) {
+    enumeration.max_sets = static_cast<int>(std::min<long long>(keep, std::numeric_limits<int>::max()));
+    all = EnumerateComponentSets(enumeration, file.model, data, &enumerated);
+    if (!enumerated.message.empty()) throw InputError(args.model, "enumeration", enumerated.message);
+    sets.clear();
+    std::copy_if(all.begin(), all.end(), std::back_inserter(sets),
+                 [&](const ComponentSet& set) { return ComponentSetConnects(category, data, set); });
+    if (static_cast<int>(sets.size()) >= args.count || static_cast<long long>(all.size()) < keep || keep >= most) break;
+  }
   const double enumerate_s = Seconds(start);
   const int batch = std::min(args.count, static_cast<int>(sets.size()));
   int begin = 0, end = 0;
