@@ -25,18 +25,7 @@ TEST_CASE("the BN stage's views of a demo chair model") {
       {"action": "gallery", "count": 6},
       {"action": "show", "panels": ["gallery"]},
       {"action": "capture", "name": "bn_gallery.png", "view": "gallery"}])";
-  EnqueueScript(ParseScript("{\"actions\": " + actions + "}", "bn.json", ""), &workbench->state());
-  std::string why;
-  REQUIRE(workbench->RunQueuedActions(out, &why) == 3);
-  CHECK(workbench->state().errors.empty());
-  const viz::SnapshotOptions options =
-      testing::WorkbenchSnapshotOptions(out, workbench->context().RendererString());
-  for (const char* name : {"bn_curves", "bn_posterior", "bn_gallery"}) {
-    const viz::CompareResult result =
-        viz::CheckSnapshot(name, ReadImage(out + "/" + name + ".png", true), options);
-    INFO(name << ": " << result.message);
-    CHECK(result.passed);
-  }
+  testing::CheckScriptGoldens(workbench.get(), out, actions, "bn.json", {"bn_curves", "bn_posterior", "bn_gallery"});
 }
 
 }  // namespace

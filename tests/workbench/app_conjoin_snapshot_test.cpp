@@ -27,18 +27,7 @@ TEST_CASE("the compose stage's views of a demo compose case") {
       {"action": "capture", "name": "conjoin_bfs.png", "view": "image"},
       {"action": "show", "panels": ["colour"]},
       {"action": "capture", "name": "conjoin_palette.png", "view": "colour"}])";
-  EnqueueScript(ParseScript("{\"actions\": " + actions + "}", "conjoin.json", ""), &workbench->state());
-  std::string why;
-  REQUIRE(workbench->RunQueuedActions(out, &why) == 4);
-  CHECK(workbench->state().errors.empty());
-  const viz::SnapshotOptions options =
-      testing::WorkbenchSnapshotOptions(out, workbench->context().RendererString());
-  for (const char* name : {"conjoin_slots3d", "conjoin_warp", "conjoin_bfs", "conjoin_palette"}) {
-    const viz::CompareResult result =
-        viz::CheckSnapshot(name, ReadImage(out + "/" + name + ".png", true), options);
-    INFO(name << ": " << result.message);
-    CHECK(result.passed);
-  }
+  testing::CheckScriptGoldens(workbench.get(), out, actions, "conjoin.json", {"conjoin_slots3d", "conjoin_warp", "conjoin_bfs", "conjoin_palette"});
 }
 
 }  // namespace

@@ -9,7 +9,11 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include <doctest/doctest.h>
+
+#include "app/script.h"
 #include "app/session.h"
 #include "app/stage_calibration.h"
 #include "app/stage_proxy_fit.h"
@@ -127,6 +131,23 @@ inline viz::SnapshotOptions WorkbenchSnapshotOptions(const std::string& out,
   options.compare.channel_threshold = 16;
   options.compare.max_fraction = 0.004;
   return options;
+}
+
+// Runs `actions` (a JSON array of script actions, `script` its name in messages) on the
+// headless workbench, its captures into `out`, and checks each of `goldens` (the captures'
+// names without .png) against captures/workbench.
+inline void CheckScriptGoldens(app::Workbench* workbench, const std::string& out, const std::string& actions,
+                               const std::string& script, const std::vector<std::string>& goldens) {
+  app::EnqueueScript(app::ParseScript("{\"actions\": " + actions + "}", script, ""), &workbench->state());
+  std::string why;
+  REQUIRE(workbench->RunQueuedActions(out, &why) == static_cast<int>(goldens.size()));
+  CHECK(workbench->state().errors.empty());
+  const viz::SnapshotOptions options = WorkbenchSnapshotOptions(out, workbench->context().RendererString());
+  for (const std::string& name : goldens) {
+    const viz::CompareResult result = viz::CheckSnapshot(name, ReadImage(out + "/" + name + ".png", true), options);
+    INFO(name << ": " << result.message);
+    CHECK(result.passed);
+  }
 }
 
 }  // namespace viewaware::testing
