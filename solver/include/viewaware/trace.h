@@ -38,6 +38,21 @@ class TraceRecorder : public SolverObserver {
   Trace trace_;
 };
 
+// An observer that records every run it is told of as its own Trace, in order (a structure
+// search: one run per candidate).
+class TraceListRecorder : public SolverObserver {
+ public:
+  void OnStart(const TraceHeader& header) override;
+  ObserverAction OnIteration(const IterationRecord& record) override;
+  void OnFinish(const SolveSummary& summary) override;
+
+  const std::vector<Trace>& traces() const { return traces_; }
+  std::vector<Trace> TakeTraces() { return std::move(traces_); }
+
+ private:
+  std::vector<Trace> traces_;
+};
+
 std::string TraceToJsonLines(const Trace& trace);
 std::string TracesToJsonLines(const std::vector<Trace>& traces);
 

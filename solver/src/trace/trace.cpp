@@ -253,6 +253,18 @@ ObserverAction TraceRecorder::OnIteration(const IterationRecord& record) {
 
 void TraceRecorder::OnFinish(const SolveSummary& summary) { trace_.summary = summary; }
 
+void TraceListRecorder::OnStart(const TraceHeader& header) {
+  traces_.emplace_back();
+  traces_.back().header = header;
+}
+
+ObserverAction TraceListRecorder::OnIteration(const IterationRecord& record) {
+  traces_.back().iterations.push_back(record);
+  return ObserverAction::kContinue;
+}
+
+void TraceListRecorder::OnFinish(const SolveSummary& summary) { traces_.back().summary = summary; }
+
 std::string TraceToJsonLines(const Trace& trace) {
   std::string out = HeaderToJson(trace.header).dump();
   out += '\n';

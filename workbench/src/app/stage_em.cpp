@@ -16,6 +16,7 @@
 
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
+#include "viewaware/trace.h"
 
 namespace viewaware::app {
 namespace fs = std::filesystem;
@@ -33,24 +34,6 @@ struct EmInput : StageInput {
   std::string model_path;  // a model file: re-search its features (`file`)
   BnModelFile file;
   std::string folder, category;  // else: train on this folder
-};
-
-// Every candidate's run as its own trace (the runner's observer keeps only the last).
-class CandidateTraces : public SolverObserver {
- public:
-  void OnStart(const TraceHeader& header) override {
-    runs_.emplace_back();
-    runs_.back().header = header;
-  }
-  ObserverAction OnIteration(const IterationRecord& record) override {
-    runs_.back().iterations.push_back(record);
-    return ObserverAction::kContinue;
-  }
-  void OnFinish(const SolveSummary& summary) override { runs_.back().summary = summary; }
-  std::vector<Trace> Take() { return std::move(runs_); }
-
- private:
-  std::vector<Trace> runs_;
 };
 
 // The folder's training features, sources absolute (ResolveModelSource keeps them).
@@ -88,13 +71,13 @@ class Em : public Stage {
       return out;
     }
     StructureSearchOptions options = input.options;
-    CandidateTraces traces;
+    TraceListRecorder traces;  // every candidate's run (the runner's observer keeps only the last)
     options.em.observers = observers;
     options.em.observers.push_back(&traces);
     options.em.source = input.model_path.empty() ? input.folder : input.model_path;
     result->file.has_search = true;
     const bool ok = SearchStructure(options, result->file.data, &result->file.model, &result->file.search);
-    result->traces = traces.Take();
+    result->traces = traces.TakeTraces();
     out->brief_report = ClockFreeSearchReport(result->file);
     if (!ok) return out;
     result->posterior = ComputePosterior(result->file.model, result->file.data);

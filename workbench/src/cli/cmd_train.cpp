@@ -45,24 +45,6 @@ struct TrainArgs {
   std::array<double, 5> distortion{};
 };
 
-// Records every run it sees (one per candidate structure) as its own trace.
-class RunsRecorder : public SolverObserver {
- public:
-  void OnStart(const TraceHeader& header) override {
-    traces_.emplace_back();
-    traces_.back().header = header;
-  }
-  ObserverAction OnIteration(const IterationRecord& record) override {
-    traces_.back().iterations.push_back(record);
-    return ObserverAction::kContinue;
-  }
-  void OnFinish(const SolveSummary& summary) override { traces_.back().summary = summary; }
-  const std::vector<Trace>& traces() const { return traces_; }
-
- private:
-  std::vector<Trace> traces_;
-};
-
 // The training set with its sources relative to the model file's folder, as the model file
 // stores them (synthesize finds them from there, whatever its working folder).
 TrainingSet SourcesRelativeTo(const std::string& model_path, TrainingSet data) {
@@ -157,7 +139,7 @@ int RunTrain(const TrainArgs& args) {
   options.em.seed = args.seed;
   options.em.restarts = args.restarts;
   options.em.source = args.dir;
-  RunsRecorder recorder;
+  TraceListRecorder recorder;  // one trace per candidate structure
   if (!args.trace.empty()) options.em.observers.push_back(&recorder);
   BnModel model;
   StructureSearchSummary search;
