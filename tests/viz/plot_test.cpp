@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace viewaware::viz {
@@ -48,6 +50,27 @@ TEST_CASE("log10 and symlog map values as computed by hand") {
     CHECK(ScaleInverse(AxisScale::kSymlog, ScaleForward(AxisScale::kSymlog, v, 2.0), 2.0) ==
           doctest::Approx(v));
   }
+}
+
+TEST_CASE("symlog ticks: 0 and the decades the range needs, round values within a decade") {
+  const auto span = [](double v_lo, double v_hi, double c = 1.0) {
+    return std::pair{ScaleForward(AxisScale::kSymlog, v_lo, c), ScaleForward(AxisScale::kSymlog, v_hi, c)};
+  };
+  auto [lo, hi] = span(-150.0, 2000.0);
+  CHECK(SymlogTicks(lo, hi, 1.0, 8) == std::vector<double>{-100, -10, -1, 0, 1, 10, 100, 1000});
+  // Too many decades for the room: every n-th one.
+  std::tie(lo, hi) = span(-1e6, 1e6);
+  CHECK(SymlogTicks(lo, hi, 1.0, 8) == std::vector<double>{-1e6, -1e3, -1, 0, 1, 1e3, 1e6});
+  // The threshold scales the decades: c, 10c, ...
+  std::tie(lo, hi) = span(0.0, 500.0, 2.0);
+  CHECK(SymlogTicks(lo, hi, 2.0, 6) == std::vector<double>{0, 2, 20, 200});
+  // One decade inside: its 2 and 5 multiples too.
+  std::tie(lo, hi) = span(-600.0, -90.0);
+  CHECK(SymlogTicks(lo, hi, 1.0, 6) == std::vector<double>{-500, -200, -100});
+  // EM's cost -(ln P(O|theta) + ln P(theta)) from -1467 to -1000: no decade but -1000.
+  std::tie(lo, hi) = span(-1500.0, -960.0);
+  CHECK(SymlogTicks(lo, hi, 1.0, 6) == std::vector<double>{-1500, -1400, -1300, -1200, -1100, -1000});
+  CHECK(SymlogTicks(1.0, 1.0, 1.0, 6).empty());
 }
 
 TEST_CASE("axis scales round-trip through their names") {

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <limits>
+#include <utility>
 
 #include "viewaware/viz/overlay.h"
 
@@ -64,25 +66,27 @@ std::string FormatValue(double value) {
   return buffer;
 }
 
-// Grid lines and labels of a y axis whose coordinates (after scaling) span [lo, hi]. Returns
-// the labels drawn.
-std::vector<std::string> DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, AxisScale scale,
-               double threshold) {
-  const ImU32 grid = ImGui::GetColorU32(ImGuiCol_Border, 0.6f);
-  const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
+// Tick positions (axis units) and labels of a y axis whose coordinates span [lo, hi].
+std::vector<std::pair<double, std::string>> YTicks(const Rect& area, double lo, double hi, AxisScale scale,
+                                                   double threshold) {
   const int target = std::max(2, static_cast<int>(area.height() / 40.0f));
-  double step = NiceStep(hi - lo, target);
-  if (scale != AxisScale::kLinear) step = std::max(1.0, std::round(step));  // whole decades
-  const double first = std::ceil(lo / step) * step;
-  // Tick positions (in axis units) and their labels.
   std::vector<std::pair<double, std::string>> ticks;
+  if (scale == AxisScale::kSymlog) {
+    for (double v : SymlogTicks(lo, hi, threshold, target)) {
+      ticks.push_back({ScaleForward(scale, v, threshold), FormatValue(v)});
+    }
+    return ticks;
+  }
+  double step = NiceStep(hi - lo, target);
+  if (scale == AxisScale::kLog10) step = std::max(1.0, std::round(step));  // whole decades
+  const double first = std::ceil(lo / step) * step;
   for (double c = first; c <= hi + 1e-9 * step; c += step) {
     if (scale == AxisScale::kLog10) {
       char buffer[32];
       std::snprintf(buffer, sizeof(buffer), "1e%d", static_cast<int>(std::lround(c)));
       ticks.push_back({c, buffer});
     } else {
-      ticks.push_back({c, FormatValue(ScaleInverse(scale, c, threshold))});
+      ticks.push_back({c, FormatValue(c)});
     }
   }
   // A log axis over less than a decade or two would show one label or none: the ends too.
@@ -96,10 +100,23 @@ std::vector<std::string> DrawYAxis(ImDrawList* draw_list, const Rect& area, doub
       if (clear) ticks.push_back({c, FormatValue(std::pow(10.0, c))});
     }
   }
+  return ticks;
+}
+
+// Grid lines and labels of a y axis whose coordinates (after scaling) span [lo, hi]; a label
+// closer than a text line to the last one drawn is left out (symlog ticks are uneven).
+// Returns the labels drawn.
+std::vector<std::string> DrawYAxis(ImDrawList* draw_list, const Rect& area, double lo, double hi, AxisScale scale,
+               double threshold) {
+  const ImU32 grid = ImGui::GetColorU32(ImGuiCol_Border, 0.6f);
+  const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
   std::vector<std::string> labels;
-  for (const auto& [c, label] : ticks) {
-    labels.push_back(label);
+  float last_y = std::numeric_limits<float>::infinity();
+  for (const auto& [c, label] : YTicks(area, lo, hi, scale, threshold)) {
     const float y = static_cast<float>(area.max.y - (c - lo) / (hi - lo) * area.height());
+    if (std::abs(last_y - y) < ImGui::GetTextLineHeight()) continue;
+    last_y = y;
+    labels.push_back(label);
     draw_list->AddLine(ImVec2(area.min.x, y), ImVec2(area.max.x, y), grid, 1.0f);
     const ImVec2 size = ImGui::CalcTextSize(label.c_str());
     const float label_y = std::clamp(std::floor(y - 0.5f * size.y), area.min.y - 0.5f * size.y,
@@ -238,6 +255,45 @@ double ScaleInverse(AxisScale scale, double coordinate, double linear_threshold)
                            coordinate);
   }
   return coordinate;
+}
+
+std::vector<double> SymlogTicks(double lo, double hi, double linear_threshold, int target) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || !(linear_threshold > 0.0)) return ticks;
+  // The ends in data units, widened by the round trip's rounding (the ends of [-1500, -960]
+  // come back as -1499.9999999 and -960.0000001).
+  const double v_lo = ScaleInverse(AxisScale::kSymlog, lo, linear_threshold) * (lo < 0 ? 1 + 1e-12 : 1 - 1e-12);
+  const double v_hi = ScaleInverse(AxisScale::kSymlog, hi, linear_threshold) * (hi > 0 ? 1 + 1e-12 : 1 - 1e-12);
+  const double largest = std::max(std::abs(v_lo), std::abs(v_hi));
+  const int decades = std::max(0, static_cast<int>(std::floor(std::log10(largest / linear_threshold))) + 1);
+  const auto inside = [&](double v) { return v >= v_lo && v <= v_hi; };
+  // 0 and ±m·c·10^k for the multipliers given, every `every`-th decade.
+  const auto collect = [&](std::initializer_list<double> multipliers, int every) {
+    std::vector<double> values;
+    if (inside(0.0)) values.push_back(0.0);
+    for (int k = 0; k < decades; k += every) {
+      for (double m : multipliers) {
+        const double v = m * linear_threshold * std::pow(10.0, k);
+        for (double signed_v : {v, -v}) {
+          if (inside(signed_v)) values.push_back(signed_v);
+        }
+      }
+    }
+    std::sort(values.begin(), values.end());
+    return values;
+  };
+  ticks = collect({1.0}, 1);
+  for (int every = 2; static_cast<int>(ticks.size()) > std::max(2, target); ++every) ticks = collect({1.0}, every);
+  if (ticks.size() >= 2) return ticks;
+  ticks = collect({1.0, 2.0, 5.0}, 1);
+  if (ticks.size() >= 2) return ticks;
+  // Within a decade: round values, evenly spaced in data units.
+  ticks.clear();
+  const double step = NiceStep(v_hi - v_lo, std::max(2, target));
+  for (double v = std::ceil(v_lo / step) * step; v <= v_hi + 1e-9 * step; v += step) {
+    ticks.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
+  }
+  return ticks;
 }
 
 std::vector<int> DecimateMinMax(const double* xs, const double* ys, int count, double x_min,
@@ -468,7 +524,7 @@ std::vector<int> PointsToDraw(const PlotSeries& s, int begin, int end, const Plo
 // One series' line (broken at unplottable points) and, when few enough points are visible,
 // its accepted / rejected step markers. Returns the number of line vertices.
 int DrawSeries(ImDrawList* draw_list, const PlotSeries& s, ImU32 color, const PlotMapping& map,
-               const LinePlotOptions& options) {
+               const LinePlotOptions& options, float thickness = 1.5f) {
   const int begin = std::max(0, LowerBound(s, map.x_min) - 1);
   const int end = std::min(s.count, LowerBound(s, map.x_max) + 1);
   if (end <= begin) return 0;
@@ -477,7 +533,7 @@ int DrawSeries(ImDrawList* draw_list, const PlotSeries& s, ImU32 color, const Pl
   const auto flush = [&]() {
     if (polyline.size() >= 2) {
       draw_list->AddPolyline(polyline.data(), static_cast<int>(polyline.size()), color,
-                             ImDrawFlags_None, 1.5f);
+                             ImDrawFlags_None, thickness);
     }
     drawn += static_cast<int>(polyline.size());
     polyline.clear();
@@ -568,7 +624,7 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
     names.push_back(s.name);
     colors.push_back(s.color != 0 ? s.color : ColorForName(s.name));
   }
-  const auto legend = LayoutLinePlotLegend(layout, options, names);
+  const auto legend = options.legend ? LayoutLinePlotLegend(layout, options, names) : std::vector<LegendItem>();
   input.legend_clicked = ToggleClickedSeries(legend, input.hovered, input.mouse, state);
   if (state->auto_fit) FitToData(series, options, state);
   const PlotMapping before_input = MapVisibleRange(layout.area, *state);
@@ -579,10 +635,16 @@ LinePlotResult LinePlot(const char* id, const std::vector<PlotSeries>& series,
   DrawPlotFrame(draw_list, layout, state, options, legend, names, colors);
   draw_list->PushClipRect(layout.area.min, layout.area.max, true);
   state->drawn_points = 0;
+  const int lit = options.highlighted;
   for (size_t k = 0; k < series.size(); ++k) {
-    if (Visible(series[k], *state, k)) {
-      state->drawn_points += DrawSeries(draw_list, series[k], colors[k], map, options);
-    }
+    if (!Visible(series[k], *state, k) || static_cast<int>(k) == lit) continue;
+    // Under a highlighted series, the others at a third of their opacity.
+    const ImU32 color = lit < 0 ? colors[k]
+                                : (colors[k] & ~IM_COL32_A_MASK) | (((colors[k] >> IM_COL32_A_SHIFT) & 0xFF) / 3) << IM_COL32_A_SHIFT;
+    state->drawn_points += DrawSeries(draw_list, series[k], color, map, options);
+  }
+  if (lit >= 0 && lit < static_cast<int>(series.size()) && Visible(series[lit], *state, lit)) {
+    state->drawn_points += DrawSeries(draw_list, series[lit], colors[lit], map, options, 3.0f);
   }
   if (input.hovered && layout.area.Contains(input.mouse)) {
     FindHoveredPoint(series, *state, map, options, input.mouse, &result);

@@ -22,6 +22,12 @@ bool AxisScaleFromString(const std::string& name, AxisScale* scale);
 double ScaleForward(AxisScale scale, double value, double linear_threshold = 1.0);
 double ScaleInverse(AxisScale scale, double coordinate, double linear_threshold = 1.0);
 
+// The ticks of a symlog axis whose coordinates span [lo, hi], as data values in ascending
+// order: 0 and ±c·10^k (c = `linear_threshold`) that fall inside, every n-th decade when there
+// are more than `target`; where fewer than two fall inside, also 2 and 5 times those; where
+// still fewer (a range within a decade, far from 0), evenly spaced round values.
+std::vector<double> SymlogTicks(double lo, double hi, double linear_threshold, int target);
+
 // Indices kept by min/max decimation of points sorted by x: per pixel column of the x range
 // [x_min, x_max] split into `columns`, the first, the minimum, the maximum and the last
 // point of that column, in index order, without repeats. At most 4 per column.
@@ -46,6 +52,8 @@ struct LinePlotOptions {
   int max_markers = 400;                // markers are drawn when the visible span has fewer
   const char* x_label = "iteration";
   const char* y_label = "";
+  bool legend = true;                   // false: the caller names the series (e.g. a list beside)
+  int highlighted = -1;                 // a series drawn wider, on top, the others dimmed
 };
 
 struct LinePlotState {
