@@ -188,6 +188,11 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
   }
   summary->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!std::isfinite(summary->candidates[best].bic)) {
+    if (stopped) {  // at the first candidate: a stop, not a failure
+      Fail("Stopped by an observer before a candidate was fitted.", summary);
+      summary->termination = Termination::kUserStop;
+      return false;
+    }
     return Fail("no candidate structure could be fitted: " + summary->candidates[best].solve.message, summary);
   }
   summary->chosen = best;

@@ -128,5 +128,21 @@ TEST_CASE("an observer that stops the search keeps the best structure so far") {
   CHECK(summary.chosen == 0);
 }
 
+TEST_CASE("a stop at the first candidate is a user stop with no structure, not a failure") {
+  const TrainingSet data = testing::SampleTrainingSet(TrueModel(), 60, 5);
+  struct StopAtOnce : SolverObserver {
+    ObserverAction OnIteration(const IterationRecord&) override { return ObserverAction::kStop; }
+  } stop;
+  StructureSearchOptions options;
+  options.em.observers = {&stop};
+  BnModel model;
+  StructureSearchSummary summary;
+  CHECK_FALSE(SearchStructure(options, data, &model, &summary));
+  CHECK(summary.termination == Termination::kUserStop);
+  CHECK(summary.message == "Stopped by an observer before a candidate was fitted.");
+  CHECK(summary.candidates.size() == 1);
+  CHECK(summary.chosen == -1);
+}
+
 }  // namespace
 }  // namespace viewaware
