@@ -415,6 +415,26 @@ TEST_CASE("every cell of the calibration table is readable, from the minimum win
   }
 }
 
+TEST_CASE("the cuboid table fits the inspector from 1280 x 800 up, every cell readable") {
+  // Window size, and whether the table scrolls sideways (only below its columns' widest words).
+  for (const auto& [w, h, scrolls] : {std::tuple{1280, 800, false}, std::tuple{1600, 1000, false},
+                                      std::tuple{640, 400, true}}) {
+    CAPTURE(w);
+    auto workbench = testing::HeadlessWorkbench(w, h);
+    REQUIRE(workbench);
+    AppState& state = workbench->state();
+    testing::OpenTestDemo(&state);
+    RunActions(workbench.get(), R"([{"action": "select", "image": "chair_01"},
+        {"action": "stage", "name": "proxy_fit"}, {"action": "iteration", "value": "last"},
+        {"action": "show", "panels": ["parameters"]}])",
+               testing::FreshDir("app_view_cuboids"));
+    const size_t rows = state.object->components.size();
+    CHECK(ProxyFitState(state).cuboid_table_scrolls == scrolls);
+    CHECK(state.table_cells == static_cast<int>(8 * rows));
+    if (!scrolls) CHECK(state.clipped_cells == 0);
+  }
+}
+
 TEST_CASE("the tour's Back / Next / End tour stay in view at 1280 x 800, in one place") {
   auto workbench = testing::HeadlessWorkbench(1280, 800);
   REQUIRE(workbench);

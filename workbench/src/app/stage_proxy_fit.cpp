@@ -180,13 +180,20 @@ void OptionsUi(AppState* state) {
 
 // ---- The Parameters tab: one row per cuboid.
 
-// The "init" cell: how the initial cuboid was lifted, details in the tooltip.
-void InitCell(const ProxyInit* init) {
+// The "init" cell: how the initial cuboid was lifted (its words, wrapped to the column: the
+// method's name is the tooltip's), details in the tooltip.
+void InitCell(AppState* state, const ProxyInit* init) {
+  ++state->table_cells;
   if (init == nullptr) {
     ImGui::TextDisabled("-");
     return;
   }
-  ImGui::TextUnformatted(ToString(init->init_method));
+  std::string words = ToString(init->init_method);
+  std::replace(words.begin(), words.end(), '_', ' ');
+  if (WidestWord(words) > TableCellRoom() + 0.5f) ++state->clipped_cells;
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextUnformatted(words.c_str());
+  ImGui::PopTextWrapPos();
   if (ImGui::IsItemHovered()) {
     // hexagon (edges grouped by vanishing point), thin_fallback or edge_on_fallback.
     ImGui::SetTooltip("%s: %d sides, depth gauge %s, support-line RMS %.2f px",
@@ -195,25 +202,48 @@ void InitCell(const ProxyInit* init) {
   }
 }
 
-void CuboidRow(const std::string& name, const ProxyInit* init, const Cuboid& now,
+void CuboidRow(AppState* state, const std::string& name, const ProxyInit* init, const Cuboid& now,
                const Cuboid* before, bool highlighted) {
   const ImVec4 changed_color(1.0f, 0.85f, 0.3f, 1.0f);
   ImGui::TableNextRow();
   if (highlighted) ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(80, 80, 140, 255));
   ImGui::TableNextColumn();
-  ImGui::TextUnformatted(name.c_str());
+  TableCellText(state, name.c_str());
   ImGui::TableNextColumn();
-  InitCell(init);
+  InitCell(state, init);
   for (int k = 0; k < 6; ++k) {
     ImGui::TableNextColumn();
     const auto value = [k](const Cuboid& c) { return k < 3 ? c.center[k] : c.size[k - 3]; };
     const double v = value(now);
-    if (before != nullptr && std::abs(v - value(*before)) > 1e-6) {
-      ImGui::TextColored(changed_color, "%.3f", v);
-    } else {
-      ImGui::Text("%.3f", v);
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.3f", v);
+    const bool changed = before != nullptr && std::abs(v - value(*before)) > 1e-6;
+    TableCellText(state, text, changed ? changed_color : ImGui::GetStyleColorVec4(ImGuiCol_Text));
+  }
+}
+
+// The widths of the cuboid table's columns: each as wide as its widest text (the init
+// column's widest word: it wraps).
+constexpr const char* kCuboidHeaders[8] = {"component", "init", "cx", "cy", "cz", "sx", "sy", "sz"};
+
+std::array<float, 8> CuboidColumnWidths(const std::vector<Cuboid>& now, const std::vector<ParameterBlockInfo>& blocks,
+                                        const ProxyFitOutput* output) {
+  std::array<float, 8> widths{};
+  for (int k = 0; k < 8; ++k) widths[k] = ImGui::CalcTextSize(kCuboidHeaders[k]).x;
+  for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {
+    widths[0] = std::max(widths[0], ImGui::CalcTextSize(blocks[i].name.c_str()).x);
+    if (output && i < output->init.size()) {
+      std::string words = ToString(output->init[i].init_method);
+      std::replace(words.begin(), words.end(), '_', ' ');
+      widths[1] = std::max(widths[1], WidestWord(words));
+    }
+    for (int k = 0; k < 6; ++k) {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.3f", k < 3 ? now[i].center[k] : now[i].size[k - 3]);
+      widths[2 + k] = std::max(widths[2 + k], ImGui::CalcTextSize(text).x);
     }
   }
+  return widths;
 }
 
 void CuboidTable(AppState* state) {
@@ -227,40 +257,37 @@ void CuboidTable(AppState* state) {
   const std::vector<int> highlighted = HighlightedComponents(*state);
   // Each column as wide as its widest text, given to ImGui (a fixed column of a table that
   // is not resizable keeps it every frame: in the window's tour the measured widths had
-  // collapsed to one character); scrolled sideways when the inspector is narrower.
-  static constexpr const char* kHeaders[8] = {"component", "init", "cx", "cy",
-                                              "cz",        "sx",   "sy", "sz"};
-  std::array<float, 8> widths{};
-  for (int k = 0; k < 8; ++k) widths[k] = ImGui::CalcTextSize(kHeaders[k]).x;
-  for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {
-    widths[0] = std::max(widths[0], ImGui::CalcTextSize(blocks[i].name.c_str()).x);
-    if (output && i < output->init.size()) {
-      widths[1] = std::max(widths[1], ImGui::CalcTextSize(ToString(output->init[i].init_method)).x);
-    }
-    for (int k = 0; k < 6; ++k) {
-      char text[32];
-      std::snprintf(text, sizeof(text), "%.3f", k < 3 ? now[i].center[k] : now[i].size[k - 3]);
-      widths[2 + k] = std::max(widths[2 + k], ImGui::CalcTextSize(text).x);
-    }
-  }
-  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders |
-                                ImGuiTableFlags_ScrollX | ImGuiTableFlags_ScrollY |
-                                ImGuiTableFlags_SizingFixedFit;
-  // Narrow cell padding, as the calibration table's: more of the table in view at 1280 x 800.
-  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(3.0f, ImGui::GetStyle().CellPadding.y));
-  const bool drawn = ImGui::BeginTable("cuboids", 8, flags);
+  // collapsed to one character), but the init column, which takes the rest and wraps its
+  // words: the table fits the inspector (1280 x 800 and up) with every column in view. Only
+  // an inspector narrower than the columns' widest words scrolls sideways.
+  const std::array<float, 8> widths = CuboidColumnWidths(now, blocks, output);
+  ProxyFitData& data = ProxyFitState(state);
+  const float padding = 3.0f;  // narrow cell padding, as the calibration table's
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const int rows = static_cast<int>(std::min(now.size(), blocks.size()));
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const bool vertical_scrollbar = (rows + 1) * (ImGui::GetTextLineHeight() + 2 * style.CellPadding.y) > avail.y;
+  float needed = 9.0f + 16.0f * padding + (vertical_scrollbar ? style.ScrollbarSize : 0.0f);  // borders
+  for (float w : widths) needed += w;
+  data.cuboid_table_scrolls = needed > avail.x;
+  ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY |
+                          ImGuiTableFlags_SizingFixedFit;
+  if (data.cuboid_table_scrolls) flags |= ImGuiTableFlags_ScrollX;
+  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(padding, style.CellPadding.y));
+  const bool drawn = ImGui::BeginTable(data.cuboid_table_scrolls ? "cuboids_scrolled" : "cuboids", 8, flags);
   ImGui::PopStyleVar();
   if (!drawn) return;
   ImGui::TableSetupScrollFreeze(1, 1);
   for (int k = 0; k < 8; ++k) {
-    ImGui::TableSetupColumn(kHeaders[k], ImGuiTableColumnFlags_WidthFixed, widths[k]);
+    const bool stretch = k == 1 && !data.cuboid_table_scrolls;
+    ImGui::TableSetupColumn(kCuboidHeaders[k], stretch ? ImGuiTableColumnFlags_WidthStretch : ImGuiTableColumnFlags_WidthFixed,
+                            stretch ? 1.0f : widths[k]);
   }
   ImGui::TableHeadersRow();
-  for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {
-    const bool lit =
-        std::find(highlighted.begin(), highlighted.end(), static_cast<int>(i)) != highlighted.end();
-    const ProxyInit* init = output && i < output->init.size() ? &output->init[i] : nullptr;
-    CuboidRow(blocks[i].name, init, now[i], i < before.size() ? &before[i] : nullptr, lit);
+  for (int i = 0; i < rows; ++i) {
+    const bool lit = std::find(highlighted.begin(), highlighted.end(), i) != highlighted.end();
+    const ProxyInit* init = output && i < static_cast<int>(output->init.size()) ? &output->init[i] : nullptr;
+    CuboidRow(state, blocks[i].name, init, now[i], i < static_cast<int>(before.size()) ? &before[i] : nullptr, lit);
   }
   ImGui::EndTable();
 }

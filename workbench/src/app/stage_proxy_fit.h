@@ -30,6 +30,9 @@ struct ProxyFitOutput : StageOutput {
 struct ProxyFitData : StageData {
   ProxyFitOptions options;              // spec / initial / observers are set by the stage
   std::vector<Cuboid> initial_cuboids;  // of the last solve, until reset
+  // The Parameters tab's cuboid table last frame: scrolled sideways (its columns' widest words
+  // wider than the inspector), else every column in view.
+  bool cuboid_table_scrolls = false;
 };
 
 ProxyFitData& ProxyFitState(AppState* state);

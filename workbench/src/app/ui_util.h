@@ -73,13 +73,28 @@ inline void FlowText(const std::vector<std::string>& fields, float reserve = 0.0
   }
 }
 
+// The width a table cell's text has at the cursor: its column's, or the window's rest.
+inline float TableCellRoom() {
+  return std::min(ImGui::GetContentRegionAvail().x,
+                  ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x - ImGui::GetCursorScreenPos().x);
+}
+
+// The width of the widest space-separated word of `text` (what wrapped text needs).
+inline float WidestWord(const std::string& text) {
+  float widest = 0.0f;
+  for (size_t begin = 0; begin < text.size();) {
+    const size_t end = std::min(text.find(' ', begin), text.size());
+    widest = std::max(widest, ImGui::CalcTextSize(text.data() + begin, text.data() + end).x);
+    begin = end + 1;
+  }
+  return widest;
+}
+
 // A table cell's text. Counted in state->table_cells, and in state->clipped_cells when the
 // cell (or the window) is too narrow for it: a test can tell that every cell is readable.
 inline void TableCellText(AppState* state, const char* text,
                           const ImVec4& color = ImGui::GetStyleColorVec4(ImGuiCol_Text)) {
-  const float room = std::min(ImGui::GetContentRegionAvail().x,
-                              ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x -
-                                  ImGui::GetCursorScreenPos().x);
+  const float room = TableCellRoom();
   ++state->table_cells;
   if (ImGui::CalcTextSize(text).x > room + 0.5f) ++state->clipped_cells;
   ImGui::TextColored(color, "%s", text);
