@@ -1,5 +1,5 @@
 // Snapshot goldens of the BN stage (captures/workbench/bn_*.png): the EM curves of every
-// candidate above the J bars, the posterior heat map with a hovered image, the gallery of
+// candidate (candidate 3 lit from its row in the list beside them) above the J bars, the posterior heat map with a hovered image, the gallery of
 // synthesised objects. Rendered from eight demo chairs (app_bn_test.h). UPDATE_SNAPSHOTS=1
 // regenerates them.
 #include <doctest/doctest.h>
@@ -19,8 +19,9 @@ TEST_CASE("the BN stage's views of a demo chair model") {
   const std::string actions = R"([
       {"action": "open", "path": ")" + testing::BnModelPath() + R"("},
       {"action": "iteration", "value": 1},
+      {"action": "bn", "highlight": 3},
       {"action": "capture", "name": "bn_curves.png", "view": "image"},
-      {"action": "bn", "hover_image": "chair_03"},
+      {"action": "bn", "hover_image": "chair_03", "highlight": null},
       {"action": "capture", "name": "bn_posterior.png", "view": "scene3d"},
       {"action": "gallery", "count": 6},
       {"action": "show", "panels": ["gallery"]},

@@ -1,6 +1,7 @@
 // The BN stage "em" (issue 11, item 7): a model file opens the BN panel, re-trained on its
-// features with one EM trace per candidate; J bars, the posterior heat map, the gallery of
-// synthesised objects and its link into the compose stage; bad input.
+// features with one EM trace per candidate; J bars, the posterior heat map, the candidate
+// list, the gallery of synthesised objects and its link into the compose stage; Cancel of the
+// search and of the gallery; Run on an up-to-date network; bad input.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/script.h"
+#include "app/session.h"
 #include "app/stage_conjoin.h"
 #include "app/stage_em.h"
 #include "app_bn_test.h"
@@ -155,6 +157,148 @@ TEST_CASE("the gallery: the most probable connected sets, and opening one compos
                                " (the model's viewpoint clusters)");
 }
 
+// The last message posted.
+std::string LastMessage(const AppState& state) {
+  return state.messages.empty() ? std::string() : state.messages.back().text;
+}
+
+TEST_CASE("Cancel stops the structure search on the worker: USER_STOP, the finished network stays") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  const std::shared_ptr<const BnResult> before = EmState(state).result;
+  const size_t full = before->file.search.candidates.size();
+  REQUIRE(full >= 3);
+  state.headless = false;  // the worker thread
+  RerunSearch(&state);
+  StageSlot& slot = state.slot(kEmStage);
+  REQUIRE(slot.runner.busy());
+  slot.runner.Cancel();
+  slot.runner.Join();
+  PollStages(&state, 0.0);
+  REQUIRE(slot.output);
+  const EmOutput& out = As<EmOutput>(*slot.output);
+  CHECK(out.cancelled);
+  CHECK_FALSE(out.usable);
+  CHECK(out.candidates >= 1);
+  CHECK(static_cast<size_t>(out.candidates) < full);  // it stopped early
+  CHECK(out.brief_report.rfind("em: structure search USER_STOP, " + std::to_string(out.candidates) + " candidate", 0) == 0);
+  // Nothing partial is shown as the search's result: the finished network, its trace, stay.
+  CHECK(EmState(state).result == before);
+  CHECK(slot.trace.header.source == before->traces[before->file.search.chosen].header.source);
+  const std::string note = "the structure search was cancelled after " + std::to_string(out.candidates) +
+                           (out.candidates == 1 ? " candidate" : " candidates") +
+                           ": the network shown is the one before; Run searches again";
+  CHECK(EmState(state).search_note == note);
+  CHECK(LastMessage(state) == "em: " + note);
+  // The network shown is still a finished search of these inputs: Run does nothing.
+  std::string why;
+  CHECK(EmUpToDate(state, &why));
+}
+
+TEST_CASE("a search stopped after some candidates, with no network shown, is its best so far marked cancelled") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  const size_t full = EmState(state).result->file.search.candidates.size();
+  // Stops at the third candidate's EM, as Cancel would (deterministically).
+  struct StopAtThird : SolverObserver {
+    int starts = 0;
+    void OnStart(const TraceHeader&) override { ++starts; }
+    ObserverAction OnIteration(const IterationRecord&) override {
+      return starts >= 3 ? ObserverAction::kStop : ObserverAction::kContinue;
+    }
+  } stop;
+  const StageDescriptor& em = *FindStage(kEmStage);
+  std::string why;
+  std::unique_ptr<StageInput> input = em.make_input(state, &why);
+  REQUIRE(input);
+  const std::unique_ptr<StageOutput> output = em.make_stage()->Run(*input, {&stop});
+  const EmOutput& out = As<EmOutput>(*output);
+  REQUIRE(out.result);
+  CHECK(out.cancelled);
+  CHECK_FALSE(out.usable);
+  CHECK(out.candidates == 3);
+  CHECK(out.result->file.search.termination == Termination::kUserStop);
+  EmState(&state).result.reset();  // no network shown
+  EmState(&state).gallery.clear();
+  em.apply(&state, *output);
+  workbench->Frame();
+  const EmData& data = EmState(state);
+  REQUIRE(data.result == out.result);
+  CHECK(data.result->cancelled());
+  CHECK(data.result->file.search.candidates.size() < full);
+  CHECK(data.search_note ==
+        "the structure search was cancelled after 3 candidates: the best structure so far, not the search's choice; "
+        "Run searches again");
+  CHECK(data.gallery.empty());  // no gallery of a network the search did not choose
+  CHECK_FALSE(GalleryBusy(state));
+  CHECK_FALSE(EmUpToDate(state, &why));  // Run finishes the search
+}
+
+TEST_CASE("Cancel stops the gallery's compositing thread: fewer objects than asked, marked cancelled") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  state.headless = false;  // the compositing thread
+  EmData& data = EmState(&state);
+  data.gallery_count = 16;
+  StartGallery(&state);
+  REQUIRE(GalleryBusy(state));
+  StopGallery(&state);
+  data.job->thread.join();
+  PollGallery(&state);
+  CHECK_FALSE(data.job);
+  REQUIRE(data.gallery_requested == 16);  // 16 connected sets to composite
+  CHECK(data.gallery_cancelled);
+  CHECK(data.gallery.size() < 16);
+  for (const GalleryItem& item : data.gallery) CHECK((!item.composite.empty() || !item.error.empty()));
+  CHECK(LastMessage(state) == "gallery: cancelled after " + std::to_string(data.gallery.size()) + " of 16 composites");
+  // A new gallery is complete again.
+  state.headless = true;
+  Run(workbench.get(), R"([{"action": "gallery", "count": 5}])");
+  CHECK_FALSE(data.gallery_cancelled);
+  CHECK(data.gallery.size() == 5);
+}
+
+TEST_CASE("Run on a searched network does nothing unless its inputs changed; Re-run search searches") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  const StageSlot& slot = state.slot(kEmStage);
+  const std::shared_ptr<const BnResult> before = EmState(state).result;
+  const int solves = slot.solves_started;
+  Run(workbench.get(), R"([{"action": "bn", "candidate": 1}, {"action": "iteration", "value": 2},
+                          {"action": "run", "stage": "em"}])");
+  CHECK(slot.solves_started == solves);
+  CHECK(EmState(state).result == before);
+  CHECK(EmState(state).candidate == 1);  // the user's place is kept
+  CHECK(slot.iteration == 2);
+  CHECK(LastMessage(state) == "em: the network is up to date (model " + testing::BnModelPath() +
+                                  ", seed 1, 4 restarts, max |R| 8, max |S| 8): nothing to run; \"Re-run search\" "
+                                  "in the solver panel searches again");
+  Run(workbench.get(), R"([{"action": "bn", "rerun_search": true}])");
+  CHECK(slot.solves_started == solves + 1);
+  CHECK(EmState(state).result != before);
+  CHECK(EmState(state).result->file.model.structure == before->file.model.structure);
+  // A changed input: Run searches.
+  EmState(&state).options.em.restarts = 2;
+  Run(workbench.get(), R"([{"action": "run", "stage": "em"}])");
+  CHECK(slot.solves_started == solves + 2);
+  CHECK(EmState(state).result->input_key.find("seed 1, 2 restarts") != std::string::npos);
+}
+
+TEST_CASE("the candidate list names every candidate beside the curves and lights the one highlighted") {
+  auto workbench = OpenModel();
+  AppState& state = workbench->state();
+  const int n = static_cast<int>(EmState(state).result->traces.size());
+  CHECK(EmState(state).drawn_list_rows == n);
+  CHECK(EmState(state).drawn_highlight == -1);
+  Run(workbench.get(), R"([{"action": "bn", "highlight": )" + std::to_string(n - 1) + "}]");
+  CHECK(EmState(state).drawn_highlight == n - 1);
+  Run(workbench.get(), R"([{"action": "bn", "highlight": null}])");
+  CHECK(EmState(state).drawn_highlight == -1);
+  Run(workbench.get(), R"([{"action": "bn", "highlight": 99}])");
+  REQUIRE(state.errors.size() == 1);
+  CHECK(state.errors[0] == "bn: no candidate 99 to highlight: " + std::to_string(n) + " EM runs");
+}
+
 TEST_CASE("em trains on the open image's category folder without a model file") {
   AppState state;
   state.headless = true;
@@ -206,6 +350,8 @@ TEST_CASE("bad model files and BN actions: one line naming the file, the field a
   CHECK(fails(R"({"action": "gallery", "viewpoint": "front"})") ==
         "bn.json: actions[0].viewpoint: expected a viewpoint cluster (0..|V|-1) or \"all\"");
   CHECK(fails(R"({"action": "gallery_open"})") == "bn.json: actions[0].index: missing: expected a number");
+  CHECK(fails(R"({"action": "bn", "highlight": "all"})") == "bn.json: actions[0].highlight: expected a candidate index, or null");
+  CHECK(fails(R"({"action": "bn", "rerun_search": 1})") == "bn.json: actions[0].rerun_search: expected true or false");
 }
 
 }  // namespace

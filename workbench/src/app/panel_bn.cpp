@@ -24,6 +24,7 @@ constexpr ImU32 kChosen = IM_COL32(250, 200, 60, 255);
 constexpr ImU32 kBar = IM_COL32(90, 150, 220, 255);
 constexpr ImU32 kText = IM_COL32(220, 220, 225, 255);
 constexpr ImU32 kDim = IM_COL32(140, 140, 150, 255);
+const ImVec4 kWarning(1.0f, 0.65f, 0.25f, 1.0f);
 
 std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
 
@@ -45,9 +46,10 @@ std::string Describe(const BnResult& result, int index) {
 bool NoNetwork(const AppState& state) {
   if (EmState(state).result) return false;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const char* text = state.slot(kEmStage).runner.running()
-                         ? "training: fitting the images and searching the structure..."
-                         : "No network: open a model file (workbench MODEL.json) or run em on an image's folder.";
+  const std::string& note = EmState(state).search_note;
+  const char* text = state.slot(kEmStage).runner.running() ? "training: fitting the images and searching the structure..."
+                     : !note.empty() ? note.c_str()
+                                     : "No network: open a model file (workbench MODEL.json) or run em on an image's folder.";
   const ImVec2 size = ImGui::CalcTextSize(text);
   ImGui::SetCursorPos(ImVec2(ImGui::GetCursorPosX() + std::max(0.0f, (avail.x - size.x) / 2),
                              ImGui::GetCursorPosY() + std::max(0.0f, (avail.y - size.y) / 2)));
@@ -55,19 +57,64 @@ bool NoNetwork(const AppState& state) {
   return true;
 }
 
-// ---- The EM curves.
+// ---- The EM curves, and the candidate list beside them.
+
+// A structure by what the search grew: "R=2 seat=3 back=2" (the sizes above 1; "all 1").
+std::string GrownSizes(const BnStructure& structure, const std::vector<std::string>& types) {
+  std::string text = structure.r > 1 ? "R=" + std::to_string(structure.r) : "";
+  for (size_t l = 0; l < structure.s.size() && l < types.size(); ++l) {
+    if (structure.s[l] > 1) text += (text.empty() ? "" : " ") + types[l] + "=" + std::to_string(structure.s[l]);
+  }
+  return text.empty() ? "all 1" : text;
+}
+
+// Every candidate: its colour swatch, index (* the chosen one), J and structure; the hovered
+// row lights its curve, a click selects it. Scrolls when the candidates outnumber the rows.
+// `lit_curve`: the curve hovered in the plot or highlighted by a script.
+void CandidateList(AppState* state, const BnResult& result, const ImVec2& size, int lit_curve) {
+  EmData& data = EmState(state);
+  const auto& candidates = result.file.search.candidates;
+  const int n = static_cast<int>(result.traces.size());
+  data.hovered_candidate = -1;
+  if (!ImGui::BeginChild("bn_candidates", size, true)) {
+    ImGui::EndChild();
+    return;
+  }
+  ImGui::TextDisabled("      J       grown (else 1)");
+  HelpMarker("Every candidate structure: its curve's colour, its index (* the chosen one), J and the "
+             "domain sizes the search grew above 1. Hover a row to light its curve, click to select it.");
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const float line = ImGui::GetTextLineHeight();
+  char text[200];
+  for (int i = 0; i < n && i < static_cast<int>(candidates.size()); ++i) {
+    ImGui::PushID(i);
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const bool chosen = i == result.file.search.chosen;
+    std::snprintf(text, sizeof(text), "    %2d%s %-7.5g %s", i, chosen ? "*" : " ", candidates[i].bic,
+                  GrownSizes(candidates[i].structure, result.file.data.types).c_str());
+    if (ImGui::Selectable(text, i == data.candidate || i == lit_curve)) SelectCandidate(state, i);
+    if (ImGui::IsItemHovered()) {
+      data.hovered_candidate = i;
+      ImGui::SetTooltip("%s%s", Describe(result, i).c_str(), chosen ? "\nthe chosen one" : "");
+    }
+    if (i == lit_curve) ImGui::SetScrollHereY(0.5f);  // a curve hovered in the plot: its row in view
+    draw->AddRectFilled(ImVec2(at.x + 2, at.y + 2), ImVec2(at.x + 2 + line - 4, at.y + line - 2), CandidateColor(i, n));
+    if (chosen) draw->AddRect(ImVec2(at.x + 1, at.y + 1), ImVec2(at.x + line - 1, at.y + line - 1), kChosen);
+    ImGui::PopID();
+  }
+  data.drawn_list_rows = n;
+  ImGui::EndChild();
+}
 
 void Curves(AppState* state, const BnResult& result, float height) {
   EmData& data = EmState(state);
   StageSlot& slot = state->slot(kEmStage);
   const int n = static_cast<int>(result.traces.size());
   std::vector<std::vector<double>> values(n);
-  std::vector<std::string> names(n);
   std::vector<viz::PlotSeries> series;
   for (int i = 0; i < n; ++i) {
     values[i] = MapObjective(result.traces[i]);
-    names[i] = std::to_string(i) + (i == result.file.search.chosen ? "*" : "");
-    series.push_back({names[i], nullptr, values[i].data(), static_cast<int>(values[i].size()),
+    series.push_back({"candidate " + std::to_string(i), nullptr, values[i].data(), static_cast<int>(values[i].size()),
                       CandidateColor(i, n), nullptr});
   }
   data.drawn_curves = n;
@@ -76,16 +123,24 @@ void Curves(AppState* state, const BnResult& result, float height) {
     ImGui::Dummy(ImVec2(1, std::max(0.0f, height - ImGui::GetTextLineHeightWithSpacing())));
     return;
   }
+  // The list beside the plot names every candidate (a legend row holds a handful).
+  const float width = ImGui::GetContentRegionAvail().x;
+  const float list_w = std::clamp(std::floor(width * 0.42f), 120.0f, 340.0f);
   viz::LinePlotOptions options;
-  options.size = ImVec2(-1.0f, height);
+  options.size = ImVec2(std::max(120.0f, width - list_w - ImGui::GetStyle().ItemSpacing.x), height);
   options.y_label = "ln P(O|theta) + ln P(theta)";
   options.markers = false;
+  options.legend = false;
+  options.highlighted = data.forced_candidate >= 0 ? data.forced_candidate : data.hovered_candidate;
+  data.drawn_highlight = options.highlighted;
   int cursor = slot.iteration;
   const viz::LinePlotResult plot = viz::LinePlot("bn_curves", series, options, &data.curves_plot, &cursor);
   if (plot.cursor_changed) SetIteration(state, kEmStage, cursor);
   if (plot.hovered && plot.hovered_series >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     SelectCandidate(state, plot.hovered_series);
   }
+  ImGui::SameLine();
+  CandidateList(state, result, ImVec2(list_w, height), plot.hovered ? plot.hovered_series : data.forced_candidate);
 }
 
 // ---- J per candidate.
@@ -130,8 +185,9 @@ void Bars(AppState* state, const BnResult& result, const ImVec2& size) {
       draw->AddRectFilled(ImVec2(x0, y), ImVec2(x1, bottom), chosen ? kChosen : kBar);
       if (i == data.candidate) draw->AddRect(ImVec2(x0 - 1, y - 1), ImVec2(x1 + 1, bottom + 1), IM_COL32_WHITE, 0, 0, 2.0f);
       if (chosen) {
-        const float w = ImGui::CalcTextSize("chosen").x;
-        draw->AddText(ImVec2(std::clamp((x0 + x1 - w) / 2, left, right - w), y - 16), kChosen, "chosen");
+        const char* mark = result.cancelled() ? "best so far" : "chosen";
+        const float w = ImGui::CalcTextSize(mark).x;
+        draw->AddText(ImVec2(std::clamp((x0 + x1 - w) / 2, left, right - w), y - 16), kChosen, mark);
         data.drawn_chosen_bar = i;
       }
     } else {
@@ -199,9 +255,10 @@ void DrawBnCurvesView(AppState* state, GpuResources*) {
     data.tabs_offered = true;
   }
   const StructureSearchSummary& search = result->file.search;
+  if (!data.search_note.empty()) ImGui::TextColored(kWarning, "%s", data.search_note.c_str());
   if (search.chosen >= 0) {
-    ImGui::Text("%zu candidates, chosen %d: %s", search.candidates.size(), search.chosen,
-                search.candidates[search.chosen].structure.ToString(result->file.data.types).c_str());
+    ImGui::Text("%zu candidates, %s %d: %s", search.candidates.size(), result->cancelled() ? "best so far" : "chosen",
+                search.chosen, search.candidates[search.chosen].structure.ToString(result->file.data.types).c_str());
   } else {
     ImGui::TextDisabled("no structure search in the model file");
   }
@@ -316,7 +373,9 @@ void GalleryControls(AppState* state) {
     const std::string overlay = std::to_string(data.job->done.load()) + " / " + std::to_string(total);
     ImGui::ProgressBar(static_cast<float>(data.job->done) / total, ImVec2(160, 0), overlay.c_str());
     ImGui::SameLine();
-    if (ImGui::SmallButton("Cancel")) data.job->cancel = true;
+    if (ImGui::SmallButton("Cancel")) StopGallery(state);
+  } else if (data.gallery_cancelled) {
+    ImGui::TextColored(kWarning, "cancelled: %zu of %d composited", data.gallery.size(), data.gallery_requested);
   }
 }
 
@@ -328,7 +387,11 @@ void DrawBnGalleryTab(AppState* state, GpuResources* gpu) {
   GalleryControls(state);
   EmData& data = EmState(state);
   if (data.gallery.empty()) {
-    ImGui::TextDisabled(GalleryBusy(*state) ? "compositing..." : "No component set above the threshold connects.");
+    ImGui::TextDisabled("%s", GalleryBusy(*state)          ? "compositing..."
+                              : data.gallery_cancelled     ? "Cancelled before the first composite."
+                              : data.result->cancelled()   ? "The structure search was cancelled: Run finishes it (the "
+                                                             "controls above composite the best so far)."
+                                                           : "No component set above the threshold connects.");
     return;
   }
   const float cell = 128.0f;

@@ -378,6 +378,10 @@ bool OpenTrace(AppState* state, const std::string& path) {
 void RunStage(AppState* state, const std::string& name) {
   StageSlot& slot = state->slot(name);
   std::string why;
+  if (slot.stage->up_to_date && !slot.runner.running() && slot.stage->up_to_date(*state, &why)) {
+    PostMessage(state, name + ": " + why);
+    return;
+  }
   std::unique_ptr<StageInput> input = slot.stage->make_input(*state, &why);
   if (!input) {
     AddError(state, name + ": " + why);

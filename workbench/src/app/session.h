@@ -51,7 +51,8 @@ std::vector<int> FilteredEntries(const AppState& state);
 
 // The stage functions take a registered stage's name (kCalibrationStage, kProxyFitStage).
 // Starts a stage on the open document (synchronously in headless mode). Errors (e.g. no
-// camera yet) go to state->errors. Cancels a solve of the same stage first.
+// camera yet) go to state->errors. Cancels a solve of the same stage first. When the stage
+// says it is up to date (StageDescriptor::up_to_date) it posts why and does nothing.
 void RunStage(AppState* state, const std::string& stage);
 // Re-runs the stage now when idle, or once the running solve has stopped.
 void RequestResolve(AppState* state, const std::string& stage);

@@ -84,6 +84,9 @@ struct StageDescriptor {
   // Writes a finished output into the app state; `reset` (may be null) withdraws it.
   void (*apply)(AppState* state, const StageOutput& output) = nullptr;
   void (*reset)(AppState* state) = nullptr;
+  // May be null: true (with the reason) when a Run would only redo the solve on screen from
+  // the same inputs; RunStage then posts the reason and does nothing (em: the search).
+  bool (*up_to_date)(const AppState& state, std::string* why) = nullptr;
   // The record at `iteration` of the slot's trace (the slot's data gives fallbacks).
   DecodedRecord (*decode)(const AppState& state, const StageSlot& slot, int iteration) = nullptr;
   void (*options_ui)(AppState* state) = nullptr;      // the solver panel's options

@@ -31,6 +31,7 @@ constexpr int kMinTrainingImages = 4;
 
 struct EmInput : StageInput {
   StructureSearchOptions options;
+  std::string key;  // EmInputKey
   std::string model_path;  // a model file: re-search its features (`file`)
   BnModelFile file;
   std::string folder, category;  // else: train on this folder
@@ -76,12 +77,15 @@ class Em : public Stage {
     options.em.observers.push_back(&traces);
     options.em.source = input.model_path.empty() ? input.folder : input.model_path;
     result->file.has_search = true;
+    result->input_key = input.key;
     const bool ok = SearchStructure(options, result->file.data, &result->file.model, &result->file.search);
     result->traces = traces.TakeTraces();
     out->brief_report = ClockFreeSearchReport(result->file);
+    out->cancelled = result->cancelled();
+    out->candidates = static_cast<int>(result->file.search.candidates.size());
     if (!ok) return out;
     result->posterior = ComputePosterior(result->file.model, result->file.data);
-    out->usable = true;
+    out->usable = !out->cancelled;
     out->result = std::move(result);
     return out;
   }
@@ -115,6 +119,7 @@ std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
   const EmData& data = EmState(state);
   auto input = std::make_unique<EmInput>();
   input->options = data.options;
+  input->key = EmInputKey(state);
   if (!data.model_path.empty()) {
     if (!data.result) {
       *why = "the model file " + data.model_path + " did not open";
@@ -133,10 +138,34 @@ std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
   return input;
 }
 
+// A cancelled search: a finished network stays (its trace back in the slot); else its best so
+// far is shown, marked cancelled, without a gallery.
+void ApplyCancelled(AppState* state, const EmOutput& out) {
+  EmData& data = EmState(state);
+  const std::string after = "the structure search was cancelled after " + std::to_string(out.candidates) +
+                            " candidate" + (out.candidates == 1 ? "" : "s");
+  if (data.result && !data.result->cancelled()) {
+    data.search_note = after + ": the network shown is the one before; Run searches again";
+    SelectCandidate(state, data.candidate);
+  } else if (out.result) {
+    CancelGallery(state);
+    data.gallery.clear();
+    data.gallery_cancelled = false;
+    data.result = out.result;
+    data.search_note = after + ": the best structure so far, not the search's choice; Run searches again";
+    SelectCandidate(state, -1);
+  } else {
+    data.search_note = after + ": nothing was fitted; Run searches again";
+  }
+  PostMessage(state, "em: " + data.search_note);
+}
+
 void Apply(AppState* state, const StageOutput& output) {
   const EmOutput& out = As<EmOutput>(output);
+  if (out.cancelled) return ApplyCancelled(state, out);
   if (!out.result) return;
   EmData& data = EmState(state);
+  data.search_note.clear();
   data.result = out.result;
   for (const std::string& warning : out.result->warnings) PostMessage(state, "em: " + warning);
   SelectCandidate(state, -1);
@@ -162,6 +191,15 @@ void OptionsUi(AppState* state) {
   ImGui::SliderInt("max |R|", &data.options.max_r, 1, 12);
   ImGui::SliderInt("max |S|", &data.options.max_styles, 1, 12);
   ImGui::PopItemWidth();
+  std::string why;
+  const bool up_to_date = EmUpToDate(*state, &why);
+  ImGui::BeginDisabled(!up_to_date || state->slot(kEmStage).runner.running());
+  if (ImGui::SmallButton("Re-run search")) RerunSearch(state);
+  ImGui::EndDisabled();
+  HelpMarker(up_to_date ? "The network is up to date with its inputs, so Run does nothing: this runs the "
+                          "structure search again anyway (every candidate's EM)."
+                        : "Run searches: the inputs (model file or folder, seed, restarts, max |R|, max |S|) "
+                          "differ from the shown network's, or there is none.");
   ImGui::TextDisabled("%s", data.model_path.empty() ? "input: the open image's folder"
                                                     : ("input: " + data.model_path).c_str());
 }
@@ -176,6 +214,12 @@ void ValidateBnAction(const ActionChecker& check) {
   if (check.Has("hover_image") && !action["hover_image"].is_number_integer() &&
       !action["hover_image"].is_string() && !action["hover_image"].is_null()) {
     check.Fail("hover_image", "expected a training image (index or stem), or null");
+  }
+  if (check.Has("highlight") && !action["highlight"].is_number_integer() && !action["highlight"].is_null()) {
+    check.Fail("highlight", "expected a candidate index, or null");
+  }
+  if (check.Has("rerun_search") && !action["rerun_search"].is_boolean()) {
+    check.Fail("rerun_search", "expected true or false");
   }
 }
 
@@ -212,6 +256,16 @@ void ApplyBnAction(const json& action, ActionContext* context) {
       ReportError(state, "bn: no training image " + image.dump() + " in the network");
     }
   }
+  if (action.contains("highlight")) {
+    const int count = static_cast<int>(data.result->traces.size());
+    data.forced_candidate = action["highlight"].is_null() ? -1 : action["highlight"].get<int>();
+    if (data.forced_candidate >= count) {
+      ReportError(state, "bn: no candidate " + std::to_string(data.forced_candidate) + " to highlight: " +
+                             std::to_string(count) + " EM runs");
+      data.forced_candidate = -1;
+    }
+  }
+  if (action.value("rerun_search", false)) RerunSearch(state);
 }
 
 void ValidateGalleryAction(const ActionChecker& check) {
@@ -290,8 +344,9 @@ void Composite(const GalleryWork& work, GalleryJob* job) {
   }
   job->total = static_cast<int>(items.size());
   ComposeOptions options;
-  for (GalleryItem& item : items) {
-    if (job->cancel) break;
+  size_t composited = 0;
+  for (; composited < items.size() && !job->cancel; ++composited) {
+    GalleryItem& item = items[composited];
     try {
       Composition composition;
       Compose(item.spec, options, work.cache.get(), &composition);
@@ -301,6 +356,9 @@ void Composite(const GalleryWork& work, GalleryJob* job) {
     }
     ++job->done;
   }
+  // Cancelled: only the objects composited, none shown as "did not compose".
+  job->cancelled = composited < items.size();
+  items.resize(composited);
   std::lock_guard<std::mutex> lock(job->mutex);
   job->items = std::move(items);
 }
@@ -330,6 +388,7 @@ StageDescriptor EmStage() {
   d.actions = {{"bn", ValidateBnAction, ApplyBnAction},
                {"gallery", ValidateGalleryAction, ApplyGalleryAction},
                {"gallery_open", ValidateGalleryOpen, ApplyGalleryOpen}};
+  d.up_to_date = EmUpToDate;
   d.accepts_file = AcceptsFile;
   d.open_file = OpenBnModel;
   d.image_view = DrawBnCurvesView;
@@ -387,6 +446,46 @@ bool OpenBnModel(AppState* state, const std::string& path) {
   return true;
 }
 
+std::string EmInputKey(const AppState& state) {
+  const EmData& data = EmState(state);
+  const StructureSearchOptions& o = data.options;
+  std::string key = "seed " + std::to_string(o.em.seed) + ", " + std::to_string(o.em.restarts) + " restarts, max |R| " +
+                    std::to_string(o.max_r) + ", max |S| " + std::to_string(o.max_styles);
+  if (!data.model_path.empty()) return "model " + data.model_path + ", " + key;
+  const std::string folder = TrainingFolder(state);
+  key = "folder " + folder + ", category '" + state.category + "', " + key;
+  // The annotations as they are on disk: an edited or added one trains differently.
+  std::error_code error;
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder, error)) {
+    if (entry.path().extension() != ".json") continue;
+    const auto time = fs::last_write_time(entry.path(), error).time_since_epoch().count();
+    files.push_back(entry.path().filename().string() + " " + std::to_string(fs::file_size(entry.path(), error)) +
+                    " " + std::to_string(time));
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& file : files) key += "\n" + file;
+  return key;
+}
+
+bool EmUpToDate(const AppState& state, std::string* why) {
+  const EmData& data = EmState(state);
+  if (data.force_search || !data.result || data.result->cancelled() || data.result->traces.empty() ||
+      data.result->input_key != EmInputKey(state)) {
+    return false;
+  }
+  *why = "the network is up to date (" + data.result->input_key.substr(0, data.result->input_key.find('\n')) +
+         "): nothing to run; \"Re-run search\" in the solver panel searches again";
+  return true;
+}
+
+void RerunSearch(AppState* state) {
+  EmData& data = EmState(state);
+  data.force_search = true;
+  RunStage(state, kEmStage);
+  data.force_search = false;
+}
+
 bool SelectCandidate(AppState* state, int index, std::string* why) {
   EmData& data = EmState(state);
   if (!data.result) {
@@ -427,10 +526,16 @@ void CancelGallery(AppState* state) {
   data.job.reset();
 }
 
+void StopGallery(AppState* state) {
+  if (GalleryBusy(*state)) EmState(state).job->cancel = true;
+}
+
 void StartGallery(AppState* state) {
   EmData& data = EmState(state);
   CancelGallery(state);
   data.gallery.clear();
+  data.gallery_cancelled = false;
+  data.gallery_requested = 0;
   data.gallery_error.clear();
   ++data.gallery_version;
   if (!data.result) return;
@@ -459,9 +564,15 @@ void PollGallery(AppState* state) {
     data.gallery = std::move(data.job->items);
     data.gallery_error = data.job->error;
   }
+  data.gallery_cancelled = data.job->cancelled;
+  data.gallery_requested = data.job->total;
   data.job.reset();
   ++data.gallery_version;
   if (!data.gallery_error.empty()) ReportError(state, data.gallery_error);
+  if (data.gallery_cancelled) {
+    PostMessage(state, "gallery: cancelled after " + std::to_string(data.gallery.size()) + " of " +
+                           std::to_string(data.gallery_requested) + " composites");
+  }
 }
 
 bool OpenGalleryItem(AppState* state, int index, std::string* why) {

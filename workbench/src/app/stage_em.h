@@ -4,7 +4,11 @@
 // Input: a model file (`workbench MODEL.json`, or the open action) or, without one, the
 // category folder of the open dataset image. Run re-trains on the stage worker, with the
 // runner's progress (the live candidate's EM in the energy plot) and Cancel (the search stops
-// after the candidate in hand, keeping the best so far):
+// at the candidate being replayed; a cancelled search never replaces a finished network: with
+// none shown, its best so far is shown marked "cancelled", without a gallery). Run on a
+// network already searched from the same inputs (EmInputKey: file or folder, category, seed,
+// restarts, max |R|, max |S|) does nothing but say so; "Re-run search" (the solver panel, the
+// script action bn's rerun_search) runs anyway:
 // - a model file: the structure search again on the file's own training features (its
 //   "training"), so nothing is re-fitted: the curves of every candidate in ~0.1 s for the 42
 //   demo chairs (the file holds the search's J, not the EM iterations). Seed and restarts are
@@ -18,13 +22,15 @@
 //
 // While it is the active stage: the image view shows the EM objective ln P(O|theta) +
 // ln P(theta) per iteration of every candidate (one curve each, the iteration cursor shared
-// with the energy plot and the scrubber, which show the selected candidate's trace) above J
+// with the energy plot and the scrubber, which show the selected candidate's trace; beside
+// it the list of every candidate, its colour, J and structure: hovering a row lights its
+// curve, hovering a curve its row, a click selects) above J
 // per candidate as bars, the chosen one marked (click a bar or a curve to select that
 // candidate); the 3D view shows the posterior P(R | O_k) and P(S_l | O_k) per training image
 // as a heat map (hover a row: that image). Inspector tabs: "gallery" (the most probable
 // connected component sets, composited on a worker with progress, with their probabilities
 // and a viewpoint selector; click one to open it in the compose stage) and "cpts".
-// Script actions: "bn" (candidate, hover_image), "gallery" (viewpoint, count),
+// Script actions: "bn" (candidate, hover_image, highlight, rerun_search), "gallery" (viewpoint, count),
 // "gallery_open" (index).
 //
 // The trained network is a document of its own: browsing the dataset's images (which resets
@@ -59,10 +65,15 @@ struct BnResult {
   std::vector<Trace> traces;  // one em run per candidate, in file.search.candidates order
   BnPosterior posterior;      // of file.model on file.data
   std::vector<std::string> warnings;  // images left out of a folder's training
+  std::string input_key;  // what it was searched from (EmInputKey); "" = the file's own search
+  // Cancel stopped the search: the best structure so far, not the search's choice.
+  bool cancelled() const { return file.search.termination == Termination::kUserStop; }
 };
 
 struct EmOutput : StageOutput {
-  std::shared_ptr<const BnResult> result;  // null when the input was bad
+  std::shared_ptr<const BnResult> result;  // null when the input was bad or nothing was fitted
+  bool cancelled = false;                  // the search was stopped by Cancel
+  int candidates = 0;                      // fitted before it ended
 };
 
 // One synthesised object of the gallery.
@@ -77,6 +88,7 @@ struct GalleryItem {
 struct GalleryJob {
   std::atomic<int> done{0}, total{0};
   std::atomic<bool> running{false}, cancel{false};
+  std::atomic<bool> cancelled{false};  // Cancel stopped it: `items` holds the `done` composited
   std::mutex mutex;
   std::vector<GalleryItem> items;  // filled by the thread, taken by PollGallery
   std::string error;               // the enumeration's
@@ -99,11 +111,18 @@ struct EmData : StageData {
   int viewpoint = -1;     // -1: V enumerated with P(V); else fixed
   int gallery_count = 8;  // the N most probable connected sets
   std::vector<GalleryItem> gallery;
+  bool gallery_cancelled = false;  // stopped: `gallery` holds the first of gallery_requested
+  int gallery_requested = 0;       // the connected sets the last gallery set out to composite
   std::string gallery_error;
   std::uint64_t gallery_version = 0;  // increments with every new gallery (texture keys)
   std::unique_ptr<GalleryJob> job;
   std::shared_ptr<SourceCache> cache = std::make_shared<SourceCache>();  // the job's only
   bool tabs_offered = false;  // its inspector tabs were shown once
+  std::string search_note;    // why the shown network is not the last Run's (a cancel), or ""
+  bool force_search = false;  // "Re-run search": Run even when the network is up to date
+  int hovered_candidate = -1; // the candidate list's row under the mouse: its curve lit
+  int forced_candidate = -1;  // set by a script (bn's highlight): lit as if hovered
+  int drawn_list_rows = 0, drawn_highlight = -1;  // the list and the lit curve last frame
 };
 
 EmData& EmState(AppState* state);
@@ -115,12 +134,23 @@ bool IsBnModelFile(const std::string& path);
 // dataset, makes em the active stage and re-trains on the file's features.
 bool OpenBnModel(AppState* state, const std::string& path);
 
+// What a Run would search from: the model file or the folder (its annotations' names, sizes
+// and times), the category and the search options. Equal keys: the same search.
+std::string EmInputKey(const AppState& state);
+// Whether the shown network is a finished search of the inputs a Run would take (Run then
+// does nothing; "Re-run search" runs anyway), with the reason for the status bar.
+bool EmUpToDate(const AppState& state, std::string* why);
+// "Re-run search": the structure search again, even when the network is up to date.
+void RerunSearch(AppState* state);
+
 // Puts candidate `index` (-1: the chosen one) of the shown network in the slot.
 bool SelectCandidate(AppState* state, int index, std::string* why = nullptr);
 // Enumerates the network's component sets (EmData::viewpoint), keeps the gallery_count most
 // probable that connect and composites them (window: on a thread; headless: now).
 void StartGallery(AppState* state);
-void CancelGallery(AppState* state);
+void CancelGallery(AppState* state);  // drops the job and what it composited
+void StopGallery(AppState* state);    // the Cancel button: stops after the composite in hand,
+                                      // keeping those done (gallery_cancelled)
 void PollGallery(AppState* state);  // takes a finished job's items
 bool GalleryBusy(const AppState& state);
 // Opens gallery item `index`'s spec in the compose stage.
