@@ -395,6 +395,17 @@ void RunActions(Workbench* workbench, const std::string& actions, const std::str
   workbench->Frame();
 }
 
+// The test demo's chair_01 with `stage` active at its last iteration and inspector tab `tab`.
+const AppState& ShowStageTab(Workbench* workbench, const std::string& stage, const std::string& tab) {
+  AppState& state = workbench->state();
+  testing::OpenTestDemo(&state);
+  RunActions(workbench, R"([{"action": "select", "image": "chair_01"}, {"action": "stage", "name": ")" + stage +
+                            R"("}, {"action": "iteration", "value": "last"}, {"action": "show", "panels": [")" + tab +
+                            R"("]}])",
+             testing::FreshDir("app_view_" + tab));
+  return state;
+}
+
 TEST_CASE("every cell of the calibration table is readable, from the minimum window up") {
   // Window size, and the cells: one column per equation (a label and seven equations, for
   // the solution and the cursor) where the inspector is wide enough, else one row per
@@ -404,12 +415,7 @@ TEST_CASE("every cell of the calibration table is readable, from the minimum win
     CAPTURE(w);
     auto workbench = testing::HeadlessWorkbench(w, h);
     REQUIRE(workbench);
-    AppState& state = workbench->state();
-    testing::OpenTestDemo(&state);
-    RunActions(workbench.get(), R"([{"action": "select", "image": "chair_01"},
-        {"action": "stage", "name": "calibration"}, {"action": "iteration", "value": "last"},
-        {"action": "show", "panels": ["calibration"]}])",
-               testing::FreshDir("app_view_a1"));
+    const AppState& state = ShowStageTab(workbench.get(), "calibration", "calibration");
     CHECK(state.table_cells == cells);
     CHECK(state.clipped_cells == 0);
   }
@@ -422,12 +428,7 @@ TEST_CASE("the cuboid table fits the inspector from 1280 x 800 up, every cell re
     CAPTURE(w);
     auto workbench = testing::HeadlessWorkbench(w, h);
     REQUIRE(workbench);
-    AppState& state = workbench->state();
-    testing::OpenTestDemo(&state);
-    RunActions(workbench.get(), R"([{"action": "select", "image": "chair_01"},
-        {"action": "stage", "name": "proxy_fit"}, {"action": "iteration", "value": "last"},
-        {"action": "show", "panels": ["parameters"]}])",
-               testing::FreshDir("app_view_cuboids"));
+    const AppState& state = ShowStageTab(workbench.get(), "proxy_fit", "parameters");
     const size_t rows = state.object->components.size();
     CHECK(ProxyFitState(state).cuboid_table_scrolls == scrolls);
     CHECK(state.table_cells == static_cast<int>(8 * rows));

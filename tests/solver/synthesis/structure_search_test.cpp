@@ -109,35 +109,37 @@ TEST_CASE("the search evaluates single increments greedily and reports every can
   CHECK(summary.termination == Termination::kConvergence);
 }
 
-TEST_CASE("an observer that stops the search keeps the best structure so far") {
+// Stops the search at the first iteration of run `run` (1: the first candidate's).
+struct StopAtRun : SolverObserver {
+  explicit StopAtRun(int run) : run(run) {}
+  int run, starts = 0;
+  void OnStart(const TraceHeader&) override { ++starts; }
+  ObserverAction OnIteration(const IterationRecord&) override {
+    return starts >= run ? ObserverAction::kStop : ObserverAction::kContinue;
+  }
+};
+
+// The search of the sampled set, stopped at run `run`; returns SearchStructure's answer.
+bool StoppedSearch(int run, StructureSearchSummary* summary) {
   const TrainingSet data = testing::SampleTrainingSet(TrueModel(), 60, 5);
-  struct StopAfter : SolverObserver {
-    int starts = 0;
-    void OnStart(const TraceHeader&) override { ++starts; }
-    ObserverAction OnIteration(const IterationRecord&) override {
-      return starts >= 2 ? ObserverAction::kStop : ObserverAction::kContinue;
-    }
-  } stop;
+  StopAtRun stop(run);
   StructureSearchOptions options;
   options.em.observers = {&stop};
   BnModel model;
+  return SearchStructure(options, data, &model, summary);
+}
+
+TEST_CASE("an observer that stops the search keeps the best structure so far") {
   StructureSearchSummary summary;
-  REQUIRE(SearchStructure(options, data, &model, &summary));
+  REQUIRE(StoppedSearch(2, &summary));
   CHECK(summary.termination == Termination::kUserStop);
   CHECK(summary.candidates.size() == 2);
   CHECK(summary.chosen == 0);
 }
 
 TEST_CASE("a stop at the first candidate is a user stop with no structure, not a failure") {
-  const TrainingSet data = testing::SampleTrainingSet(TrueModel(), 60, 5);
-  struct StopAtOnce : SolverObserver {
-    ObserverAction OnIteration(const IterationRecord&) override { return ObserverAction::kStop; }
-  } stop;
-  StructureSearchOptions options;
-  options.em.observers = {&stop};
-  BnModel model;
   StructureSearchSummary summary;
-  CHECK_FALSE(SearchStructure(options, data, &model, &summary));
+  CHECK_FALSE(StoppedSearch(1, &summary));
   CHECK(summary.termination == Termination::kUserStop);
   CHECK(summary.message == "Stopped by an observer before a candidate was fitted.");
   CHECK(summary.candidates.size() == 1);
