@@ -167,13 +167,25 @@ std::string DefaultComposeCacheDir();
 // A slot of a host component (§3.3): the type it connects to, one 3D contact point, the
 // size of the proxy it connects to in its own source image (the paper's ll), and the 2D
 // contact points of the contact edge (source image pixels).
+//
+// The 2D contact points the BFS matches (warped_contact_points_px) are, view-aware, the
+// contact region's samples (its centre and its corners halfway to the centre) projected with
+// the source camera, then A_i applied; with `direct` (no 3D) the contact edge's samples,
+// A_i applied. The edge's samples are where the two silhouettes touch in the source image,
+// which is view-dependent: a chair's back leg seen past the seat touches it along the seat's
+// lower outline, 40 px below where its top (under the seat) projects, and a leg seen from
+// another side touches it elsewhere again; matching the two sets' centres moved imported
+// legs, arms, wings and handles 10-40 px off the places their conjoined proxies give them.
+// The region's samples are of one 3D place in both images, so after the conjoin the BFS
+// only corrects what the affine A_i does not reproduce of the proxies' change of view.
 struct Slot {
   std::string partner_type;
   std::string partner_name;  // the partner in the source image, e.g. "front_leg#2"
   Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  // source = base frame, world units
+  Cuboid contact_region;     // ContactRegion of the two proxies; contact_point is its centre
   Eigen::Vector3d partner_size = Eigen::Vector3d::Ones();
-  std::vector<Eigen::Vector2d> contact_points_px;        // in the source image
-  std::vector<Eigen::Vector2d> warped_contact_points_px;  // A_i applied (base image)
+  std::vector<Eigen::Vector2d> contact_points_px;        // the contact edge's, source image
+  std::vector<Eigen::Vector2d> warped_contact_points_px;  // what the BFS matches (above)
 };
 
 struct ComposedComponent {
@@ -313,6 +325,9 @@ Eigen::Matrix<double, 2, 3> FitAffine(const std::vector<Eigen::Vector2d>& from,
 // The 3D contact point of two proxies: the centre of their intersection when they
 // intersect, else the centre of the smaller proxy's face closest to the bigger one.
 Eigen::Vector3d ContactPoint(const Cuboid& a, const Cuboid& b);
+// The region that point is the centre of: the intersection box, else that face (a box of
+// size 0 across it).
+Cuboid ContactRegion(const Cuboid& a, const Cuboid& b);
 
 // A PNG of a composite or its labels (1, 3 or 4 channels) at zlib's fastest level: compose
 // writes three images per run and EncodePng's default level was a third of its CPU time.

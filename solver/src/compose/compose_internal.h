@@ -32,4 +32,8 @@ inline Eigen::Vector2d ApplyAffine(const Eigen::Matrix<double, 2, 3>& a,
 
 Eigen::Vector2d Centroid(const std::vector<Eigen::Vector2d>& points);
 
+// A slot's contact region seen by `camera`: its centre and its 8 corners halfway towards
+// the centre, projected (points behind the camera dropped).
+std::vector<Eigen::Vector2d> ContactRegionPx(const Cuboid& region, const Camera& camera);
+
 }  // namespace viewaware::internal

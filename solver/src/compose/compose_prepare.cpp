@@ -46,7 +46,8 @@ std::vector<Slot> SlotsOf(const CategorySpec& spec, const ImageObject& object, i
     Slot slot;
     slot.partner_type = partner.type;
     slot.partner_name = partner.name();
-    slot.contact_point = ContactPoint(*host.proxy, *partner.proxy);
+    slot.contact_region = ContactRegion(*host.proxy, *partner.proxy);
+    slot.contact_point = slot.contact_region.center;
     slot.partner_size = partner.proxy->size;
     slot.contact_points_px = edge.contact_points;
     slots.push_back(std::move(slot));
@@ -156,21 +157,23 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   return source;
 }
 
-Eigen::Vector3d ContactPoint(const Cuboid& a, const Cuboid& b) {
+Cuboid ContactRegion(const Cuboid& a, const Cuboid& b) {
   const Eigen::Vector3d lo = a.min_corner().cwiseMax(b.min_corner());
   const Eigen::Vector3d hi = a.max_corner().cwiseMin(b.max_corner());
-  if ((hi.array() >= lo.array()).all()) return 0.5 * (lo + hi);
+  if ((hi.array() >= lo.array()).all()) return {0.5 * (lo + hi), hi - lo};
   const bool a_smaller = a.size.prod() <= b.size.prod();
   const Cuboid& small = a_smaller ? a : b;
   const Cuboid& big = a_smaller ? b : a;
-  Eigen::Vector3d best = small.center;
+  Cuboid best = small;
   double best_distance = std::numeric_limits<double>::infinity();
   for (int axis = 0; axis < 3; ++axis) {
     for (int sign : {-1, 1}) {
-      Eigen::Vector3d face = small.center;
-      face[axis] += 0.5 * sign * small.size[axis];
-      const Eigen::Vector3d nearest = face.cwiseMax(big.min_corner()).cwiseMin(big.max_corner());
-      const double d = (face - nearest).norm();
+      Cuboid face = small;
+      face.center[axis] += 0.5 * sign * small.size[axis];
+      face.size[axis] = 0.0;
+      const Eigen::Vector3d nearest =
+          face.center.cwiseMax(big.min_corner()).cwiseMin(big.max_corner());
+      const double d = (face.center - nearest).norm();
       if (d < best_distance) {
         best_distance = d;
         best = face;
@@ -178,6 +181,10 @@ Eigen::Vector3d ContactPoint(const Cuboid& a, const Cuboid& b) {
     }
   }
   return best;
+}
+
+Eigen::Vector3d ContactPoint(const Cuboid& a, const Cuboid& b) {
+  return ContactRegion(a, b).center;
 }
 
 Composition PrepareComposition(const ComposeSpec& spec, const ComposeOptions& options,

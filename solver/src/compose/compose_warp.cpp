@@ -120,6 +120,18 @@ bool IntersectRayBox(const Vector3d& origin, const Vector3d& direction, const Cu
   return true;
 }
 
+std::vector<Vector2d> ContactRegionPx(const Cuboid& region, const Camera& camera) {
+  std::vector<Vector3d> samples = {region.center};
+  for (const Vector3d& corner : region.Corners()) {
+    samples.push_back(0.5 * (region.center + corner));
+  }
+  std::vector<Vector2d> points;
+  for (const Vector3d& p : samples) {
+    if (camera.Depth(p) > 0.0) points.push_back(camera.Project(p));
+  }
+  return points;
+}
+
 cv::Mat WarpMatrix(const Affine& affine) {
   // Pixel centres are at +0.5 (camera.h); OpenCV's warpAffine maps integer indices, so
   // conjugate by the half-pixel shift: i' = L i + (L (0.5, 0.5) + t - (0.5, 0.5)).
@@ -266,9 +278,15 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
       }
       part.affine = FitAffine(from, to, weights, options.similarity_spread_px);
     }
+    // The 2D contact points the BFS matches (compose.h, Slot): view-aware the contact
+    // region's samples seen by the source camera, direct the contact edge's samples.
+    const Camera& source_camera = *object.camera;
     for (Slot& slot : part.slots) {
       slot.warped_contact_points_px.clear();
-      for (const Vector2d& p : slot.contact_points_px) {
+      const std::vector<Vector2d> points =
+          options.direct ? slot.contact_points_px
+                         : internal::ContactRegionPx(slot.contact_region, source_camera);
+      for (const Vector2d& p : points) {
         slot.warped_contact_points_px.push_back(internal::ApplyAffine(part.affine, p));
       }
     }

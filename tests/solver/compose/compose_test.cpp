@@ -364,3 +364,71 @@ TEST_CASE("layering: where two proxies overlap in the image the nearer one is pa
 
 }  // namespace
 }  // namespace viewaware
+
+namespace viewaware {
+namespace {
+
+TEST_CASE("the BFS matches the slots' 3D contact region, not the view-dependent contact edges") {
+  // A host box and a guest box on it (they touch in z = 0.5), the guest imported from an
+  // image taken 50 degrees round. The contact edges' samples are where the silhouettes
+  // touch in each image, which depends on the view: here the host's at its bottom (as a
+  // back leg's past a seat), the guest's halfway up its side. Matching their centres moved
+  // the guest by ~100 px; the region's samples are of one 3D place in both images.
+  const Camera base_camera = LookAtCamera(Vector3d(0, -10, 3), Vector3d::Zero(), 800, 640, 480);
+  const Camera other = LookAtCamera(Vector3d(7.66, -6.43, 3), Vector3d::Zero(), 800, 640, 480);
+  const Cuboid host_box{Vector3d(0, 0, 0), Vector3d(2, 2, 1)};
+  const Cuboid guest_box{Vector3d(0, 0, 1.5), Vector3d(0.5, 0.5, 2)};
+  auto base = std::make_shared<ComposeSource>();
+  base->object.image = Image(640, 480, 3);
+  base->object.camera = base_camera;
+  base->object.components = {BoxComponent("host", host_box, base_camera, 50)};
+  auto source = std::make_shared<ComposeSource>();
+  source->object.image = Image(640, 480, 3);
+  source->object.camera = other;
+  source->object.components = {BoxComponent("host", host_box, other, 50),
+                               BoxComponent("guest", guest_box, other, 200)};
+  Composition c;
+  c.category.base_type = "host";
+  c.base_camera = base_camera;
+  c.sources = {base, source};
+  const Cuboid region = ContactRegion(host_box, guest_box);
+  CHECK((region.center - Vector3d(0, 0, 0.5)).norm() < 1e-12);
+  CHECK((region.size - Vector3d(0.5, 0.5, 0)).norm() < 1e-12);
+  ComposedComponent host, guest;
+  host.name = "host#1";
+  host.type = "host";
+  host.proxy = host.conjoined = host_box;
+  guest.name = "guest#1";
+  guest.type = "guest";
+  guest.source = 1;
+  guest.component = 1;
+  host.component = 0;
+  guest.proxy = guest.conjoined = guest_box;
+  Slot to_guest, to_host;
+  to_guest.partner_type = "guest";
+  to_host.partner_type = "host";
+  to_guest.contact_region = to_host.contact_region = region;
+  to_guest.contact_point = to_host.contact_point = region.center;
+  to_guest.contact_points_px = {base_camera.Project(Vector3d(0, -1, -0.5))};
+  to_host.contact_points_px = {other.Project(Vector3d(0, 0, 1.0))};
+  host.slots = {to_guest};
+  guest.slots = {to_host};
+  c.components = {host, guest};
+  c.pairs = {{0, 1, 0, 0}};
+  ComposeOptions options;
+  WarpComponents(options, &c);
+  Conjoin2d(options, &c);
+  const Vector2d truth = base_camera.Project(region.center);
+  const ComposedComponent& g = c.components[1];
+  CHECK((internal::Centroid(c.components[0].slots[0].warped_contact_points_px) - truth).norm() < 0.5);
+  CHECK((internal::Centroid(g.slots[0].warped_contact_points_px) - truth).norm() < 3.0);
+  CHECK(g.translation_px.norm() < 3.0);
+  // direct (no 3D): the contact edges' samples, and the guest moves by their difference.
+  options.direct = true;
+  WarpComponents(options, &c);
+  Conjoin2d(options, &c);
+  CHECK(c.components[1].translation_px.norm() > 50.0);
+}
+
+}  // namespace
+}  // namespace viewaware
