@@ -66,6 +66,45 @@ TEST_CASE("the demo writes compose cases with their true composites") {
   CHECK(truth.width == 640);
 }
 
+TEST_CASE("a lamp's true composite: the imported base stays on the imported pole") {
+  // Lamp case_01 swaps the base and the pole (the base type is the shade, the base attaches
+  // to the pole). Each placed only in the place of the part it replaced left the imported
+  // pole (another height) hanging from the shade and the imported base on the ground: the
+  // two did not touch in the truth.
+  const std::string out = FreshDir("compose_demo_lamp_" + std::to_string(::getpid()));
+  DemoOptions options;
+  options.compose_cases = true;
+  options.count = 3;
+  options.category = "lamp";
+  GenerateDemoDataset(options, out);
+  const ComposeSpec spec = ReadComposeSpec(out + "/lamp/composites/case_01.spec.json");
+  std::vector<std::string> swapped;
+  for (const ComposePart& part : spec.parts) swapped.push_back(part.component);
+  std::sort(swapped.begin(), swapped.end());
+  REQUIRE(swapped == std::vector<std::string>{"base", "pole"});
+  CHECK(spec.extra["truth"]["view_angle_deg"].contains("pole"));
+  const CompositeTruth truth = ReadCompositeTruth(spec);
+  const int base = truth.levels.at("base#1"), pole = truth.levels.at("pole#1");
+  int base_pixels = 0, touching = 0;  // base pixels with a pole pixel within 2 px
+  for (int y = 0; y < truth.labels.height; ++y) {
+    for (int x = 0; x < truth.labels.width; ++x) {
+      if (truth.labels.at(x, y)[0] != base) continue;
+      ++base_pixels;
+      bool near = false;
+      for (int dy = -2; dy <= 2 && !near; ++dy) {
+        for (int dx = -2; dx <= 2 && !near; ++dx) {
+          const int u = x + dx, v = y + dy;
+          near = u >= 0 && v >= 0 && u < truth.labels.width && v < truth.labels.height &&
+                 truth.labels.at(u, v)[0] == pole;
+        }
+      }
+      touching += near;
+    }
+  }
+  CHECK(base_pixels > 100);
+  CHECK(touching > 5);
+}
+
 TEST_CASE("bad compose specs: one line naming the spec, the field and the reason") {
   const std::string dir = DemoDir() + "/chair/";
   std::string spec = WriteSpec("lacks.spec.json",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -52,16 +53,53 @@ const DemoPart* FindPart(const DemoObject& object, const std::string& type, int 
   return nullptr;
 }
 
-// `part`, its own size kept, moved into the place of `replaced`: centred on it in x and y;
-// in z its face towards the base part (`anchor`) on the replaced part's face (bottoms for a
-// part above the anchor, tops for one below), centred when they overlap in height.
-DemoPart PlacedAt(const DemoPart& part, const Cuboid& replaced, const Cuboid& anchor) {
+// The viewing direction of an image: from the object's origin towards its camera.
+Vector3d ViewDirection(const Sample& sample) {
+  return sample.truth.camera.camera_center_in_world().normalized();
+}
+
+double ViewAngleDeg(const Sample& a, const Sample& b) {
+  const double c = std::clamp(ViewDirection(a).dot(ViewDirection(b)), -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+// The type each type attaches to on the way to the base type, through the category's slots
+// (breadth first from the base type): a lamp's base hangs on its pole, the pole on the shade.
+std::map<std::string, std::string> AttachmentParents(const CategorySpec& spec) {
+  std::map<std::string, std::string> parent;
+  std::vector<std::string> queue = {spec.base_type};
+  std::set<std::string> seen = {spec.base_type};
+  for (size_t k = 0; k < queue.size(); ++k) {
+    for (const SlotPairing& slot : spec.slots) {
+      for (const auto& [from, to] : {std::pair(slot.host, slot.guest), std::pair(slot.guest, slot.host)}) {
+        if (from != queue[k] || seen.count(to)) continue;
+        seen.insert(to);
+        parent[to] = from;
+        queue.push_back(to);
+      }
+    }
+  }
+  return parent;
+}
+
+// `part`, its own size kept, moved into the place of `replaced`, which was attached to
+// `parent` (its box in the base model) and that parent is now at `parent_now` (moved, when it
+// was itself imported): centred on the replaced part in x and y; in z its face towards the
+// parent where the replaced part's was (bottoms for a part above the parent's centre, tops
+// for one below; centred when they overlap in height), both moved with the parent's face.
+// Along a chain (lamp: shade, pole, base) every imported part thus stays on the part it is
+// attached to; placing each in the place of the part it replaces alone left a shorter
+// imported pole hanging from the shade and the imported base on the ground, a gap between.
+DemoPart PlacedAt(const DemoPart& part, const Cuboid& replaced, const Cuboid& parent,
+                  const Cuboid& parent_now) {
   const Cuboid own = part.Bounds();
-  Vector3d shift = replaced.center - own.center;
-  if (replaced.min_corner().z() >= anchor.center.z()) {
-    shift.z() = replaced.min_corner().z() - own.min_corner().z();
-  } else if (replaced.max_corner().z() <= anchor.center.z()) {
-    shift.z() = replaced.max_corner().z() - own.max_corner().z();
+  Vector3d shift = replaced.center - own.center + (parent_now.center - parent.center);
+  if (replaced.min_corner().z() >= parent.center.z()) {
+    shift.z() = replaced.min_corner().z() + (parent_now.max_corner().z() - parent.max_corner().z()) -
+                own.min_corner().z();
+  } else if (replaced.max_corner().z() <= parent.center.z()) {
+    shift.z() = replaced.max_corner().z() + (parent_now.min_corner().z() - parent.min_corner().z()) -
+                own.max_corner().z();
   }
   DemoPart placed = part;
   for (DemoPrimitive& primitive : placed.primitives) {
@@ -75,6 +113,7 @@ DemoPart PlacedAt(const DemoPart& part, const Cuboid& replaced, const Cuboid& an
 struct Swap {
   std::string type;
   int source = -1;  // index into the samples
+  double view_angle_deg = 0.0;  // between the base's and the source's viewing directions
 };
 
 }  // namespace
@@ -99,6 +138,7 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
   for (const ComponentType& type : spec.types) {
     if (type.name != spec.base_type) types.push_back(type.name);
   }
+  const std::map<std::string, std::string> parents = AttachmentParents(spec);
   int cases = 0;
   // Bases in image order; one with nothing to swap (a family without the other types) is
   // passed over, so that every category gets its cases. Case c (0-based) is case_<c + 1>.
@@ -116,34 +156,64 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
         bool all_there = true;
         for (int instance : wanted) all_there &= FindPart(samples[source].object, type, instance) != nullptr;
         if (!all_there) continue;
-        swaps.push_back({type, source});
+        swaps.push_back({type, source, ViewAngleDeg(samples[base], samples[source])});
         break;
       }
     }
     if (swaps.empty()) continue;
 
-    // The true composite: the base's annotated parts, the swapped ones fitted into place.
+    // The true composite: the base's annotated parts, the swapped ones fitted into place,
+    // parents before children (AttachmentParents), each on its parent as placed.
     const Sample& b = samples[base];
     DemoObject truth_object;
     truth_object.category = category;
-    auto swapped = [&](const std::string& type) {
-      return std::any_of(swaps.begin(), swaps.end(), [&](const Swap& s) { return s.type == type; });
+    auto swap_of = [&](const std::string& type) -> const Swap* {
+      for (const Swap& s : swaps) {
+        if (s.type == type) return &s;
+      }
+      return nullptr;
     };
-    Cuboid anchor;
+    auto depth_of = [&](std::string type) {
+      int depth = 0;
+      for (auto it = parents.find(type); it != parents.end(); it = parents.find(it->second)) ++depth;
+      return depth;
+    };
+    std::vector<const DemoPart*> order;
     for (const DemoPart& part : b.object.parts) {
-      if (part.component == spec.base_type) anchor = part.Bounds();
+      if (Annotated(b, part)) order.push_back(&part);
     }
-    for (const DemoPart& part : b.object.parts) {
-      if (!Annotated(b, part)) continue;
-      if (!swapped(part.component)) {
-        truth_object.parts.push_back(part);
-        continue;
+    std::stable_sort(order.begin(), order.end(), [&](const DemoPart* x, const DemoPart* y) {
+      return depth_of(x->component) < depth_of(y->component);
+    });
+    // Per type of the base model: its box before and after placement (the nearest instance
+    // is a child's parent).
+    std::vector<std::pair<const DemoPart*, Cuboid>> placed_boxes;
+    auto parent_boxes = [&](const DemoPart& child, Cuboid* before, Cuboid* now) {
+      const auto it = parents.find(child.component);
+      if (it == parents.end()) return false;
+      double best_distance = std::numeric_limits<double>::infinity();
+      for (const auto& [original, box] : placed_boxes) {
+        if (original->component != it->second) continue;
+        const double d = (original->Bounds().center - child.Bounds().center).norm();
+        if (d < best_distance) {
+          best_distance = d;
+          *before = original->Bounds();
+          *now = box;
+        }
       }
-      for (const Swap& swap : swaps) {
-        if (swap.type != part.component) continue;
-        const DemoPart* incoming = FindPart(samples[swap.source].object, part.component, part.instance);
-        truth_object.parts.push_back(PlacedAt(*incoming, part.Bounds(), anchor));
+      return best_distance < std::numeric_limits<double>::infinity();
+    };
+    for (const DemoPart* part : order) {
+      const Swap* swap = swap_of(part->component);
+      if (swap == nullptr) {
+        truth_object.parts.push_back(*part);
+      } else {
+        const DemoPart* incoming = FindPart(samples[swap->source].object, part->component, part->instance);
+        Cuboid parent = part->Bounds(), parent_now = parent;
+        parent_boxes(*part, &parent, &parent_now);
+        truth_object.parts.push_back(PlacedAt(*incoming, part->Bounds(), parent, parent_now));
       }
+      placed_boxes.emplace_back(part, truth_object.parts.back().Bounds());
     }
     const DemoRender render = RenderDemoObject(b.truth.camera, truth_object, DemoLighting());
     const int width = render.color.width, height = render.color.height;
@@ -174,14 +244,17 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
     spec_json["category"] = category;
     spec_json["base"] = "../" + b.stem + ".json";
     ordered_json parts = ordered_json::array();
+    ordered_json angles = ordered_json::object();
     for (const Swap& swap : swaps) {
       parts.push_back({{"component", swap.type}, {"from", "../" + samples[swap.source].stem + ".json"}});
+      angles[swap.type] = std::round(swap.view_angle_deg * 10.0) / 10.0;
     }
     spec_json["parts"] = parts;
     spec_json["truth"] = {{"image", std::string(name) + ".truth.png"},
                           {"labels_image", std::string(name) + ".truth.labels.png"},
                           {"labels", levels},
-                          {"attachment", "each imported part, its own size kept, in the place of the part it replaces"}};
+                          {"attachment", "each imported part, its own size kept, in the place of the part it replaces, on the part it attaches to"},
+                          {"view_angle_deg", angles}};
     WritePng(stem + ".truth.png", rgba);
     WritePng(stem + ".truth.labels.png", labels);
     WriteFileAtomically(stem + ".spec.json", spec_json.dump(2) + "\n");
