@@ -179,18 +179,20 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
       return depth;
     };
     std::vector<const DemoPart*> order;
+    Cuboid anchor;
     for (const DemoPart& part : b.object.parts) {
       if (Annotated(b, part)) order.push_back(&part);
+      if (part.component == spec.base_type) anchor = part.Bounds();
     }
     std::stable_sort(order.begin(), order.end(), [&](const DemoPart* x, const DemoPart* y) {
       return depth_of(x->component) < depth_of(y->component);
     });
-    // Per type of the base model: its box before and after placement (the nearest instance
-    // is a child's parent).
+    // Every part placed so far: its box in the base model and as placed. A child's parent is
+    // the nearest placed part of its parent type (left as it is when there is none).
     std::vector<std::pair<const DemoPart*, Cuboid>> placed_boxes;
     auto parent_boxes = [&](const DemoPart& child, Cuboid* before, Cuboid* now) {
       const auto it = parents.find(child.component);
-      if (it == parents.end()) return false;
+      if (it == parents.end()) return;
       double best_distance = std::numeric_limits<double>::infinity();
       for (const auto& [original, box] : placed_boxes) {
         if (original->component != it->second) continue;
@@ -201,7 +203,6 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
           *now = box;
         }
       }
-      return best_distance < std::numeric_limits<double>::infinity();
     };
     for (const DemoPart* part : order) {
       const Swap* swap = swap_of(part->component);
@@ -209,7 +210,7 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
         truth_object.parts.push_back(*part);
       } else {
         const DemoPart* incoming = FindPart(samples[swap->source].object, part->component, part->instance);
-        Cuboid parent = part->Bounds(), parent_now = parent;
+        Cuboid parent = anchor, parent_now = anchor;  // no parent placed: the base part
         parent_boxes(*part, &parent, &parent_now);
         truth_object.parts.push_back(PlacedAt(*incoming, part->Bounds(), parent, parent_now));
       }
