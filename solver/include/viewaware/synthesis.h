@@ -131,18 +131,34 @@ double LogPrior(const BnModel& model);                                // ln P(th
 // ---------------------------------------------------------------------------------------
 // MAP-EM for one structure
 
+// A hard assignment of the latent variables to the training observations: per observation
+// its R value, per type and observation its style (0-based; -1 where the type is absent).
+struct BnAssignment {
+  std::vector<int> r;
+  std::vector<std::vector<int>> s;
+};
+
 struct EmOptions {
   int max_iterations = 200;      // EM iterations per restart
   double tolerance = 1e-7;       // stop when the objective gains < tolerance * (1 + |objective|)
-  int restarts = 4;              // seeded k-means++ initialisations; the best objective wins
+  int restarts = 4;              // seeded initialisations; the highest ln P(O | theta) wins
   std::uint64_t seed = 1;        // restart i uses seed + i (deterministic)
   double dirichlet_alpha = 2.0;  // symmetric Dirichlet on every CPT row, >= 1
   CovarianceModel covariance = CovarianceModel::kDiagonal;
   double mean_prior_weight = 0.01;       // kappa: pseudo-observations on a style's mean
   double covariance_prior_weight = 2.0;  // nu: pseudo-observations on its covariance, > 0
-  double covariance_prior_scale = 0.05;  // their variance / the type's training variance, > 0
+  double covariance_prior_scale = 0.01;  // their variance / the type's training variance, > 0
   std::vector<SolverObserver*> observers;  // not owned; stage "em", one run per fit
   std::string source;                      // the trace's source (the dataset)
+  // Not owned, may be null: a model fitted to the same data whose structure has one value
+  // fewer of R or of one S_l (the structure search's current best). The odd restarts then
+  // start from its most probable labels with one value of the grown variable split in two
+  // (restart 1 its largest, 3 its second largest, ...), the even ones cold (k-means++).
+  // Without it, every restart is cold.
+  const BnModel* warm_start = nullptr;
+  // Not owned, may be null: restart 0 starts from this assignment (of the structure being
+  // fitted), e.g. the generator's truth, to see what J the true structure reaches.
+  const BnAssignment* start = nullptr;
 
   bool IsValid(std::string* why) const;
 };

@@ -149,6 +149,16 @@ std::vector<Vector2d> Shifted(std::vector<Vector2d> outline, const Vector2d& off
 // is the same whatever the family), optional components off what is left of it and the
 // second stratum; each style is one uniform variate (the same use of the stream as the
 // UniformInt or Bernoulli it replaced).
+//
+// Generator version 4 (for the structure search of §4.1 to find the families from 15-42
+// images; the ARI checks of `viewaware train --json`): a family fixes the style of most of
+// its types (dining chairs: box seats and turned legs; office chairs: rounded seats, backs
+// and arms; ...), and varies one or two (a dining chair's back slatted or ladder, an office
+// chair's base star or pedestal, a rover's arms, a travel mug's lid), instead of 70/20/10
+// mixtures; each style's sizes lie in a narrow range, away from the other styles' (the
+// ranges of version 3 touched, and with the fitting noise one style ran into the next).
+// With the mixtures, the best possible classifier of the family from the parts was wrong
+// too often for an ARI of 0.8, and BIC kept one style where the sizes had none to separate.
 
 // A name and its probability; the weights of one list sum to 1.
 struct Weighted {
@@ -192,9 +202,10 @@ FamilyDraw DrawFamily(const std::vector<Weighted>& families, double stratum) {
 // ---------------------------------------------------------------------------------------------
 // Chair: seat faces -y, back at +y.
 
-// The chair families: dining chairs (legs and a slatted or ladder back, a carver's arms in one of
-// four), office chairs (a star or pedestal base, a tall rounded back, mostly arms) and
-// stools (straight legs, a small round seat, no back, no arms).
+// The chair families: dining chairs (a box seat, turned legs, a slatted or ladder back, a
+// carver's arms in one of four), office chairs (a star or pedestal base, a rounded seat and
+// tall rounded back, mostly arms) and bar stools (tall tapered legs, a small round seat, no
+// back, no arms).
 struct ChairFamily {
   std::vector<Weighted> seat, back, legs, base, arm;
 };
@@ -207,20 +218,19 @@ const std::vector<Weighted>& ChairFamilies() {
 }
 
 const ChairFamily& ChairFamilyStyles(int family) {
-  static const ChairFamily kDining = {{{"box", 0.6}, {"rounded", 0.3}, {"round", 0.1}},
-                                      {{"slatted", 0.45}, {"ladder", 0.35}, {"solid", 0.1},
-                                       {"rounded", 0.1}},
-                                      {{"turned", 0.6}, {"tapered", 0.3}, {"straight", 0.1}},
+  static const ChairFamily kDining = {{{"box", 1.0}},
+                                      {{"slatted", 0.5}, {"ladder", 0.5}},
+                                      {{"turned", 1.0}},
                                       {{"pedestal", 1.0}},
-                                      {{"box", 0.7}, {"rounded", 0.3}}};
-  static const ChairFamily kOffice = {{{"rounded", 0.7}, {"box", 0.3}},
-                                      {{"rounded", 0.7}, {"solid", 0.3}},
+                                      {{"box", 1.0}}};
+  static const ChairFamily kOffice = {{{"rounded", 1.0}},
+                                      {{"rounded", 1.0}},
                                       {{"straight", 1.0}},
-                                      {{"star", 0.8}, {"pedestal", 0.2}},
-                                      {{"rounded", 0.8}, {"box", 0.2}}};
-  static const ChairFamily kStool = {{{"round", 0.7}, {"box", 0.2}, {"rounded", 0.1}},
+                                      {{"star", 0.5}, {"pedestal", 0.5}},
+                                      {{"rounded", 1.0}}};
+  static const ChairFamily kStool = {{{"round", 1.0}},
                                      {{"solid", 1.0}},
-                                     {{"straight", 0.6}, {"tapered", 0.3}, {"turned", 0.1}},
+                                     {{"tapered", 1.0}},
                                      {{"pedestal", 1.0}},
                                      {{"box", 1.0}}};
   const ChairFamily* families[] = {&kDining, &kOffice, &kStool};
@@ -283,9 +293,9 @@ void AddChairLegs(const ChairFrame& chair, const DemoMaterial& material, DemoRan
                   std::vector<DemoPart>* parts) {
   const std::string style = DrawStyle(chair.family->legs, random);
   // Turned legs are the thickest, straight ones the thinnest.
-  const double thickness = style == "turned"    ? random->Uniform(0.05, 0.065)
-                           : style == "tapered" ? random->Uniform(0.04, 0.052)
-                                                : random->Uniform(0.03, 0.042);
+  const double thickness = style == "turned"    ? random->Uniform(0.058, 0.066)
+                           : style == "tapered" ? random->Uniform(0.044, 0.05)
+                                                : random->Uniform(0.03, 0.036);
   const auto profile = TurnedLegProfile(0.5 * thickness, random);
   const double hx = 0.5 * chair.seat_width, hy = 0.5 * chair.seat_depth;
   Vector2d leg_xy;
@@ -308,7 +318,7 @@ DemoPart ChairBase(const ChairFrame& chair, const DemoMaterial& material, DemoRa
   const bool star = DrawStyle(chair.family->base, random) == "star";
   DemoPart base = MakePart("base", 1, star ? "star" : "pedestal");
   // A star spreads wider than a pedestal's foot.
-  const double foot_radius = star ? random->Uniform(0.24, 0.3) : random->Uniform(0.16, 0.21);
+  const double foot_radius = star ? random->Uniform(0.27, 0.3) : random->Uniform(0.16, 0.18);
   const double column_radius = random->Uniform(0.022, 0.035);
   const double plate_radius = random->Uniform(0.06, 0.1);
   if (star) {
@@ -354,10 +364,10 @@ DemoPart ChairBack(const ChairFrame& chair, const DemoMaterial& material, DemoRa
   const double y1 = round_seat ? 0.68 * hy : hy - random->Uniform(0.0, 0.015);
   const double y0 = y1 - random->Uniform(0.025, 0.045);
   // Heights by style: a low solid panel, a slatted back, a tall ladder, an office back.
-  const double height = style == "solid"     ? random->Uniform(0.28, 0.36)
-                        : style == "slatted" ? random->Uniform(0.38, 0.46)
-                        : style == "ladder"  ? random->Uniform(0.48, 0.56)
-                                             : random->Uniform(0.58, 0.68);
+  const double height = style == "solid"     ? random->Uniform(0.26, 0.3)
+                        : style == "slatted" ? random->Uniform(0.36, 0.4)
+                        : style == "ladder"  ? random->Uniform(0.48, 0.52)
+                                             : random->Uniform(0.62, 0.67);
   const double z0 = chair.seat_top(), z1 = z0 + height;
   const DemoMaterial grain = WithGrain(material, kZ);
   if (style == "solid") {
@@ -396,7 +406,7 @@ DemoPart ChairArm(const ChairFrame& chair, double back_front_y, const DemoMateri
                   DemoRandom* random) {
   const bool rounded = DrawStyle(chair.family->arm, random) == "rounded";
   DemoPart arm = MakePart("arm", 1, rounded ? "rounded" : "box");
-  const double width = rounded ? random->Uniform(0.03, 0.04) : random->Uniform(0.045, 0.06);
+  const double width = rounded ? random->Uniform(0.03, 0.035) : random->Uniform(0.05, 0.06);
   const double x0 = -0.5 * chair.seat_width, x1 = x0 + width;
   const double y0 = -0.5 * chair.seat_depth + random->Uniform(0.015, 0.05);
   const double y1 = back_front_y;
@@ -431,11 +441,12 @@ DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
                                                   : false;
   chair.seat_style = DrawStyle(chair.family->seat, random);
   if (has_arms && chair.seat_style == "round") chair.seat_style = "rounded";  // arms need a side
-  chair.leg_height = random->Uniform(0.40, 0.48);
+  // A stool is a bar stool: taller legs.
+  chair.leg_height = family.name == "stool" ? random->Uniform(0.62, 0.68) : random->Uniform(0.41, 0.45);
   // Widths by style: a small round seat, a box one, a wide rounded (upholstered) one.
-  chair.seat_width = chair.seat_style == "round" ? random->Uniform(0.34, 0.41)
-                     : chair.seat_style == "box" ? random->Uniform(0.42, 0.49)
-                                                 : random->Uniform(0.5, 0.57);
+  chair.seat_width = chair.seat_style == "round" ? random->Uniform(0.33, 0.36)
+                     : chair.seat_style == "box" ? random->Uniform(0.43, 0.46)
+                                                 : random->Uniform(0.54, 0.57);
   chair.seat_depth = random->Uniform(0.85, 0.95) * chair.seat_width;
   chair.seat_thickness = random->Uniform(0.04, 0.08);
 
@@ -468,31 +479,32 @@ DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Cup: body on the ground, handle at +y.
 
-// The cup families: mugs (cylindrical, a handle, no lid), teacups (conical, a handle),
-// tumblers (no handle) and travel mugs (a lid, a handle).
+// The cup families: mugs (cylindrical, a round handle, no lid), teacups (conical, a round
+// handle), tumblers (barrel, no handle) and travel mugs (cylindrical, a square handle, a flat
+// or domed lid).
 struct CupFamily {
   std::vector<Weighted> body, handle, lid;
 };
 
 const std::vector<Weighted>& CupFamilies() {
-  static const std::vector<Weighted> kFamilies = {{"mug", 0.45}, {"teacup", 0.25},
-                                                  {"tumbler", 0.12}, {"travel_mug", 0.18}};
+  static const std::vector<Weighted> kFamilies = {{"mug", 0.35}, {"teacup", 0.25},
+                                                  {"tumbler", 0.2}, {"travel_mug", 0.2}};
   return kFamilies;
 }
 
 const CupFamily& CupFamilyStyles(int family) {
-  static const CupFamily kMug = {{{"cylindrical", 0.7}, {"barrel", 0.2}, {"conical", 0.1}},
-                                 {{"torus", 0.7}, {"square", 0.3}},
+  static const CupFamily kMug = {{{"cylindrical", 1.0}},
+                                 {{"torus", 1.0}},
                                  {{"flat", 1.0}}};
-  static const CupFamily kTeacup = {{{"conical", 0.7}, {"barrel", 0.2}, {"cylindrical", 0.1}},
-                                    {{"torus", 0.8}, {"square", 0.2}},
+  static const CupFamily kTeacup = {{{"conical", 1.0}},
+                                    {{"torus", 1.0}},
                                     {{"flat", 1.0}}};
-  static const CupFamily kTumbler = {{{"conical", 0.6}, {"cylindrical", 0.3}, {"barrel", 0.1}},
+  static const CupFamily kTumbler = {{{"barrel", 1.0}},
                                      {{"torus", 1.0}},
                                      {{"flat", 1.0}}};
-  static const CupFamily kTravel = {{{"cylindrical", 0.6}, {"conical", 0.3}, {"barrel", 0.1}},
-                                    {{"square", 0.6}, {"torus", 0.4}},
-                                    {{"flat", 0.7}, {"dome", 0.3}}};
+  static const CupFamily kTravel = {{{"cylindrical", 1.0}},
+                                    {{"square", 1.0}},
+                                    {{"flat", 0.5}, {"dome", 0.5}}};
   const CupFamily* families[] = {&kMug, &kTeacup, &kTumbler, &kTravel};
   return *families[family];
 }
@@ -508,12 +520,12 @@ CupBody CupBodyProfile(const std::string& style, DemoRandom* random) {
   // Proportions by style: a short wide conical (tea) cup, a cylindrical mug, a tall narrow
   // barrel.
   CupBody body;
-  body.height = style == "conical"       ? random->Uniform(0.5, 0.64)
-                : style == "cylindrical" ? random->Uniform(0.78, 0.95)
-                                         : random->Uniform(1.02, 1.18);
-  const double top = style == "conical"       ? random->Uniform(0.38, 0.45)
-                     : style == "cylindrical" ? random->Uniform(0.31, 0.37)
-                                              : random->Uniform(0.25, 0.3);
+  body.height = style == "conical"       ? random->Uniform(0.52, 0.57)
+                : style == "cylindrical" ? random->Uniform(0.82, 0.88)
+                                         : random->Uniform(1.1, 1.17);
+  const double top = style == "conical"       ? random->Uniform(0.42, 0.45)
+                     : style == "cylindrical" ? random->Uniform(0.33, 0.35)
+                                              : random->Uniform(0.25, 0.27);
   body.top_radius = top;
   const int steps = 8;
   for (int i = 0; i <= steps; ++i) {
@@ -570,11 +582,12 @@ DemoPart CupHandle(const CupBody& body, const std::string& body_style, const Cup
   const double h = body.height;
   const double center_z = body_style == "conical" ? random->Uniform(0.6, 0.66) * h
                                                   : random->Uniform(0.45, 0.58) * h;
-  const double half_span = (body_style == "conical" ? random->Uniform(0.16, 0.2)
-                                                    : random->Uniform(0.18, 0.27)) * h;
-  const double tube = random->Uniform(0.025, 0.045);
+  // Sizes by style alone (not the body's): a small round loop, a tall square grip. A teacup
+  // (the shortest body) has round handles only.
+  const double half_span = square ? random->Uniform(0.19, 0.2) : random->Uniform(0.11, 0.12);
+  const double tube = square ? random->Uniform(0.04, 0.045) : random->Uniform(0.025, 0.03);
   if (square) {
-    const double reach = random->Uniform(0.12, 0.2);
+    const double reach = random->Uniform(0.16, 0.17);
     const double z_top = center_z + half_span, z_bottom = center_z - half_span;
     handle.primitives.push_back(
         MakeBox({-tube, y0, z_top - 2 * tube}, {tube, y0 + reach, z_top}, material));
@@ -639,7 +652,7 @@ DemoObject BuildCup(const DemoStrata& strata, DemoRandom* random) {
 
 // The lamp families: classic table lamps (a dome base, a turned pole, a drum shade, a finial
 // in one of four), modern ones (a box base, a straight pole, a conical shade) and floor lamps
-// (a wide disc base, a long tapered pole).
+// (a wide disc base, a long tapered pole, a dome shade).
 struct LampFamily {
   std::vector<Weighted> base, pole, shade;
 };
@@ -651,15 +664,15 @@ const std::vector<Weighted>& LampFamilies() {
 }
 
 const LampFamily& LampFamilyStyles(int family) {
-  static const LampFamily kClassic = {{{"dome", 0.7}, {"disc", 0.2}, {"box", 0.1}},
-                                      {{"turned", 0.7}, {"straight", 0.2}, {"tapered", 0.1}},
-                                      {{"drum", 0.7}, {"dome", 0.2}, {"conical", 0.1}}};
-  static const LampFamily kModern = {{{"box", 0.7}, {"disc", 0.2}, {"dome", 0.1}},
-                                     {{"straight", 0.8}, {"tapered", 0.1}, {"turned", 0.1}},
-                                     {{"conical", 0.7}, {"dome", 0.2}, {"drum", 0.1}}};
-  static const LampFamily kFloor = {{{"disc", 0.8}, {"dome", 0.2}},
-                                    {{"tapered", 0.8}, {"straight", 0.2}},
-                                    {{"conical", 0.5}, {"drum", 0.4}, {"dome", 0.1}}};
+  static const LampFamily kClassic = {{{"dome", 1.0}},
+                                      {{"turned", 1.0}},
+                                      {{"drum", 1.0}}};
+  static const LampFamily kModern = {{{"box", 1.0}},
+                                     {{"straight", 1.0}},
+                                     {{"conical", 1.0}}};
+  static const LampFamily kFloor = {{{"disc", 1.0}},
+                                    {{"tapered", 1.0}},
+                                    {{"dome", 1.0}}};
   const LampFamily* families[] = {&kClassic, &kModern, &kFloor};
   return *families[family];
 }
@@ -668,14 +681,15 @@ DemoPart LampBase(const LampFamily& family, const DemoMaterial& material, DemoRa
   const std::string style = DrawStyle(family.base, random);
   DemoPart base = MakePart("base", 1, style);
   // A wide disc (a floor lamp's), a dome, a box.
-  const double radius =
-      style == "disc" ? random->Uniform(0.22, 0.28) : random->Uniform(0.15, 0.2);
+  const double radius = style == "disc"   ? random->Uniform(0.25, 0.28)
+                        : style == "dome" ? random->Uniform(0.15, 0.17)
+                                          : random->Uniform(0.19, 0.21);
   if (style == "disc") {
-    const double h = random->Uniform(0.04, 0.08);
+    const double h = random->Uniform(0.04, 0.05);
     base.primitives.push_back(MakeVerticalFrustum({0, 0}, 0.0, h, radius, 0.85 * radius,
                                                   material));
   } else if (style == "dome") {
-    const double h = random->Uniform(0.08, 0.14);
+    const double h = random->Uniform(0.11, 0.14);
     std::vector<LatheRing> rings;
     for (int i = 0; i <= 8; ++i) {
       const double s = 0.95 * i / 8;
@@ -683,7 +697,7 @@ DemoPart LampBase(const LampFamily& family, const DemoMaterial& material, DemoRa
     }
     base.primitives.push_back(MakeLathe(LatheFrame(), rings, 40, true, material));
   } else {
-    const double h = random->Uniform(0.05, 0.1), half = 0.85 * radius;
+    const double h = random->Uniform(0.07, 0.08), half = 0.85 * radius;
     base.primitives.push_back(MakeBox({-half, -half, 0.0}, {half, half, h}, material));
   }
   return base;
@@ -712,8 +726,13 @@ DemoPart LampShade(const LampFamily& family, double z0, const DemoMaterial& mate
                    DemoRandom* random) {
   const std::string style = DrawStyle(family.shade, random);
   DemoPart shade = MakePart("shade", 1, style);
-  const double h = random->Uniform(0.24, 0.36);
-  const double r_bottom = random->Uniform(0.2, 0.3);
+  // Proportions by style: a tall narrow drum, a low wide cone, a dome between.
+  const double h = style == "drum"      ? random->Uniform(0.32, 0.36)
+                   : style == "conical" ? random->Uniform(0.24, 0.27)
+                                        : random->Uniform(0.2, 0.22);
+  const double r_bottom = style == "drum"      ? random->Uniform(0.2, 0.22)
+                          : style == "conical" ? random->Uniform(0.28, 0.3)
+                                               : random->Uniform(0.24, 0.26);
   DemoMaterial fabric = material;
   fabric.pattern_axis = kZ;
   if (style == "conical") {
@@ -750,9 +769,9 @@ DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
   const double pole_bottom = lamp.parts[0].Bounds().max_corner().z();
   // Lengths by style: a short turned pole, a straight one, a long tapered (floor) one.
   const std::string pole_style = DrawStyle(family.pole, random);
-  const double pole_top = pole_bottom + (pole_style == "turned"     ? random->Uniform(0.42, 0.55)
-                                         : pole_style == "straight" ? random->Uniform(0.6, 0.78)
-                                                                    : random->Uniform(1.05, 1.3));
+  const double pole_top = pole_bottom + (pole_style == "turned"     ? random->Uniform(0.44, 0.5)
+                                         : pole_style == "straight" ? random->Uniform(0.66, 0.72)
+                                                                    : random->Uniform(1.12, 1.22));
   lamp.parts.push_back(LampPole(pole_style, pole_bottom, pole_top,
                                 random->Bernoulli(0.6) ? stand
                                                        : SampleMaterial(Palette::kMetal, random),
@@ -772,8 +791,9 @@ DemoObject BuildLamp(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Robot: head on torso on legs or a wheeled base; arms beside the torso.
 
-// The robot families: walkers (boxy, block arms and legs), androids (round heads, tapered
-// torsos, tube arms, cylinder legs) and rovers (a wheeled base, arms in nine of ten).
+// The robot families: walkers (box head with an antenna, box torso, block arms and legs),
+// androids (round heads, tapered torsos, tube arms, cylinder legs) and rovers (a dome head,
+// a barrel torso, a wheeled base, tube or block arms in nine of ten).
 struct RobotFamily {
   std::vector<Weighted> head, torso, arm, leg;
 };
@@ -785,16 +805,16 @@ const std::vector<Weighted>& RobotFamilies() {
 }
 
 const RobotFamily& RobotFamilyStyles(int family) {
-  static const RobotFamily kWalker = {{{"box", 0.7}, {"round", 0.2}, {"dome", 0.1}},
-                                      {{"box", 0.7}, {"tapered", 0.2}, {"barrel", 0.1}},
-                                      {{"block", 0.8}, {"tube", 0.2}},
-                                      {{"block", 0.8}, {"cylinder", 0.2}}};
-  static const RobotFamily kAndroid = {{{"round", 0.6}, {"dome", 0.3}, {"box", 0.1}},
-                                       {{"tapered", 0.6}, {"barrel", 0.3}, {"box", 0.1}},
-                                       {{"tube", 0.8}, {"block", 0.2}},
-                                       {{"cylinder", 0.8}, {"block", 0.2}}};
-  static const RobotFamily kRover = {{{"dome", 0.7}, {"box", 0.2}, {"round", 0.1}},
-                                     {{"barrel", 0.6}, {"box", 0.3}, {"tapered", 0.1}},
+  static const RobotFamily kWalker = {{{"box", 1.0}},
+                                      {{"box", 1.0}},
+                                      {{"block", 1.0}},
+                                      {{"block", 1.0}}};
+  static const RobotFamily kAndroid = {{{"round", 1.0}},
+                                       {{"tapered", 1.0}},
+                                       {{"tube", 1.0}},
+                                       {{"cylinder", 1.0}}};
+  static const RobotFamily kRover = {{{"dome", 1.0}},
+                                     {{"barrel", 1.0}},
                                      {{"tube", 0.5}, {"block", 0.5}},
                                      {{"block", 1.0}}};
   const RobotFamily* families[] = {&kWalker, &kAndroid, &kRover};
@@ -839,8 +859,13 @@ DemoPart RobotHead(const RobotFrame& robot, const DemoMaterial& material,
   DemoPart head = MakePart("head", 1, style);
   const double z0 = robot.torso_top();
   const double neck = random->Uniform(0.02, 0.05);
-  const double hw = random->Uniform(0.09, 0.14);
-  const double hh = random->Uniform(0.14, 0.2);
+  // Proportions by style: a wide low box, a tall round head, a dome between.
+  const double hw = style == "box" ? random->Uniform(0.13, 0.14)
+                    : style == "dome" ? random->Uniform(0.115, 0.125)
+                                      : random->Uniform(0.09, 0.1);
+  const double hh = style == "box" ? random->Uniform(0.14, 0.15)
+                    : style == "dome" ? random->Uniform(0.16, 0.17)
+                                      : random->Uniform(0.19, 0.2);
   head.primitives.push_back(MakeVerticalFrustum({0, 0}, z0, z0 + neck + 0.01, 0.045, 0.04,
                                                 detail));
   const double face_z0 = z0 + neck;
@@ -871,7 +896,11 @@ DemoPart RobotHead(const RobotFrame& robot, const DemoMaterial& material,
                                    {-0.45 * hw + eye, front_y + 0.02, eye_z + 0.5 * eye}, detail);
   head.primitives.push_back(MirroredInX(left_eye));
   head.primitives.push_back(std::move(left_eye));
-  if (random->Bernoulli(0.5)) {
+  // An antenna on every box head and on no other, so that a head's size depends on its style
+  // alone. (The coin that decided it before is still tossed: the stream that follows is the
+  // same.)
+  (void)random->Bernoulli(0.5);
+  if (style == "box") {
     const double top = head.Bounds().max_corner().z();
     head.primitives.push_back(MakeVerticalFrustum({0, 0}, top - 0.01, top + 0.08, 0.007, 0.007,
                                                   detail));
@@ -885,7 +914,7 @@ DemoPart RobotArm(const RobotFrame& robot, const DemoMaterial& material,
   const bool tube = DrawStyle(robot.family->arm, random) == "tube";
   DemoPart arm = MakePart("arm", 1, tube ? "tube" : "block");
   const double x1 = -0.5 * robot.torso_width;  // Side: touches the torso's -x face
-  const double width = random->Uniform(0.06, 0.09);
+  const double width = tube ? random->Uniform(0.055, 0.062) : random->Uniform(0.084, 0.09);
   const double top = robot.torso_top() - random->Uniform(0.0, 0.04);
   const double bottom = std::max(0.1, top - random->Uniform(0.3, 0.42));
   if (tube) {
@@ -914,7 +943,7 @@ DemoPart RobotLeg(const RobotFrame& robot, const DemoMaterial& material,
   const bool cylinder = DrawStyle(robot.family->leg, random) == "cylinder";
   DemoPart leg = MakePart("leg", 1, cylinder ? "cylinder" : "block");
   const double x = -robot.torso_width * random->Uniform(0.22, 0.3);
-  const double width = random->Uniform(0.07, 0.1);
+  const double width = cylinder ? random->Uniform(0.066, 0.072) : random->Uniform(0.094, 0.1);
   const double foot = random->Uniform(0.03, 0.05);
   leg.primitives.push_back(MakeBox({x - 0.6 * width, -0.5 * width - random->Uniform(0.03, 0.06), 0.0},
                                    {x + 0.6 * width, 0.55 * width, foot}, detail));
@@ -963,11 +992,11 @@ DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
   // Proportions by torso style: a wide box, a narrow tapered chest, a barrel between.
   robot.torso_style = DrawStyle(robot.family->torso, random);
   const bool box = robot.torso_style == "box", tapered = robot.torso_style == "tapered";
-  robot.torso_width = box ? random->Uniform(0.37, 0.43)
-                      : tapered ? random->Uniform(0.29, 0.34) : random->Uniform(0.32, 0.38);
+  robot.torso_width = box ? random->Uniform(0.41, 0.44)
+                      : tapered ? random->Uniform(0.29, 0.31) : random->Uniform(0.35, 0.37);
   robot.torso_depth = random->Uniform(0.2, 0.28);
-  robot.torso_height = box ? random->Uniform(0.42, 0.5)
-                       : tapered ? random->Uniform(0.34, 0.4) : random->Uniform(0.38, 0.45);
+  robot.torso_height = box ? random->Uniform(0.46, 0.5)
+                       : tapered ? random->Uniform(0.34, 0.37) : random->Uniform(0.4, 0.43);
   const DemoMaterial body = SampleMaterial(random->Bernoulli(0.5) ? Palette::kToy
                                                                   : Palette::kMetal, random);
   const DemoMaterial detail = SampleMaterial(Palette::kToy, random);
@@ -988,28 +1017,29 @@ DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Toy plane: fuselage along y, nose at -y, resting on the ground.
 
-// The toy plane families: propeller planes (straight wings, a fin), jets (swept wings, no
-// propeller) and cargo planes (a boxy fuselage, a T-tail).
+// The toy plane families: propeller planes (a round fuselage, straight wings, a fin), jets
+// (round, swept wings, a fin, no propeller) and cargo planes (a boxy fuselage, tapered wings,
+// a T-tail).
 struct PlaneFamily {
   std::vector<Weighted> fuselage, wing, tail;
 };
 
 const std::vector<Weighted>& PlaneFamilies() {
-  static const std::vector<Weighted> kFamilies = {{"propeller", 0.2}, {"jet", 0.45},
-                                                  {"cargo", 0.35}};
+  static const std::vector<Weighted> kFamilies = {{"propeller", 0.33}, {"jet", 0.34},
+                                                  {"cargo", 0.33}};
   return kFamilies;
 }
 
 const PlaneFamily& PlaneFamilyStyles(int family) {
-  static const PlaneFamily kPropeller = {{{"round", 0.8}, {"boxy", 0.2}},
-                                         {{"straight", 0.7}, {"tapered", 0.3}},
-                                         {{"fin", 0.8}, {"t_tail", 0.2}}};
-  static const PlaneFamily kJet = {{{"round", 0.9}, {"boxy", 0.1}},
-                                   {{"swept", 0.7}, {"tapered", 0.3}},
-                                   {{"fin", 0.6}, {"t_tail", 0.4}}};
-  static const PlaneFamily kCargo = {{{"boxy", 0.8}, {"round", 0.2}},
-                                     {{"straight", 0.5}, {"tapered", 0.5}},
-                                     {{"t_tail", 0.8}, {"fin", 0.2}}};
+  static const PlaneFamily kPropeller = {{{"round", 1.0}},
+                                         {{"straight", 1.0}},
+                                         {{"fin", 1.0}}};
+  static const PlaneFamily kJet = {{{"round", 1.0}},
+                                   {{"swept", 1.0}},
+                                   {{"fin", 1.0}}};
+  static const PlaneFamily kCargo = {{{"boxy", 1.0}},
+                                     {{"tapered", 1.0}},
+                                     {{"t_tail", 1.0}}};
   const PlaneFamily* families[] = {&kPropeller, &kJet, &kCargo};
   return *families[family];
 }
@@ -1026,8 +1056,8 @@ DemoPart PlaneFuselage(PlaneFrame* plane, const DemoMaterial& material, DemoRand
   DemoPart fuselage = MakePart("fuselage", 1, boxy ? "boxy" : "round");
   const double length = plane->length;
   if (boxy) {
-    const double height = random->Uniform(0.16, 0.24);
-    plane->half_width = random->Uniform(0.07, 0.1);
+    const double height = random->Uniform(0.22, 0.24);
+    plane->half_width = random->Uniform(0.11, 0.12);
     plane->center_z = 0.5 * height;
     plane->top_z = height;
     const double yn = plane->nose_y(), yt = plane->tail_y();
@@ -1037,7 +1067,7 @@ DemoPart PlaneFuselage(PlaneFrame* plane, const DemoMaterial& material, DemoRand
         kY, kZ, kX, -plane->half_width, plane->half_width, material));
     return fuselage;
   }
-  const double r = random->Uniform(0.085, 0.12);
+  const double r = random->Uniform(0.085, 0.095);
   plane->half_width = r;
   plane->center_z = r;
   plane->top_z = 2.0 * r;
@@ -1062,9 +1092,13 @@ DemoPart PlaneWing(const PlaneFrame& plane, const DemoMaterial& material, DemoRa
   const std::string style = DrawStyle(plane.family->wing, random);
   DemoPart wing = MakePart("wing", 1, style);
   const double length = plane.length;
-  const double root_chord = random->Uniform(0.2, 0.28) * length;
+  // Proportions by style: long straight wings, shorter tapered ones, short swept ones.
+  const double root_chord = (style == "straight" ? random->Uniform(0.2, 0.22)
+                                                 : random->Uniform(0.25, 0.27)) * length;
   const double root_y = random->Uniform(-0.2, -0.12) * length;
-  const double span = random->Uniform(0.32, 0.48) * length;
+  const double span = (style == "straight"  ? random->Uniform(0.45, 0.48)
+                       : style == "tapered" ? random->Uniform(0.38, 0.41)
+                                            : random->Uniform(0.31, 0.34)) * length;
   const double thickness = random->Uniform(0.02, 0.032);
   double tip_chord = root_chord, sweep = 0.0;
   if (style == "tapered") {
@@ -1144,7 +1178,7 @@ DemoObject BuildToyPlane(const DemoStrata& strata, DemoRandom* random) {
   const bool has_propeller = draw.name == "propeller";
   PlaneFrame plane;
   plane.family = &PlaneFamilyStyles(draw.index);
-  plane.length = random->Uniform(1.2, 1.6);
+  plane.length = random->Uniform(1.35, 1.45);
   const DemoMaterial body = SampleMaterial(Palette::kToy, random);
   const DemoMaterial wings = random->Bernoulli(0.5) ? body : SampleMaterial(Palette::kToy, random);
   DemoObject object;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "synthesis/bn_internal.h"
@@ -17,6 +18,8 @@ using Eigen::VectorXd;
 namespace {
 
 using bn_internal::Stats;
+
+constexpr int kSeedings = 8;  // k-means++ seedings per initial clustering
 using synthesis_internal::PreparedData;
 
 double Uniform01(std::mt19937_64* rng) {
@@ -28,7 +31,9 @@ int UniformIndex(std::mt19937_64* rng, int n) {
 }
 
 // k-means++ seeding then a few Lloyd iterations; deterministic for a given generator state.
-std::vector<int> KMeans(const std::vector<VectorXd>& points, int k, std::mt19937_64* rng) {
+// `sse`, if given, receives the sum of squared distances to the final centres.
+std::vector<int> KMeans(const std::vector<VectorXd>& points, int k, std::mt19937_64* rng,
+                        double* sse = nullptr) {
   const int n = static_cast<int>(points.size());
   std::vector<VectorXd> centres;
   centres.push_back(points[UniformIndex(rng, n)]);
@@ -70,54 +75,188 @@ std::vector<int> KMeans(const std::vector<VectorXd>& points, int k, std::mt19937
       if (sizes[c] > 0) centres[c] = sums[c] / sizes[c];
     }
   }
+  if (sse) {
+    *sse = 0.0;
+    for (int i = 0; i < n; ++i) *sse += (points[i] - centres[labels[i]]).squaredNorm();
+  }
   return labels;
 }
 
-// A hard initial assignment: styles by k-means++ on each type's standardised C_l, then R by
-// k-means++ on each observation's (count, style) one-hot signature.
-Stats InitialStats(const BnModel& model, const TrainingSet& data, const PreparedData& prepared,
-                   std::mt19937_64* rng) {
+// The best (least squared error) of several k-means++ seedings: a single seeding often puts
+// two centres in one of a few well-separated groups.
+std::vector<int> BestKMeans(const std::vector<VectorXd>& points, int k, int seedings, std::mt19937_64* rng) {
+  std::vector<int> best;
+  double best_sse = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < seedings; ++i) {
+    double sse = 0.0;
+    std::vector<int> labels = KMeans(points, k, rng, &sse);
+    if (sse < best_sse) best_sse = sse, best = std::move(labels);
+  }
+  return best;
+}
+
+// Hard labels an initialisation starts from.
+using Labels = BnAssignment;
+
+// One type's C_l standardised by its prior (NaN entries at the mean, 0), optionally only the
+// proxy size (the first three entries).
+VectorXd StandardisedGeometry(const TypeModel& tm, const VectorXd& geometry, bool sizes_only) {
+  VectorXd x = (geometry - tm.prior_mean).cwiseQuotient(tm.prior_variance.cwiseSqrt());
+  for (int i = 0; i < x.size(); ++i) x[i] = std::isnan(x[i]) ? 0.0 : x[i];
+  return sizes_only ? VectorXd(x.head(std::min<Eigen::Index>(3, x.size()))) : x;
+}
+
+// Each observation's (count, style) one-hot signature, the points R is clustered on.
+std::vector<VectorXd> Signatures(const BnModel& model, const PreparedData& prepared,
+                                 const std::vector<std::vector<int>>& styles) {
   const int K = prepared.observations;
   const int types = static_cast<int>(model.type_models.size());
-  std::vector<std::vector<int>> style(types, std::vector<int>(K, -1));
-  int signature_size = 0;
-  for (int l = 0; l < types; ++l) {
-    const TypeModel& tm = model.type_models[l];
-    signature_size += static_cast<int>(tm.count_values.size()) + model.structure.s[l];
-    const std::vector<int>& present = prepared.types[l].present;
-    if (model.structure.s[l] == 0 || present.empty()) continue;
-    // Standardised; a missing (NaN) entry at the mean.
-    const VectorXd inverse_std = tm.prior_variance.cwiseSqrt().cwiseInverse();
-    std::vector<VectorXd> points;
-    for (int k : present) {
-      VectorXd x = (data.observations[k].types[l].geometry - tm.prior_mean).cwiseProduct(inverse_std);
-      for (int i = 0; i < x.size(); ++i) x[i] = std::isnan(x[i]) ? 0.0 : x[i];
-      points.push_back(x);
-    }
-    const std::vector<int> labels = KMeans(points, model.structure.s[l], rng);
-    for (size_t i = 0; i < present.size(); ++i) style[l][present[i]] = labels[i];
-  }
-  std::vector<VectorXd> signatures(K, VectorXd::Zero(signature_size));
+  int size = 0;
+  for (int l = 0; l < types; ++l) size += static_cast<int>(model.type_models[l].count_values.size()) + model.structure.s[l];
+  std::vector<VectorXd> signatures(K, VectorXd::Zero(size));
   for (int k = 0; k < K; ++k) {
     int offset = 0;
     for (int l = 0; l < types; ++l) {
       signatures[k][offset + prepared.types[l].count_index[k]] = 1.0;
       offset += static_cast<int>(model.type_models[l].count_values.size());
-      if (style[l][k] >= 0) signatures[k][offset + style[l][k]] = 1.0;
+      if (styles[l][k] >= 0) signatures[k][offset + styles[l][k]] = 1.0;
       offset += model.structure.s[l];
     }
   }
-  const std::vector<int> r = KMeans(signatures, model.structure.r, rng);
+  return signatures;
+}
+
+// Cold labels: styles by k-means++ on each type's standardised C_l, then R by k-means++ on
+// the signatures. With `sizes_only`, the styles' k-means sees only the proxy size, observed
+// in every image: the PDM block is observed only in the image's own viewpoint cluster, and
+// for thin parts (poles, legs) its weights vary more within a style than between styles, so
+// on all entries k-means may split on them. EM then uses every entry.
+Labels ColdLabels(const BnModel& model, const TrainingSet& data, const PreparedData& prepared,
+                  bool sizes_only, std::mt19937_64* rng) {
+  const int K = prepared.observations;
+  const int types = static_cast<int>(model.type_models.size());
+  Labels labels;
+  labels.s.assign(types, std::vector<int>(K, -1));
+  for (int l = 0; l < types; ++l) {
+    const std::vector<int>& present = prepared.types[l].present;
+    if (model.structure.s[l] == 0 || present.empty()) continue;
+    std::vector<VectorXd> points;
+    for (int k : present) {
+      points.push_back(StandardisedGeometry(model.type_models[l], data.observations[k].types[l].geometry, sizes_only));
+    }
+    const std::vector<int> style = BestKMeans(points, model.structure.s[l], kSeedings, rng);
+    for (size_t i = 0; i < present.size(); ++i) labels.s[l][present[i]] = style[i];
+  }
+  labels.r = BestKMeans(Signatures(model, prepared, labels.s), model.structure.r, kSeedings, rng);
+  return labels;
+}
+
+// The most probable R value and style of every observation under a fitted model.
+Labels MapLabels(const BnModel& model, const TrainingSet& data) {
+  const BnPosterior posterior = ComputePosterior(model, data);
+  const int K = static_cast<int>(data.observations.size());
+  Labels labels;
+  labels.r.resize(K);
+  labels.s.assign(posterior.s.size(), std::vector<int>(K, -1));
+  for (int k = 0; k < K; ++k) {
+    Eigen::Index best = 0;
+    posterior.r.row(k).maxCoeff(&best);
+    labels.r[k] = static_cast<int>(best);
+    for (size_t l = 0; l < posterior.s.size(); ++l) {
+      if (data.observations[k].types[l].count == 0) continue;
+      posterior.s[l].row(k).tail(posterior.s[l].cols() - 1).maxCoeff(&best);
+      labels.s[l][k] = static_cast<int>(best);
+    }
+  }
+  return labels;
+}
+
+// Splits value `value` of `labels` (size `values`) in two by 2-means on its members' points:
+// the second half becomes value `values`. False when it has fewer than two members.
+bool SplitValue(const std::vector<VectorXd>& points, int value, int values, std::vector<int>* labels,
+                std::mt19937_64* rng) {
+  std::vector<int> members;
+  for (size_t i = 0; i < labels->size(); ++i) {
+    if ((*labels)[i] == value) members.push_back(static_cast<int>(i));
+  }
+  if (members.size() < 2) return false;
+  std::vector<VectorXd> member_points;
+  for (int i : members) member_points.push_back(points[i]);
+  const std::vector<int> halves = BestKMeans(member_points, 2, kSeedings, rng);
+  for (size_t m = 0; m < members.size(); ++m) {
+    if (halves[m] == 1) (*labels)[members[m]] = values;
+  }
+  return true;
+}
+
+// The values of `labels` (0 .. values - 1) by their number of members, most first.
+std::vector<int> ValuesBySize(const std::vector<int>& labels, int values) {
+  std::vector<int> size(values, 0), order(values);
+  for (int label : labels) {
+    if (label >= 0) ++size[label];
+  }
+  for (int v = 0; v < values; ++v) order[v] = v;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return size[a] > size[b]; });
+  return order;
+}
+
+// Warm labels for `model`'s structure from a fitted parent with one value fewer of R or of
+// one S_l: the parent's most probable labels, with its `rank`-th largest value of that
+// variable split in two (2-means on the R signatures, or on the type's standardised C_l).
+// Empty when the structures are not parent and child, or the value cannot be split.
+std::optional<Labels> SplitLabels(const BnModel& model, const BnModel& parent, const TrainingSet& data,
+                                  const PreparedData& prepared, int rank, bool sizes_only, std::mt19937_64* rng) {
+  const BnStructure& child = model.structure;
+  const BnStructure& from = parent.structure;
+  if (from.s.size() != child.s.size()) return std::nullopt;
+  int grown = -2;  // -1: R; l: S_l
+  for (size_t l = 0; l < child.s.size(); ++l) {
+    if (child.s[l] == from.s[l]) continue;
+    if (child.s[l] != from.s[l] + 1 || grown != -2 || from.s[l] == 0) return std::nullopt;
+    grown = static_cast<int>(l);
+  }
+  if (child.r == from.r + 1 && grown == -2) {
+    grown = -1;
+  } else if (child.r != from.r || grown == -2) {
+    return std::nullopt;
+  }
+  Labels labels = MapLabels(parent, data);
+  std::vector<int>* split = grown < 0 ? &labels.r : &labels.s[grown];
+  const int values = grown < 0 ? from.r : from.s[grown];
+  std::vector<VectorXd> points;
+  if (grown < 0) {
+    points = Signatures(parent, prepared, labels.s);
+  } else {
+    points.resize(data.observations.size());
+    for (int k : prepared.types[grown].present) {
+      points[k] = StandardisedGeometry(model.type_models[grown], data.observations[k].types[grown].geometry, sizes_only);
+    }
+  }
+  const std::vector<int> order = ValuesBySize(*split, values);
+  for (int i = rank; i < values; ++i) {
+    if (SplitValue(points, order[i], values, split, rng)) {
+      return labels;
+    }
+  }
+  return std::nullopt;
+}
+
+// The statistics of a hard assignment (what the first M-step starts from).
+Stats LabelStats(const BnModel& model, const TrainingSet& data, const PreparedData& prepared, const Labels& labels) {
+  const int K = prepared.observations;
+  const int types = static_cast<int>(model.type_models.size());
   Stats stats = bn_internal::EmptyStats(model, K);
   for (int k = 0; k < K; ++k) {
     const int v = data.observations[k].viewpoint;
-    stats.r[r[k]] += 1.0;
+    const int r = labels.r[k];
+    stats.r[r] += 1.0;
     stats.v[v] += 1.0;
     for (int l = 0; l < types; ++l) {
-      stats.count[l](r[k], prepared.types[l].count_index[k]) += 1.0;
-      if (style[l][k] < 0) continue;
-      stats.style[l][v](r[k], style[l][k]) += 1.0;
-      stats.weight[l](k, style[l][k]) = 1.0;
+      stats.count[l](r, prepared.types[l].count_index[k]) += 1.0;
+      const int style = labels.s[l][k];
+      if (style < 0) continue;
+      stats.style[l][v](r, style) += 1.0;
+      stats.weight[l](k, style) = 1.0;
     }
   }
   bn_internal::AccumulateAdjacency(model, prepared, &stats);
@@ -133,12 +272,11 @@ struct Run {
 };
 
 Run RunEm(const EmOptions& options, const BnModel& base, const TrainingSet& data,
-          const PreparedData& prepared, int restart, bool record) {
+          const PreparedData& prepared, const Labels& initial, bool record) {
   const auto start = std::chrono::steady_clock::now();
-  std::mt19937_64 rng(options.seed + static_cast<std::uint64_t>(restart));
   Run run;
   run.model = base;
-  bn_internal::MStep(data, prepared, InitialStats(base, data, prepared, &rng), &run.model);
+  bn_internal::MStep(data, prepared, LabelStats(base, data, prepared, initial), &run.model);
   BnPosterior posterior;
   Stats stats;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
@@ -221,6 +359,22 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
       }
     }
   }
+  if (options.start) {
+    const BnAssignment& a = *options.start;
+    bool valid = static_cast<int>(a.r.size()) == K && static_cast<int>(a.s.size()) == L;
+    for (int k = 0; valid && k < K; ++k) valid = a.r[k] >= 0 && a.r[k] < structure.r;
+    for (int l = 0; valid && l < L; ++l) {
+      valid = static_cast<int>(a.s[l].size()) == K;
+      for (int k = 0; valid && k < K; ++k) {
+        const bool absent = data.observations[k].types[l].count == 0;
+        valid = absent ? a.s[l][k] == -1 : a.s[l][k] >= 0 && a.s[l][k] < structure.s[l];
+      }
+    }
+    if (!valid) {
+      return Fail("EmOptions.start: needs one R value in 0..|R|-1 per observation and, per type, one style in 0..|S_l|-1 per observation with it (-1 without)",
+                  summary);
+    }
+  }
   BnModel base;
   base.structure = structure;
   base.covariance = options.covariance;
@@ -235,10 +389,29 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
   Run best;
   *summary = EmSummary();
   for (int restart = 0; restart < options.restarts; ++restart) {
-    Run run = RunEm(options, base, data, prepared, restart, record);
+    // Restart i: generator seed + i. The even ones start cold, from k-means on the proxy
+    // sizes (i = 0, 4, ...) or on all of C_l (i = 2, 6, ...); the odd ones, given a fitted
+    // parent structure, from its labels with its largest (i = 1), second largest (i = 3) ...
+    // value of the grown variable split in two, else cold as well. Restart 0 starts from
+    // options.start when given.
+    std::mt19937_64 rng(options.seed + static_cast<std::uint64_t>(restart));
+    const bool sizes_only = restart % 4 < 2;
+    std::optional<Labels> initial;
+    if (options.start && restart == 0) {
+      initial = *options.start;
+    } else if (options.warm_start && restart % 2 == 1) {
+      initial = SplitLabels(base, *options.warm_start, data, prepared, restart / 2, sizes_only, &rng);
+    }
+    if (!initial) initial = ColdLabels(base, data, prepared, sizes_only, &rng);
+    Run run = RunEm(options, base, data, prepared, *initial, record);
     summary->restart_objectives.push_back(run.objective.back());
     summary->iterations_all_restarts += static_cast<int>(run.objective.size());
-    if (restart == 0 || run.objective.back() > best.objective.back()) {
+    // EM climbs the MAP objective within a restart; among restarts we keep the highest
+    // ln P(O | theta), the term J compares. The prior's density rewards small variances
+    // (-(a0 + 1) ln sigma^2 per style and dimension), and by the objective a restart that
+    // shrank a few styles onto a handful of images won: on the demo lamps one with 22 nats
+    // less likelihood, by 8 nats more prior.
+    if (restart == 0 || run.log_likelihood > best.log_likelihood) {
       best = std::move(run);
       summary->best_restart = restart;
     }

@@ -4,14 +4,23 @@
 //
 // Where the paper is silent:
 // - "Normalised" camera parameters: we make one radius meaningful for all seven by scale-free
-//   units: angles / pi (wrapped, period 2), ln(f / median f), t / median |t|. A radius of 0.2
-//   is then 36 degrees, or about 20 % of the focal length or of the camera distance. Min-max
-//   or z-score normalisation would blow a parameter that barely varies (the roll of upright
-//   photos) up to the full range and split clusters on its noise.
-// - The "4-6 consistently labelled key points": the paper labels them by hand; we take the
-//   silhouette's extreme points along `count` fixed image directions, which are consistent
-//   across images of one type without labelling (and independent of the polygon's start
-//   vertex and orientation).
+//   units: angles / pi (wrapped, period 2), ln(f / median f), t / |t|. A radius of 0.2
+//   is then 36 degrees, about 20 % of the focal length, or 0.2 rad of the direction of t.
+//   Min-max or z-score normalisation would blow a parameter that barely varies (the roll of
+//   upright photos) up to the full range and split clusters on its noise. t keeps only its
+//   direction (where the object sits in the frame): each image's world unit is its own (its
+//   up point), so |t| is not comparable between images, and it is how far the camera had to
+//   stand to frame the object, not where it looks from. With t / median |t| (generator
+//   version 3's demo), the tall floor lamps' distant cameras made viewpoint clusters of their
+//   own: V then stood for the family, and P(S_l | R, V) needed R once per such cluster.
+// - The "4-6 consistently labelled key points": the paper labels them by hand; we take, along
+//   `count` fixed image directions, the centroid of the silhouette's boundary within 5 % of
+//   its extent of the extreme in that direction. They are consistent across images of one
+//   type without labelling, independent of the polygon's start vertex, orientation and
+//   vertex density. The extreme vertex itself (generator version 3's features) jumps between
+//   the two ends of an edge that nearly faces the direction (a pole's, a leg's, a wing's
+//   edges) with a degree of tilt: within one style its PDM weights were bimodal, and BIC
+//   split styles on that.
 // - PDM shapes are the key points centred and scaled to unit RMS radius (the size is in the
 //   proxy part of C_l); no rotation alignment, as the in-image rotation is what the
 //   viewpoint changes. Principal axes: the top pdm_components eigenvectors of the cluster's
@@ -36,6 +45,10 @@
 #include "viewaware/synthesis.h"
 
 namespace viewaware {
+
+namespace {
+constexpr double kKeyPointBand = 0.05;  // of the silhouette's extent along the direction
+}  // namespace
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -69,17 +82,13 @@ std::vector<double> CameraParameterPeriods() { return {0.0, 2.0, 2.0, 2.0, 0.0, 
 
 std::vector<VectorXd> NormalizedCameraParameters(const std::vector<Camera>& cameras) {
   if (cameras.empty()) return {};
-  std::vector<double> focals, distances;
-  for (const Camera& c : cameras) {
-    focals.push_back(c.focal);
-    distances.push_back(c.translation.norm());
-  }
+  std::vector<double> focals;
+  for (const Camera& c : cameras) focals.push_back(c.focal);
   const double focal = Median(focals);
-  const double distance = std::max(Median(distances), 1e-12);
   std::vector<VectorXd> points;
   for (const Camera& c : cameras) {
     VectorXd p(7);
-    p << std::log(c.focal / focal), c.euler_zyx / M_PI, c.translation / distance;
+    p << std::log(c.focal / focal), c.euler_zyx / M_PI, c.translation / std::max(c.translation.norm(), 1e-12);
     p.segment<3>(1) = WrappedDifference(p.segment<3>(1), VectorXd::Zero(3), {2.0, 2.0, 2.0});
     points.push_back(p);
   }
@@ -127,14 +136,36 @@ std::vector<int> MeanShiftClusters(const std::vector<VectorXd>& points, double r
 
 std::vector<Eigen::Vector2d> SilhouetteKeyPoints(const Polygon2d& silhouette, int count) {
   std::vector<Eigen::Vector2d> keys;
+  const size_t n = silhouette.size();
   for (int i = 0; i < count; ++i) {
     const double angle = 2.0 * M_PI * i / count;
     const Eigen::Vector2d direction(std::cos(angle), std::sin(angle));
-    // The extreme vertex; among (numerically) tied vertices, their mean, so the choice does
-    // not depend on the polygon's start vertex.
-    double best = -std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector2d& p : silhouette) best = std::max(best, direction.dot(p));
+    double best = -std::numeric_limits<double>::infinity(), least = -best;
+    for (const Eigen::Vector2d& p : silhouette) {
+      best = std::max(best, direction.dot(p));
+      least = std::min(least, direction.dot(p));
+    }
+    // The centroid of the boundary that lies within kKeyPointBand of the extent of the
+    // extreme (length-weighted, each edge clipped to that band).
+    const double threshold = best - kKeyPointBand * (best - least);
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    double length = 0.0;
+    for (size_t e = 0; e < n; ++e) {
+      Eigen::Vector2d a = silhouette[e], b = silhouette[(e + 1) % n];
+      double pa = direction.dot(a), pb = direction.dot(b);
+      if (pa < threshold && pb < threshold) continue;
+      if (pa < threshold) a += (b - a) * ((threshold - pa) / (pb - pa));
+      if (pb < threshold) b += (a - b) * ((threshold - pb) / (pa - pb));
+      const double l = (b - a).norm();
+      sum += l * 0.5 * (a + b);
+      length += l;
+    }
+    if (length > 0.0) {
+      keys.push_back(sum / length);
+      continue;
+    }
+    // Degenerate (a point, or one vertex): the mean of the extreme vertices.
+    sum.setZero();
     int tied = 0;
     for (const Eigen::Vector2d& p : silhouette) {
       if (direction.dot(p) >= best - 1e-9 * (1.0 + std::abs(best))) sum += p, ++tied;

@@ -2,9 +2,15 @@
 // the domain sizes |R| and |S_l|.
 //
 // The paper: "greedy search ... by increasing the domain sizes". It does not say in which
-// order; we take, at each step, the best of all single increments (|R| + 1 or one |S_l| + 1)
-// and stop when none improves J. Every candidate is fitted from scratch (its own restarts),
-// not warm-started from its parent, so its J does not depend on the path to it.
+// order; we take, at each step, the best of all single increments (|R| + 1 or one |S_l| + 1);
+// when none improves J, the best of all pairs of increments; when none of those either, |R| + 1
+// all the same (once) and on from there; the highest J seen is chosen. Each candidate's EM has cold restarts (k-means++) and warm
+// ones from the current best with the grown value split in two (EmOptions::warm_start): a
+// larger structure contains the smaller one, so its likelihood should not be lower, but
+// from cold starts alone it often was (demo lamps: |S_pole| 2 -> 3 lost 35 nats; demo chairs
+// in generator version 3: |R| 2 -> 3 lost likelihood) and BIC then stopped early. A
+// candidate's J therefore depends on the step that first proposed it (it is fitted once).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +24,8 @@
 namespace viewaware {
 
 namespace {
+
+constexpr int kRPatience = 1;  // |R| + 1 steps without a rise in J before the search stops
 
 // One candidate's run, kept to be replayed to the real observers in candidate order (the
 // candidates of a step are fitted on several threads).
@@ -61,10 +69,13 @@ struct Fitted {
   BufferedRun run;
 };
 
-// Fits one structure; the observers (if any) are replaced by a buffer.
-void FitCandidate(const StructureSearchOptions& options, const TrainingSet& data, int step, Fitted* out) {
+// Fits one structure, warm-started from `parent` (may be null); the observers (if any) are
+// replaced by a buffer.
+void FitCandidate(const StructureSearchOptions& options, const TrainingSet& data, int step,
+                  const BnModel* parent, Fitted* out) {
   const int K = static_cast<int>(data.observations.size());
   EmOptions em = options.em;
+  em.warm_start = parent;
   em.observers.clear();
   if (!options.em.observers.empty()) em.observers.push_back(&out->run);
   EmSummary summary;
@@ -125,9 +136,12 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
   bool stopped = false;
   // Fits the structures not seen yet (in parallel), replays their runs in order; returns each
   // one's candidate index.
-  auto evaluate = [&](const std::vector<BnStructure>& structures, int step) {
+  // parents[i]: the fitted model structures[i] is warm-started from (may be null).
+  auto evaluate = [&](const std::vector<BnStructure>& structures, int step,
+                      const std::vector<const BnModel*>& parents) {
     std::vector<int> index(structures.size(), -1);
     std::vector<std::unique_ptr<Fitted>> fresh;
+    std::vector<const BnModel*> fresh_parents;
     for (size_t i = 0; i < structures.size(); ++i) {
       for (size_t c = 0; c < summary->candidates.size(); ++c) {
         if (summary->candidates[c].structure == structures[i]) index[i] = static_cast<int>(c);
@@ -135,12 +149,13 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
       if (index[i] >= 0) continue;
       fresh.push_back(std::make_unique<Fitted>());
       fresh.back()->candidate.structure = structures[i];
+      fresh_parents.push_back(parents[i]);
     }
     const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(fresh.size())));
     std::vector<std::thread> workers;
     for (int t = 0; t < threads; ++t) {
       workers.emplace_back([&, t] {
-        for (size_t i = t; i < fresh.size(); i += threads) FitCandidate(options, data, step, fresh[i].get());
+        for (size_t i = t; i < fresh.size(); i += threads) FitCandidate(options, data, step, fresh_parents[i], fresh[i].get());
       });
     }
     for (std::thread& worker : workers) worker.join();
@@ -163,29 +178,81 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
     return index;
   };
 
-  int best = evaluate({current}, 0)[0];
+  // One increment of `from`: |R| + 1 (which < 0) or |S_which| + 1; false when not allowed.
+  auto grow = [&](const BnStructure& from, int which, BnStructure* next) {
+    *next = from;
+    if (which < 0) {
+      ++next->r;
+      return next->r <= std::min(options.max_r, K);
+    }
+    ++next->s[which];
+    return from.s[which] > 0 && next->s[which] <= std::min(options.max_styles, present[which]);
+  };
+  // The candidate of `indices` with the highest J (-1 if none).
+  auto best_of = [&](const std::vector<int>& indices) {
+    int chosen = -1;
+    for (int index : indices) {
+      if (index < 0) continue;
+      if (chosen < 0 || summary->candidates[index].bic > summary->candidates[chosen].bic) chosen = index;
+    }
+    return chosen;
+  };
+  int best = evaluate({current}, 0, {nullptr})[0];  // where the search is
+  int chosen = best;                                 // the highest J seen
+  int forced = 0;  // |R| + 1 steps taken since J last rose
   for (int step = 1; !stopped; ++step) {
     std::vector<BnStructure> neighbours;
-    if (current.r + 1 <= std::min(options.max_r, K)) {
-      BnStructure next = current;
-      ++next.r;
-      neighbours.push_back(next);
+    for (int which = -1; which < L; ++which) {
+      BnStructure next;
+      if (grow(current, which, &next)) neighbours.push_back(next);
     }
-    for (int l = 0; l < L; ++l) {
-      if (current.s[l] == 0 || current.s[l] + 1 > std::min(options.max_styles, present[l])) continue;
-      BnStructure next = current;
-      ++next.s[l];
-      neighbours.push_back(next);
+    const bool r_grows = !neighbours.empty() && neighbours[0].r > current.r;
+    const BnModel parent = models[best];  // models grows in evaluate
+    const std::vector<int> fitted = evaluate(neighbours, step, std::vector<const BnModel*>(neighbours.size(), &parent));
+    int step_best = best_of(fitted);
+    if (!stopped && (step_best < 0 || !(summary->candidates[step_best].bic > summary->candidates[best].bic))) {
+      // No single increment improves J: look two increments ahead before stopping, each pair
+      // warm-started from the fit of its first increment. A larger |R| pays only once the
+      // styles it correlates are there, and a style only once R explains it: on the demo
+      // lamps (30 images) |R| 2 -> 3 and |S_pole| 2 -> 3 each lowered J, both together raised
+      // it above every single step.
+      std::vector<BnStructure> pairs;
+      std::vector<BnModel> pair_parents;
+      for (size_t i = 0; i < neighbours.size(); ++i) {
+        if (fitted[i] < 0) continue;
+        for (int which = -1; which < L; ++which) {
+          BnStructure next;
+          if (!grow(neighbours[i], which, &next) ||
+              std::find(pairs.begin(), pairs.end(), next) != pairs.end()) {
+            continue;
+          }
+          pairs.push_back(next);
+          pair_parents.push_back(models[fitted[i]]);
+        }
+      }
+      std::vector<const BnModel*> parents;
+      for (const BnModel& m : pair_parents) parents.push_back(&m);
+      step_best = best_of(evaluate(pairs, step, parents));
     }
-    int step_best = -1;
-    for (int index : evaluate(neighbours, step)) {
-      if (index < 0) continue;
-      if (step_best < 0 || summary->candidates[index].bic > summary->candidates[step_best].bic) step_best = index;
+    if (stopped) break;
+    if (step_best >= 0 && summary->candidates[step_best].bic > summary->candidates[best].bic) {
+      best = step_best;
+    } else {
+      // Stuck: take |R| + 1 all the same, kRPatience times, and search the styles again
+      // from there; the highest J seen is chosen. A family that correlates three types'
+      // styles pays only once all three are there: on the demo lamps the truth's structure
+      // is three increments from where single steps and pairs stop.
+      if (!r_grows || fitted[0] < 0 || forced >= kRPatience) break;
+      best = fitted[0];
+      ++forced;
     }
-    if (step_best < 0 || !(summary->candidates[step_best].bic > summary->candidates[best].bic)) break;
-    best = step_best;
+    if (summary->candidates[best].bic > summary->candidates[chosen].bic) {
+      chosen = best;
+      forced = 0;
+    }
     current = summary->candidates[best].structure;
   }
+  best = chosen;
   summary->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!std::isfinite(summary->candidates[best].bic)) {
     return Fail("no candidate structure could be fitted: " + summary->candidates[best].solve.message, summary);
@@ -194,7 +261,7 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
   *model = models[best];
   summary->termination = stopped ? Termination::kUserStop : Termination::kConvergence;
   summary->message = stopped ? "Stopped by an observer; the best structure so far."
-                             : "No single increment of |R| or an |S_l| improves J.";
+                             : "No increment of |R| or an |S_l|, single or two together, improves J, nor |R| + 1 then the styles.";
   return true;
 }
 

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "test_util.h"
 #include "viewaware/synthesis.h"
 
@@ -81,20 +83,36 @@ TEST_CASE("camera parameters are normalised scale-free with wrapped angles") {
   CHECK(labels[2] != labels[0]);
 }
 
-TEST_CASE("silhouette key points are the extreme points in fixed directions, in a fixed order") {
+TEST_CASE("silhouette key points are the extreme boundary in fixed directions, in a fixed order") {
+  // Each: the centroid of the boundary within 5 % of the extent of the extreme. At a corner
+  // of the diamond (extent 4, band 0.2) the two clipped edges meet: (3.9, 2) for +x.
   const Polygon2d diamond = {Vector2d(2, 0), Vector2d(4, 2), Vector2d(2, 4), Vector2d(0, 2)};
   const std::vector<Vector2d> keys = SilhouetteKeyPoints(diamond, 4);
   REQUIRE(keys.size() == 4);
-  CHECK(keys[0] == Vector2d(4, 2));  // +x
-  CHECK(keys[1] == Vector2d(2, 4));  // +y (down in the image)
-  CHECK(keys[2] == Vector2d(0, 2));  // -x
-  CHECK(keys[3] == Vector2d(2, 0));  // -y
+  CHECK((keys[0] - Vector2d(3.9, 2)).norm() < 1e-12);  // +x
+  CHECK((keys[1] - Vector2d(2, 3.9)).norm() < 1e-12);  // +y (down in the image)
+  CHECK((keys[2] - Vector2d(0.1, 2)).norm() < 1e-12);  // -x
+  CHECK((keys[3] - Vector2d(2, 0.1)).norm() < 1e-12);  // -y
   // The same for another start vertex and the other orientation.
   const Polygon2d reversed = {Vector2d(0, 2), Vector2d(2, 4), Vector2d(4, 2), Vector2d(2, 0)};
-  CHECK(SilhouetteKeyPoints(reversed, 4) == keys);
-  // An edge facing a direction gives its midpoint.
-  const Polygon2d square = {Vector2d(0, 0), Vector2d(2, 0), Vector2d(2, 2), Vector2d(0, 2)};
-  CHECK(SilhouetteKeyPoints(square, 4)[0] == Vector2d(2, 1));
+  const std::vector<Vector2d> again = SilhouetteKeyPoints(reversed, 4);
+  for (int i = 0; i < 4; ++i) CHECK((again[i] - keys[i]).norm() < 1e-12);
+  // An edge facing a direction gives its midpoint, whatever its vertices (pulled in by the
+  // 0.1 of the neighbouring edges inside the band: x = (2 * 2 + 0.2 * 1.95) / 2.2).
+  const Polygon2d square = {Vector2d(0, 0), Vector2d(2, 0), Vector2d(2, 1.5), Vector2d(2, 2), Vector2d(0, 2)};
+  CHECK((SilhouetteKeyPoints(square, 4)[0] - Vector2d(4.39 / 2.2, 1)).norm() < 1e-12);
+  // An edge that nearly faces it (a square turned by half a degree) still gives a point
+  // near its midpoint, not whichever corner sticks out: the extreme vertex jumped between
+  // the two ends of the edge as the tilt changed sign.
+  for (const double degrees : {0.5, -0.5}) {
+    const double a = degrees * M_PI / 180.0;
+    const Eigen::Rotation2Dd turn(a);
+    Polygon2d turned;
+    for (const Vector2d& p : {Vector2d(-1, -1), Vector2d(1, -1), Vector2d(1, 1), Vector2d(-1, 1)}) turned.push_back(turn * p);
+    const Vector2d right = SilhouetteKeyPoints(turned, 4)[0];
+    CAPTURE(degrees);
+    CHECK(std::abs(right.y()) < 0.1);  // the corners are at y = -+1
+  }
 }
 
 Component Part(const std::string& type, int instance, Vector2d at, Vector3d size) {

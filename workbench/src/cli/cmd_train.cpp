@@ -10,8 +10,14 @@
 //   the MAP R per image against the truth's "family"), "ari_style" (the median over the
 //   component types whose truth has two styles or more of the ARI of the MAP S_l against
 //   the parts' "style", over the images with that type) and "ari_style_per_type"
-//   {type: {ari, images, styles (true), learnt (distinct MAP values)}}.
+//   {type: {ari, images, styles (true), learnt (distinct MAP values)}}, and "truth_structure"
+//   {R, S, log_likelihood, parameters, bic}: the truth's own structure (|R| = its families,
+//   |S_l| = its styles per type) fitted with EM started from the truth's assignment. When its
+//   J ("bic") is below the chosen structure's, BIC itself prefers the smaller model at this
+//   data size, whatever the search does; when above, the search missed it.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -75,7 +81,55 @@ int ArgMax(const Eigen::RowVectorXd& row, int from) {
 // The learnt latent styles (MAP posterior per image) against the generator's truth: the
 // JSON fields "ari_family", "ari_style" and "ari_style_per_type", or an empty object when
 // an annotation has no truth file (or a truth file names no family).
-nlohmann::ordered_json TruthAgreement(const BnModel& model, const TrainingSet& data) {
+// Index of `name` in `names`, appended when new.
+int IndexOf(const std::string& name, std::vector<std::string>* names) {
+  const auto found = std::find(names->begin(), names->end(), name);
+  if (found != names->end()) return static_cast<int>(found - names->begin());
+  names->push_back(name);
+  return static_cast<int>(names->size()) - 1;
+}
+
+// The truth's structure fitted from the truth's assignment (see the file comment).
+nlohmann::ordered_json TruthStructure(const EmOptions& em, const TrainingSet& data, const std::vector<DemoTruth>& truths) {
+  const int K = static_cast<int>(data.observations.size()), L = static_cast<int>(data.types.size());
+  BnAssignment truth;
+  truth.s.assign(L, std::vector<int>(K, -1));
+  std::vector<std::string> families;
+  std::vector<std::vector<std::string>> styles(L);
+  for (int k = 0; k < K; ++k) {
+    truth.r.push_back(IndexOf(truths[k].family, &families));
+    for (int l = 0; l < L; ++l) {
+      if (data.observations[k].types[l].count == 0) continue;
+      for (const DemoPartTruth& part : truths[k].parts) {
+        if (part.component == data.types[l]) {
+          truth.s[l][k] = IndexOf(part.style, &styles[l]);
+          break;
+        }
+      }
+      if (truth.s[l][k] < 0) return nlohmann::ordered_json();  // an annotated part the truth lacks
+    }
+  }
+  BnStructure structure{static_cast<int>(families.size()), {}};
+  nlohmann::ordered_json sizes = nlohmann::ordered_json::object();
+  for (int l = 0; l < L; ++l) {
+    structure.s.push_back(static_cast<int>(styles[l].size()));
+    sizes[data.types[l]] = structure.s.back();
+  }
+  EmOptions options = em;
+  options.observers.clear();
+  options.start = &truth;
+  BnModel model;
+  EmSummary summary;
+  if (!FitBn(options, data, structure, &model, &summary)) return nlohmann::ordered_json();
+  const int m = FreeParameterCount(model);
+  return {{"R", structure.r},
+          {"S", sizes},
+          {"log_likelihood", summary.log_likelihood},
+          {"parameters", m},
+          {"bic", summary.log_likelihood - 0.5 * m * std::log(static_cast<double>(K))}};
+}
+
+nlohmann::ordered_json TruthAgreement(const BnModel& model, const TrainingSet& data, const EmOptions& em) {
   std::vector<DemoTruth> truths;
   for (const Observation& observation : data.observations) {
     const std::string path = TruthPathOf(observation.source);
@@ -117,6 +171,7 @@ nlohmann::ordered_json TruthAgreement(const BnModel& model, const TrainingSet& d
   }
   out["ari_style"] = informative.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(Median(informative));
   out["ari_style_per_type"] = per_type;
+  out["truth_structure"] = TruthStructure(em, data, truths);
   return out;
 }
 
@@ -166,7 +221,7 @@ int RunTrain(const TrainArgs& args) {
         {"model", args.out},
         {"warnings", warnings},
         {"time_s", {{"fit", fit_s}, {"search", search_s}}}};
-    summary.update(TruthAgreement(model, data));
+    summary.update(TruthAgreement(model, data, options.em));
     std::printf("%s\n", summary.dump(2).c_str());
   }
   return kExitOk;
