@@ -147,7 +147,10 @@ struct EmOptions {
   CovarianceModel covariance = CovarianceModel::kDiagonal;
   double mean_prior_weight = 0.01;       // kappa: pseudo-observations on a style's mean
   double covariance_prior_weight = 2.0;  // nu: pseudo-observations on its covariance, > 0
-  double covariance_prior_scale = 0.01;  // their variance / the type's training variance, > 0
+  // Their variance / the type's training variance, > 0. 0.01, not 0.05: a demo style's spread
+  // is 0.4-5 % of its type's variance (a lamp pole's length: 0.0004 of 0.09), and a prior at
+  // 5 % held such styles' variances up, which takes from the likelihood that separates them.
+  double covariance_prior_scale = 0.01;
   std::vector<SolverObserver*> observers;  // not owned; stage "em", one run per fit
   std::string source;                      // the trace's source (the dataset)
   // Not owned, may be null: a model fitted to the same data whose structure has one value
