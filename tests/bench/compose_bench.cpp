@@ -14,12 +14,24 @@
 // The sources (a generated chair case: calibration + cuboid fit) are prepared once, outside
 // the timings, as the SourceCache does within a run.
 // Run: build/tests/bench/compose_bench
+//      build/tests/bench/compose_bench --benchmark_filter=TraceRatio   the trace's cost, timed
+//      valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=/tmp/cg.MODE
+//          build/tests/bench/compose_bench --callgrind=MODE[:SOLVES]   (MODE plain | traced)
+//          the same in instructions (deterministic; compare callgrind_annotate's totals)
 #include <benchmark/benchmark.h>
+#include <valgrind/callgrind.h>
 
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "viewaware/compose.h"
 #include "viewaware/demo.h"
+#include "viewaware/geometry.h"
 #include "viewaware/trace.h"
 
 namespace {
@@ -81,6 +93,43 @@ void BM_Conjoin(benchmark::State& state) { Conjoin(state, false); }
 void BM_ConjoinTraced(benchmark::State& state) { Conjoin(state, true); }
 BENCHMARK(BM_Conjoin)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConjoinTraced)->Unit(benchmark::kMicrosecond);
+
+// What recording the trace costs a user: per benchmark iteration the same conjoin solve once
+// without observers and once with a TraceRecorder (the order alternating), each ConjoinProxies
+// call timed alone (the copy of the prepared composition and the recorder's construction
+// outside, its destruction inside the traced time: a user pays for freeing the trace too).
+// Interleaved, so that the load of a shared machine weighs on both alike; the counters are
+// medians over the iterations (us) and `ratio` = median traced / median untraced.
+void BM_ConjoinTraceRatio(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> plain, traced;
+  Composition c;
+  bool traced_first = false;
+  for (auto _ : state) {
+    traced_first = !traced_first;
+    for (const bool trace : {traced_first, !traced_first}) {
+      state.PauseTiming();
+      c = Prepared();
+      state.ResumeTiming();
+      Clock::time_point start;
+      {
+        TraceRecorder recorder;
+        ComposeOptions options;
+        if (trace) options.observers.push_back(&recorder);
+        start = Clock::now();
+        ConjoinProxies(options, &c);
+        benchmark::DoNotOptimize(recorder.trace().iterations.data());
+      }
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+      (trace ? traced : plain).push_back(us);
+    }
+  }
+  const double p = Median(plain), t = Median(traced);
+  state.counters["untraced_us"] = p;
+  state.counters["traced_us"] = t;
+  state.counters["ratio"] = t / p;
+}
+BENCHMARK(BM_ConjoinTraceRatio)->Unit(benchmark::kMicrosecond);
 
 // One step after the conjoin, the earlier ones done outside the timing.
 template <int kStep>
@@ -156,6 +205,44 @@ void BM_ComposeFittedNoCache(benchmark::State& state) { ComposeFitted(state, fal
 BENCHMARK(BM_ComposeFittedCache)->Name("BM_ComposeFitted/Cache")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ComposeFittedNoCache)->Name("BM_ComposeFitted/NoCache")->Unit(benchmark::kMillisecond);
 
+// --callgrind=MODE[:SOLVES], MODE plain | traced: instruments exactly SOLVES conjoin solves
+// (default 100) of the benchmark's case, after one uninstrumented warm-up solve.
+int RunCallgrind(const std::string& spec) {
+  const size_t colon = spec.find(':');
+  const std::string mode = spec.substr(0, colon);
+  const int solves = colon == std::string::npos ? 100 : std::atoi(spec.c_str() + colon + 1);
+  if ((mode != "plain" && mode != "traced") || solves < 1) {
+    std::fprintf(stderr, "--callgrind=MODE[:SOLVES], MODE plain or traced\n");
+    return 2;
+  }
+  const bool trace = mode == "traced";
+  auto solve = [&](Composition* c) {
+    TraceRecorder recorder;
+    ComposeOptions options;
+    if (trace) options.observers.push_back(&recorder);
+    ConjoinProxies(options, c);
+    return recorder.trace().iterations.size();
+  };
+  std::vector<Composition> copies(solves + 1, Prepared());
+  solve(&copies[solves]);  // warm-up: first-use costs stay out of the count
+  size_t records = 0;
+  CALLGRIND_ZERO_STATS;
+  CALLGRIND_START_INSTRUMENTATION;
+  for (int i = 0; i < solves; ++i) records += solve(&copies[i]);
+  CALLGRIND_STOP_INSTRUMENTATION;
+  CALLGRIND_DUMP_STATS_AT(("compose_bench --callgrind=" + spec).c_str());
+  std::printf("callgrind conjoin %s: %d solves, %zu records\n", mode.c_str(), solves, records);
+  return 0;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--callgrind=", 12) == 0) return RunCallgrind(argv[i] + 12);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

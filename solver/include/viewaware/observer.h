@@ -81,6 +81,11 @@ class SolverObserver {
  public:
   virtual ~SolverObserver() = default;
   virtual void OnStart(const TraceHeader& /*header*/) {}
+  // OnStart with a header this observer may keep (move from): a solver hands its own header
+  // to the last of its observers, so that a recorder copies none of it (the header of a
+  // problem with many residual blocks was most of what recording a short solve cost:
+  // compose_bench's BM_ConjoinTraceRatio). By default the same as OnStart.
+  virtual void OnStartOwning(TraceHeader&& header) { OnStart(header); }
   virtual ObserverAction OnIteration(const IterationRecord& record) = 0;
   virtual void OnFinish(const SolveSummary& /*summary*/) {}
 };
@@ -89,6 +94,8 @@ class SolverObserver {
 ObserverAction NotifyIteration(const std::vector<SolverObserver*>& observers,
                                const IterationRecord& record);
 void NotifyStart(const std::vector<SolverObserver*>& observers, const TraceHeader& header);
+// The same, then `header` handed to the last observer to keep (OnStartOwning).
+void NotifyStart(const std::vector<SolverObserver*>& observers, TraceHeader&& header);
 void NotifyFinish(const std::vector<SolverObserver*>& observers, const SolveSummary& summary);
 
 }  // namespace viewaware

@@ -28,6 +28,7 @@ struct Trace {
 class TraceRecorder : public SolverObserver {
  public:
   void OnStart(const TraceHeader& header) override;
+  void OnStartOwning(TraceHeader&& header) override;  // moves it into the trace
   ObserverAction OnIteration(const IterationRecord& record) override;
   void OnFinish(const SolveSummary& summary) override;
 
@@ -43,6 +44,7 @@ class TraceRecorder : public SolverObserver {
 class TraceListRecorder : public SolverObserver {
  public:
   void OnStart(const TraceHeader& header) override;
+  void OnStartOwning(TraceHeader&& header) override;  // moves it into the trace
   ObserverAction OnIteration(const IterationRecord& record) override;
   void OnFinish(const SolveSummary& summary) override;
 

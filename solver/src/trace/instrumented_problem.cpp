@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <memory>
+#include <optional>
 #include <utility>
 
 namespace viewaware::internal {
@@ -73,8 +73,9 @@ class InstrumentedProblem::Callback : public ceres::IterationCallback {
 InstrumentedProblem::InstrumentedProblem() = default;
 
 int InstrumentedProblem::AddTerm(const std::string& name, double weight) {
+  assert(!header_given_ && "AddTerm after the observed solve");
   header_.terms.push_back({name, weight});
-  return static_cast<int>(header_.terms.size()) - 1;
+  return num_terms_++;
 }
 
 void InstrumentedProblem::AddParameterBlock(double* values, int size, const std::string& name,
@@ -101,8 +102,8 @@ ceres::ResidualBlockId InstrumentedProblem::AddResidualBlock(
     ceres::CostFunction* cost, ceres::LossFunction* loss,
     const std::vector<double*>& parameter_blocks, int term, const std::string& constraint,
     const std::vector<std::string>& components) {
-  assert(term >= 0 && term < static_cast<int>(header_.terms.size()) &&
-         "AddResidualBlock: add the term with AddTerm first");
+  assert(term >= 0 && term < num_terms_ && "AddResidualBlock: add the term with AddTerm first");
+  assert(!header_given_ && "AddResidualBlock after the observed solve");
   // Blocks the caller did not name are registered under a generated name, so that every
   // parameter the solver moves appears in the snapshots.
   const std::vector<int32_t>& sizes = cost->parameter_block_sizes();
@@ -135,7 +136,7 @@ ceres::ResidualBlockId InstrumentedProblem::AddResidualBlock(
 void InstrumentedProblem::EvaluateBlocks(std::vector<double>* block_costs,
                                          std::vector<double>* term_costs, double* total) const {
   if (block_costs != nullptr) block_costs->assign(blocks_.size(), 0.0);
-  if (term_costs != nullptr) term_costs->assign(header_.terms.size(), 0.0);
+  if (term_costs != nullptr) term_costs->assign(num_terms_, 0.0);
   const double sum = EvaluateInto(block_costs != nullptr ? block_costs->data() : nullptr,
                                   term_costs != nullptr ? term_costs->data() : nullptr);
   if (total != nullptr) *total = sum;
@@ -199,7 +200,7 @@ void InstrumentedProblem::MakeRecord(const ceres::IterationSummary& summary,
   // Every element of both is written (terms accumulate from zero); sizes are fixed per
   // problem, so a reused record keeps its storage.
   record->residuals.resize(blocks_.size());
-  record->terms.assign(header_.terms.size(), 0.0);
+  record->terms.assign(num_terms_, 0.0);
   const double total = EvaluateInto(record->residuals.data(), record->terms.data());
   // Accepted: the evaluated state is the one Ceres reports. Rejected: Ceres's cost is the
   // candidate's, while parameters/residuals/terms are those of the state that was kept.
@@ -217,12 +218,14 @@ SolveSummary InstrumentedProblem::Solve(ceres::Solver::Options options, const st
   ceres::Solver::Summary local_summary;
   ceres::Solver::Summary& ceres_out = ceres_summary != nullptr ? *ceres_summary : local_summary;
 
-  std::unique_ptr<Callback> callback;
+  std::optional<Callback> callback;
   if (!observers.empty()) {
-    NotifyStart(observers, header_);
-    callback = std::make_unique<Callback>(this, &observers, start);
+    assert(!header_given_ && "an InstrumentedProblem is solved with observers once");
+    header_given_ = true;
+    NotifyStart(observers, std::move(header_));  // the last observer keeps it
+    callback.emplace(this, &observers, start);
     options.update_state_every_iteration = true;
-    options.callbacks.push_back(callback.get());
+    options.callbacks.push_back(&*callback);
   }
 
   ceres::Solve(options, &problem_, &ceres_out);
@@ -234,7 +237,7 @@ SolveSummary InstrumentedProblem::Solve(ceres::Solver::Options options, const st
   summary.initial_cost = ceres_out.initial_cost;
   summary.final_cost = ceres_out.final_cost;
 
-  if (callback != nullptr) {
+  if (callback.has_value()) {
     // One more record of the final state: on convergence Ceres returns before reporting it.
     IterationRecord& record = *callback->record();
     const ceres::IterationSummary* last =

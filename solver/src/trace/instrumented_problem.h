@@ -11,12 +11,16 @@
 // made of the final state (Ceres returns on convergence before reporting the last step).
 // Without observers, Solve() is a plain ceres::Solve: no snapshots are computed.
 //
-// Cost with observers (tests/bench/fit_observer_bench.cpp): per record, one cost-only call of
-// every CostFunction (jacobians = nullptr) and a copy of the parameters, into one record whose
+// Cost with observers (tests/bench/fit_observer_bench.cpp, compose_bench.cpp): per record, one
+// cost-only call of every CostFunction (jacobians = nullptr) and a copy of the parameters, into one record whose
 // buffers are reused from iteration to iteration (no allocation after the first); observers
-// receive it by const reference (a TraceRecorder makes its own copy).
+// receive it by const reference (a TraceRecorder makes its own copy). The header is handed to
+// the observers, not copied: the last one keeps it (SolverObserver::OnStartOwning; a
+// TraceRecorder moves it into its trace), so header() is the problem's until its observed
+// solve (every stage solves a problem with observers once, after any quiet solves).
 #pragma once
 
+#include <cassert>
 #include <string>
 #include <vector>
 
@@ -45,7 +49,11 @@ class InstrumentedProblem {
                                           const std::vector<std::string>& components);
 
   ceres::Problem& problem() { return problem_; }
-  const TraceHeader& header() const { return header_; }
+  // Before a solve with observers (which hands it to them).
+  const TraceHeader& header() const {
+    assert(!header_given_ && "InstrumentedProblem::header() after its observed solve");
+    return header_;
+  }
 
   // Current cost of every residual block (0.5 * rho(|r|^2)), of every term, and in total.
   void EvaluateBlocks(std::vector<double>* block_costs, std::vector<double>* term_costs,
@@ -79,12 +87,14 @@ class InstrumentedProblem {
   // Fills `record` (its vectors' storage reused) for the state after `summary`.
   void MakeRecord(const ceres::IterationSummary& summary, IterationRecord* record) const;
   // Evaluates every block into `block_costs` / `term_costs`, which must already have
-  // blocks_.size() / header_.terms.size() elements; returns the total.
+  // blocks_.size() / num_terms_ elements; returns the total.
   double EvaluateInto(double* block_costs, double* term_costs) const;
   void SnapshotInto(std::vector<double>* values) const;
 
   ceres::Problem problem_;
   TraceHeader header_;
+  int num_terms_ = 0;          // header_.terms.size(), kept when the header is handed over
+  bool header_given_ = false;  // to the observers of a solve
   std::vector<Block> blocks_;
   std::vector<Parameters> parameters_;
   int max_residuals_ = 0;                         // largest residual block, for the scratch

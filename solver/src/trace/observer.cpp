@@ -69,6 +69,11 @@ void NotifyStart(const std::vector<SolverObserver*>& observers, const TraceHeade
   for (SolverObserver* observer : observers) observer->OnStart(header);
 }
 
+void NotifyStart(const std::vector<SolverObserver*>& observers, TraceHeader&& header) {
+  for (size_t i = 0; i + 1 < observers.size(); ++i) observers[i]->OnStart(header);
+  if (!observers.empty()) observers.back()->OnStartOwning(std::move(header));
+}
+
 void NotifyFinish(const std::vector<SolverObserver*>& observers, const SolveSummary& summary) {
   for (SolverObserver* observer : observers) observer->OnFinish(summary);
 }

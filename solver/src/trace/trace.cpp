@@ -17,6 +17,9 @@ using nlohmann::json;
 using ojson = nlohmann::ordered_json;  // writing: keys in the documented order
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Records reserved per trace: most solves report fewer (conjoin 4, proxy fits some 10-20), so
+// recording them moves no record and reallocates nothing; longer ones grow as usual.
+constexpr size_t kReservedIterations = 16;
 
 // Non-finite numbers become null (nlohmann would do it too, but say it where it matters).
 ojson Number(double value) { return std::isfinite(value) ? ojson(value) : ojson(nullptr); }
@@ -242,8 +245,13 @@ int Trace::TermIndex(const std::string& name) const {
 }
 
 void TraceRecorder::OnStart(const TraceHeader& header) {
+  TraceRecorder::OnStartOwning(TraceHeader(header));
+}
+
+void TraceRecorder::OnStartOwning(TraceHeader&& header) {
   trace_ = Trace();
-  trace_.header = header;
+  trace_.header = std::move(header);
+  trace_.iterations.reserve(kReservedIterations);
 }
 
 ObserverAction TraceRecorder::OnIteration(const IterationRecord& record) {
@@ -254,8 +262,13 @@ ObserverAction TraceRecorder::OnIteration(const IterationRecord& record) {
 void TraceRecorder::OnFinish(const SolveSummary& summary) { trace_.summary = summary; }
 
 void TraceListRecorder::OnStart(const TraceHeader& header) {
+  TraceListRecorder::OnStartOwning(TraceHeader(header));
+}
+
+void TraceListRecorder::OnStartOwning(TraceHeader&& header) {
   traces_.emplace_back();
-  traces_.back().header = header;
+  traces_.back().header = std::move(header);
+  traces_.back().iterations.reserve(kReservedIterations);
 }
 
 ObserverAction TraceListRecorder::OnIteration(const IterationRecord& record) {

@@ -111,6 +111,50 @@ TEST_CASE("the header names every term, parameter block and residual block") {
   CHECK(header.residual_blocks[1].components == std::vector<std::string>{"point"});
 }
 
+// Records what OnStart it was told through: the header copied, or handed over to keep.
+class HeaderWitness : public TraceRecorder {
+ public:
+  void OnStart(const TraceHeader& header) override {
+    ++copied;
+    TraceRecorder::OnStart(header);
+  }
+  void OnStartOwning(TraceHeader&& header) override {
+    ++owned;
+    TraceRecorder::OnStartOwning(std::move(header));
+  }
+  int copied = 0, owned = 0;
+};
+
+TEST_CASE("every observer sees the whole header, the last one handed the problem's own") {
+  Rosenbrock r;
+  const TraceHeader before = r.problem.header();
+  HeaderWitness first, last;
+  r.problem.Solve(Options(), "test", "rosenbrock", {&first, &last});
+  CHECK(first.copied == 1);
+  CHECK(first.owned == 0);
+  CHECK(last.copied == 0);
+  CHECK(last.owned == 1);
+  for (const Trace* trace : {&first.trace(), &last.trace()}) {
+    CHECK(trace->header.stage == "test");
+    CHECK(trace->header.source == "rosenbrock");
+    REQUIRE(trace->header.residual_blocks.size() == before.residual_blocks.size());
+    CHECK(trace->header.residual_blocks[1].components == before.residual_blocks[1].components);
+    CHECK(trace->header.parameter_blocks[0].labels == before.parameter_blocks[0].labels);
+    CHECK(trace->header.terms.size() == 2);
+    // The records still carry every term (the problem keeps the count, not the header).
+    REQUIRE(!trace->iterations.empty());
+    CHECK(trace->iterations.back().terms.size() == 2);
+    CHECK(trace->iterations.back().residuals.size() == 2);
+  }
+  CHECK(first.trace().iterations.size() == last.trace().iterations.size());
+  // After the observed solve the problem still evaluates its blocks per term.
+  std::vector<double> blocks, terms;
+  double total = -1.0;
+  r.problem.EvaluateBlocks(&blocks, &terms, &total);
+  CHECK(terms.size() == 2);
+  CHECK(total == doctest::Approx(terms[0] + terms[1]));
+}
+
 TEST_CASE("an observer sees every iteration, rejected steps marked, and the final state") {
   Rosenbrock r;
   TraceRecorder recorder;
