@@ -229,5 +229,31 @@ TEST_CASE("the fit cache: a dataset is fitted once across runs, corrupt entries 
   CHECK(cache4.disk_writes() == sources);
 }
 
+TEST_CASE("evaluate-compose through the fit cache: a warm run fits nothing, every figure equal") {
+  ComposeEvaluationOptions options;
+  options.compose.cache_dir = FreshDir("evaluate_cache_" + std::to_string(::getpid()));
+  const ComposeDirectoryEvaluation cold = EvaluateComposeDirectory(DemoDir(), options);
+  const ComposeDirectoryEvaluation warm = EvaluateComposeDirectory(DemoDir(), options);
+  CHECK(cold.disk_hits == 0);
+  CHECK(cold.disk_writes > 0);
+  CHECK(warm.disk_hits == cold.disk_writes);  // colour off: fit entries only, each read once
+  CHECK(warm.disk_writes == 0);
+  REQUIRE(cold.cases.size() == warm.cases.size());
+  REQUIRE(cold.cases.size() >= 3);
+  for (size_t k = 0; k < cold.cases.size(); ++k) {
+    CAPTURE(cold.cases[k].spec);
+    CHECK(cold.cases[k].error == warm.cases[k].error);
+    for (const auto& [a, b] : {std::pair{&cold.cases[k].view_aware, &warm.cases[k].view_aware},
+                               std::pair{&cold.cases[k].direct, &warm.cases[k].direct}}) {
+      CHECK(a->iou == b->iou);
+      CHECK(a->component_iou == b->component_iou);
+      CHECK(a->contact_gaps_px == b->contact_gaps_px);
+      CHECK(a->pixel_error == b->pixel_error);
+    }
+  }
+  CHECK(cold.view_aware.iou_median == warm.view_aware.iou_median);
+  CHECK(cold.direct.pixel_error_median == warm.direct.pixel_error_median);
+}
+
 }  // namespace
 }  // namespace viewaware

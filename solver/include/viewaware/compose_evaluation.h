@@ -66,10 +66,13 @@ struct ComposeDirectoryEvaluation {
   std::vector<ComposeCaseEvaluation> cases;
   // Medians over cases (component IoU and gaps over all components / slot pairs).
   ComposeModeMedians view_aware, direct;
+  // The on-disk fit cache (options.compose.cache_dir): entries read and written.
+  int disk_hits = 0, disk_writes = 0;
 };
 
 // Every DIR/<category>/composites/<case>.spec.json, composed view-aware and direct (each
-// source fitted once per category folder). Throws InputError when `dir` is not a folder or
+// source fitted once per category folder, and once across runs with
+// options.compose.cache_dir). Throws InputError when `dir` is not a folder or
 // has no compose case.
 ComposeDirectoryEvaluation EvaluateComposeDirectory(const std::string& dir,
                                                     const ComposeEvaluationOptions& options);

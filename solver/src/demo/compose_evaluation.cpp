@@ -176,6 +176,10 @@ ComposeDirectoryEvaluation EvaluateComposeDirectory(const std::string& dir,
     view_aware.push_back(&item.view_aware);
     direct.push_back(&item.direct);
   }
+  for (const auto& [folder, cache] : caches) {
+    evaluation.disk_hits += cache.disk_hits();
+    evaluation.disk_writes += cache.disk_writes();
+  }
   AccumulateMedians(view_aware, failed, &evaluation.view_aware);
   AccumulateMedians(direct, failed, &evaluation.direct);
   return evaluation;

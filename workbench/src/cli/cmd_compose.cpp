@@ -20,6 +20,7 @@
 
 #include "cli/commands.h"
 #include "cli/distortion.h"
+#include "cli/options.h"
 #include "viewaware/color.h"
 #include "viewaware/compose.h"
 #include "viewaware/geometry.h"
@@ -149,9 +150,10 @@ std::string Sibling(const std::string& out, const std::string& suffix) {
 }
 
 struct ComposeArgs {
-  std::string spec, out, weights, trace, color_model, cache_dir;
+  std::string spec, out, weights, trace, color_model;
   std::array<double, 5> distortion{};  // the sources' lens (all taken with one camera)
-  bool direct = false, no_colour = false, json = false, no_cache = false;
+  ComposeCacheArgs cache;
+  bool direct = false, no_colour = false, json = false;
 };
 
 // Compositing allocates some 50 MB of image-sized buffers (masks, textures, warps), each
@@ -180,7 +182,7 @@ int RunCompose(const ComposeArgs& args) {
   options.color = !args.no_colour;
   options.color_options.model_path = args.color_model;
   options.calibration.distortion = args.distortion;
-  if (!args.no_cache) options.cache_dir = args.cache_dir.empty() ? DefaultComposeCacheDir() : args.cache_dir;
+  options.cache_dir = ComposeCacheDir(args.cache);
   std::string why;
   if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.weights, &why)) {
     std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
@@ -198,10 +200,7 @@ int RunCompose(const ComposeArgs& args) {
                  composition.color.compatibility_after);
   }
   if (!args.direct) std::fprintf(stderr, "%s\n", composition.solve.BriefReport("conjoin").c_str());
-  if (!options.cache_dir.empty()) {
-    std::fprintf(stderr, "fit cache %s: %d read, %d written\n", options.cache_dir.c_str(),
-                 cache.disk_hits(), cache.disk_writes());
-  }
+  ReportComposeCache(options.cache_dir, cache.disk_hits(), cache.disk_writes());
   for (const std::string& warning : composition.warnings) {
     std::fprintf(stderr, "warning: %s\n", warning.c_str());
   }
@@ -240,11 +239,7 @@ void RegisterCompose(CLI::App& app, int* exit_code) {
   AddDistortionOption(compose, &args->distortion,
                       "every source's annotation is undistorted before it is calibrated");
   compose->add_option("--trace", args->trace, "write the conjoin trace (JSONL)");
-  compose->add_flag("--no-cache", args->no_cache,
-                    "calibrate and fit every source anew; read and write no fit cache");
-  compose->add_option("--cache-dir", args->cache_dir,
-                      "the fit cache's folder (default $VIEWAWARE_COMPOSE_CACHE, else "
-                      "~/.cache/viewaware/compose)");
+  AddComposeCacheOptions(compose, &args->cache);
   compose->add_flag("--json", args->json, "print one JSON object on stdout");
   compose->callback(
       [args, exit_code] { *exit_code = RunGuarded([&] { return RunCompose(*args); }); });

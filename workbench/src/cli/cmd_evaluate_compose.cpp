@@ -1,9 +1,11 @@
-// viewaware evaluate-compose DIR [--json] [--pictures OUT_DIR]
+// viewaware evaluate-compose DIR [--json] [--pictures OUT_DIR] [--no-cache] [--cache-dir DIR]
 // Composes every demo compose case (DIR/<category>/composites/<case>.spec.json) view-aware
 // and direct, with colour optimisation off, and prints the figures of
 // viewaware/compose_evaluation.h against the true composites: iou_median,
 // component_iou_median, contact_gap_px_median, pixel_error_median, time_s_median per mode.
 // --pictures writes OUT_DIR/<category>_<case>.png: direct | view-aware | truth over white.
+// The sources come from the fit cache as in `compose` (--no-cache, --cache-dir; the same
+// figures either way): a second run on a folder calibrates and fits nothing.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,6 +13,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "viewaware/compose_evaluation.h"
 #include "viewaware/geometry.h"
 #include "viewaware/image.h"
@@ -51,13 +54,16 @@ std::string PictureName(const std::string& spec) {
 
 struct EvaluateComposeArgs {
   std::string dir, pictures;
+  ComposeCacheArgs cache;
   bool json = false;
 };
 
 int RunEvaluateCompose(const EvaluateComposeArgs& args) {
   ComposeEvaluationOptions options;
   options.pictures = !args.pictures.empty();
+  options.compose.cache_dir = ComposeCacheDir(args.cache);
   const ComposeDirectoryEvaluation evaluation = EvaluateComposeDirectory(args.dir, options);
+  ReportComposeCache(options.compose.cache_dir, evaluation.disk_hits, evaluation.disk_writes);
   ordered_json cases = ordered_json::array();
   for (const ComposeCaseEvaluation& item : evaluation.cases) {
     ordered_json entry = {{"spec", item.spec}};
@@ -109,6 +115,7 @@ void RegisterEvaluateCompose(CLI::App& app, int* exit_code) {
   command->add_flag("--json", args->json, "print one JSON object on stdout");
   command->add_option("--pictures", args->pictures,
                       "write per case direct | view-aware | truth (PNG) into this folder");
+  AddComposeCacheOptions(command, &args->cache);
   command->callback([args, exit_code] {
     *exit_code = RunGuarded([&] { return RunEvaluateCompose(*args); });
   });

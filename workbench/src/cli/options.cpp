@@ -1,7 +1,10 @@
 #include "cli/options.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+
+#include "viewaware/compose.h"
 
 namespace viewaware::cli {
 
@@ -58,6 +61,24 @@ Annotation ReadAnnotation(const std::string& file, const std::string& category,
                                                  &annotation.warnings);
   }
   return annotation;
+}
+
+void AddComposeCacheOptions(CLI::App* command, ComposeCacheArgs* args) {
+  command->add_flag("--no-cache", args->none,
+                    "calibrate and fit every source anew; read and write no fit cache");
+  command->add_option("--cache-dir", args->dir,
+                      "the fit cache's folder (default $VIEWAWARE_COMPOSE_CACHE, else "
+                      "~/.cache/viewaware/compose)");
+}
+
+std::string ComposeCacheDir(const ComposeCacheArgs& args) {
+  if (args.none) return "";
+  return args.dir.empty() ? DefaultComposeCacheDir() : args.dir;
+}
+
+void ReportComposeCache(const std::string& dir, int read, int written) {
+  if (dir.empty()) return;
+  std::fprintf(stderr, "fit cache %s: %d read, %d written\n", dir.c_str(), read, written);
 }
 
 }  // namespace viewaware::cli

@@ -5,6 +5,7 @@
 //   --hold-focal           hold f at --focal F instead (focal_source "fixed")
 //   --distortion K1,K2,P1,P2,K3   the lens's distortion (OpenCV's model and order, principal
 //                          point at the image centre): the annotation is undistorted first
+//   --no-cache, --cache-dir DIR   the compose fit cache (compose, evaluate-compose)
 #pragma once
 
 #include <array>
@@ -59,5 +60,18 @@ Annotation ReadAnnotation(const std::string& file, const std::string& category,
 inline const Image& AnnotationImage(const Annotation& annotation) {
   return annotation.object ? annotation.object->image : annotation.image;
 }
+
+// The on-disk fit cache of the commands that compose (ComposeOptions::cache_dir): --no-cache
+// reads and writes none; --cache-dir DIR chooses its folder.
+struct ComposeCacheArgs {
+  std::string dir;
+  bool none = false;
+};
+void AddComposeCacheOptions(CLI::App* command, ComposeCacheArgs* args);
+// The folder the flags name: "" with --no-cache, else --cache-dir, else
+// DefaultComposeCacheDir() ($VIEWAWARE_COMPOSE_CACHE, ...).
+std::string ComposeCacheDir(const ComposeCacheArgs& args);
+// "fit cache DIR: N read, M written" on stderr (nothing without a cache).
+void ReportComposeCache(const std::string& dir, int read, int written);
 
 }  // namespace viewaware::cli
