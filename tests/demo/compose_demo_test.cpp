@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <unistd.h>
 
 #include <filesystem>
@@ -253,6 +254,78 @@ TEST_CASE("evaluate-compose through the fit cache: a warm run fits nothing, ever
   }
   CHECK(cold.view_aware.iou_median == warm.view_aware.iou_median);
   CHECK(cold.direct.pixel_error_median == warm.direct.pixel_error_median);
+}
+
+// Counts the iterations of the solves it observes; sets `cancel` at iteration `at` (-1: never).
+class CancelAt : public SolverObserver {
+ public:
+  CancelAt(std::atomic<bool>* cancel, int at) : cancel_(cancel), at_(at) {}
+  ObserverAction OnIteration(const IterationRecord&) override {
+    if (iterations++ == at_) *cancel_ = true;
+    return ObserverAction::kContinue;
+  }
+  int iterations = 0;
+
+ private:
+  std::atomic<bool>* cancel_;
+  int at_;
+};
+
+TEST_CASE("cancel stops a source's calibration or fit within an iteration, keeping nothing") {
+  const ComposeSpec spec = ReadComposeSpec(DemoDir() + "/chair/composites/case_02.spec.json");
+  const std::string cancelled = spec.path + ": cancelled while preparing " + spec.base_path;
+  // Uncancelled: how many iterations the base's calibration and fit observe.
+  std::atomic<bool> never{false};
+  CancelAt full_calibration(&never, -1), full_fit(&never, -1);
+  ComposeOptions counted;
+  counted.calibration.observers = {&full_calibration};
+  counted.fit.observers = {&full_fit};
+  SourceCache base_only;
+  base_only.Get(spec.base_path, LoadCategorySpec("chair"), counted, spec.path, "base");
+  struct Case {
+    std::string name;
+    int calibration_at, fit_at;  // the iteration that sets the flag; -1: never; -2: before
+    // Iterations seen at most: the flag is read at each iteration (by the stop observer,
+    // before the test's), so a solve stops one iteration after it is set, and each solve ends
+    // with a record of its final state; a stopped calibration (unusable) may retry once.
+    int max_calibration, max_fit;
+  };
+  for (const Case& c : {Case{"before", -2, -1, 0, 0}, Case{"calibration", 0, -1, 2 * 3, 0},
+                        Case{"fit", -1, 1, full_calibration.iterations, 1 + 3}}) {
+    CAPTURE(c.name);
+    std::atomic<bool> cancel{c.calibration_at == -2};
+    CancelAt calibration(&cancel, c.calibration_at), fit(&cancel, c.fit_at);
+    ComposeOptions options;
+    options.cancel = &cancel;
+    options.cache_dir = FreshDir("cancel_cache_" + c.name + std::to_string(::getpid()));
+    options.calibration.observers = {&calibration};
+    options.fit.observers = {&fit};
+    SourceCache cache;
+    Composition composition;
+    std::string what;
+    try {
+      Compose(spec, options, &cache, &composition);
+    } catch (const ComposeCancelled& e) {
+      what = e.what();
+    }
+    CHECK(what == cancelled);  // the base is prepared first
+    CHECK(calibration.iterations <= c.max_calibration);
+    CHECK(fit.iterations <= c.max_fit);
+    CHECK(cache.size() == 0);  // nothing half-fitted kept
+    CHECK(fs::is_empty(options.cache_dir));
+    // The same caches, not cancelled: every source prepared, as without a cancel flag.
+    cancel = false;
+    Composition again;
+    REQUIRE(Compose(spec, options, &cache, &again));
+    SourceCache plain_cache;
+    Composition plain;
+    REQUIRE(Compose(spec, ComposeOptions(), &plain_cache, &plain));
+    CHECK(again.composite.pixels == plain.composite.pixels);
+  }
+  // The fit's bound says something: uncancelled, it runs longer. (The calibration observers see
+  // its final solve only, from the best of its quiet starts: short either way; a cancel during
+  // the quiet starts is read when they end, at that solve's first iteration.)
+  CHECK(full_fit.iterations > 1 + 3);
 }
 
 }  // namespace

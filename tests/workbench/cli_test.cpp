@@ -495,5 +495,31 @@ TEST_CASE("compose writes the composite, labels and JSON with the colour step's 
   CHECK(nlohmann::json::parse(run.out)["color"] == false);
 }
 
+TEST_CASE("evaluate-compose reads the fit cache of a first run: nothing refitted, the same figures") {
+  const std::string cache = ProcessDir("cli_evaluate_cache");
+  const std::string command = "evaluate-compose " + ComposeDir() + " --json --cache-dir " + cache;
+  const Run cold = RunCli(command);
+  REQUIRE_MESSAGE(cold.exit_code == 0, cold.err);
+  CHECK(cold.err.find("fit cache " + cache + ": 0 read, ") != std::string::npos);
+  const Run warm = RunCli(command);
+  REQUIRE_MESSAGE(warm.exit_code == 0, warm.err);
+  CHECK(warm.err.find(" read, 0 written") != std::string::npos);
+  CHECK(warm.err.find("fit cache " + cache + ": 0 read") == std::string::npos);
+  const Run none = RunCli("evaluate-compose " + ComposeDir() + " --json --no-cache");
+  REQUIRE_MESSAGE(none.exit_code == 0, none.err);
+  CHECK(none.err.find("fit cache") == std::string::npos);
+  // Every figure but the times.
+  const auto figures = [](const std::string& out) {
+    nlohmann::json doc = nlohmann::json::parse(out);
+    for (const char* mode : {"view_aware", "direct"}) doc[mode].erase("time_s_median");
+    for (auto& item : doc["per_case"]) {
+      for (const char* mode : {"view_aware", "direct"}) item[mode].erase("time_s");
+    }
+    return doc;
+  };
+  CHECK(figures(warm.out) == figures(cold.out));
+  CHECK(figures(none.out) == figures(cold.out));
+}
+
 }  // namespace
 }  // namespace viewaware

@@ -20,9 +20,11 @@
 // WarpComponents, Conjoin2d, Layer) to re-solve with other weights.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -102,11 +104,26 @@ struct ComposeOptions {
   // `viewaware compose` uses DefaultComposeCacheDir() unless --no-cache.
   std::string cache_dir;
   SceneOptions scene;              // for loading the annotations
-  CalibrationOptions calibration;  // per source (source is set per file)
-  ProxyFitOptions fit;             // per source (spec, source, observers set per file)
+  // Per source (source, spec set per file); their observers see every source's calibration
+  // (its observed, final solve) and cuboid fit that is computed, not read from a cache.
+  CalibrationOptions calibration;
+  ProxyFitOptions fit;
   std::vector<SolverObserver*> observers;  // of the conjoin solve (stage "conjoin")
+  // Cancel (the workbench's button, compose's Ctrl-C; may be null): read before each
+  // source is prepared and at every iteration of its calibration and cuboid fit, which it
+  // stops. Once set, preparing a source throws ComposeCancelled: nothing of the source is kept
+  // (in the SourceCache or the fit cache). Not read by the steps after the preparation (the
+  // conjoin stops through `observers`).
+  const std::atomic<bool>* cancel = nullptr;
 
   bool IsValid(std::string* why) const;
+};
+
+// Thrown when ComposeOptions::cancel stops the preparation of a source: "SPEC: cancelled while
+// preparing SOURCE".
+class ComposeCancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // ---- Colour data ---------------------------------------------------------------------------
@@ -137,7 +154,8 @@ struct ComposeSource {
 class SourceCache {
  public:
   // Loads, calibrates and fits `path`. Throws InputError(spec_path, field, reason) when the
-  // file is missing, of another category, or fails to calibrate / fit.
+  // file is missing, of another category, or fails to calibrate / fit; ComposeCancelled when
+  // options.cancel is set before or while it is prepared.
   std::shared_ptr<const ComposeSource> Get(const std::string& path, const CategorySpec& spec,
                                            const ComposeOptions& options,
                                            const std::string& spec_path,

@@ -72,6 +72,28 @@ int MatchingSlot(const ComposedComponent& host, const ComposedComponent& guest) 
   return best;
 }
 
+// Stops a source's calibration or fit once ComposeOptions::cancel is set.
+class CancelObserver : public SolverObserver {
+ public:
+  explicit CancelObserver(const std::atomic<bool>* cancel) : cancel_(cancel) {}
+  ObserverAction OnIteration(const IterationRecord&) override {
+    return Cancelled() ? ObserverAction::kStop : ObserverAction::kContinue;
+  }
+  bool Cancelled() const { return cancel_ != nullptr && cancel_->load(); }
+  // Throws ComposeCancelled when cancelled.
+  void Check(const std::string& spec_path, const std::string& path) const {
+    if (Cancelled()) throw ComposeCancelled(spec_path + ": cancelled while preparing " + path);
+  }
+  // `observers` and, with a cancel flag, this first (the last observer keeps the header).
+  std::vector<SolverObserver*> With(std::vector<SolverObserver*> observers) {
+    if (cancel_ != nullptr) observers.insert(observers.begin(), this);
+    return observers;
+  }
+
+ private:
+  const std::atomic<bool>* cancel_;
+};
+
 }  // namespace
 
 std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
@@ -82,6 +104,8 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   const std::string key = std::filesystem::path(path).lexically_normal().string();
   const auto found = sources_.find(key);
   if (found != sources_.end()) return found->second;
+  CancelObserver cancel(options.cancel);
+  cancel.Check(spec_path, path);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(spec_path, field, "no such file: " + path);
@@ -132,8 +156,12 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   }
   CalibrationOptions calibration = options.calibration;
   calibration.source = path;
-  calibration.observers.clear();
-  if (!Calibrate(calibration, CalibrationInputOf(source->object), &source->calibration)) {
+  calibration.observers = cancel.With(options.calibration.observers);
+  cancel.Check(spec_path, path);
+  const bool calibrated =
+      Calibrate(calibration, CalibrationInputOf(source->object), &source->calibration);
+  cancel.Check(spec_path, path);
+  if (!calibrated) {
     throw InputError(spec_path, field,
                      path + ": calibration failed: " + source->calibration.solve.message);
   }
@@ -141,8 +169,9 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   ProxyFitOptions fit = options.fit;
   fit.spec = &spec;
   fit.source = path;
-  fit.observers.clear();
+  fit.observers = cancel.With(options.fit.observers);
   FitProxies(fit, source->calibration.camera, &source->object, &source->fit);
+  cancel.Check(spec_path, path);
   for (const Component& component : source->object.components) {
     if (!component.proxy) {
       throw InputError(spec_path, field,

@@ -18,6 +18,7 @@
 // make_data. A stage's header gives typed access to its data and output.
 #pragma once
 
+#include <atomic>
 #include <cassert>
 #include <memory>
 #include <optional>
@@ -47,6 +48,9 @@ bool InputAvailable(const AppState& state, StageInputKind kind);
 // A stage's own input, output and state derive from these (stage_<name>.h).
 struct StageInput {
   virtual ~StageInput() = default;
+  // The runner's Cancel (set by the StageRunner; null outside it): for work of a stage that
+  // no observer of its solve sees (the conjoin stage's preparation of its sources).
+  const std::atomic<bool>* cancel = nullptr;
 };
 struct StageOutput {
   virtual ~StageOutput() = default;

@@ -47,9 +47,14 @@ class Conjoin : public Stage {
     auto out = std::make_unique<ConjoinOutput>();
     ComposeOptions options = input.options;
     options.observers = observers;
+    options.cancel = input.cancel;  // Cancel also stops a source's calibration and fit
     auto composition = std::make_shared<Composition>();
     try {
       out->usable = Compose(input.spec, options, input.cache.get(), composition.get());
+    } catch (const ComposeCancelled&) {
+      // Not an error (no popup): nothing of the interrupted source was kept.
+      out->brief_report = std::string(kConjoinStage) + ": cancelled while preparing the sources";
+      return out;
     } catch (const InputError& e) {
       out->error = e.what();
     } catch (const std::exception& e) {

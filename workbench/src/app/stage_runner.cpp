@@ -48,6 +48,7 @@ void StageRunner::Start(std::unique_ptr<Stage> stage, std::unique_ptr<StageInput
     ++version_;
   }
   running_ = true;
+  input->cancel = &cancel_;
   if (synchronous) {
     Execute(std::move(stage), std::move(input));
   } else {

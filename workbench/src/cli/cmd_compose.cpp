@@ -21,6 +21,7 @@
 #include "cli/commands.h"
 #include "cli/distortion.h"
 #include "cli/options.h"
+#include "cli/progress.h"
 #include "viewaware/color.h"
 #include "viewaware/compose.h"
 #include "viewaware/geometry.h"
@@ -161,11 +162,18 @@ struct ComposeArgs {
 // microseconds, which made them half of compose's CPU time. The heap is made to serve every
 // allocation (no per-buffer mmap), grown in one step and backed by transparent huge pages
 // where the kernel allows it (madvise mode): about a tenth of the page faults.
+// Measured (2-core VM, THP "madvise"; `viewaware compose` on the demo's chair case_01, fit
+// cache warm, /usr/bin/time -v, medians of 5, two sets): with it wall 0.17 / 0.22 s, 1 300
+// minor page faults, max RSS 65 MB; without it 0.54 / 0.50 s, 13 440 faults, 64 MB. Where THP
+// is off ("never") or not built, madvise has no effect or fails (ignored): the heap settings
+// alone remain, and the 144 MB of address space reserved are not touched (no RSS).
 void UseHugePagesForTheHeap() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   mallopt(M_TOP_PAD, 128 << 20);
-  const auto old_top = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* const start = sbrk(0);
+  if (start == reinterpret_cast<void*>(-1)) return;  // no brk heap: malloc maps instead
+  const auto old_top = reinterpret_cast<uintptr_t>(start);
   void* volatile grow = malloc(16 << 20);  // grows the heap by 144 MB now; kept (the trim
   free(grow);                              // threshold); volatile: not elided
   const auto top = reinterpret_cast<uintptr_t>(sbrk(0));
@@ -193,7 +201,17 @@ int RunCompose(const ComposeArgs& args) {
   const ComposeSpec spec = ReadComposeSpec(args.spec);
   SourceCache cache;
   Composition composition;
-  const bool usable = Compose(spec, options, &cache, &composition);
+  // Ctrl-C stops a source's calibration or fit (the slow part without a warm fit cache):
+  // nothing is written, exit 1.
+  const InterruptScope interrupt;
+  options.cancel = interrupt.flag();
+  bool usable = false;
+  try {
+    usable = Compose(spec, options, &cache, &composition);
+  } catch (const ComposeCancelled& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUnusable;
+  }
   if (composition.color.applied) {
     std::fprintf(stderr, "colour: %s, compatibility %.3f -> %.3f\n",
                  composition.color.model.c_str(), composition.color.compatibility_before,

@@ -17,18 +17,24 @@ void OnInterrupt(int) { g_interrupted = true; }
 
 }  // namespace
 
-ProgressBar::ProgressBar(std::string label, int total)
-    : label_(std::move(label)), total_(std::max(1, total)), tty_(::isatty(STDERR_FILENO)) {
+InterruptScope::InterruptScope() {
   g_interrupted = false;
-  std::signal(SIGINT, OnInterrupt);
+  previous_ = std::signal(SIGINT, OnInterrupt);
+  if (previous_ == SIG_ERR) previous_ = SIG_DFL;
 }
 
+InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
+
+const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
+
+ProgressBar::ProgressBar(std::string label, int total)
+    : label_(std::move(label)), total_(std::max(1, total)), tty_(::isatty(STDERR_FILENO)) {}
+
 ProgressBar::~ProgressBar() {
-  std::signal(SIGINT, SIG_DFL);
   if (tty_) std::fprintf(stderr, "\n");
 }
 
-bool ProgressBar::cancelled() const { return g_interrupted; }
+bool ProgressBar::cancelled() const { return interrupt_.interrupted(); }
 
 bool ProgressBar::Update(int done, const std::string& detail) {
   const double fraction = std::clamp(double(done) / total_, 0.0, 1.0);
@@ -46,12 +52,13 @@ bool ProgressBar::Update(int done, const std::string& detail) {
       std::fprintf(stderr, "%s: %d/%d\n", label_.c_str(), done, total_);
     }
   }
-  if (g_interrupted) {
+  const bool interrupted = interrupt_.interrupted();
+  if (interrupted) {
     std::fprintf(stderr, "%s%s: cancelled after %d of %d\n", tty_ ? "\n" : "", label_.c_str(),
                  done, total_);
     tty_ = false;
   }
-  return !g_interrupted;
+  return !interrupted;
 }
 
 }  // namespace viewaware::cli

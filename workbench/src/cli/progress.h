@@ -3,9 +3,26 @@
 // false, the job finishes the item in hand (never leaving a half-written file) and returns.
 #pragma once
 
+#include <atomic>
 #include <string>
 
 namespace viewaware::cli {
+
+// While it lives, Ctrl-C sets a flag instead of killing the process (the handler before it is
+// back afterwards): for a job that checks it (a ProgressBar's, or a solver's cancel flag as
+// ComposeOptions::cancel). Not nested.
+class InterruptScope {
+ public:
+  InterruptScope();  // clears the flag
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  const std::atomic<bool>* flag() const;
+  bool interrupted() const { return flag()->load(); }
+
+ private:
+  void (*previous_)(int) = nullptr;
+};
 
 class ProgressBar {
  public:
@@ -21,6 +38,7 @@ class ProgressBar {
   int total_;
   int last_decile_ = -1;
   bool tty_;
+  InterruptScope interrupt_;
 };
 
 }  // namespace viewaware::cli
