@@ -2,6 +2,9 @@
 // the conjoin trace <= 1.05x the solve without observers).
 //   BM_Stitch           3D conjoin + warps + BFS 2D conjoin + layering, on prepared sources
 //   BM_Conjoin/Traced   the conjoin solve alone, without and with a TraceRecorder
+//   BM_ConjoinTraceRatio  the two interleaved, the ratio as a counter (what the target is
+//                       about; 1.087 before the header was handed over, 1.046 after; in
+//                       instructions, --callgrind below, 1.099 and 1.053)
 //   BM_Warp, BM_Conjoin2d, BM_Layer   the steps after it
 //   BM_Color            colour optimisation (issue 10: <= 10 ms): shifted palette, choice,
 //                       transfer; the dataset's themes and palette (preprocessing) outside
