@@ -20,6 +20,8 @@
 
 #include "cli/commands.h"
 #include "cli/distortion.h"
+#include "cli/options.h"
+#include "cli/progress.h"
 #include "viewaware/color.h"
 #include "viewaware/compose.h"
 #include "viewaware/geometry.h"
@@ -149,9 +151,10 @@ std::string Sibling(const std::string& out, const std::string& suffix) {
 }
 
 struct ComposeArgs {
-  std::string spec, out, weights, trace, color_model, cache_dir;
+  std::string spec, out, weights, trace, color_model;
   std::array<double, 5> distortion{};  // the sources' lens (all taken with one camera)
-  bool direct = false, no_colour = false, json = false, no_cache = false;
+  ComposeCacheArgs cache;
+  bool direct = false, no_colour = false, json = false;
 };
 
 // Compositing allocates some 50 MB of image-sized buffers (masks, textures, warps), each
@@ -159,11 +162,18 @@ struct ComposeArgs {
 // microseconds, which made them half of compose's CPU time. The heap is made to serve every
 // allocation (no per-buffer mmap), grown in one step and backed by transparent huge pages
 // where the kernel allows it (madvise mode): about a tenth of the page faults.
+// Measured (2-core VM, THP "madvise"; `viewaware compose` on the demo's chair case_01, fit
+// cache warm, /usr/bin/time -v, medians of 5, two sets): with it wall 0.17 / 0.22 s, 1 300
+// minor page faults, max RSS 65 MB; without it 0.54 / 0.50 s, 13 440 faults, 64 MB. Where THP
+// is off ("never") or not built, madvise has no effect or fails (ignored): the heap settings
+// alone remain, and the 144 MB of address space reserved are not touched (no RSS).
 void UseHugePagesForTheHeap() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   mallopt(M_TOP_PAD, 128 << 20);
-  const auto old_top = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* const start = sbrk(0);
+  if (start == reinterpret_cast<void*>(-1)) return;  // no brk heap: malloc maps instead
+  const auto old_top = reinterpret_cast<uintptr_t>(start);
   void* volatile grow = malloc(16 << 20);  // grows the heap by 144 MB now; kept (the trim
   free(grow);                              // threshold); volatile: not elided
   const auto top = reinterpret_cast<uintptr_t>(sbrk(0));
@@ -180,7 +190,7 @@ int RunCompose(const ComposeArgs& args) {
   options.color = !args.no_colour;
   options.color_options.model_path = args.color_model;
   options.calibration.distortion = args.distortion;
-  if (!args.no_cache) options.cache_dir = args.cache_dir.empty() ? DefaultComposeCacheDir() : args.cache_dir;
+  options.cache_dir = ComposeCacheDir(args.cache);
   std::string why;
   if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.weights, &why)) {
     std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
@@ -191,17 +201,24 @@ int RunCompose(const ComposeArgs& args) {
   const ComposeSpec spec = ReadComposeSpec(args.spec);
   SourceCache cache;
   Composition composition;
-  const bool usable = Compose(spec, options, &cache, &composition);
+  // Ctrl-C stops a source's calibration or fit (the slow part without a warm fit cache):
+  // nothing is written, exit 1.
+  const InterruptScope interrupt;
+  options.cancel = interrupt.flag();
+  bool usable = false;
+  try {
+    usable = Compose(spec, options, &cache, &composition);
+  } catch (const ComposeCancelled& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUnusable;
+  }
   if (composition.color.applied) {
     std::fprintf(stderr, "colour: %s, compatibility %.3f -> %.3f\n",
                  composition.color.model.c_str(), composition.color.compatibility_before,
                  composition.color.compatibility_after);
   }
   if (!args.direct) std::fprintf(stderr, "%s\n", composition.solve.BriefReport("conjoin").c_str());
-  if (!options.cache_dir.empty()) {
-    std::fprintf(stderr, "fit cache %s: %d read, %d written\n", options.cache_dir.c_str(),
-                 cache.disk_hits(), cache.disk_writes());
-  }
+  ReportComposeCache(options.cache_dir, cache.disk_hits(), cache.disk_writes());
   for (const std::string& warning : composition.warnings) {
     std::fprintf(stderr, "warning: %s\n", warning.c_str());
   }
@@ -240,11 +257,7 @@ void RegisterCompose(CLI::App& app, int* exit_code) {
   AddDistortionOption(compose, &args->distortion,
                       "every source's annotation is undistorted before it is calibrated");
   compose->add_option("--trace", args->trace, "write the conjoin trace (JSONL)");
-  compose->add_flag("--no-cache", args->no_cache,
-                    "calibrate and fit every source anew; read and write no fit cache");
-  compose->add_option("--cache-dir", args->cache_dir,
-                      "the fit cache's folder (default $VIEWAWARE_COMPOSE_CACHE, else "
-                      "~/.cache/viewaware/compose)");
+  AddComposeCacheOptions(compose, &args->cache);
   compose->add_flag("--json", args->json, "print one JSON object on stdout");
   compose->callback(
       [args, exit_code] { *exit_code = RunGuarded([&] { return RunCompose(*args); }); });
