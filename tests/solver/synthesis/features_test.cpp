@@ -72,8 +72,11 @@ TEST_CASE("camera parameters are normalised scale-free with wrapped angles") {
   CHECK(p[0][1] == doctest::Approx(1.0 - 0.05 / M_PI));  // angles / pi
   CHECK(p[1][1] == doctest::Approx(-1.0 + 0.05 / M_PI));
   CHECK(p[0][2] == doctest::Approx(0.1 / M_PI));
-  CHECK(p[2][5] == doctest::Approx(3.0 / 5.0));  // t / median |t| (5, 10, 5: median 5)
-  CHECK(p[1][6] == doctest::Approx(2.0));
+  CHECK(p[2][5] == doctest::Approx(3.0 / 5.0));  // t / |t|: only its direction
+  CHECK(p[2][6] == doctest::Approx(4.0 / 5.0));
+  // a and b look from the same direction, b from twice as far (or in a world unit half the
+  // size): the same translation part.
+  CHECK((p[0].tail<3>() - p[1].tail<3>()).norm() < 1e-12);
   // a and b differ by 0.1 rad in azimuth across the +-pi seam: one cluster when the rest agrees.
   b.focal = a.focal;
   b.translation = a.translation;
