@@ -258,7 +258,7 @@ TEST_CASE("Cancel stops the gallery's compositing thread: fewer objects than ask
   CHECK(data.gallery.size() == 5);
 }
 
-TEST_CASE("Run on a searched network does nothing unless its inputs changed; Re-run search searches") {
+TEST_CASE("Run on a searched network does nothing unless its inputs changed, and Re-run search searches") {
   auto workbench = OpenModel();
   AppState& state = workbench->state();
   const StageSlot& slot = state.slot(kEmStage);
