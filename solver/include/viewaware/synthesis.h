@@ -115,6 +115,8 @@ struct BnModel {
 //                           + |S_l| (dim_l + cov_l) + |S_l| sum_j (#values_lj - 1) ]
 // with cov_l = dim_l (diagonal) or dim_l (dim_l + 1) / 2 (full).
 int FreeParameterCount(const BnModel& model);
+// The BIC score of §4.1: J = ln P(O | G, theta) - ½ m ln K.
+double BicScore(double log_likelihood, int parameters, int observations);
 
 // P(R | O_k) and P(S_l | O_k), the exact posterior of App. A.2 (given R and V the S_l
 // factorise: O(|R| sum_l |S_l|) per observation, in log space).
@@ -125,18 +127,21 @@ struct BnPosterior {
 };
 BnPosterior ComputePosterior(const BnModel& model, const TrainingSet& data);
 
-double LogLikelihood(const BnModel& model, const TrainingSet& data);  // sum_k ln P(O_k)
-double LogPrior(const BnModel& model);                                // ln P(theta | G)
-
-// ---------------------------------------------------------------------------------------
-// MAP-EM for one structure
-
 // A hard assignment of the latent variables to the training observations: per observation
 // its R value, per type and observation its style (0-based; -1 where the type is absent).
 struct BnAssignment {
   std::vector<int> r;
   std::vector<std::vector<int>> s;
 };
+
+// The most probable R value and style of every observation (the argmax of its posterior).
+BnAssignment MapAssignment(const BnModel& model, const TrainingSet& data);
+
+double LogLikelihood(const BnModel& model, const TrainingSet& data);  // sum_k ln P(O_k)
+double LogPrior(const BnModel& model);                                // ln P(theta | G)
+
+// ---------------------------------------------------------------------------------------
+// MAP-EM for one structure
 
 struct EmOptions {
   int max_iterations = 200;      // EM iterations per restart

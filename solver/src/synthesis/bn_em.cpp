@@ -18,9 +18,9 @@ using Eigen::VectorXd;
 namespace {
 
 using bn_internal::Stats;
+using synthesis_internal::PreparedData;
 
 constexpr int kSeedings = 8;  // k-means++ seedings per initial clustering
-using synthesis_internal::PreparedData;
 
 double Uniform01(std::mt19937_64* rng) {
   return static_cast<double>((*rng)() >> 11) * (1.0 / 9007199254740992.0);  // 2^-53
@@ -95,9 +95,6 @@ std::vector<int> BestKMeans(const std::vector<VectorXd>& points, int k, int seed
   return best;
 }
 
-// Hard labels an initialisation starts from.
-using Labels = BnAssignment;
-
 // One type's C_l standardised by its prior (NaN entries at the mean, 0), optionally only the
 // proxy size (the first three entries).
 VectorXd StandardisedGeometry(const TypeModel& tm, const VectorXd& geometry, bool sizes_only) {
@@ -131,11 +128,11 @@ std::vector<VectorXd> Signatures(const BnModel& model, const PreparedData& prepa
 // in every image: the PDM block is observed only in the image's own viewpoint cluster, and
 // for thin parts (poles, legs) its weights vary more within a style than between styles, so
 // on all entries k-means may split on them. EM then uses every entry.
-Labels ColdLabels(const BnModel& model, const TrainingSet& data, const PreparedData& prepared,
+BnAssignment ColdLabels(const BnModel& model, const TrainingSet& data, const PreparedData& prepared,
                   bool sizes_only, std::mt19937_64* rng) {
   const int K = prepared.observations;
   const int types = static_cast<int>(model.type_models.size());
-  Labels labels;
+  BnAssignment labels;
   labels.s.assign(types, std::vector<int>(K, -1));
   for (int l = 0; l < types; ++l) {
     const std::vector<int>& present = prepared.types[l].present;
@@ -148,26 +145,6 @@ Labels ColdLabels(const BnModel& model, const TrainingSet& data, const PreparedD
     for (size_t i = 0; i < present.size(); ++i) labels.s[l][present[i]] = style[i];
   }
   labels.r = BestKMeans(Signatures(model, prepared, labels.s), model.structure.r, kSeedings, rng);
-  return labels;
-}
-
-// The most probable R value and style of every observation under a fitted model.
-Labels MapLabels(const BnModel& model, const TrainingSet& data) {
-  const BnPosterior posterior = ComputePosterior(model, data);
-  const int K = static_cast<int>(data.observations.size());
-  Labels labels;
-  labels.r.resize(K);
-  labels.s.assign(posterior.s.size(), std::vector<int>(K, -1));
-  for (int k = 0; k < K; ++k) {
-    Eigen::Index best = 0;
-    posterior.r.row(k).maxCoeff(&best);
-    labels.r[k] = static_cast<int>(best);
-    for (size_t l = 0; l < posterior.s.size(); ++l) {
-      if (data.observations[k].types[l].count == 0) continue;
-      posterior.s[l].row(k).tail(posterior.s[l].cols() - 1).maxCoeff(&best);
-      labels.s[l][k] = static_cast<int>(best);
-    }
-  }
   return labels;
 }
 
@@ -204,7 +181,7 @@ std::vector<int> ValuesBySize(const std::vector<int>& labels, int values) {
 // one S_l: the parent's most probable labels, with its `rank`-th largest value of that
 // variable split in two (2-means on the R signatures, or on the type's standardised C_l).
 // Empty when the structures are not parent and child, or the value cannot be split.
-std::optional<Labels> SplitLabels(const BnModel& model, const BnModel& parent, const TrainingSet& data,
+std::optional<BnAssignment> SplitLabels(const BnModel& model, const BnModel& parent, const TrainingSet& data,
                                   const PreparedData& prepared, int rank, bool sizes_only, std::mt19937_64* rng) {
   const BnStructure& child = model.structure;
   const BnStructure& from = parent.structure;
@@ -220,7 +197,7 @@ std::optional<Labels> SplitLabels(const BnModel& model, const BnModel& parent, c
   } else if (child.r != from.r || grown == -2) {
     return std::nullopt;
   }
-  Labels labels = MapLabels(parent, data);
+  BnAssignment labels = MapAssignment(parent, data);
   std::vector<int>* split = grown < 0 ? &labels.r : &labels.s[grown];
   const int values = grown < 0 ? from.r : from.s[grown];
   std::vector<VectorXd> points;
@@ -234,15 +211,13 @@ std::optional<Labels> SplitLabels(const BnModel& model, const BnModel& parent, c
   }
   const std::vector<int> order = ValuesBySize(*split, values);
   for (int i = rank; i < values; ++i) {
-    if (SplitValue(points, order[i], values, split, rng)) {
-      return labels;
-    }
+    if (SplitValue(points, order[i], values, split, rng)) return labels;
   }
   return std::nullopt;
 }
 
 // The statistics of a hard assignment (what the first M-step starts from).
-Stats LabelStats(const BnModel& model, const TrainingSet& data, const PreparedData& prepared, const Labels& labels) {
+Stats LabelStats(const BnModel& model, const TrainingSet& data, const PreparedData& prepared, const BnAssignment& labels) {
   const int K = prepared.observations;
   const int types = static_cast<int>(model.type_models.size());
   Stats stats = bn_internal::EmptyStats(model, K);
@@ -272,7 +247,7 @@ struct Run {
 };
 
 Run RunEm(const EmOptions& options, const BnModel& base, const TrainingSet& data,
-          const PreparedData& prepared, const Labels& initial, bool record) {
+          const PreparedData& prepared, const BnAssignment& initial, bool record) {
   const auto start = std::chrono::steady_clock::now();
   Run run;
   run.model = base;
@@ -317,6 +292,25 @@ bool Fail(const std::string& message, EmSummary* summary) {
 }
 
 }  // namespace
+
+BnAssignment MapAssignment(const BnModel& model, const TrainingSet& data) {
+  const BnPosterior posterior = ComputePosterior(model, data);
+  const int K = static_cast<int>(data.observations.size());
+  BnAssignment labels;
+  labels.r.resize(K);
+  labels.s.assign(posterior.s.size(), std::vector<int>(K, -1));
+  for (int k = 0; k < K; ++k) {
+    Eigen::Index best = 0;
+    posterior.r.row(k).maxCoeff(&best);
+    labels.r[k] = static_cast<int>(best);
+    for (size_t l = 0; l < posterior.s.size(); ++l) {
+      if (data.observations[k].types[l].count == 0) continue;
+      posterior.s[l].row(k).tail(posterior.s[l].cols() - 1).maxCoeff(&best);
+      labels.s[l][k] = static_cast<int>(best);
+    }
+  }
+  return labels;
+}
 
 bool EmOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* text) {
@@ -396,7 +390,7 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
     // options.start when given.
     std::mt19937_64 rng(options.seed + static_cast<std::uint64_t>(restart));
     const bool sizes_only = restart % 4 < 2;
-    std::optional<Labels> initial;
+    std::optional<BnAssignment> initial;
     if (options.start && restart == 0) {
       initial = *options.start;
     } else if (options.warm_start && restart % 2 == 1) {

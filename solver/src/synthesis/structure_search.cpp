@@ -87,8 +87,7 @@ void FitCandidate(const StructureSearchOptions& options, const TrainingSet& data
   c.log_likelihood = summary.log_likelihood;
   c.log_prior = summary.log_prior;
   c.parameters = FreeParameterCount(out->model);
-  c.bic = usable ? summary.log_likelihood - 0.5 * c.parameters * std::log(static_cast<double>(K))
-                 : -std::numeric_limits<double>::infinity();
+  c.bic = usable ? BicScore(summary.log_likelihood, c.parameters, K) : -std::numeric_limits<double>::infinity();
 }
 
 bool Fail(const std::string& message, StructureSearchSummary* summary) {
@@ -98,6 +97,10 @@ bool Fail(const std::string& message, StructureSearchSummary* summary) {
 }
 
 }  // namespace
+
+double BicScore(double log_likelihood, int parameters, int observations) {
+  return log_likelihood - 0.5 * parameters * std::log(static_cast<double>(observations));
+}
 
 bool StructureSearchOptions::IsValid(std::string* why) const {
   if (!em.IsValid(why)) return false;

@@ -17,7 +17,6 @@
 //   data size, whatever the search does; when above, the search missed it.
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -70,14 +69,6 @@ std::string TruthPathOf(const std::string& annotation) {
   return fs::exists(path) ? path.string() : std::string();
 }
 
-int ArgMax(const Eigen::RowVectorXd& row, int from) {
-  int best = from;
-  for (int i = from; i < row.size(); ++i) {
-    if (row[i] > row[best]) best = i;
-  }
-  return best;
-}
-
 // The learnt latent styles (MAP posterior per image) against the generator's truth: the
 // JSON fields "ari_family", "ari_style" and "ari_style_per_type", or an empty object when
 // an annotation has no truth file (or a truth file names no family).
@@ -126,7 +117,7 @@ nlohmann::ordered_json TruthStructure(const EmOptions& em, const TrainingSet& da
           {"S", sizes},
           {"log_likelihood", summary.log_likelihood},
           {"parameters", m},
-          {"bic", summary.log_likelihood - 0.5 * m * std::log(static_cast<double>(K))}};
+          {"bic", BicScore(summary.log_likelihood, m, K)}};
 }
 
 nlohmann::ordered_json TruthAgreement(const BnModel& model, const TrainingSet& data, const EmOptions& em) {
@@ -137,15 +128,11 @@ nlohmann::ordered_json TruthAgreement(const BnModel& model, const TrainingSet& d
     truths.push_back(ReadDemoTruth(path));
     if (truths.back().family.empty()) return nlohmann::ordered_json::object();
   }
-  const BnPosterior posterior = ComputePosterior(model, data);
-  std::vector<int> learnt_family;
+  const BnAssignment map = MapAssignment(model, data);
   std::vector<std::string> true_family;
-  for (size_t k = 0; k < truths.size(); ++k) {
-    learnt_family.push_back(ArgMax(posterior.r.row(k), 0));
-    true_family.push_back(truths[k].family);
-  }
+  for (const DemoTruth& truth : truths) true_family.push_back(truth.family);
   nlohmann::ordered_json out;
-  out["ari_family"] = AdjustedRandIndex(learnt_family, true_family);
+  out["ari_family"] = AdjustedRandIndex(map.r, true_family);
   nlohmann::ordered_json per_type = nlohmann::ordered_json::object();
   std::vector<double> informative;
   for (size_t l = 0; l < data.types.size(); ++l) {
@@ -155,7 +142,7 @@ nlohmann::ordered_json TruthAgreement(const BnModel& model, const TrainingSet& d
       if (data.observations[k].types[l].count == 0) continue;
       for (const DemoPartTruth& part : truths[k].parts) {  // instances share their style
         if (part.component != data.types[l]) continue;
-        learnt.push_back(ArgMax(posterior.s[l].row(k), 1));
+        learnt.push_back(map.s[l][k]);
         truth.push_back(part.style);
         break;
       }
