@@ -179,8 +179,11 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
   // Whole-object IoU against the truth.
   const Image truth = ReadImage(DemoDir() + "/chair/composites/case_01.truth.png", true);
   const double va = SilhouetteIoU(view_aware.composite, truth);
-  MESSAGE("case_01 IoU: view-aware " << va << ", direct " << SilhouetteIoU(direct.composite, truth));
-  CHECK(va > 0.6);
+  const double pasted = SilhouetteIoU(direct.composite, truth);
+  MESSAGE("case_01 IoU: view-aware " << va << ", direct " << pasted);
+  // Generator 5's case_01 (back from 62, legs from 63 degrees round): 0.76 against 0.58.
+  CHECK(va > 0.7);
+  CHECK(va > pasted + 0.1);
   // Slot-point centres meet after the 2D conjoin (a few pixels at most: 8.9 px for the worst
   // pair of the generator-3 case_01 before the tolerance below), and half of them exactly:
   // contact points within the contact tolerance of the partner are not pushed (pushing them

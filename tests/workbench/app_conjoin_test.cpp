@@ -57,16 +57,17 @@ TEST_CASE("a compose spec opens the conjoin stage on its base and composes it") 
   REQUIRE(slot.trace.iterations.size() >= 2);
   CHECK(slot.output->usable);
   const Composition& c = Composed(state);
-  // The spec's parts: back from chair_02, both front legs from chair_03.
+  // The spec's parts: back and back legs from chair_02, front legs from chair_03 (of three
+  // chairs, the only one showing them; the others from 62 degrees round).
   int imported = 0;
   for (const ComposedComponent& part : c.components) {
     const std::string from = StemOf(c.sources[part.source]->path);
-    if (part.type == "back") CHECK(from == "chair_02");
+    if (part.type == "back" || part.type == "back_leg") CHECK(from == "chair_02");
     if (part.type == "front_leg") CHECK(from == "chair_03");
     if (part.type == "seat") CHECK(from == "chair_01");
     imported += part.source != 0;
   }
-  CHECK(imported == 3);
+  CHECK(imported == 5);
   // The last record's terms are the solve's energies (Ceres's cost is E / 2).
   const IterationRecord& last = slot.trace.iterations.back();
   CHECK(2.0 * last.terms[0] == doctest::Approx(c.after.contact).epsilon(1e-6));

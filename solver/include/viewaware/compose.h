@@ -3,8 +3,9 @@
 // image's viewpoint. Per source image: calibration + structure-aware cuboids (cached per
 // annotation); slots with 3D contact points; the 3D conjoin  wc*Ec + ws*Es + wt*Et  over a
 // per-proxy scale s_i and translation t_i (Ceres, stage "conjoin"); per component an affine
-// warp A_i fitted to 200 boundary reference points lifted onto its proxy and re-projected,
-// transformed, with the base camera; the BFS 2D conjoin from the base type; layering by
+// warp A_i taking its proxy as its own camera sees it onto the transformed proxy as the base
+// camera sees it (WarpModel; the paper's least-squares fit to 200 boundary reference points
+// lifted onto the proxy is one choice); the BFS 2D conjoin from the base type; layering by
 // depth with feathered seams. `direct` is the Fig. 2(b) baseline (bounding boxes, no 3D).
 //
 // Frames and units. Every image's world frame is the object frame of its own annotation
@@ -79,8 +80,25 @@ struct ConjoinWeights {
 // a negative weight.
 bool ParseConjoinWeights(const std::string& text, ConjoinWeights* weights, std::string* why);
 
+// How A_i is fitted (compose_warp.cpp).
+// - kMoments (the default): the proxy's projected outline (the convex hull of its corners)
+//   in the source camera onto the transformed proxy's outline in the base camera, matched by
+//   their area moments (centroid and second moments), the orthogonal part (a rotation, or a
+//   reflection when the view turns a part's other side towards the base camera) taken from
+//   the corners' correspondence (FitMomentAffine).
+// - kLeastSquares: the paper's least-squares affine on the reference points and the proxy's
+//   corners (FitAffine with corner_weight and similarity_spread_px). Where the view turns a
+//   part about its long axis (a leg or a pole from 60 degrees away), point correspondences
+//   regress its width towards zero (regression dilution: a point on the near edge maps into
+//   the middle of the new outline), so thin parts come out thin or vanish; measured on the
+//   demo's compose cases in the README.
+enum class WarpModel { kMoments, kLeastSquares };
+const char* WarpModelName(WarpModel model);  // "moments", "least-squares"
+bool ParseWarpModel(const std::string& name, WarpModel* model);
+
 struct ComposeOptions {
   ConjoinWeights weights;
+  WarpModel warp = WarpModel::kMoments;
   bool direct = false;             // the Fig. 2(b) baseline: no 3D reasoning
   int reference_points = 200;      // n_i: boundary samples per component
   double corner_weight = 1.0;      // the proxy's 8 corners in the A_i fit, their total weight
@@ -339,6 +357,15 @@ Eigen::Matrix<double, 2, 3> FitAffine(const std::vector<Eigen::Vector2d>& from,
                                       const std::vector<Eigen::Vector2d>& to,
                                       const std::vector<double>& weights = {},
                                       double similarity_spread_px = 0.0);
+
+// The affine taking the convex hull of `from` onto the convex hull of `to` (the same points
+// seen by two cameras, in the same order): L = C_to^(1/2) Q C_from^(-1/2) with C the hulls'
+// area covariances and Q the orthogonal matrix (rotation or reflection) nearest the whitened
+// cross-covariance of the points; the hulls' centroids matched. So the outline's extent along
+// every direction is carried over exactly, whatever the correspondence of single points.
+// False (and `affine` untouched) for fewer than 3 points or a hull of less than 1 px^2.
+bool FitMomentAffine(const std::vector<Eigen::Vector2d>& from,
+                     const std::vector<Eigen::Vector2d>& to, Eigen::Matrix<double, 2, 3>* affine);
 
 // The 3D contact point of two proxies: the centre of their intersection when they
 // intersect, else the centre of the smaller proxy's face closest to the bigger one.

@@ -17,8 +17,9 @@ namespace viewaware {
 
 // Bumped whenever the generator's output changes for the same options (2: circle_* rim
 // arcs; 3: families, canonical viewpoints; 4: families that fix their styles, styles' sizes
-// apart), so that caches of generated datasets (the workbench's demo folder) are remade.
-constexpr int kDemoGeneratorVersion = 4;
+// apart; 5: compose cases swap every type, from other viewpoints), so that caches of
+// generated datasets (the workbench's demo folder) are remade.
+constexpr int kDemoGeneratorVersion = 5;
 
 struct DemoOptions {
   std::string category = "all";  // a built-in category name, or "all"

@@ -126,6 +126,20 @@ bool ParseConjoinWeights(const std::string& text, ConjoinWeights* weights, std::
   return true;
 }
 
+const char* WarpModelName(WarpModel model) {
+  return model == WarpModel::kMoments ? "moments" : "least-squares";
+}
+
+bool ParseWarpModel(const std::string& name, WarpModel* model) {
+  for (WarpModel m : {WarpModel::kMoments, WarpModel::kLeastSquares}) {
+    if (name == WarpModelName(m)) {
+      *model = m;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool ComposeOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& reason) {
     if (why) *why = reason;

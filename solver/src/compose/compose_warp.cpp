@@ -1,6 +1,9 @@
 // Proxy-guided warps (§3.3, 2): reference points on each component's boundary, lifted onto
 // the visible faces of its proxy with its own camera, transformed by T_i and projected with
-// the base camera; the least-squares affine A_i. The direct baseline's similarity.
+// the base camera; the affine A_i, by the proxy outlines' moments (the default) or the
+// paper's least squares (WarpModel, compose.h). The direct baseline's similarity.
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -90,6 +93,70 @@ Affine DirectAffine(const Composition& c, const ComposedComponent& part,
   return Affine::Identity();
 }
 
+
+// Area, centroid and covariance (second central moments over the area) of a simple polygon.
+struct AreaMoments {
+  double area = 0.0;
+  Vector2d centroid = Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+};
+
+AreaMoments PolygonMoments(const std::vector<Vector2d>& polygon) {
+  AreaMoments m;
+  if (polygon.size() < 3) return m;
+  // Green's theorem over the edges, about the first vertex (for precision).
+  const Vector2d o = polygon.front();
+  double a = 0.0, ixx = 0.0, iyy = 0.0, ixy = 0.0;
+  Vector2d c = Vector2d::Zero();
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    const Vector2d p = polygon[k] - o, q = polygon[(k + 1) % polygon.size()] - o;
+    const double cross = p.x() * q.y() - q.x() * p.y();
+    a += cross;
+    c += (p + q) * cross;
+    ixx += (p.x() * p.x() + p.x() * q.x() + q.x() * q.x()) * cross;
+    iyy += (p.y() * p.y() + p.y() * q.y() + q.y() * q.y()) * cross;
+    ixy += (p.x() * q.y() + 2.0 * p.x() * p.y() + 2.0 * q.x() * q.y() + q.x() * p.y()) * cross;
+  }
+  a *= 0.5;  // signed: the orientation cancels in every ratio below
+  if (std::abs(a) < 1e-12) return m;
+  c /= 6.0 * a;
+  m.area = std::abs(a);
+  m.centroid = o + c;
+  m.covariance << ixx / (12.0 * a) - c.x() * c.x(), ixy / (24.0 * a) - c.x() * c.y(),
+      ixy / (24.0 * a) - c.x() * c.y(), iyy / (12.0 * a) - c.y() * c.y();
+  return m;
+}
+
+std::vector<Vector2d> ConvexHull(const std::vector<Vector2d>& points) {
+  std::vector<cv::Point2f> in, hull;
+  for (const Vector2d& p : points) in.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  if (in.size() >= 3) cv::convexHull(in, hull);
+  std::vector<Vector2d> out;
+  for (const cv::Point2f& p : hull) out.emplace_back(p.x, p.y);
+  return out;
+}
+
+// m^power for a symmetric positive semi-definite 2x2 (eigenvalues floored at `floor`).
+Eigen::Matrix2d SymmetricPower(const Eigen::Matrix2d& m, double power, double floor) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(m);
+  const Eigen::Vector2d values = eigen.eigenvalues().cwiseMax(floor).array().pow(power);
+  return eigen.eigenvectors() * values.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+// The proxy's corners in the source camera and, transformed by T_i, in the base camera; false
+// when a corner is behind either camera.
+bool ProjectedCorners(const ComposedComponent& part, const Camera& camera, const Camera& base_camera,
+                      std::vector<Vector2d>* from, std::vector<Vector2d>* to) {
+  from->clear();
+  to->clear();
+  for (const Vector3d& corner : part.proxy.Corners()) {
+    const Vector3d target = internal::TransformPoint(part, corner);
+    if (camera.Depth(corner) <= 0.0 || base_camera.Depth(target) <= 0.0) return false;
+    from->push_back(camera.Project(corner));
+    to->push_back(base_camera.Project(target));
+  }
+  return true;
+}
 }  // namespace
 
 namespace internal {
@@ -222,6 +289,30 @@ Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>&
   return affine;
 }
 
+bool FitMomentAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>& to,
+                     Affine* affine) {
+  const size_t n = std::min(from.size(), to.size());
+  if (n < 3) return false;
+  const AreaMoments mf = PolygonMoments(ConvexHull(from)), mt = PolygonMoments(ConvexHull(to));
+  if (!(mf.area >= 1.0 && mt.area >= 1.0)) return false;
+  // Whitened, both outlines are unit discs; the points' correspondence picks the orthogonal
+  // map between them (Procrustes: the polar factor of the whitened cross-covariance). A
+  // reflection is kept: a plate turned past 90 degrees shows its other face, mirrored.
+  const Vector2d cf = internal::Centroid(from), ct = internal::Centroid(to);
+  Eigen::Matrix2d cross = Eigen::Matrix2d::Zero();
+  for (size_t k = 0; k < n; ++k) cross += (to[k] - ct) * (from[k] - cf).transpose();
+  constexpr double kFloorPx2 = 1e-6;  // a degenerate direction of an outline of >= 1 px^2
+  const Eigen::Matrix2d from_whiten = SymmetricPower(mf.covariance, -0.5, kFloorPx2);
+  const Eigen::Matrix2d whitened = SymmetricPower(mt.covariance, -0.5, kFloorPx2) * cross * from_whiten;
+  Eigen::JacobiSVD<Eigen::Matrix2d> svd(whitened, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix2d orthogonal = svd.matrixU() * svd.matrixV().transpose();
+  const Eigen::Matrix2d linear = SymmetricPower(mt.covariance, 0.5, kFloorPx2) * orthogonal * from_whiten;
+  if (!linear.allFinite()) return false;
+  affine->leftCols<2>() = linear;
+  affine->col(2) = mt.centroid - linear * mf.centroid;
+  return true;
+}
+
 void WarpComponents(const ComposeOptions& options, Composition* composition) {
   const Camera& base_camera = composition->base_camera;
   const int width = base_camera.width, height = base_camera.height;
@@ -259,24 +350,30 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
           part.target_points_px.push_back(base_camera.Project(target));
         }
       }
-      // The proxy's corners join the boundary points. The boundary points lie on the edges
-      // of the proxy that outline it in ITS camera; seen from the base camera other edges
-      // outline it, and those points fall inside the target outline: for a thin part seen
-      // from another side (a leg, a pole) their affine map collapses its width. The eight
-      // corners, projected by each camera, carry the whole box's change of view; together
-      // they weigh corner_weight times the boundary points.
-      std::vector<Vector2d> from = part.reference_points_px, to = part.target_points_px;
-      std::vector<double> weights(from.size(), 1.0);
-      const double corner_weight =
-          options.corner_weight * std::max<size_t>(from.size(), 1) / 8.0;
-      for (const Vector3d& corner : part.proxy.Corners()) {
-        const Vector3d target = internal::TransformPoint(part, corner);
-        if (camera.Depth(corner) <= 0.0 || base_camera.Depth(target) <= 0.0) continue;
-        from.push_back(camera.Project(corner));
-        to.push_back(base_camera.Project(target));
-        weights.push_back(corner_weight);
+      std::vector<Vector2d> corners_from, corners_to;
+      const bool corners_seen = ProjectedCorners(part, camera, base_camera, &corners_from, &corners_to);
+      if (options.warp == WarpModel::kMoments && corners_seen &&
+          FitMomentAffine(corners_from, corners_to, &part.affine)) {
+        // A_i from the outlines (compose.h, WarpModel); the reference points and targets above
+        // stay what the workbench shows: where the proxy carries the boundary.
+      } else {
+        // The paper's least squares. The proxy's corners join the boundary points: these lie
+        // on the edges that outline the proxy in ITS camera; seen from the base camera other
+        // edges outline it and those points fall inside the target outline. The eight corners,
+        // projected by each camera, carry the whole box's change of view; together they weigh
+        // corner_weight times the boundary points.
+        std::vector<Vector2d> from = part.reference_points_px, to = part.target_points_px;
+        std::vector<double> weights(from.size(), 1.0);
+        const double corner_weight = options.corner_weight * std::max<size_t>(from.size(), 1) / 8.0;
+        for (const Vector3d& corner : part.proxy.Corners()) {
+          const Vector3d target = internal::TransformPoint(part, corner);
+          if (camera.Depth(corner) <= 0.0 || base_camera.Depth(target) <= 0.0) continue;
+          from.push_back(camera.Project(corner));
+          to.push_back(base_camera.Project(target));
+          weights.push_back(corner_weight);
+        }
+        part.affine = FitAffine(from, to, weights, options.similarity_spread_px);
       }
-      part.affine = FitAffine(from, to, weights, options.similarity_spread_px);
     }
     // The 2D contact points the BFS matches (compose.h, Slot): view-aware the contact
     // region's samples seen by the source camera, direct the contact edge's samples.

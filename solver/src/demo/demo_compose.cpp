@@ -23,6 +23,14 @@ using nlohmann::ordered_json;
 
 constexpr std::uint64_t kSceneStream = 1;  // demo.cpp's scene stream: the same objects
 
+// A swapped part comes from the next image whose viewing direction differs from the base's by
+// at least this much (the first image showing the same instances when none does): the paper's
+// subject is parts photographed from *other* viewpoints (Fig. 2), and a part seen from the
+// base's own viewpoint tells nothing of view-awareness. The demo's cameras fall into two groups
+// some 60 degrees apart; before generator version 5 the first image showing the instances was
+// taken, and half of the swapped parts came from less than 10 degrees away.
+constexpr double kMinSwapViewAngleDeg = 30.0;
+
 struct Sample {
   std::string stem;
   DemoObject object;
@@ -145,20 +153,27 @@ int WriteDemoComposeCases(const DemoOptions& options, const std::string& categor
   for (int base = 0; base < n && cases < kDemoComposeCases && !types.empty(); ++base) {
     const int c = cases;
     std::vector<Swap> swaps;
-    // Up to two types the base shows, each from the next image showing the same instances.
-    for (size_t t = 0; t < types.size() && swaps.size() < 2; ++t) {
+    // Every type the base shows but its base type (as Fig. 2 composes six components from four
+    // images), each from the next image showing the same instances from another viewpoint
+    // (kMinSwapViewAngleDeg); the search for each type starts one image further on.
+    for (size_t t = 0; t < types.size(); ++t) {
       const std::string& type = types[(c + t) % types.size()];
       const std::set<int> wanted = Instances(samples[base], type);
       if (wanted.empty()) continue;
+      int chosen = -1;
       for (int step = 1; step < n; ++step) {
         const int source = (base + step + static_cast<int>(swaps.size())) % n;
         if (source == base || Instances(samples[source], type) != wanted) continue;
         bool all_there = true;
         for (int instance : wanted) all_there &= FindPart(samples[source].object, type, instance) != nullptr;
         if (!all_there) continue;
-        swaps.push_back({type, source, ViewAngleDeg(samples[base], samples[source])});
-        break;
+        if (chosen < 0) chosen = source;
+        if (ViewAngleDeg(samples[base], samples[source]) >= kMinSwapViewAngleDeg) {
+          chosen = source;
+          break;
+        }
       }
+      if (chosen >= 0) swaps.push_back({type, chosen, ViewAngleDeg(samples[base], samples[chosen])});
     }
     if (swaps.empty()) continue;
 

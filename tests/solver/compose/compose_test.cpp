@@ -430,5 +430,80 @@ TEST_CASE("the BFS matches the slots' 3D contact region, not the view-dependent 
   CHECK(c.components[1].translation_px.norm() > 50.0);
 }
 
+TEST_CASE("the moment-matched affine recovers any affine map of an outline, reflections too") {
+  // The corners of a box seen by two cameras are, for a plane part, related by an affine map;
+  // here the points are such an image exactly, one map with a shear and one with a reflection
+  // (a plate seen from its other side). Every hull moment transforms as C' = L C L^T, so the
+  // map is recovered whatever the points' order, and a wrong moment formula would not be.
+  const std::vector<Vector2d> from = {{100, 100}, {160, 110}, {170, 190}, {90, 180}, {130, 140},
+                                      {120, 105}};
+  for (const Eigen::Matrix2d& linear :
+       {Eigen::Matrix2d((Eigen::Matrix2d() << 1.3, 0.4, -0.2, 0.8).finished()),
+        Eigen::Matrix2d((Eigen::Matrix2d() << -0.7, 0.1, 0.3, 1.1).finished())}) {
+    Eigen::Matrix<double, 2, 3> truth;
+    truth.leftCols<2>() = linear;
+    truth.col(2) = Vector2d(40, -25);
+    std::vector<Vector2d> to;
+    for (const Vector2d& p : from) to.push_back(internal::ApplyAffine(truth, p));
+    Eigen::Matrix<double, 2, 3> fitted;
+    REQUIRE(FitMomentAffine(from, to, &fitted));
+    CHECK((fitted - truth).norm() < 1e-6);
+  }
+  // Fewer than 3 points, or an outline of no area: no map.
+  Eigen::Matrix<double, 2, 3> untouched = Eigen::Matrix<double, 2, 3>::Zero();
+  CHECK_FALSE(FitMomentAffine({{0, 0}, {1, 1}}, {{0, 0}, {1, 1}}, &untouched));
+  CHECK_FALSE(FitMomentAffine({{0, 0}, {1, 1}, {2, 2}}, {{0, 0}, {1, 1}, {2, 2}}, &untouched));
+  CHECK(untouched.isZero());
+}
+
+TEST_CASE("a thin leg seen from 45 degrees round keeps its width: moments, not least squares") {
+  // A square-section leg, face-on in the base camera and seen along its diagonal in its own.
+  // Its outline is sqrt(2) wider in its own image. The least-squares fit regresses the width
+  // (the boundary points of one view fall inside the outline of the other); the moments carry
+  // the outline over. Measured against the leg's own mask in the base camera.
+  const Camera base_camera = LookAtCamera(Vector3d(0, -10, 3), Vector3d(0, 0, 1), 800, 640, 480);
+  const Camera other = LookAtCamera(Vector3d(7.07, -7.07, 3), Vector3d(0, 0, 1), 800, 640, 480);
+  const Cuboid leg{Vector3d(0, 0, 1), Vector3d(0.2, 0.2, 2)};
+  const Cuboid host_box{Vector3d(0, 0, 2.2), Vector3d(1, 1, 0.4)};
+  auto base = std::make_shared<ComposeSource>();
+  base->object.image = Image(640, 480, 3);
+  base->object.camera = base_camera;
+  base->object.components = {BoxComponent("host", host_box, base_camera, 50)};
+  auto source = std::make_shared<ComposeSource>();
+  source->object.image = Image(640, 480, 3);
+  source->object.camera = other;
+  source->object.components = {BoxComponent("leg", leg, other, 200)};
+  const Image truth = BoxComponent("leg", leg, base_camera, 200).mask;
+  Composition c;
+  c.base_camera = base_camera;
+  c.sources = {base, source};
+  ComposedComponent part;
+  part.name = "leg#1";
+  part.type = "leg";
+  part.source = 1;
+  part.component = 0;
+  part.proxy = part.conjoined = leg;
+  c.components = {part};
+  auto iou = [&](WarpModel warp) {
+    ComposeOptions options;
+    options.warp = warp;
+    WarpComponents(options, &c);
+    const Image& warped = c.components[0].warped_mask;
+    int both = 0, either = 0;
+    for (int y = 0; y < truth.height; ++y) {
+      for (int x = 0; x < truth.width; ++x) {
+        const bool a = *warped.at(x, y) > 0, b = *truth.at(x, y) > 0;
+        both += a && b;
+        either += a || b;
+      }
+    }
+    return static_cast<double>(both) / std::max(either, 1);
+  };
+  const double moments = iou(WarpModel::kMoments), least_squares = iou(WarpModel::kLeastSquares);
+  MESSAGE("leg IoU in the base camera: moments " << moments << ", least squares " << least_squares);
+  CHECK(moments > 0.9);
+  CHECK(least_squares < moments - 0.1);
+}
+
 }  // namespace
 }  // namespace viewaware

@@ -1,4 +1,5 @@
-// viewaware compose SPEC.json --out OUT.png [--direct] [--no-colour] [--weights c=1,s=0.5,t=0.1]
+// viewaware compose SPEC.json --out OUT.png [--direct] [--warp moments|least-squares] [--no-colour]
+//                   [--weights c=1,s=0.5,t=0.1]
 //                   [--color-model M.json] [--distortion K1,K2,P1,P2,K3] [--trace T.jsonl]
 //                   [--json] [--no-cache] [--cache-dir DIR]
 // Composes the components a spec names (§3.3): writes OUT.png (RGBA, transparent outside the
@@ -85,7 +86,8 @@ ordered_json ColorJson(const CompositionColor& color) {
           {"rounds", color.rounds}};
 }
 
-ordered_json CompositionJson(const Composition& c, bool direct, double time_s) {
+ordered_json CompositionJson(const Composition& c, const ComposeOptions& options, double time_s) {
+  const bool direct = options.direct;
   ordered_json components = ordered_json::array();
   for (const ComposedComponent& part : c.components) {
     ordered_json slots = ordered_json::array();
@@ -130,6 +132,7 @@ ordered_json CompositionJson(const Composition& c, bool direct, double time_s) {
   return {{"spec", c.spec_path},
           {"category", c.category.name},
           {"mode", direct ? "direct" : "view_aware"},
+          {"warp", direct ? "box_similarity" : WarpModelName(options.warp)},
           {"color", ColorJson(c.color)},
           {"components", components},
           {"slot_pairs", pairs},
@@ -155,6 +158,7 @@ struct ComposeArgs {
   std::array<double, 5> distortion{};  // the sources' lens (all taken with one camera)
   ComposeCacheArgs cache;
   bool direct = false, no_colour = false, json = false;
+  WarpModel warp = WarpModel::kMoments;
 };
 
 // Compositing allocates some 50 MB of image-sized buffers (masks, textures, warps), each
@@ -187,6 +191,7 @@ int RunCompose(const ComposeArgs& args) {
   UseHugePagesForTheHeap();
   ComposeOptions options;
   options.direct = args.direct;
+  options.warp = args.warp;
   options.color = !args.no_colour;
   options.color_options.model_path = args.color_model;
   options.calibration.distortion = args.distortion;
@@ -224,7 +229,7 @@ int RunCompose(const ComposeArgs& args) {
   }
   const double time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::string json = CompositionJson(composition, args.direct, time_s).dump(2);
+  const std::string json = CompositionJson(composition, options, time_s).dump(2);
   // Encode everything before writing anything.
   const std::string png = EncodeCompositePng(composition.composite);
   const std::string labels = EncodeCompositePng(composition.labels);
@@ -250,6 +255,7 @@ void RegisterCompose(CLI::App& app, int* exit_code) {
   compose->add_option("spec", args->spec, "compose spec (.json)")->required();
   compose->add_option("--out", args->out, "the composite (RGBA PNG)")->required();
   compose->add_flag("--direct", args->direct, "baseline: paste by bounding boxes, no 3D");
+  AddWarpOption(compose, &args->warp);
   compose->add_flag("--no-colour,--no-color", args->no_colour, "skip colour optimisation");
   compose->add_option("--color-model,--colour-model", args->color_model,
                       "compatibility model file (linear; default: hue templates)");

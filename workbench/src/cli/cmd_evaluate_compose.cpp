@@ -1,4 +1,5 @@
-// viewaware evaluate-compose DIR [--json] [--pictures OUT_DIR] [--no-cache] [--cache-dir DIR]
+// viewaware evaluate-compose DIR [--json] [--pictures OUT_DIR] [--warp moments|least-squares]
+//                            [--no-cache] [--cache-dir DIR]
 // Composes every demo compose case (DIR/<category>/composites/<case>.spec.json) view-aware
 // and direct, with colour optimisation off, and prints the figures of
 // viewaware/compose_evaluation.h against the true composites: iou_median,
@@ -56,11 +57,13 @@ struct EvaluateComposeArgs {
   std::string dir, pictures;
   ComposeCacheArgs cache;
   bool json = false;
+  WarpModel warp = WarpModel::kMoments;
 };
 
 int RunEvaluateCompose(const EvaluateComposeArgs& args) {
   ComposeEvaluationOptions options;
   options.pictures = !args.pictures.empty();
+  options.compose.warp = args.warp;
   options.compose.cache_dir = ComposeCacheDir(args.cache);
   const ComposeDirectoryEvaluation evaluation = EvaluateComposeDirectory(args.dir, options);
   ReportComposeCache(options.compose.cache_dir, evaluation.disk_hits, evaluation.disk_writes);
@@ -116,6 +119,7 @@ void RegisterEvaluateCompose(CLI::App& app, int* exit_code) {
   command->add_option("--pictures", args->pictures,
                       "write per case direct | view-aware | truth (PNG) into this folder");
   AddComposeCacheOptions(command, &args->cache);
+  AddWarpOption(command, &args->warp);
   command->callback([args, exit_code] {
     *exit_code = RunGuarded([&] { return RunEvaluateCompose(*args); });
   });

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "viewaware/compose.h"
 
@@ -69,6 +70,15 @@ void AddComposeCacheOptions(CLI::App* command, ComposeCacheArgs* args) {
   command->add_option("--cache-dir", args->dir,
                       "the fit cache's folder (default $VIEWAWARE_COMPOSE_CACHE, else "
                       "~/.cache/viewaware/compose)");
+}
+
+void AddWarpOption(CLI::App* command, WarpModel* warp) {
+  std::map<std::string, WarpModel> names;
+  for (WarpModel model : {WarpModel::kMoments, WarpModel::kLeastSquares}) names[WarpModelName(model)] = model;
+  command->add_option("--warp", *warp,
+                      "how A_i is fitted: moments (the proxy outlines' area moments, default) or "
+                      "least-squares (the paper's fit to the reference points)")
+      ->transform(CLI::CheckedTransformer(names));
 }
 
 std::string ComposeCacheDir(const ComposeCacheArgs& args) {

@@ -19,6 +19,7 @@
 
 #include "viewaware/calibration.h"
 #include "viewaware/category.h"
+#include "viewaware/compose.h"
 #include "viewaware/image.h"
 #include "viewaware/labelme.h"
 #include "viewaware/scene.h"
@@ -73,5 +74,8 @@ void AddComposeCacheOptions(CLI::App* command, ComposeCacheArgs* args);
 std::string ComposeCacheDir(const ComposeCacheArgs& args);
 // "fit cache DIR: N read, M written" on stderr (nothing without a cache).
 void ReportComposeCache(const std::string& dir, int read, int written);
+
+// --warp moments|least-squares (ComposeOptions::warp; CLI11 rejects any other name).
+void AddWarpOption(CLI::App* command, WarpModel* warp);
 
 }  // namespace viewaware::cli
