@@ -143,6 +143,28 @@ TEST_CASE("the compose action sets the weights, clamped as the sliders are, and 
   }
 }
 
+TEST_CASE("the compose action switches A_i to the paper's least squares and back") {
+  AppState state;
+  OpenCase(&state);
+  auto run = [&](const char* script) {
+    EnqueueScript(ParseScript(script, "w.json", ""), &state);
+    ScriptInput input;
+    ApplyAction(state.pending_actions.front().action, "", &state, &input);
+    state.pending_actions.pop_front();
+    FinishStages(&state);
+    std::map<std::string, Eigen::Matrix<double, 2, 3>> affines;
+    for (const ComposedComponent& part : Composed(state).components) affines[part.name] = part.affine;
+    return affines;
+  };
+  const auto least_squares = run(R"({"actions": [{"action": "compose", "warp": "least-squares"}]})");
+  CHECK(ConjoinState(state).options.warp == WarpModel::kLeastSquares);
+  const auto moments = run(R"({"actions": [{"action": "compose", "warp": "moments"}]})");
+  CHECK(ConjoinState(state).options.warp == WarpModel::kMoments);
+  // The base's own seat is not warped either way; the imported legs are warped otherwise.
+  CHECK(least_squares.at("seat#1").isApprox(moments.at("seat#1")));
+  CHECK((least_squares.at("front_leg#1") - moments.at("front_leg#1")).leftCols<2>().norm() > 0.05);
+}
+
 TEST_CASE("a conjoin-weight edit is undone and redone: the weights restored, re-composed only") {
   AppState state;
   OpenCase(&state);
@@ -240,6 +262,8 @@ TEST_CASE("the compose stage's script actions validate their fields") {
         "s.json: actions[0].bfs_steps: expected a number of steps (>= 0) or \"all\"");
   CHECK(error(R"({"action": "compose", "scale": -1})") ==
         "s.json: actions[0].scale: a weight must be >= 0");
+  CHECK(error(R"({"action": "compose", "warp": "homography"})") ==
+        "s.json: actions[0].warp: unknown warp: valid are moments, least-squares");
   CHECK(error(R"({"action": "pick", "type": "back"})") ==
         "s.json: actions[0].from: expected an image of the dataset (stem or path), or null for "
         "the base's own");

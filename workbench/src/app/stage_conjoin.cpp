@@ -189,6 +189,16 @@ void OptionsUi(AppState* state) {
   HelpMarker("Hold the base image's own proxies (s = 1, t = 0); off: Eq. 2 moves every proxy.");
   changed |= ImGui::Checkbox("direct", &o.direct);
   HelpMarker("The Fig. 2(b) baseline: bounding boxes, no 3D reasoning.");
+  ImGui::SameLine();
+  bool least_squares = o.warp == WarpModel::kLeastSquares;
+  if (ImGui::Checkbox("least-squares A_i", &least_squares)) {
+    PushUndo(state, TakeConjoinSnapshot(*state));
+    o.warp = least_squares ? WarpModel::kLeastSquares : WarpModel::kMoments;
+    changed = true;
+  }
+  HelpMarker("The paper's warp: the least-squares affine on the reference points. Off (ours): "
+             "the proxy's outline in its photo onto its outline in the base camera, by area "
+             "moments; least squares thins a leg or a pole seen from another side.");
   if (changed) ResolveWhenLive(state);
 }
 
@@ -200,6 +210,11 @@ void ValidateComposeAction(const ActionChecker& check) {
     if (check.Has(w) && check.action()[w].get<double>() < 0.0) check.Fail(w, "a weight must be >= 0");
   }
   for (const char* flag : {"colour", "direct", "hold_base", "live"}) check.Boolean(flag);
+  check.String("warp");
+  WarpModel warp;
+  if (check.Has("warp") && !ParseWarpModel(check.action()["warp"].get<std::string>(), &warp)) {
+    check.Fail("warp", "unknown warp: valid are moments, least-squares");
+  }
 }
 
 // The weights clamped as the sliders clamp them.
@@ -214,6 +229,7 @@ void ApplyComposeAction(const json& action, ActionContext* context) {
   o.color = action.value("colour", o.color);
   o.direct = action.value("direct", o.direct);
   o.hold_base = action.value("hold_base", o.hold_base);
+  if (action.contains("warp")) ParseWarpModel(action["warp"].get<std::string>(), &o.warp);
   ResolveWhenLive(context->state);
 }
 
