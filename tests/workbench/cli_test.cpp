@@ -3,9 +3,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <tuple>
@@ -493,6 +496,38 @@ TEST_CASE("compose writes the composite, labels and JSON with the colour step's 
   run = RunCli("compose " + spec + " --out " + out + "/n.png --json --no-colour");
   REQUIRE_MESSAGE(run.exit_code == 0, run.err);
   CHECK(nlohmann::json::parse(run.out)["color"] == false);
+}
+
+TEST_CASE("compose --warp: moments by default, the paper's least squares on request, else exit 2") {
+  const std::string out = ProcessDir("cli_compose_warp");
+  const std::string spec = ComposeDir() + "/chair/composites/case_01.spec.json";
+  auto affines = [](const nlohmann::json& doc) {
+    std::map<std::string, nlohmann::json> by_name;
+    for (const auto& c : doc["components"]) by_name[c["component"].get<std::string>()] = c["affine"];
+    return by_name;
+  };
+  Run run = RunCli("compose " + spec + " --out " + out + "/m.png --json --no-colour");
+  REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+  const nlohmann::json moments = nlohmann::json::parse(run.out);
+  CHECK(moments["warp"] == "moments");
+  run = RunCli("compose " + spec + " --out " + out + "/l.png --json --no-colour --warp least-squares");
+  REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+  const nlohmann::json least_squares = nlohmann::json::parse(run.out);
+  CHECK(least_squares["warp"] == "least-squares");
+  auto difference = [&](const std::string& name) {
+    const nlohmann::json a = affines(moments)[name], b = affines(least_squares)[name];
+    double d = 0.0;
+    for (int r = 0; r < 2; ++r) {
+      for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(a[r][k].get<double>() - b[r][k].get<double>()));
+    }
+    return d;
+  };
+  CHECK(difference("seat#1") < 1e-9);  // the base's own: the identity either way
+  CHECK(difference("back#1") > 0.01);  // imported from another image
+  run = RunCli("compose " + spec + " --out " + out + "/x.png --warp homography");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "viewaware: --warp: homography not in {moments,least-squares}\n");
+  CHECK(!std::filesystem::exists(out + "/x.png"));
 }
 
 TEST_CASE("evaluate-compose reads the fit cache of a first run: nothing refitted, the same figures") {

@@ -1,5 +1,5 @@
 // viewaware synthesize MODEL.json --out OUT_DIR [--count N] [--viewpoint K] [--threshold 1e-10]
-//                      [--shard I/N] [--json]
+//                      [--shard I/N] [--warp moments|least-squares] [--json]
 // Image object synthesis (§4.2, Fig. 13): enumerates the model's component sets (DFS from R,
 // pruned below the threshold; V fixed by --viewpoint or enumerated), keeps the N most
 // probable (the batch), takes the I-th of N equal parts of it (--shard), makes each set a
@@ -31,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "cli/progress.h"
 #include "viewaware/compose.h"
 #include "viewaware/errors.h"
@@ -52,6 +53,7 @@ struct SynthesizeArgs {
   int viewpoint = kEnumerated;
   double threshold = 1e-10;
   bool json = false;
+  WarpModel warp = WarpModel::kMoments;
 };
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -172,6 +174,7 @@ int RunSynthesize(const SynthesizeArgs& args) {
   // Fit every source the shard uses, once, before the workers share the cache.
   const auto fit_start = std::chrono::steady_clock::now();
   ComposeOptions options;
+  options.warp = args.warp;
   SourceCache cache;
   std::map<std::string, std::string> names;  // resolved path -> as the model names it
   std::vector<int> needed;
@@ -318,6 +321,7 @@ void RegisterSynthesize(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   command->add_option("--shard", args->shard, "do the I-th of N equal parts of the batch, I/N")
       ->capture_default_str();
+  AddWarpOption(command, &args->warp);
   command->add_flag("--json", args->json, "print one JSON object on stdout");
   command->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunSynthesize(*args); }); });
 }

@@ -3,7 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
+#include <string>
+#include <vector>
 
 #include "viewaware/compose.h"
 
@@ -73,12 +74,14 @@ void AddComposeCacheOptions(CLI::App* command, ComposeCacheArgs* args) {
 }
 
 void AddWarpOption(CLI::App* command, WarpModel* warp) {
-  std::map<std::string, WarpModel> names;
-  for (WarpModel model : {WarpModel::kMoments, WarpModel::kLeastSquares}) names[WarpModelName(model)] = model;
-  command->add_option("--warp", *warp,
-                      "how A_i is fitted: moments (the proxy outlines' area moments, default) or "
-                      "least-squares (the paper's fit to the reference points)")
-      ->transform(CLI::CheckedTransformer(names));
+  std::vector<std::string> names;
+  for (WarpModel model : {WarpModel::kMoments, WarpModel::kLeastSquares}) names.push_back(WarpModelName(model));
+  command
+      ->add_option_function<std::string>(
+          "--warp", [warp](const std::string& name) { ParseWarpModel(name, warp); },
+          "how A_i is fitted: moments (the proxy outlines' area moments, default) or "
+          "least-squares (the paper's fit to the reference points)")
+      ->check(CLI::IsMember(names));
 }
 
 std::string ComposeCacheDir(const ComposeCacheArgs& args) {
