@@ -57,16 +57,17 @@ TEST_CASE("a compose spec opens the conjoin stage on its base and composes it") 
   REQUIRE(slot.trace.iterations.size() >= 2);
   CHECK(slot.output->usable);
   const Composition& c = Composed(state);
-  // The spec's parts: back from chair_02, both front legs from chair_03.
+  // The spec's parts: back and back legs from chair_02, front legs from chair_03 (of three
+  // chairs, the only one showing them; the others from 62 degrees round).
   int imported = 0;
   for (const ComposedComponent& part : c.components) {
     const std::string from = StemOf(c.sources[part.source]->path);
-    if (part.type == "back") CHECK(from == "chair_02");
+    if (part.type == "back" || part.type == "back_leg") CHECK(from == "chair_02");
     if (part.type == "front_leg") CHECK(from == "chair_03");
     if (part.type == "seat") CHECK(from == "chair_01");
     imported += part.source != 0;
   }
-  CHECK(imported == 3);
+  CHECK(imported == 5);
   // The last record's terms are the solve's energies (Ceres's cost is E / 2).
   const IterationRecord& last = slot.trace.iterations.back();
   CHECK(2.0 * last.terms[0] == doctest::Approx(c.after.contact).epsilon(1e-6));
@@ -140,6 +141,28 @@ TEST_CASE("the compose action sets the weights, clamped as the sliders are, and 
   for (const ComposedComponent& part : Composed(state).components) {
     CHECK((part.scale - Eigen::Vector3d::Ones()).cwiseAbs().maxCoeff() < 0.05);
   }
+}
+
+TEST_CASE("the compose action switches A_i to the paper's least squares and back") {
+  AppState state;
+  OpenCase(&state);
+  auto run = [&](const char* script) {
+    EnqueueScript(ParseScript(script, "w.json", ""), &state);
+    ScriptInput input;
+    ApplyAction(state.pending_actions.front().action, "", &state, &input);
+    state.pending_actions.pop_front();
+    FinishStages(&state);
+    std::map<std::string, Eigen::Matrix<double, 2, 3>> affines;
+    for (const ComposedComponent& part : Composed(state).components) affines[part.name] = part.affine;
+    return affines;
+  };
+  const auto least_squares = run(R"({"actions": [{"action": "compose", "warp": "least-squares"}]})");
+  CHECK(ConjoinState(state).options.warp == WarpModel::kLeastSquares);
+  const auto moments = run(R"({"actions": [{"action": "compose", "warp": "moments"}]})");
+  CHECK(ConjoinState(state).options.warp == WarpModel::kMoments);
+  // The base's own seat is not warped either way; the imported legs are warped otherwise.
+  CHECK(least_squares.at("seat#1").isApprox(moments.at("seat#1")));
+  CHECK((least_squares.at("front_leg#1") - moments.at("front_leg#1")).leftCols<2>().norm() > 0.05);
 }
 
 TEST_CASE("a conjoin-weight edit is undone and redone: the weights restored, re-composed only") {
@@ -239,6 +262,8 @@ TEST_CASE("the compose stage's script actions validate their fields") {
         "s.json: actions[0].bfs_steps: expected a number of steps (>= 0) or \"all\"");
   CHECK(error(R"({"action": "compose", "scale": -1})") ==
         "s.json: actions[0].scale: a weight must be >= 0");
+  CHECK(error(R"({"action": "compose", "warp": "homography"})") ==
+        "s.json: actions[0].warp: unknown warp: valid are moments, least-squares");
   CHECK(error(R"({"action": "pick", "type": "back"})") ==
         "s.json: actions[0].from: expected an image of the dataset (stem or path), or null for "
         "the base's own");

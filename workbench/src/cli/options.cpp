@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "viewaware/compose.h"
 
@@ -69,6 +71,17 @@ void AddComposeCacheOptions(CLI::App* command, ComposeCacheArgs* args) {
   command->add_option("--cache-dir", args->dir,
                       "the fit cache's folder (default $VIEWAWARE_COMPOSE_CACHE, else "
                       "~/.cache/viewaware/compose)");
+}
+
+void AddWarpOption(CLI::App* command, WarpModel* warp) {
+  std::vector<std::string> names;
+  for (WarpModel model : {WarpModel::kMoments, WarpModel::kLeastSquares}) names.push_back(WarpModelName(model));
+  command
+      ->add_option_function<std::string>(
+          "--warp", [warp](const std::string& name) { ParseWarpModel(name, warp); },
+          "how A_i is fitted: moments (the proxy outlines' area moments, default) or "
+          "least-squares (the paper's fit to the reference points)")
+      ->check(CLI::IsMember(names));
 }
 
 std::string ComposeCacheDir(const ComposeCacheArgs& args) {
