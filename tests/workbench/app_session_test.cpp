@@ -1,9 +1,11 @@
 #include <doctest/doctest.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include "app/session.h"
 #include "app_test_util.h"
@@ -51,6 +53,69 @@ TEST_CASE("a solve on the runner thread can be cancelled and the UI state stays 
   state.slot(kProxyFitStage).runner.Cancel();
   FinishStages(&state);
   CHECK_FALSE(state.slot(kProxyFitStage).runner.running());
+}
+
+// A stage's solve on the state's document as the runner would run it, with Cancel pressed
+// (the flag set) and `observers`, then applied: what a cancelled solve leaves behind.
+std::unique_ptr<StageOutput> RunCancelled(AppState* state, const std::string& name,
+                                          const std::vector<SolverObserver*>& observers) {
+  const StageDescriptor& stage = *FindStage(name);
+  std::string why;
+  std::unique_ptr<StageInput> input = stage.make_input(*state, &why);
+  REQUIRE_MESSAGE(input, why);
+  const std::atomic<bool> cancel{true};
+  input->cancel = &cancel;
+  std::unique_ptr<StageOutput> output = stage.make_stage()->Run(*input, observers);
+  stage.apply(state, *output);
+  return output;
+}
+
+// Stops its solve at the first iteration (the runner's observer after Cancel).
+struct StopObserver : SolverObserver {
+  ObserverAction OnIteration(const IterationRecord&) override { return ObserverAction::kStop; }
+};
+
+TEST_CASE("a cancelled calibration stops before any solve and leaves camera, trace and result") {
+  AppState state;
+  OpenDemoChair(&state);
+  const Camera before = *state.camera;
+  const StageSlot& slot = state.slot(kCalibrationStage);
+  const size_t iterations = slot.trace.iterations.size();
+  REQUIRE(iterations >= 2);
+  const double focal = CalibrationResult(state)->summary.camera.focal;
+  // The flag alone: no observer sees anything, the quiet solves stop at once.
+  const auto output = RunCancelled(&state, kCalibrationStage, {});
+  const auto& calibration = As<CalibrationOutput>(*output);
+  CHECK_FALSE(calibration.usable);
+  CHECK(calibration.summary.solve.termination == Termination::kUserStop);
+  CHECK(calibration.brief_report.rfind("calibration: USER_STOP", 0) == 0);
+  CHECK(state.camera->focal == before.focal);
+  CHECK(state.camera->euler_zyx == before.euler_zyx);
+  CHECK(slot.trace.iterations.size() == iterations);  // the finished solve's trace is back
+  CHECK(CalibrationResult(state)->summary.camera.focal == focal);
+  CHECK(state.messages.back().text ==
+        "calibration: cancelled; the last finished solve stays on screen");
+}
+
+TEST_CASE("a cancelled proxy fit leaves the finished fit's trace, cuboids and result") {
+  AppState state;
+  OpenDemoChair(&state);
+  const StageSlot& slot = state.slot(kProxyFitStage);
+  const std::vector<Cuboid> cuboids = CuboidsAt(slot.trace, 1 << 20);
+  const size_t iterations = slot.trace.iterations.size();
+  REQUIRE(ProxyFitResult(state)->usable);
+  StopObserver stop;
+  const auto output = RunCancelled(&state, kProxyFitStage, {&stop});
+  CHECK(As<ProxyFitOutput>(*output).stopped);
+  CHECK_FALSE(output->usable);
+  CHECK(slot.trace.iterations.size() == iterations);
+  const std::vector<Cuboid> after = CuboidsAt(slot.trace, 1 << 20);
+  REQUIRE(after.size() == cuboids.size());
+  for (size_t i = 0; i < after.size(); ++i) CHECK(after[i].center == cuboids[i].center);
+  // The result the panels show is the finished fit (the slot holds the cancelled output only
+  // once the runner collects it; ProxyFitResult looks past a stopped one).
+  CHECK(ProxyFitResult(state)->usable);
+  CHECK(state.messages.back().text == "proxy_fit: cancelled; the last finished solve stays on screen");
 }
 
 TEST_CASE("a trace opened without its image keeps every panel that needs no image") {

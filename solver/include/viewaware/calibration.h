@@ -21,6 +21,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -115,6 +116,11 @@ struct CalibrationOptions {
   int silhouette_rounds = 3;              // group -> calibrate rounds after the first camera
   std::string source;                  // the annotation's path: trace header, error messages
   std::vector<SolverObserver*> observers;  // non-owning; see the final solve only
+  // Polled at every iteration of every solve Calibrate runs (the quiet starts and rounds no
+  // observer sees included) and before each: once it returns true, the calibration ends at
+  // once with kUserStop (the workbench's Cancel, the CLI's Ctrl-C). An observer's kStop ends
+  // it the same way (no fallback solve after it). Empty: never stops.
+  std::function<bool()> stop_requested;
 
   // False with the reason (naming the option) for a value out of its range.
   bool IsValid(std::string* why) const;
@@ -213,6 +219,11 @@ CoordinateFrame UndistortedFrame(const CoordinateFrame& frame, const Camera& cam
 // Then the full solve (observers, noise reweighting) with the accepted edges, or without any
 // when none qualified, starting from the last quiet camera; summary->warnings says how many
 // edges were used.
+//
+// A stop (options.stop_requested, or an observer's kStop) ends every step at once: returns
+// false with termination kUserStop and the message "stopped on request ..."; the summary's
+// camera is then the interrupted solve's (finite, not a result) and its residuals are not
+// computed.
 bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
                CalibrationSummary* summary);
 

@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "calibration/calibration_costs.h"
@@ -605,6 +607,29 @@ ceres::Solver::Options SolverOptions(int max_iterations) {
   return options;
 }
 
+// Ends a solve once CalibrationOptions::stop_requested says so (Ceres reports USER_SUCCESS,
+// our kUserStop; the state reached is kept).
+class StopCallback : public ceres::IterationCallback {
+ public:
+  explicit StopCallback(const std::function<bool()>& stop_requested)
+      : stop_requested_(stop_requested) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return stop_requested_() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<bool()>& stop_requested_;
+};
+
+bool StopRequested(const CalibrationOptions& options) {
+  return options.stop_requested && options.stop_requested();
+}
+
+// A calibration (or one of its steps) that a stop ended.
+bool Stopped(const CalibrationSummary& summary) {
+  return summary.solve.termination == Termination::kUserStop;
+}
+
 // Focal candidates: a log-spaced scan over plausible f (the closed form makes the frame fit at
 // every f, so the line and prior residuals pick among them) plus any specific guesses.
 std::vector<double> ScanFocals(int width, int height) {
@@ -907,12 +932,26 @@ std::vector<Start> StartsOf(const CalibrationOptions& options, const CoordinateF
   return starts;
 }
 
+// A finite placeholder camera at f = focal_prior.
+Camera PlaceholderCamera(double focal_prior, int width, int height) {
+  Camera camera;
+  camera.focal = focal_prior;
+  camera.width = width;
+  camera.height = height;
+  camera.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+  return camera;
+}
+
+// The placeholder of a calibration stopped before its first solve.
+Camera FallbackCamera(const CalibrationOptions& options, int width, int height) {
+  return PlaceholderCamera(options.focal_prior > 0.0 ? options.focal_prior
+                                                     : DefaultFocal(width, height),
+                           width, height);
+}
+
 // No start: a finite placeholder camera and the reason.
 bool FailWithoutStart(double focal_prior, int width, int height, CalibrationSummary* summary) {
-  summary->camera.focal = focal_prior;
-  summary->camera.width = width;
-  summary->camera.height = height;
-  summary->camera.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+  summary->camera = PlaceholderCamera(focal_prior, width, height);
   summary->solve.termination = Termination::kFailure;
   summary->solve.message =
       "no camera with the object in front matches the drawn axis directions (a left-handed "
@@ -926,7 +965,9 @@ bool FailWithoutStart(double focal_prior, int width, int height, CalibrationSumm
 // refined; with them it is solved again so that they see that solve. Returns the start used.
 int RefineBestStart(const CalibrationOptions& options, const std::vector<Start>& starts,
                     CalibrationProblem* p, SolveSummary* solve) {
-  const ceres::Solver::Options solver_options = SolverOptions(options.max_iterations);
+  ceres::Solver::Options solver_options = SolverOptions(options.max_iterations);
+  StopCallback stop(options.stop_requested);
+  if (options.stop_requested) solver_options.callbacks.push_back(&stop);
   int best = -1;
   double best_cost = std::numeric_limits<double>::infinity();
   // One start: nothing to choose, the observed solve is the only one.
@@ -941,6 +982,10 @@ int RefineBestStart(const CalibrationOptions& options, const std::vector<Start>&
     p->SetStart(starts[k].camera);
     const SolveSummary attempt =
         p->problem.Solve(solver_options, "calibration", options.source, {});
+    if (attempt.termination == Termination::kUserStop) {  // no further start
+      *solve = attempt;
+      return k;
+    }
     const double cost = p->Cost();
     const Camera camera = p->Get();
     if (attempt.IsSolutionUsable() && std::isfinite(cost) && camera.IsFinite() &&
@@ -1069,6 +1114,11 @@ void Summarize(const CalibrationOptions& options, const CoordinateFrame& frame, 
 bool SolveFrame(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
                 int height, CalibrationSummary* summary) {
   *summary = CalibrationSummary();
+  if (StopRequested(options)) {
+    summary->camera = FallbackCamera(options, width, height);
+    summary->solve.termination = Termination::kUserStop;
+    return false;
+  }
   const CheckedInput input = CheckFrame(options, frame, width, height, &summary->warnings);
   const bool user_prior = options.focal_prior > 0.0;
   const double focal_prior = user_prior ? options.focal_prior : DefaultFocal(width, height);
@@ -1097,6 +1147,7 @@ bool SolveFrame(const CalibrationOptions& options, const CoordinateFrame& frame,
     summary->solve.message = "the solve produced non-finite parameters";
   }
   summary->camera = camera;
+  if (Stopped(*summary)) return false;  // nothing more: the caller ends the calibration
   p.Set(camera);
   Summarize(options, frame, lines, user_prior, focal_prior, &p, summary);
 
@@ -1161,7 +1212,7 @@ bool SolveWithNoiseWeights(const CalibrationOptions& options, const CoordinateFr
   CalibrationSummary current;
   bool ok = SolveFrame(round, frame, width, height, &current);
   std::vector<std::string> notes;
-  for (int k = 0; k < options.noise_rounds; ++k) {
+  for (int k = 0; k < options.noise_rounds && !Stopped(current); ++k) {
     round = NoiseWeighted(options, round, current, ok, &notes);
     // The reweighted rounds judge f's uncertainty with the user's prior width (only the
     // first, plain solve runs without it): a prior-only f's interval is that prior's.
@@ -1233,6 +1284,7 @@ struct SilhouetteSearch {
   Lines lines;    // the accepted edges (empty when none)
   bool found = false;
   std::vector<std::string> notes;
+  std::optional<CalibrationSummary> stopped;  // a round a stop ended
 };
 
 // The quiet rounds, from the plain quiet solution: group the silhouette edges by the current
@@ -1260,6 +1312,7 @@ SilhouetteSearch FindSilhouetteEdges(const CalibrationOptions& quiet, const Cali
     if (round > 0) with_lines.start_camera = search.camera;
     CalibrationSummary attempt;
     if (!internal::CalibrateFrame(with_lines, input.frame, input.width, input.height, &attempt)) {
+      if (Stopped(attempt)) search.stopped = attempt;
       break;
     }
     if (!AcceptSilhouetteRound(quiet, attempt, input.width, input.height)) {
@@ -1409,13 +1462,16 @@ bool CalibratePinhole(const CalibrationOptions& options, const CalibrationInput&
   quiet.max_focal_relative_sigma = 0.0;  // the rounds judge f as before the interval existed
   CalibrationSummary plain;
   if (!internal::CalibrateFrame(quiet, frame, input.width, input.height, &plain)) {
+    if (Stopped(plain)) return *summary = plain, false;
     return internal::CalibrateFrame(options, frame, input.width, input.height, summary);
   }
   SilhouetteSearch search = FindSilhouetteEdges(quiet, input, needed, plain);
+  if (search.stopped) return *summary = *search.stopped, false;
   CalibrationOptions final_options = options;
   final_options.start_camera = search.camera;
   if (search.found) final_options.extra_lines = search.lines;
   bool ok = internal::CalibrateFrame(final_options, frame, input.width, input.height, summary);
+  if (Stopped(*summary)) return false;
   if (!ok && search.found) {
     // The edges' full calibration failed where their quiet one did not: without them.
     search.notes.push_back(
@@ -1467,18 +1523,25 @@ bool CalibrateDistorted(const CalibrationOptions& options, const CalibrationInpu
     lens.focal = options.focal_prior;
   } else {
     CalibrationSummary raw;  // the first f: the raw annotation's
-    if (!CalibratePinhole(quiet, input, &raw)) return CalibratePinhole(options, input, summary);
+    if (!CalibratePinhole(quiet, input, &raw)) {
+      if (Stopped(raw)) return *summary = raw, false;
+      return CalibratePinhole(options, input, summary);
+    }
     lens.focal = raw.camera.focal;
   }
   int rounds = 1;
   for (; rounds < options.distortion_rounds && !options.hold_focal; ++rounds) {
     CalibrationSummary attempt;
-    if (!CalibratePinhole(quiet, Undistorted(input, lens), &attempt)) break;
+    if (!CalibratePinhole(quiet, Undistorted(input, lens), &attempt)) {
+      if (Stopped(attempt)) return *summary = attempt, false;
+      break;
+    }
     const double change = std::abs(attempt.camera.focal / lens.focal - 1.0);
     lens.focal = attempt.camera.focal;
     if (change < 1e-6) break;
   }
   const bool ok = CalibratePinhole(options, Undistorted(input, lens), summary);
+  if (Stopped(*summary)) return false;
   summary->distortion_corrected = true;
   summary->camera.distortion = options.distortion;
   summary->warnings.push_back(
@@ -1497,8 +1560,13 @@ bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
   assert(summary != nullptr && "Calibrate needs a summary to write to");
   std::string why;
   if (!options.IsValid(&why)) return FailOnOptions(why, summary);
-  if (HasDistortion(options.distortion)) return CalibrateDistorted(options, input, summary);
-  return CalibratePinhole(options, input, summary);
+  const bool ok = HasDistortion(options.distortion) ? CalibrateDistorted(options, input, summary)
+                                                    : CalibratePinhole(options, input, summary);
+  if (!Stopped(*summary)) return ok;
+  summary->solve.message =
+      "stopped on request (Cancel, Ctrl-C or an observer's stop): no camera was calibrated";
+  summary->warnings.clear();
+  return false;
 }
 
 std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,

@@ -9,6 +9,8 @@
 
 #include <doctest/doctest.h>
 
+#include "solver/calibration/stop_counter.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -718,17 +720,23 @@ TEST_CASE("extra lines from silhouettes resolve f when no parallel lines are ann
   CHECK(FocalError(summary.camera, truth) < 1e-3);
 }
 
-TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated") {
-  const Camera truth = OrbitCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
-  // Two box-like components (their projected outlines) and a cylinder-like one (two straight
-  // sides only: not box-like, must not count).
+// The outlines of two box-like components under `camera`.
+std::vector<Polygon2d> BoxSilhouettes(const Camera& camera) {
   std::vector<Polygon2d> silhouettes;
   for (const Cuboid& box : {Cuboid{Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d(1, 1, 1)},
                             Cuboid{Eigen::Vector3d(0.3, -0.2, 1.2), Eigen::Vector3d(0.6, 0.4, 0.4)}}) {
     Polygon2d corners;
-    for (const Eigen::Vector3d& corner : box.Corners()) corners.push_back(truth.Project(corner));
+    for (const Eigen::Vector3d& corner : box.Corners()) corners.push_back(camera.Project(corner));
     silhouettes.push_back(internal::ConvexHull(corners));
   }
+  return silhouettes;
+}
+
+TEST_CASE("silhouettes of boxes resolve f when no parallel lines are annotated") {
+  const Camera truth = OrbitCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
+  // Two box-like components (their projected outlines) and, below, a cylinder-like one (two
+  // straight sides only: not box-like, must not count).
+  const std::vector<Polygon2d> silhouettes = BoxSilhouettes(truth);
   CalibrationOptions options;
   CalibrationSummary plain;
   REQUIRE(internal::CalibrateFrame(options, RenderFrame(truth), kWidth, kHeight, &plain));
@@ -885,6 +893,74 @@ TEST_CASE("calibration reports every iteration to observers with named terms and
   REQUIRE(trace.iterations.size() >= 2);
   CHECK(trace.iterations.back().parameters[0] == doctest::Approx(summary.camera.focal));
   CHECK(trace.summary.termination == summary.solve.termination);
+}
+
+// The silhouette calibration (quiet plain solve, edge rounds, noise rounds, the observed final
+// solve, and a fallback without the edges when that one fails) on two boxes, 1 px noise.
+CalibrationInput NoisyBoxes(unsigned seed) {
+  const Camera truth = OrbitCamera(1300.0, 120 * kDeg, 15 * kDeg, 4.0, 2 * kDeg);
+  CoordinateFrame frame = RenderFrame(truth);
+  std::mt19937 rng(seed);
+  AddNoise(1.0, &rng, &frame);
+  return {frame, BoxSilhouettes(truth), kWidth, kHeight};
+}
+
+constexpr char kStoppedMessage[] =
+    "stopped on request (Cancel, Ctrl-C or an observer's stop): no camera was calibrated";
+
+TEST_CASE("an observer's stop ends the whole calibration: no fallback solve runs after it") {
+  const CalibrationInput input = NoisyBoxes(3);
+  CalibrationOptions options;
+  CalibrationSummary full;
+  REQUIRE(Calibrate(options, input, &full));
+  REQUIRE(full.focal_source == FocalSource::kSilhouettes);  // the path with the most solves
+  for (bool distorted : {false, true}) {
+    INFO("distorted: ", distorted);
+    testing::StopAtFirstIteration stopper;
+    options.observers = {&stopper};
+    if (distorted) options.distortion = {0.01, 0.0, 0.0, 0.0, 0.0};
+    CalibrationSummary summary;
+    CHECK_FALSE(Calibrate(options, input, &summary));
+    CHECK(summary.solve.termination == Termination::kUserStop);
+    CHECK(summary.solve.message == kStoppedMessage);
+    CHECK(summary.camera.IsFinite());
+    // One observed solve, stopped at its first iteration (and its final record); before the
+    // fix the failed final solve was retried without the edges: a second start.
+    CHECK(stopper.starts == 1);
+    CHECK(stopper.iterations == 2);
+    CHECK(stopper.finishes == 1);
+  }
+}
+
+TEST_CASE("stop_requested ends the quiet starts and rounds at once: it is not polled again") {
+  const CalibrationInput input = NoisyBoxes(4);
+  // Stops at the n-th poll: 1 before the first solve, later ones inside the quiet solves
+  // (every iteration of every start polls) or in the observed final one.
+  for (int stop_at : {1, 2, 5, 12, 40}) {
+    INFO("stop at poll ", stop_at);
+    int polls = 0;
+    CalibrationOptions options;
+    TraceRecorder recorder;
+    options.observers = {&recorder};
+    options.stop_requested = [&polls, stop_at] { return ++polls >= stop_at; };
+    CalibrationSummary summary;
+    CHECK_FALSE(Calibrate(options, input, &summary));
+    CHECK(summary.solve.termination == Termination::kUserStop);
+    CHECK(summary.solve.message == kStoppedMessage);
+    CHECK(summary.warnings.empty());
+    CHECK(summary.camera.IsFinite());
+    CHECK(polls == stop_at);  // nothing ran after the stop to poll again
+  }
+  // Never true: the same calibration as without it, polled at every iteration.
+  int polls = 0;
+  CalibrationOptions options;
+  options.stop_requested = [&polls] { return ++polls < 0; };
+  CalibrationSummary polled, plain;
+  REQUIRE(Calibrate(options, input, &polled));
+  options.stop_requested = nullptr;
+  REQUIRE(Calibrate(options, input, &plain));
+  CHECK(polled.camera.focal == plain.camera.focal);
+  CHECK(polls > 40);  // the quiet work polled too: every stop_at above was reachable
 }
 
 TEST_CASE("bad coordinate frames are rejected with a message naming the shape") {

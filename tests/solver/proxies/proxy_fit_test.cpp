@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "solver/calibration/stop_counter.h"
 #include "solver/proxies/proxy_test_scenes.h"
 #include "viewaware/proxies.h"
 #include "viewaware/trace.h"
@@ -158,12 +159,22 @@ std::vector<Cuboid> SlideAlongRays(const Camera& camera, const std::vector<testi
   return slid;
 }
 
-TEST_CASE("proxy_fit: an exact synthetic chair is recovered and its structure terms go to ~0") {
-  const Camera camera = testing::ChairCamera();
-  const auto parts = testing::ChairParts();
+// The exact synthetic chair, its initial cuboids slid along their rays (seed 7, up to 8 %).
+struct SlidChair {
+  Camera camera = testing::ChairCamera();
+  std::vector<testing::TruePart> parts = testing::ChairParts();
   ImageObject object = testing::MakeObject(camera, parts);
-  const CategorySpec spec = testing::ChairSpec();
-  const std::vector<Cuboid> initial = SlideAlongRays(camera, parts, 7, 0.08);
+  CategorySpec spec = testing::ChairSpec();
+  std::vector<Cuboid> initial = SlideAlongRays(camera, parts, 7, 0.08);
+};
+
+TEST_CASE("proxy_fit: an exact synthetic chair is recovered and its structure terms go to ~0") {
+  SlidChair chair;
+  const Camera& camera = chair.camera;
+  const auto& parts = chair.parts;
+  ImageObject& object = chair.object;
+  const CategorySpec& spec = chair.spec;
+  const std::vector<Cuboid>& initial = chair.initial;
   ProxyFitOptions options;
   options.spec = &spec;
   options.initial = &initial;
@@ -266,6 +277,27 @@ TEST_CASE("proxy_fit: a rejected step appears in the trace as rejected") {
   CHECK(rejected);
   CHECK(trace.header.stage == "proxy_fit");
   CHECK(trace.header.terms.size() == 3);
+}
+
+TEST_CASE("proxy_fit: an observer's stop ends the fit at once, no cuboid written") {
+  SlidChair chair;
+  const Camera& camera = chair.camera;
+  ImageObject& object = chair.object;
+  const CategorySpec& spec = chair.spec;
+  const std::vector<Cuboid>& initial = chair.initial;
+  testing::StopAtFirstIteration stopper;
+  ProxyFitOptions options;
+  options.spec = &spec;
+  options.initial = &initial;
+  options.observers = {&stopper};
+  ProxyFitSummary summary;
+  CHECK_FALSE(FitProxies(options, camera, &object, &summary));
+  CHECK(summary.solve.termination == Termination::kUserStop);
+  CHECK_FALSE(summary.IsSolutionUsable());
+  CHECK(stopper.starts == 1);
+  CHECK(stopper.iterations == 2);  // the stop and the final record: no further step
+  CHECK(summary.solve.iterations <= 1);
+  for (const Component& component : object.components) CHECK_FALSE(component.proxy.has_value());
 }
 
 int CountBlocks(const TraceHeader& header, const std::string& constraint) {

@@ -34,6 +34,10 @@ class Calibration : public Stage {
     auto out = std::make_unique<CalibrationOutput>();
     CalibrationOptions options = input.options;
     options.observers = observers;
+    // Cancel ends the quiet starts and rounds too, which the observers do not see.
+    if (const std::atomic<bool>* cancel = input.cancel) {
+      options.stop_requested = [cancel] { return cancel->load(); };
+    }
     if (options.source.empty()) options.source = input.object.source_path;
     try {
       // The CLI's entry point (`viewaware calibrate` / `fit`): silhouette edges included, so
@@ -73,15 +77,27 @@ std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
   return input;
 }
 
+bool Stopped(const CalibrationOutput& output) {
+  return output.summary.solve.termination == Termination::kUserStop;
+}
+
 void Apply(AppState* state, const StageOutput& output) {
   const CalibrationOutput& calibration = As<CalibrationOutput>(output);
+  CalibrationData& data = CalibrationState(state);
+  const bool stopped = Stopped(calibration);
+  if (KeepLastFinished(state, kCalibrationStage, stopped,
+                       stopped ? nullptr : std::make_shared<CalibrationOutput>(calibration),
+                       &data.finished)) {
+    return;
+  }
   if (calibration.usable) state->camera = calibration.summary.camera;
-  CalibrationState(state).valley_dirty = true;
+  data.valley_dirty = true;
 }
 
 void Reset(AppState* state) {
   state->camera.reset();
   CalibrationState(state).valley_dirty = true;
+  CalibrationState(state).finished = FinishedSolve();
 }
 
 DecodedRecord Decode(const AppState& state, const StageSlot& slot, int iteration) {
@@ -438,7 +454,25 @@ const CalibrationData& CalibrationState(const AppState& state) {
 }
 
 const CalibrationOutput* CalibrationResult(const AppState& state) {
-  return state.output<CalibrationOutput>(kCalibrationStage);
+  const CalibrationOutput* output = state.output<CalibrationOutput>(kCalibrationStage);
+  if (output == nullptr || !Stopped(*output)) return output;
+  return static_cast<const CalibrationOutput*>(CalibrationState(state).finished.output.get());
+}
+
+bool KeepLastFinished(AppState* state, const char* stage, bool stopped,
+                      std::shared_ptr<const StageOutput> output, FinishedSolve* last) {
+  StageSlot& slot = state->slot(stage);
+  if (!stopped) {
+    last->trace = slot.trace;
+    last->output = std::move(output);
+    return false;
+  }
+  slot.trace = last->trace;
+  slot.iteration = std::max(0, static_cast<int>(slot.trace.iterations.size()) - 1);
+  slot.follow = true;
+  PostMessage(state, std::string(stage) + ": cancelled; the " +
+                         (last->output ? "last finished solve stays on screen" : "view is as before"));
+  return true;
 }
 
 void CalibrationInputChanged(AppState* state) {

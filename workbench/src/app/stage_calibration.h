@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,18 @@ struct CalibrationOutput : StageOutput {
   CalibrationSummary summary;  // camera, focal source, residuals, fitted circles
 };
 
+// A stage's last finished solve (not cancelled): its trace and a copy of its output. A Cancel
+// leaves the workbench as it was: the camera, the cuboids, and this trace back on screen.
+struct FinishedSolve {
+  Trace trace;
+  std::shared_ptr<const StageOutput> output;  // null before the first finished solve
+};
+// Called by a stage's apply. A stopped solve (Cancel): puts `last`'s trace back in the slot of
+// `stage`, posts "STAGE: cancelled ..." and returns true (apply then changes nothing). Else the
+// slot's trace and `output` (a copy of the finished output) become `last`; returns false.
+bool KeepLastFinished(AppState* state, const char* stage, bool stopped,
+                      std::shared_ptr<const StageOutput> output, FinishedSolve* last);
+
 // The stage's state in its slot: options and the calibration tab's state.
 struct CalibrationData : StageData {
   CalibrationOptions options;
@@ -45,11 +58,12 @@ struct CalibrationData : StageData {
   std::vector<double> valley_interval_costs;
   viz::LinePlotState valley_plot;
   bool valley_dirty = true;
+  FinishedSolve finished;  // what a cancelled calibration leaves on screen
 };
 
 CalibrationData& CalibrationState(AppState* state);
 const CalibrationData& CalibrationState(const AppState& state);
-// The last finished calibration's output, or null.
+// The last finished calibration's output (a cancelled one's predecessor), or null.
 const CalibrationOutput* CalibrationResult(const AppState& state);
 
 // The camera of a calibration trace at an iteration (blocks focal, rotation, translation).

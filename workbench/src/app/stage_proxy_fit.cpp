@@ -51,6 +51,7 @@ class ProxyFit : public Stage {
                     summary.after.total());
       out->brief_report = ClockFreeReport(kProxyFitStage, summary.solve) + energies;
     }
+    out->stopped = summary.solve.termination == Termination::kUserStop;
     for (const ProxyInit& init : summary.init) out->initial.push_back(init.cuboid);
     out->init = summary.init;
     if (out->usable) {
@@ -87,10 +88,20 @@ std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
 }
 
 void Apply(AppState* state, const StageOutput& output) {
-  ProxyFitState(state).initial_cuboids = As<ProxyFitOutput>(output).initial;
+  const ProxyFitOutput& fit = As<ProxyFitOutput>(output);
+  ProxyFitData& data = ProxyFitState(state);
+  if (KeepLastFinished(state, kProxyFitStage, fit.stopped,
+                       fit.stopped ? nullptr : std::make_shared<ProxyFitOutput>(fit),
+                       &data.finished)) {
+    return;
+  }
+  data.initial_cuboids = fit.initial;
 }
 
-void Reset(AppState* state) { ProxyFitState(state).initial_cuboids.clear(); }
+void Reset(AppState* state) {
+  ProxyFitState(state).initial_cuboids.clear();
+  ProxyFitState(state).finished = FinishedSolve();
+}
 
 // The cuboids at the cursor, else the initial cuboids; the parameter blocks' names.
 DecodedRecord Decode(const AppState& state, const StageSlot& slot, int iteration) {
@@ -377,7 +388,9 @@ const ProxyFitData& ProxyFitState(const AppState& state) {
 }
 
 const ProxyFitOutput* ProxyFitResult(const AppState& state) {
-  return state.output<ProxyFitOutput>(kProxyFitStage);
+  const ProxyFitOutput* output = state.output<ProxyFitOutput>(kProxyFitStage);
+  if (output == nullptr || !output->stopped) return output;
+  return static_cast<const ProxyFitOutput*>(ProxyFitState(state).finished.output.get());
 }
 
 std::vector<Cuboid> CuboidsAt(const Trace& trace, int iteration) {

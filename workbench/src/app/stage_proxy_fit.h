@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/stage.h"
+#include "app/stage_calibration.h"
 
 #include "viewaware/proxies.h"
 #include "viewaware/trace.h"
@@ -24,12 +25,14 @@ struct ProxyFitOutput : StageOutput {
   std::vector<ProxyInit> init;  // how each initial cuboid was lifted
   std::vector<Cuboid> initial;  // the initial cuboids
   std::vector<Cuboid> proxies;  // the result (when usable)
+  bool stopped = false;         // Cancel ended it: apply keeps the last finished fit
 };
 
 // The stage's state in its slot.
 struct ProxyFitData : StageData {
   ProxyFitOptions options;              // spec / initial / observers are set by the stage
-  std::vector<Cuboid> initial_cuboids;  // of the last solve, until reset
+  std::vector<Cuboid> initial_cuboids;  // of the last finished solve, until reset
+  FinishedSolve finished;               // what a cancelled fit leaves on screen
   // The Parameters tab's cuboid table last frame: scrolled sideways (its columns' widest words
   // wider than the inspector), else every column in view.
   bool cuboid_table_scrolls = false;
@@ -39,7 +42,7 @@ ProxyFitData& ProxyFitState(AppState* state);
 const ProxyFitData& ProxyFitState(const AppState& state);
 // wf, wu, wp as the paper gives them (0.03, 10, 3) and every constraint on.
 void ResetToPaperWeights(AppState* state);
-// The last finished fit's output, or null.
+// The last finished fit's output (a cancelled one's predecessor), or null.
 const ProxyFitOutput* ProxyFitResult(const AppState& state);
 
 // The cuboids of a proxy_fit trace at an iteration (parameters decoded by the labels

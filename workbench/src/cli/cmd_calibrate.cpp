@@ -3,12 +3,15 @@
 // Coordinate-frame calibration of one LabelMe annotation (App. A.1). --json prints one
 // object: {"camera" (as in *.truth.json), "focal_source", "focal_determined",
 // "min_singular_value", "min_singular_value_no_prior", "residuals", "summary", "warnings"};
-// the brief report goes to stderr. Exit 0 ok, 1 not converged / unusable, 2 bad input.
+// the brief report goes to stderr. Exit 0 ok, 1 not converged / unusable / cancelled (Ctrl-C:
+// the calibration ends at once, nothing is written), 2 bad input.
+#include <atomic>
 #include <cstdio>
 #include <memory>
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/progress.h"
 #include "viewaware/calibration.h"
 #include "viewaware/json_writers.h"
 #include "viewaware/trace.h"
@@ -46,7 +49,16 @@ int RunCalibrate(const CalibrateArgs& args) {
     input.width = AnnotationImage(annotation).width;
     input.height = AnnotationImage(annotation).height;
   }
+  // Ctrl-C stops every solve of the calibration, the quiet starts and rounds included.
+  const InterruptScope interrupt;
+  const std::atomic<bool>* interrupted = interrupt.flag();
+  options.stop_requested = [interrupted] { return interrupted->load(); };
   const bool usable = Calibrate(options, input, &summary);
+  if (summary.solve.termination == Termination::kUserStop) {
+    std::fprintf(stderr, "%s: calibration cancelled (Ctrl-C); nothing written\n",
+                 args.path.c_str());
+    return kExitUnusable;
+  }
   if (!args.trace_path.empty()) WriteTraces(args.trace_path, {recorder.trace()});
   std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
   if (args.json) std::printf("%s\n", CalibrationSummaryToJson(summary).dump(2).c_str());

@@ -2,6 +2,9 @@
 //                         [--weights fit=0.03,unary=10,pair=3]
 //                         [--trace T.jsonl] [--json] [--out FITTED.json]
 // Calibrates the coordinate frame, then fits the structure-aware cuboid proxies (§3.2).
+// Ctrl-C ends the calibration or the fit at once: nothing is written (no trace, no --out),
+// exit 1.
+#include <atomic>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/progress.h"
 #include "viewaware/calibration.h"
 #include "viewaware/json_writers.h"
 #include "viewaware/labelme.h"
@@ -24,6 +28,24 @@ nlohmann::json Vector3ToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v
 
 nlohmann::json EnergiesToJson(const ProxyEnergies& e) {
   return {{"fit", e.fit}, {"unary", e.unary}, {"pair", e.pair}, {"total", e.total()}};
+}
+
+// Stops the proxy fit's solve once Ctrl-C was pressed.
+class InterruptObserver : public SolverObserver {
+ public:
+  explicit InterruptObserver(const std::atomic<bool>* flag) : flag_(flag) {}
+  ObserverAction OnIteration(const IterationRecord&) override {
+    return flag_->load() ? ObserverAction::kStop : ObserverAction::kContinue;
+  }
+
+ private:
+  const std::atomic<bool>* flag_;
+};
+
+// The message of a cancelled step; exit 1.
+int Cancelled(const std::string& file, const char* step) {
+  std::fprintf(stderr, "%s: %s cancelled (Ctrl-C); nothing written\n", file.c_str(), step);
+  return kExitUnusable;
 }
 
 struct FitArgs {
@@ -52,8 +74,14 @@ int RunFit(const FitArgs& args) {
   ApplyFocal(args.focal, &calibration);
   TraceRecorder calibration_trace, fit_trace;
   if (!args.trace.empty()) calibration.observers.push_back(&calibration_trace);
+  const InterruptScope interrupt;
+  const std::atomic<bool>* interrupted = interrupt.flag();
+  calibration.stop_requested = [interrupted] { return interrupted->load(); };
   CalibrationSummary calibrated;
   const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
+  if (calibrated.solve.termination == Termination::kUserStop) {
+    return Cancelled(args.file, "calibration");
+  }
   std::fprintf(stderr, "%s\n", calibrated.BriefReport().c_str());
   if (!calibrated_ok) {
     if (!args.trace.empty()) WriteTraces(args.trace, {calibration_trace.TakeTrace()});
@@ -64,9 +92,12 @@ int RunFit(const FitArgs& args) {
 
   fit.spec = &spec;
   fit.source = args.file;
-  if (!args.trace.empty()) fit.observers.push_back(&fit_trace);
+  InterruptObserver stop(interrupted);
+  fit.observers.push_back(&stop);
+  if (!args.trace.empty()) fit.observers.push_back(&fit_trace);  // last: keeps the header
   ProxyFitSummary summary;
   const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
+  if (summary.solve.termination == Termination::kUserStop) return Cancelled(args.file, "fit");
   std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
   if (!args.trace.empty()) {
     WriteTraces(args.trace, {calibration_trace.TakeTrace(), fit_trace.TakeTrace()});
