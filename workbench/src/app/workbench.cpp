@@ -240,7 +240,11 @@ bool Workbench::ShouldClose(bool wait) {
     return context_->PollEvents();
   }
   settle_frames_ = kSettleFrames;
-  return context_->WaitEvents(NextTimedChange(*state_));
+  // Idle: only a message on the status bar changes on its own (it fades); without one, sleep
+  // until an event. No job can end unseen: a running one keeps Animating() true (its flag is
+  // set on this thread before it starts), and only an event starts one.
+  constexpr double kUntilAnEvent = 1e7;  // seconds (glfwWaitEventsTimeout needs a finite one)
+  return context_->WaitEvents(RecentMessage(*state_) ? NextTimedChange(*state_) : kUntilAnEvent);
 }
 
 void WriteStateReport(const std::string& path, const Workbench& workbench) {
