@@ -50,18 +50,16 @@ TEST_CASE("random input in a real window: no crash, no hang, bounded memory, pan
   std::map<std::string, std::string> result = ReadResult(dir + "/result.txt");
   INFO("driver status " << status << "; see " << dir << " (result.txt, workbench.log)");
   CHECK(result["exit_status"] == "0");  // no crash, no hang (a hung UI is killed: "hung")
-  // Open defect (issue 13's note): in about one run in five on a loaded machine the
-  // workbench quits by itself, with status 0, part-way through the events; its log says which
-  // way the quit came ("quit: ..."). A clean quit is neither a crash nor a hang: reported,
-  // not failed, until it is understood.
-  if (result["alive"] == "0" && result["exit_status"] == "0") {
+  // The workbench must not quit by itself part-way (it did in about one run in five on a
+  // loaded machine: a key pressed while Ctrl+ presses still replayed was read as Ctrl+Q;
+  // app_window_test's replay session reproduces it). Its log says which way a quit came.
+  if (result["alive"] == "0") {
     const std::string log = ReadFileToString(dir + "/workbench.log");
     const size_t at = log.find("quit: ");
-    WARN_MESSAGE(false, "the workbench quit by itself after " << result["events_sent"]
-                            << " events ("
-                            << (at == std::string::npos ? std::string("no quit line")
-                                                        : log.substr(at, log.find('\n', at) - at))
-                            << ")");
+    FAIL_CHECK("the workbench quit by itself after " << result["events_sent"] << " events ("
+               << (at == std::string::npos ? std::string("no quit line")
+                                           : log.substr(at, log.find('\n', at) - at))
+               << ")");
     return;
   }
   CHECK(result["events_sent"] == std::to_string(events));

@@ -147,6 +147,31 @@ bool RunWindowSession(const std::string& dir, const std::string& session) {
   return std::system(command.c_str()) == 0;
 }
 
+// Thirty Ctrl+A pressed in one batch replay one a frame (ImGuiFrame::ReplayKeyPresses); Q,
+// pressed alone 0.1 s later (a few frames into the replay) and held, must not be read with
+// their Ctrl: it was Ctrl+Q, and the workbench quit (the random-input test's self-quit).
+constexpr const char* kReplaySession = R"sh(
+start "$1"
+xdotool mousemove 640 790; settle
+xdotool keydown ctrl key a a a a a a a a a a a a a a a a a a a a a a a a a a a a a a keyup ctrl \
+    sleep 0.1 keydown q sleep 0.5 keyup q
+settle
+if kill -0 $pid 2> /dev/null; then echo 1 > alive.txt; else echo 0 > alive.txt; fi
+quit
+)sh";
+
+TEST_CASE("a key pressed while earlier presses replay keeps its own modifiers: Q is not Ctrl+Q") {
+  if (!testing::HavePrograms("Xvfb xdotool import")) {
+    MESSAGE("Xvfb, xdotool or ImageMagick import missing: skipped");
+    return;
+  }
+  const std::string dir = testing::FreshDir("app_window_replay");
+  REQUIRE(RunWindowSession(dir, kReplaySession));
+  INFO(ReadFileToString(dir + "/workbench.log"));
+  CHECK(ReadFileToString(dir + "/alive.txt") == "1\n");  // not quit by Q
+  CHECK(ReadFileToString(dir + "/quit.txt") == "ctrl+q\n");  // a real Ctrl+Q still quits
+}
+
 TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as a user expects") {
   if (!testing::HavePrograms("Xvfb xdotool import")) {
     MESSAGE("Xvfb, xdotool or ImageMagick import missing: skipped");

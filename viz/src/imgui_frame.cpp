@@ -68,22 +68,32 @@ void ImGuiFrame::BeginFrame(int width, int height, const InputState& input) {
 
 // A key pressed and released within one batch of events is down for one frame (ImGui 1.86
 // reads key state, not key events), then up again at the next; one such press a frame, with
-// its own modifiers (Ctrl+Z then Q in one batch is not Ctrl+Q).
+// its own modifiers (Ctrl+Z then Q in one batch is not Ctrl+Q). A key whose press still waits
+// its turn stays up until then, even when held: else, pressed while earlier presses replay,
+// it would be read with their modifiers (Ctrl+A replaying as Q goes down was Ctrl+Q: the
+// random-input test's workbench quit by itself).
 void ImGuiFrame::ReplayKeyPresses() {
   ImGuiIO& io = ImGui::GetIO();
+  auto* window = static_cast<GLFWwindow*>(context_->native_window());
   const int count = IM_ARRAYSIZE(io.KeysDown);
-  for (int key : replayed_keys_) io.KeysDown[key] = false;
+  // Last frame's replayed keys as they are now: up, or still held.
+  for (int key : replayed_keys_) io.KeysDown[key] = glfwGetKey(window, key) == GLFW_PRESS;
   replayed_keys_.clear();
-  for (const KeyPress& press : context_->TakeKeyPresses()) pending_keys_.push_back(press);
+  for (const KeyPress& press : context_->TakeKeyPresses()) {
+    if (press.key >= 0 && press.key < count) pending_keys_.push_back(press);
+  }
   bool ctrl = false, shift = false;
-  while (!pending_keys_.empty()) {
+  if (!pending_keys_.empty()) {
     const KeyPress press = pending_keys_.front();
     pending_keys_.pop_front();
-    if (press.key < 0 || press.key >= count || io.KeysDown[press.key]) continue;  // still held
     io.KeysDown[press.key] = true;
     replayed_keys_.push_back(press.key);
     ctrl = press.ctrl, shift = press.shift;
-    break;
+  }
+  for (const KeyPress& waiting : pending_keys_) {
+    if (replayed_keys_.empty() || waiting.key != replayed_keys_.front()) {
+      io.KeysDown[waiting.key] = false;
+    }
   }
   const bool held_ctrl = io.KeysDown[GLFW_KEY_LEFT_CONTROL] || io.KeysDown[GLFW_KEY_RIGHT_CONTROL];
   const bool held_shift = io.KeysDown[GLFW_KEY_LEFT_SHIFT] || io.KeysDown[GLFW_KEY_RIGHT_SHIFT];
