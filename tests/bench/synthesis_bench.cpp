@@ -4,6 +4,13 @@
 //                        drawn from the network learnt on them (ancestral sampling, each
 //                        drawn component missing the PDM entries a real one of its viewpoint
 //                        misses), so the structure to find stays the same as K grows.
+//                        em_iterations: E-steps of every restart of every candidate. EM on an
+//                        over-parameterised candidate crawls at a rate that tends to 1 as K
+//                        grows; such candidates are abandoned once they cannot beat the
+//                        current J (EmOptions::target_bic), else these grew with K.
+//   BM_TrainSampled/42   the search on 42 observations drawn like those of BM_Train/420:
+//                        the like-for-like small point of the scaling (sampled data are less
+//                        separated than the real chairs, and EM needs more iterations on them).
 //   BM_FitBn/K           one MAP-EM (restarts included) at the structure chosen on the 42
 //                        chairs, on the same data: the cost per candidate, which must be
 //                        linear in K (the counter us_per_obs_iteration stays flat).
@@ -86,12 +93,12 @@ const ChairNetwork& LearntOnChairs() {
   return network;
 }
 
-// K = 42: the chairs themselves. Else K observations sampled from the network learnt on
-// them; each sampled component takes the missing (NaN) pattern of a real component of its
+// K = 42 and `real`: the chairs themselves. Else K observations sampled from the network
+// learnt on them; each sampled component takes the missing (NaN) pattern of a real component of its
 // type and viewpoint, as the features of a real image would have.
-TrainingSet SampledChairs(int K) {
+TrainingSet SampledChairs(int K, bool real = true) {
   const TrainingSet& chairs = ChairFeatures();
-  if (K == static_cast<int>(chairs.observations.size())) return chairs;
+  if (real && K == static_cast<int>(chairs.observations.size())) return chairs;
   TrainingSet data = testing::SampleTrainingSet(LearntOnChairs().model, K, 11);
   data.category = chairs.category;
   std::mt19937_64 rng(13);
@@ -146,6 +153,9 @@ void RunSearch(const TrainingSet& data, benchmark::State& state) {
 
 void BM_Train(benchmark::State& state) { RunSearch(SampledChairs(static_cast<int>(state.range(0))), state); }
 BENCHMARK(BM_Train)->Arg(42)->Arg(420)->Arg(4200)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_TrainSampled(benchmark::State& state) { RunSearch(SampledChairs(static_cast<int>(state.range(0)), false), state); }
+BENCHMARK(BM_TrainSampled)->Arg(42)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_FitBn(benchmark::State& state) {
   const TrainingSet data = SampledChairs(static_cast<int>(state.range(0)));

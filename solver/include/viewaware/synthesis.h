@@ -29,8 +29,9 @@
 // - Dirichlet(alpha) priors on every CPT row (alpha = 2: add-one smoothing).
 #pragma once
 
-#include <cstdint>
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -161,12 +162,24 @@ struct EmOptions {
   // Not owned, may be null: a model fitted to the same data whose structure has one value
   // fewer of R or of one S_l (the structure search's current best). The odd restarts then
   // start from its most probable labels with one value of the grown variable split in two
-  // (restart 1 its largest, 3 its second largest, ...), the even ones cold (k-means++).
-  // Without it, every restart is cold.
+  // (restart 1 its largest, 3 its second largest, ...), the even ones cold (per-type
+  // clusterings of C_l, then R on them; bn_em.cpp). Without it, every restart is cold.
   const BnModel* warm_start = nullptr;
   // Not owned, may be null: restart 0 starts from this assignment (of the structure being
   // fitted), e.g. the generator's truth, to see what J the true structure reaches.
   const BnAssignment* start = nullptr;
+  // The J to beat (the structure search's current best; -inf: none). From iteration 3 on, a
+  // restart is abandoned once it cannot matter: its ln P(O | theta) plus its largest objective
+  // gain of the last 10 iterations for every iteration left of max_iterations (EM's gains
+  // mostly shrink, so this rarely underestimates what the restart reaches) stays more than
+  // abandon_margin below the ln P(O | theta) that J = target_bic needs (target_bic + ½ m ln K),
+  // or below the best earlier restart's (the restart kept is the one with the highest). Why:
+  // on an over-parameterised candidate (a value of R or S_l more than the data hold) EM
+  // crawls along the redundant value at a rate that tends to 1 as K grows (its likelihood is
+  // flat there, the prior's curvature does not grow with K), so its iterations grew with K;
+  // these are the candidates BIC rejects by far (the penalty grows with ln K, their gain not).
+  double target_bic = -std::numeric_limits<double>::infinity();
+  double abandon_margin = 25.0;  // nats, >= 0 (infinity: never abandon)
 
   bool IsValid(std::string* why) const;
 };
@@ -178,6 +191,7 @@ struct EmSummary {
   std::vector<double> objective;  // ln P(O|theta) + ln P(theta) per iteration, best restart
   std::vector<double> restart_objectives;  // final objective of each restart
   int iterations_all_restarts = 0;         // E-steps over every restart (the cost of the fit)
+  int abandoned_restarts = 0;              // stopped early by target_bic (see EmOptions)
 };
 
 // Fits theta_G = argmax P(O | G, theta) P(theta | G). The observers see the best restart's

@@ -242,12 +242,30 @@ struct Run {
   BnModel model;
   std::vector<IterationRecord> records;  // objective in cost (negated), terms
   std::vector<double> objective;
-  bool converged = false;
+  bool converged = false, abandoned = false;
   double log_likelihood = 0.0, log_prior = 0.0;
 };
 
+// EmOptions::target_bic: from this iteration on, a restart may be abandoned, its reach
+// judged by its largest gain of the last kGainWindow iterations.
+constexpr int kAbandonFrom = 3;
+constexpr int kGainWindow = 10;
+
+// What the restart could still reach within its iteration budget: ln P(O | theta) plus its
+// largest recent objective gain for every iteration left (see EmOptions::target_bic).
+double Reach(const EmOptions& options, const Run& run) {
+  const int iteration = static_cast<int>(run.objective.size()) - 1;
+  double gain = 0.0;
+  for (int j = std::max(1, iteration - kGainWindow + 1); j <= iteration; ++j) {
+    gain = std::max(gain, run.objective[j] - run.objective[j - 1]);
+  }
+  return run.log_likelihood + gain * (options.max_iterations - 1 - iteration);
+}
+
+// `floor`: the ln P(O | theta) the restart must be able to reach not to be abandoned (-inf:
+// never abandoned).
 Run RunEm(const EmOptions& options, const BnModel& base, const TrainingSet& data,
-          const PreparedData& prepared, const BnAssignment& initial, bool record) {
+          const PreparedData& prepared, const BnAssignment& initial, bool record, double floor) {
   const auto start = std::chrono::steady_clock::now();
   Run run;
   run.model = base;
@@ -279,6 +297,10 @@ Run RunEm(const EmOptions& options, const BnModel& base, const TrainingSet& data
       break;
     }
     if (iteration + 1 == options.max_iterations) break;
+    if (iteration >= kAbandonFrom && Reach(options, run) < floor - options.abandon_margin) {
+      run.abandoned = true;
+      break;
+    }
     bn_internal::MStep(data, prepared, stats, &run.model);
   }
   return run;
@@ -324,6 +346,8 @@ bool EmOptions::IsValid(std::string* why) const {
   if (!(mean_prior_weight > 0.0)) return fail("mean_prior_weight must be > 0");
   if (!(covariance_prior_weight > 0.0)) return fail("covariance_prior_weight must be > 0");
   if (!(covariance_prior_scale > 0.0)) return fail("covariance_prior_scale must be > 0");
+  if (std::isnan(target_bic)) return fail("target_bic must not be NaN (-inf: none)");
+  if (!(abandon_margin >= 0.0)) return fail("abandon_margin must be >= 0 (infinity: never abandon)");
   return true;
 }
 
@@ -380,6 +404,9 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
 
   const auto start = std::chrono::steady_clock::now();
   const bool record = !options.observers.empty();
+  // The ln P(O | theta) that reaches J = target_bic.
+  const double target_log_likelihood =
+      options.target_bic + 0.5 * FreeParameterCount(base) * std::log(static_cast<double>(K));
   Run best;
   *summary = EmSummary();
   for (int restart = 0; restart < options.restarts; ++restart) {
@@ -397,7 +424,9 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
       initial = SplitLabels(base, *options.warm_start, data, prepared, restart / 2, sizes_only, &rng);
     }
     if (!initial) initial = ColdLabels(base, data, prepared, sizes_only, &rng);
-    Run run = RunEm(options, base, data, prepared, *initial, record);
+    const double floor = restart == 0 ? target_log_likelihood : std::max(target_log_likelihood, best.log_likelihood);
+    Run run = RunEm(options, base, data, prepared, *initial, record, floor);
+    summary->abandoned_restarts += run.abandoned ? 1 : 0;
     summary->restart_objectives.push_back(run.objective.back());
     summary->iterations_all_restarts += static_cast<int>(run.objective.size());
     // EM climbs the MAP objective within a restart; among restarts we keep the highest
@@ -424,8 +453,11 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
     solve.message = "The objective is not finite: an observation has probability 0.";
   } else {
     solve.termination = best.converged ? Termination::kConvergence : Termination::kNoConvergence;
-    solve.message = std::string(best.converged ? "Objective gain below tolerance." : "Maximum number of iterations reached.") +
-                    " Best of " + std::to_string(options.restarts) + " restarts: " + std::to_string(summary->best_restart) + ".";
+    solve.message = best.converged  ? "Objective gain below tolerance."
+                    : best.abandoned ? "Abandoned: ln P(O|theta) cannot reach the J to beat."
+                                     : "Maximum number of iterations reached.";
+    solve.message += " Best of " + std::to_string(options.restarts) + " restarts: " + std::to_string(summary->best_restart) +
+                     (summary->abandoned_restarts > 0 ? " (" + std::to_string(summary->abandoned_restarts) + " abandoned)." : ".");
   }
   if (record) {
     // The best restart, replayed as one run (the observers may stop it: kUserStop).

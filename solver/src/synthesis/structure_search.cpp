@@ -10,6 +10,9 @@
 // from cold starts alone it often was (demo lamps: |S_pole| 2 -> 3 lost 35 nats; demo chairs
 // in generator version 3: |R| 2 -> 3 lost likelihood) and BIC then stopped early. A
 // candidate's J therefore depends on the step that first proposed it (it is fitted once).
+// A candidate only matters if it beats the J of where the search is, so its EM is abandoned
+// once it cannot (EmOptions::target_bic; its J is then the abandoned fit's, below that one):
+// but |R| + 1 while the search may be forced on from it, whose fit must be finished.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -72,10 +75,11 @@ struct Fitted {
 // Fits one structure, warm-started from `parent` (may be null); the observers (if any) are
 // replaced by a buffer.
 void FitCandidate(const StructureSearchOptions& options, const TrainingSet& data, int step,
-                  const BnModel* parent, Fitted* out) {
+                  const BnModel* parent, double target_bic, Fitted* out) {
   const int K = static_cast<int>(data.observations.size());
   EmOptions em = options.em;
   em.warm_start = parent;
+  em.target_bic = std::max(em.target_bic, target_bic);
   em.observers.clear();
   if (!options.em.observers.empty()) em.observers.push_back(&out->run);
   EmSummary summary;
@@ -140,11 +144,13 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
   // Fits the structures not seen yet (in parallel), replays their runs in order; returns each
   // one's candidate index.
   // parents[i]: the fitted model structures[i] is warm-started from (may be null).
+  // targets[i]: the J structures[i] must beat to matter (EmOptions::target_bic).
   auto evaluate = [&](const std::vector<BnStructure>& structures, int step,
-                      const std::vector<const BnModel*>& parents) {
+                      const std::vector<const BnModel*>& parents, const std::vector<double>& targets) {
     std::vector<int> index(structures.size(), -1);
     std::vector<std::unique_ptr<Fitted>> fresh;
     std::vector<const BnModel*> fresh_parents;
+    std::vector<double> fresh_targets;
     for (size_t i = 0; i < structures.size(); ++i) {
       for (size_t c = 0; c < summary->candidates.size(); ++c) {
         if (summary->candidates[c].structure == structures[i]) index[i] = static_cast<int>(c);
@@ -153,12 +159,13 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
       fresh.push_back(std::make_unique<Fitted>());
       fresh.back()->candidate.structure = structures[i];
       fresh_parents.push_back(parents[i]);
+      fresh_targets.push_back(targets[i]);
     }
     const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(fresh.size())));
     std::vector<std::thread> workers;
     for (int t = 0; t < threads; ++t) {
       workers.emplace_back([&, t] {
-        for (size_t i = t; i < fresh.size(); i += threads) FitCandidate(options, data, step, fresh_parents[i], fresh[i].get());
+        for (size_t i = t; i < fresh.size(); i += threads) FitCandidate(options, data, step, fresh_parents[i], fresh_targets[i], fresh[i].get());
       });
     }
     for (std::thread& worker : workers) worker.join();
@@ -200,7 +207,8 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
     }
     return chosen;
   };
-  int best = evaluate({current}, 0, {nullptr})[0];  // where the search is
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  int best = evaluate({current}, 0, {nullptr}, {kNone})[0];  // where the search is
   int chosen = best;                                 // the highest J seen
   int forced = 0;  // |R| + 1 steps taken since J last rose
   for (int step = 1; !stopped; ++step) {
@@ -211,7 +219,14 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
     }
     const bool r_grows = !neighbours.empty() && neighbours[0].r > current.r;
     const BnModel parent = models[best];  // models grows in evaluate
-    const std::vector<int> fitted = evaluate(neighbours, step, std::vector<const BnModel*>(neighbours.size(), &parent));
+    // A candidate matters only if it beats the current J (the search moves to one that does,
+    // the highest J seen is chosen), and its EM may stop once it cannot: but for |R| + 1
+    // while the search may still be forced to go on from it.
+    const double target = summary->candidates[best].bic;
+    std::vector<double> targets(neighbours.size(), target);
+    if (r_grows && forced < kRPatience) targets[0] = kNone;
+    const std::vector<int> fitted =
+        evaluate(neighbours, step, std::vector<const BnModel*>(neighbours.size(), &parent), targets);
     int step_best = best_of(fitted);
     if (!stopped && (step_best < 0 || !(summary->candidates[step_best].bic > summary->candidates[best].bic))) {
       // No single increment improves J: look two increments ahead before stopping, each pair
@@ -235,7 +250,7 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
       }
       std::vector<const BnModel*> parents;
       for (const BnModel& m : pair_parents) parents.push_back(&m);
-      step_best = best_of(evaluate(pairs, step, parents));
+      step_best = best_of(evaluate(pairs, step, parents, std::vector<double>(pairs.size(), target)));
     }
     if (stopped) break;
     if (step_best >= 0 && summary->candidates[step_best].bic > summary->candidates[best].bic) {

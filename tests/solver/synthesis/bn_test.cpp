@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "solver/synthesis/synthesis_test_data.h"
 #include "viewaware/synthesis.h"
@@ -230,6 +231,44 @@ TEST_CASE("EM reports its best restart to the observers as one run of stage em")
   FitBn(options, data, BnStructure{2, {2, 1}}, &again, &again_summary);
   CHECK(again_summary.objective == summary.objective);
   CHECK(summary.restart_objectives.size() == 4);
+}
+
+TEST_CASE("a restart that cannot reach the J to beat is abandoned after three iterations; without a target none is") {
+  const TrainingSet data = testing::RandomTrainingSet(80, 3, 2, 3, 3);
+  const BnStructure structure{3, {2, 3, 2}};
+  EmOptions options;
+  options.tolerance = 0.0;  // else a restart may converge before it is judged
+  BnModel model;
+  EmSummary full;
+  REQUIRE(FitBn(options, data, structure, &model, &full));
+  CHECK(full.abandoned_restarts == 0);
+  CHECK(full.iterations_all_restarts == 4 * options.max_iterations);
+  // A J no fit of this structure reaches: every restart stops at iteration 3 (4 E-steps).
+  options.target_bic = BicScore(full.log_likelihood, FreeParameterCount(model), 80) + 1e6;
+  EmSummary abandoned;
+  REQUIRE(FitBn(options, data, structure, &model, &abandoned));
+  CHECK(abandoned.abandoned_restarts == 4);
+  CHECK(abandoned.iterations_all_restarts == 4 * 4);
+  CHECK(abandoned.solve.termination == Termination::kNoConvergence);
+  CHECK(abandoned.solve.message.rfind("Abandoned: ln P(O|theta) cannot reach the J to beat. Best of 4 restarts: ", 0) == 0);
+  CHECK(abandoned.solve.message.find("(4 abandoned).") != std::string::npos);
+  CHECK(abandoned.log_likelihood < full.log_likelihood);
+  // A J already reached: no restart can be written off against it, but a later one that
+  // stays far below the best earlier restart can.
+  options.target_bic = -1e9;
+  EmSummary reachable;
+  REQUIRE(FitBn(options, data, structure, &model, &reachable));
+  CHECK(reachable.log_likelihood == doctest::Approx(full.log_likelihood).epsilon(1e-12));
+  options.abandon_margin = std::numeric_limits<double>::infinity();
+  options.target_bic = BicScore(full.log_likelihood, FreeParameterCount(model), 80) + 1e6;
+  EmSummary never;
+  REQUIRE(FitBn(options, data, structure, &model, &never));
+  CHECK(never.abandoned_restarts == 0);
+  CHECK(never.objective == full.objective);
+  options.abandon_margin = -1.0;
+  std::string why;
+  CHECK_FALSE(options.IsValid(&why));
+  CHECK(why == "EmOptions: abandon_margin must be >= 0 (infinity: never abandon)");
 }
 
 TEST_CASE("the free-parameter count of a small structure, counted by hand") {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "solver/synthesis/synthesis_test_data.h"
 #include "viewaware/synthesis.h"
@@ -78,6 +79,38 @@ TEST_CASE("BIC recovers the true domain sizes of a known network in at least 90 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("BIC recovery: %d / 20 seeds (%.2f s)\n", recovered, seconds);
   CHECK(recovered >= 18);
+}
+
+TEST_CASE("abandoning candidates that cannot beat the current J keeps the search's choice and costs fewer E-steps") {
+  // 400 observations: the larger K, the slower EM crawls on over-parameterised candidates.
+  const TrainingSet data = testing::SampleTrainingSet(TrueModel(), 400, 9);
+  auto search = [&](double margin, StructureSearchSummary* summary) {
+    StructureSearchOptions options;
+    options.em.abandon_margin = margin;
+    BnModel model;
+    REQUIRE(SearchStructure(options, data, &model, summary));
+    int iterations = 0;
+    for (const StructureCandidate& c : summary->candidates) iterations += c.iterations_all_restarts;
+    return iterations;
+  };
+  StructureSearchSummary full, pruned;
+  const int full_iterations = search(std::numeric_limits<double>::infinity(), &full);
+  const int pruned_iterations = search(EmOptions().abandon_margin, &pruned);
+  const StructureCandidate& chosen = pruned.candidates[pruned.chosen];
+  CHECK(chosen.structure == full.candidates[full.chosen].structure);
+  CHECK(chosen.structure == TrueModel().structure);
+  CHECK(chosen.bic == doctest::Approx(full.candidates[full.chosen].bic).epsilon(1e-9));
+  int abandoned = 0;
+  for (const StructureCandidate& c : pruned.candidates) {
+    if (c.solve.message.rfind("Abandoned", 0) == 0) {
+      ++abandoned;
+      CHECK(c.bic < chosen.bic);
+    }
+  }
+  CHECK(abandoned > 0);
+  std::printf("abandoning: %d -> %d E-steps, %d of %zu candidates abandoned\n", full_iterations, pruned_iterations,
+              abandoned, pruned.candidates.size());
+  CHECK(pruned_iterations < full_iterations);
 }
 
 TEST_CASE("the search evaluates single increments greedily and reports every candidate as one em run") {
