@@ -177,6 +177,54 @@ std::vector<int> ValuesBySize(const std::vector<int>& labels, int values) {
   return order;
 }
 
+// Families first, then their styles: every type's styles re-derived from the R labels of
+// `labels` (the cold ones: k-means per type, R on the signatures of all types at once). Each
+// R value's members of type l are one style when there are |S_l| such groups; more groups
+// are merged by k-means on their mean C_l, fewer are completed by splitting the largest in
+// two (2-means). A family determines most of its part styles, and R, voted on by every type,
+// is surer than the styles of a thin part whose k-means splits on noise (the demo lamps'
+// pole and shade: within a style their PDM weights vary more than between styles).
+void StylesFromFamilies(const BnModel& model, const TrainingSet& data, const PreparedData& prepared,
+                        BnAssignment* labels, std::mt19937_64* rng) {
+  const int types = static_cast<int>(model.type_models.size());
+  for (int l = 0; l < types; ++l) {
+    const int styles = model.structure.s[l];
+    const std::vector<int>& present = prepared.types[l].present;
+    if (styles == 0 || present.empty()) continue;
+    std::vector<VectorXd> points(data.observations.size());
+    for (int k : present) points[k] = StandardisedGeometry(model.type_models[l], data.observations[k].types[l].geometry, false);
+    // The R values among the present observations, numbered 0..groups-1.
+    std::vector<int> group_of(model.structure.r, -1);
+    int groups = 0;
+    for (int k : present) {
+      if (group_of[labels->r[k]] < 0) group_of[labels->r[k]] = groups++;
+    }
+    std::vector<int>& style = labels->s[l];
+    for (int k : present) style[k] = group_of[labels->r[k]];
+    if (groups > styles) {
+      std::vector<VectorXd> means(groups, VectorXd::Zero(points[present.front()].size()));
+      std::vector<int> sizes(groups, 0);
+      for (int k : present) means[style[k]] += points[k], ++sizes[style[k]];
+      for (int g = 0; g < groups; ++g) means[g] /= sizes[g];
+      const std::vector<int> merged = BestKMeans(means, styles, kSeedings, rng);
+      for (int k : present) style[k] = merged[style[k]];
+      continue;
+    }
+    std::vector<int> present_labels;
+    for (int k : present) present_labels.push_back(style[k]);
+    std::vector<VectorXd> present_points;
+    for (int k : present) present_points.push_back(points[k]);
+    for (int values = groups; values < styles; ++values) {
+      bool split = false;
+      for (int v : ValuesBySize(present_labels, values)) {
+        if ((split = SplitValue(present_points, v, values, &present_labels, rng))) break;
+      }
+      if (!split) break;
+    }
+    for (size_t i = 0; i < present.size(); ++i) style[present[i]] = present_labels[i];
+  }
+}
+
 // Warm labels for `model`'s structure from a fitted parent with one value fewer of R or of
 // one S_l: the parent's most probable labels, with its `rank`-th largest value of that
 // variable split in two (2-means on the R signatures, or on the type's standardised C_l).
@@ -411,7 +459,8 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
   *summary = EmSummary();
   for (int restart = 0; restart < options.restarts; ++restart) {
     // Restart i: generator seed + i. The even ones start cold, from k-means on the proxy
-    // sizes (i = 0, 4, ...) or on all of C_l (i = 2, 6, ...); the odd ones, given a fitted
+    // sizes (i = 0, 4, ...), or families first (i = 2, 6, ...): R from the cold labels on all
+    // of C_l, then every type's styles from R (StylesFromFamilies); the odd ones, given a fitted
     // parent structure, from its labels with its largest (i = 1), second largest (i = 3) ...
     // value of the grown variable split in two, else cold as well. Restart 0 starts from
     // options.start when given.
@@ -423,7 +472,10 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
     } else if (options.warm_start && restart % 2 == 1) {
       initial = SplitLabels(base, *options.warm_start, data, prepared, restart / 2, sizes_only, &rng);
     }
-    if (!initial) initial = ColdLabels(base, data, prepared, sizes_only, &rng);
+    if (!initial) {
+      initial = ColdLabels(base, data, prepared, sizes_only, &rng);
+      if (restart % 4 == 2) StylesFromFamilies(base, data, prepared, &*initial, &rng);
+    }
     const double floor = restart == 0 ? target_log_likelihood : std::max(target_log_likelihood, best.log_likelihood);
     Run run = RunEm(options, base, data, prepared, *initial, record, floor);
     summary->abandoned_restarts += run.abandoned ? 1 : 0;

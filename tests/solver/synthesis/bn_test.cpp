@@ -1,6 +1,7 @@
 // The Bayesian network of §4.1 and its MAP-EM (App. A.2).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -231,6 +232,64 @@ TEST_CASE("EM reports its best restart to the observers as one run of stage em")
   FitBn(options, data, BnStructure{2, {2, 1}}, &again, &again_summary);
   CHECK(again_summary.objective == summary.objective);
   CHECK(summary.restart_objectives.size() == 4);
+}
+
+// Three families R, each with its own style of a (well separated) and of b (style in entry 0
+// only, 3 sd apart; entries 1-6 the same noise for every style), as the demo lamps' base and
+// pole.
+BnModel FamiliesModel() {
+  BnModel m;
+  m.types = {"a", "b"};
+  m.viewpoints = 1;
+  m.structure = {3, {3, 3}};
+  m.p_r = Vec({1.0 / 3, 1.0 / 3, 1.0 / 3});
+  m.p_v = Vec({1.0});
+  const MatrixXd own_style = Rows({{0.96, 0.02, 0.02}, {0.02, 0.96, 0.02}, {0.02, 0.02, 0.96}});
+  TypeModel a;
+  a.count_values = {1};
+  a.p_count = Rows({{1.0}, {1.0}, {1.0}});
+  a.p_style = {own_style};
+  a.mean = {Vec({0.0, 0.0}), Vec({10.0, 10.0}), Vec({20.0, 20.0})};
+  a.covariance.assign(3, MatrixXd::Identity(2, 2));
+  a.adjacency_values = {{0}, {0}};
+  a.p_adjacency.assign(2, MatrixXd::Ones(3, 1));
+  TypeModel b = a;
+  b.mean.assign(3, VectorXd::Zero(7));
+  for (int s = 0; s < 3; ++s) b.mean[s][0] = 0.9 * s;
+  VectorXd variance = VectorXd::Ones(7);
+  variance[0] = 0.09;
+  b.covariance.assign(3, variance.asDiagonal());
+  m.type_models = {a, b};
+  return m;
+}
+
+TEST_CASE("cold restarts find the families whose styles one type's C_l barely separates (families first)") {
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const TrainingSet data = testing::SampleTrainingSet(FamiliesModel(), 120, seed);
+    // The oracle start: R and both styles from a's nearest mean (a separates the families).
+    BnAssignment oracle;
+    oracle.s.assign(2, {});
+    for (const Observation& o : data.observations) {
+      const int r = static_cast<int>(std::lround(std::clamp(o.types[0].geometry[0] / 10.0, 0.0, 2.0)));
+      oracle.r.push_back(r);
+      oracle.s[0].push_back(r);
+      oracle.s[1].push_back(r);
+    }
+    EmOptions options;
+    options.seed = seed;
+    options.restarts = 1;
+    options.start = &oracle;
+    BnModel model;
+    EmSummary from_oracle, cold;
+    REQUIRE(FitBn(options, data, FamiliesModel().structure, &model, &from_oracle));
+    options.start = nullptr;
+    options.restarts = 4;
+    REQUIRE(FitBn(options, data, FamiliesModel().structure, &model, &cold));
+    if (cold.log_likelihood > from_oracle.log_likelihood - 0.5) ++found;
+    else MESSAGE("seed ", seed, ": cold ", cold.log_likelihood, " < from the oracle ", from_oracle.log_likelihood);
+  }
+  CHECK(found == 5);
 }
 
 TEST_CASE("a restart that cannot reach the J to beat is abandoned after three iterations; without a target none is") {
