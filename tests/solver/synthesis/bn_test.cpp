@@ -292,7 +292,7 @@ TEST_CASE("cold restarts find the families whose styles one type's C_l barely se
   CHECK(found == 5);
 }
 
-TEST_CASE("a restart that cannot reach the J to beat is abandoned after three iterations; without a target none is") {
+TEST_CASE("a restart that cannot reach the J to beat is abandoned after three iterations, with no target none is") {
   const TrainingSet data = testing::RandomTrainingSet(80, 3, 2, 3, 3);
   const BnStructure structure{3, {2, 3, 2}};
   EmOptions options;
