@@ -162,6 +162,17 @@ std::string LastMessage(const AppState& state) {
   return state.messages.empty() ? std::string() : state.messages.back().text;
 }
 
+// Presses Cancel on the em stage's running worker and collects what it gives back.
+const EmOutput& CancelAndCollect(AppState* state) {
+  StageSlot& slot = state->slot(kEmStage);
+  REQUIRE(slot.runner.busy());
+  slot.runner.Cancel();
+  slot.runner.Join();
+  PollStages(state, 0.0);
+  REQUIRE(slot.output);
+  return As<EmOutput>(*slot.output);
+}
+
 TEST_CASE("Cancel stops the structure search on the worker: USER_STOP, the finished network stays") {
   auto workbench = OpenModel();
   AppState& state = workbench->state();
@@ -170,13 +181,8 @@ TEST_CASE("Cancel stops the structure search on the worker: USER_STOP, the finis
   REQUIRE(full >= 3);
   state.headless = false;  // the worker thread
   RerunSearch(&state);
-  StageSlot& slot = state.slot(kEmStage);
-  REQUIRE(slot.runner.busy());
-  slot.runner.Cancel();
-  slot.runner.Join();
-  PollStages(&state, 0.0);
-  REQUIRE(slot.output);
-  const EmOutput& out = As<EmOutput>(*slot.output);
+  const StageSlot& slot = state.slot(kEmStage);
+  const EmOutput& out = CancelAndCollect(&state);
   CHECK(out.cancelled);
   CHECK_FALSE(out.usable);
   CHECK(out.candidates >= 1);
@@ -299,13 +305,18 @@ TEST_CASE("the candidate list names every candidate beside the curves and lights
   CHECK(state.errors[0] == "bn: no candidate 99 to highlight: " + std::to_string(n) + " EM runs");
 }
 
+// The demo chairs' folder open at its first image, the em stage active (no model file).
+void OpenChairFolderAtEm(AppState* state) {
+  state->headless = true;
+  REQUIRE(OpenPath(state, testing::BnDemoDir() + "/chair"));
+  REQUIRE(SelectEntry(state, 0));
+  FinishStages(state);
+  state->active_stage = kEmStage;
+}
+
 TEST_CASE("em trains on the open image's category folder without a model file") {
   AppState state;
-  state.headless = true;
-  REQUIRE(OpenPath(&state, testing::BnDemoDir() + "/chair"));
-  REQUIRE(SelectEntry(&state, 0));
-  FinishStages(&state);
-  state.active_stage = kEmStage;
+  OpenChairFolderAtEm(&state);
   RunStage(&state, kEmStage);
   FinishStages(&state);
   REQUIRE(state.errors.empty());
@@ -315,6 +326,24 @@ TEST_CASE("em trains on the open image's category folder without a model file") 
   // The same features and search as the model file's.
   const BnModelFile file = ReadBnModelFile(testing::BnModelPath());
   CHECK(EmState(state).result->file.model.structure == file.model.structure);
+}
+
+TEST_CASE("Cancel while the folder's annotations are fitted stops the fit: nothing trained, the note says why") {
+  AppState state;
+  OpenChairFolderAtEm(&state);
+  state.headless = false;  // the worker thread
+  RunStage(&state, kEmStage);
+  const EmOutput& out = CancelAndCollect(&state);  // fitting 8 annotations takes far longer
+  CHECK(out.cancelled);
+  CHECK_FALSE(out.usable);
+  CHECK(out.candidates == 0);
+  CHECK(out.fit_cancelled.find("/chair: cancelled after ") != std::string::npos);
+  CHECK(out.fit_cancelled.find(" of 8 annotations") != std::string::npos);
+  CHECK(out.brief_report == "em: " + out.fit_cancelled);
+  CHECK_FALSE(EmState(state).result);
+  CHECK(EmState(state).search_note ==
+        "the training was cancelled while fitting the folder (" + out.fit_cancelled + "): nothing was fitted; Run searches again");
+  CHECK(state.errors.empty());
 }
 
 TEST_CASE("bad model files and BN actions: one line naming the file, the field and the reason") {

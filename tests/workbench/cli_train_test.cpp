@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <algorithm>
 #include <filesystem>
@@ -117,6 +119,32 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
   CHECK(run.exit_code == 2);
   CHECK(run.err == "error: " + dir + "/data/cup/cup_01.json: category: 'cup', the first annotation's is 'chair'\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
+}
+
+TEST_CASE("Ctrl-C while train fits the folder stops it: exit 1, the reason on stderr, nothing written") {
+  const std::string dir = Dir("cli_train_interrupt");
+  REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 40 --seed 4").exit_code == 0);
+  const std::string model = dir + "/m.json", err = dir + "/stderr.txt";
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::freopen(err.c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    ::execl(VIEWAWARE_CLI, VIEWAWARE_CLI, "train", (dir + "/data/chair").c_str(), "--out", model.c_str(), nullptr);
+    std::_Exit(127);
+  }
+  // Fitting 40 annotations takes seconds; the handler is in place long before 0.8 s.
+  ::usleep(800000);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);
+  const std::string text = ReadFileToString(err);
+  const std::string prefix = dir + "/data/chair: cancelled after ";
+  CHECK_MESSAGE(text.rfind(prefix, 0) == 0, text);
+  CHECK(text.find(" of 40 annotations; nothing written\n") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(model));
 }
 
 }  // namespace

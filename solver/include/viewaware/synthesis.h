@@ -30,8 +30,10 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -327,9 +329,20 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
 // InputError: not a folder, "FILE: category: 'cup', the first annotation's is 'chair'" for a
 // mixed folder, and "DIR: annotations: N usable, the structure search needs at least
 // min_images" when too few remain. `distortion`: the lens's (CalibrationOptions::distortion).
+// `cancel` (the workbench stage's Cancel, train's Ctrl-C; may be null): read before each
+// annotation and at every iteration of its calibration and cuboid fit, which it stops; once
+// set, throws TrainingCancelled and returns nothing.
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
                                              int min_images, std::vector<std::string>* warnings,
-                                             const std::array<double, 5>& distortion = {});
+                                             const std::array<double, 5>& distortion = {},
+                                             const std::atomic<bool>* cancel = nullptr);
+
+// Thrown when LoadTrainingObjects' cancel is set: "DIR: cancelled after N of M annotations"
+// (N: the annotations fitted before it).
+class TrainingCancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // The model file (JSON, "format": "viewaware-bn", "version": 1):
 //   category, types, viewpoints, covariance ("diagonal" | "full"),

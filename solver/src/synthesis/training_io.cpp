@@ -28,11 +28,29 @@ bool IsModelFile(const std::string& path) {
   return std::string(head).find("\"viewaware-bn\"") != std::string::npos;
 }
 
+// Stops an annotation's calibration or cuboid fit once the cancel flag is set.
+class CancelObserver : public SolverObserver {
+ public:
+  explicit CancelObserver(const std::atomic<bool>* cancel) : cancel_(cancel) {}
+  ObserverAction OnIteration(const IterationRecord&) override {
+    return Cancelled() ? ObserverAction::kStop : ObserverAction::kContinue;
+  }
+  bool Cancelled() const { return cancel_ != nullptr && cancel_->load(); }
+  // The solve's observers: this one, with a flag.
+  std::vector<SolverObserver*> Observers() {
+    return cancel_ != nullptr ? std::vector<SolverObserver*>{this} : std::vector<SolverObserver*>{};
+  }
+
+ private:
+  const std::atomic<bool>* cancel_;
+};
+
 }  // namespace
 
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
                                              int min_images, std::vector<std::string>* warnings,
-                                             const std::array<double, 5>& distortion) {
+                                             const std::array<double, 5>& distortion,
+                                             const std::atomic<bool>* cancel) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "not a folder");
@@ -48,7 +66,16 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
   std::sort(paths.begin(), paths.end());
   std::vector<ImageObject> objects;
   std::string first_category;
-  for (const std::string& path : paths) {
+  CancelObserver stop(cancel);
+  // Read before each annotation and after its calibration and fit (which it stops).
+  auto check = [&](size_t done) {
+    if (stop.Cancelled()) {
+      throw TrainingCancelled(dir + ": cancelled after " + std::to_string(done) + " of " + std::to_string(paths.size()) + " annotations");
+    }
+  };
+  for (size_t i = 0; i < paths.size(); ++i) {
+    check(i);
+    const std::string& path = paths[i];
     const CategorySpec spec = ResolveCategory(path, category);
     if (first_category.empty()) first_category = spec.name;
     if (spec.name != first_category) {
@@ -58,8 +85,11 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     CalibrationOptions calibration;
     calibration.source = path;
     calibration.distortion = distortion;
+    calibration.observers = stop.Observers();
     CalibrationSummary calibrated;
-    if (!Calibrate(calibration, CalibrationInputOf(object), &calibrated)) {
+    const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
+    check(i);
+    if (!calibrated_ok) {
       if (warnings) warnings->push_back(path + ": calibration: " + calibrated.solve.message + "; left out");
       continue;
     }
@@ -67,8 +97,11 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     ProxyFitOptions fit;
     fit.spec = &spec;
     fit.source = path;
+    fit.observers = stop.Observers();
     ProxyFitSummary summary;
-    if (!FitProxies(fit, calibrated.camera, &object, &summary)) {
+    const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
+    check(i);
+    if (!fitted) {
       if (warnings) warnings->push_back(path + ": proxies: " + summary.BriefReport() + "; left out");
       continue;
     }

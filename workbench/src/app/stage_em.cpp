@@ -40,7 +40,7 @@ struct EmInput : StageInput {
 // The folder's training features, sources absolute (ResolveModelSource keeps them).
 TrainingSet FolderFeatures(const EmInput& input, std::vector<std::string>* warnings) {
   const std::vector<ImageObject> objects =
-      LoadTrainingObjects(input.folder, input.category, kMinTrainingImages, warnings);
+      LoadTrainingObjects(input.folder, input.category, kMinTrainingImages, warnings, {}, input.cancel);
   const CategorySpec spec = LoadCategorySpec(objects.front().category);
   TrainingSet data = ExtractFeatures(FeatureOptions(), spec, objects);
   for (Observation& o : data.observations) o.source = fs::absolute(o.source).lexically_normal().string();
@@ -62,6 +62,11 @@ class Em : public Stage {
         result->model_path = input.model_path;
         result->file.data = input.file.data;
       }
+    } catch (const TrainingCancelled& e) {  // Cancel while the folder's annotations were fitted
+      out->cancelled = true;
+      out->fit_cancelled = e.what();
+      out->brief_report = std::string(kEmStage) + ": " + out->fit_cancelled;
+      return out;
     } catch (const InputError& e) {
       out->error = e.what();
     } catch (const std::exception& e) {
@@ -142,8 +147,10 @@ std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
 // far is shown, marked cancelled, without a gallery.
 void ApplyCancelled(AppState* state, const EmOutput& out) {
   EmData& data = EmState(state);
-  const std::string after = "the structure search was cancelled after " + std::to_string(out.candidates) +
-                            " candidate" + (out.candidates == 1 ? "" : "s");
+  const std::string after = !out.fit_cancelled.empty()
+                                ? "the training was cancelled while fitting the folder (" + out.fit_cancelled + ")"
+                                : "the structure search was cancelled after " + std::to_string(out.candidates) +
+                                      " candidate" + (out.candidates == 1 ? "" : "s");
   if (data.result && !data.result->cancelled()) {
     data.search_note = after + ": the network shown is the one before; Run searches again";
     SelectCandidate(state, data.candidate);

@@ -72,8 +72,9 @@ struct BnResult {
 
 struct EmOutput : StageOutput {
   std::shared_ptr<const BnResult> result;  // null when the input was bad or nothing was fitted
-  bool cancelled = false;                  // the search was stopped by Cancel
+  bool cancelled = false;                  // the search (or the folder's fit) was stopped by Cancel
   int candidates = 0;                      // fitted before it ended
+  std::string fit_cancelled;  // Cancel came while the folder's annotations were fitted: why
 };
 
 // One synthesised object of the gallery.

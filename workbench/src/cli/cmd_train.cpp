@@ -3,7 +3,8 @@
 // Image object synthesis, training (§4.1): fits every annotation of a category folder
 // (calibration, cuboids), extracts the features, searches the structure by BIC with MAP-EM
 // for each candidate, and writes the model file (viewaware/synthesis.h documents it).
-// --trace: one "em" run per candidate structure. --json prints
+// --trace: one "em" run per candidate structure. Ctrl-C cancels (nothing written, exit 1).
+// --json prints
 //   {"chosen": {"R": r, "S": {type: size}}, "candidates": [...], "images": K, "viewpoints": V,
 //    "warnings": [...], "time_s": {"fit": .., "search": ..}}, and when every annotation has a
 //   <stem>.truth.json beside it (generated data): "ari_family" (the adjusted Rand index of
@@ -28,6 +29,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/progress.h"
 #include "viewaware/demo.h"
 #include "viewaware/file_io.h"
 #include "viewaware/geometry.h"
@@ -168,9 +170,17 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 int RunTrain(const TrainArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  // Ctrl-C stops the fit of the folder's annotations (the slow part) at once, and the
+  // search's result is dropped: nothing is written, exit 1.
+  const InterruptScope interrupt;
   std::vector<std::string> warnings;
-  const std::vector<ImageObject> objects =
-      LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings, args.distortion);
+  std::vector<ImageObject> objects;
+  try {
+    objects = LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings, args.distortion, interrupt.flag());
+  } catch (const TrainingCancelled& e) {
+    std::fprintf(stderr, "%s; nothing written\n", e.what());
+    return kExitUnusable;
+  }
   for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   const CategorySpec spec = LoadCategorySpec(objects.front().category);
   const TrainingSet data = ExtractFeatures(FeatureOptions(), spec, objects);
@@ -187,6 +197,10 @@ int RunTrain(const TrainArgs& args) {
   StructureSearchSummary search;
   const bool ok = SearchStructure(options, data, &model, &search);
   const double search_s = Seconds(search_start);
+  if (interrupt.interrupted()) {
+    std::fprintf(stderr, "%s: cancelled during the structure search; nothing written\n", args.dir.c_str());
+    return kExitUnusable;
+  }
   std::fprintf(stderr, "%s\n", search.BriefReport(data.types).c_str());
   if (!args.trace.empty()) WriteTraces(args.trace, recorder.traces());
   if (!ok) {
