@@ -1,7 +1,9 @@
 // The Bayesian network of §4.1 and its MAP-EM (App. A.2).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "solver/synthesis/synthesis_test_data.h"
 #include "viewaware/synthesis.h"
@@ -230,6 +232,102 @@ TEST_CASE("EM reports its best restart to the observers as one run of stage em")
   FitBn(options, data, BnStructure{2, {2, 1}}, &again, &again_summary);
   CHECK(again_summary.objective == summary.objective);
   CHECK(summary.restart_objectives.size() == 4);
+}
+
+// Three families R, each with its own style of a (well separated) and of b (style in entry 0
+// only, 3 sd apart; entries 1-6 the same noise for every style), as the demo lamps' base and
+// pole.
+BnModel FamiliesModel() {
+  BnModel m;
+  m.types = {"a", "b"};
+  m.viewpoints = 1;
+  m.structure = {3, {3, 3}};
+  m.p_r = Vec({1.0 / 3, 1.0 / 3, 1.0 / 3});
+  m.p_v = Vec({1.0});
+  const MatrixXd own_style = Rows({{0.96, 0.02, 0.02}, {0.02, 0.96, 0.02}, {0.02, 0.02, 0.96}});
+  TypeModel a;
+  a.count_values = {1};
+  a.p_count = Rows({{1.0}, {1.0}, {1.0}});
+  a.p_style = {own_style};
+  a.mean = {Vec({0.0, 0.0}), Vec({10.0, 10.0}), Vec({20.0, 20.0})};
+  a.covariance.assign(3, MatrixXd::Identity(2, 2));
+  a.adjacency_values = {{0}, {0}};
+  a.p_adjacency.assign(2, MatrixXd::Ones(3, 1));
+  TypeModel b = a;
+  b.mean.assign(3, VectorXd::Zero(7));
+  for (int s = 0; s < 3; ++s) b.mean[s][0] = 0.9 * s;
+  VectorXd variance = VectorXd::Ones(7);
+  variance[0] = 0.09;
+  b.covariance.assign(3, variance.asDiagonal());
+  m.type_models = {a, b};
+  return m;
+}
+
+TEST_CASE("cold restarts find the families whose styles one type's C_l barely separates (families first)") {
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const TrainingSet data = testing::SampleTrainingSet(FamiliesModel(), 120, seed);
+    // The oracle start: R and both styles from a's nearest mean (a separates the families).
+    BnAssignment oracle;
+    oracle.s.assign(2, {});
+    for (const Observation& o : data.observations) {
+      const int r = static_cast<int>(std::lround(std::clamp(o.types[0].geometry[0] / 10.0, 0.0, 2.0)));
+      oracle.r.push_back(r);
+      oracle.s[0].push_back(r);
+      oracle.s[1].push_back(r);
+    }
+    EmOptions options;
+    options.seed = seed;
+    options.restarts = 1;
+    options.start = &oracle;
+    BnModel model;
+    EmSummary from_oracle, cold;
+    REQUIRE(FitBn(options, data, FamiliesModel().structure, &model, &from_oracle));
+    options.start = nullptr;
+    options.restarts = 4;
+    REQUIRE(FitBn(options, data, FamiliesModel().structure, &model, &cold));
+    if (cold.log_likelihood > from_oracle.log_likelihood - 0.5) ++found;
+    else MESSAGE("seed ", seed, ": cold ", cold.log_likelihood, " < from the oracle ", from_oracle.log_likelihood);
+  }
+  CHECK(found == 5);
+}
+
+TEST_CASE("a restart that cannot reach the J to beat is abandoned after three iterations, with no target none is") {
+  const TrainingSet data = testing::RandomTrainingSet(80, 3, 2, 3, 3);
+  const BnStructure structure{3, {2, 3, 2}};
+  EmOptions options;
+  options.tolerance = 0.0;  // else a restart may converge before it is judged
+  BnModel model;
+  EmSummary full;
+  REQUIRE(FitBn(options, data, structure, &model, &full));
+  CHECK(full.abandoned_restarts == 0);
+  CHECK(full.iterations_all_restarts == 4 * options.max_iterations);
+  // A J no fit of this structure reaches: every restart stops at iteration 3 (4 E-steps).
+  options.target_bic = BicScore(full.log_likelihood, FreeParameterCount(model), 80) + 1e6;
+  EmSummary abandoned;
+  REQUIRE(FitBn(options, data, structure, &model, &abandoned));
+  CHECK(abandoned.abandoned_restarts == 4);
+  CHECK(abandoned.iterations_all_restarts == 4 * 4);
+  CHECK(abandoned.solve.termination == Termination::kNoConvergence);
+  CHECK(abandoned.solve.message.rfind("Abandoned: ln P(O|theta) cannot reach the J to beat. Best of 4 restarts: ", 0) == 0);
+  CHECK(abandoned.solve.message.find("(4 abandoned).") != std::string::npos);
+  CHECK(abandoned.log_likelihood < full.log_likelihood);
+  // A J already reached: no restart can be written off against it, but a later one that
+  // stays far below the best earlier restart can.
+  options.target_bic = -1e9;
+  EmSummary reachable;
+  REQUIRE(FitBn(options, data, structure, &model, &reachable));
+  CHECK(reachable.log_likelihood == doctest::Approx(full.log_likelihood).epsilon(1e-12));
+  options.abandon_margin = std::numeric_limits<double>::infinity();
+  options.target_bic = BicScore(full.log_likelihood, FreeParameterCount(model), 80) + 1e6;
+  EmSummary never;
+  REQUIRE(FitBn(options, data, structure, &model, &never));
+  CHECK(never.abandoned_restarts == 0);
+  CHECK(never.objective == full.objective);
+  options.abandon_margin = -1.0;
+  std::string why;
+  CHECK_FALSE(options.IsValid(&why));
+  CHECK(why == "EmOptions: abandon_margin must be >= 0 (infinity: never abandon)");
 }
 
 TEST_CASE("the free-parameter count of a small structure, counted by hand") {
