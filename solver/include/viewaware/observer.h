@@ -9,6 +9,8 @@
 // none of the per-iteration snapshots.
 #pragma once
 
+#include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -88,6 +90,32 @@ class SolverObserver {
   virtual void OnStartOwning(TraceHeader&& header) { OnStart(header); }
   virtual ObserverAction OnIteration(const IterationRecord& record) = 0;
   virtual void OnFinish(const SolveSummary& /*summary*/) {}
+};
+
+// Stops every solve it observes once *flag is set (the workbench's Cancel, a CLI's Ctrl-C);
+// with a null flag it never stops and With() leaves the observers as they are.
+class CancelFlagObserver : public SolverObserver {
+ public:
+  explicit CancelFlagObserver(const std::atomic<bool>* flag) : flag_(flag) {}
+  ObserverAction OnIteration(const IterationRecord&) override {
+    return Cancelled() ? ObserverAction::kStop : ObserverAction::kContinue;
+  }
+  bool Cancelled() const { return flag_ != nullptr && flag_->load(); }
+  // `observers` with this one first (the last observer keeps the header), given a flag.
+  std::vector<SolverObserver*> With(std::vector<SolverObserver*> observers = {}) {
+    if (flag_ != nullptr) observers.insert(observers.begin(), this);
+    return observers;
+  }
+  // For solvers that also run unobserved solves (CalibrationOptions::stop_requested): empty
+  // without a flag.
+  std::function<bool()> StopRequested() const {
+    if (flag_ == nullptr) return {};
+    const std::atomic<bool>* flag = flag_;
+    return [flag] { return flag->load(); };
+  }
+
+ private:
+  const std::atomic<bool>* flag_;
 };
 
 // Calls several observers in turn; stops when any asks to.

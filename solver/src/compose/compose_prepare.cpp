@@ -1,6 +1,7 @@
 // Sources (calibrate + fit, cached), the assembly of components and their slots (§3.3).
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -73,27 +74,11 @@ int MatchingSlot(const ComposedComponent& host, const ComposedComponent& guest) 
   return best;
 }
 
-// Stops a source's calibration or fit once ComposeOptions::cancel is set.
-class CancelObserver : public SolverObserver {
- public:
-  explicit CancelObserver(const std::atomic<bool>* cancel) : cancel_(cancel) {}
-  ObserverAction OnIteration(const IterationRecord&) override {
-    return Cancelled() ? ObserverAction::kStop : ObserverAction::kContinue;
-  }
-  bool Cancelled() const { return cancel_ != nullptr && cancel_->load(); }
-  // Throws ComposeCancelled when cancelled.
-  void Check(const std::string& spec_path, const std::string& path) const {
-    if (Cancelled()) throw ComposeCancelled(spec_path + ": cancelled while preparing " + path);
-  }
-  // `observers` and, with a cancel flag, this first (the last observer keeps the header).
-  std::vector<SolverObserver*> With(std::vector<SolverObserver*> observers) {
-    if (cancel_ != nullptr) observers.insert(observers.begin(), this);
-    return observers;
-  }
-
- private:
-  const std::atomic<bool>* cancel_;
-};
+// Throws ComposeCancelled when `cancel` is set (read before and after each step of a source).
+void ThrowIfCancelled(const CancelFlagObserver& cancel, const std::string& spec_path,
+                      const std::string& path) {
+  if (cancel.Cancelled()) throw ComposeCancelled(spec_path + ": cancelled while preparing " + path);
+}
 
 }  // namespace
 
@@ -105,8 +90,8 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   const std::string key = std::filesystem::path(path).lexically_normal().string();
   const auto found = sources_.find(key);
   if (found != sources_.end()) return found->second;
-  CancelObserver cancel(options.cancel);
-  cancel.Check(spec_path, path);
+  CancelFlagObserver cancel(options.cancel);
+  ThrowIfCancelled(cancel, spec_path, path);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(spec_path, field, "no such file: " + path);
@@ -158,10 +143,14 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   CalibrationOptions calibration = options.calibration;
   calibration.source = path;
   calibration.observers = cancel.With(options.calibration.observers);
-  cancel.Check(spec_path, path);
+  if (options.cancel != nullptr) {  // also the calibration's unobserved starts and rounds
+    const std::function<bool()> own = calibration.stop_requested, flag = cancel.StopRequested();
+    calibration.stop_requested = [own, flag] { return flag() || (own && own()); };
+  }
+  ThrowIfCancelled(cancel, spec_path, path);
   const bool calibrated =
       Calibrate(calibration, CalibrationInputOf(source->object), &source->calibration);
-  cancel.Check(spec_path, path);
+  ThrowIfCancelled(cancel, spec_path, path);
   if (!calibrated) {
     throw InputError(spec_path, field,
                      path + ": calibration failed: " + source->calibration.solve.message);
@@ -172,7 +161,7 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   fit.source = path;
   fit.observers = cancel.With(options.fit.observers);
   FitProxies(fit, source->calibration.camera, &source->object, &source->fit);
-  cancel.Check(spec_path, path);
+  ThrowIfCancelled(cancel, spec_path, path);
   for (const Component& component : source->object.components) {
     if (!component.proxy) {
       throw InputError(spec_path, field,

@@ -28,23 +28,6 @@ bool IsModelFile(const std::string& path) {
   return std::string(head).find("\"viewaware-bn\"") != std::string::npos;
 }
 
-// Stops an annotation's calibration or cuboid fit once the cancel flag is set.
-class CancelObserver : public SolverObserver {
- public:
-  explicit CancelObserver(const std::atomic<bool>* cancel) : cancel_(cancel) {}
-  ObserverAction OnIteration(const IterationRecord&) override {
-    return Cancelled() ? ObserverAction::kStop : ObserverAction::kContinue;
-  }
-  bool Cancelled() const { return cancel_ != nullptr && cancel_->load(); }
-  // The solve's observers: this one, with a flag.
-  std::vector<SolverObserver*> Observers() {
-    return cancel_ != nullptr ? std::vector<SolverObserver*>{this} : std::vector<SolverObserver*>{};
-  }
-
- private:
-  const std::atomic<bool>* cancel_;
-};
-
 }  // namespace
 
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
@@ -66,7 +49,7 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
   std::sort(paths.begin(), paths.end());
   std::vector<ImageObject> objects;
   std::string first_category;
-  CancelObserver stop(cancel);
+  CancelFlagObserver stop(cancel);
   // Read before each annotation and after its calibration and fit (which it stops).
   auto check = [&](size_t done) {
     if (stop.Cancelled()) {
@@ -85,7 +68,8 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     CalibrationOptions calibration;
     calibration.source = path;
     calibration.distortion = distortion;
-    calibration.observers = stop.Observers();
+    calibration.observers = stop.With();
+    calibration.stop_requested = stop.StopRequested();
     CalibrationSummary calibrated;
     const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
     check(i);
@@ -97,7 +81,7 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     ProxyFitOptions fit;
     fit.spec = &spec;
     fit.source = path;
-    fit.observers = stop.Observers();
+    fit.observers = stop.With();
     ProxyFitSummary summary;
     const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
     check(i);

@@ -224,8 +224,8 @@ void HandleShortcuts(AppState* state) {
   for (const Command& command : Commands()) {
     if (command.key == 0 || io.KeyCtrl != command.ctrl || io.KeyShift != command.shift) continue;
     if (ImGui::IsKeyPressed(command.key, /*repeat=*/!command.ctrl)) {
-      // Which way a quit came, for the random-input test's log (an open defect: it sometimes
-      // quits part-way through random events).
+      // Which way a quit came, for the random-input test's log (it fails on a self-quit: a Q
+      // replayed with an earlier press's Ctrl was one, fixed in viz's key replay).
       if (std::string(command.name) == "quit") std::fprintf(stderr, "quit: %s shortcut\n", command.shortcut);
       RunCommand(state, command);
       return;
