@@ -315,6 +315,15 @@ Component BoxComponent(const std::string& type, const Cuboid& box, const Camera&
   return c;
 }
 
+// A 640 x 480 source seen by `camera` showing `components` (BoxComponent).
+std::shared_ptr<ComposeSource> BoxSource(const Camera& camera, std::vector<Component> components) {
+  auto source = std::make_shared<ComposeSource>();
+  source->object.image = Image(640, 480, 3);
+  source->object.camera = camera;
+  source->object.components = std::move(components);
+  return source;
+}
+
 TEST_CASE("layering: where two proxies overlap in the image the nearer one is painted over") {
   // A body box and a "handle" deep along the view axis, in front of its right part: the
   // handle's centre lies beyond the body's (10.5 against 10 from the camera), but over most
@@ -378,15 +387,9 @@ TEST_CASE("the BFS matches the slots' 3D contact region, not the view-dependent 
   const Camera other = LookAtCamera(Vector3d(7.66, -6.43, 3), Vector3d::Zero(), 800, 640, 480);
   const Cuboid host_box{Vector3d(0, 0, 0), Vector3d(2, 2, 1)};
   const Cuboid guest_box{Vector3d(0, 0, 1.5), Vector3d(0.5, 0.5, 2)};
-  auto base = std::make_shared<ComposeSource>();
-  base->object.image = Image(640, 480, 3);
-  base->object.camera = base_camera;
-  base->object.components = {BoxComponent("host", host_box, base_camera, 50)};
-  auto source = std::make_shared<ComposeSource>();
-  source->object.image = Image(640, 480, 3);
-  source->object.camera = other;
-  source->object.components = {BoxComponent("host", host_box, other, 50),
-                               BoxComponent("guest", guest_box, other, 200)};
+  const auto base = BoxSource(base_camera, {BoxComponent("host", host_box, base_camera, 50)});
+  const auto source = BoxSource(other, {BoxComponent("host", host_box, other, 50),
+                                        BoxComponent("guest", guest_box, other, 200)});
   Composition c;
   c.category.base_type = "host";
   c.base_camera = base_camera;
@@ -465,14 +468,8 @@ TEST_CASE("a thin leg seen from 45 degrees round keeps its width: moments, not l
   const Camera other = LookAtCamera(Vector3d(7.07, -7.07, 3), Vector3d(0, 0, 1), 800, 640, 480);
   const Cuboid leg{Vector3d(0, 0, 1), Vector3d(0.2, 0.2, 2)};
   const Cuboid host_box{Vector3d(0, 0, 2.2), Vector3d(1, 1, 0.4)};
-  auto base = std::make_shared<ComposeSource>();
-  base->object.image = Image(640, 480, 3);
-  base->object.camera = base_camera;
-  base->object.components = {BoxComponent("host", host_box, base_camera, 50)};
-  auto source = std::make_shared<ComposeSource>();
-  source->object.image = Image(640, 480, 3);
-  source->object.camera = other;
-  source->object.components = {BoxComponent("leg", leg, other, 200)};
+  const auto base = BoxSource(base_camera, {BoxComponent("host", host_box, base_camera, 50)});
+  const auto source = BoxSource(other, {BoxComponent("leg", leg, other, 200)});
   const Image truth = BoxComponent("leg", leg, base_camera, 200).mask;
   Composition c;
   c.base_camera = base_camera;
