@@ -189,7 +189,6 @@ void OptionsUi(AppState* state) {
   HelpMarker("Hold the base image's own proxies (s = 1, t = 0); off: Eq. 2 moves every proxy.");
   changed |= ImGui::Checkbox("direct", &o.direct);
   HelpMarker("The Fig. 2(b) baseline: bounding boxes, no 3D reasoning.");
-  ImGui::SameLine();
   bool least_squares = o.warp == WarpModel::kLeastSquares;
   if (ImGui::Checkbox("least-squares A_i", &least_squares)) {
     PushUndo(state, TakeConjoinSnapshot(*state));
