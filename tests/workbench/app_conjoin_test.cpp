@@ -191,6 +191,24 @@ TEST_CASE("a conjoin-weight edit is undone and redone: the weights restored, re-
   CHECK(state.slot(kCalibrationStage).solves_started == calibrated);
 }
 
+TEST_CASE("switching A_i to least squares is undone and redone like a weight edit") {
+  AppState state;
+  OpenCase(&state);
+  // What the "least-squares A_i" checkbox does when ticked.
+  PushUndo(&state, TakeConjoinSnapshot(state));
+  ConjoinState(&state).options.warp = WarpModel::kLeastSquares;
+  RequestResolve(&state, kConjoinStage);
+  FinishStages(&state);
+  const int calibrated = state.slot(kCalibrationStage).solves_started;
+  Undo(&state);
+  FinishStages(&state);
+  CHECK(ConjoinState(state).options.warp == WarpModel::kMoments);
+  CHECK(state.slot(kCalibrationStage).solves_started == calibrated);
+  Redo(&state);
+  FinishStages(&state);
+  CHECK(ConjoinState(state).options.warp == WarpModel::kLeastSquares);
+}
+
 TEST_CASE("picking a part swaps it in and re-composites, a type the image lacks is refused") {
   AppState state;
   OpenCase(&state);

@@ -11,6 +11,7 @@ namespace {
 
 void Restore(AppState* state, const EditSnapshot& snapshot) {
   ConjoinState(state).options.weights = snapshot.conjoin;
+  ConjoinState(state).options.warp = snapshot.conjoin_warp;
   if (snapshot.conjoin_edit) {
     if (state->live_resolve && InputAvailable(*state, StageInputKind::kCompositeSpec)) {
       RequestResolve(state, kConjoinStage);
@@ -40,6 +41,7 @@ EditSnapshot TakeSnapshot(const AppState& state) {
   snapshot.calibration = CalibrationState(state).options;
   snapshot.proxy_fit = ProxyFitState(state).options;
   snapshot.conjoin = ConjoinState(state).options.weights;
+  snapshot.conjoin_warp = ConjoinState(state).options.warp;
   return snapshot;
 }
 

@@ -20,6 +20,7 @@ struct EditSnapshot {
   CalibrationOptions calibration;
   ProxyFitOptions proxy_fit;
   ConjoinWeights conjoin;      // the compose stage's wc, ws, wt
+  WarpModel conjoin_warp = WarpModel::kMoments;  // and how it fits A_i
   bool conjoin_edit = false;   // an edit of those alone: undo re-composes, no re-calibration
 };
 
