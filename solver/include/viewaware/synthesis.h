@@ -256,8 +256,8 @@ struct EnumerationOptions {
 };
 
 struct ComponentSet {
-  double probability = 0.0;  // summed over the latent paths (R, S) that give this set
-  int viewpoint = 0;
+  double probability = 0.0;  // summed over the latent paths (R, S, and V unless fixed)
+  int viewpoint = 0;         // V fixed: it; else the V of the set's most probable path
   std::vector<int> sources;  // per type: the training observation supplying it; -1: absent
   bool is_new = true;        // not the set of any training observation
   int components() const;    // types present

@@ -20,7 +20,12 @@
 //   the candidates are the observations with exactly n instances of type l.
 // - Several latent paths (R, S) may give the same component set: its probability is their
 //   sum (the marginal of the set), not the best path's.
-// - With V fixed, the probabilities are conditional on it (P(V) left out).
+// - With V fixed, the probabilities are conditional on it (P(V) left out). With V
+//   enumerated, a set's probability is summed over V as over R and S: the set is the
+//   synthesised object (§4.2: "the assignments to variables C_l determine the set of
+//   components"), and it is composited with its base component's own camera whatever V, so
+//   one set per V would put the same picture into a batch once per viewpoint cluster. Its
+//   `viewpoint` is the V of its most probable path.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -163,23 +168,27 @@ class Search {
   // belongs among the kept is lost.
   double Threshold() const {
     if (static_cast<int>(best_.size()) < options_.max_sets) return options_.threshold;
-    return std::max(options_.threshold, best_.top().first / model_.structure.r);
+    const int paths = model_.structure.r * (options_.viewpoint >= 0 ? 1 : model_.viewpoints);
+    return std::max(options_.threshold, best_.top().first / paths);
   }
 
+  // A set's probability sums the shares of every (R, V) path (V fixed: of every R); the set
+  // is kept from the path of the largest share (the first such on a tie), so once.
   void Leaf(double share) {
     ++leaves_;
     if (leaves_ >= options_.max_leaves) truncated_ = true;
     if (share < Threshold()) return;
     const int V = model_.viewpoints;
     double total = 0.0;
-    for (int r = 0; r < model_.structure.r; ++r) {
+    for (int rv = 0; rv < model_.structure.r * V; ++rv) {
+      const int here = r_ * V + v_;
       double p = 0.0;
-      if (r == r_) {
+      if (rv == here) {
         p = share;
       } else {
-        p = Prior(r, v_);
-        for (int l = 0; l < L_ && p > 0.0; ++l) p *= dense_[r * V + v_][l][sources_[l] + 1];
-        if (p > share || (p == share && r < r_)) return;  // reached from that R instead
+        p = Prior(rv / V, rv % V);
+        for (int l = 0; l < L_ && p > 0.0; ++l) p *= dense_[rv][l][sources_[l] + 1];
+        if (p > share || (p == share && rv < here)) return;  // reached from that path instead
       }
       total += p;
     }

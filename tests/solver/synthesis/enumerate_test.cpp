@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "solver/synthesis/synthesis_test_data.h"
 #include "viewaware/synthesis.h"
@@ -161,6 +163,37 @@ TEST_CASE("enumeration after training sums to one over the viewpoints without pr
     total += set.probability;
   }
   CHECK(total == doctest::Approx(1.0));
+}
+
+TEST_CASE("with V enumerated a set is listed once, its probability summed over the viewpoints") {
+  // One set per V would composite to the same picture twice (the base component's camera).
+  const TrainingSet data = testing::RandomTrainingSet(12, 2, 2, 2, 3);
+  BnModel model;
+  EmSummary em;
+  REQUIRE(FitBn(EmOptions(), data, BnStructure{2, {2, 1}}, &model, &em));
+  REQUIRE(model.viewpoints == 2);
+  EnumerationOptions options;
+  options.threshold = 0.0;
+  EnumerationSummary summary;
+  std::map<std::vector<int>, double> given_v[2];
+  for (int v = 0; v < 2; ++v) {
+    options.viewpoint = v;
+    for (const ComponentSet& set : EnumerateComponentSets(options, model, data, &summary)) given_v[v][set.sources] = set.probability;
+  }
+  options.viewpoint = -1;
+  const std::vector<ComponentSet> sets = EnumerateComponentSets(options, model, data, &summary);
+  std::set<std::vector<int>> seen;
+  for (const ComponentSet& set : sets) {
+    CHECK(seen.insert(set.sources).second);  // once
+    const double expected = model.p_v[0] * given_v[0][set.sources] + model.p_v[1] * given_v[1][set.sources];
+    CHECK(set.probability == doctest::Approx(expected).epsilon(1e-12));
+    CHECK((set.viewpoint == 0 || set.viewpoint == 1));
+  }
+  std::set<std::vector<int>> all;
+  for (const auto& by_v : given_v) {
+    for (const auto& [sources, p] : by_v) all.insert(sources);
+  }
+  CHECK(seen == all);
 }
 
 // The search keeps only max_sets sets and raises its threshold as it finds them; a set
