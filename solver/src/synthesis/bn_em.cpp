@@ -30,21 +30,22 @@ int UniformIndex(std::mt19937_64* rng, int n) {
   return std::min(n - 1, static_cast<int>(Uniform01(rng) * n));
 }
 
-// k-means++ seeding then a few Lloyd iterations; deterministic for a given generator state.
-// `sse`, if given, receives the sum of squared distances to the final centres.
+// k-means++ seeding then at most 10 Lloyd iterations; deterministic for a given generator
+// state. `sse`, if given, receives the sum of squared distances to the final centres.
+// Linear in the points: each seeding round only measures the newest centre (the nearest of
+// all is their running minimum), and Lloyd stops once no label changes (the centres, means
+// of the same members, are then the same to the bit, and so would every later pass be).
 std::vector<int> KMeans(const std::vector<VectorXd>& points, int k, std::mt19937_64* rng,
                         double* sse = nullptr) {
   const int n = static_cast<int>(points.size());
   std::vector<VectorXd> centres;
   centres.push_back(points[UniformIndex(rng, n)]);
-  std::vector<double> d2(n);
+  std::vector<double> d2(n, std::numeric_limits<double>::infinity());
   while (static_cast<int>(centres.size()) < k) {
     double total = 0.0;
     for (int i = 0; i < n; ++i) {
-      double best = std::numeric_limits<double>::infinity();
-      for (const VectorXd& c : centres) best = std::min(best, (points[i] - c).squaredNorm());
-      d2[i] = best;
-      total += best;
+      d2[i] = std::min(d2[i], (points[i] - centres.back()).squaredNorm());
+      total += d2[i];
     }
     int pick = UniformIndex(rng, n);
     if (total > 0.0) {
@@ -61,13 +62,18 @@ std::vector<int> KMeans(const std::vector<VectorXd>& points, int k, std::mt19937
   }
   std::vector<int> labels(n, 0);
   for (int iteration = 0; iteration < 10; ++iteration) {
+    bool changed = false;
     for (int i = 0; i < n; ++i) {
       double best = std::numeric_limits<double>::infinity();
+      int nearest = 0;
       for (int c = 0; c < k; ++c) {
         const double d = (points[i] - centres[c]).squaredNorm();
-        if (d < best) best = d, labels[i] = c;
+        if (d < best) best = d, nearest = c;
       }
+      changed = changed || nearest != labels[i];
+      labels[i] = nearest;
     }
+    if (iteration > 0 && !changed) break;
     std::vector<VectorXd> sums(k, VectorXd::Zero(points[0].size()));
     std::vector<int> sizes(k, 0);
     for (int i = 0; i < n; ++i) sums[labels[i]] += points[i], ++sizes[labels[i]];

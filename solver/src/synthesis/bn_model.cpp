@@ -138,19 +138,26 @@ PreparedData Prepare(const BnModel& model, const TrainingSet& data) {
   const int K = static_cast<int>(data.observations.size());
   const int types = static_cast<int>(data.types.size());
   prepared.observations = K;
+  prepared.viewpoint.resize(K);
+  for (int k = 0; k < K; ++k) prepared.viewpoint[k] = data.observations[k].viewpoint;
   prepared.types.resize(types);
   for (int l = 0; l < types; ++l) {
     const TypeModel& tm = model.type_models[l];
     PreparedType& pt = prepared.types[l];
     pt.dim = GeometryDim(tm);
+    pt.has.assign(K, 0);
+    pt.dim_matches.assign(K, 0);
     pt.count_index.assign(K, -1);
-    pt.adjacency_index.assign(K, {});
+    pt.entries = types;
+    pt.adjacency_index.assign(static_cast<size_t>(K) * types, -1);
     pt.observed_begin.assign(K + 1, 0);
     for (int k = 0; k < K; ++k) {
       const TypeObservation& t = data.observations[k].types[l];
       pt.count_index[k] = IndexOf(tm.count_values, t.count);
       pt.observed_begin[k + 1] = pt.observed_begin[k];
       if (t.count == 0) continue;
+      pt.has[k] = 1;
+      pt.dim_matches[k] = t.geometry.size() == pt.dim;
       for (int i = 0; i < t.geometry.size(); ++i) {
         if (std::isnan(t.geometry[i])) continue;
         pt.observed_index.push_back(i);
@@ -158,9 +165,8 @@ PreparedData Prepare(const BnModel& model, const TrainingSet& data) {
         ++pt.observed_begin[k + 1];
       }
       pt.present.push_back(k);
-      pt.adjacency_index[k].resize(types);
       for (int j = 0; j < types; ++j) {
-        pt.adjacency_index[k][j] = IndexOf(tm.adjacency_values[j], t.adjacency[j]);
+        pt.adjacency_index[static_cast<size_t>(k) * types + j] = IndexOf(tm.adjacency_values[j], t.adjacency[j]);
       }
     }
   }
@@ -179,17 +185,17 @@ MatrixXd ComponentLogLikelihoods(const BnModel& model, const TrainingSet& data,
   std::vector<MatrixXd> log_adjacency(entries);
   for (int j = 0; j < entries; ++j) log_adjacency[j] = tm.p_adjacency[j].array().log();
   for (int k : pt.present) {
-    const TypeObservation& t = data.observations[k].types[type];
     const int begin = pt.observed_begin[k], observed = pt.observed_begin[k + 1] - begin;
+    const int* adjacency = &pt.adjacency_index[static_cast<size_t>(k) * pt.entries];
     for (int s = 0; s < styles; ++s) {
       double value = kNegInf;
-      if (t.geometry.size() == pt.dim) {
+      if (pt.dim_matches[k]) {
         value = densities[s].diagonal()
                     ? densities[s].Observed(&pt.observed_index[begin], &pt.observed_value[begin], observed)
-                    : densities[s](t.geometry);
+                    : densities[s](data.observations[k].types[type].geometry);
       }
       for (int j = 0; j < entries && std::isfinite(value); ++j) {
-        const int index = pt.adjacency_index[k][j];
+        const int index = adjacency[j];
         value = index < 0 ? kNegInf : value + log_adjacency[j](s, index);
       }
       e(k, s) = value;
@@ -238,8 +244,7 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
   double total = 0.0;
   std::vector<double> logits(R);
   for (int k = 0; k < K; ++k) {
-    const Observation& o = data.observations[k];
-    const int v = o.viewpoint;
+    const int v = prepared.viewpoint[k];
     for (int r = 0; r < R; ++r) {
       double value = log_r[r] + log_v[v];
       for (int l = 0; l < types && std::isfinite(value); ++l) {
@@ -249,7 +254,7 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
           break;
         }
         value += log_count[l](r, ci);
-        if (o.types[l].count == 0) continue;
+        if (!prepared.types[l].has[k]) continue;
         // sum over S_l of P(S_l | R, V) p(C_l | S_l) P(D_l | S_l): the S_l factorise given R, V.
         const int styles = model.structure.s[l];
         double* terms = &style_given_r(r, offset[l]);
@@ -273,7 +278,7 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
       }
       if (q_r == 0.0) continue;
       for (int l = 0; l < types; ++l) {
-        if (o.types[l].count == 0) {
+        if (!prepared.types[l].has[k]) {
           if (posterior) posterior->s[l](k, 0) += q_r;
           continue;
         }
@@ -320,9 +325,10 @@ Stats EmptyStats(const BnModel& model, int observations) {
 void AccumulateAdjacency(const BnModel& model, const PreparedData& prepared, Stats* stats) {
   for (size_t l = 0; l < model.type_models.size(); ++l) {
     const int styles = model.structure.s[l];
-    for (int k : prepared.types[l].present) {
-      const std::vector<int>& index = prepared.types[l].adjacency_index[k];
-      for (size_t j = 0; j < index.size(); ++j) {
+    const synthesis_internal::PreparedType& pt = prepared.types[l];
+    for (int k : pt.present) {
+      const int* index = &pt.adjacency_index[static_cast<size_t>(k) * pt.entries];
+      for (int j = 0; j < pt.entries; ++j) {
         for (int s = 0; s < styles; ++s) stats->adjacency[l][j](s, index[j]) += stats->weight[l](k, s);
       }
     }
@@ -404,53 +410,73 @@ double GeometryLogPrior(const BnModel& model, const TypeModel& tm, const VectorX
   return value;
 }
 
-// The MAP mean and covariance of one style from weighted observations (two passes).
-void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& data, int type,
-                 const PreparedType& pt, const Eigen::VectorXd& weight, VectorXd* mean,
-                 MatrixXd* covariance) {
+// The MAP mean and covariance of every style of type `type` from the observations weighted
+// by column s of `weight` (K x |S_l|): two passes over the data, each for all styles at
+// once (the data are the largest thing the EM touches; per style, the sums run over k in
+// the same order).
+void GeometryMaps(const BnModel& model, const TypeModel& tm, const TrainingSet& data, int type,
+                  const PreparedType& pt, const MatrixXd& weight, std::vector<VectorXd>* means,
+                  std::vector<MatrixXd>* covariances) {
   const std::vector<int>& present = pt.present;
   const int d = static_cast<int>(tm.prior_mean.size());
+  const int styles = static_cast<int>(weight.cols());
   const double kappa = model.mean_prior_weight, nu = model.covariance_prior_weight;
+  means->resize(styles);
+  covariances->resize(styles);
   if (model.covariance == CovarianceModel::kDiagonal) {
     // Each dimension on its own, over the observations where it is not missing (NaN):
     // mu = (sum w x + kappa mu0) / (n + kappa),
     // sigma^2 = (b0 + ½ sum w (x - mu)^2 + ½ kappa (mu - mu0)^2) / (a0 + n/2 + 3/2),
-    // a0 = nu/2, b0 = nu tau^2/2.
-    VectorXd n = VectorXd::Zero(d), sum = VectorXd::Zero(d), scatter = VectorXd::Zero(d);
-    for (int k : present) {
-      for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
-        n[pt.observed_index[e]] += weight[k], sum[pt.observed_index[e]] += weight[k] * pt.observed_value[e];
-      }
-    }
-    *mean = (sum + kappa * tm.prior_mean).cwiseQuotient((n.array() + kappa).matrix());
+    // a0 = nu/2, b0 = nu tau^2/2. Columns: styles.
+    MatrixXd n = MatrixXd::Zero(d, styles), sum = MatrixXd::Zero(d, styles), scatter = MatrixXd::Zero(d, styles);
     for (int k : present) {
       for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
         const int i = pt.observed_index[e];
-        scatter[i] += weight[k] * (pt.observed_value[e] - (*mean)[i]) * (pt.observed_value[e] - (*mean)[i]);
+        const double x = pt.observed_value[e];
+        for (int s = 0; s < styles; ++s) n(i, s) += weight(k, s), sum(i, s) += weight(k, s) * x;
       }
     }
-    const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter +
-                       0.5 * kappa * (*mean - tm.prior_mean).cwiseAbs2();
-    *covariance = q.cwiseQuotient((0.5 * nu + 0.5 * n.array() + 1.5).matrix()).asDiagonal();
+    MatrixXd mean(d, styles);
+    for (int s = 0; s < styles; ++s) {
+      const VectorXd n_s = n.col(s), sum_s = sum.col(s);
+      mean.col(s) = (sum_s + kappa * tm.prior_mean).cwiseQuotient((n_s.array() + kappa).matrix());
+    }
+    for (int k : present) {
+      for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
+        const int i = pt.observed_index[e];
+        const double x = pt.observed_value[e];
+        for (int s = 0; s < styles; ++s) scatter(i, s) += weight(k, s) * (x - mean(i, s)) * (x - mean(i, s));
+      }
+    }
+    for (int s = 0; s < styles; ++s) {
+      (*means)[s] = mean.col(s);
+      const VectorXd n_s = n.col(s), scatter_s = scatter.col(s);
+      const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter_s +
+                         0.5 * kappa * ((*means)[s] - tm.prior_mean).cwiseAbs2();
+      (*covariances)[s] = q.cwiseQuotient((0.5 * nu + 0.5 * n_s.array() + 1.5).matrix()).asDiagonal();
+    }
     return;
   }
-  double n = 0.0;
-  VectorXd sum = VectorXd::Zero(d);
-  for (int k : present) {
-    n += weight[k];
-    sum += weight[k] * data.observations[k].types[type].geometry;
+  for (int s = 0; s < styles; ++s) {
+    double n = 0.0;
+    VectorXd sum = VectorXd::Zero(d);
+    for (int k : present) {
+      n += weight(k, s);
+      sum += weight(k, s) * data.observations[k].types[type].geometry;
+    }
+    VectorXd& mean = (*means)[s];
+    mean = (sum + kappa * tm.prior_mean) / (n + kappa);
+    MatrixXd scatter = MatrixXd::Zero(d, d);
+    for (int k : present) {
+      const VectorXd delta = data.observations[k].types[type].geometry - mean;
+      scatter.noalias() += weight(k, s) * delta * delta.transpose();
+    }
+    // Sigma = (Psi + scatter + kappa delta delta^T) / (n + nu0 + d + 2), nu0 = nu + d - 1
+    const VectorXd to_prior = mean - tm.prior_mean;
+    MatrixXd b = scatter + kappa * to_prior * to_prior.transpose();
+    b.diagonal() += nu * tm.prior_variance;
+    (*covariances)[s] = b / (n + nu + 2.0 * d + 1.0);
   }
-  *mean = (sum + kappa * tm.prior_mean) / (n + kappa);
-  MatrixXd scatter = MatrixXd::Zero(d, d);
-  for (int k : present) {
-    const VectorXd delta = data.observations[k].types[type].geometry - *mean;
-    scatter.noalias() += weight[k] * delta * delta.transpose();
-  }
-  // Sigma = (Psi + scatter + kappa delta delta^T) / (n + nu0 + d + 2), nu0 = nu + d - 1
-  const VectorXd to_prior = *mean - tm.prior_mean;
-  MatrixXd b = scatter + kappa * to_prior * to_prior.transpose();
-  b.diagonal() += nu * tm.prior_variance;
-  *covariance = b / (n + nu + 2.0 * d + 1.0);
 }
 
 }  // namespace
@@ -462,16 +488,10 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
   model->p_v = DirichletMap(stats.v, alpha);
   for (size_t l = 0; l < model->type_models.size(); ++l) {
     TypeModel& tm = model->type_models[l];
-    const int styles = model->structure.s[l];
     tm.p_count = RowsDirichletMap(stats.count[l], alpha);
     tm.p_style.resize(model->viewpoints);
     for (int v = 0; v < model->viewpoints; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], alpha);
-    tm.mean.resize(styles);
-    tm.covariance.resize(styles);
-    for (int s = 0; s < styles; ++s) {
-      GeometryMap(*model, tm, data, static_cast<int>(l), prepared.types[l],
-                  stats.weight[l].col(s), &tm.mean[s], &tm.covariance[s]);
-    }
+    GeometryMaps(*model, tm, data, static_cast<int>(l), prepared.types[l], stats.weight[l], &tm.mean, &tm.covariance);
     tm.p_adjacency.resize(stats.adjacency[l].size());
     for (size_t j = 0; j < stats.adjacency[l].size(); ++j) {
       tm.p_adjacency[j] = RowsDirichletMap(stats.adjacency[l][j], alpha);

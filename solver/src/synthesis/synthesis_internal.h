@@ -21,8 +21,13 @@ double LogSumExp(const double* values, int count);
 struct PreparedType {
   int dim = 0;                        // dimension of C_l (0: never present)
   std::vector<int> present;           // observations k with N_l > 0
+  std::vector<char> has;              // per k: N_l > 0
+  std::vector<char> dim_matches;      // per k: N_l > 0 and C_l has `dim` entries
   std::vector<int> count_index;       // per k: index of N_l in count_values, -1 unseen
-  std::vector<std::vector<int>> adjacency_index;  // per k, per entry j (when present)
+  // Per k with N_l > 0, per entry j: index of D_l[j] in adjacency_values[j] (-1 unseen), at
+  // adjacency_index[k * entries + j], entries = the number of types.
+  std::vector<int> adjacency_index;
+  int entries = 0;
   // The observed (non-NaN) entries of C_l per k, compressed row by row: observation k's are
   // observed_index / observed_value[observed_begin[k] .. observed_begin[k + 1]). A feature
   // vector holds one viewpoint cluster's PDM block of |V| (the others are missing), so the
@@ -32,8 +37,11 @@ struct PreparedType {
   std::vector<double> observed_value;
 };
 
+// The E-step and M-step read these, not the Observations (K small structures scattered on
+// the heap, which at K = 4200 no longer stay in cache).
 struct PreparedData {
   int observations = 0;
+  std::vector<int> viewpoint;  // per k: V
   std::vector<PreparedType> types;
 };
 
