@@ -427,30 +427,35 @@ void GeometryMaps(const BnModel& model, const TypeModel& tm, const TrainingSet& 
     // Each dimension on its own, over the observations where it is not missing (NaN):
     // mu = (sum w x + kappa mu0) / (n + kappa),
     // sigma^2 = (b0 + ½ sum w (x - mu)^2 + ½ kappa (mu - mu0)^2) / (a0 + n/2 + 3/2),
-    // a0 = nu/2, b0 = nu tau^2/2. Columns: styles.
-    MatrixXd n = MatrixXd::Zero(d, styles), sum = MatrixXd::Zero(d, styles), scatter = MatrixXd::Zero(d, styles);
+    // a0 = nu/2, b0 = nu tau^2/2. Accumulators: |S_l| x d (a dimension's styles side by side).
+    MatrixXd n = MatrixXd::Zero(styles, d), sum = MatrixXd::Zero(styles, d), scatter = MatrixXd::Zero(styles, d);
+    std::vector<double> w(styles);
     for (int k : present) {
+      for (int s = 0; s < styles; ++s) w[s] = weight(k, s);
       for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
-        const int i = pt.observed_index[e];
+        double* n_i = &n(0, pt.observed_index[e]);
+        double* sum_i = &sum(0, pt.observed_index[e]);
         const double x = pt.observed_value[e];
-        for (int s = 0; s < styles; ++s) n(i, s) += weight(k, s), sum(i, s) += weight(k, s) * x;
+        for (int s = 0; s < styles; ++s) n_i[s] += w[s], sum_i[s] += w[s] * x;
       }
     }
-    MatrixXd mean(d, styles);
+    MatrixXd mean(styles, d);
     for (int s = 0; s < styles; ++s) {
-      const VectorXd n_s = n.col(s), sum_s = sum.col(s);
-      mean.col(s) = (sum_s + kappa * tm.prior_mean).cwiseQuotient((n_s.array() + kappa).matrix());
+      const VectorXd n_s = n.row(s).transpose(), sum_s = sum.row(s).transpose();
+      mean.row(s) = (sum_s + kappa * tm.prior_mean).cwiseQuotient((n_s.array() + kappa).matrix()).transpose();
     }
     for (int k : present) {
+      for (int s = 0; s < styles; ++s) w[s] = weight(k, s);
       for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
-        const int i = pt.observed_index[e];
+        const double* mean_i = &mean(0, pt.observed_index[e]);
+        double* scatter_i = &scatter(0, pt.observed_index[e]);
         const double x = pt.observed_value[e];
-        for (int s = 0; s < styles; ++s) scatter(i, s) += weight(k, s) * (x - mean(i, s)) * (x - mean(i, s));
+        for (int s = 0; s < styles; ++s) scatter_i[s] += w[s] * (x - mean_i[s]) * (x - mean_i[s]);
       }
     }
     for (int s = 0; s < styles; ++s) {
-      (*means)[s] = mean.col(s);
-      const VectorXd n_s = n.col(s), scatter_s = scatter.col(s);
+      (*means)[s] = mean.row(s).transpose();
+      const VectorXd n_s = n.row(s).transpose(), scatter_s = scatter.row(s).transpose();
       const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter_s +
                          0.5 * kappa * ((*means)[s] - tm.prior_mean).cwiseAbs2();
       (*covariances)[s] = q.cwiseQuotient((0.5 * nu + 0.5 * n_s.array() + 1.5).matrix()).asDiagonal();
