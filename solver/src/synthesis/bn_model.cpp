@@ -410,78 +410,53 @@ double GeometryLogPrior(const BnModel& model, const TypeModel& tm, const VectorX
   return value;
 }
 
-// The MAP mean and covariance of every style of type `type` from the observations weighted
-// by column s of `weight` (K x |S_l|): two passes over the data, each for all styles at
-// once (the data are the largest thing the EM touches; per style, the sums run over k in
-// the same order).
-void GeometryMaps(const BnModel& model, const TypeModel& tm, const TrainingSet& data, int type,
-                  const PreparedType& pt, const MatrixXd& weight, std::vector<VectorXd>* means,
-                  std::vector<MatrixXd>* covariances) {
+// The MAP mean and covariance of one style from weighted observations (two passes).
+void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& data, int type,
+                 const PreparedType& pt, const Eigen::VectorXd& weight, VectorXd* mean,
+                 MatrixXd* covariance) {
   const std::vector<int>& present = pt.present;
   const int d = static_cast<int>(tm.prior_mean.size());
-  const int styles = static_cast<int>(weight.cols());
   const double kappa = model.mean_prior_weight, nu = model.covariance_prior_weight;
-  means->resize(styles);
-  covariances->resize(styles);
   if (model.covariance == CovarianceModel::kDiagonal) {
     // Each dimension on its own, over the observations where it is not missing (NaN):
     // mu = (sum w x + kappa mu0) / (n + kappa),
     // sigma^2 = (b0 + ½ sum w (x - mu)^2 + ½ kappa (mu - mu0)^2) / (a0 + n/2 + 3/2),
-    // a0 = nu/2, b0 = nu tau^2/2. Accumulators: |S_l| x d (a dimension's styles side by side).
-    MatrixXd n = MatrixXd::Zero(styles, d), sum = MatrixXd::Zero(styles, d), scatter = MatrixXd::Zero(styles, d);
-    std::vector<double> w(styles);
+    // a0 = nu/2, b0 = nu tau^2/2.
+    VectorXd n = VectorXd::Zero(d), sum = VectorXd::Zero(d), scatter = VectorXd::Zero(d);
     for (int k : present) {
-      for (int s = 0; s < styles; ++s) w[s] = weight(k, s);
       for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
-        double* n_i = &n(0, pt.observed_index[e]);
-        double* sum_i = &sum(0, pt.observed_index[e]);
-        const double x = pt.observed_value[e];
-        for (int s = 0; s < styles; ++s) n_i[s] += w[s], sum_i[s] += w[s] * x;
+        n[pt.observed_index[e]] += weight[k], sum[pt.observed_index[e]] += weight[k] * pt.observed_value[e];
       }
     }
-    MatrixXd mean(styles, d);
-    for (int s = 0; s < styles; ++s) {
-      const VectorXd n_s = n.row(s).transpose(), sum_s = sum.row(s).transpose();
-      mean.row(s) = (sum_s + kappa * tm.prior_mean).cwiseQuotient((n_s.array() + kappa).matrix()).transpose();
-    }
+    *mean = (sum + kappa * tm.prior_mean).cwiseQuotient((n.array() + kappa).matrix());
     for (int k : present) {
-      for (int s = 0; s < styles; ++s) w[s] = weight(k, s);
       for (int e = pt.observed_begin[k]; e < pt.observed_begin[k + 1]; ++e) {
-        const double* mean_i = &mean(0, pt.observed_index[e]);
-        double* scatter_i = &scatter(0, pt.observed_index[e]);
-        const double x = pt.observed_value[e];
-        for (int s = 0; s < styles; ++s) scatter_i[s] += w[s] * (x - mean_i[s]) * (x - mean_i[s]);
+        const int i = pt.observed_index[e];
+        scatter[i] += weight[k] * (pt.observed_value[e] - (*mean)[i]) * (pt.observed_value[e] - (*mean)[i]);
       }
     }
-    for (int s = 0; s < styles; ++s) {
-      (*means)[s] = mean.row(s).transpose();
-      const VectorXd n_s = n.row(s).transpose(), scatter_s = scatter.row(s).transpose();
-      const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter_s +
-                         0.5 * kappa * ((*means)[s] - tm.prior_mean).cwiseAbs2();
-      (*covariances)[s] = q.cwiseQuotient((0.5 * nu + 0.5 * n_s.array() + 1.5).matrix()).asDiagonal();
-    }
+    const VectorXd q = 0.5 * nu * tm.prior_variance + 0.5 * scatter +
+                       0.5 * kappa * (*mean - tm.prior_mean).cwiseAbs2();
+    *covariance = q.cwiseQuotient((0.5 * nu + 0.5 * n.array() + 1.5).matrix()).asDiagonal();
     return;
   }
-  for (int s = 0; s < styles; ++s) {
-    double n = 0.0;
-    VectorXd sum = VectorXd::Zero(d);
-    for (int k : present) {
-      n += weight(k, s);
-      sum += weight(k, s) * data.observations[k].types[type].geometry;
-    }
-    VectorXd& mean = (*means)[s];
-    mean = (sum + kappa * tm.prior_mean) / (n + kappa);
-    MatrixXd scatter = MatrixXd::Zero(d, d);
-    for (int k : present) {
-      const VectorXd delta = data.observations[k].types[type].geometry - mean;
-      scatter.noalias() += weight(k, s) * delta * delta.transpose();
-    }
-    // Sigma = (Psi + scatter + kappa delta delta^T) / (n + nu0 + d + 2), nu0 = nu + d - 1
-    const VectorXd to_prior = mean - tm.prior_mean;
-    MatrixXd b = scatter + kappa * to_prior * to_prior.transpose();
-    b.diagonal() += nu * tm.prior_variance;
-    (*covariances)[s] = b / (n + nu + 2.0 * d + 1.0);
+  double n = 0.0;
+  VectorXd sum = VectorXd::Zero(d);
+  for (int k : present) {
+    n += weight[k];
+    sum += weight[k] * data.observations[k].types[type].geometry;
   }
+  *mean = (sum + kappa * tm.prior_mean) / (n + kappa);
+  MatrixXd scatter = MatrixXd::Zero(d, d);
+  for (int k : present) {
+    const VectorXd delta = data.observations[k].types[type].geometry - *mean;
+    scatter.noalias() += weight[k] * delta * delta.transpose();
+  }
+  // Sigma = (Psi + scatter + kappa delta delta^T) / (n + nu0 + d + 2), nu0 = nu + d - 1
+  const VectorXd to_prior = *mean - tm.prior_mean;
+  MatrixXd b = scatter + kappa * to_prior * to_prior.transpose();
+  b.diagonal() += nu * tm.prior_variance;
+  *covariance = b / (n + nu + 2.0 * d + 1.0);
 }
 
 }  // namespace
@@ -496,7 +471,13 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
     tm.p_count = RowsDirichletMap(stats.count[l], alpha);
     tm.p_style.resize(model->viewpoints);
     for (int v = 0; v < model->viewpoints; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], alpha);
-    GeometryMaps(*model, tm, data, static_cast<int>(l), prepared.types[l], stats.weight[l], &tm.mean, &tm.covariance);
+    const int styles = model->structure.s[l];
+    tm.mean.resize(styles);
+    tm.covariance.resize(styles);
+    for (int s = 0; s < styles; ++s) {
+      GeometryMap(*model, tm, data, static_cast<int>(l), prepared.types[l],
+                  stats.weight[l].col(s), &tm.mean[s], &tm.covariance[s]);
+    }
     tm.p_adjacency.resize(stats.adjacency[l].size());
     for (size_t j = 0; j < stats.adjacency[l].size(); ++j) {
       tm.p_adjacency[j] = RowsDirichletMap(stats.adjacency[l][j], alpha);
