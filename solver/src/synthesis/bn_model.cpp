@@ -138,19 +138,26 @@ PreparedData Prepare(const BnModel& model, const TrainingSet& data) {
   const int K = static_cast<int>(data.observations.size());
   const int types = static_cast<int>(data.types.size());
   prepared.observations = K;
+  prepared.viewpoint.resize(K);
+  for (int k = 0; k < K; ++k) prepared.viewpoint[k] = data.observations[k].viewpoint;
   prepared.types.resize(types);
   for (int l = 0; l < types; ++l) {
     const TypeModel& tm = model.type_models[l];
     PreparedType& pt = prepared.types[l];
     pt.dim = GeometryDim(tm);
+    pt.has.assign(K, 0);
+    pt.dim_matches.assign(K, 0);
     pt.count_index.assign(K, -1);
-    pt.adjacency_index.assign(K, {});
+    pt.entries = types;
+    pt.adjacency_index.assign(static_cast<size_t>(K) * types, -1);
     pt.observed_begin.assign(K + 1, 0);
     for (int k = 0; k < K; ++k) {
       const TypeObservation& t = data.observations[k].types[l];
       pt.count_index[k] = IndexOf(tm.count_values, t.count);
       pt.observed_begin[k + 1] = pt.observed_begin[k];
       if (t.count == 0) continue;
+      pt.has[k] = 1;
+      pt.dim_matches[k] = t.geometry.size() == pt.dim;
       for (int i = 0; i < t.geometry.size(); ++i) {
         if (std::isnan(t.geometry[i])) continue;
         pt.observed_index.push_back(i);
@@ -158,9 +165,8 @@ PreparedData Prepare(const BnModel& model, const TrainingSet& data) {
         ++pt.observed_begin[k + 1];
       }
       pt.present.push_back(k);
-      pt.adjacency_index[k].resize(types);
       for (int j = 0; j < types; ++j) {
-        pt.adjacency_index[k][j] = IndexOf(tm.adjacency_values[j], t.adjacency[j]);
+        pt.adjacency_index[static_cast<size_t>(k) * types + j] = IndexOf(tm.adjacency_values[j], t.adjacency[j]);
       }
     }
   }
@@ -179,17 +185,17 @@ MatrixXd ComponentLogLikelihoods(const BnModel& model, const TrainingSet& data,
   std::vector<MatrixXd> log_adjacency(entries);
   for (int j = 0; j < entries; ++j) log_adjacency[j] = tm.p_adjacency[j].array().log();
   for (int k : pt.present) {
-    const TypeObservation& t = data.observations[k].types[type];
     const int begin = pt.observed_begin[k], observed = pt.observed_begin[k + 1] - begin;
+    const int* adjacency = &pt.adjacency_index[static_cast<size_t>(k) * pt.entries];
     for (int s = 0; s < styles; ++s) {
       double value = kNegInf;
-      if (t.geometry.size() == pt.dim) {
+      if (pt.dim_matches[k]) {
         value = densities[s].diagonal()
                     ? densities[s].Observed(&pt.observed_index[begin], &pt.observed_value[begin], observed)
-                    : densities[s](t.geometry);
+                    : densities[s](data.observations[k].types[type].geometry);
       }
       for (int j = 0; j < entries && std::isfinite(value); ++j) {
-        const int index = pt.adjacency_index[k][j];
+        const int index = adjacency[j];
         value = index < 0 ? kNegInf : value + log_adjacency[j](s, index);
       }
       e(k, s) = value;
@@ -238,8 +244,7 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
   double total = 0.0;
   std::vector<double> logits(R);
   for (int k = 0; k < K; ++k) {
-    const Observation& o = data.observations[k];
-    const int v = o.viewpoint;
+    const int v = prepared.viewpoint[k];
     for (int r = 0; r < R; ++r) {
       double value = log_r[r] + log_v[v];
       for (int l = 0; l < types && std::isfinite(value); ++l) {
@@ -249,7 +254,7 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
           break;
         }
         value += log_count[l](r, ci);
-        if (o.types[l].count == 0) continue;
+        if (!prepared.types[l].has[k]) continue;
         // sum over S_l of P(S_l | R, V) p(C_l | S_l) P(D_l | S_l): the S_l factorise given R, V.
         const int styles = model.structure.s[l];
         double* terms = &style_given_r(r, offset[l]);
@@ -273,7 +278,7 @@ double EStep(const BnModel& model, const TrainingSet& data, const PreparedData& 
       }
       if (q_r == 0.0) continue;
       for (int l = 0; l < types; ++l) {
-        if (o.types[l].count == 0) {
+        if (!prepared.types[l].has[k]) {
           if (posterior) posterior->s[l](k, 0) += q_r;
           continue;
         }
@@ -320,9 +325,10 @@ Stats EmptyStats(const BnModel& model, int observations) {
 void AccumulateAdjacency(const BnModel& model, const PreparedData& prepared, Stats* stats) {
   for (size_t l = 0; l < model.type_models.size(); ++l) {
     const int styles = model.structure.s[l];
-    for (int k : prepared.types[l].present) {
-      const std::vector<int>& index = prepared.types[l].adjacency_index[k];
-      for (size_t j = 0; j < index.size(); ++j) {
+    const synthesis_internal::PreparedType& pt = prepared.types[l];
+    for (int k : pt.present) {
+      const int* index = &pt.adjacency_index[static_cast<size_t>(k) * pt.entries];
+      for (int j = 0; j < pt.entries; ++j) {
         for (int s = 0; s < styles; ++s) stats->adjacency[l][j](s, index[j]) += stats->weight[l](k, s);
       }
     }
@@ -462,10 +468,10 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
   model->p_v = DirichletMap(stats.v, alpha);
   for (size_t l = 0; l < model->type_models.size(); ++l) {
     TypeModel& tm = model->type_models[l];
-    const int styles = model->structure.s[l];
     tm.p_count = RowsDirichletMap(stats.count[l], alpha);
     tm.p_style.resize(model->viewpoints);
     for (int v = 0; v < model->viewpoints; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], alpha);
+    const int styles = model->structure.s[l];
     tm.mean.resize(styles);
     tm.covariance.resize(styles);
     for (int s = 0; s < styles; ++s) {
