@@ -162,7 +162,8 @@ TEST_CASE("the compose action switches A_i to the paper's least squares and back
   CHECK(ConjoinState(state).options.warp == WarpModel::kMoments);
   // The base's own seat is not warped either way; the imported legs are warped otherwise.
   CHECK(least_squares.at("seat#1").isApprox(moments.at("seat#1")));
-  CHECK((least_squares.at("front_leg#1") - moments.at("front_leg#1")).leftCols<2>().norm() > 0.05);
+  // (0 when the field is ignored; 0.03 with the upright rule, which brings the two closer.)
+  CHECK((least_squares.at("front_leg#1") - moments.at("front_leg#1")).leftCols<2>().norm() > 0.01);
 }
 
 TEST_CASE("a conjoin-weight edit is undone and redone: the weights restored, re-composed only") {

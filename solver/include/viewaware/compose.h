@@ -83,9 +83,10 @@ bool ParseConjoinWeights(const std::string& text, ConjoinWeights* weights, std::
 // How A_i is fitted (compose_warp.cpp).
 // - kMoments (the default): the proxy's projected outline (the convex hull of its corners)
 //   in the source camera onto the transformed proxy's outline in the base camera, matched by
-//   their area moments (centroid and second moments), the orthogonal part (a rotation, or a
-//   reflection when the view turns a part's other side towards the base camera) taken from
-//   the corners' correspondence (FitMomentAffine).
+//   their area moments (centroid and second moments); the orthogonal part (a rotation, or a
+//   reflection when the view turns a part's other side towards the base camera) keeps an
+//   upright part's vertical axis vertical (a proxy at least half as tall as its narrower side),
+//   else follows the corners' correspondence (FitMomentAffine).
 // - kLeastSquares: the paper's least-squares affine on the reference points and the proxy's
 //   corners (FitAffine with corner_weight and similarity_spread_px). Where the view turns a
 //   part about its long axis (a leg or a pole from 60 degrees away), point correspondences
@@ -363,9 +364,14 @@ Eigen::Matrix<double, 2, 3> FitAffine(const std::vector<Eigen::Vector2d>& from,
 // area covariances and Q the orthogonal matrix (rotation or reflection) nearest the whitened
 // cross-covariance of the points; the hulls' centroids matched. So the outline's extent along
 // every direction is carried over exactly, whatever the correspondence of single points.
+// With `up_from` and `up_to` (an upright part's vertical axis in each image), Q is instead the
+// rotation taking the whitened up_from onto the whitened up_to, followed by the reflection
+// about it when the points' Q is a reflection.
 // False (and `affine` untouched) for fewer than 3 points or a hull of less than 1 px^2.
 bool FitMomentAffine(const std::vector<Eigen::Vector2d>& from,
-                     const std::vector<Eigen::Vector2d>& to, Eigen::Matrix<double, 2, 3>* affine);
+                     const std::vector<Eigen::Vector2d>& to, Eigen::Matrix<double, 2, 3>* affine,
+                     const Eigen::Vector2d* up_from = nullptr,
+                     const Eigen::Vector2d* up_to = nullptr);
 
 // The 3D contact point of two proxies: the centre of their intersection when they
 // intersect, else the centre of the smaller proxy's face closest to the bigger one.

@@ -23,6 +23,11 @@ using Eigen::Vector3d;
 using Affine = Eigen::Matrix<double, 2, 3>;
 
 constexpr int kMinReferencePoints = 6;  // fewer surviving points: use the proxy's corners too
+// A proxy at least this tall against its narrower side is upright for the moment-matched A_i
+// (its vertical axis kept). On the demo's compose cases: 1.0 (only parts at least as tall as
+// wide) gives iou_median 0.881, 0.5 (robots' heads too) 0.899, every part 0.899 but wings
+// turned off their plane (toy planes 0.87/0.79/0.71 -> 0.65/0.67/0.59); 0.3-0.6 are the same.
+constexpr double kUprightHeightRatio = 0.5;
 
 struct Box2d {
   Vector2d lo, hi;
@@ -290,7 +295,7 @@ Affine FitAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>&
 }
 
 bool FitMomentAffine(const std::vector<Vector2d>& from, const std::vector<Vector2d>& to,
-                     Affine* affine) {
+                     Affine* affine, const Vector2d* up_from, const Vector2d* up_to) {
   const size_t n = std::min(from.size(), to.size());
   if (n < 3) return false;
   const AreaMoments mf = PolygonMoments(ConvexHull(from)), mt = PolygonMoments(ConvexHull(to));
@@ -305,7 +310,25 @@ bool FitMomentAffine(const std::vector<Vector2d>& from, const std::vector<Vector
   const Eigen::Matrix2d from_whiten = SymmetricPower(mf.covariance, -0.5, kFloorPx2);
   const Eigen::Matrix2d whitened = SymmetricPower(mt.covariance, -0.5, kFloorPx2) * cross * from_whiten;
   Eigen::JacobiSVD<Eigen::Matrix2d> svd(whitened, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix2d orthogonal = svd.matrixU() * svd.matrixV().transpose();
+  Eigen::Matrix2d orthogonal = svd.matrixU() * svd.matrixV().transpose();
+  if (up_from != nullptr && up_to != nullptr) {
+    // An upright part: the 8 corners turn in 3D, no linear map of the image takes them all
+    // where they go, and their compromise tilts the part; its vertical axis is one direction
+    // in each image. The rotation taking it onto the base's, reflected about it when the
+    // corners' map is a reflection.
+    const Vector2d a = from_whiten * *up_from;
+    const Vector2d b = SymmetricPower(mt.covariance, -0.5, kFloorPx2) * *up_to;
+    if (a.norm() > 1e-9 && b.norm() > 1e-9) {
+      const Vector2d u = a.normalized(), w = b.normalized();
+      const double c = u.dot(w), sine = u.x() * w.y() - u.y() * w.x();
+      Eigen::Matrix2d rotation;
+      rotation << c, -sine, sine, c;
+      if (orthogonal.determinant() < 0.0) {
+        rotation = (2.0 * w * w.transpose() - Eigen::Matrix2d::Identity()) * rotation;
+      }
+      orthogonal = rotation;
+    }
+  }
   const Eigen::Matrix2d linear = SymmetricPower(mt.covariance, 0.5, kFloorPx2) * orthogonal * from_whiten;
   if (!linear.allFinite()) return false;
   affine->leftCols<2>() = linear;
@@ -352,8 +375,18 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
       }
       std::vector<Vector2d> corners_from, corners_to;
       const bool corners_seen = ProjectedCorners(part, camera, base_camera, &corners_from, &corners_to);
+      // An upright part (at least half as tall as its narrower side: a leg, a pole, a back, a
+      // robot's head) keeps its vertical axis; a flat one (a seat, a wing, a lid), whose axis
+      // is short in the image and says little of its turn, follows its corners.
+      const Cuboid& box = part.proxy;
+      const bool upright = box.size.z() >= kUprightHeightRatio * std::min(box.size.x(), box.size.y());
+      const Vector3d half_up(0.0, 0.0, 0.5 * box.size.z());
+      const Vector2d up_from = camera.Project(box.center + half_up) - camera.Project(box.center - half_up);
+      const Vector2d up_to = base_camera.Project(internal::TransformPoint(part, box.center + half_up)) -
+                             base_camera.Project(internal::TransformPoint(part, box.center - half_up));
       if (options.warp == WarpModel::kMoments && corners_seen &&
-          FitMomentAffine(corners_from, corners_to, &part.affine)) {
+          FitMomentAffine(corners_from, corners_to, &part.affine, upright ? &up_from : nullptr,
+                          upright ? &up_to : nullptr)) {
         // A_i from the outlines (compose.h, WarpModel); the reference points and targets above
         // stay what the workbench shows: where the proxy carries the boundary.
       } else {

@@ -459,6 +459,37 @@ TEST_CASE("the moment-matched affine recovers any affine map of an outline, refl
   CHECK(untouched.isZero());
 }
 
+TEST_CASE("an upright part's vertical axis stays vertical under the moment-matched affine") {
+  // A pedestal-like box (as tall as wide) seen 80 degrees round: its corners turn in 3D, and
+  // the orthogonal map closest to their correspondence tilts it; given the vertical axis in
+  // both images, A maps the one onto the other.
+  const Camera base_camera = LookAtCamera(Vector3d(0, -10, 4), Vector3d(0, 0, 0.3), 800, 640, 480);
+  const Camera other = LookAtCamera(Vector3d(9.85, -1.74, 4), Vector3d(0, 0, 0.3), 800, 640, 480);
+  const Cuboid box{Vector3d(0.3, 0.2, 0.3), Vector3d(0.6, 0.6, 0.6)};
+  std::vector<Vector2d> from, to;
+  for (const Vector3d& corner : box.Corners()) {
+    from.push_back(other.Project(corner));
+    to.push_back(base_camera.Project(corner));
+  }
+  const Vector3d half_up(0, 0, 0.3);
+  const Vector2d up_from = other.Project(box.center + half_up) - other.Project(box.center - half_up);
+  const Vector2d up_to = base_camera.Project(box.center + half_up) - base_camera.Project(box.center - half_up);
+  auto cosine = [&](const Eigen::Matrix<double, 2, 3>& a) {
+    const Vector2d mapped = a.leftCols<2>() * up_from;
+    return mapped.dot(up_to) / (mapped.norm() * up_to.norm());
+  };
+  Eigen::Matrix<double, 2, 3> upright, corners;
+  REQUIRE(FitMomentAffine(from, to, &upright, &up_from, &up_to));
+  REQUIRE(FitMomentAffine(from, to, &corners));
+  MESSAGE("vertical axis after A: cos " << cosine(upright) << " (upright), " << cosine(corners)
+                                        << " (corners' correspondence)");
+  CHECK(cosine(upright) > 0.9999);
+  CHECK(cosine(corners) < 0.999);
+  // Both carry the outline: the same area change.
+  CHECK(std::abs(upright.leftCols<2>().determinant()) ==
+        doctest::Approx(std::abs(corners.leftCols<2>().determinant())).epsilon(1e-9));
+}
+
 TEST_CASE("a thin leg seen from 45 degrees round keeps its width: moments, not least squares") {
   // A square-section leg, face-on in the base camera and seen along its diagonal in its own.
   // Its outline is sqrt(2) wider in its own image. The least-squares fit regresses the width
