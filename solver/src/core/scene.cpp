@@ -260,9 +260,15 @@ void ComputeMajorColor(const Image& image, const Patch& visible, const SceneOpti
 
 }  // namespace
 
+// Visible pixels within this distance of the component's occluded part are inpainted too:
+// there the annotation's polygons and the photo's anti-aliased edges disagree by a pixel or
+// two, so those pixels hold the occluder's colour, and inpainting drew it across the hole (a
+// dark streak over a floor lamp's base where its pole stood, turned across the base by A_i).
+constexpr int kOccluderBorderPx = 2;
+
 // The component's pixels with its occluded part filled from its own visible pixels only:
-// inside a margin around its bounding box, everything that is not visible is inpainted, so
-// the occluder's colours never bleed in.
+// inside a margin around its bounding box, everything that is not visible, and the visible
+// border along the occluded part, is inpainted, so the occluder's colours never bleed in.
 Image ComponentTexture(const Image& image, const Component& component,
                        const SceneOptions& options) {
   Image texture(image.width, image.height, 3, 0);
@@ -277,8 +283,15 @@ Image ComponentTexture(const Image& image, const Component& component,
   cv::Mat filled;
   const bool occluded = component.visible_pixel_count < component.pixel_count;
   if (options.inpaint_occluded && occluded && component.visible_pixel_count > 0) {
-    cv::Mat unknown;
+    cv::Mat unknown, occluded_part, border;
     cv::bitwise_not(visible, unknown);
+    cv::bitwise_and(mask, unknown, occluded_part);
+    const cv::Mat disk = cv::getStructuringElement(
+        cv::MORPH_ELLIPSE, cv::Size(2 * kOccluderBorderPx + 1, 2 * kOccluderBorderPx + 1));
+    cv::dilate(occluded_part, border, disk);
+    cv::bitwise_or(unknown, border, border);
+    // Keep the plain hole when the border would leave nothing to inpaint from.
+    if (cv::countNonZero(border) < border.rows * border.cols) unknown = border;
     cv::inpaint(source, unknown, filled, options.inpaint_radius_px, cv::INPAINT_TELEA);
   } else {
     filled = source;

@@ -144,6 +144,27 @@ TEST_CASE("occluded texture pixels are inpainted from the component's own pixels
   CHECK(seat.texture.at(10, 10)[2] == 0);
 }
 
+TEST_CASE("the visible border along an occluder is inpainted too: its colour does not streak") {
+  // The photo's edge of the back lies a pixel below its polygon: seat row 44, visible by the
+  // annotation, holds the back's dark grey. Inpainting from it would draw the grey over the
+  // hidden rows; they and row 44 come from the seat's own blue rows below.
+  Image image = ChairImage();
+  for (int x = 20; x < 62; ++x) {
+    std::uint8_t* p = image.at(x, 44);
+    p[0] = p[1] = p[2] = 60;
+  }
+  const ImageObject object =
+      BuildImageObject(ChairDocument(), image, LoadCategorySpec("chair"), SceneOptions(), nullptr);
+  const Component& seat = object.components[0];
+  const Image texture = ComponentTexture(object.image, seat, SceneOptions());
+  for (int y : {41, 43, 44}) {
+    CAPTURE(y);
+    CHECK(texture.at(30, y)[2] > 150);  // blue, not the grey's 60
+    CHECK(texture.at(30, y)[0] < 80);
+  }
+  CHECK(texture.at(30, 47)[2] == 200);  // the seat's own pixels away from the border kept
+}
+
 TEST_CASE("the major colour is the dominant k-means cluster") {
   const ImageObject object = BuildChair();
   const Component& seat = object.components[0];
