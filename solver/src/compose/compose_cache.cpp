@@ -19,7 +19,7 @@ namespace viewaware {
 namespace internal {
 namespace {
 
-constexpr const char* kFitFormat = "viewaware-compose-fit/1";
+constexpr const char* kFitFormat = "viewaware-compose-fit/2";
 constexpr const char* kThemeFormat = "viewaware-compose-theme/1";
 
 // Two FNV-1a 64 lanes with different offsets: a 128-bit key. Each value is added with its
@@ -226,15 +226,6 @@ void ForMaskPixels(const Component& component, F&& f) {
   }
 }
 
-// The pixels of `component`'s mask that its visible mask lacks, in row-major order.
-template <typename F>
-void ForOccluded(const Component& component, F&& f) {
-  const std::vector<std::uint8_t>& visible = component.visible_mask.pixels;
-  ForMaskPixels(component, [&](size_t i) {
-    if (visible[i] == 0) f(i);
-  });
-}
-
 }  // namespace
 
 AnnotationBytes ReadAnnotationBytes(const std::string& path) {
@@ -299,11 +290,11 @@ std::optional<CachedFit> ReadFitCache(const std::string& dir, const std::string&
       fit.proxies.push_back(proxy);
       fit.major_colors.push_back({Vec3(c.at("major_color_rgb")), Vec3(c.at("major_color_lab"))});
       fit.major_color_shares.push_back(c.at("major_color_share").get<double>());
-      std::string inpainted = Base64Decode(c.at("inpainted").get<std::string>(), "fit cache");
-      size_t occluded = 0;
-      ForOccluded(component, [&](size_t) { ++occluded; });
-      if (inpainted.size() != 3 * occluded) return std::nullopt;
-      fit.inpainted.push_back(std::move(inpainted));
+      std::string texture = Base64Decode(c.at("texture").get<std::string>(), "fit cache");
+      size_t pixels = 0;
+      ForMaskPixels(component, [&](size_t) { ++pixels; });
+      if (texture.size() != 3 * pixels) return std::nullopt;
+      fit.textures.push_back(std::move(texture));
     }
     return fit;
   } catch (const std::exception&) {
@@ -318,9 +309,9 @@ bool WriteFitCache(const std::string& dir, const std::string& key, const Compose
   nlohmann::json components = nlohmann::json::array();
   for (const Component& component : object.components) {
     if (!component.proxy || component.texture.empty()) return false;
-    std::string inpainted;
-    ForOccluded(component, [&](size_t i) {
-      inpainted.append(reinterpret_cast<const char*>(&component.texture.pixels[3 * i]), 3);
+    std::string texture;
+    ForMaskPixels(component, [&](size_t i) {
+      texture.append(reinterpret_cast<const char*>(&component.texture.pixels[3 * i]), 3);
     });
     components.push_back({{"name", component.name()},
                           {"proxy", {{"center", Vec(component.proxy->center)},
@@ -328,7 +319,7 @@ bool WriteFitCache(const std::string& dir, const std::string& key, const Compose
                           {"major_color_rgb", Vec(component.major_color_rgb)},
                           {"major_color_lab", Vec(component.major_color_lab)},
                           {"major_color_share", component.major_color_share},
-                          {"inpainted", Base64Encode(inpainted)}});
+                          {"texture", Base64Encode(texture)}});
   }
   const nlohmann::json root = {
       {"format", kFitFormat},
@@ -354,19 +345,14 @@ void RestoreFit(const CachedFit& fit, ImageObject* object) {
     component.major_color_rgb = fit.major_colors[k][0];
     component.major_color_lab = fit.major_colors[k][1];
     component.major_color_share = fit.major_color_shares[k];
-    // The texture: the image inside the visible mask, the cached inpainted pixels in the
-    // rest of the mask, black outside (as ComponentTexture builds it).
+    // The texture: the cached pixels inside the mask, black outside (as ComponentTexture
+    // builds it). Every mask pixel is cached: ComponentTexture inpaints the occluded pixels
+    // and the visible ones along them, so which pixels are the image's own is its business.
     component.texture = Image(image.width, image.height, 3, 0);
-    const std::vector<std::uint8_t>& visible = component.visible_mask.pixels;
-    const char* inpainted = fit.inpainted[k].data();
+    const char* texture = fit.textures[k].data();
     ForMaskPixels(component, [&](size_t i) {
-      std::uint8_t* to = &component.texture.pixels[3 * i];
-      if (visible[i] != 0) {
-        std::memcpy(to, &image.pixels[3 * i], 3);
-      } else {
-        std::memcpy(to, inpainted, 3);
-        inpainted += 3;
-      }
+      std::memcpy(&component.texture.pixels[3 * i], texture, 3);
+      texture += 3;
     });
   }
 }

@@ -1,8 +1,8 @@
 // Private: the on-disk fit cache of the compose stage (compose.h, ComposeOptions::cache_dir).
 //
 // One file per annotation and result kind, named by its key: <cache_dir>/<key>.fit.json (the
-// calibrated camera, the proxies, the major colours and the inpainted texture pixels of a
-// source) and <cache_dir>/<key>.theme.json (its colour theme). The key is a 128-bit hash of
+// calibrated camera, the proxies, the major colours and the texture pixels (inpainted where
+// occluded) of a source) and <cache_dir>/<key>.theme.json (its colour theme). The key is a 128-bit hash of
 // everything the result depends on: the annotation's bytes, its image's bytes, the category
 // spec, the options that reach the computation, and the build (the GNU build ids of every
 // loaded binary: any rebuild of the program or of a library it loads starts a new cache).
@@ -45,7 +45,7 @@ struct CachedFit {
   std::vector<Cuboid> proxies;  // per component, in component order
   std::vector<std::array<Eigen::Vector3d, 2>> major_colors;  // rgb, lab
   std::vector<double> major_color_shares;
-  std::vector<std::string> inpainted;  // per component: RGB of its mask minus visible mask
+  std::vector<std::string> textures;  // per component: RGB of every pixel of its mask
 };
 
 // The entry for `key` in `dir` checked against `object` (components by name, occluded pixel
