@@ -1,0 +1,83 @@
+// CutBackgroundHoles (compose_matte.cpp): the backdrop seen through a component leaves its
+// masks on a uniform background, and nothing else does.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+
+#include "compose/compose_internal.h"
+
+namespace viewaware {
+namespace {
+
+constexpr std::uint8_t kBackdrop[3] = {215, 216, 228};  // the demo's chair backdrop
+
+void Fill(Image* image, int x0, int y0, int x1, int y1, std::uint8_t r, std::uint8_t g,
+          std::uint8_t b) {
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      std::uint8_t* p = image->at(x, y);
+      p[0] = r;
+      p[1] = g;
+      p[2] = b;
+    }
+  }
+}
+
+Component BoxComponent(int width, int height, int x0, int y0, int x1, int y1) {
+  Component c;
+  c.type = "back";
+  c.mask = Image(width, height, 1, 0);
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) *c.mask.at(x, y) = 255;
+  }
+  c.visible_mask = c.mask;
+  c.pixel_count = c.visible_pixel_count = (x1 - x0) * (y1 - y0);
+  return c;
+}
+
+// A ladder back: a brown frame [20, 80) x [20, 80) round a 40 x 40 window on the backdrop,
+// plus a backdrop-coloured notch [20, 30) x [72, 78) open to the frame's outline.
+ImageObject LadderBack(bool cluttered) {
+  ImageObject object;
+  object.image = Image(100, 100, 3, 0);
+  Fill(&object.image, 0, 0, 100, 100, kBackdrop[0], kBackdrop[1], kBackdrop[2]);
+  if (cluttered) {  // a photo's background: stripes of other colours
+    for (int x = 0; x < 100; x += 4) Fill(&object.image, x, 0, x + 2, 100, 90, 140, 60);
+  }
+  Fill(&object.image, 20, 20, 80, 80, 120, 70, 40);
+  Fill(&object.image, 30, 30, 70, 70, kBackdrop[0] + 3, kBackdrop[1] - 2, kBackdrop[2]);
+  Fill(&object.image, 20, 72, 30, 78, kBackdrop[0], kBackdrop[1], kBackdrop[2]);
+  object.components.push_back(BoxComponent(100, 100, 20, 20, 80, 80));
+  return object;
+}
+
+TEST_CASE("the backdrop seen through a component is cut from its masks, a gap open to its outline is not") {
+  ImageObject object = LadderBack(false);
+  CHECK(internal::CutBackgroundHoles(&object) == 40 * 40);
+  const Component& back = object.components[0];
+  CHECK(*back.mask.at(50, 50) == 0);          // the window
+  CHECK(*back.visible_mask.at(50, 50) == 0);
+  CHECK(*back.mask.at(25, 25) == 255);        // the frame
+  CHECK(*back.mask.at(25, 75) == 255);        // the notch reaches the outline: kept
+  CHECK(back.pixel_count == 60 * 60 - 40 * 40);
+  CHECK(back.visible_pixel_count == back.pixel_count);
+}
+
+TEST_CASE("on a cluttered background no mask is cut") {
+  ImageObject object = LadderBack(true);
+  CHECK(internal::CutBackgroundHoles(&object) == 0);
+  CHECK(*object.components[0].mask.at(50, 50) == 255);
+  CHECK(object.components[0].pixel_count == 60 * 60);
+}
+
+TEST_CASE("an enclosed region of another colour, or one smaller than 20 pixels, stays") {
+  ImageObject object = LadderBack(false);
+  // The window shows a red seat instead, with a 4 x 4 patch of backdrop in it.
+  Fill(&object.image, 30, 30, 70, 70, 200, 30, 30);
+  Fill(&object.image, 48, 48, 52, 52, kBackdrop[0], kBackdrop[1], kBackdrop[2]);
+  CHECK(internal::CutBackgroundHoles(&object) == 0);
+  CHECK(*object.components[0].mask.at(50, 50) == 255);
+}
+
+}  // namespace
+}  // namespace viewaware
