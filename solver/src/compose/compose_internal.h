@@ -43,7 +43,8 @@ std::vector<Eigen::Vector2d> ContactRegionPx(const Cuboid& region, const Camera&
 // every mask within 4 levels of their median): each region of a mask within 12 levels of
 // that colour that is enclosed by the mask (no pixel next to its outline) and has 20 pixels
 // or more. A cluttered photo keeps its masks. Compositing only, after the fit (the proxies
-// and the fit cache see the annotation's masks). Returns the pixels cut.
-int CutBackgroundHoles(ImageObject* object);
+// and the fit cache see the annotation's masks); a component with occluded pixels has them
+// inpainted again from its visible pixels left (`options`). Returns the pixels cut.
+int CutBackgroundHoles(const SceneOptions& options, ImageObject* object);
 
 }  // namespace viewaware::internal

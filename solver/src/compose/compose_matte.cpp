@@ -112,13 +112,20 @@ int CutHoles(const Image& image, const std::array<int, 3>& background, Component
 
 }  // namespace
 
-int CutBackgroundHoles(ImageObject* object) {
+int CutBackgroundHoles(const SceneOptions& options, ImageObject* object) {
   std::array<int, 3> background{};
   if (!UniformBackground(*object, &background)) return 0;
   int cut = 0;
   for (Component& component : object->components) {
     if (component.mask.empty() || component.visible_mask.empty()) continue;
-    cut += CutHoles(object->image, background, &component);
+    const int cut_here = CutHoles(object->image, background, &component);
+    // The occluded pixels were inpainted from the backdrop in the holes too (a pale blotch
+    // on a back's post behind an arm): inpainted again from what is left.
+    if (cut_here > 0 && !component.texture.empty() &&
+        component.visible_pixel_count < component.pixel_count) {
+      component.texture = ComponentTexture(object->image, component, options);
+    }
+    cut += cut_here;
   }
   return cut;
 }

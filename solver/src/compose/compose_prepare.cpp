@@ -124,7 +124,7 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
           BuildImageObject(bytes.document, LoadLabelMeImage(bytes.document), spec, cheap, nullptr);
       if (const auto cached = internal::ReadFitCache(options.cache_dir, disk_key, object)) {
         internal::RestoreFit(*cached, &object);
-        internal::CutBackgroundHoles(&object);
+        internal::CutBackgroundHoles(options.scene, &object);
         source->object = std::move(object);
         source->calibration.camera = cached->camera;
         source->from_disk_cache = true;
@@ -172,7 +172,7 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
     }
   }
   if (use_disk && internal::WriteFitCache(options.cache_dir, disk_key, *source)) ++disk_writes_;
-  internal::CutBackgroundHoles(&source->object);
+  internal::CutBackgroundHoles(options.scene, &source->object);
   sources_[key] = source;
   return source;
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "compose/compose_internal.h"
+#include "viewaware/scene.h"
 
 namespace viewaware {
 namespace {
@@ -53,7 +54,7 @@ ImageObject LadderBack(bool cluttered) {
 
 TEST_CASE("the backdrop seen through a component is cut from its masks, a gap open to its outline is not") {
   ImageObject object = LadderBack(false);
-  CHECK(internal::CutBackgroundHoles(&object) == 40 * 40);
+  CHECK(internal::CutBackgroundHoles(SceneOptions(), &object) == 40 * 40);
   const Component& back = object.components[0];
   CHECK(*back.mask.at(50, 50) == 0);          // the window
   CHECK(*back.visible_mask.at(50, 50) == 0);
@@ -63,9 +64,29 @@ TEST_CASE("the backdrop seen through a component is cut from its masks, a gap op
   CHECK(back.visible_pixel_count == back.pixel_count);
 }
 
+TEST_CASE("occluded pixels next to a hole are inpainted again, from the component, not the backdrop") {
+  ImageObject object = LadderBack(false);
+  Component& back = object.components[0];
+  // An arm in front of the left post, [22, 30) x [40, 50), up to the window's edge.
+  Fill(&object.image, 22, 40, 30, 50, 200, 30, 30);
+  for (int y = 40; y < 50; ++y) {
+    for (int x = 22; x < 30; ++x) *back.visible_mask.at(x, y) = 0;
+  }
+  back.visible_pixel_count -= 8 * 10;
+  back.texture = ComponentTexture(object.image, back, SceneOptions());
+  const std::uint8_t* before = back.texture.at(29, 45);
+  CHECK(before[2] > 160);  // inpainted from the window's backdrop beside it (blue 228)
+  REQUIRE(internal::CutBackgroundHoles(SceneOptions(), &object) == 40 * 40);
+  const std::uint8_t* after = back.texture.at(29, 45);
+  CAPTURE(int(after[0]));
+  CAPTURE(int(after[2]));
+  CHECK(after[2] < 80);  // the frame's brown (120, 70, 40)
+  CHECK(after[0] > 90);
+}
+
 TEST_CASE("on a cluttered background no mask is cut") {
   ImageObject object = LadderBack(true);
-  CHECK(internal::CutBackgroundHoles(&object) == 0);
+  CHECK(internal::CutBackgroundHoles(SceneOptions(), &object) == 0);
   CHECK(*object.components[0].mask.at(50, 50) == 255);
   CHECK(object.components[0].pixel_count == 60 * 60);
 }
@@ -75,7 +96,7 @@ TEST_CASE("an enclosed region of another colour, or one smaller than 20 pixels, 
   // The window shows a red seat instead, with a 4 x 4 patch of backdrop in it.
   Fill(&object.image, 30, 30, 70, 70, 200, 30, 30);
   Fill(&object.image, 48, 48, 52, 52, kBackdrop[0], kBackdrop[1], kBackdrop[2]);
-  CHECK(internal::CutBackgroundHoles(&object) == 0);
+  CHECK(internal::CutBackgroundHoles(SceneOptions(), &object) == 0);
   CHECK(*object.components[0].mask.at(50, 50) == 255);
 }
 
