@@ -32,6 +32,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -160,6 +161,10 @@ struct EmOptions {
   // 5 % held such styles' variances up, which takes from the likelihood that separates them.
   double covariance_prior_scale = 0.01;
   std::vector<SolverObserver*> observers;  // not owned; stage "em", one run per fit
+  // May be empty: asked before every E-step of every restart (the observers see a fit only
+  // once it is done). True stops the fit at once, unusable (kUserStop); the structure search
+  // then stops after the candidates in hand. `train`'s Ctrl-C, the BN stage's Cancel.
+  std::function<bool()> stop_requested;
   std::string source;                      // the trace's source (the dataset)
   // Not owned, may be null: a model fitted to the same data whose structure has one value
   // fewer of R or of one S_l (the structure search's current best). The odd restarts then

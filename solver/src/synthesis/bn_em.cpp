@@ -296,7 +296,7 @@ struct Run {
   BnModel model;
   std::vector<IterationRecord> records;  // objective in cost (negated), terms
   std::vector<double> objective;
-  bool converged = false, abandoned = false;
+  bool converged = false, abandoned = false, stopped = false;
   double log_likelihood = 0.0, log_prior = 0.0;
 };
 
@@ -327,6 +327,10 @@ Run RunEm(const EmOptions& options, const BnModel& base, const TrainingSet& data
   BnPosterior posterior;
   Stats stats;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    if (options.stop_requested && options.stop_requested()) {
+      run.stopped = true;
+      break;
+    }
     const double ll = bn_internal::EStep(run.model, data, prepared, &stats, record ? &posterior : nullptr);
     const double lp = LogPrior(run.model);
     const double objective = ll + lp;
@@ -484,6 +488,14 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
     }
     const double floor = restart == 0 ? target_log_likelihood : std::max(target_log_likelihood, best.log_likelihood);
     Run run = RunEm(options, base, data, prepared, *initial, record, floor);
+    if (run.stopped) {
+      *summary = EmSummary();
+      summary->solve.termination = Termination::kUserStop;
+      summary->solve.message = "Stopped on request (EmOptions::stop_requested) in restart " +
+                               std::to_string(restart) + ".";
+      summary->solve.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return false;
+    }
     summary->abandoned_restarts += run.abandoned ? 1 : 0;
     summary->restart_objectives.push_back(run.objective.back());
     summary->iterations_all_restarts += static_cast<int>(run.objective.size());

@@ -185,6 +185,9 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
       summary->candidates.push_back(f.candidate);
       models.push_back(std::move(f.model));
     }
+    // A stop requested while this step's candidates were fitted: those it cut short are
+    // kept, unusable (kUserStop, J = -inf), those done count, and the search ends here.
+    if (options.em.stop_requested && options.em.stop_requested()) stopped = true;
     return index;
   };
 
@@ -274,7 +277,7 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
   summary->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!std::isfinite(summary->candidates[best].bic)) {
     if (stopped) {  // at the first candidate: a stop, not a failure
-      Fail("Stopped by an observer before a candidate was fitted.", summary);
+      Fail("Stopped by an observer or on request before a candidate was fitted.", summary);
       summary->termination = Termination::kUserStop;
       return false;
     }
@@ -283,7 +286,7 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
   summary->chosen = best;
   *model = models[best];
   summary->termination = stopped ? Termination::kUserStop : Termination::kConvergence;
-  summary->message = stopped ? "Stopped by an observer; the best structure so far."
+  summary->message = stopped ? "Stopped by an observer or on request; the best structure so far."
                              : "No increment of |R| or an |S_l|, single or two together, improves J, nor |R| + 1 then the styles.";
   return true;
 }

@@ -1,6 +1,7 @@
 // The BIC structure search of §4.1.
 #include <doctest/doctest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -174,9 +175,44 @@ TEST_CASE("a stop at the first candidate is a user stop with no structure, not a
   StructureSearchSummary summary;
   CHECK_FALSE(StoppedSearch(1, &summary));
   CHECK(summary.termination == Termination::kUserStop);
-  CHECK(summary.message == "Stopped by an observer before a candidate was fitted.");
+  CHECK(summary.message == "Stopped by an observer or on request before a candidate was fitted.");
   CHECK(summary.candidates.size() == 1);
   CHECK(summary.chosen == -1);
+}
+
+TEST_CASE("stop_requested stops a fit within one E-step and the search after the candidates in hand") {
+  const TrainingSet data = testing::SampleTrainingSet(TrueModel(), 60, 5);
+  // The full search, for its count of E-steps.
+  StructureSearchOptions full;
+  BnModel model;
+  StructureSearchSummary complete;
+  REQUIRE(SearchStructure(full, data, &model, &complete));
+  int e_steps = 0;
+  for (const StructureCandidate& c : complete.candidates) e_steps += c.iterations_all_restarts;
+  // A request that comes at the 30th question: the fit asks before every E-step.
+  std::atomic<int> asked{0};
+  StructureSearchOptions options;
+  options.threads = 1;
+  options.em.stop_requested = [&asked] { return ++asked > 30; };
+  StructureSearchSummary summary;
+  const bool ok = SearchStructure(options, data, &model, &summary);
+  CHECK(summary.termination == Termination::kUserStop);
+  CHECK(summary.candidates.size() < complete.candidates.size());
+  // 30 E-steps, then one question per restart or candidate left, against the whole search's.
+  MESSAGE("asked " << asked.load() << " times; the whole search: " << e_steps << " E-steps");
+  CHECK(asked.load() < 40);
+  CHECK(e_steps > 100);
+  if (ok) {
+    CHECK(summary.chosen >= 0);
+    CHECK(std::isfinite(summary.candidates[summary.chosen].bic));
+  }
+  // FitBn alone: stopped before its first E-step, unusable.
+  EmOptions em;
+  em.stop_requested = [] { return true; };
+  EmSummary fit;
+  CHECK_FALSE(FitBn(em, data, complete.candidates[0].structure, &model, &fit));
+  CHECK(fit.solve.termination == Termination::kUserStop);
+  CHECK(fit.solve.message == "Stopped on request (EmOptions::stop_requested) in restart 0.");
 }
 
 }  // namespace

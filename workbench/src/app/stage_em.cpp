@@ -80,6 +80,8 @@ class Em : public Stage {
     TraceListRecorder traces;  // every candidate's run (the runner's observer keeps only the last)
     options.em.observers = observers;
     options.em.observers.push_back(&traces);
+    // Cancel stops the candidates being fitted too, not only the replay of a finished step.
+    if (const std::atomic<bool>* cancel = input.cancel) options.em.stop_requested = [cancel] { return cancel->load(); };
     options.em.source = input.model_path.empty() ? input.folder : input.model_path;
     result->file.has_search = true;
     result->input_key = input.key;

@@ -170,8 +170,8 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 int RunTrain(const TrainArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  // Ctrl-C stops the fit of the folder's annotations (the slow part) at once, and the
-  // search's result is dropped: nothing is written, exit 1.
+  // Ctrl-C stops the fit of the folder's annotations at once, or the structure search within
+  // one EM iteration: nothing is written, exit 1.
   const InterruptScope interrupt;
   std::vector<std::string> warnings;
   std::vector<ImageObject> objects;
@@ -191,6 +191,9 @@ int RunTrain(const TrainArgs& args) {
   options.em.seed = args.seed;
   options.em.restarts = args.restarts;
   options.em.source = args.dir;
+  // Ctrl-C stops the search too, within one EM iteration (the candidates are fitted
+  // unobserved, the observers see them only once a step is done).
+  if (const std::atomic<bool>* flag = interrupt.flag()) options.em.stop_requested = [flag] { return flag->load(); };
   TraceListRecorder recorder;  // one trace per candidate structure
   if (!args.trace.empty()) options.em.observers.push_back(&recorder);
   BnModel model;
