@@ -121,6 +121,39 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
 }
 
+TEST_CASE("train fits each annotation once: a second train and synthesize read the fit cache") {
+  const std::string dir = Dir("cli_train_cache");
+  REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
+  const std::string cache = dir + "/cache", data = dir + "/data/chair";
+  std::filesystem::remove_all(cache);
+  const Run first = RunCli("train " + data + " --out " + dir + "/first.json --cache-dir " + cache);
+  REQUIRE_MESSAGE(first.exit_code == 0, first.err);
+  CHECK(first.err.find("fit cache " + cache + ": 0 read, 6 written\n") != std::string::npos);
+  const Run second = RunCli("train " + data + " --out " + dir + "/second.json --cache-dir " + cache);
+  REQUIRE_MESSAGE(second.exit_code == 0, second.err);
+  CHECK(second.err.find("fit cache " + cache + ": 6 read, 0 written\n") != std::string::npos);
+  // The same model, whether fitted or read (the JSON's doubles round-trip exactly).
+  const Run fresh = RunCli("train " + data + " --out " + dir + "/fresh.json --no-cache");
+  REQUIRE_MESSAGE(fresh.exit_code == 0, fresh.err);
+  CHECK(fresh.err.find("fit cache") == std::string::npos);
+  CHECK(ReadFileToString(dir + "/second.json") == ReadFileToString(dir + "/first.json"));
+  CHECK(ReadFileToString(dir + "/fresh.json") == ReadFileToString(dir + "/first.json"));
+  // synthesize's sources are training images: read, not fitted again (what it writes are
+  // the 6 images' colour themes, which train does not compute).
+  const Run synthesized = RunCli("synthesize " + dir + "/first.json --out " + dir + "/objects --count 3 --cache-dir " + cache);
+  REQUIRE_MESSAGE(synthesized.exit_code == 0, synthesized.err);
+  const size_t at = synthesized.err.find("fit cache " + cache + ": ");
+  REQUIRE_MESSAGE(at != std::string::npos, synthesized.err);
+  int read = -1, written = -1, sources = -1;
+  CHECK(std::sscanf(synthesized.err.c_str() + at + cache.size() + 12, "%d read, %d written", &read, &written) == 2);
+  const size_t fitting = synthesized.err.rfind("fitting sources: ");
+  REQUIRE(fitting != std::string::npos);
+  CHECK(std::sscanf(synthesized.err.c_str() + fitting, "fitting sources: %*d/%d", &sources) == 1);
+  CHECK(sources >= 1);
+  CHECK(read == sources);
+  CHECK(written == 6);
+}
+
 TEST_CASE("Ctrl-C while train fits the folder stops it: exit 1, the reason on stderr, nothing written") {
   const std::string dir = Dir("cli_train_interrupt");
   REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 40 --seed 4").exit_code == 0);
@@ -130,7 +163,9 @@ TEST_CASE("Ctrl-C while train fits the folder stops it: exit 1, the reason on st
   if (pid == 0) {
     std::freopen(err.c_str(), "w", stderr);
     std::freopen("/dev/null", "w", stdout);
-    ::execl(VIEWAWARE_CLI, VIEWAWARE_CLI, "train", (dir + "/data/chair").c_str(), "--out", model.c_str(), nullptr);
+    // --no-cache: an earlier run of this build may have cached these very annotations.
+    ::execl(VIEWAWARE_CLI, VIEWAWARE_CLI, "train", (dir + "/data/chair").c_str(), "--out", model.c_str(),
+            "--no-cache", nullptr);
     std::_Exit(127);
   }
   // Fitting 40 annotations takes seconds; the handler is in place long before 0.8 s.

@@ -336,11 +336,19 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
 // min_images" when too few remain. `distortion`: the lens's (CalibrationOptions::distortion).
 // `cancel` (the workbench stage's Cancel, train's Ctrl-C; may be null): read before each
 // annotation and at every iteration of its calibration and cuboid fit, which it stops; once
-// set, throws TrainingCancelled and returns nothing.
+// set, throws TrainingCancelled and returns nothing. `cache_dir`: the compose stage's fit
+// cache (ComposeOptions::cache_dir; "" none): an annotation fitted before is read from it,
+// one fitted now is written to it (the objects returned carry no textures); `cache_use`
+// (may be null) counts the entries read and written.
+struct FitCacheUse {
+  int read = 0, written = 0;
+};
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
                                              int min_images, std::vector<std::string>* warnings,
                                              const std::array<double, 5>& distortion = {},
-                                             const std::atomic<bool>* cancel = nullptr);
+                                             const std::atomic<bool>* cancel = nullptr,
+                                             const std::string& cache_dir = "",
+                                             FitCacheUse* cache_use = nullptr);
 
 // Thrown when LoadTrainingObjects' cancel is set: "DIR: cancelled after N of M annotations"
 // (N: the annotations fitted before it).

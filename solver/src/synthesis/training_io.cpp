@@ -2,8 +2,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <utility>
 
 #include "viewaware/calibration.h"
+#include "viewaware/compose.h"
 #include "viewaware/errors.h"
 #include "viewaware/proxies.h"
 #include "viewaware/synthesis.h"
@@ -28,12 +31,26 @@ bool IsModelFile(const std::string& path) {
   return std::string(head).find("\"viewaware-bn\"") != std::string::npos;
 }
 
+// What SourceCache::Get says of an annotation whose calibration or cuboid fit is unusable, as
+// "calibration: MESSAGE" or "proxies: MESSAGE"; "" for any other error (an unreadable file).
+std::string UnusableFit(const InputError& e, const std::string& path, const std::string& field) {
+  if (e.file() != path || e.field() != field) return "";
+  const std::pair<const char*, const char*> kinds[] = {{": calibration failed: ", "calibration: "},
+                                                       {": cuboid fit failed: ", "proxies: "}};
+  for (const auto& [said, as] : kinds) {
+    const std::string prefix = path + said;
+    if (e.reason().compare(0, prefix.size(), prefix) == 0) return as + e.reason().substr(prefix.size());
+  }
+  return "";
+}
+
 }  // namespace
 
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
                                              int min_images, std::vector<std::string>* warnings,
                                              const std::array<double, 5>& distortion,
-                                             const std::atomic<bool>* cancel) {
+                                             const std::atomic<bool>* cancel,
+                                             const std::string& cache_dir, FitCacheUse* cache_use) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "not a folder");
@@ -49,46 +66,43 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
   std::sort(paths.begin(), paths.end());
   std::vector<ImageObject> objects;
   std::string first_category;
-  CancelFlagObserver stop(cancel);
-  // Read before each annotation and after its calibration and fit (which it stops).
-  auto check = [&](size_t done) {
-    if (stop.Cancelled()) {
-      throw TrainingCancelled(dir + ": cancelled after " + std::to_string(done) + " of " + std::to_string(paths.size()) + " annotations");
-    }
-  };
+  // Through the compose stage's preparation: the fit cache when `cache_dir` names one (an
+  // annotation fitted by an earlier train, compose or synthesize is read, not refitted), the
+  // same calibration and cuboid fit otherwise (default options, the lens's distortion).
+  ComposeOptions options;
+  options.cache_dir = cache_dir;
+  options.cancel = cancel;
+  options.calibration.distortion = distortion;
+  constexpr const char* kField = "annotation";
   for (size_t i = 0; i < paths.size(); ++i) {
-    check(i);
     const std::string& path = paths[i];
+    auto cancelled = [&] {
+      return TrainingCancelled(dir + ": cancelled after " + std::to_string(i) + " of " + std::to_string(paths.size()) + " annotations");
+    };
+    if (cancel != nullptr && cancel->load()) throw cancelled();
     const CategorySpec spec = ResolveCategory(path, category);
     if (first_category.empty()) first_category = spec.name;
     if (spec.name != first_category) {
       throw InputError(path, "category", "'" + spec.name + "', the first annotation's is '" + first_category + "'");
     }
-    ImageObject object = LoadImageObject(path, spec, SceneOptions(), nullptr);
-    CalibrationOptions calibration;
-    calibration.source = path;
-    calibration.distortion = distortion;
-    calibration.observers = stop.With();
-    calibration.stop_requested = stop.StopRequested();
-    CalibrationSummary calibrated;
-    const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
-    check(i);
-    if (!calibrated_ok) {
-      if (warnings) warnings->push_back(path + ": calibration: " + calibrated.solve.message + "; left out");
+    SourceCache sources;  // one annotation at a time: its textures go with it
+    std::shared_ptr<const ComposeSource> source;
+    try {
+      source = sources.Get(path, spec, options, path, kField);
+    } catch (const ComposeCancelled&) {
+      throw cancelled();
+    } catch (const InputError& e) {
+      const std::string unusable = UnusableFit(e, path, kField);
+      if (unusable.empty()) throw;
+      if (warnings) warnings->push_back(path + ": " + unusable + "; left out");
       continue;
     }
-    object.camera = calibrated.camera;
-    ProxyFitOptions fit;
-    fit.spec = &spec;
-    fit.source = path;
-    fit.observers = stop.With();
-    ProxyFitSummary summary;
-    const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
-    check(i);
-    if (!fitted) {
-      if (warnings) warnings->push_back(path + ": proxies: " + summary.BriefReport() + "; left out");
-      continue;
+    if (cache_use != nullptr) {
+      cache_use->read += sources.disk_hits();
+      cache_use->written += sources.disk_writes();
     }
+    ImageObject object = source->object;
+    for (Component& component : object.components) component.texture = Image();  // compositing's
     objects.push_back(std::move(object));
   }
   if (static_cast<int>(objects.size()) < min_images) {

@@ -54,6 +54,7 @@ struct SynthesizeArgs {
   double threshold = 1e-10;
   bool json = false;
   WarpModel warp = WarpModel::kMoments;
+  ComposeCacheArgs cache;
 };
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -175,6 +176,7 @@ int RunSynthesize(const SynthesizeArgs& args) {
   const auto fit_start = std::chrono::steady_clock::now();
   ComposeOptions options;
   options.warp = args.warp;
+  options.cache_dir = ComposeCacheDir(args.cache);
   SourceCache cache;
   std::map<std::string, std::string> names;  // resolved path -> as the model names it
   std::vector<int> needed;
@@ -201,6 +203,7 @@ int RunSynthesize(const SynthesizeArgs& args) {
     for (const std::string& folder : folders) cache.Colors(folder, category, options);
   }
   const double fit_s = Seconds(fit_start);
+  ReportComposeCache(options.cache_dir, cache.disk_hits(), cache.disk_writes());
 
   // Composite on both cores; the main thread draws the bar and watches for Ctrl-C.
   const auto compose_start = std::chrono::steady_clock::now();
@@ -323,6 +326,7 @@ void RegisterSynthesize(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   AddWarpOption(command, &args->warp);
   command->add_flag("--json", args->json, "print one JSON object on stdout");
+  AddComposeCacheOptions(command, &args->cache);
   command->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunSynthesize(*args); }); });
 }
 

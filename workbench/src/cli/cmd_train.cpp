@@ -50,6 +50,7 @@ struct TrainArgs {
   int restarts = 4;
   bool json = false;
   std::array<double, 5> distortion{};
+  ComposeCacheArgs cache;
 };
 
 // The training set with its sources relative to the model file's folder, as the model file
@@ -175,13 +176,17 @@ int RunTrain(const TrainArgs& args) {
   const InterruptScope interrupt;
   std::vector<std::string> warnings;
   std::vector<ImageObject> objects;
+  const std::string cache_dir = ComposeCacheDir(args.cache);
+  FitCacheUse cache_use;
   try {
-    objects = LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings, args.distortion, interrupt.flag());
+    objects = LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings, args.distortion,
+                                  interrupt.flag(), cache_dir, &cache_use);
   } catch (const TrainingCancelled& e) {
     std::fprintf(stderr, "%s; nothing written\n", e.what());
     return kExitUnusable;
   }
   for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  ReportComposeCache(cache_dir, cache_use.read, cache_use.written);
   const CategorySpec spec = LoadCategorySpec(objects.front().category);
   const TrainingSet data = ExtractFeatures(FeatureOptions(), spec, objects);
   const double fit_s = Seconds(start);
@@ -247,6 +252,7 @@ void RegisterTrain(CLI::App& app, int* exit_code) {
   train->add_option("--restarts", args->restarts, "EM restarts per candidate structure")
       ->check(CLI::PositiveNumber);
   train->add_flag("--json", args->json, "print one JSON object on stdout");
+  AddComposeCacheOptions(train, &args->cache);
   train->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunTrain(*args); }); });
 }
 
