@@ -16,6 +16,7 @@
 #include "viewaware/demo.h"
 #include "viewaware/file_io.h"
 #include "viewaware/image.h"
+#include "viewaware/synthesis.h"
 
 namespace viewaware {
 namespace {
@@ -199,6 +200,43 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
 // The on-disk fit cache (ComposeOptions::cache_dir): a second run reads every source and
 // theme from it and composes the same pixels; an edited annotation misses; a corrupt entry
 // is ignored and rewritten.
+TEST_CASE("the fit cache entries train writes (no textures) compose the same pixels, and are completed") {
+  const std::string path = DemoDir() + "/chair/composites/case_01.spec.json";
+  const ComposeSpec spec = ReadComposeSpec(path);
+  SourceCache fresh;
+  Composition reference;
+  REQUIRE(Compose(spec, ComposeOptions(), &fresh, &reference));
+  ComposeOptions options;
+  options.cache_dir = FreshDir("fit_cache_train_" + std::to_string(::getpid()));
+  // train's fit of the folder: every annotation written, geometry and colours only.
+  FitCacheUse use;
+  std::vector<std::string> warnings;
+  const std::vector<ImageObject> objects =
+      LoadTrainingObjects(DemoDir() + "/chair", "", 4, &warnings, {}, nullptr, options.cache_dir, &use);
+  CHECK(use.read == 0);
+  CHECK(use.written == static_cast<int>(objects.size()));
+  for (const ImageObject& object : objects) {
+    for (const Component& component : object.components) CHECK(component.texture.empty());
+  }
+  SourceCache cache1, cache2;
+  Composition first, second;
+  REQUIRE(Compose(spec, options, &cache1, &first));
+  const int sources = cache1.size();
+  const int themes = static_cast<int>(first.color.dataset->themes.size());
+  CHECK(cache1.disk_hits() == sources);  // read; their textures computed, the entries rewritten
+  CHECK(cache1.disk_writes() == sources + themes);
+  CHECK(first.composite.pixels == reference.composite.pixels);
+  REQUIRE(Compose(spec, options, &cache2, &second));
+  CHECK(cache2.disk_hits() == sources + themes);
+  CHECK(cache2.disk_writes() == 0);
+  CHECK(second.composite.pixels == reference.composite.pixels);
+  // And a second train reads them all, textures or not.
+  FitCacheUse again;
+  LoadTrainingObjects(DemoDir() + "/chair", "", 4, &warnings, {}, nullptr, options.cache_dir, &again);
+  CHECK(again.read == static_cast<int>(objects.size()));
+  CHECK(again.written == 0);
+}
+
 TEST_CASE("the fit cache: a dataset is fitted once across runs, corrupt entries ignored") {
   const std::string path = DemoDir() + "/chair/composites/case_01.spec.json";
   const ComposeSpec spec = ReadComposeSpec(path);

@@ -138,8 +138,9 @@ TEST_CASE("train fits each annotation once: a second train and synthesize read t
   CHECK(fresh.err.find("fit cache") == std::string::npos);
   CHECK(ReadFileToString(dir + "/second.json") == ReadFileToString(dir + "/first.json"));
   CHECK(ReadFileToString(dir + "/fresh.json") == ReadFileToString(dir + "/first.json"));
-  // synthesize's sources are training images: read, not fitted again (what it writes are
-  // the 6 images' colour themes, which train does not compute).
+  // synthesize's sources are training images: read, not fitted again; it writes their
+  // entries again with the textures compositing needs (train's have none) and the 6 images'
+  // colour themes.
   const Run synthesized = RunCli("synthesize " + dir + "/first.json --out " + dir + "/objects --count 3 --cache-dir " + cache);
   REQUIRE_MESSAGE(synthesized.exit_code == 0, synthesized.err);
   const size_t at = synthesized.err.find("fit cache " + cache + ": ");
@@ -151,7 +152,7 @@ TEST_CASE("train fits each annotation once: a second train and synthesize read t
   CHECK(std::sscanf(synthesized.err.c_str() + fitting, "fitting sources: %*d/%d", &sources) == 1);
   CHECK(sources >= 1);
   CHECK(read == sources);
-  CHECK(written == 6);
+  CHECK(written == sources + 6);
 }
 
 TEST_CASE("Ctrl-C while train fits the folder stops it: exit 1, the reason on stderr, nothing written") {

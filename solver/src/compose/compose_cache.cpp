@@ -290,6 +290,9 @@ std::optional<CachedFit> ReadFitCache(const std::string& dir, const std::string&
       fit.proxies.push_back(proxy);
       fit.major_colors.push_back({Vec3(c.at("major_color_rgb")), Vec3(c.at("major_color_lab"))});
       fit.major_color_shares.push_back(c.at("major_color_share").get<double>());
+      // Every component's texture, or none of them.
+      if (c.contains("texture") != components[0].contains("texture")) return std::nullopt;
+      if (!c.contains("texture")) continue;
       std::string texture = Base64Decode(c.at("texture").get<std::string>(), "fit cache");
       size_t pixels = 0;
       ForMaskPixels(component, [&](size_t) { ++pixels; });
@@ -307,19 +310,24 @@ bool WriteFitCache(const std::string& dir, const std::string& key, const Compose
   if (!object.camera) return false;
   const Camera& camera = *object.camera;
   nlohmann::json components = nlohmann::json::array();
+  bool textures = true;
+  for (const Component& component : object.components) textures = textures && !component.texture.empty();
   for (const Component& component : object.components) {
-    if (!component.proxy || component.texture.empty()) return false;
-    std::string texture;
-    ForMaskPixels(component, [&](size_t i) {
-      texture.append(reinterpret_cast<const char*>(&component.texture.pixels[3 * i]), 3);
-    });
-    components.push_back({{"name", component.name()},
-                          {"proxy", {{"center", Vec(component.proxy->center)},
-                                     {"size", Vec(component.proxy->size)}}},
-                          {"major_color_rgb", Vec(component.major_color_rgb)},
-                          {"major_color_lab", Vec(component.major_color_lab)},
-                          {"major_color_share", component.major_color_share},
-                          {"texture", Base64Encode(texture)}});
+    if (!component.proxy) return false;
+    nlohmann::json entry = {{"name", component.name()},
+                            {"proxy", {{"center", Vec(component.proxy->center)},
+                                       {"size", Vec(component.proxy->size)}}},
+                            {"major_color_rgb", Vec(component.major_color_rgb)},
+                            {"major_color_lab", Vec(component.major_color_lab)},
+                            {"major_color_share", component.major_color_share}};
+    if (textures) {
+      std::string texture;
+      ForMaskPixels(component, [&](size_t i) {
+        texture.append(reinterpret_cast<const char*>(&component.texture.pixels[3 * i]), 3);
+      });
+      entry["texture"] = Base64Encode(texture);
+    }
+    components.push_back(std::move(entry));
   }
   const nlohmann::json root = {
       {"format", kFitFormat},
@@ -336,7 +344,17 @@ bool WriteFitCache(const std::string& dir, const std::string& key, const Compose
   return WriteEntry(dir, key, ".fit.json", root);
 }
 
-void RestoreFit(const CachedFit& fit, ImageObject* object) {
+ImageObject CachedFitObject(const AnnotationBytes& bytes, const CategorySpec& spec,
+                            const SceneOptions& scene) {
+  SceneOptions cheap = scene;
+  cheap.build_textures = false;
+  cheap.color_samples = 2;
+  cheap.kmeans_attempts = 1;
+  return BuildImageObject(bytes.document, LoadLabelMeImage(bytes.document, cheap.NeedsPixels()), spec,
+                          cheap, nullptr);
+}
+
+void RestoreFit(const CachedFit& fit, bool textures, const SceneOptions& scene, ImageObject* object) {
   object->camera = fit.camera;
   const Image& image = object->image;
   for (size_t k = 0; k < object->components.size(); ++k) {
@@ -345,6 +363,11 @@ void RestoreFit(const CachedFit& fit, ImageObject* object) {
     component.major_color_rgb = fit.major_colors[k][0];
     component.major_color_lab = fit.major_colors[k][1];
     component.major_color_share = fit.major_color_shares[k];
+    if (!textures) continue;
+    if (fit.textures.empty()) {
+      component.texture = ComponentTexture(image, component, scene);
+      continue;
+    }
     // The texture: the cached pixels inside the mask, black outside (as ComponentTexture
     // builds it). Every mask pixel is cached: ComponentTexture inpaints the occluded pixels
     // and the visible ones along them, so which pixels are the image's own is its business.

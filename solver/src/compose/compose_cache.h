@@ -39,25 +39,34 @@ std::string ThemeCacheKey(const AnnotationBytes& bytes, const CategorySpec& spec
                           const ComposeOptions& options);
 
 // What a fit entry restores into a source whose object was built without textures and
-// without its major colours (the cheap SceneOptions of LoadCachedSource).
+// without its major colours (CachedFitObject).
 struct CachedFit {
   Camera camera;
   std::vector<Cuboid> proxies;  // per component, in component order
   std::vector<std::array<Eigen::Vector3d, 2>> major_colors;  // rgb, lab
   std::vector<double> major_color_shares;
-  std::vector<std::string> textures;  // per component: RGB of every pixel of its mask
+  // Per component: RGB of every pixel of its mask; empty for an entry without textures
+  // (written by `train`, which needs none: compositing computes them and rewrites the entry).
+  std::vector<std::string> textures;
 };
 
-// The entry for `key` in `dir` checked against `object` (components by name, occluded pixel
+// The annotation's object as an entry is checked against and restored into: its masks and
+// contact graph rebuilt (cheap), no textures, major colours from two samples (the entry's
+// replace them); without `scene.build_colors`, none, and the image's pixels are not read.
+ImageObject CachedFitObject(const AnnotationBytes& bytes, const CategorySpec& spec,
+                            const SceneOptions& scene);
+// The entry for `key` in `dir` checked against `object` (components by name, mask pixel
 // counts); nullopt when absent, unreadable or not matching.
 std::optional<CachedFit> ReadFitCache(const std::string& dir, const std::string& key,
                                       const ImageObject& object);
-// Writes the fitted `source` (textures built) under `key`. False (nothing written) when the
-// folder or file cannot be written; never throws.
+// Writes the fitted `source` under `key`, with its textures when every component has one,
+// else without. False (nothing written) when the folder or file cannot be written; never
+// throws.
 bool WriteFitCache(const std::string& dir, const std::string& key, const ComposeSource& source);
-// Fills camera, proxies, major colours and textures of `object` (built without textures)
-// from `fit`.
-void RestoreFit(const CachedFit& fit, ImageObject* object);
+// Fills camera, proxies and major colours of `object` (a CachedFitObject) from `fit`, and
+// with `textures` its textures: the entry's, or computed (ComponentTexture with `scene`)
+// when it has none.
+void RestoreFit(const CachedFit& fit, bool textures, const SceneOptions& scene, ImageObject* object);
 
 std::optional<ColorSet> ReadThemeCache(const std::string& dir, const std::string& key);
 bool WriteThemeCache(const std::string& dir, const std::string& key, const ColorSet& theme);

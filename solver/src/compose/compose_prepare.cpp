@@ -116,19 +116,19 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
       // entry restores is the costly part: camera, proxies, major colours, inpainting.
       const internal::AnnotationBytes bytes = internal::ReadAnnotationBytes(path);
       disk_key = internal::FitCacheKey(bytes, spec, options);
-      SceneOptions cheap = options.scene;
-      cheap.build_textures = false;
-      cheap.color_samples = 2;
-      cheap.kmeans_attempts = 1;
-      ImageObject object =
-          BuildImageObject(bytes.document, LoadLabelMeImage(bytes.document), spec, cheap, nullptr);
+      ImageObject object = internal::CachedFitObject(bytes, spec, options.scene);
       if (const auto cached = internal::ReadFitCache(options.cache_dir, disk_key, object)) {
-        internal::RestoreFit(*cached, &object);
-        internal::CutBackgroundHoles(options.scene, &object);
+        internal::RestoreFit(*cached, true, options.scene, &object);
         source->object = std::move(object);
         source->calibration.camera = cached->camera;
         source->from_disk_cache = true;
         ++disk_hits_;
+        // An entry without textures (from `train`): with them, from now on.
+        if (cached->textures.empty() &&
+            internal::WriteFitCache(options.cache_dir, disk_key, *source)) {
+          ++disk_writes_;
+        }
+        internal::CutBackgroundHoles(options.scene, &source->object);
         sources_[key] = source;
         return source;
       }

@@ -2,9 +2,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <utility>
 
+#include "compose/compose_cache.h"
 #include "viewaware/calibration.h"
 #include "viewaware/compose.h"
 #include "viewaware/errors.h"
@@ -31,19 +31,6 @@ bool IsModelFile(const std::string& path) {
   return std::string(head).find("\"viewaware-bn\"") != std::string::npos;
 }
 
-// What SourceCache::Get says of an annotation whose calibration or cuboid fit is unusable, as
-// "calibration: MESSAGE" or "proxies: MESSAGE"; "" for any other error (an unreadable file).
-std::string UnusableFit(const InputError& e, const std::string& path, const std::string& field) {
-  if (e.file() != path || e.field() != field) return "";
-  const std::pair<const char*, const char*> kinds[] = {{": calibration failed: ", "calibration: "},
-                                                       {": cuboid fit failed: ", "proxies: "}};
-  for (const auto& [said, as] : kinds) {
-    const std::string prefix = path + said;
-    if (e.reason().compare(0, prefix.size(), prefix) == 0) return as + e.reason().substr(prefix.size());
-  }
-  return "";
-}
-
 }  // namespace
 
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
@@ -66,43 +53,73 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
   std::sort(paths.begin(), paths.end());
   std::vector<ImageObject> objects;
   std::string first_category;
-  // Through the compose stage's preparation: the fit cache when `cache_dir` names one (an
-  // annotation fitted by an earlier train, compose or synthesize is read, not refitted), the
-  // same calibration and cuboid fit otherwise (default options, the lens's distortion).
-  ComposeOptions options;
-  options.cache_dir = cache_dir;
-  options.cancel = cancel;
-  options.calibration.distortion = distortion;
-  constexpr const char* kField = "annotation";
+  CancelFlagObserver stop(cancel);
+  // Read before each annotation and after its calibration and fit (which it stops).
+  auto check = [&](size_t done) {
+    if (stop.Cancelled()) {
+      throw TrainingCancelled(dir + ": cancelled after " + std::to_string(done) + " of " + std::to_string(paths.size()) + " annotations");
+    }
+  };
+  // The compose stage's fit cache (compose_cache.h), keyed as compose keys it: an annotation
+  // that train, compose or synthesize fitted before is read; one fitted here is written
+  // without textures (compositing computes them and rewrites the entry).
+  ComposeOptions keyed;
+  keyed.calibration.distortion = distortion;
   for (size_t i = 0; i < paths.size(); ++i) {
+    check(i);
     const std::string& path = paths[i];
-    auto cancelled = [&] {
-      return TrainingCancelled(dir + ": cancelled after " + std::to_string(i) + " of " + std::to_string(paths.size()) + " annotations");
-    };
-    if (cancel != nullptr && cancel->load()) throw cancelled();
     const CategorySpec spec = ResolveCategory(path, category);
     if (first_category.empty()) first_category = spec.name;
     if (spec.name != first_category) {
       throw InputError(path, "category", "'" + spec.name + "', the first annotation's is '" + first_category + "'");
     }
-    SourceCache sources;  // one annotation at a time: its textures go with it
-    std::shared_ptr<const ComposeSource> source;
-    try {
-      source = sources.Get(path, spec, options, path, kField);
-    } catch (const ComposeCancelled&) {
-      throw cancelled();
-    } catch (const InputError& e) {
-      const std::string unusable = UnusableFit(e, path, kField);
-      if (unusable.empty()) throw;
-      if (warnings) warnings->push_back(path + ": " + unusable + "; left out");
+    std::string key;
+    if (!cache_dir.empty()) {
+      const internal::AnnotationBytes bytes = internal::ReadAnnotationBytes(path);
+      key = internal::FitCacheKey(bytes, spec, keyed);
+      SceneOptions geometry = keyed.scene;  // the features need no pixels
+      geometry.build_colors = false;
+      ImageObject object = internal::CachedFitObject(bytes, spec, geometry);
+      if (const auto cached = internal::ReadFitCache(cache_dir, key, object)) {
+        internal::RestoreFit(*cached, false, keyed.scene, &object);
+        object.source_path = path;
+        objects.push_back(std::move(object));
+        if (cache_use != nullptr) ++cache_use->read;
+        continue;
+      }
+    }
+    ImageObject object = LoadImageObject(path, spec, SceneOptions(), nullptr);
+    CalibrationOptions calibration;
+    calibration.source = path;
+    calibration.distortion = distortion;
+    calibration.observers = stop.With();
+    calibration.stop_requested = stop.StopRequested();
+    CalibrationSummary calibrated;
+    const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
+    check(i);
+    if (!calibrated_ok) {
+      if (warnings) warnings->push_back(path + ": calibration: " + calibrated.solve.message + "; left out");
       continue;
     }
-    if (cache_use != nullptr) {
-      cache_use->read += sources.disk_hits();
-      cache_use->written += sources.disk_writes();
+    object.camera = calibrated.camera;
+    ProxyFitOptions fit;
+    fit.spec = &spec;
+    fit.source = path;
+    fit.observers = stop.With();
+    ProxyFitSummary summary;
+    const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
+    check(i);
+    if (!fitted) {
+      if (warnings) warnings->push_back(path + ": proxies: " + summary.BriefReport() + "; left out");
+      continue;
     }
-    ImageObject object = source->object;
-    for (Component& component : object.components) component.texture = Image();  // compositing's
+    if (!cache_dir.empty()) {
+      ComposeSource source;
+      source.path = path;
+      source.object = std::move(object);
+      if (internal::WriteFitCache(cache_dir, key, source) && cache_use != nullptr) ++cache_use->written;
+      object = std::move(source.object);
+    }
     objects.push_back(std::move(object));
   }
   if (static_cast<int>(objects.size()) < min_images) {
