@@ -4,6 +4,7 @@
 # the chosen structure's J and the truth structure's J (`truth_structure`, EM started from
 # the truth's assignment), on the built-in demo (the paper's Table 2 sizes) and on a demo of
 # COUNT images per category (default 100). Usage: tests/bench/synthesis_ari.sh [BUILD_DIR] [COUNT]
+# TRAIN_ARGS adds options to every train, e.g. TRAIN_ARGS="--dirichlet-alpha 1.25".
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 build="${1:-$here/build}"
@@ -15,7 +16,8 @@ for size in 0 "$count"; do
   "$bin" demo --out "$work/demo_$size" --count "$size" --no-inspect > /dev/null
   echo "demo --count $size ($([ "$size" = 0 ] && echo "Table 2 sizes" || echo "$size per category")):"
   for category in chair cup lamp robot toy_plane; do
-    "$bin" train "$work/demo_$size/$category" --out "$work/$category.$size.model.json" --json \
+    # shellcheck disable=SC2086
+    "$bin" train "$work/demo_$size/$category" --out "$work/$category.$size.model.json" --json --no-cache ${TRAIN_ARGS:-} \
       2> /dev/null > "$work/$category.$size.json"
   done
   python3 - "$work" "$size" <<'PY'

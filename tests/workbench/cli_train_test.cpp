@@ -121,6 +121,22 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
 }
 
+TEST_CASE("train --dirichlet-alpha sets the CPTs' prior; below 1 it is refused with one line") {
+  const std::string dir = Dir("cli_train_alpha");
+  REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
+  const std::string data = dir + "/data/chair";
+  const Run run = RunCli("train " + data + " --out " + dir + "/m.json --dirichlet-alpha 1.25");
+  REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+  const nlohmann::json model = nlohmann::json::parse(ReadFileToString(dir + "/m.json"));
+  CHECK(model["prior"]["dirichlet_alpha"].get<double>() == 1.25);
+  for (const char* bad : {"0.5", "nan", "x"}) {
+    const Run refused = RunCli("train " + data + " --out " + dir + "/bad.json --dirichlet-alpha " + bad);
+    CHECK(refused.exit_code == 2);
+    CHECK(refused.err == std::string("viewaware: --dirichlet-alpha: expected a finite alpha >= 1 (the MAP inside the simplex), got ") + bad + "\n");
+    CHECK_FALSE(std::filesystem::exists(dir + "/bad.json"));
+  }
+}
+
 TEST_CASE("train fits each annotation once: a second train and synthesize read the fit cache") {
   const std::string dir = Dir("cli_train_cache");
   REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);

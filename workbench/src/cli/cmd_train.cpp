@@ -1,5 +1,5 @@
 // viewaware train DIR --out MODEL.json [--category NAME] [--trace T.jsonl] [--json]
-//                     [--seed S] [--restarts N]
+//                     [--seed S] [--restarts N] [--dirichlet-alpha A] [--no-cache] [--cache-dir DIR]
 // Image object synthesis, training (§4.1): fits every annotation of a category folder
 // (calibration, cuboids), extracts the features, searches the structure by BIC with MAP-EM
 // for each candidate, and writes the model file (viewaware/synthesis.h documents it).
@@ -18,6 +18,7 @@
 //   data size, whatever the search does; when above, the search missed it.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -48,6 +49,7 @@ struct TrainArgs {
   std::string dir, out, category, trace;
   std::uint64_t seed = 1;
   int restarts = 4;
+  double dirichlet_alpha = EmOptions().dirichlet_alpha;
   bool json = false;
   std::array<double, 5> distortion{};
   ComposeCacheArgs cache;
@@ -195,6 +197,7 @@ int RunTrain(const TrainArgs& args) {
   StructureSearchOptions options;
   options.em.seed = args.seed;
   options.em.restarts = args.restarts;
+  options.em.dirichlet_alpha = args.dirichlet_alpha;
   options.em.source = args.dir;
   // Ctrl-C stops the search too, within one EM iteration (the candidates are fitted
   // unobserved, the observers see them only once a step is done).
@@ -251,6 +254,18 @@ void RegisterTrain(CLI::App& app, int* exit_code) {
   train->add_option("--seed", args->seed, "EM restarts' seed (deterministic)");
   train->add_option("--restarts", args->restarts, "EM restarts per candidate structure")
       ->check(CLI::PositiveNumber);
+  const CLI::Validator at_least_one(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || !(value >= 1.0)) {
+          return "expected a finite alpha >= 1 (the MAP inside the simplex), got " + text;
+        }
+        return "";
+      },
+      "ALPHA");
+  train->add_option("--dirichlet-alpha", args->dirichlet_alpha,
+                    "the symmetric Dirichlet prior of every CPT row (default 2: add-one smoothing)")
+      ->check(at_least_one);
   train->add_flag("--json", args->json, "print one JSON object on stdout");
   AddComposeCacheOptions(train, &args->cache);
   train->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunTrain(*args); }); });
