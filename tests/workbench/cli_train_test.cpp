@@ -121,7 +121,7 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
 }
 
-TEST_CASE("train --dirichlet-alpha sets the CPTs' prior; below 1 it is refused with one line") {
+TEST_CASE("train --dirichlet-alpha sets the CPTs' prior, and below 1 it is refused with one line") {
   const std::string dir = Dir("cli_train_alpha");
   REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
   const std::string data = dir + "/data/chair";
