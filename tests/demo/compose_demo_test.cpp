@@ -197,9 +197,8 @@ TEST_CASE("a demo case composes view-aware close to its truth, better than direc
   CHECK(gaps[gaps.size() / 2] <= 1.0);
 }
 
-// The on-disk fit cache (ComposeOptions::cache_dir): a second run reads every source and
-// theme from it and composes the same pixels; an edited annotation misses; a corrupt entry
-// is ignored and rewritten.
+// train's fit cache entries (LoadTrainingObjects with a cache_dir): no textures; compose
+// reads them, computes the textures and rewrites them, and composes the same pixels.
 TEST_CASE("the fit cache entries train writes (no textures) compose the same pixels, and are completed") {
   const std::string path = DemoDir() + "/chair/composites/case_01.spec.json";
   const ComposeSpec spec = ReadComposeSpec(path);
@@ -237,6 +236,9 @@ TEST_CASE("the fit cache entries train writes (no textures) compose the same pix
   CHECK(again.written == 0);
 }
 
+// The on-disk fit cache (ComposeOptions::cache_dir): a second run reads every source and
+// theme from it and composes the same pixels; an edited annotation misses; a corrupt entry
+// is ignored and rewritten.
 TEST_CASE("the fit cache: a dataset is fitted once across runs, corrupt entries ignored") {
   const std::string path = DemoDir() + "/chair/composites/case_01.spec.json";
   const ComposeSpec spec = ReadComposeSpec(path);

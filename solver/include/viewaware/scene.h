@@ -119,7 +119,8 @@ ImageObject BuildImageObject(const LabelMeDocument& document, Image&& image,
                              std::vector<std::string>* warnings);
 
 // Component::texture of `component` of an object built from `image`: its pixels, the
-// occluded ones inpainted from its own visible pixels, black outside its mask.
+// occluded ones and the visible ones within 2 px of them (where polygon and photo disagree,
+// the occluder's colour) inpainted from its own other visible pixels, black outside its mask.
 Image ComponentTexture(const Image& image, const Component& component,
                        const SceneOptions& options);
 

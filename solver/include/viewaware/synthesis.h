@@ -163,7 +163,8 @@ struct EmOptions {
   std::vector<SolverObserver*> observers;  // not owned; stage "em", one run per fit
   // May be empty: asked before every E-step of every restart (the observers see a fit only
   // once it is done). True stops the fit at once, unusable (kUserStop); the structure search
-  // then stops after the candidates in hand. `train`'s Ctrl-C, the BN stage's Cancel.
+  // then stops after the candidates in hand. `train`'s Ctrl-C, the BN stage's Cancel. The
+  // search calls it from its worker threads (StructureSearchOptions::threads): thread-safe.
   std::function<bool()> stop_requested;
   std::string source;                      // the trace's source (the dataset)
   // Not owned, may be null: a model fitted to the same data whose structure has one value
@@ -327,6 +328,11 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
 // ---------------------------------------------------------------------------------------
 // A training folder and the model file
 
+// The fit cache entries LoadTrainingObjects read and wrote.
+struct FitCacheUse {
+  int read = 0, written = 0;
+};
+
 // Every annotation of a category folder (*.json but category.json, *.truth.json, compose specs
 // *.spec.json and model files, sorted),
 // loaded, calibrated and fitted with the default options (as `viewaware fit`). An annotation
@@ -337,12 +343,9 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
 // `cancel` (the workbench stage's Cancel, train's Ctrl-C; may be null): read before each
 // annotation and at every iteration of its calibration and cuboid fit, which it stops; once
 // set, throws TrainingCancelled and returns nothing. `cache_dir`: the compose stage's fit
-// cache (ComposeOptions::cache_dir; "" none): an annotation fitted before is read from it,
-// one fitted now is written to it (the objects returned carry no textures); `cache_use`
-// (may be null) counts the entries read and written.
-struct FitCacheUse {
-  int read = 0, written = 0;
-};
+// cache (ComposeOptions::cache_dir; "" none): an annotation fitted before is read from it
+// (that object holds its image's size, not its pixels), one fitted now is written to it
+// without textures; `cache_use` (may be null) counts the entries read and written.
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
                                              int min_images, std::vector<std::string>* warnings,
                                              const std::array<double, 5>& distortion = {},

@@ -55,8 +55,9 @@ struct CachedFit {
 // replace them); without `scene.build_colors`, none, and the image's pixels are not read.
 ImageObject CachedFitObject(const AnnotationBytes& bytes, const CategorySpec& spec,
                             const SceneOptions& scene);
-// The entry for `key` in `dir` checked against `object` (components by name, mask pixel
-// counts); nullopt when absent, unreadable or not matching.
+// The entry for `key` in `dir` checked against `object` (image size, components by name
+// and, with textures, their mask pixel counts); nullopt when absent, unreadable or not
+// matching.
 std::optional<CachedFit> ReadFitCache(const std::string& dir, const std::string& key,
                                       const ImageObject& object);
 // Writes the fitted `source` under `key`, with its textures when every component has one,

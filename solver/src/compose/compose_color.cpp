@@ -9,6 +9,7 @@
 
 #include "compose/compose_cache.h"
 #include "core/cv_bridge.h"
+#include "compose/compose_internal.h"
 #include "viewaware/compose.h"
 #include "viewaware/errors.h"
 
@@ -85,8 +86,11 @@ std::shared_ptr<const ColorDataset> SourceCache::Colors(const std::string& folde
         SceneOptions scene = options.scene;
         scene.color_samples = 2;
         scene.kmeans_attempts = 1;
-        dataset->themes.push_back(
-            ThemeOf(LoadImageObject(path, spec, scene, nullptr), options.color_options));
+        // Its holes cut as a source's are (compose_prepare.cpp), so that a theme is the same
+        // whether or not the annotation was loaded as a source first.
+        ImageObject object = LoadImageObject(path, spec, scene, nullptr);
+        internal::CutBackgroundHoles(scene, &object);
+        dataset->themes.push_back(ThemeOf(object, options.color_options));
       }
     } catch (const InputError&) {
       continue;  // not an annotation of this category (or unreadable): not part of the colour data

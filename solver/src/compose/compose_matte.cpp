@@ -64,10 +64,13 @@ int CutHoles(const Image& image, const std::array<int, 3>& background, Component
   // One pixel round the box, so that a region reaching the box's edge touches the outside.
   box = (box - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
   const cv::Mat roi = mask(box);
+  const cv::Mat seen = MatView(component->visible_mask)(box);
   cv::Mat like = cv::Mat::zeros(roi.size(), CV_8U);
   for (int y = 0; y < roi.rows; ++y) {
     for (int x = 0; x < roi.cols; ++x) {
-      if (roi.at<std::uint8_t>(y, x) == 0) continue;
+      // Only what the photo shows of the component: an occluded pixel shows the part in
+      // front, which may be backdrop-coloured (a white part on a white backdrop).
+      if (seen.at<std::uint8_t>(y, x) == 0) continue;
       const std::uint8_t* p = image.at(box.x + x, box.y + y);
       int distance = 0;
       for (int k = 0; k < 3; ++k) distance = std::max(distance, std::abs(p[k] - background[k]));
@@ -99,6 +102,10 @@ int CutHoles(const Image& image, const std::array<int, 3>& background, Component
       const int label = labels.at<int>(y, x);
       if (label == 0 || keep[label]) continue;
       full.at<std::uint8_t>(y, x) = 0;
+      if (!component->texture.empty()) {  // black outside the mask, as ComponentTexture's
+        std::uint8_t* t = component->texture.at(box.x + x, box.y + y);
+        t[0] = t[1] = t[2] = 0;
+      }
       if (visible.at<std::uint8_t>(y, x) != 0) {
         visible.at<std::uint8_t>(y, x) = 0;
         --component->visible_pixel_count;

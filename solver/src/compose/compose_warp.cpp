@@ -28,6 +28,9 @@ constexpr int kMinReferencePoints = 6;  // fewer surviving points: use the proxy
 // wide) gives iou_median 0.881, 0.5 (robots' heads too) 0.899, every part 0.899 but wings
 // turned off their plane (toy planes 0.87/0.79/0.71 -> 0.65/0.67/0.59); 0.3-0.6 are the same.
 constexpr double kUprightHeightRatio = 0.5;
+// The vertical axis's projected length, in units of the outline's spread along it, below
+// which it is too short to set an upright part's turn (on the demo's cases it is 1.5-3.5).
+constexpr double kMinWhitenedUpLength = 0.2;
 
 struct Box2d {
   Vector2d lo, hi;
@@ -318,7 +321,9 @@ bool FitMomentAffine(const std::vector<Vector2d>& from, const std::vector<Vector
     // corners' map is a reflection.
     const Vector2d a = from_whiten * *up_from;
     const Vector2d b = SymmetricPower(mt.covariance, -0.5, kFloorPx2) * *up_to;
-    if (a.norm() > 1e-9 && b.norm() > 1e-9) {
+    // In whitened units (the outline's spread is 1 along every direction): an axis seen
+    // nearly end-on (from above) says little of the turn; the corners decide then.
+    if (a.norm() > kMinWhitenedUpLength && b.norm() > kMinWhitenedUpLength) {
       const Vector2d u = a.normalized(), w = b.normalized();
       const double c = u.dot(w), sine = u.x() * w.y() - u.y() * w.x();
       Eigen::Matrix2d rotation;

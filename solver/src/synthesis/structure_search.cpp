@@ -176,7 +176,10 @@ bool SearchStructure(const StructureSearchOptions& options, const TrainingSet& d
       if (index[i] >= 0) continue;
       Fitted& f = *fresh[next++];
       if (stopped) continue;
-      if (!options.em.observers.empty() && !f.run.Replay(options.em.observers)) {
+      // A fit stopped on request (EmOptions::stop_requested) never reached its observers:
+      // nothing to replay; it is kept, unusable (J = -inf).
+      const bool requested_stop = f.candidate.solve.termination == Termination::kUserStop;
+      if (!requested_stop && !options.em.observers.empty() && !f.run.Replay(options.em.observers)) {
         stopped = true;
         f.candidate.solve.termination = Termination::kUserStop;
         f.candidate.bic = -std::numeric_limits<double>::infinity();

@@ -189,23 +189,23 @@ TEST_CASE("stop_requested stops a fit within one E-step and the search after the
   REQUIRE(SearchStructure(full, data, &model, &complete));
   int e_steps = 0;
   for (const StructureCandidate& c : complete.candidates) e_steps += c.iterations_all_restarts;
-  // A request that comes at the 30th question: the fit asks before every E-step.
+  // A request that comes a few E-steps after the first candidate's fit: the fit asks before
+  // every E-step, so the start structure is done and a later candidate is cut short.
+  const int first = complete.candidates[0].iterations_all_restarts;
   std::atomic<int> asked{0};
   StructureSearchOptions options;
   options.threads = 1;
-  options.em.stop_requested = [&asked] { return ++asked > 30; };
+  options.em.stop_requested = [&asked, first] { return ++asked > first + 5; };
   StructureSearchSummary summary;
-  const bool ok = SearchStructure(options, data, &model, &summary);
+  REQUIRE(SearchStructure(options, data, &model, &summary));
   CHECK(summary.termination == Termination::kUserStop);
   CHECK(summary.candidates.size() < complete.candidates.size());
-  // 30 E-steps, then one question per restart or candidate left, against the whole search's.
-  MESSAGE("asked " << asked.load() << " times; the whole search: " << e_steps << " E-steps");
-  CHECK(asked.load() < 40);
-  CHECK(e_steps > 100);
-  if (ok) {
-    CHECK(summary.chosen >= 0);
-    CHECK(std::isfinite(summary.candidates[summary.chosen].bic));
-  }
+  // Then one question per candidate left in the step, against the whole search's E-steps.
+  MESSAGE("asked " << asked.load() << " times (first candidate " << first << " E-steps); the whole search: " << e_steps);
+  CHECK(asked.load() < first + 5 + 10);
+  CHECK(e_steps > 10 * (first + 15));
+  CHECK(summary.chosen == 0);  // the start structure: the only one fitted to the end
+  CHECK(std::isfinite(summary.candidates[0].bic));
   // FitBn alone: stopped before its first E-step, unusable.
   EmOptions em;
   em.stop_requested = [] { return true; };

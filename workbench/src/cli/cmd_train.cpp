@@ -113,6 +113,7 @@ nlohmann::ordered_json TruthStructure(const EmOptions& em, const TrainingSet& da
   }
   EmOptions options = em;
   options.observers.clear();
+  options.stop_requested = nullptr;  // the model is written by now: the report completes
   options.start = &truth;
   BnModel model;
   EmSummary summary;
