@@ -27,6 +27,14 @@ using testing::RunCli;
 
 std::string Dir(const std::string& name) { return testing::ProcessDir(name); }
 
+// `count` demo images of `category` generated under DIR/data; returns their folder.
+std::string DemoFolder(const std::string& dir, const std::string& category, int count, int seed) {
+  const Run demo = RunCli("demo --out " + dir + "/data --category " + category + " --count " +
+                          std::to_string(count) + " --seed " + std::to_string(seed));
+  REQUIRE_MESSAGE(demo.exit_code == 0, demo.err);
+  return dir + "/data/" + category;
+}
+
 TEST_CASE("train writes a versioned model, one em trace per candidate, and the search as JSON") {
   const std::string dir = Dir("cli_train");
   REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
@@ -53,8 +61,7 @@ TEST_CASE("train writes a versioned model, one em trace per candidate, and the s
 
 TEST_CASE("train --json compares the learnt styles with the truth files beside the annotations") {
   const std::string dir = Dir("cli_train_ari");
-  REQUIRE(RunCli("demo --out " + dir + "/data --category toy_plane --count 8 --seed 2").exit_code == 0);
-  const std::string data = dir + "/data/toy_plane";
+  const std::string data = DemoFolder(dir, "toy_plane", 8, 2);
   const Run run = RunCli("train " + data + " --out " + dir + "/model.json --json");
   REQUIRE_MESSAGE(run.exit_code == 0, run.err);
   const nlohmann::json out = nlohmann::json::parse(run.out);
@@ -123,8 +130,7 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
 
 TEST_CASE("train --dirichlet-alpha sets the CPTs' prior, and below 1 it is refused with one line") {
   const std::string dir = Dir("cli_train_alpha");
-  REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
-  const std::string data = dir + "/data/chair";
+  const std::string data = DemoFolder(dir, "chair", 6, 4);
   const Run run = RunCli("train " + data + " --out " + dir + "/m.json --dirichlet-alpha 1.25");
   REQUIRE_MESSAGE(run.exit_code == 0, run.err);
   const nlohmann::json model = nlohmann::json::parse(ReadFileToString(dir + "/m.json"));
@@ -139,8 +145,7 @@ TEST_CASE("train --dirichlet-alpha sets the CPTs' prior, and below 1 it is refus
 
 TEST_CASE("train fits each annotation once: a second train and synthesize read the fit cache") {
   const std::string dir = Dir("cli_train_cache");
-  REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 6 --seed 4").exit_code == 0);
-  const std::string cache = dir + "/cache", data = dir + "/data/chair";
+  const std::string cache = dir + "/cache", data = DemoFolder(dir, "chair", 6, 4);
   std::filesystem::remove_all(cache);
   const Run first = RunCli("train " + data + " --out " + dir + "/first.json --cache-dir " + cache);
   REQUIRE_MESSAGE(first.exit_code == 0, first.err);
