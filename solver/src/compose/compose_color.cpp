@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "compose/compose_cache.h"
-#include "core/cv_bridge.h"
 #include "compose/compose_internal.h"
+#include "core/cv_bridge.h"
 #include "viewaware/compose.h"
 #include "viewaware/errors.h"
 

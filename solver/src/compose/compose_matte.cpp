@@ -63,8 +63,7 @@ int CutHoles(const Image& image, const std::array<int, 3>& background, Component
   if (box.empty()) return 0;
   // One pixel round the box, so that a region reaching the box's edge touches the outside.
   box = (box - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
-  const cv::Mat roi = mask(box);
-  const cv::Mat seen = MatView(component->visible_mask)(box);
+  cv::Mat roi = mask(box), seen = MatView(component->visible_mask)(box);
   cv::Mat like = cv::Mat::zeros(roi.size(), CV_8U);
   for (int y = 0; y < roi.rows; ++y) {
     for (int x = 0; x < roi.cols; ++x) {
@@ -94,20 +93,18 @@ int CutHoles(const Image& image, const std::array<int, 3>& background, Component
       if (outline || stats.at<int>(label, cv::CC_STAT_AREA) < kMinHolePixels) keep[label] = 1;
     }
   }
-  cv::Mat visible = MatView(component->visible_mask)(box);
-  cv::Mat full = mask(box);
   int cut = 0;
   for (int y = 0; y < roi.rows; ++y) {
     for (int x = 0; x < roi.cols; ++x) {
       const int label = labels.at<int>(y, x);
       if (label == 0 || keep[label]) continue;
-      full.at<std::uint8_t>(y, x) = 0;
+      roi.at<std::uint8_t>(y, x) = 0;
       if (!component->texture.empty()) {  // black outside the mask, as ComponentTexture's
         std::uint8_t* t = component->texture.at(box.x + x, box.y + y);
         t[0] = t[1] = t[2] = 0;
       }
-      if (visible.at<std::uint8_t>(y, x) != 0) {
-        visible.at<std::uint8_t>(y, x) = 0;
+      if (seen.at<std::uint8_t>(y, x) != 0) {
+        seen.at<std::uint8_t>(y, x) = 0;
         --component->visible_pixel_count;
       }
       --component->pixel_count;

@@ -18,7 +18,6 @@
 //   data size, whatever the search does; when above, the search missed it.
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -255,18 +254,10 @@ void RegisterTrain(CLI::App& app, int* exit_code) {
   train->add_option("--seed", args->seed, "EM restarts' seed (deterministic)");
   train->add_option("--restarts", args->restarts, "EM restarts per candidate structure")
       ->check(CLI::PositiveNumber);
-  const CLI::Validator at_least_one(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
-        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || !(value >= 1.0)) {
-          return "expected a finite alpha >= 1 (the MAP inside the simplex), got " + text;
-        }
-        return "";
-      },
-      "ALPHA");
   train->add_option("--dirichlet-alpha", args->dirichlet_alpha,
                     "the symmetric Dirichlet prior of every CPT row (default 2: add-one smoothing)")
-      ->check(at_least_one);
+      ->check(FiniteNumberCheck([](double value) { return value >= 1.0; },
+                                "a finite alpha >= 1 (the MAP inside the simplex)", "ALPHA"));
   train->add_flag("--json", args->json, "print one JSON object on stdout");
   AddComposeCacheOptions(train, &args->cache);
   train->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunTrain(*args); }); });

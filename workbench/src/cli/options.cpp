@@ -15,16 +15,22 @@ void AddCategoryOption(CLI::App* command, std::string* category) {
                       "category name or spec file (default: category.json beside the file)");
 }
 
-void AddFocalOptions(CLI::App* command, FocalArgs* args) {
-  const CLI::Validator finite_positive(
-      [](std::string& text) -> std::string {
+CLI::Validator FiniteNumberCheck(bool (*accept)(double), const std::string& expected,
+                                 const std::string& name) {
+  return CLI::Validator(
+      [accept, expected](std::string& text) -> std::string {
         double value = 0.0;
-        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || !(value > 0.0)) {
-          return "expected a finite focal length > 0 in pixels, got " + text;
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || !accept(value)) {
+          return "expected " + expected + ", got " + text;
         }
         return "";
       },
-      "PIXELS");
+      name);
+}
+
+void AddFocalOptions(CLI::App* command, FocalArgs* args) {
+  const CLI::Validator finite_positive = FiniteNumberCheck(
+      [](double value) { return value > 0.0; }, "a finite focal length > 0 in pixels", "PIXELS");
   CLI::Option* focal = command->add_option(
       "--focal", args->focal,
       "focal length prior in pixels (weak; default 1.2 * max(width, height))");

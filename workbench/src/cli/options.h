@@ -36,6 +36,11 @@ struct FocalArgs {
 // --focal (finite, > 0), --hold-focal and --distortion; --hold-focal without --focal is a
 // usage error, and so is a --distortion that is not five finite numbers.
 void AddFocalOptions(CLI::App* command, FocalArgs* args);
+
+// A CLI11 check of a finite number that `accept` takes: otherwise "expected EXPECTED, got
+// TEXT" (CLI11 prefixes the option's name). `name` is the value's placeholder in --help.
+CLI::Validator FiniteNumberCheck(bool (*accept)(double), const std::string& expected,
+                                 const std::string& name);
 // focal_prior, hold_focal and distortion of the calibration from the flags.
 void ApplyFocal(const FocalArgs& args, CalibrationOptions* options);
 
