@@ -4,7 +4,7 @@
 # the chosen structure's J and the truth structure's J (`truth_structure`, EM started from
 # the truth's assignment), on the built-in demo (the paper's Table 2 sizes) and on a demo of
 # COUNT images per category (default 100). Usage: tests/bench/synthesis_ari.sh [BUILD_DIR] [COUNT]
-# TRAIN_ARGS adds options to every train, e.g. TRAIN_ARGS="--dirichlet-alpha 1.25".
+# TRAIN_ARGS adds options to every train, e.g. TRAIN_ARGS="--dirichlet-ess 4 --style-pooling 0".
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 build="${1:-$here/build}"

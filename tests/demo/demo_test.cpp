@@ -246,10 +246,10 @@ TEST_CASE("every demo object has a family whose share, styles and components are
   }
   const std::map<std::string, std::map<std::string, double>> shares = {
       {"chair", {{"dining", 0.64}, {"office", 0.18}, {"stool", 0.18}}},
-      {"cup", {{"mug", 0.45}, {"teacup", 0.25}, {"tumbler", 0.12}, {"travel_mug", 0.18}}},
-      {"lamp", {{"classic", 0.45}, {"modern", 0.35}, {"floor", 0.2}}},
-      {"robot", {{"walker", 0.4}, {"android", 0.4}, {"rover", 0.2}}},
-      {"toy_plane", {{"propeller", 0.2}, {"jet", 0.45}, {"cargo", 0.35}}}};
+      {"cup", {{"teacup", 0.41}, {"tumbler", 0.27}, {"travel_mug", 0.32}}},
+      {"lamp", {{"classic", 0.37}, {"modern", 0.3}, {"floor", 0.33}}},
+      {"robot", {{"walker", 0.35}, {"android", 0.35}, {"rover", 0.3}}},
+      {"toy_plane", {{"propeller", 0.33}, {"jet", 0.4}, {"cargo", 0.27}}}};
   REQUIRE(images.size() == shares.size());
   for (const auto& [category, families] : shares) {
     INFO(category);
@@ -267,7 +267,8 @@ TEST_CASE("every demo object has a family whose share, styles and components are
   CHECK(with_type["chair.office"]["base"] == images["chair"]["office"]);
   CHECK(with_type["chair.dining"].count("base") == 0);
   CHECK(with_type["cup.tumbler"].count("handle") == 0);
-  CHECK(with_type["cup.mug"].count("lid") == 0);
+  CHECK(with_type["cup.teacup"].count("lid") == 0);
+  CHECK(2 * with_type["cup.teacup"]["handle"] > images["cup"]["teacup"]);  // unless hidden behind the body
   CHECK(with_type["cup.travel_mug"]["lid"] == images["cup"]["travel_mug"]);
   CHECK(with_type["lamp.modern"].count("finial") == 0);
   CHECK(with_type["robot.rover"].count("leg") == 0);
@@ -283,6 +284,11 @@ TEST_CASE("every demo object has a family whose share, styles and components are
   CHECK(dining_legs["turned"] > dining_legs["straight"]);
   CHECK(styles["lamp.floor.pole"].count("turned") == 0);
   CHECK(styles["robot.rover.base"]["wheeled"] == images["robot"]["rover"]);
+  // Every two families of a category differ in two types or more (generator version 6): a
+  // jet's T-tail and swept wings against a propeller plane's fin and straight wings.
+  CHECK(styles["toy_plane.jet.tail"]["t_tail"] == images["toy_plane"]["jet"]);
+  CHECK(styles["toy_plane.propeller.tail"]["fin"] == images["toy_plane"]["propeller"]);
+  CHECK(styles["cup.teacup.body"]["conical"] == images["cup"]["teacup"]);
 }
 
 TEST_CASE("demo truth boxes satisfy their category spec's constraints exactly") {

@@ -349,16 +349,16 @@ TEST_CASE("Cancel while the folder's annotations are fitted stops the fit: nothi
 TEST_CASE("bad model files and BN actions: one line naming the file, the field and the reason") {
   const std::string dir = testing::FreshDir("app_bn_bad");
   nlohmann::ordered_json model = nlohmann::ordered_json::parse(ReadFileToString(testing::BnModelPath()));
-  model["version"] = 2;
-  const std::string path = dir + "/v2.json";
+  model["version"] = 1;
+  const std::string path = dir + "/v1.json";
   WriteFileAtomically(path, model.dump());
   AppState state;
   state.headless = true;
   CHECK_FALSE(OpenPath(&state, path));
   REQUIRE(state.errors.size() == 1);
-  CHECK(state.errors[0] == path + ": version: 2, this build reads version 1 (train the model again)");
+  CHECK(state.errors[0] == path + ": version: 1, this build reads version 2 (train the model again)");
   CHECK_FALSE(EmState(state).result);
-  model["version"] = 1;
+  model["version"] = kBnModelFileVersion;
   model["P(R)"] = {0.5, 0.7};
   WriteFileAtomically(path, model.dump());
   state.errors.clear();

@@ -142,11 +142,11 @@ TEST_CASE("synthesize refuses a missing model, a bad shard, count 0 and an impos
                        std::to_string(viewpoints - 1) + " (the model's viewpoint clusters)\n");
   // A model hand-edited into nonsense: one line naming the field.
   std::string text = ReadFileToString(model);
-  text.replace(text.find("\"version\": 1"), 12, "\"version\": 7");
+  text.replace(text.find("\"version\": 2"), 12, "\"version\": 7");
   WriteFileAtomically(dir + "/v7.json", text);
   run = RunCli("synthesize " + dir + "/v7.json --out " + out);
   CHECK(run.exit_code == 2);
-  CHECK(run.err == "error: " + dir + "/v7.json: version: 7, this build reads version 1 (train the model again)\n");
+  CHECK(run.err == "error: " + dir + "/v7.json: version: 7, this build reads version 2 (train the model again)\n");
   CHECK_FALSE(std::filesystem::exists(out));
 }
 

@@ -17,6 +17,7 @@
 #include "test_util.h"
 #include "workbench/cli_run.h"
 #include "viewaware/file_io.h"
+#include "viewaware/synthesis.h"
 #include "viewaware/trace.h"
 
 namespace viewaware {
@@ -48,7 +49,7 @@ TEST_CASE("train writes a versioned model, one em trace per candidate, and the s
   CHECK(out["images"] == 6);
   const nlohmann::json model = nlohmann::json::parse(ReadFileToString(model_path));
   CHECK(model["format"] == "viewaware-bn");
-  CHECK(model["version"] == 1);
+  CHECK(model["version"] == kBnModelFileVersion);
   CHECK(model["structure"]["R"] == out["chosen"]["R"]);
   CHECK(model["training"].size() == 6);
   const std::vector<Trace> traces = ReadTraces(trace_path);
@@ -128,19 +129,23 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
 }
 
-TEST_CASE("train --dirichlet-alpha sets the CPTs' prior, and below 1 it is refused with one line") {
-  const std::string dir = Dir("cli_train_alpha");
+TEST_CASE("train --dirichlet-ess and --style-pooling set the CPTs' prior, and bad values are refused with one line") {
+  const std::string dir = Dir("cli_train_prior");
   const std::string data = DemoFolder(dir, "chair", 6, 4);
-  const Run run = RunCli("train " + data + " --out " + dir + "/m.json --dirichlet-alpha 1.25");
+  const Run run = RunCli("train " + data + " --out " + dir + "/m.json --dirichlet-ess 4.5 --style-pooling 0");
   REQUIRE_MESSAGE(run.exit_code == 0, run.err);
   const nlohmann::json model = nlohmann::json::parse(ReadFileToString(dir + "/m.json"));
-  CHECK(model["prior"]["dirichlet_alpha"].get<double>() == 1.25);
-  for (const char* bad : {"0.5", "nan", "x"}) {
-    const Run refused = RunCli("train " + data + " --out " + dir + "/bad.json --dirichlet-alpha " + bad);
+  CHECK(model["prior"]["dirichlet_ess"].get<double>() == 4.5);
+  CHECK(model["prior"]["style_pooling"].get<double>() == 0.0);
+  for (const char* bad : {"0", "-1", "nan", "x"}) {
+    const Run refused = RunCli("train " + data + " --out " + dir + "/bad.json --dirichlet-ess " + bad);
     CHECK(refused.exit_code == 2);
-    CHECK(refused.err == std::string("viewaware: --dirichlet-alpha: expected a finite alpha >= 1 (the MAP inside the simplex), got ") + bad + "\n");
+    CHECK(refused.err == std::string("viewaware: --dirichlet-ess: expected a finite equivalent sample size > 0, got ") + bad + "\n");
     CHECK_FALSE(std::filesystem::exists(dir + "/bad.json"));
   }
+  const Run refused = RunCli("train " + data + " --out " + dir + "/bad.json --style-pooling -0.5");
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.err == "viewaware: --style-pooling: expected a finite weight >= 0, got -0.5\n");
 }
 
 TEST_CASE("train fits each annotation once: a second train and synthesize read the fit cache") {

@@ -19,7 +19,7 @@ namespace viewaware {
 // arcs; 3: families, canonical viewpoints; 4: families that fix their styles, styles' sizes
 // apart; 5: compose cases swap every type, from other viewpoints), so that caches of
 // generated datasets (the workbench's demo folder) are remade.
-constexpr int kDemoGeneratorVersion = 5;
+constexpr int kDemoGeneratorVersion = 6;
 
 struct DemoOptions {
   std::string category = "all";  // a built-in category name, or "all"

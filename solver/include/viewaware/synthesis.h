@@ -26,7 +26,15 @@
 //   (Normal-inverse-gamma per dimension / Normal-inverse-Wishart) centred on the training
 //   mean of C_l with variance covariance_prior_scale x its training variance: the MAP
 //   covariance of a style with few members is pulled towards that, never singular.
-// - Dirichlet(alpha) priors on every CPT row (alpha = 2: add-one smoothing).
+// - Dirichlet priors on the CPTs, BDeu (Heckerman, Geiger & Chickering 1995): each CPT holds
+//   dirichlet_ess pseudo-observations spread evenly over its cells, alpha = 1 + ess / (q r)
+//   for q parent configurations and r values (the MAP's alpha - 1 is the pseudo-count). A
+//   fixed alpha per row (add-one smoothing, alpha = 2, up to format 1) gives a CPT as many
+//   pseudo-observations as it has cells: P(S_l | R, V) at |R| = 3, |V| = 2, |S_l| = 3 held 18
+//   against the 15 toy planes of Table 2, so the prior, not the data, decided against a third
+//   family. The paper gives no prior.
+// - P(S_l | R, V) rows of one R value, one per viewpoint, are pooled towards a shared row
+//   (style_pooling; see BnModel).
 #pragma once
 
 #include <array>
@@ -111,7 +119,17 @@ struct BnModel {
   Eigen::VectorXd p_v;  // P(V)
   std::vector<TypeModel> type_models;
   // Prior hyperparameters (EmOptions), kept so LogPrior needs only the model.
-  double dirichlet_alpha = 2.0, mean_prior_weight = 0.01, covariance_prior_weight = 2.0;
+  double dirichlet_ess = 2.0, mean_prior_weight = 0.01, covariance_prior_weight = 2.0;
+  // beta: with |V| > 1 and beta > 0, each row P(S_l | R = r, V = v) has the prior
+  // Dirichlet(1 + beta pbar_r), pbar_r (the pooled row, BDeu prior over |R| configurations)
+  // a parameter too, maximised over in every M-step and so not stored: a generalised EM whose
+  // objective, ln P(O | theta) + LogPrior, never decreases. Why: in the network of §4.1 only
+  // P(N_l | R) and P(R) tie an R value to one meaning across viewpoints, so where two families
+  // have the same component counts (walkers and androids, all lamps) independent rows let
+  // each viewpoint cluster number the families its own way at no cost: R's posterior then
+  // mixes families across viewpoints (robot ARI 0.50 with every style found). 0: independent
+  // rows (BDeu over |R||V| configurations).
+  double style_pooling = 2.0;
 };
 
 // m: the number of free parameters of the model (BIC's penalty ½ m ln K):
@@ -152,7 +170,8 @@ struct EmOptions {
   double tolerance = 1e-7;       // stop when the objective gains < tolerance * (1 + |objective|)
   int restarts = 4;              // seeded initialisations; the highest ln P(O | theta) wins
   std::uint64_t seed = 1;        // restart i uses seed + i (deterministic)
-  double dirichlet_alpha = 2.0;  // symmetric Dirichlet on every CPT row, >= 1
+  double dirichlet_ess = 2.0;    // BDeu equivalent sample size of every CPT, > 0
+  double style_pooling = 2.0;    // BnModel::style_pooling, >= 0
   CovarianceModel covariance = CovarianceModel::kDiagonal;
   double mean_prior_weight = 0.01;       // kappa: pseudo-observations on a style's mean
   double covariance_prior_weight = 2.0;  // nu: pseudo-observations on its covariance, > 0
@@ -360,9 +379,10 @@ class TrainingCancelled : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The model file (JSON, "format": "viewaware-bn", "version": 1):
+// The model file (JSON, "format": "viewaware-bn", "version": 2; version 1 had a per-row
+// prior.dirichlet_alpha instead of the BDeu dirichlet_ess and style_pooling):
 //   category, types, viewpoints, covariance ("diagonal" | "full"),
-//   prior {dirichlet_alpha, mean_prior_weight, covariance_prior_weight},
+//   prior {dirichlet_ess, style_pooling, mean_prior_weight, covariance_prior_weight},
 //   structure {R, S: {type: |S_l|}}, P(R) [|R|], P(V) [|V|],
 //   components {type: {count_values, "P(N|R)" [|R|][counts], "P(S|R,V)" [|V|][|R|][|S_l|],
 //               styles [{mean, covariance}], adjacency_values [L][..], "P(D|S)" [L][|S_l|][..],
@@ -371,7 +391,7 @@ class TrainingCancelled : public std::runtime_error {
 //   (the features: the enumeration picks C_l among them),
 //   search {chosen, candidates [{R, S, step, log_likelihood, log_prior, parameters, bic,
 //           iterations, termination}]} when a search summary is given.
-constexpr int kBnModelFileVersion = 1;
+constexpr int kBnModelFileVersion = 2;
 nlohmann::ordered_json BnModelToJson(const BnModel& model, const TrainingSet& data,
                                      const StructureSearchSummary* search);
 // The search candidates alone, as in the model file's "search".

@@ -159,6 +159,15 @@ std::vector<Vector2d> Shifted(std::vector<Vector2d> outline, const Vector2d& off
 // ranges of version 3 touched, and with the fitting noise one style ran into the next).
 // With the mixtures, the best possible classifier of the family from the parts was wrong
 // too often for an ARI of 0.8, and BIC kept one style where the sizes had none to separate.
+//
+// Generator version 6: every two families of a category differ in at least two types (a
+// style, or whether the type is there), and no family has less than 30 % of its category.
+// In the network of §4.1 R is what couples the types: two families that differ in one
+// type's style alone (version 5's mugs and teacups, by the body) are, to the model, one
+// family with two body styles, and S_body explains them with fewer parameters than a second
+// R value would, so no amount of data recovers them. And a family of 20 % is 3-6 images at
+// Table 2's sizes, too few to pay BIC for its own R value (floor lamps and rovers were merged
+// into another family in most seeds).
 
 // A name and its probability; the weights of one list sum to 1.
 struct Weighted {
@@ -479,23 +488,21 @@ DemoObject BuildChair(const DemoStrata& strata, DemoRandom* random) {
 // ---------------------------------------------------------------------------------------------
 // Cup: body on the ground, handle at +y.
 
-// The cup families: mugs (cylindrical, a round handle, no lid), teacups (conical, a round
-// handle), tumblers (barrel, no handle) and travel mugs (cylindrical, a square handle, a flat
-// or domed lid).
+// The cup families: teacups (conical, a round handle, no lid), tumblers (barrel, no handle)
+// and travel mugs (cylindrical, a square handle, a flat or domed lid). Version 5 also had
+// mugs (cylindrical, a round handle), which differed from teacups by the body alone.
 struct CupFamily {
   std::vector<Weighted> body, handle, lid;
 };
 
 const std::vector<Weighted>& CupFamilies() {
-  static const std::vector<Weighted> kFamilies = {{"mug", 0.35}, {"teacup", 0.25},
-                                                  {"tumbler", 0.2}, {"travel_mug", 0.2}};
+  // Handles 70 %, lids 30 %: 2 components per cup, as Table 2's 44 / 22.
+  static const std::vector<Weighted> kFamilies = {{"teacup", 0.4}, {"tumbler", 0.3},
+                                                  {"travel_mug", 0.3}};
   return kFamilies;
 }
 
 const CupFamily& CupFamilyStyles(int family) {
-  static const CupFamily kMug = {{{"cylindrical", 1.0}},
-                                 {{"torus", 1.0}},
-                                 {{"flat", 1.0}}};
   static const CupFamily kTeacup = {{{"conical", 1.0}},
                                     {{"torus", 1.0}},
                                     {{"flat", 1.0}}};
@@ -505,7 +512,7 @@ const CupFamily& CupFamilyStyles(int family) {
   static const CupFamily kTravel = {{{"cylindrical", 1.0}},
                                     {{"square", 1.0}},
                                     {{"flat", 0.5}, {"dome", 0.5}}};
-  const CupFamily* families[] = {&kMug, &kTeacup, &kTumbler, &kTravel};
+  const CupFamily* families[] = {&kTeacup, &kTumbler, &kTravel};
   return *families[family];
 }
 
@@ -625,7 +632,7 @@ DemoPart CupLid(const CupBody& body, const CupFamily& family, const DemoMaterial
 }
 
 DemoObject BuildCup(const DemoStrata& strata, DemoRandom* random) {
-  // 2 components per image (Table 2: 44 / 22): a handle nearly always, a lid rarely.
+  // 2 components per image (Table 2: 44 / 22): a handle in 7 of 10, a lid in 3.
   const FamilyDraw draw = DrawFamily(CupFamilies(), strata.family);
   const CupFamily& family = CupFamilyStyles(draw.index);
   const std::string style = DrawStyle(family.body, random);
@@ -658,8 +665,8 @@ struct LampFamily {
 };
 
 const std::vector<Weighted>& LampFamilies() {
-  static const std::vector<Weighted> kFamilies = {{"classic", 0.45}, {"modern", 0.35},
-                                                  {"floor", 0.2}};
+  static const std::vector<Weighted> kFamilies = {{"classic", 0.36}, {"modern", 0.32},
+                                                  {"floor", 0.32}};
   return kFamilies;
 }
 
@@ -799,8 +806,9 @@ struct RobotFamily {
 };
 
 const std::vector<Weighted>& RobotFamilies() {
-  static const std::vector<Weighted> kFamilies = {{"walker", 0.4}, {"android", 0.4},
-                                                  {"rover", 0.2}};
+  // 5.6 components per robot (Table 2: 130 / 23 = 5.65).
+  static const std::vector<Weighted> kFamilies = {{"walker", 0.35}, {"android", 0.35},
+                                                  {"rover", 0.3}};
   return kFamilies;
 }
 
@@ -982,7 +990,7 @@ DemoPart RobotBase(const RobotFrame& robot, const DemoMaterial& material,
 }
 
 DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
-  // 5.7 components per image (Table 2: 130 / 23): walkers and androids 6, rovers 5 or 3.
+  // 5.6 components per image (Table 2: 130 / 23): walkers and androids 6, rovers 5 or 3.
   const FamilyDraw draw = DrawFamily(RobotFamilies(), strata.family);
   const bool has_legs = draw.name != "rover";
   const bool has_arms = draw.name != "rover" || strata.second < 0.9;
@@ -1018,8 +1026,9 @@ DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
 // Toy plane: fuselage along y, nose at -y, resting on the ground.
 
 // The toy plane families: propeller planes (a round fuselage, straight wings, a fin), jets
-// (round, swept wings, a fin, no propeller) and cargo planes (a boxy fuselage, tapered wings,
-// a T-tail).
+// (round, swept wings, a T-tail, no propeller) and cargo planes (a boxy fuselage, tapered
+// wings, a T-tail). Version 5's jets had a fin: they differed from the cargo planes in two
+// types, from the propeller planes in two (the wing, the propeller).
 struct PlaneFamily {
   std::vector<Weighted> fuselage, wing, tail;
 };
@@ -1036,7 +1045,7 @@ const PlaneFamily& PlaneFamilyStyles(int family) {
                                          {{"fin", 1.0}}};
   static const PlaneFamily kJet = {{{"round", 1.0}},
                                    {{"swept", 1.0}},
-                                   {{"fin", 1.0}}};
+                                   {{"t_tail", 1.0}}};
   static const PlaneFamily kCargo = {{{"boxy", 1.0}},
                                      {{"tapered", 1.0}},
                                      {{"t_tail", 1.0}}};

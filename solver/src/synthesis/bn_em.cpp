@@ -400,7 +400,8 @@ bool EmOptions::IsValid(std::string* why) const {
   if (max_iterations < 1) return fail("max_iterations must be at least 1");
   if (!(tolerance >= 0.0)) return fail("tolerance must be >= 0");
   if (restarts < 1) return fail("restarts must be at least 1");
-  if (!(dirichlet_alpha >= 1.0)) return fail("dirichlet_alpha must be >= 1 (a MAP inside the simplex)");
+  if (!(dirichlet_ess > 0.0) || std::isinf(dirichlet_ess)) return fail("dirichlet_ess must be finite and > 0 (a MAP inside the simplex)");
+  if (!(style_pooling >= 0.0) || std::isinf(style_pooling)) return fail("style_pooling must be finite and >= 0");
   if (!(mean_prior_weight > 0.0)) return fail("mean_prior_weight must be > 0");
   if (!(covariance_prior_weight > 0.0)) return fail("covariance_prior_weight must be > 0");
   if (!(covariance_prior_scale > 0.0)) return fail("covariance_prior_scale must be > 0");
@@ -454,7 +455,8 @@ bool FitBn(const EmOptions& options, const TrainingSet& data, const BnStructure&
   BnModel base;
   base.structure = structure;
   base.covariance = options.covariance;
-  base.dirichlet_alpha = options.dirichlet_alpha;
+  base.dirichlet_ess = options.dirichlet_ess;
+  base.style_pooling = options.style_pooling;
   base.mean_prior_weight = options.mean_prior_weight;
   base.covariance_prior_weight = options.covariance_prior_weight;
   synthesis_internal::SetValueLists(data, options.covariance_prior_scale, &base);

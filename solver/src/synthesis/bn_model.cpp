@@ -344,6 +344,76 @@ double LogGamma(double x) {
   return lgamma_r(x, &sign);
 }
 
+double CptAlpha(double ess, int configurations, int states) {
+  return 1.0 + ess / (static_cast<double>(configurations) * states);
+}
+
+// psi(x) and psi'(x) for x >= 1 (the pooling's arguments are 1 + beta p in [1, 1 + beta]):
+// the recurrences up to x >= 6, then the asymptotic series (error < 1e-12 there).
+double Digamma(double x) {
+  double value = 0.0;
+  for (; x < 6.0; x += 1.0) value -= 1.0 / x;
+  const double f = 1.0 / (x * x);
+  return value + std::log(x) - 0.5 / x - f * (1.0 / 12 - f * (1.0 / 120 - f * (1.0 / 252 - f / 240)));
+}
+
+double Trigamma(double x) {
+  double value = 0.0;
+  for (; x < 6.0; x += 1.0) value += 1.0 / (x * x);
+  const double f = 1.0 / (x * x);
+  return value + 1.0 / x + 0.5 * f + f / x * (1.0 / 6 - f * (1.0 / 30 - f * (1.0 / 42 - f / 30)));
+}
+
+// The root of a decreasing function on [lo, hi] (f(lo) >= 0 >= f(hi)): Newton steps, kept
+// inside the bracket, bisecting where a step would leave it.
+template <typename Function>
+double DecreasingRoot(const Function& f_and_slope, double lo, double hi, double x) {
+  for (int i = 0; i < 100; ++i) {
+    const auto [f, slope] = f_and_slope(x);
+    if (f > 0.0) lo = x; else hi = x;
+    if (f == 0.0 || hi - lo <= 1e-15 * std::max(1.0, std::abs(x))) break;
+    const double newton = x - f / slope;
+    x = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+  }
+  return x;
+}
+
+VectorXd PooledStyleRow(const std::vector<MatrixXd>& p_style, int r, double beta, double alpha) {
+  const int S = static_cast<int>(p_style[0].cols()), V = static_cast<int>(p_style.size());
+  // G(x) = sum_s [c_s x_s - V ln Gamma(1 + beta x_s) + (alpha - 1) ln x_s] over the simplex
+  // is concave; its maximum has g_s(x_s) = lambda for all s, g_s = dG/dx_s decreasing in x_s
+  // from +inf to -inf, and sum_s x_s(lambda) decreasing in lambda.
+  VectorXd c = VectorXd::Zero(S);
+  for (const MatrixXd& p : p_style) c += beta * p.row(r).transpose().array().log().matrix();
+  const double a1 = alpha - 1.0;
+  auto g = [&](int s, double x) { return c[s] - V * beta * Digamma(1.0 + beta * x) + a1 / x; };
+  auto slope = [&](double x) { return -V * beta * beta * Trigamma(1.0 + beta * x) - a1 / (x * x); };
+  VectorXd x = VectorXd::Constant(S, 1.0 / S);
+  // x_s(lambda) <= 1 for lambda >= g_s(1); and g_s(x) >= lambda below the x_min below.
+  auto solve = [&](double lambda) {
+    for (int s = 0; s < S; ++s) {
+      const double room = lambda - c[s] + V * beta * Digamma(1.0 + beta);
+      const double lo = room > a1 ? a1 / room : 1e-300;
+      x[s] = DecreasingRoot([&](double t) { return std::pair{g(s, t) - lambda, slope(t)}; }, lo, 1.0,
+                            std::min(1.0, std::max(lo, x[s])));
+    }
+  };
+  double lambda_lo = kNegInf, lambda_hi = kNegInf;
+  for (int s = 0; s < S; ++s) {
+    lambda_lo = std::max(lambda_lo, g(s, 1.0));
+    lambda_hi = std::max(lambda_hi, g(s, 1.0 / S));
+  }
+  DecreasingRoot(
+      [&](double lambda) {
+        solve(lambda);
+        double derivative = 0.0;
+        for (int s = 0; s < S; ++s) derivative += 1.0 / slope(x[s]);
+        return std::pair{x.sum() - 1.0, derivative};
+      },
+      lambda_lo, lambda_hi, 0.5 * (lambda_lo + lambda_hi));
+  return x / x.sum();
+}
+
 // The mode of Dirichlet(alpha) posterior given expected counts: (n_i + alpha - 1) / (...).
 VectorXd DirichletMap(const VectorXd& counts, double alpha) {
   const int n = static_cast<int>(counts.size());
@@ -461,17 +531,38 @@ void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& d
 
 }  // namespace
 
+bool PoolsStyles(const BnModel& model) { return model.style_pooling > 0.0 && model.viewpoints > 1; }
+
 void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& stats,
            BnModel* model) {
-  const double alpha = model->dirichlet_alpha;
-  model->p_r = DirichletMap(stats.r, alpha);
-  model->p_v = DirichletMap(stats.v, alpha);
+  const double ess = model->dirichlet_ess;
+  const int R = model->structure.r, V = model->viewpoints;
+  model->p_r = DirichletMap(stats.r, CptAlpha(ess, 1, R));
+  model->p_v = DirichletMap(stats.v, CptAlpha(ess, 1, V));
   for (size_t l = 0; l < model->type_models.size(); ++l) {
     TypeModel& tm = model->type_models[l];
-    tm.p_count = RowsDirichletMap(stats.count[l], alpha);
-    tm.p_style.resize(model->viewpoints);
-    for (int v = 0; v < model->viewpoints; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], alpha);
+    tm.p_count = RowsDirichletMap(stats.count[l], CptAlpha(ess, R, static_cast<int>(stats.count[l].cols())));
     const int styles = model->structure.s[l];
+    if (PoolsStyles(*model) && styles > 0) {
+      // Towards the pooled rows of the current parameters (the generalised EM of
+      // BnModel::style_pooling): P(S_l = s | r, v) = (n_rvs + beta pbar_rs) / (n_rv + beta).
+      const double beta = model->style_pooling;
+      const bool current = static_cast<int>(tm.p_style.size()) == V && tm.p_style[0].rows() == R &&
+                           tm.p_style[0].cols() == styles;
+      MatrixXd pooled = MatrixXd::Constant(R, styles, 1.0 / styles);
+      for (int r = 0; current && r < R; ++r) {
+        pooled.row(r) = PooledStyleRow(tm.p_style, r, beta, CptAlpha(ess, R, styles)).transpose();
+      }
+      tm.p_style.resize(V);
+      for (int v = 0; v < V; ++v) {
+        MatrixXd p = stats.style[l][v] + beta * pooled;
+        for (int r = 0; r < R; ++r) p.row(r) /= p.row(r).sum();
+        tm.p_style[v] = p;
+      }
+    } else {
+      tm.p_style.resize(V);
+      for (int v = 0; v < V; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], CptAlpha(ess, R * V, styles));
+    }
     tm.mean.resize(styles);
     tm.covariance.resize(styles);
     for (int s = 0; s < styles; ++s) {
@@ -480,7 +571,8 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
     }
     tm.p_adjacency.resize(stats.adjacency[l].size());
     for (size_t j = 0; j < stats.adjacency[l].size(); ++j) {
-      tm.p_adjacency[j] = RowsDirichletMap(stats.adjacency[l][j], alpha);
+      const MatrixXd& counts = stats.adjacency[l][j];
+      tm.p_adjacency[j] = RowsDirichletMap(counts, CptAlpha(ess, static_cast<int>(counts.rows()), static_cast<int>(counts.cols())));
     }
   }
 }
@@ -488,19 +580,43 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
 }  // namespace bn_internal
 
 double LogPrior(const BnModel& model) {
+  using bn_internal::CptAlpha;
+  using bn_internal::DirichletLogDensity;
+  using bn_internal::LogGamma;
   using bn_internal::RowsDirichletLogDensity;
-  const double alpha = model.dirichlet_alpha;
-  double value = bn_internal::DirichletLogDensity(model.p_r, alpha) +
-                 bn_internal::DirichletLogDensity(model.p_v, alpha);
+  const double ess = model.dirichlet_ess;
+  const int R = model.structure.r, V = model.viewpoints;
+  auto rows_density = [&](const MatrixXd& p, int configurations) {
+    return RowsDirichletLogDensity(p, CptAlpha(ess, configurations, static_cast<int>(p.cols())));
+  };
+  double value = DirichletLogDensity(model.p_r, CptAlpha(ess, 1, R)) +
+                 DirichletLogDensity(model.p_v, CptAlpha(ess, 1, V));
   for (size_t l = 0; l < model.type_models.size(); ++l) {
     const TypeModel& tm = model.type_models[l];
-    value += RowsDirichletLogDensity(tm.p_count, alpha);
-    if (model.structure.s[l] == 0) continue;
-    for (const MatrixXd& p : tm.p_style) value += RowsDirichletLogDensity(p, alpha);
+    value += rows_density(tm.p_count, R);
+    const int styles = model.structure.s[l];
+    if (styles == 0) continue;
+    if (bn_internal::PoolsStyles(model)) {
+      // ln Dir(pbar_r; BDeu) + sum_v ln Dir(P(S_l | r, v); 1 + beta pbar_r), pbar_r the
+      // pooled row that maximises it (BnModel::style_pooling).
+      const double beta = model.style_pooling, alpha = CptAlpha(ess, R, styles);
+      for (int r = 0; r < R; ++r) {
+        const VectorXd pooled = bn_internal::PooledStyleRow(tm.p_style, r, beta, alpha);
+        value += DirichletLogDensity(pooled, alpha);
+        for (int v = 0; v < V; ++v) {
+          value += LogGamma(styles + beta);
+          for (int s = 0; s < styles; ++s) {
+            value += beta * pooled[s] * std::log(tm.p_style[v](r, s)) - LogGamma(1.0 + beta * pooled[s]);
+          }
+        }
+      }
+    } else {
+      for (const MatrixXd& p : tm.p_style) value += rows_density(p, R * V);
+    }
     for (int s = 0; s < model.structure.s[l]; ++s) {
       value += bn_internal::GeometryLogPrior(model, tm, tm.mean[s], tm.covariance[s]);
     }
-    for (const MatrixXd& p : tm.p_adjacency) value += RowsDirichletLogDensity(p, alpha);
+    for (const MatrixXd& p : tm.p_adjacency) value += rows_density(p, styles);
   }
   return value;
 }

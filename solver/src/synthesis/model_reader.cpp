@@ -342,8 +342,9 @@ BnModelFile ParseBnModelFile(const std::string& text, const std::string& path) {
     in.Fail("covariance", "expected \"diagonal\" or \"full\", got " + Shown(covariance));
   }
   const json& prior = root["prior"];
-  in.Object(prior, "prior", {"dirichlet_alpha", "mean_prior_weight", "covariance_prior_weight"});
-  model.dirichlet_alpha = in.Number(prior["dirichlet_alpha"], "prior.dirichlet_alpha", 1.0);
+  in.Object(prior, "prior", {"dirichlet_ess", "style_pooling", "mean_prior_weight", "covariance_prior_weight"});
+  model.dirichlet_ess = in.Number(prior["dirichlet_ess"], "prior.dirichlet_ess", 0.0, kInf, true);
+  model.style_pooling = in.Number(prior["style_pooling"], "prior.style_pooling", 0.0);
   model.mean_prior_weight = in.Number(prior["mean_prior_weight"], "prior.mean_prior_weight", 0.0, kInf, true);
   model.covariance_prior_weight =
       in.Number(prior["covariance_prior_weight"], "prior.covariance_prior_weight", 0.0, kInf, true);

@@ -170,7 +170,8 @@ json BnModelToJson(const BnModel& model, const TrainingSet& data, const Structur
   out["types"] = model.types;
   out["viewpoints"] = model.viewpoints;
   out["covariance"] = model.covariance == CovarianceModel::kDiagonal ? "diagonal" : "full";
-  out["prior"] = {{"dirichlet_alpha", model.dirichlet_alpha},
+  out["prior"] = {{"dirichlet_ess", model.dirichlet_ess},
+                  {"style_pooling", model.style_pooling},
                   {"mean_prior_weight", model.mean_prior_weight},
                   {"covariance_prior_weight", model.covariance_prior_weight}};
   out["structure"] = {{"R", model.structure.r}, {"S", StylesSizes(model.structure, model.types)}};

@@ -160,9 +160,13 @@ TEST_CASE("the default EM options are valid, bad ones say which") {
   std::string why;
   CHECK(EmOptions().IsValid(&why));
   EmOptions options;
-  options.dirichlet_alpha = 0.5;
+  options.dirichlet_ess = 0.0;
   CHECK_FALSE(options.IsValid(&why));
-  CHECK(why == "EmOptions: dirichlet_alpha must be >= 1 (a MAP inside the simplex)");
+  CHECK(why == "EmOptions: dirichlet_ess must be finite and > 0 (a MAP inside the simplex)");
+  options = EmOptions();
+  options.style_pooling = -1.0;
+  CHECK_FALSE(options.IsValid(&why));
+  CHECK(why == "EmOptions: style_pooling must be finite and >= 0");
 }
 
 TEST_CASE("a training set with the wrong shape names the observation and the field") {
@@ -341,6 +345,77 @@ TEST_CASE("the free-parameter count of a small structure, counted by hand") {
   model.covariance = CovarianceModel::kFull;
   model.type_models[0].mean = {Vec({0.0, 0.0, 0.0}), Vec({1.0, 1.0, 1.0})};
   CHECK(FreeParameterCount(model) == 1 + 1 + (0 + 4 + 2 * (3 + 6) + 2) + (2 + 0 + 2 + 0));
+}
+
+// Two families, each with its own style of both types and the same component counts, 10
+// images of each in each of two viewpoints; geometry 0 (style 0) or 10 (style 1), the same
+// offsets in every cell, so that renumbering the families in viewpoint 1 maps the data onto
+// itself.
+TrainingSet TwoViewFamilies() {
+  TrainingSet data;
+  data.types = {"a", "b"};
+  data.viewpoints = 2;
+  for (int v = 0; v < 2; ++v) {
+    for (int family = 0; family < 2; ++family) {
+      for (int i = 0; i < 10; ++i) {
+        Observation o;
+        o.source = "v" + std::to_string(v) + "_f" + std::to_string(family) + "_" + std::to_string(i);
+        o.viewpoint = v;
+        for (int l = 0; l < 2; ++l) {
+          TypeObservation t;
+          t.count = 1;
+          t.geometry = Vec({10.0 * family + 0.2 * (i - 4.5) + 0.1 * l});
+          t.adjacency.assign(2, 0);
+          o.types.push_back(t);
+        }
+        data.observations.push_back(o);
+      }
+    }
+  }
+  return data;
+}
+
+TEST_CASE("style pooling ties an R value to one family across viewpoints; independent rows cannot tell") {
+  const TrainingSet data = TwoViewFamilies();
+  BnAssignment consistent, renumbered;
+  for (const Observation& o : data.observations) {
+    const int family = o.types[0].geometry[0] > 5.0 ? 1 : 0;
+    consistent.r.push_back(family);
+    renumbered.r.push_back(o.viewpoint == 1 ? 1 - family : family);
+  }
+  consistent.s.assign(2, consistent.r);
+  renumbered.s = consistent.s;  // the styles stay; only R's numbering changes in viewpoint 1
+  auto objective = [&](double pooling, const BnAssignment& start) {
+    EmOptions options;
+    options.restarts = 1;
+    options.style_pooling = pooling;
+    options.start = &start;
+    BnModel model;
+    EmSummary summary;
+    REQUIRE(FitBn(options, data, BnStructure{2, {2, 2}}, &model, &summary));
+    return summary.objective.back();
+  };
+  // Independent rows (the paper's CPT with a per-row prior): the same optimum either way.
+  CHECK(objective(0.0, consistent) == doctest::Approx(objective(0.0, renumbered)).epsilon(1e-9));
+  // Pooled: one numbering across viewpoints is worth several nats.
+  const double gain = objective(2.0, consistent) - objective(2.0, renumbered);
+  MESSAGE("pooling: consistent numbering ahead by ", gain, " nats");
+  CHECK(gain > 3.0);
+}
+
+TEST_CASE("the BDeu prior spreads dirichlet_ess pseudo-observations over a CPT's cells (by hand)") {
+  // P(V) from 30 images in viewpoint 0 and 10 in viewpoint 1: (n_v + ess / |V|) / (K + ess).
+  TrainingSet data = TwoViewFamilies();
+  for (int k = 0; k < 10; ++k) data.observations[20 + k].viewpoint = 0;
+  EmOptions options;
+  options.restarts = 1;
+  options.dirichlet_ess = 3.0;
+  BnModel model;
+  EmSummary summary;
+  REQUIRE(FitBn(options, data, BnStructure{1, {2, 2}}, &model, &summary));
+  CHECK(model.p_v[0] == doctest::Approx((30.0 + 1.5) / (40.0 + 3.0)).epsilon(1e-12));
+  // Per-row add-one smoothing (format 1) gave (30 + 1) / (40 + 2).
+  CHECK(model.p_v[0] != doctest::Approx(31.0 / 42.0).epsilon(1e-6));
 }
 
 }  // namespace

@@ -102,8 +102,8 @@ TEST_CASE("a model file of another version or hand-edited into nonsense is refus
   const json model = BnModelToJson(t.model, t.data, &t.search);
   const std::string t0 = t.data.types[0];  // "t0"
   CHECK(ErrorOf(model, [](json&) {}) == "(accepted)");
-  CHECK(ErrorOf(model, [](json& m) { m["version"] = 2; }) ==
-        "m.json: version: 2, this build reads version 1 (train the model again)");
+  CHECK(ErrorOf(model, [](json& m) { m["version"] = 1; }) ==
+        "m.json: version: 1, this build reads version 2 (train the model again)");
   CHECK(ErrorOf(model, [](json& m) { m.erase("format"); }) == "m.json: format: missing (not a viewaware model file)");
   CHECK(ErrorOf(model, [](json& m) { m["format"] = "labelme"; }) ==
         "m.json: format: expected \"viewaware-bn\", got \"labelme\"");
@@ -113,8 +113,12 @@ TEST_CASE("a model file of another version or hand-edited into nonsense is refus
   CHECK(ErrorOf(model, [](json& m) { m["viewpoints"] = 0; }) == "m.json: viewpoints: must be in 1..1000000, got 0");
   CHECK(ErrorOf(model, [](json& m) { m["covariance"] = "spherical"; }) ==
         "m.json: covariance: expected \"diagonal\" or \"full\", got \"spherical\"");
-  CHECK(ErrorOf(model, [](json& m) { m["prior"]["dirichlet_alpha"] = 0.5; }) ==
-        "m.json: prior.dirichlet_alpha: must be >= 1.0, got 0.5");
+  CHECK(ErrorOf(model, [](json& m) { m["prior"]["dirichlet_ess"] = 0; }) ==
+        "m.json: prior.dirichlet_ess: must be > 0.0, got 0");
+  CHECK(ErrorOf(model, [](json& m) { m["prior"]["style_pooling"] = -0.5; }) ==
+        "m.json: prior.style_pooling: must be >= 0.0, got -0.5");
+  CHECK(ErrorOf(model, [](json& m) { m["prior"]["dirichlet_alpha"] = 2.0; }) ==
+        "m.json: prior.dirichlet_alpha: unknown field");
   CHECK(ErrorOf(model, [](json& m) { m["structure"]["R"] = "two"; }) ==
         "m.json: structure.R: expected an integer, got \"two\"");
   CHECK(ErrorOf(model, [](json& m) { m["structure"]["S"]["chair"] = 1; }) ==

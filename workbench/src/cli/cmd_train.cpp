@@ -1,5 +1,5 @@
 // viewaware train DIR --out MODEL.json [--category NAME] [--trace T.jsonl] [--json]
-//                     [--seed S] [--restarts N] [--dirichlet-alpha A] [--no-cache] [--cache-dir DIR]
+//                     [--seed S] [--restarts N] [--dirichlet-ess E] [--style-pooling B] [--no-cache] [--cache-dir DIR]
 // Image object synthesis, training (§4.1): fits every annotation of a category folder
 // (calibration, cuboids), extracts the features, searches the structure by BIC with MAP-EM
 // for each candidate, and writes the model file (viewaware/synthesis.h documents it).
@@ -48,7 +48,8 @@ struct TrainArgs {
   std::string dir, out, category, trace;
   std::uint64_t seed = 1;
   int restarts = 4;
-  double dirichlet_alpha = EmOptions().dirichlet_alpha;
+  double dirichlet_ess = EmOptions().dirichlet_ess;
+  double style_pooling = EmOptions().style_pooling;
   bool json = false;
   std::array<double, 5> distortion{};
   ComposeCacheArgs cache;
@@ -197,7 +198,8 @@ int RunTrain(const TrainArgs& args) {
   StructureSearchOptions options;
   options.em.seed = args.seed;
   options.em.restarts = args.restarts;
-  options.em.dirichlet_alpha = args.dirichlet_alpha;
+  options.em.dirichlet_ess = args.dirichlet_ess;
+  options.em.style_pooling = args.style_pooling;
   options.em.source = args.dir;
   // Ctrl-C stops the search too, within one EM iteration (the candidates are fitted
   // unobserved, the observers see them only once a step is done).
@@ -254,10 +256,14 @@ void RegisterTrain(CLI::App& app, int* exit_code) {
   train->add_option("--seed", args->seed, "EM restarts' seed (deterministic)");
   train->add_option("--restarts", args->restarts, "EM restarts per candidate structure")
       ->check(CLI::PositiveNumber);
-  train->add_option("--dirichlet-alpha", args->dirichlet_alpha,
-                    "the symmetric Dirichlet prior of every CPT row (default 2: add-one smoothing)")
-      ->check(FiniteNumberCheck([](double value) { return value >= 1.0; },
-                                "a finite alpha >= 1 (the MAP inside the simplex)", "ALPHA"));
+  train->add_option("--dirichlet-ess", args->dirichlet_ess,
+                    "the CPTs' BDeu prior: pseudo-observations per CPT, spread over its cells (default 2)")
+      ->check(FiniteNumberCheck([](double value) { return value > 0.0; },
+                                "a finite equivalent sample size > 0", "ESS"));
+  train->add_option("--style-pooling", args->style_pooling,
+                    "pseudo-observations pulling each viewpoint's P(S_l | R, V) row towards the R value's "
+                    "pooled row (default 2; 0: independent rows)")
+      ->check(FiniteNumberCheck([](double value) { return value >= 0.0; }, "a finite weight >= 0", "BETA"));
   train->add_flag("--json", args->json, "print one JSON object on stdout");
   AddComposeCacheOptions(train, &args->cache);
   train->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunTrain(*args); }); });
