@@ -106,6 +106,10 @@ struct TypeModel {
   std::vector<Eigen::MatrixXd> covariance;  // per style (diagonal matrix for kDiagonal)
   std::vector<std::vector<int>> adjacency_values;  // per entry j: values of D_l[j], ascending
   std::vector<Eigen::MatrixXd> p_adjacency;  // per entry j: |S_l| x values: P(D_l[j] | S_l)
+  // |R| x |S_l|: the pooled rows of BnModel::style_pooling that maximise the prior given
+  // p_style, kept by the EM's M-step (a cache, not in the model file). Empty, or another
+  // shape: LogPrior computes them. Clear it when changing p_style by hand.
+  Eigen::MatrixXd p_style_pooled;
   // The prior of C_l (empirical Bayes, from the training set).
   Eigen::VectorXd prior_mean, prior_variance;
 };

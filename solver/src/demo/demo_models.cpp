@@ -523,6 +523,10 @@ struct CupBody {
   double top_radius;
 };
 
+// The height (a fraction of the body's) from which a conical body's wall is straight; a
+// conical body's handle spans 0.64-0.68 of the height +- its half span and tube, above it.
+constexpr double kConicalStraightFrom = 0.34;
+
 CupBody CupBodyProfile(const std::string& style, DemoRandom* random) {
   // Proportions by style: a short wide conical (tea) cup, a cylindrical mug, a tall narrow
   // barrel.
@@ -538,7 +542,10 @@ CupBody CupBodyProfile(const std::string& style, DemoRandom* random) {
   for (int i = 0; i <= steps; ++i) {
     const double s = static_cast<double>(i) / steps;
     double radius = top;
-    if (style == "conical") radius = top * (0.8 + 0.2 * s);
+    // Conical below the handle, straight where it attaches (kConicalStraightFrom): a handle
+    // on a flaring wall touches it at one height only, and at generator version 5 the lower
+    // end stood 0.05 off the wall, its polygon apart from the body's (no contact, no slot).
+    if (style == "conical") radius = top * (0.8 + 0.2 * std::min(1.0, s / kConicalStraightFrom));
     if (style == "barrel") radius = top * (1.0 + 0.12 * (1.0 - (2 * s - 1) * (2 * s - 1)));
     body.outer.push_back({i == steps ? body.height : s * body.height, radius, {0, 0}});
   }
@@ -587,7 +594,7 @@ DemoPart CupHandle(const CupBody& body, const std::string& body_style, const Cup
   DemoPart handle = MakePart("handle", 1, square ? "square" : "torus");
   const double y0 = body.max_radius;  // Side: touches the body's +y face
   const double h = body.height;
-  const double center_z = body_style == "conical" ? random->Uniform(0.6, 0.66) * h
+  const double center_z = body_style == "conical" ? random->Uniform(0.64, 0.68) * h
                                                   : random->Uniform(0.45, 0.58) * h;
   // Sizes by style alone (not the body's): a small round loop, a tall square grip. A teacup
   // (the shortest body) has round handles only.

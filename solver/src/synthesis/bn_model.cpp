@@ -2,6 +2,8 @@
 // the log prior and the free-parameter count.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -365,21 +367,32 @@ double Trigamma(double x) {
 }
 
 // The root of a decreasing function on [lo, hi] (f(lo) >= 0 >= f(hi)): Newton steps, kept
-// inside the bracket, bisecting where a step would leave it.
+// inside the bracket, bisecting where a step would leave it; done when a Newton step moves x
+// by less than 1e-14 of itself (Newton converges from one side, so the bracket need not
+// shrink), the bracket is that narrow or |f| <= f_tolerance.
 template <typename Function>
-double DecreasingRoot(const Function& f_and_slope, double lo, double hi, double x) {
+double DecreasingRoot(const Function& f_and_slope, double lo, double hi, double x, double f_tolerance = 0.0) {
   for (int i = 0; i < 100; ++i) {
     const auto [f, slope] = f_and_slope(x);
     if (f > 0.0) lo = x; else hi = x;
-    if (f == 0.0 || hi - lo <= 1e-15 * std::max(1.0, std::abs(x))) break;
+    const double tolerance = 1e-14 * std::abs(x);
+    if (std::abs(f) <= f_tolerance || hi - lo <= tolerance) break;
     const double newton = x - f / slope;
-    x = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+    if (newton > lo && newton < hi) {
+      const bool done = std::abs(newton - x) <= tolerance;
+      x = newton;
+      if (done) break;
+    } else {
+      x = 0.5 * (lo + hi);
+    }
   }
   return x;
 }
 
-VectorXd PooledStyleRow(const std::vector<MatrixXd>& p_style, int r, double beta, double alpha) {
+VectorXd PooledStyleRow(const std::vector<MatrixXd>& p_style, int r, double beta, double alpha,
+                        const VectorXd* guess) {
   const int S = static_cast<int>(p_style[0].cols()), V = static_cast<int>(p_style.size());
+  if (S == 1) return VectorXd::Ones(1);
   // G(x) = sum_s [c_s x_s - V ln Gamma(1 + beta x_s) + (alpha - 1) ln x_s] over the simplex
   // is concave; its maximum has g_s(x_s) = lambda for all s, g_s = dG/dx_s decreasing in x_s
   // from +inf to -inf, and sum_s x_s(lambda) decreasing in lambda.
@@ -388,7 +401,7 @@ VectorXd PooledStyleRow(const std::vector<MatrixXd>& p_style, int r, double beta
   const double a1 = alpha - 1.0;
   auto g = [&](int s, double x) { return c[s] - V * beta * Digamma(1.0 + beta * x) + a1 / x; };
   auto slope = [&](double x) { return -V * beta * beta * Trigamma(1.0 + beta * x) - a1 / (x * x); };
-  VectorXd x = VectorXd::Constant(S, 1.0 / S);
+  VectorXd x = guess && guess->size() == S ? *guess : VectorXd::Constant(S, 1.0 / S);
   // x_s(lambda) <= 1 for lambda >= g_s(1); and g_s(x) >= lambda below the x_min below.
   auto solve = [&](double lambda) {
     for (int s = 0; s < S; ++s) {
@@ -403,6 +416,10 @@ VectorXd PooledStyleRow(const std::vector<MatrixXd>& p_style, int r, double beta
     lambda_lo = std::max(lambda_lo, g(s, 1.0));
     lambda_hi = std::max(lambda_hi, g(s, 1.0 / S));
   }
+  // From the guess (the previous iteration's row): lambda where its largest entry sits.
+  Eigen::Index top = 0;
+  x.maxCoeff(&top);
+  const double from_guess = g(static_cast<int>(top), x[top]);
   DecreasingRoot(
       [&](double lambda) {
         solve(lambda);
@@ -410,7 +427,9 @@ VectorXd PooledStyleRow(const std::vector<MatrixXd>& p_style, int r, double beta
         for (int s = 0; s < S; ++s) derivative += 1.0 / slope(x[s]);
         return std::pair{x.sum() - 1.0, derivative};
       },
-      lambda_lo, lambda_hi, 0.5 * (lambda_lo + lambda_hi));
+      lambda_lo, lambda_hi,
+      guess && from_guess > lambda_lo && from_guess < lambda_hi ? from_guess : 0.5 * (lambda_lo + lambda_hi),
+      1e-15);
   return x / x.sum();
 }
 
@@ -533,6 +552,19 @@ void GeometryMap(const BnModel& model, const TypeModel& tm, const TrainingSet& d
 
 bool PoolsStyles(const BnModel& model) { return model.style_pooling > 0.0 && model.viewpoints > 1; }
 
+MatrixXd PooledStyleRows(const BnModel& model, const TypeModel& tm) {
+  const int R = model.structure.r, V = model.viewpoints;
+  if (static_cast<int>(tm.p_style.size()) != V || tm.p_style[0].rows() != R || tm.p_style[0].cols() == 0) return {};
+  const int styles = static_cast<int>(tm.p_style[0].cols());
+  if (tm.p_style_pooled.rows() == R && tm.p_style_pooled.cols() == styles) return tm.p_style_pooled;
+  MatrixXd pooled(R, styles);
+  const double alpha = CptAlpha(model.dirichlet_ess, R, styles);
+  for (int r = 0; r < R; ++r) {
+    pooled.row(r) = PooledStyleRow(tm.p_style, r, model.style_pooling, alpha, nullptr).transpose();
+  }
+  return pooled;
+}
+
 void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& stats,
            BnModel* model) {
   const double ess = model->dirichlet_ess;
@@ -546,22 +578,26 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
     if (PoolsStyles(*model) && styles > 0) {
       // Towards the pooled rows of the current parameters (the generalised EM of
       // BnModel::style_pooling): P(S_l = s | r, v) = (n_rvs + beta pbar_rs) / (n_rv + beta).
-      const double beta = model->style_pooling;
-      const bool current = static_cast<int>(tm.p_style.size()) == V && tm.p_style[0].rows() == R &&
-                           tm.p_style[0].cols() == styles;
-      MatrixXd pooled = MatrixXd::Constant(R, styles, 1.0 / styles);
-      for (int r = 0; current && r < R; ++r) {
-        pooled.row(r) = PooledStyleRow(tm.p_style, r, beta, CptAlpha(ess, R, styles)).transpose();
-      }
+      const double beta = model->style_pooling, alpha = CptAlpha(ess, R, styles);
+      MatrixXd pooled = PooledStyleRows(*model, tm);
+      if (pooled.size() == 0) pooled = MatrixXd::Constant(R, styles, 1.0 / styles);  // the first M-step
       tm.p_style.resize(V);
       for (int v = 0; v < V; ++v) {
         MatrixXd p = stats.style[l][v] + beta * pooled;
         for (int r = 0; r < R; ++r) p.row(r) /= p.row(r).sum();
         tm.p_style[v] = p;
       }
+      // The rows that maximise the prior of the new P(S_l | R, V), for LogPrior and the next
+      // M-step, from the old ones.
+      for (int r = 0; r < R; ++r) {
+        const VectorXd old = pooled.row(r).transpose();
+        pooled.row(r) = PooledStyleRow(tm.p_style, r, beta, alpha, &old).transpose();
+      }
+      tm.p_style_pooled = pooled;
     } else {
       tm.p_style.resize(V);
       for (int v = 0; v < V; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], CptAlpha(ess, R * V, styles));
+      tm.p_style_pooled.resize(0, 0);
     }
     tm.mean.resize(styles);
     tm.covariance.resize(styles);
@@ -600,8 +636,9 @@ double LogPrior(const BnModel& model) {
       // ln Dir(pbar_r; BDeu) + sum_v ln Dir(P(S_l | r, v); 1 + beta pbar_r), pbar_r the
       // pooled row that maximises it (BnModel::style_pooling).
       const double beta = model.style_pooling, alpha = CptAlpha(ess, R, styles);
+      const MatrixXd pooled_rows = bn_internal::PooledStyleRows(model, tm);
       for (int r = 0; r < R; ++r) {
-        const VectorXd pooled = bn_internal::PooledStyleRow(tm.p_style, r, beta, alpha);
+        const VectorXd pooled = pooled_rows.row(r).transpose();
         value += DirichletLogDensity(pooled, alpha);
         for (int v = 0; v < V; ++v) {
           value += LogGamma(styles + beta);
