@@ -92,7 +92,8 @@ std::map<std::string, std::string> AttachmentParents(const CategorySpec& spec) {
 
 // `part`, its own size kept, moved into the place of `replaced`, which was attached to
 // `parent` (its box in the base model) and that parent is now at `parent_now` (moved, when it
-// was itself imported): centred on the replaced part in x and y; in z its face towards the
+// was itself imported): in x and y its face towards the parent where the replaced part's was
+// when the replaced part lies beside the parent in that axis, else centred on it; in z its face towards the
 // parent where the replaced part's was (bottoms for a part above the parent's centre, tops
 // for one below; centred when they overlap in height), both moved with the parent's face.
 // Along a chain (lamp: shade, pole, base) every imported part thus stays on the part it is
@@ -102,6 +103,20 @@ DemoPart PlacedAt(const DemoPart& part, const Cuboid& replaced, const Cuboid& pa
                   const Cuboid& parent_now) {
   const Cuboid own = part.Bounds();
   Vector3d shift = replaced.center - own.center + (parent_now.center - parent.center);
+  // Beside the parent in x or y (a wing on a fuselage's side, a handle on a cup's, an arm on
+  // a torso's, a propeller on a nose): the face towards the parent where the replaced part's
+  // was, moved with the parent's face. Centring a wider or narrower part left it off the side
+  // or inside it (a jet's wings on a propeller plane stood 0.11 off the fuselage).
+  constexpr double kTouching = 1e-9;
+  for (int axis = 0; axis < 2; ++axis) {
+    if (replaced.min_corner()[axis] >= parent.max_corner()[axis] - kTouching) {
+      shift[axis] = replaced.min_corner()[axis] + (parent_now.max_corner()[axis] - parent.max_corner()[axis]) -
+                    own.min_corner()[axis];
+    } else if (replaced.max_corner()[axis] <= parent.min_corner()[axis] + kTouching) {
+      shift[axis] = replaced.max_corner()[axis] + (parent_now.min_corner()[axis] - parent.min_corner()[axis]) -
+                    own.max_corner()[axis];
+    }
+  }
   if (replaced.min_corner().z() >= parent.center.z()) {
     shift.z() = replaced.min_corner().z() + (parent_now.max_corner().z() - parent.max_corner().z()) -
                 own.min_corner().z();

@@ -375,7 +375,7 @@ TrainingSet TwoViewFamilies() {
   return data;
 }
 
-TEST_CASE("style pooling ties an R value to one family across viewpoints; independent rows cannot tell") {
+TEST_CASE("style pooling ties an R value to one family across viewpoints, which independent rows cannot tell") {
   const TrainingSet data = TwoViewFamilies();
   BnAssignment consistent, renumbered;
   for (const Observation& o : data.observations) {
