@@ -126,8 +126,9 @@ struct BnModel {
   double dirichlet_ess = 2.0, mean_prior_weight = 0.01, covariance_prior_weight = 2.0;
   // beta: with |V| > 1 and beta > 0, each row P(S_l | R = r, V = v) has the prior
   // Dirichlet(1 + beta pbar_r), pbar_r (the pooled row, BDeu prior over |R| configurations)
-  // a parameter too, maximised over in every M-step and so not stored: a generalised EM whose
-  // objective, ln P(O | theta) + LogPrior, never decreases. Why: in the network of §4.1 only
+  // a parameter too, maximised over given P(S_l | R, V) in every M-step (so the model file
+  // need not store it; TypeModel::p_style_pooled keeps it between iterations): a generalised
+  // EM whose objective, ln P(O | theta) + LogPrior, never decreases. Why: in the network of §4.1 only
   // P(N_l | R) and P(R) tie an R value to one meaning across viewpoints, so where two families
   // have the same component counts (walkers and androids, all lamps) independent rows let
   // each viewpoint cluster number the families its own way at no cost: R's posterior then

@@ -2,8 +2,6 @@
 // the log prior and the free-parameter count.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <set>
 #include <sstream>
