@@ -140,7 +140,7 @@ TEST_CASE("train --dirichlet-ess and --style-pooling set the CPTs' prior, and ba
   for (const char* bad : {"0", "-1", "nan", "x"}) {
     const Run refused = RunCli("train " + data + " --out " + dir + "/bad.json --dirichlet-ess " + bad);
     CHECK(refused.exit_code == 2);
-    CHECK(refused.err == std::string("viewaware: --dirichlet-ess: expected a finite equivalent sample size > 0, got ") + bad + "\n");
+    CHECK(refused.err == std::string("viewaware: --dirichlet-ess: expected a finite equivalent sample size >= 1e-6, got ") + bad + "\n");
     CHECK_FALSE(std::filesystem::exists(dir + "/bad.json"));
   }
   const Run refused = RunCli("train " + data + " --out " + dir + "/bad.json --style-pooling -0.5");

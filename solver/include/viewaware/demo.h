@@ -17,7 +17,9 @@ namespace viewaware {
 
 // Bumped whenever the generator's output changes for the same options (2: circle_* rim
 // arcs; 3: families, canonical viewpoints; 4: families that fix their styles, styles' sizes
-// apart; 5: compose cases swap every type, from other viewpoints), so that caches of
+// apart; 5: compose cases swap every type, from other viewpoints; 6: families that differ in
+// two types or more, teacups straight where the handle attaches, true composites keep a part
+// beside its parent on the parent's side), so that caches of
 // generated datasets (the workbench's demo folder) are remade.
 constexpr int kDemoGeneratorVersion = 6;
 

@@ -175,7 +175,7 @@ struct EmOptions {
   double tolerance = 1e-7;       // stop when the objective gains < tolerance * (1 + |objective|)
   int restarts = 4;              // seeded initialisations; the highest ln P(O | theta) wins
   std::uint64_t seed = 1;        // restart i uses seed + i (deterministic)
-  double dirichlet_ess = 2.0;    // BDeu equivalent sample size of every CPT, > 0
+  double dirichlet_ess = 2.0;    // BDeu equivalent sample size of every CPT, >= 1e-6
   double style_pooling = 2.0;    // BnModel::style_pooling, >= 0
   CovarianceModel covariance = CovarianceModel::kDiagonal;
   double mean_prior_weight = 0.01;       // kappa: pseudo-observations on a style's mean

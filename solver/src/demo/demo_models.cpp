@@ -161,7 +161,8 @@ std::vector<Vector2d> Shifted(std::vector<Vector2d> outline, const Vector2d& off
 // too often for an ARI of 0.8, and BIC kept one style where the sizes had none to separate.
 //
 // Generator version 6: every two families of a category differ in at least two types (a
-// style, or whether the type is there), and no family has less than 30 % of its category.
+// style, or whether the type is there), and in the categories of 30 images or fewer no family
+// has less than 30 % (the chairs keep 64 / 18 / 18 %: 42 images, 7-8 in a small family).
 // In the network of §4.1 R is what couples the types: two families that differ in one
 // type's style alone (version 5's mugs and teacups, by the body) are, to the model, one
 // family with two body styles, and S_body explains them with fewer parameters than a second
@@ -539,15 +540,21 @@ CupBody CupBodyProfile(const std::string& style, DemoRandom* random) {
                                               : random->Uniform(0.25, 0.27);
   body.top_radius = top;
   const int steps = 8;
-  for (int i = 0; i <= steps; ++i) {
-    const double s = static_cast<double>(i) / steps;
+  // Conical below the handle, straight where it attaches (kConicalStraightFrom, a ring of its
+  // own so that the wall is straight from there): a handle on a flaring wall touches it at one
+  // height only, and at generator version 5 the lower end stood 0.05 off the wall, its polygon
+  // apart from the body's (no contact, no slot).
+  std::vector<double> fractions;
+  for (int i = 0; i <= steps; ++i) fractions.push_back(static_cast<double>(i) / steps);
+  if (style == "conical") {
+    fractions.insert(std::upper_bound(fractions.begin(), fractions.end(), kConicalStraightFrom),
+                     kConicalStraightFrom);
+  }
+  for (double s : fractions) {
     double radius = top;
-    // Conical below the handle, straight where it attaches (kConicalStraightFrom): a handle
-    // on a flaring wall touches it at one height only, and at generator version 5 the lower
-    // end stood 0.05 off the wall, its polygon apart from the body's (no contact, no slot).
     if (style == "conical") radius = top * (0.8 + 0.2 * std::min(1.0, s / kConicalStraightFrom));
     if (style == "barrel") radius = top * (1.0 + 0.12 * (1.0 - (2 * s - 1) * (2 * s - 1)));
-    body.outer.push_back({i == steps ? body.height : s * body.height, radius, {0, 0}});
+    body.outer.push_back({s == 1.0 ? body.height : s * body.height, radius, {0, 0}});
   }
   body.max_radius = 0.0;
   for (const LatheRing& ring : body.outer) body.max_radius = std::max(body.max_radius, ring.radius);
@@ -1034,8 +1041,8 @@ DemoObject BuildRobot(const DemoStrata& strata, DemoRandom* random) {
 
 // The toy plane families: propeller planes (a round fuselage, straight wings, a fin), jets
 // (round, swept wings, a T-tail, no propeller) and cargo planes (a boxy fuselage, tapered
-// wings, a T-tail). Version 5's jets had a fin: they differed from the cargo planes in two
-// types, from the propeller planes in two (the wing, the propeller).
+// wings, a T-tail). Version 5's jets had a fin: they differed from the propeller planes in
+// two types only (the wing, the propeller); now in three.
 struct PlaneFamily {
   std::vector<Weighted> fuselage, wing, tail;
 };

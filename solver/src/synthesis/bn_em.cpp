@@ -400,7 +400,8 @@ bool EmOptions::IsValid(std::string* why) const {
   if (max_iterations < 1) return fail("max_iterations must be at least 1");
   if (!(tolerance >= 0.0)) return fail("tolerance must be >= 0");
   if (restarts < 1) return fail("restarts must be at least 1");
-  if (!(dirichlet_ess > 0.0) || std::isinf(dirichlet_ess)) return fail("dirichlet_ess must be finite and > 0 (a MAP inside the simplex)");
+  // At least 1e-6: far below, 1 + ess / (q r) rounds to 1 and a cell's MAP can be exactly 0.
+  if (!(dirichlet_ess >= 1e-6) || std::isinf(dirichlet_ess)) return fail("dirichlet_ess must be finite and at least 1e-6 (a MAP inside the simplex)");
   if (!(style_pooling >= 0.0) || std::isinf(style_pooling)) return fail("style_pooling must be finite and >= 0");
   if (!(mean_prior_weight > 0.0)) return fail("mean_prior_weight must be > 0");
   if (!(covariance_prior_weight > 0.0)) return fail("covariance_prior_weight must be > 0");

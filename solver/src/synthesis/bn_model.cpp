@@ -349,17 +349,18 @@ double CptAlpha(double ess, int configurations, int states) {
 }
 
 // psi(x) and psi'(x) for x >= 1 (the pooling's arguments are 1 + beta p in [1, 1 + beta]):
-// the recurrences up to x >= 6, then the asymptotic series (error < 1e-12 there).
+// the recurrences up to x >= 10, then the asymptotic series (error < 1e-12 there: the first
+// term dropped is 1 / (132 x^10)).
 double Digamma(double x) {
   double value = 0.0;
-  for (; x < 6.0; x += 1.0) value -= 1.0 / x;
+  for (; x < 10.0; x += 1.0) value -= 1.0 / x;
   const double f = 1.0 / (x * x);
   return value + std::log(x) - 0.5 / x - f * (1.0 / 12 - f * (1.0 / 120 - f * (1.0 / 252 - f / 240)));
 }
 
 double Trigamma(double x) {
   double value = 0.0;
-  for (; x < 6.0; x += 1.0) value += 1.0 / (x * x);
+  for (; x < 10.0; x += 1.0) value += 1.0 / (x * x);
   const double f = 1.0 / (x * x);
   return value + 1.0 / x + 0.5 * f + f / x * (1.0 / 6 - f * (1.0 / 30 - f * (1.0 / 42 - f / 30)));
 }

@@ -343,7 +343,7 @@ BnModelFile ParseBnModelFile(const std::string& text, const std::string& path) {
   }
   const json& prior = root["prior"];
   in.Object(prior, "prior", {"dirichlet_ess", "style_pooling", "mean_prior_weight", "covariance_prior_weight"});
-  model.dirichlet_ess = in.Number(prior["dirichlet_ess"], "prior.dirichlet_ess", 0.0, kInf, true);
+  model.dirichlet_ess = in.Number(prior["dirichlet_ess"], "prior.dirichlet_ess", 1e-6);
   model.style_pooling = in.Number(prior["style_pooling"], "prior.style_pooling", 0.0);
   model.mean_prior_weight = in.Number(prior["mean_prior_weight"], "prior.mean_prior_weight", 0.0, kInf, true);
   model.covariance_prior_weight =

@@ -162,7 +162,7 @@ TEST_CASE("the default EM options are valid, bad ones say which") {
   EmOptions options;
   options.dirichlet_ess = 0.0;
   CHECK_FALSE(options.IsValid(&why));
-  CHECK(why == "EmOptions: dirichlet_ess must be finite and > 0 (a MAP inside the simplex)");
+  CHECK(why == "EmOptions: dirichlet_ess must be finite and at least 1e-6 (a MAP inside the simplex)");
   options = EmOptions();
   options.style_pooling = -1.0;
   CHECK_FALSE(options.IsValid(&why));

@@ -114,7 +114,7 @@ TEST_CASE("a model file of another version or hand-edited into nonsense is refus
   CHECK(ErrorOf(model, [](json& m) { m["covariance"] = "spherical"; }) ==
         "m.json: covariance: expected \"diagonal\" or \"full\", got \"spherical\"");
   CHECK(ErrorOf(model, [](json& m) { m["prior"]["dirichlet_ess"] = 0; }) ==
-        "m.json: prior.dirichlet_ess: must be > 0.0, got 0");
+        "m.json: prior.dirichlet_ess: must be >= 1e-06, got 0");
   CHECK(ErrorOf(model, [](json& m) { m["prior"]["style_pooling"] = -0.5; }) ==
         "m.json: prior.style_pooling: must be >= 0.0, got -0.5");
   CHECK(ErrorOf(model, [](json& m) { m["prior"]["dirichlet_alpha"] = 2.0; }) ==

@@ -258,8 +258,8 @@ void RegisterTrain(CLI::App& app, int* exit_code) {
       ->check(CLI::PositiveNumber);
   train->add_option("--dirichlet-ess", args->dirichlet_ess,
                     "the CPTs' BDeu prior: pseudo-observations per CPT, spread over its cells (default 2)")
-      ->check(FiniteNumberCheck([](double value) { return value > 0.0; },
-                                "a finite equivalent sample size > 0", "ESS"));
+      ->check(FiniteNumberCheck([](double value) { return value >= 1e-6; },
+                                "a finite equivalent sample size >= 1e-6", "ESS"));
   train->add_option("--style-pooling", args->style_pooling,
                     "pseudo-observations pulling each viewpoint's P(S_l | R, V) row towards the R value's "
                     "pooled row (default 2; 0: independent rows)")
