@@ -574,13 +574,13 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
     TypeModel& tm = model->type_models[l];
     tm.p_count = RowsDirichletMap(stats.count[l], CptAlpha(ess, R, static_cast<int>(stats.count[l].cols())));
     const int styles = model->structure.s[l];
+    tm.p_style.resize(V);
     if (PoolsStyles(*model) && styles > 0) {
       // Towards the pooled rows of the current parameters (the generalised EM of
       // BnModel::style_pooling): P(S_l = s | r, v) = (n_rvs + beta pbar_rs) / (n_rv + beta).
       const double beta = model->style_pooling, alpha = CptAlpha(ess, R, styles);
       MatrixXd pooled = PooledStyleRows(*model, tm);
       if (pooled.size() == 0) pooled = MatrixXd::Constant(R, styles, 1.0 / styles);  // the first M-step
-      tm.p_style.resize(V);
       for (int v = 0; v < V; ++v) {
         MatrixXd p = stats.style[l][v] + beta * pooled;
         for (int r = 0; r < R; ++r) p.row(r) /= p.row(r).sum();
@@ -594,7 +594,6 @@ void MStep(const TrainingSet& data, const PreparedData& prepared, const Stats& s
       }
       tm.p_style_pooled = pooled;
     } else {
-      tm.p_style.resize(V);
       for (int v = 0; v < V; ++v) tm.p_style[v] = RowsDirichletMap(stats.style[l][v], CptAlpha(ess, R * V, styles));
       tm.p_style_pooled.resize(0, 0);
     }
@@ -649,10 +648,10 @@ double LogPrior(const BnModel& model) {
     } else {
       for (const MatrixXd& p : tm.p_style) value += rows_density(p, R * V);
     }
-    for (int s = 0; s < model.structure.s[l]; ++s) {
+    for (int s = 0; s < styles; ++s) {
       value += bn_internal::GeometryLogPrior(model, tm, tm.mean[s], tm.covariance[s]);
     }
-    for (const MatrixXd& p : tm.p_adjacency) value += rows_density(p, styles);
+    for (const MatrixXd& p : tm.p_adjacency) value += rows_density(p, static_cast<int>(p.rows()));
   }
   return value;
 }
