@@ -39,10 +39,11 @@ std::vector<Eigen::Vector2d> ContactRegionPx(const Cuboid& region, const Camera&
 // The background seen through a component (the gaps of a ladder back, the loop of a cup's
 // handle), cut from its mask and visible mask (compose_matte.cpp): an annotation's polygons
 // have no holes, so a component's mask covers them, and a composite painted the source's
-// backdrop there. Only when the photo's background is uniform (90 % of the pixels outside
-// every mask within 4 levels of their median): each region of a mask within 12 levels of
-// that colour that is enclosed by the mask (no pixel next to its outline) and has 20 pixels
-// or more. A cluttered photo keeps its masks. Compositing only, after the fit (the proxies
+// backdrop there. Only when the photo's background is smooth (90 % of the pixels outside
+// every mask within 4 levels, per channel, of a quadratic in x and y fitted to them: flat,
+// or a lighting gradient): each region of a mask within 12 levels of the backdrop's colour
+// there that is enclosed by the mask (no pixel next to its outline) and has 20 pixels or
+// more. A cluttered photo keeps its masks. Compositing only, after the fit (the proxies
 // and the fit cache see the annotation's masks); a component with occluded pixels has them
 // inpainted again from its visible pixels left (`options`). Returns the pixels cut.
 int CutBackgroundHoles(const SceneOptions& options, ImageObject* object);

@@ -1,8 +1,10 @@
 // The background seen through a component, cut from its masks (compose_internal.h).
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <vector>
 
@@ -12,22 +14,52 @@
 namespace viewaware::internal {
 namespace {
 
-// The background is uniform when 90 % of the pixels outside every mask lie within this many
-// levels of their median, per channel (a studio backdrop, a product photo; the demo's
-// renders spread 0). A photo's clutter spreads tens of levels: nothing is cut there.
-constexpr int kUniformSpread = 4;
-// A mask pixel within this many levels of the background colour (every channel) is
-// background-coloured (the demo's backdrop against its lightest materials: 25 and more).
+// The backdrop is smooth when 90 % of the pixels outside every mask lie within this many
+// levels, per channel, of a quadratic in (x, y) fitted to them: a studio backdrop, a product
+// photo, either flat or with the gradient or vignette of its lighting (the demo's renders:
+// half flat, half a vertical gradient of 10-30 levels, which a quadratic fits within 0.6).
+// A photo's clutter leaves tens of levels: nothing is cut there.
+constexpr int kSmoothSpread = 4;
+// A mask pixel within this many levels of the backdrop's colour there (every channel) is
+// backdrop-coloured (the demo's backdrop against its lightest materials: 25 and more).
 constexpr int kHoleColourLevels = 12;
 // Smaller enclosed regions are left: a glint, a highlight, a few anti-aliased pixels.
 constexpr int kMinHolePixels = 20;
-constexpr int kSampleStep = 3;  // the background's colour from every third pixel and row
+constexpr int kSampleStep = 3;  // the backdrop from every third pixel and row
+constexpr int kTerms = 6;       // 1, u, v, u^2, uv, v^2
 
-// The background's colour, or false when it is not uniform (or too little of it is seen).
-bool UniformBackground(const ImageObject& object, std::array<int, 3>* colour) {
+// The backdrop's colour per channel as a quadratic in the pixel's position, scaled to
+// [0, 1] by the image's size so that the fit is well conditioned.
+struct Backdrop {
+  std::array<std::array<double, kTerms>, 3> coefficients{};
+  double inverse_width = 1.0, inverse_height = 1.0;
+
+  void Basis(int x, int y, double* row) const {
+    const double u = (x + 0.5) * inverse_width, v = (y + 0.5) * inverse_height;
+    row[0] = 1.0;
+    row[1] = u;
+    row[2] = v;
+    row[3] = u * u;
+    row[4] = u * v;
+    row[5] = v * v;
+  }
+  double At(int x, int y, int channel) const {
+    double row[kTerms];
+    Basis(x, y, row);
+    double value = 0.0;
+    for (int t = 0; t < kTerms; ++t) value += coefficients[channel][t] * row[t];
+    return value;
+  }
+};
+
+// The backdrop, or false when it is not smooth (or too little of it is seen).
+bool SmoothBackdrop(const ImageObject& object, Backdrop* backdrop) {
   const Image& image = object.image;
   if (image.channels != 3 || image.pixels.empty()) return false;
-  std::array<std::vector<int>, 3> channels;
+  backdrop->inverse_width = 1.0 / image.width;
+  backdrop->inverse_height = 1.0 / image.height;
+  std::vector<double> basis, colours;
+  double row[kTerms];
   for (int y = 0; y < image.height; y += kSampleStep) {
     for (int x = 0; x < image.width; x += kSampleStep) {
       bool inside = false;
@@ -38,26 +70,34 @@ bool UniformBackground(const ImageObject& object, std::array<int, 3>* colour) {
         }
       }
       if (inside) continue;
+      backdrop->Basis(x, y, row);
+      basis.insert(basis.end(), row, row + kTerms);
       const std::uint8_t* p = image.at(x, y);
-      for (int k = 0; k < 3; ++k) channels[k].push_back(p[k]);
+      colours.insert(colours.end(), {double(p[0]), double(p[1]), double(p[2])});
     }
   }
-  if (channels[0].size() < 100) return false;
+  const int samples = static_cast<int>(colours.size() / 3);
+  if (samples < 100) return false;
+  const cv::Mat a(samples, kTerms, CV_64F, basis.data());
+  const cv::Mat b(samples, 3, CV_64F, colours.data());
+  cv::Mat c;
+  // SVD: a backdrop seen only in a band (an object filling the frame) leaves some terms
+  // unconstrained; the minimum-norm solution still predicts the pixels seen.
+  if (!cv::solve(a, b, c, cv::DECOMP_SVD)) return false;
+  const cv::Mat residual = cv::abs(a * c - b);
+  std::vector<double> spread(samples);
   for (int k = 0; k < 3; ++k) {
-    std::vector<int>& values = channels[k];
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    const int median = values[values.size() / 2];
-    for (int& v : values) v = std::abs(v - median);
-    const size_t ninety = values.size() * 9 / 10;
-    std::nth_element(values.begin(), values.begin() + ninety, values.end());
-    if (values[ninety] > kUniformSpread) return false;
-    (*colour)[k] = median;
+    for (int t = 0; t < kTerms; ++t) backdrop->coefficients[k][t] = c.at<double>(t, k);
+    for (int i = 0; i < samples; ++i) spread[i] = residual.at<double>(i, k);
+    const size_t ninety = spread.size() * 9 / 10;
+    std::nth_element(spread.begin(), spread.begin() + ninety, spread.end());
+    if (spread[ninety] > kSmoothSpread) return false;
   }
   return true;
 }
 
 // Cuts the component's enclosed background-coloured regions; returns the pixels cut.
-int CutHoles(const Image& image, const std::array<int, 3>& background, Component* component) {
+int CutHoles(const Image& image, const Backdrop& backdrop, Component* component) {
   cv::Mat mask = MatView(component->mask);
   cv::Rect box = cv::boundingRect(mask);
   if (box.empty()) return 0;
@@ -71,8 +111,10 @@ int CutHoles(const Image& image, const std::array<int, 3>& background, Component
       // front, which may be backdrop-coloured (a white part on a white backdrop).
       if (seen.at<std::uint8_t>(y, x) == 0) continue;
       const std::uint8_t* p = image.at(box.x + x, box.y + y);
-      int distance = 0;
-      for (int k = 0; k < 3; ++k) distance = std::max(distance, std::abs(p[k] - background[k]));
+      double distance = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        distance = std::max(distance, std::abs(p[k] - backdrop.At(box.x + x, box.y + y, k)));
+      }
       if (distance <= kHoleColourLevels) like.at<std::uint8_t>(y, x) = 255;
     }
   }
@@ -117,12 +159,12 @@ int CutHoles(const Image& image, const std::array<int, 3>& background, Component
 }  // namespace
 
 int CutBackgroundHoles(const SceneOptions& options, ImageObject* object) {
-  std::array<int, 3> background{};
-  if (!UniformBackground(*object, &background)) return 0;
+  Backdrop backdrop;
+  if (!SmoothBackdrop(*object, &backdrop)) return 0;
   int cut = 0;
   for (Component& component : object->components) {
     if (component.mask.empty() || component.visible_mask.empty()) continue;
-    const int cut_here = CutHoles(object->image, background, &component);
+    const int cut_here = CutHoles(object->image, backdrop, &component);
     // The occluded pixels were inpainted from the backdrop in the holes too (a pale blotch
     // on a back's post behind an arm): inpainted again from what is left.
     if (cut_here > 0 && !component.texture.empty() &&

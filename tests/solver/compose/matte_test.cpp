@@ -1,5 +1,5 @@
 // CutBackgroundHoles (compose_matte.cpp): the backdrop seen through a component leaves its
-// masks on a uniform background, and nothing else does.
+// masks on a smooth background (flat, or a lighting gradient), and nothing else does.
 #include <doctest/doctest.h>
 
 #include <cstdint>
@@ -36,24 +36,39 @@ Component BoxComponent(int width, int height, int x0, int y0, int x1, int y1) {
   return c;
 }
 
+enum class Background { kFlat, kGradient, kCluttered };
+
+// The backdrop at row y: flat, or darkening by 30 levels from top to bottom (a studio
+// backdrop's lighting, as half the demo's renders have it).
+int BackdropAt(Background background, int channel, int y) {
+  const int shade = background == Background::kGradient ? 30 * y / 99 : 0;
+  return kBackdrop[channel] - shade;
+}
+
 // A ladder back: a brown frame [20, 80) x [20, 80) round a 40 x 40 window on the backdrop,
 // plus a backdrop-coloured notch [20, 30) x [72, 78) open to the frame's outline.
-ImageObject LadderBack(bool cluttered) {
+ImageObject LadderBack(Background background = Background::kFlat) {
   ImageObject object;
   object.image = Image(100, 100, 3, 0);
-  Fill(&object.image, 0, 0, 100, 100, kBackdrop[0], kBackdrop[1], kBackdrop[2]);
-  if (cluttered) {  // a photo's background: stripes of other colours
+  auto backdrop = [&](int x0, int y0, int x1, int y1, int offset_r, int offset_g) {
+    for (int y = y0; y < y1; ++y) {
+      Fill(&object.image, x0, y, x1, y + 1, BackdropAt(background, 0, y) + offset_r,
+           BackdropAt(background, 1, y) + offset_g, BackdropAt(background, 2, y));
+    }
+  };
+  backdrop(0, 0, 100, 100, 0, 0);
+  if (background == Background::kCluttered) {  // a photo's background: stripes of other colours
     for (int x = 0; x < 100; x += 4) Fill(&object.image, x, 0, x + 2, 100, 90, 140, 60);
   }
   Fill(&object.image, 20, 20, 80, 80, 120, 70, 40);
-  Fill(&object.image, 30, 30, 70, 70, kBackdrop[0] + 3, kBackdrop[1] - 2, kBackdrop[2]);
-  Fill(&object.image, 20, 72, 30, 78, kBackdrop[0], kBackdrop[1], kBackdrop[2]);
+  backdrop(30, 30, 70, 70, 3, -2);
+  backdrop(20, 72, 30, 78, 0, 0);
   object.components.push_back(BoxComponent(100, 100, 20, 20, 80, 80));
   return object;
 }
 
 TEST_CASE("the backdrop seen through a component is cut from its masks, a gap open to its outline is not") {
-  ImageObject object = LadderBack(false);
+  ImageObject object = LadderBack();
   CHECK(internal::CutBackgroundHoles(SceneOptions(), &object) == 40 * 40);
   const Component& back = object.components[0];
   CHECK(*back.mask.at(50, 50) == 0);          // the window
@@ -65,7 +80,7 @@ TEST_CASE("the backdrop seen through a component is cut from its masks, a gap op
 }
 
 TEST_CASE("occluded pixels next to a hole are inpainted again, from the component, not the backdrop") {
-  ImageObject object = LadderBack(false);
+  ImageObject object = LadderBack();
   Component& back = object.components[0];
   // An arm in front of the left post, [22, 30) x [40, 50), up to the window's edge.
   Fill(&object.image, 22, 40, 30, 50, 200, 30, 30);
@@ -84,15 +99,27 @@ TEST_CASE("occluded pixels next to a hole are inpainted again, from the componen
   CHECK(after[0] > 90);
 }
 
+TEST_CASE("the backdrop is cut through a window on a lighting gradient, which a flat colour misses") {
+  ImageObject object = LadderBack(Background::kGradient);
+  // The window spans rows 30-69: 12 levels darker at the bottom than at the top, and the
+  // backdrop outside spans 30, so no one colour is within 4 levels of 90 % of it.
+  CHECK(internal::CutBackgroundHoles(SceneOptions(), &object) == 40 * 40);
+  const Component& back = object.components[0];
+  CHECK(*back.mask.at(50, 31) == 0);
+  CHECK(*back.mask.at(50, 68) == 0);
+  CHECK(*back.mask.at(25, 75) == 255);  // the notch reaches the outline: kept
+  CHECK(back.pixel_count == 60 * 60 - 40 * 40);
+}
+
 TEST_CASE("on a cluttered background no mask is cut") {
-  ImageObject object = LadderBack(true);
+  ImageObject object = LadderBack(Background::kCluttered);
   CHECK(internal::CutBackgroundHoles(SceneOptions(), &object) == 0);
   CHECK(*object.components[0].mask.at(50, 50) == 255);
   CHECK(object.components[0].pixel_count == 60 * 60);
 }
 
 TEST_CASE("an enclosed region of another colour, or one smaller than 20 pixels, stays") {
-  ImageObject object = LadderBack(false);
+  ImageObject object = LadderBack();
   // The window shows a red seat instead, with a 4 x 4 patch of backdrop in it.
   Fill(&object.image, 30, 30, 70, 70, 200, 30, 30);
   Fill(&object.image, 48, 48, 52, 52, kBackdrop[0], kBackdrop[1], kBackdrop[2]);
