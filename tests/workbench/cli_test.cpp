@@ -556,5 +556,52 @@ TEST_CASE("evaluate-compose reads the fit cache of a first run: nothing refitted
   CHECK(figures(none.out) == figures(cold.out));
 }
 
+TEST_CASE("evaluate-compose --per-case: a row per case whose figures are the JSON's") {
+  const std::string cache = ProcessDir("cli_evaluate_per_case");
+  const Run text = RunCli("evaluate-compose " + ComposeDir() + " --per-case --cache-dir " + cache);
+  REQUIRE_MESSAGE(text.exit_code == 0, text.err);
+  const Run json = RunCli("evaluate-compose " + ComposeDir() + " --json --cache-dir " + cache);
+  REQUIRE_MESSAGE(json.exit_code == 0, json.err);
+  const nlohmann::json doc = nlohmann::json::parse(json.out);
+  REQUIRE(doc["per_case"].size() >= 2);
+  CHECK(text.out.rfind("case ", 0) == 0);
+  int rows = 0;
+  for (const auto& item : doc["per_case"]) {
+    REQUIRE(!item.contains("error"));
+    // .../<category>/composites/<case>.spec.json -> <category>_<case>
+    const std::filesystem::path spec(item["spec"].get<std::string>());
+    std::string stem = spec.filename().string();
+    stem = stem.substr(0, stem.size() - std::string(".spec.json").size());
+    const std::string name = spec.parent_path().parent_path().filename().string() + "_" + stem;
+    const size_t at = text.out.find("\n" + name + " ");
+    REQUIRE_MESSAGE(at != std::string::npos, name);
+    double view_aware = 0, direct = 0, diff = 0;
+    char worst[64] = {0};
+    double worst_iou = 0;
+    const std::string row = text.out.substr(at + 1 + name.size());
+    REQUIRE(std::sscanf(row.c_str(), "%lf %lf %lf %63s %lf", &view_aware, &direct, &diff, worst,
+                        &worst_iou) == 5);
+    const double va = item["view_aware"]["iou"], di = item["direct"]["iou"];
+    // Printed to 3 decimals: within half a unit of the last.
+    CHECK(std::abs(view_aware - va) <= 5.01e-4);
+    CHECK(std::abs(direct - di) <= 5.01e-4);
+    CHECK(std::abs(diff - (va - di)) <= 5.01e-4);
+    // The worst component is the smallest of the JSON's component IoUs.
+    double smallest = 2.0;
+    std::string smallest_name;
+    for (const auto& [component, value] : item["view_aware"]["component_iou"].items()) {
+      if (value.get<double>() < smallest) {
+        smallest = value;
+        smallest_name = component;
+      }
+    }
+    CHECK(std::string(worst) == smallest_name);
+    CHECK(std::abs(worst_iou - smallest) <= 5.01e-4);
+    ++rows;
+  }
+  CHECK(rows == static_cast<int>(doc["per_case"].size()));
+  CHECK(text.out.find("\nview_aware ") != std::string::npos);  // the medians follow
+}
+
 }  // namespace
 }  // namespace viewaware

@@ -1,9 +1,11 @@
-// viewaware evaluate-compose DIR [--json] [--pictures OUT_DIR] [--warp moments|least-squares]
-//                            [--no-cache] [--cache-dir DIR]
+// viewaware evaluate-compose DIR [--json] [--per-case] [--pictures OUT_DIR]
+//                            [--warp moments|least-squares] [--no-cache] [--cache-dir DIR]
 // Composes every demo compose case (DIR/<category>/composites/<case>.spec.json) view-aware
 // and direct, with colour optimisation off, and prints the figures of
 // viewaware/compose_evaluation.h against the true composites: iou_median,
 // component_iou_median, contact_gap_px_median, pixel_error_median, time_s_median per mode.
+// --per-case (text) prints a row per case before the medians: both IoUs, their difference
+// and the view-aware composite's worst component, i.e. where the medians come from.
 // --pictures writes OUT_DIR/<category>_<case>.png: direct | view-aware | truth over white.
 // The sources come from the fit cache as in `compose` (--no-cache, --cache-dir; the same
 // figures either way): a second run on a folder calibrates and fits nothing.
@@ -45,18 +47,43 @@ ordered_json MetricsJson(const CompositeMetrics& m) {
           {"time_s", m.time_s}};
 }
 
-// DIR/chair/composites/case_01.spec.json -> chair_case_01.png
-std::string PictureName(const std::string& spec) {
+// DIR/chair/composites/case_01.spec.json -> chair_case_01
+std::string CaseName(const std::string& spec) {
   const fs::path path(spec);
   std::string stem = path.filename().string();
   stem = stem.substr(0, stem.size() - std::string(".spec.json").size());
-  return path.parent_path().parent_path().filename().string() + "_" + stem + ".png";
+  return path.parent_path().parent_path().filename().string() + "_" + stem;
+}
+
+void PrintPerCase(const ComposeDirectoryEvaluation& evaluation) {
+  std::printf("%-20s %10s %8s %8s  %s\n", "case", "view_aware", "direct", "diff",
+              "worst component (view_aware)");
+  for (const ComposeCaseEvaluation& item : evaluation.cases) {
+    if (!item.error.empty()) {
+      std::printf("%-20s %s\n", CaseName(item.spec).c_str(), "failed (see the warning)");
+      continue;
+    }
+    std::string worst = "-";
+    double worst_iou = 2.0;
+    for (const auto& [name, value] : item.view_aware.component_iou) {
+      if (value < worst_iou) {
+        worst_iou = value;
+        worst = name;
+      }
+    }
+    char worst_text[96];
+    std::snprintf(worst_text, sizeof(worst_text), worst_iou <= 1.0 ? "%s %.3f" : "%s",
+                  worst.c_str(), worst_iou);
+    std::printf("%-20s %10.3f %8.3f %+8.3f  %s\n", CaseName(item.spec).c_str(),
+                item.view_aware.iou, item.direct.iou, item.view_aware.iou - item.direct.iou,
+                worst_text);
+  }
 }
 
 struct EvaluateComposeArgs {
   std::string dir, pictures;
   ComposeCacheArgs cache;
-  bool json = false;
+  bool json = false, per_case = false;
   WarpModel warp = WarpModel::kMoments;
 };
 
@@ -78,7 +105,7 @@ int RunEvaluateCompose(const EvaluateComposeArgs& args) {
       entry["direct"] = MetricsJson(item.direct);
       if (options.pictures) {
         fs::create_directories(args.pictures);
-        const std::string path = (fs::path(args.pictures) / PictureName(item.spec)).string();
+        const std::string path = (fs::path(args.pictures) / (CaseName(item.spec) + ".png")).string();
         WritePng(path, item.picture);
         entry["picture"] = path;
       }
@@ -93,6 +120,7 @@ int RunEvaluateCompose(const EvaluateComposeArgs& args) {
                               {"per_case", cases}};
     std::printf("%s\n", out.dump(2).c_str());
   } else {
+    if (args.per_case) PrintPerCase(evaluation);
     std::printf("%-11s %6s %6s %10s %14s %15s %12s\n", "mode", "cases", "iou", "comp_iou",
                 "contact_gap_px", "pixel_error", "time_s");
     for (const auto& [name, m] :
@@ -116,6 +144,8 @@ void RegisterEvaluateCompose(CLI::App& app, int* exit_code) {
       "evaluate-compose", "compose the demo's compose cases both ways, against their truth");
   command->add_option("dir", args->dir, "a folder written by `viewaware demo`")->required();
   command->add_flag("--json", args->json, "print one JSON object on stdout");
+  command->add_flag("--per-case", args->per_case,
+                    "text: a row per case (both IoUs, their difference, the worst component)");
   command->add_option("--pictures", args->pictures,
                       "write per case direct | view-aware | truth (PNG) into this folder");
   AddComposeCacheOptions(command, &args->cache);
