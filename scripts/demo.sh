@@ -3,7 +3,7 @@
 # dataset into out/demo, load and inspect every file (a summary table per category), evaluate
 # calibration and cuboid fitting against the generated truth, compose one case both ways
 # (§3.3: direct and view-aware) with a side-by-side picture direct | view-aware | truth and
-# the evaluate-compose medians over every compose case, train the chairs' Bayesian network
+# the evaluate-compose figures of every compose case and their medians, train the chairs' Bayesian network
 # and synthesise 24 new chairs (§4: out/synthesis/contact_sheet.png, labelled with their
 # probabilities, and the histograms of Fig. 13), and render the workbench's guided tour
 # headlessly into out/tour (one PNG per step).
@@ -22,8 +22,8 @@ mkdir -p "$out/compose"
 "$build/workbench/viewaware" compose "$case" --out "$out/compose/case_01.direct.png" --direct
 "$build/workbench/viewaware" compose "$case" --out "$out/compose/case_01.view_aware.png"
 echo >&2
-echo "compositing against the true composites (medians over every case, colour off):" >&2
-"$build/workbench/viewaware" evaluate-compose "$out/demo" --pictures "$out/compose/pictures"
+echo "compositing against the true composites (per case, then the medians; colour off):" >&2
+"$build/workbench/viewaware" evaluate-compose "$out/demo" --per-case --pictures "$out/compose/pictures"
 cp "$out/compose/pictures/chair_case_01.png" "$out/compose/case_01.side_by_side.png"
 echo "direct | view-aware | truth: $out/compose/case_01.side_by_side.png" >&2
 # Synthesis (§4): learn the chairs' Bayesian network, synthesise the 24 most probable new
