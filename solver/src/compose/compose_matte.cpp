@@ -1,5 +1,5 @@
 // The background seen through a component, cut from its masks (compose_internal.h).
-#include <opencv2/core.hpp>
+#include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -58,8 +58,14 @@ bool SmoothBackdrop(const ImageObject& object, Backdrop* backdrop) {
   if (image.channels != 3 || image.pixels.empty()) return false;
   backdrop->inverse_width = 1.0 / image.width;
   backdrop->inverse_height = 1.0 / image.height;
-  std::vector<double> basis, colours;
-  double row[kTerms];
+  struct Sample {
+    int x, y;
+    std::array<double, 3> colour;
+  };
+  std::vector<Sample> samples;
+  Eigen::Matrix<double, kTerms, kTerms> normal = Eigen::Matrix<double, kTerms, kTerms>::Zero();
+  Eigen::Matrix<double, kTerms, 3> moments = Eigen::Matrix<double, kTerms, 3>::Zero();
+  Eigen::Matrix<double, kTerms, 1> row;
   for (int y = 0; y < image.height; y += kSampleStep) {
     for (int x = 0; x < image.width; x += kSampleStep) {
       bool inside = false;
@@ -70,26 +76,30 @@ bool SmoothBackdrop(const ImageObject& object, Backdrop* backdrop) {
         }
       }
       if (inside) continue;
-      backdrop->Basis(x, y, row);
-      basis.insert(basis.end(), row, row + kTerms);
       const std::uint8_t* p = image.at(x, y);
-      colours.insert(colours.end(), {double(p[0]), double(p[1]), double(p[2])});
+      const Sample sample{x, y, {double(p[0]), double(p[1]), double(p[2])}};
+      backdrop->Basis(x, y, row.data());
+      normal.selfadjointView<Eigen::Lower>().rankUpdate(row);
+      for (int k = 0; k < 3; ++k) moments.col(k) += row * sample.colour[k];
+      samples.push_back(sample);
     }
   }
-  const int samples = static_cast<int>(colours.size() / 3);
-  if (samples < 100) return false;
-  const cv::Mat a(samples, kTerms, CV_64F, basis.data());
-  const cv::Mat b(samples, 3, CV_64F, colours.data());
-  cv::Mat c;
-  // SVD: a backdrop seen only in a band (an object filling the frame) leaves some terms
-  // unconstrained; the minimum-norm solution still predicts the pixels seen.
-  if (!cv::solve(a, b, c, cv::DECOMP_SVD)) return false;
-  const cv::Mat residual = cv::abs(a * c - b);
-  std::vector<double> spread(samples);
+  if (samples.size() < 100) return false;
+  // The normal equations, solved by a rank-revealing decomposition: a backdrop seen only in
+  // a band (an object filling the frame) leaves some terms unconstrained, and the
+  // minimum-norm solution still predicts the pixels seen.
+  const Eigen::Matrix<double, kTerms, kTerms> full = normal.selfadjointView<Eigen::Lower>();
+  const Eigen::Matrix<double, kTerms, 3> coefficients =
+      full.completeOrthogonalDecomposition().solve(moments);
   for (int k = 0; k < 3; ++k) {
-    for (int t = 0; t < kTerms; ++t) backdrop->coefficients[k][t] = c.at<double>(t, k);
-    for (int i = 0; i < samples; ++i) spread[i] = residual.at<double>(i, k);
-    const size_t ninety = spread.size() * 9 / 10;
+    for (int t = 0; t < kTerms; ++t) backdrop->coefficients[k][t] = coefficients(t, k);
+  }
+  std::vector<double> spread(samples.size());
+  const size_t ninety = spread.size() * 9 / 10;
+  for (int k = 0; k < 3; ++k) {
+    for (size_t i = 0; i < samples.size(); ++i) {
+      spread[i] = std::abs(samples[i].colour[k] - backdrop->At(samples[i].x, samples[i].y, k));
+    }
     std::nth_element(spread.begin(), spread.begin() + ninety, spread.end());
     if (spread[ninety] > kSmoothSpread) return false;
   }
