@@ -3,10 +3,10 @@
 # dataset into out/demo, load and inspect every file (a summary table per category), evaluate
 # calibration and cuboid fitting against the generated truth, compose one case both ways
 # (§3.3: direct and view-aware) with a side-by-side picture direct | view-aware | truth and
-# the evaluate-compose figures of every compose case and their medians, train the chairs' Bayesian network
-# and synthesise 24 new chairs (§4: out/synthesis/contact_sheet.png, labelled with their
-# probabilities, and the histograms of Fig. 13), and render the workbench's guided tour
-# headlessly into out/tour (one PNG per step).
+# the evaluate-compose figures of every compose case and their medians, train the chairs'
+# Bayesian network and synthesise 24 new chairs (§4: out/synthesis/contact_sheet.png,
+# labelled with their probabilities, and the histograms of Fig. 13), and render the
+# workbench's guided tour headlessly into out/tour (one PNG per step).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/scripts/build.sh"

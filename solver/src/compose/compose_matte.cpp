@@ -43,12 +43,14 @@ struct Backdrop {
     row[4] = u * v;
     row[5] = v * v;
   }
-  double At(int x, int y, int channel) const {
+  std::array<double, 3> ColourAt(int x, int y) const {
     double row[kTerms];
     Basis(x, y, row);
-    double value = 0.0;
-    for (int t = 0; t < kTerms; ++t) value += coefficients[channel][t] * row[t];
-    return value;
+    std::array<double, 3> colour{};
+    for (int k = 0; k < 3; ++k) {
+      for (int t = 0; t < kTerms; ++t) colour[k] += coefficients[k][t] * row[t];
+    }
+    return colour;
   }
 };
 
@@ -94,14 +96,15 @@ bool SmoothBackdrop(const ImageObject& object, Backdrop* backdrop) {
   for (int k = 0; k < 3; ++k) {
     for (int t = 0; t < kTerms; ++t) backdrop->coefficients[k][t] = coefficients(t, k);
   }
-  std::vector<double> spread(samples.size());
-  const size_t ninety = spread.size() * 9 / 10;
-  for (int k = 0; k < 3; ++k) {
-    for (size_t i = 0; i < samples.size(); ++i) {
-      spread[i] = std::abs(samples[i].colour[k] - backdrop->At(samples[i].x, samples[i].y, k));
-    }
-    std::nth_element(spread.begin(), spread.begin() + ninety, spread.end());
-    if (spread[ninety] > kSmoothSpread) return false;
+  std::array<std::vector<double>, 3> spread;
+  for (const Sample& sample : samples) {
+    const std::array<double, 3> fitted = backdrop->ColourAt(sample.x, sample.y);
+    for (int k = 0; k < 3; ++k) spread[k].push_back(std::abs(sample.colour[k] - fitted[k]));
+  }
+  const size_t ninety = samples.size() * 9 / 10;
+  for (std::vector<double>& channel : spread) {
+    std::nth_element(channel.begin(), channel.begin() + ninety, channel.end());
+    if (channel[ninety] > kSmoothSpread) return false;
   }
   return true;
 }
@@ -121,10 +124,9 @@ int CutHoles(const Image& image, const Backdrop& backdrop, Component* component)
       // front, which may be backdrop-coloured (a white part on a white backdrop).
       if (seen.at<std::uint8_t>(y, x) == 0) continue;
       const std::uint8_t* p = image.at(box.x + x, box.y + y);
+      const std::array<double, 3> fitted = backdrop.ColourAt(box.x + x, box.y + y);
       double distance = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        distance = std::max(distance, std::abs(p[k] - backdrop.At(box.x + x, box.y + y, k)));
-      }
+      for (int k = 0; k < 3; ++k) distance = std::max(distance, std::abs(p[k] - fitted[k]));
       if (distance <= kHoleColourLevels) like.at<std::uint8_t>(y, x) = 255;
     }
   }
