@@ -177,10 +177,30 @@ std::shared_ptr<const ComposeSource> SourceCache::Get(const std::string& path,
   return source;
 }
 
+// Two proxies closer than this fraction of the smaller's size across the gap touch.
+constexpr double kTouchingGapFraction = 0.1;
+
 Cuboid ContactRegion(const Cuboid& a, const Cuboid& b) {
   const Eigen::Vector3d lo = a.min_corner().cwiseMax(b.min_corner());
   const Eigen::Vector3d hi = a.max_corner().cwiseMin(b.max_corner());
   if ((hi.array() >= lo.array()).all()) return {0.5 * (lo + hi), hi - lo};
+  // Touching across a small gap in one axis (what a soft Side or On term leaves: robot_13's
+  // arm stands 0.0005 off its torso, 1.5 % of its width): the overlap of the facing faces, on
+  // the plane midway across the gap, as if they touched. The paper's rule alone switches
+  // there from the intersection's centre to the whole face's, a jump of half the part's
+  // overhang: the base's arm (touching) gave the upper half of its face, the imported one (off
+  // by 0.0005) its whole face, and the imported arm stood 0.06 (18 px) too high.
+  int gap_axis = -1;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (hi[axis] >= lo[axis]) continue;
+    const double tolerance = kTouchingGapFraction * std::min(a.size[axis], b.size[axis]);
+    gap_axis = gap_axis < 0 && lo[axis] - hi[axis] <= tolerance ? axis : 3;
+  }
+  if (gap_axis >= 0 && gap_axis < 3) {
+    Eigen::Vector3d size = hi - lo;
+    size[gap_axis] = 0.0;
+    return {0.5 * (lo + hi), size};
+  }
   const bool a_smaller = a.size.prod() <= b.size.prod();
   const Cuboid& small = a_smaller ? a : b;
   const Cuboid& big = a_smaller ? b : a;

@@ -85,6 +85,27 @@ TEST_CASE("the contact point is the centre of the intersection, else of the near
   CHECK((ContactPoint(c, a) - Vector3d(0, 0, -2)).norm() < 1e-12);
 }
 
+TEST_CASE("proxies a hair apart touch: the contact is the facing faces' overlap, as when they touch") {
+  // An arm beside a torso, reaching below it: touching, 0.0005 apart (1.5 % of its width, what
+  // a soft Side term leaves), and 0.01 apart (30 %, beyond kTouchingGapFraction).
+  const Cuboid torso{Vector3d(0, 0, 0.5), Vector3d(0.24, 0.26, 0.4)};  // x in [-0.12, 0.12]
+  const auto arm_at = [](double face_x) {
+    return Cuboid{Vector3d(face_x - 0.0165, 0.0, 0.45), Vector3d(0.033, 0.036, 0.41)};
+  };
+  // The face overlap spans z in [0.3, 0.655]: its centre 0.4775, not the arm's 0.45.
+  const Cuboid touching = ContactRegion(torso, arm_at(-0.12));
+  CHECK(touching.center.z() == doctest::Approx(0.4775));
+  const Cuboid hair = ContactRegion(torso, arm_at(-0.1205));
+  CHECK(hair.center.z() == doctest::Approx(0.4775));
+  CHECK(hair.center.x() == doctest::Approx(-0.12025));
+  CHECK(hair.size.x() == 0.0);
+  CHECK(hair.size.z() == doctest::Approx(0.355));
+  // Further off: the paper's rule, the arm's whole face towards the torso.
+  const Cuboid apart = ContactRegion(torso, arm_at(-0.13));
+  CHECK(apart.center.z() == doctest::Approx(0.45));
+  CHECK(apart.center.x() == doctest::Approx(-0.13));
+}
+
 TEST_CASE("recovers an exact affine map from synthetic points") {
   Eigen::Matrix<double, 2, 3> truth;
   truth << 1.2, -0.3, 15.0, 0.25, 0.9, -7.5;
