@@ -87,6 +87,52 @@ void BM_InitialCuboidsAndFit(benchmark::State& state) {
 }
 BENCHMARK(BM_InitialCuboidsAndFit)->Unit(benchmark::kMicrosecond);
 
+// The initial cuboids of a demo lamp (a round base and shade, a thin pole): with the spec's
+// round solids, and with every type a box (the lift alone, before §3.2's fit). Their ratio is
+// the round solids' cost.
+struct DemoLamp {
+  CategorySpec spec, boxes_only;
+  ImageObject object;
+  Camera camera;
+};
+
+const DemoLamp& Lamp() {
+  static const DemoLamp lamp = [] {
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "viewaware_proxy_fit_bench").string();
+    DemoOptions options;
+    options.category = "lamp";
+    options.count = 1;
+    const auto files = GenerateDemoDataset(options, dir);
+    const std::string path = dir + "/lamp/" + files.at(0).stem + ".json";
+    DemoLamp l;
+    l.spec = ResolveCategory(path, "");
+    l.boxes_only = l.spec;
+    for (ComponentType& type : l.boxes_only.types) type.round.clear();
+    l.object = LoadImageObject(path, l.spec, SceneOptions(), nullptr);
+    l.camera = ReadDemoTruth(dir + "/lamp/" + files.at(0).stem + ".truth.json").camera;
+    return l;
+  }();
+  return lamp;
+}
+
+void BM_InitialCuboids_Lamp(benchmark::State& state) {
+  const DemoLamp& lamp = Lamp();
+  const CategorySpec& spec = state.range(0) ? lamp.spec : lamp.boxes_only;
+  int round = 0;
+  for (auto _ : state) {
+    std::vector<ProxyInit> init;
+    std::string why;
+    internal::InitialCuboids(ProxyInitOptions(), lamp.camera, spec, lamp.object, &init, &why);
+    round = static_cast<int>(std::count_if(init.begin(), init.end(), [](const ProxyInit& i) {
+      return i.shape != ProxyShape::kBox;
+    }));
+    benchmark::DoNotOptimize(init.data());
+  }
+  state.counters["round_parts"] = round;
+}
+BENCHMARK(BM_InitialCuboids_Lamp)->ArgName("round")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 double SecondsPerFit(bool record, int repeats) {
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < repeats; ++i) Fit(record);
@@ -98,7 +144,8 @@ double SecondsPerFit(bool record, int repeats) {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  Chair();  // generate and load the demo chair before timing anything
+  Chair();  // generate and load the demo chair and lamp before timing anything
+  Lamp();
   benchmark::RunSpecifiedBenchmarks();
   // Interleaved rounds, alternating which variant goes first (the first of a pair runs on a
   // colder cache), then the median of the per-round ratios: robust on a loaded machine.

@@ -168,6 +168,30 @@ TEST_CASE("fit --json prints the camera, cuboids and summary with their document
   }
 }
 
+TEST_CASE("fit --json says which solid each cuboid is the bounding box of") {
+  // The lamp spec lets a shade and a base be upright cylinders; the pole is thin: a box.
+  const std::string dir = ProcessDir("cli_fit_lamp");
+  const Run demo = RunCli("demo --out " + dir + " --category lamp --count 1 --seed 3");
+  REQUIRE_MESSAGE(demo.exit_code == 0, demo.err);
+  const Run run = RunCli("fit " + dir + "/lamp/lamp_01.json --json");
+  REQUIRE(run.exit_code == 0);
+  const auto out = nlohmann::ordered_json::parse(run.out);
+  std::map<std::string, std::string> shapes;
+  for (const auto& cuboid : out["cuboids"]) {
+    ProxyShape shape = ProxyShape::kBox;
+    CHECK(ProxyShapeFromString(cuboid["shape"].get<std::string>(), &shape));
+    CHECK(cuboid["taper"].get<double>() > 0.0);
+    shapes[cuboid["component"].get<std::string>()] = cuboid["shape"].get<std::string>();
+  }
+  CHECK(shapes["shade#1"] == "cylinder_z");
+  CHECK(shapes["pole#1"] == "box");
+  const Run text = RunCli("fit " + dir + "/lamp/lamp_01.json");
+  const size_t row = text.out.find("\nshade#1 ");
+  REQUIRE(row != std::string::npos);
+  const std::string line = text.out.substr(row + 1, text.out.find('\n', row + 1) - row - 1);
+  CHECK(line.find(" cylinder_z ") != std::string::npos);
+}
+
 TEST_CASE("bad input exits with code 2 and a one-line message naming file and field") {
   const std::string dir = ProcessDir("cli_bad");
   WriteFileAtomically(dir + "/broken.json", "{\"shapes\": [");

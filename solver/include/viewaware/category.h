@@ -4,7 +4,7 @@
 // A spec is JSON (solver/data/categories/*.json are the built-in ones: chair, cup, lamp,
 // robot, toy_plane):
 //   {"category": "chair", "base": "seat",
-//    "types": [{"name": "seat", "max_instances": 1}, ...],
+//    "types": [{"name": "seat", "max_instances": 1, "round": ["cylinder_z"]}, ...],
 //    "unary": [{"constraint": "OnGround", "type": "front_leg"}, ...],
 //    "pairwise": [{"constraint": "On", "a": "seat", "b": "front_leg"},
 //                 {"constraint": "Symmetry", "a": "front_leg", "b": "front_leg", "plane": "yz"},
@@ -12,6 +12,7 @@
 //    "slots": [{"host": "seat", "guest": "front_leg"}, ...]}
 // Pairwise constraints read "a <constraint> b": On(a, b) means a rests on top of b,
 // Side(a, b) a stands beside b, Symmetry(a, b, plane) a and b mirror each other in plane.
+// A type's "round" lists the round solids its parts may be (ProxyShape; default none).
 #pragma once
 
 #include <string>
@@ -26,10 +27,22 @@ const char* ToString(ConstraintType type);
 bool ConstraintTypeFromString(const std::string& name, ConstraintType* type);
 bool IsUnary(ConstraintType type);
 
+// The solid a component's initial cuboid is lifted by; the cuboid is its bounding box. A box's
+// outline across a cylinder or a sphere is wider than theirs (a square post seen at 45 degrees
+// is sqrt(2) times its width), so a box fitted to a round silhouette comes out 20-50 % too
+// small. A round part's proxy is instead the box around the inscribed cylinder (along x, y or
+// z; along z it may taper) or ellipsoid whose outline fits the silhouette. Among the box and
+// the type's `round` solids, each image's part takes the one whose outline fits best
+// (proxy_init.cpp); thin parts, whose outline cannot tell, stay boxes.
+enum class ProxyShape { kBox, kCylinderX, kCylinderY, kCylinderZ, kEllipsoid };
+const char* ToString(ProxyShape shape);  // "box", "cylinder_x", "cylinder_y", "cylinder_z", "ellipsoid"
+bool ProxyShapeFromString(const std::string& name, ProxyShape* shape);
+
 struct ComponentType {
   std::string name;       // e.g. "front_leg"
   int max_instances = 0;  // 0 = unbounded
   bool thin = false;      // legs, poles: proxies need the thin-part fallback (§3.2)
+  std::vector<ProxyShape> round;  // the round solids its parts may be (never kBox)
 };
 
 struct UnaryConstraint {

@@ -51,6 +51,9 @@ struct ProxyInit {
   int sides = 0;            // sides of the silhouette approximation
   std::array<int, 3> edges_per_axis = {0, 0, 0};  // its edges grouped by vanishing point
   double fit_rms_px = 0.0;  // RMS support-line mismatch of the lifted box, pixels
+  ProxyShape shape = ProxyShape::kBox;  // the solid the box was lifted by (its bounding box)
+  double taper = 1.0;           // cylinder_z: its top rim's radius over its bottom's
+  double outline_iou = 0.0;     // IoU of that solid's projected outline with the silhouette
   Cuboid cuboid;
 };
 

@@ -19,7 +19,7 @@ namespace viewaware {
 namespace internal {
 namespace {
 
-constexpr const char* kFitFormat = "viewaware-compose-fit/2";
+constexpr const char* kFitFormat = "viewaware-compose-fit/3";
 constexpr const char* kThemeFormat = "viewaware-compose-theme/1";
 
 // Two FNV-1a 64 lanes with different offsets: a 128-bit key. Each value is added with its

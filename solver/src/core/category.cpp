@@ -138,6 +138,23 @@ CategorySpec ParseCategorySpec(const std::string& json_text, const std::string& 
       }
       type.thin = node["thin"].get<bool>();
     }
+    if (node.contains("round")) {
+      const std::string field = Field("types", i, "round");
+      if (!node["round"].is_array()) {
+        throw InputError(origin, field, "expected an array of cylinder_x, cylinder_y, cylinder_z, ellipsoid");
+      }
+      for (const json& name : node["round"]) {
+        ProxyShape shape;
+        if (!name.is_string() || !ProxyShapeFromString(name.get<std::string>(), &shape) ||
+            shape == ProxyShape::kBox) {
+          throw InputError(origin, field,
+                           name.dump() + " is not a round solid (cylinder_x, cylinder_y, cylinder_z, ellipsoid)");
+        }
+        if (std::find(type.round.begin(), type.round.end(), shape) == type.round.end()) {
+          type.round.push_back(shape);
+        }
+      }
+    }
     spec.types.push_back(type);
   }
   if (!spec.FindType(spec.base_type)) {
@@ -225,14 +242,46 @@ CategorySpec LoadCategorySpec(const std::string& name_or_path) {
                    "neither a built-in category (" + JoinBuiltinNames() + ") nor a spec file");
 }
 
+const char* ToString(ProxyShape shape) {
+  switch (shape) {
+    case ProxyShape::kBox:
+      return "box";
+    case ProxyShape::kCylinderX:
+      return "cylinder_x";
+    case ProxyShape::kCylinderY:
+      return "cylinder_y";
+    case ProxyShape::kCylinderZ:
+      return "cylinder_z";
+    case ProxyShape::kEllipsoid:
+      return "ellipsoid";
+  }
+  return "?";
+}
+
+bool ProxyShapeFromString(const std::string& name, ProxyShape* shape) {
+  for (ProxyShape s : {ProxyShape::kBox, ProxyShape::kCylinderX, ProxyShape::kCylinderY,
+                       ProxyShape::kCylinderZ, ProxyShape::kEllipsoid}) {
+    if (name == ToString(s)) {
+      *shape = s;
+      return true;
+    }
+  }
+  return false;
+}
+
 std::string CategorySpecToJson(const CategorySpec& spec) {
   json root = json::object();
   root["category"] = spec.name;
   root["base"] = spec.base_type;
   json types = json::array();
   for (const ComponentType& type : spec.types) {
-    types.push_back(
-        {{"name", type.name}, {"max_instances", type.max_instances}, {"thin", type.thin}});
+    json node = {{"name", type.name}, {"max_instances", type.max_instances}, {"thin", type.thin}};
+    if (!type.round.empty()) {
+      json round = json::array();
+      for (ProxyShape shape : type.round) round.push_back(ToString(shape));
+      node["round"] = round;
+    }
+    types.push_back(node);
   }
   root["types"] = types;
   json unary = json::array();

@@ -204,29 +204,40 @@ struct SupportLine {
   double weight = 1.0;
 };
 
-// Lifting (proxy_init): for each support line, weight * (max_k n . M v_k - h): the projected
-// box's support along n against the silhouette's. The gauge coordinate of the parameters is
-// ignored (held constant by the caller) and computed from the gauge.
+// Lifting (proxy_init): for each support line, weight * (max_k n . M x_k - h): the projected
+// solid's support along n against the silhouette's. The solid is sampled by points
+// x_k = c + s * u_k, u_k in [-1/2, 1/2]^3 (UnitBoxCorners for the box; points on an inscribed
+// cylinder's rims or ellipsoid's surface for a round part, proxy_init's RoundShapePoints), so
+// its outline is the convex hull of their projections. The gauge coordinate of the parameters
+// is ignored (held constant by the caller) and computed from the gauge.
+inline std::vector<Eigen::Vector3d> UnitBoxCorners() {
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k) {
+    corners.emplace_back((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
+  }
+  return corners;
+}
+
 struct LiftSupportCost {
   LiftSupportCost(const Eigen::Matrix<double, 3, 4>& m, std::vector<SupportLine> lines,
-                  LiftGauge gauge)
-      : m_(m), lines_(std::move(lines)), gauge_(gauge) {}
+                  LiftGauge gauge, std::vector<Eigen::Vector3d> unit_points = UnitBoxCorners())
+      : m_(m), lines_(std::move(lines)), gauge_(gauge), unit_points_(std::move(unit_points)) {}
 
   template <typename T>
   bool Evaluate(const T* cuboid, T* residuals) const {
     T center[3] = {cuboid[0], cuboid[1], cuboid[2]};
     const T size[3] = {exp(cuboid[3]), exp(cuboid[4]), exp(cuboid[5])};
     center[gauge_.axis] = T(gauge_.value) + T(0.5 * gauge_.sign) * size[gauge_.axis];
-    T pixels[8][2];
-    for (int k = 0; k < 8; ++k) {
-      T corner[3];
-      CuboidCorner(center, size, k, corner);
-      ProjectPoint(m_, corner, pixels[k]);
+    std::vector<std::array<T, 2>> pixels(unit_points_.size());
+    for (size_t k = 0; k < unit_points_.size(); ++k) {
+      T point[3];
+      for (int a = 0; a < 3; ++a) point[a] = center[a] + size[a] * T(unit_points_[k][a]);
+      ProjectPoint(m_, point, pixels[k].data());
     }
     for (size_t e = 0; e < lines_.size(); ++e) {
       const SupportLine& line = lines_[e];
       T best = T(line.normal.x()) * pixels[0][0] + T(line.normal.y()) * pixels[0][1];
-      for (int k = 1; k < 8; ++k) {
+      for (size_t k = 1; k < pixels.size(); ++k) {
         const T value = T(line.normal.x()) * pixels[k][0] + T(line.normal.y()) * pixels[k][1];
         if (value > best) best = value;
       }
@@ -236,10 +247,11 @@ struct LiftSupportCost {
   }
 
   static ceres::CostFunction* Create(const Eigen::Matrix<double, 3, 4>& m,
-                                     std::vector<SupportLine> lines, LiftGauge gauge) {
+                                     std::vector<SupportLine> lines, LiftGauge gauge,
+                                     std::vector<Eigen::Vector3d> unit_points = UnitBoxCorners()) {
     const int count = static_cast<int>(lines.size());
     auto* cost = new ceres::DynamicAutoDiffCostFunction<LiftSupportCost, 8>(
-        new LiftSupportCost(m, std::move(lines), gauge));
+        new LiftSupportCost(m, std::move(lines), gauge, std::move(unit_points)));
     cost->AddParameterBlock(kCuboidParameters);
     cost->SetNumResiduals(count);
     return cost;
@@ -254,6 +266,7 @@ struct LiftSupportCost {
   Eigen::Matrix<double, 3, 4> m_;
   std::vector<SupportLine> lines_;
   LiftGauge gauge_;
+  std::vector<Eigen::Vector3d> unit_points_;
 };
 
 // A prior on sizes: weight * (log s_a - log s_b - log ratio) (b < 0: against log ratio alone).

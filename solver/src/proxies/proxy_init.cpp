@@ -19,6 +19,15 @@
 // the width seen in the image fixes both ("thin_fallback"). When the silhouette's edges point
 // at only two vanishing points, the third size is unobservable; a weak prior ties it to the
 // larger of the other two ("edge_on_fallback").
+//
+// Round parts (the paper's cuboids are silent on them): a box fitted to the outline of a
+// cylinder or a sphere is too small, since the box's outline is wider than the solid's in
+// every direction but its faces' (a square post seen at 45 degrees shows sqrt(2) times its
+// width). So each lifted box is compared, by its outline's fit to the silhouette's convex hull
+// in 32 directions, with the cylinders along x, y and z and the ellipsoid inscribed in a box,
+// each lifted from the box with the same gauge; a round solid that fits clearly better
+// (kRoundGain) gives its bounding box as the initial cuboid (ProxyInit::shape). Thin parts
+// stay boxes: a post's and a rod's outlines differ only at their ends, a few pixels.
 #include <ceres/ceres.h>
 
 #include <Eigen/Geometry>
@@ -51,6 +60,16 @@ constexpr double kThinTieWeight = 5.0;    // pixels per unit log-size difference
 constexpr double kEdgeOnPriorWeight = 0.5;
 constexpr double kMinGaugeConditioning = 0.25;
 constexpr double kStartDepthFactors[] = {1.0, 0.85, 1.15, 0.7, 1.35};
+constexpr int kOutlineDirections = 32;  // the outline comparison's support directions
+constexpr int kRimPoints = 24;          // samples of a round rim (0.9 % short of the support)
+constexpr int kEllipsoidRings = 7;      // latitude rings between an ellipsoid's poles
+// A round solid replaces the box when its outline's IoU with the silhouette is this much
+// higher than the box's.
+constexpr double kRoundGain = 0.02;
+constexpr double kRoundTieWeight = 0.5;  // weak prior: a round cross-section
+// An upright round part may taper (a lamp's conical shade, a cup): its top rim's radius over
+// its bottom's, from a cone's frustum to its inverse.
+constexpr double kUprightTapers[] = {0.25, 0.5, 0.75, 1.0, 1.0 / 0.75, 2.0, 4.0};
 
 struct GaugeCandidate {
   LiftGauge gauge;
@@ -139,10 +158,22 @@ struct LiftProblem {
   std::vector<SupportLine> lines;
   int hexagon_lines = 0;
   LiftGauge gauge;
+  std::vector<Eigen::Vector3d> unit_points = internal::UnitBoxCorners();  // the solid
   int thin_axis = -1;     // >= 0: tie the other two sizes
+  int round_axis = -1;    // >= 0: weakly tie the other two sizes (a round cross-section)
   int unseen_axis = -1;   // >= 0: weak prior to the larger other size
   int unseen_reference = -1;
 };
+
+// RMS of the first `lift.hexagon_lines` support residuals of the solid at p (pixels).
+double SupportRms(const LiftProblem& lift, const double* p) {
+  std::vector<double> residuals(lift.lines.size());
+  internal::LiftSupportCost cost(lift.m, lift.lines, lift.gauge, lift.unit_points);
+  cost.Evaluate(p, residuals.data());
+  double sum = 0.0;
+  for (int e = 0; e < lift.hexagon_lines; ++e) sum += residuals[e] * residuals[e];
+  return lift.hexagon_lines > 0 ? std::sqrt(sum / lift.hexagon_lines) : 0.0;
+}
 
 // Fits the box; returns the RMS of the hexagon-line residuals (pixels).
 // The gauge coordinate of p is ignored by the costs (its Jacobian column is zero, so LM
@@ -155,12 +186,14 @@ double SolveLift(const LiftProblem& lift, int max_iterations, double min_log_siz
     p[3 + a] = std::max(p[3 + a], min_log_size + 1e-6);
     problem.SetParameterLowerBound(p, 3 + a, min_log_size);
   }
-  problem.AddResidualBlock(internal::LiftSupportCost::Create(lift.m, lift.lines, lift.gauge),
-                           nullptr, p);
-  if (lift.thin_axis >= 0) {
-    const int b = (lift.thin_axis + 1) % 3, c = (lift.thin_axis + 2) % 3;
-    problem.AddResidualBlock(internal::LogSizePriorCost::Create(b, c, 0.0, kThinTieWeight),
-                             nullptr, p);
+  problem.AddResidualBlock(
+      internal::LiftSupportCost::Create(lift.m, lift.lines, lift.gauge, lift.unit_points), nullptr,
+      p);
+  for (auto [axis, weight] : {std::pair<int, double>{lift.thin_axis, kThinTieWeight},
+                              {lift.round_axis, kRoundTieWeight}}) {
+    if (axis < 0) continue;
+    const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+    problem.AddResidualBlock(internal::LogSizePriorCost::Create(b, c, 0.0, weight), nullptr, p);
   }
   if (lift.unseen_axis >= 0) {
     problem.AddResidualBlock(internal::LogSizePriorCost::Create(
@@ -179,12 +212,7 @@ double SolveLift(const LiftProblem& lift, int max_iterations, double min_log_siz
   // Write the gauge coordinate.
   const double size = std::exp(p[3 + lift.gauge.axis]);
   p[lift.gauge.axis] = lift.gauge.value + 0.5 * lift.gauge.sign * size;
-  std::vector<double> residuals(lift.lines.size());
-  internal::LiftSupportCost cost(lift.m, lift.lines, lift.gauge);
-  cost.Evaluate(p, residuals.data());
-  double sum = 0.0;
-  for (int e = 0; e < lift.hexagon_lines; ++e) sum += residuals[e] * residuals[e];
-  return lift.hexagon_lines > 0 ? std::sqrt(sum / lift.hexagon_lines) : 0.0;
+  return SupportRms(lift, p);
 }
 
 // Image length of a unit world step along `axis` at `point`, and its image direction.
@@ -267,11 +295,13 @@ struct LiftContext {
 // One component's silhouette approximation, its vanishing-point groups and its shape.
 struct Silhouette {
   Polygon2d polygon;                         // at most options.max_sides sides
+  Polygon2d hull;                            // the convex hull of the whole silhouette
   std::vector<internal::GroupedEdge> edges;  // the polygon's edges, grouped by axis
   std::array<int, 3> edges_per_axis = {0, 0, 0};
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   Eigen::Vector2d major_axis = Eigen::Vector2d::UnitX();
   bool thin = false;  // ComponentType::thin or elongated: a square cross-section
+  std::vector<ProxyShape> round;  // ComponentType::round: the round solids it may be
   // A point on the centroid's ray standing for the box until a gauge plane gives a better one
   // (first at the world origin's depth; a Side partner's provisional fit moves it).
   Eigen::Vector3d provisional = Eigen::Vector3d::Zero();
@@ -281,6 +311,7 @@ Silhouette ApproximateSilhouette(const LiftContext& c, const CategorySpec& spec,
                                  const Component& component) {
   Silhouette s;
   s.polygon = internal::ApproximatePolygon(component.silhouette, c.options.max_sides);
+  s.hull = internal::ConvexHull(component.silhouette);
   s.edges = internal::GroupEdgesByVanishingPoint(s.polygon, c.camera,
                                                  c.options.vp_tolerance_deg * kPi / 180.0);
   for (const auto& edge : s.edges) {
@@ -290,6 +321,7 @@ Silhouette ApproximateSilhouette(const LiftContext& c, const CategorySpec& spec,
   internal::PrincipalAxis(component.silhouette, &s.major_axis, &elongation);
   const ComponentType* type = internal::FindComponentType(spec, component.type);
   s.thin = (type && type->thin) || elongation > c.options.thin_elongation;
+  if (type) s.round = type->round;
   s.centroid = Centroid(component.silhouette);
   const Eigen::Vector3d ray = c.camera.RayDirectionInWorld(s.centroid);
   const Eigen::Vector3d cam_axis = c.camera.cam_from_world_rotation().row(2).transpose();
@@ -413,6 +445,157 @@ double LiftWithGauge(const LiftContext& c, const Silhouette& s, const LiftGauge&
   return best;
 }
 
+// ---------------------------------------------------------------------------------------
+// Round parts: the solid inscribed in the box whose outline fits the silhouette.
+
+// Points on `shape` inscribed in the unit box [-1/2, 1/2]^3: a cylinder's two rims (along z,
+// the top's radius `taper` times the bottom's, the wider filling the box), an ellipsoid's
+// poles and latitude rings.
+std::vector<Eigen::Vector3d> RoundShapePoints(ProxyShape shape, double taper = 1.0) {
+  std::vector<Eigen::Vector3d> points;
+  if (shape == ProxyShape::kEllipsoid) {
+    points.emplace_back(0.0, 0.0, -0.5);
+    points.emplace_back(0.0, 0.0, 0.5);
+    for (int r = 1; r <= kEllipsoidRings; ++r) {
+      const double latitude = kPi * r / (kEllipsoidRings + 1) - 0.5 * kPi;
+      for (int k = 0; k < kRimPoints; ++k) {
+        const double longitude = 2.0 * kPi * k / kRimPoints;
+        points.emplace_back(0.5 * std::cos(latitude) * std::cos(longitude),
+                            0.5 * std::cos(latitude) * std::sin(longitude),
+                            0.5 * std::sin(latitude));
+      }
+    }
+    return points;
+  }
+  const int axis = shape == ProxyShape::kCylinderX ? 0 : shape == ProxyShape::kCylinderY ? 1 : 2;
+  const double bottom = 0.5 / std::max(1.0, taper), top = bottom * taper;
+  for (double end : {-0.5, 0.5}) {
+    const double radius = end < 0.0 ? bottom : top;
+    for (int k = 0; k < kRimPoints; ++k) {
+      const double angle = 2.0 * kPi * k / kRimPoints;
+      Eigen::Vector3d point;
+      point[axis] = end;
+      point[(axis + 1) % 3] = radius * std::cos(angle);
+      point[(axis + 2) % 3] = radius * std::sin(angle);
+      points.push_back(point);
+    }
+  }
+  return points;
+}
+
+// The part of `subject` (any simple polygon) inside `clip` (convex, positive SignedArea):
+// Sutherland-Hodgman. Its degenerate edges along the clip's boundary enclose no area, so the
+// area is exact for a concave subject too.
+Polygon2d ClipByConvex(Polygon2d subject, const Polygon2d& clip) {
+  const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    return u.x() * v.y() - u.y() * v.x();
+  };
+  for (size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
+    const Eigen::Vector2d& a = clip[e];
+    const Eigen::Vector2d edge = clip[(e + 1) % clip.size()] - a;
+    Polygon2d kept;
+    for (size_t i = 0; i < subject.size(); ++i) {
+      const Eigen::Vector2d& p = subject[i];
+      const Eigen::Vector2d& q = subject[(i + 1) % subject.size()];
+      const double sp = cross(edge, p - a), sq = cross(edge, q - a);
+      if (sp >= 0.0) kept.push_back(p);
+      if ((sp >= 0.0) != (sq >= 0.0)) kept.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+    subject = std::move(kept);
+  }
+  return subject;
+}
+
+// IoU of the outline of the solid at p (its points' projections' hull) with the silhouette.
+double OutlineIoU(const LiftContext& c, const LiftProblem& lift, const double* p,
+                  const Polygon2d& silhouette) {
+  const Cuboid box = internal::CuboidFromParameters(p);
+  Polygon2d projected;
+  for (const Eigen::Vector3d& u : lift.unit_points) {
+    projected.push_back(c.camera.Project(box.center + box.size.cwiseProduct(u)));
+  }
+  const Polygon2d outline = internal::ConvexHull(projected);
+  if (outline.size() < 3) return 0.0;
+  const double inside = std::abs(SignedArea(ClipByConvex(silhouette, outline)));
+  const double both = std::abs(SignedArea(silhouette)) + std::abs(SignedArea(outline)) - inside;
+  return both > 0.0 ? inside / both : 0.0;
+}
+
+// The silhouette's convex hull as support lines in kOutlineDirections even directions.
+std::vector<SupportLine> OutlineLines(const Polygon2d& hull) {
+  std::vector<SupportLine> lines;
+  for (int d = 0; d < kOutlineDirections; ++d) {
+    const double angle = 2.0 * kPi * d / kOutlineDirections;
+    const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
+    double support = -std::numeric_limits<double>::infinity();
+    for (const auto& v : hull) support = std::max(support, normal.dot(v));
+    lines.push_back({normal, support, 1.0});
+  }
+  return lines;
+}
+
+// Compares the lifted box at p with the round solids lifted from it (same gauge, fitted to the
+// silhouette's hull in kOutlineDirections), by their outlines' IoU with the silhouette; a
+// round solid that fits clearly better (kRoundGain) replaces the box by its bounding box.
+// Writes the choice and its outline IoU to *result.
+void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& silhouette,
+                 const LiftGauge& gauge, double* p, ProxyInit* result) {
+  LiftProblem outline;
+  outline.m = c.m;
+  outline.lines = OutlineLines(s.hull);
+  outline.hexagon_lines = static_cast<int>(outline.lines.size());
+  outline.gauge = gauge;
+  const double box_iou = OutlineIoU(c, outline, p, silhouette);
+  result->shape = ProxyShape::kBox;
+  result->outline_iou = box_iou;
+  if (s.thin || s.round.empty() || s.hull.size() < 3) return;
+  const double depth = std::max(1e-6, c.camera.Depth(Eigen::Vector3d(p[0], p[1], p[2])));
+  const double min_log_size = std::log(0.5 * depth / c.camera.focal);
+  // The bar: the better of the lifted box and a box fitted to the hull as the round solids
+  // are, so that a round solid wins by its shape and not by its fit (the hexagon's lines trade
+  // the outline for the vanishing points). The lifted box stays the box's proxy.
+  double refit[internal::kCuboidParameters];
+  std::copy(p, p + internal::kCuboidParameters, refit);
+  SolveLift(outline, c.options.max_iterations, min_log_size, refit);
+  const bool refit_finite = std::all_of(refit, refit + 6, [](double v) { return std::isfinite(v); });
+  double best_iou =
+      std::max(box_iou, refit_finite ? OutlineIoU(c, outline, refit, silhouette) : 0.0) + kRoundGain;
+  double best[internal::kCuboidParameters];
+  struct Candidate {
+    ProxyShape shape;
+    double taper;
+  };
+  std::vector<Candidate> candidates;
+  for (ProxyShape shape : s.round) {
+    if (shape != ProxyShape::kCylinderZ) {
+      candidates.push_back({shape, 1.0});
+    } else {
+      for (double taper : kUprightTapers) candidates.push_back({shape, taper});
+    }
+  }
+  for (const auto& [shape, taper] : candidates) {
+    LiftProblem round = outline;
+    round.unit_points = RoundShapePoints(shape, taper);
+    round.round_axis = shape == ProxyShape::kCylinderX   ? 0
+                       : shape == ProxyShape::kCylinderY ? 1
+                                                         : 2;
+    double q[internal::kCuboidParameters];
+    std::copy(p, p + internal::kCuboidParameters, q);
+    SolveLift(round, c.options.max_iterations, min_log_size, q);
+    if (!std::all_of(q, q + 6, [](double v) { return std::isfinite(v); })) continue;
+    const double iou = OutlineIoU(c, round, q, silhouette);
+    if (iou > best_iou) {
+      best_iou = iou;
+      std::copy(q, q + internal::kCuboidParameters, best);
+      result->shape = shape;
+      result->taper = taper;
+    }
+  }
+  if (result->shape == ProxyShape::kBox) return;
+  std::copy(best, best + internal::kCuboidParameters, p);
+  result->outline_iou = best_iou;
+}
+
 // The coordinate plane through `point` (its coordinate values) that best fixes the depth.
 LiftGauge BestConditionedPlane(const Eigen::Vector3d& camera_center, const Eigen::Vector3d& point,
                                const Eigen::Vector3d& plane_values) {
@@ -516,6 +699,7 @@ bool LiftComponent(const LiftContext& c, const CategorySpec& spec, const ImageOb
 
   std::vector<GaugeCandidate> candidates = GaugeCandidates(spec, object, index, done, *results);
   double p[internal::kCuboidParameters];
+  LiftGauge used_gauge;
   bool lifted = false;
   for (GaugeCandidate& candidate : candidates) {
     if (candidate.side_partner >= 0) {
@@ -526,6 +710,7 @@ bool LiftComponent(const LiftContext& c, const CategorySpec& spec, const ImageOb
       continue;
     }
     result.fit_rms_px = LiftWithGauge(c, s, candidate.gauge, p, &result.init_method);
+    used_gauge = candidate.gauge;
     result.gauge = candidate.name;
     *weak = candidate.side_partner >= 0;
     lifted = true;
@@ -543,7 +728,9 @@ bool LiftComponent(const LiftContext& c, const CategorySpec& spec, const ImageOb
       *weak = true;
     }
     result.fit_rms_px = LiftWithGauge(c, s, gauge, p, &result.init_method);
+    used_gauge = gauge;
   }
+  ChooseShape(c, s, component.silhouette, used_gauge, p, &result);
   result.cuboid = internal::CuboidFromParameters(p);
   if (!result.cuboid.center.allFinite() || !result.cuboid.size.allFinite()) {
     *why = FormatInputError(object.source_path, field,

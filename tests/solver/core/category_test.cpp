@@ -37,6 +37,9 @@ TEST_CASE("the chair spec puts the seat on the legs and mirrors the legs") {
   CHECK(legs_mirror);
   CHECK(chair.FindType("front_leg")->thin);
   CHECK_FALSE(chair.FindType("seat")->thin);
+  // A round seat or a pedestal is a cylinder; the legs, thin, stay boxes.
+  CHECK(chair.FindType("seat")->round == std::vector<ProxyShape>{ProxyShape::kCylinderZ});
+  CHECK(chair.FindType("front_leg")->round.empty());
 }
 
 TEST_CASE("a spec survives a JSON round trip") {
@@ -76,6 +79,21 @@ TEST_CASE("specs naming unknown types or constraints are rejected with a message
           ParseCategorySpec(R"({"category": "x", "base": "seat",
               "types": [{"name": "seat"}, {"name": "seat"}]})", "x.json");
         }) == "x.json: types[1].name: duplicate type 'seat'");
+  CHECK(InputErrorMessage([] {
+          ParseCategorySpec(R"({"category": "x", "base": "seat",
+              "types": [{"name": "seat", "round": ["cylinder_z", "cone"]}]})", "x.json");
+        }) == "x.json: types[0].round: \"cone\" is not a round solid (cylinder_x, cylinder_y, "
+              "cylinder_z, ellipsoid)");
+  CHECK(InputErrorMessage([] {
+          ParseCategorySpec(R"({"category": "x", "base": "seat",
+              "types": [{"name": "seat", "round": ["box"]}]})", "x.json");
+        }) == "x.json: types[0].round: \"box\" is not a round solid (cylinder_x, cylinder_y, "
+              "cylinder_z, ellipsoid)");
+  CHECK(InputErrorMessage([] {
+          ParseCategorySpec(R"({"category": "x", "base": "seat",
+              "types": [{"name": "seat", "round": "ellipsoid"}]})", "x.json");
+        }) == "x.json: types[0].round: expected an array of cylinder_x, cylinder_y, cylinder_z, "
+              "ellipsoid");
   CHECK(InputErrorMessage([] { LoadCategorySpec("sofa"); }) ==
         "sofa: category: neither a built-in category (chair, cup, lamp, robot, toy_plane) nor "
         "a spec file");

@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -103,6 +104,101 @@ TEST_CASE("proxy_init: init methods spell as in the JSON") {
   CHECK(std::string(ToString(InitMethod::kGiven)) == "given");
   InitMethod parsed = InitMethod::kHexagon;
   CHECK_FALSE(InitMethodFromString("hexagons", &parsed));
+}
+
+// A solid of revolution about the vertical through (x, y): the hull of its two rims (radii
+// r_bottom at z0, r_top at z1), densely sampled, seen by `camera`.
+Polygon2d UprightRoundOutline(const Camera& camera, double x, double y, double z0, double z1,
+                              double r_bottom, double r_top) {
+  Polygon2d points;
+  for (int k = 0; k < 256; ++k) {
+    const double a = 2.0 * M_PI * k / 256;
+    points.push_back(camera.Project({x + r_bottom * std::cos(a), y + r_bottom * std::sin(a), z0}));
+    points.push_back(camera.Project({x + r_top * std::cos(a), y + r_top * std::sin(a), z1}));
+  }
+  return internal::ConvexHull(points);
+}
+
+// One type standing on the ground, mirrored in x = 0, that may be the given round solids.
+CategorySpec StandingSpec(std::vector<ProxyShape> round) {
+  CategorySpec spec;
+  spec.name = "stand";
+  spec.base_type = "part";
+  ComponentType part{"part", 1, false};
+  part.round = std::move(round);
+  spec.types = {part};
+  spec.unary = {{ConstraintType::kGlobReflection, "part"}, {ConstraintType::kOnGround, "part"}};
+  return spec;
+}
+
+ProxyInit LiftOne(const Camera& camera, const CategorySpec& spec, const Polygon2d& silhouette) {
+  ImageObject object;
+  object.source_path = "synthetic_stand.json";
+  object.category = "stand";
+  Component component;
+  component.type = "part";
+  component.instance = 1;
+  component.silhouette = silhouette;
+  object.components.push_back(component);
+  std::vector<ProxyInit> init;
+  std::string why;
+  REQUIRE_MESSAGE(internal::InitialCuboids(ProxyInitOptions(), camera, spec, object, &init, &why),
+                  why);
+  REQUIRE(init.size() == 1);
+  return init[0];
+}
+
+TEST_CASE("proxy_init: a round part's proxy is the box around its cylinder, not a box fitted to its outline") {
+  const Camera camera = testing::ChairCamera();
+  // A drum 0.5 across and 0.4 tall: its bounding box is the proxy the composites assume.
+  const Polygon2d drum = UprightRoundOutline(camera, 0.0, 0.0, 0.0, 0.4, 0.25, 0.25);
+  const ProxyInit as_box = LiftOne(camera, StandingSpec({}), drum);
+  CHECK(as_box.shape == ProxyShape::kBox);
+  // The bias the round solids remove: the box's outline is wider than the drum's, so the
+  // fitted box is narrower than the drum.
+  CHECK(as_box.cuboid.size.x() < 0.9 * 0.5);
+  const ProxyInit round =
+      LiftOne(camera, StandingSpec({ProxyShape::kCylinderZ, ProxyShape::kEllipsoid}), drum);
+  INFO("outline iou box ", as_box.outline_iou, " round ", round.outline_iou);
+  CHECK(round.shape == ProxyShape::kCylinderZ);
+  CHECK(round.taper == 1.0);
+  CHECK(round.outline_iou > 0.99);
+  CHECK(round.outline_iou > as_box.outline_iou + 0.02);
+  for (int a = 0; a < 3; ++a) {
+    CHECK(round.cuboid.size[a] == doctest::Approx(Eigen::Vector3d(0.5, 0.5, 0.4)[a]).epsilon(0.02));
+  }
+  CHECK((round.cuboid.center - Eigen::Vector3d(0.0, 0.0, 0.2)).norm() < 0.01);
+  CHECK(std::abs(round.cuboid.min_corner().z()) < 1e-9);  // still on the ground
+}
+
+TEST_CASE("proxy_init: a cone's taper is found, and a box allowed to be round stays a box") {
+  const Camera camera = testing::ChairCamera();
+  const CategorySpec spec = StandingSpec({ProxyShape::kCylinderZ, ProxyShape::kEllipsoid});
+  // A lamp shade: 0.6 across at the bottom, 0.3 at the top, 0.3 tall.
+  const ProxyInit shade =
+      LiftOne(camera, spec, UprightRoundOutline(camera, 0.0, 0.0, 0.0, 0.3, 0.3, 0.15));
+  CHECK(shade.shape == ProxyShape::kCylinderZ);
+  CHECK(shade.taper == 0.5);
+  CHECK(shade.cuboid.size.x() == doctest::Approx(0.6).epsilon(0.02));
+  CHECK(shade.cuboid.size.z() == doctest::Approx(0.3).epsilon(0.02));
+  // A box's exact outline: no round solid fits it better.
+  const Cuboid crate = testing::Box(0.0, 0.0, 0.2, 0.5, 0.3, 0.4);
+  const ProxyInit box = LiftOne(camera, spec, testing::ProjectedHull(camera, crate));
+  CHECK(box.shape == ProxyShape::kBox);
+  CHECK(box.outline_iou > 0.99);
+  CHECK((box.cuboid.size - crate.size).norm() < 0.01);
+}
+
+TEST_CASE("proxy_init: round solids spell as in the category spec") {
+  for (ProxyShape shape : {ProxyShape::kBox, ProxyShape::kCylinderX, ProxyShape::kCylinderY,
+                           ProxyShape::kCylinderZ, ProxyShape::kEllipsoid}) {
+    ProxyShape parsed = ProxyShape::kBox;
+    REQUIRE(ProxyShapeFromString(ToString(shape), &parsed));
+    CHECK(parsed == shape);
+  }
+  CHECK(std::string(ToString(ProxyShape::kCylinderZ)) == "cylinder_z");
+  ProxyShape parsed = ProxyShape::kBox;
+  CHECK_FALSE(ProxyShapeFromString("cone", &parsed));
 }
 
 }  // namespace

@@ -151,6 +151,8 @@ void WriteAnnotation(const AppState& state, const std::string& path) {
       if (i < fit->init.size()) {
         entry["init_method"] = ToString(fit->init[i].init_method);
         entry["gauge"] = fit->init[i].gauge;
+        entry["shape"] = ToString(fit->init[i].shape);
+        entry["taper"] = fit->init[i].taper;
         entry["initial_center"] = v(fit->init[i].cuboid.center);
         entry["initial_size"] = v(fit->init[i].cuboid.size);
       }

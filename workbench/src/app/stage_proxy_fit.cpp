@@ -193,23 +193,32 @@ void OptionsUi(AppState* state) {
 
 // The "init" cell: how the initial cuboid was lifted (its words, wrapped to the column: the
 // method's name is the tooltip's), details in the tooltip.
+// How the initial cuboid was lifted, as words that wrap: the method, and the round solid
+// whose bounding box it is, if any ("hexagon cylinder z").
+std::string InitWords(const ProxyInit& init) {
+  std::string words = ToString(init.init_method);
+  if (init.shape != ProxyShape::kBox) words += std::string(" ") + ToString(init.shape);
+  std::replace(words.begin(), words.end(), '_', ' ');
+  return words;
+}
+
 void InitCell(AppState* state, const ProxyInit* init) {
   ++state->table_cells;
   if (init == nullptr) {
     ImGui::TextDisabled("-");
     return;
   }
-  std::string words = ToString(init->init_method);
-  std::replace(words.begin(), words.end(), '_', ' ');
+  const std::string words = InitWords(*init);
   if (WidestWord(words) > TableCellRoom() + 0.5f) ++state->clipped_cells;
   ImGui::PushTextWrapPos(0.0f);
   ImGui::TextUnformatted(words.c_str());
   ImGui::PopTextWrapPos();
   if (ImGui::IsItemHovered()) {
     // hexagon (edges grouped by vanishing point), thin_fallback or edge_on_fallback.
-    ImGui::SetTooltip("%s: %d sides, depth gauge %s, support-line RMS %.2f px",
+    ImGui::SetTooltip("%s: %d sides, depth gauge %s, support-line RMS %.2f px; the box around "
+                      "a %s (taper %.2f), its outline's IoU with the silhouette %.3f",
                       ToString(init->init_method), init->sides, init->gauge.c_str(),
-                      init->fit_rms_px);
+                      init->fit_rms_px, ToString(init->shape), init->taper, init->outline_iou);
   }
 }
 
@@ -244,9 +253,7 @@ std::array<float, 8> CuboidColumnWidths(const std::vector<Cuboid>& now, const st
   for (size_t i = 0; i < now.size() && i < blocks.size(); ++i) {
     widths[0] = std::max(widths[0], ImGui::CalcTextSize(blocks[i].name.c_str()).x);
     if (output && i < output->init.size()) {
-      std::string words = ToString(output->init[i].init_method);
-      std::replace(words.begin(), words.end(), '_', ' ');
-      widths[1] = std::max(widths[1], WidestWord(words));
+      widths[1] = std::max(widths[1], WidestWord(InitWords(output->init[i])));
     }
     for (int k = 0; k < 6; ++k) {
       char text[32];

@@ -118,6 +118,8 @@ int RunFit(const FitArgs& args) {
                        {"size", Vector3ToJson(box.size)},
                        {"init_method", ToString(summary.init[i].init_method)},
                        {"gauge", summary.init[i].gauge},
+                       {"shape", ToString(summary.init[i].shape)},
+                       {"taper", summary.init[i].taper},
                        {"initial_center", Vector3ToJson(summary.init[i].cuboid.center)},
                        {"initial_size", Vector3ToJson(summary.init[i].cuboid.size)}});
   }
@@ -146,14 +148,15 @@ int RunFit(const FitArgs& args) {
         {"summary", solve}};
     std::printf("%s\n", out.dump(2).c_str());
   } else {
-    std::printf("%-16s %-17s %-14s %28s %24s\n", "component", "init_method", "gauge",
-                "center (x, y, z)", "size (x, y, z)");
+    std::printf("%-16s %-17s %-10s %-14s %28s %24s\n", "component", "init_method", "shape",
+                "gauge", "center (x, y, z)", "size (x, y, z)");
     for (const auto& c : cuboids) {
       const auto& p = c["center"];
       const auto& s = c["size"];
-      std::printf("%-16s %-17s %-14s %9.4f %9.4f %9.4f %7.4f %7.4f %7.4f\n",
+      std::printf("%-16s %-17s %-10s %-14s %9.4f %9.4f %9.4f %7.4f %7.4f %7.4f\n",
                   c["component"].get<std::string>().c_str(),
                   c["init_method"].get<std::string>().c_str(),
+                  c["shape"].get<std::string>().c_str(),
                   c["gauge"].get<std::string>().substr(0, 14).c_str(), p[0].get<double>(),
                   p[1].get<double>(), p[2].get<double>(), s[0].get<double>(), s[1].get<double>(),
                   s[2].get<double>());
