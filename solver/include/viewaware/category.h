@@ -31,7 +31,7 @@ bool IsUnary(ConstraintType type);
 // outline across a cylinder or a sphere is wider than theirs (a square post seen at 45 degrees
 // is sqrt(2) times its width), so a box fitted to a round silhouette comes out 20-50 % too
 // small. A round part's proxy is instead the box around the inscribed cylinder (along x, y or
-// z; along z it may taper) or ellipsoid whose outline fits the silhouette. Among the box and
+// z, tapering or not) or ellipsoid whose outline fits the silhouette. Among the box and
 // the type's `round` solids, each image's part takes the one whose outline fits best
 // (proxy_init.cpp); thin parts, whose outline cannot tell, stay boxes.
 enum class ProxyShape { kBox, kCylinderX, kCylinderY, kCylinderZ, kEllipsoid };

@@ -52,7 +52,7 @@ struct ProxyInit {
   std::array<int, 3> edges_per_axis = {0, 0, 0};  // its edges grouped by vanishing point
   double fit_rms_px = 0.0;  // RMS support-line mismatch of the lifted box, pixels
   ProxyShape shape = ProxyShape::kBox;  // the solid the box was lifted by (its bounding box)
-  double taper = 1.0;           // cylinder_z: its top rim's radius over its bottom's
+  double taper = 1.0;           // a cylinder: the radius of its rim at the axis's + end over the - end's
   double outline_iou = 0.0;     // IoU of that solid's projected outline with the silhouette
   Cuboid cuboid;
 };

@@ -23,11 +23,13 @@
 // Round parts (the paper's cuboids are silent on them): a box fitted to the outline of a
 // cylinder or a sphere is too small, since the box's outline is wider than the solid's in
 // every direction but its faces' (a square post seen at 45 degrees shows sqrt(2) times its
-// width). So each lifted box is compared, by its outline's fit to the silhouette's convex hull
-// in 32 directions, with the cylinders along x, y and z and the ellipsoid inscribed in a box,
-// each lifted from the box with the same gauge; a round solid that fits clearly better
-// (kRoundGain) gives its bounding box as the initial cuboid (ProxyInit::shape). Thin parts
-// stay boxes: a post's and a rod's outlines differ only at their ends, a few pixels.
+// width). So a lifted box whose type the spec lets be round (ComponentType::round) is compared
+// with those solids inscribed in a box: cylinders along x, y or z, tapering or not, and the
+// ellipsoid, each lifted from the box with the same gauge to the silhouette's convex hull in
+// 32 directions. Their outlines' IoU with the silhouette decides: a round solid that beats
+// the box, and a box fitted as they are, by kRoundGain gives its bounding box as the initial
+// cuboid (ProxyInit::shape). Thin parts stay boxes: a post's and a rod's outlines differ only
+// at their ends, a few pixels.
 #include <ceres/ceres.h>
 
 #include <Eigen/Geometry>
@@ -67,9 +69,10 @@ constexpr int kEllipsoidRings = 7;      // latitude rings between an ellipsoid's
 // higher than the box's.
 constexpr double kRoundGain = 0.02;
 constexpr double kRoundTieWeight = 0.5;  // weak prior: a round cross-section
-// An upright round part may taper (a lamp's conical shade, a cup): its top rim's radius over
-// its bottom's, from a cone's frustum to its inverse.
-constexpr double kUprightTapers[] = {0.25, 0.5, 0.75, 1.0, 1.0 / 0.75, 2.0, 4.0};
+// A cylinder may taper (a lamp's conical shade, a cup, a fuselage from its nose to its tail):
+// the radius of its rim at the axis's + end over the - end's, from a cone's frustum to its
+// inverse.
+constexpr double kTapers[] = {0.25, 0.5, 0.75, 1.0, 1.0 / 0.75, 2.0, 4.0};
 
 struct GaugeCandidate {
   LiftGauge gauge;
@@ -448,9 +451,9 @@ double LiftWithGauge(const LiftContext& c, const Silhouette& s, const LiftGauge&
 // ---------------------------------------------------------------------------------------
 // Round parts: the solid inscribed in the box whose outline fits the silhouette.
 
-// Points on `shape` inscribed in the unit box [-1/2, 1/2]^3: a cylinder's two rims (along z,
-// the top's radius `taper` times the bottom's, the wider filling the box), an ellipsoid's
-// poles and latitude rings.
+// Points on `shape` inscribed in the unit box [-1/2, 1/2]^3: a cylinder's two rims (the one
+// at the axis's + end `taper` times the - end's in radius, the wider filling the box), an
+// ellipsoid's poles and latitude rings.
 std::vector<Eigen::Vector3d> RoundShapePoints(ProxyShape shape, double taper = 1.0) {
   std::vector<Eigen::Vector3d> points;
   if (shape == ProxyShape::kEllipsoid) {
@@ -567,10 +570,10 @@ void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& sil
   };
   std::vector<Candidate> candidates;
   for (ProxyShape shape : s.round) {
-    if (shape != ProxyShape::kCylinderZ) {
+    if (shape == ProxyShape::kEllipsoid) {
       candidates.push_back({shape, 1.0});
     } else {
-      for (double taper : kUprightTapers) candidates.push_back({shape, taper});
+      for (double taper : kTapers) candidates.push_back({shape, taper});
     }
   }
   for (const auto& [shape, taper] : candidates) {
