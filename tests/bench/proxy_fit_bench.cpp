@@ -20,26 +20,36 @@ namespace {
 
 using namespace viewaware;
 
-struct DemoChair {
+// The first image of a one-image demo of `category`: its spec, object and true camera.
+struct DemoImage {
   CategorySpec spec;
   ImageObject object;
   Camera camera;
+};
+
+DemoImage FirstDemoImage(const std::string& category) {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "viewaware_proxy_fit_bench").string();
+  DemoOptions options;
+  options.category = category;
+  options.count = 1;
+  const auto files = GenerateDemoDataset(options, dir);
+  const std::string stem = dir + "/" + category + "/" + files.at(0).stem;
+  DemoImage image;
+  image.spec = ResolveCategory(stem + ".json", "");
+  image.object = LoadImageObject(stem + ".json", image.spec, SceneOptions(), nullptr);
+  image.camera = ReadDemoTruth(stem + ".truth.json").camera;
+  return image;
+}
+
+struct DemoChair : DemoImage {
   std::vector<Cuboid> initial;
 };
 
 const DemoChair& Chair() {
   static const DemoChair chair = [] {
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / "viewaware_proxy_fit_bench").string();
-    DemoOptions options;
-    options.category = "chair";
-    options.count = 1;
-    const auto files = GenerateDemoDataset(options, dir);
-    const std::string path = dir + "/chair/" + files.at(0).stem + ".json";
     DemoChair c;
-    c.spec = ResolveCategory(path, "");
-    c.object = LoadImageObject(path, c.spec, SceneOptions(), nullptr);
-    c.camera = ReadDemoTruth(dir + "/chair/" + files.at(0).stem + ".truth.json").camera;
+    static_cast<DemoImage&>(c) = FirstDemoImage("chair");
     std::vector<ProxyInit> init;
     std::string why;
     if (!internal::InitialCuboids(ProxyInitOptions(), c.camera, c.spec, c.object, &init, &why)) {
@@ -90,27 +100,16 @@ BENCHMARK(BM_InitialCuboidsAndFit)->Unit(benchmark::kMicrosecond);
 // The initial cuboids of a demo lamp (a round base and shade, a thin pole): with the spec's
 // round solids, and with every type a box (the lift alone, before §3.2's fit). Their ratio is
 // the round solids' cost.
-struct DemoLamp {
-  CategorySpec spec, boxes_only;
-  ImageObject object;
-  Camera camera;
+struct DemoLamp : DemoImage {
+  CategorySpec boxes_only;
 };
 
 const DemoLamp& Lamp() {
   static const DemoLamp lamp = [] {
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / "viewaware_proxy_fit_bench").string();
-    DemoOptions options;
-    options.category = "lamp";
-    options.count = 1;
-    const auto files = GenerateDemoDataset(options, dir);
-    const std::string path = dir + "/lamp/" + files.at(0).stem + ".json";
     DemoLamp l;
-    l.spec = ResolveCategory(path, "");
+    static_cast<DemoImage&>(l) = FirstDemoImage("lamp");
     l.boxes_only = l.spec;
     for (ComponentType& type : l.boxes_only.types) type.round.clear();
-    l.object = LoadImageObject(path, l.spec, SceneOptions(), nullptr);
-    l.camera = ReadDemoTruth(dir + "/lamp/" + files.at(0).stem + ".truth.json").camera;
     return l;
   }();
   return lamp;
