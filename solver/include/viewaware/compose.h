@@ -75,9 +75,14 @@ struct ConjoinWeights {
   double contact = 1.0;      // wc, per world unit^2
   double scale = 0.5;        // ws, per (unitless) scale^2
   double translation = 0.1;  // wt, per world unit^2
+  // wl: a factor on wc for Ec's two size terms alone (|s_i l_i - s_j ll_j|^2 and its mirror);
+  // the paper weights them as the contact points, wl = 1. 0 leaves each imported part its own
+  // size, as the demo's true composites do: the size terms are what keeps the view-aware
+  // composites from them when the parts' sizes disagree (README, Compositing).
+  double size = 1.0;
 };
-// "c=1,s=0.5,t=0.1" (any subset). False with a reason for an unknown name, a non-number or
-// a negative weight.
+// "c=1,s=0.5,t=0.1,l=1" (any subset). False with a reason for an unknown name, a non-number
+// or a negative weight.
 bool ParseConjoinWeights(const std::string& text, ConjoinWeights* weights, std::string* why);
 
 // How A_i is fitted (compose_warp.cpp).

@@ -1,6 +1,6 @@
 // The 3D conjoin of §3.3 (Eq. 2):  wc * Ec + ws * Es + wt * Et  over s_i, t_i per proxy.
 //   Ec = sum over matched slot pairs (i, j) of |T_i p_i - T_j p_j|^2
-//        + |s_i l_i - s_j ll_j|^2 + |s_i ll_i - s_j l_j|^2
+//        + wl (|s_i l_i - s_j ll_j|^2 + |s_i ll_i - s_j l_j|^2)     (the paper: wl = 1)
 //   Es = sum_i |s_i - 1|^2,  Et = sum_i |t_i|^2
 // with T_i p = s_i (p - c_i) + c_i + t_i, c_i and l_i the centre and size of proxy i, p_i its
 // slot's contact point and ll_i the size its slot recorded for the partner in its own image.
@@ -141,9 +141,11 @@ ConjoinEnergies EvaluateConjoinEnergies(const ConjoinWeights& weights,
     e.contact += (internal::TransformPoint(a, sa.contact_point) -
                   internal::TransformPoint(b, sb.contact_point))
                      .squaredNorm();
-    e.contact += (a.scale.cwiseProduct(a.proxy.size) - b.scale.cwiseProduct(sb.partner_size))
+    e.contact += weights.size *
+                 (a.scale.cwiseProduct(a.proxy.size) - b.scale.cwiseProduct(sb.partner_size))
                      .squaredNorm();
-    e.contact += (a.scale.cwiseProduct(sa.partner_size) - b.scale.cwiseProduct(b.proxy.size))
+    e.contact += weights.size *
+                 (a.scale.cwiseProduct(sa.partner_size) - b.scale.cwiseProduct(b.proxy.size))
                      .squaredNorm();
   }
   for (const ComposedComponent& part : parts) {
@@ -181,6 +183,7 @@ bool ConjoinProxies(const ComposeOptions& options, Composition* composition) {
                               {"sx", "sy", "sz", "tx", "ty", "tz"});
   }
   const double sqrt_wc = std::sqrt(options.weights.contact);
+  const double sqrt_wc_size = std::sqrt(options.weights.contact * options.weights.size);
   for (size_t k = 0; k < composition->pairs.size(); ++k) {
     const SlotPair& pair = composition->pairs[k];
     const ComposedComponent& a = parts[pair.a];
@@ -199,10 +202,12 @@ bool ConjoinProxies(const ComposeOptions& options, Composition* composition) {
         ContactCost::Create({sa.contact_point, a.proxy.center, sb.contact_point,
                              b.proxy.center, a.mirrored, b.mirrored, sqrt_wc}),
         nullptr, blocks_ab, kContactTerm, "contact_point" + tag, names);
-    problem.AddResidualBlock(SizeCost::Create({a.proxy.size, sb.partner_size, sqrt_wc}),
-                             nullptr, blocks_ab, kContactTerm, "size" + tag, names);
-    problem.AddResidualBlock(SizeCost::Create({sa.partner_size, b.proxy.size, sqrt_wc}),
-                             nullptr, blocks_ab, kContactTerm, "partner_size" + tag, names);
+    if (options.weights.size > 0.0) {
+      problem.AddResidualBlock(SizeCost::Create({a.proxy.size, sb.partner_size, sqrt_wc_size}),
+                               nullptr, blocks_ab, kContactTerm, "size" + tag, names);
+      problem.AddResidualBlock(SizeCost::Create({sa.partner_size, b.proxy.size, sqrt_wc_size}),
+                               nullptr, blocks_ab, kContactTerm, "partner_size" + tag, names);
+    }
   }
   const double sqrt_ws = std::sqrt(options.weights.scale);
   const double sqrt_wt = std::sqrt(options.weights.translation);

@@ -104,9 +104,10 @@ bool ParseConjoinWeights(const std::string& text, ConjoinWeights* weights, std::
     double* target = name == "c"   ? &parsed.contact
                      : name == "s" ? &parsed.scale
                      : name == "t" ? &parsed.translation
+                     : name == "l" ? &parsed.size
                                    : nullptr;
     if (target == nullptr || eq == std::string::npos) {
-      if (why) *why = "unknown weight \"" + item + "\"; expected c=, s=, t=";
+      if (why) *why = "unknown weight \"" + item + "\"; expected c=, s=, t=, l=";
       return false;
     }
     const std::string number = item.substr(eq + 1);
@@ -145,7 +146,8 @@ bool ComposeOptions::IsValid(std::string* why) const {
     if (why) *why = reason;
     return false;
   };
-  if (!(weights.contact >= 0 && weights.scale >= 0 && weights.translation >= 0)) {
+  if (!(weights.contact >= 0 && weights.scale >= 0 && weights.translation >= 0 &&
+        weights.size >= 0)) {
     return fail("weights: must be >= 0");
   }
   if (reference_points < 3) return fail("reference_points: must be >= 3");

@@ -71,7 +71,11 @@ TEST_CASE("parses conjoin weights") {
   CHECK(w.scale == 0.5);
   CHECK(w.translation == doctest::Approx(0.3));
   CHECK_FALSE(ParseConjoinWeights("x=1", &w, &why));
-  CHECK(why == "unknown weight \"x=1\"; expected c=, s=, t=");
+  CHECK(why == "unknown weight \"x=1\"; expected c=, s=, t=, l=");
+  CHECK(w.size == 1.0);  // the paper's: Ec's size terms weighted as its contact points
+  CHECK(ParseConjoinWeights("l=0", &w, &why));
+  CHECK(w.size == 0.0);
+  CHECK(w.contact == 2.0);  // the other weights as they were
   CHECK_FALSE(ParseConjoinWeights("s=-1", &w, &why));
   CHECK(why == "s: must be >= 0, got -1");
 }
@@ -208,6 +212,9 @@ TEST_CASE("conjoin energies of two boxes, by hand") {
   CHECK(e.contact == doctest::Approx(1.44 + 0.04));
   CHECK(e.scale == doctest::Approx(0.02));
   CHECK(e.translation == doctest::Approx(0.004));
+  // wl scales the size terms alone: 0.25 * 1.48 (the contact points coincide).
+  w.size = 0.25;
+  CHECK(EvaluateConjoinEnergies(w, c).contact == doctest::Approx(0.25 * 1.48));
 }
 
 TEST_CASE("the conjoin recovers a known offset and reports through the observer") {
@@ -268,6 +275,21 @@ TEST_CASE("the conjoin recovers a known scale from the size terms") {
   // x and y agree everywhere: untouched.
   CHECK(c.components[0].scale.x() == doctest::Approx(1.0));
   CHECK(c.components[1].scale.y() == doctest::Approx(1.0));
+
+  // wl = 0.5: (s_a - s_b)^2 + (1.5 s_a - s_b)^2 halved: [[2.125, -1.25], [-1.25, 1.5]] s =
+  // (0.5, 0.5), s_a = 11/13, s_b = 27/26.
+  options.weights.size = 0.5;
+  REQUIRE(ConjoinProxies(options, &c));
+  CHECK(c.components[0].scale.z() == doctest::Approx(11.0 / 13.0).epsilon(1e-6));
+  CHECK(c.components[1].scale.z() == doctest::Approx(27.0 / 26.0).epsilon(1e-6));
+  // wl = 0: no size blocks; each part keeps its own size.
+  options.weights.size = 0.0;
+  TraceRecorder recorder;
+  options.observers.push_back(&recorder);
+  REQUIRE(ConjoinProxies(options, &c));
+  CHECK((c.components[0].scale - Vector3d::Ones()).norm() < 1e-9);
+  CHECK((c.components[1].scale - Vector3d::Ones()).norm() < 1e-9);
+  CHECK(recorder.trace().header.residual_blocks.size() == 1 + 2 * 2);
 }
 
 TEST_CASE("symmetric parts share one mirrored transformation") {

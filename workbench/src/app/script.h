@@ -14,7 +14,7 @@
 //   calibration [focal_prior] [focal_prior_weight] [hold_focal]   re-calibrates when live
 //   handle      name: origin | up | axis_x | axis_y | axis_z, to: [x, y] (image pixels)
 //               moves a frame handle as a drag-and-release would
-//   compose     [contact] [scale] [translation] (weights, clamped to 0.001..100) [colour]
+//   compose     [contact] [scale] [translation] [size] (weights, clamped to 0.001..100) [colour]
 //               [direct] [hold_base]                               re-composites when live
 //   pick        type, from: stem or path | null (the base's own)   swaps a component in
 //   compose_view [view: composite | before_colour | warp] [component: name] [bfs_steps: n |

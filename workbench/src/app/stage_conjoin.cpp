@@ -164,7 +164,7 @@ void OptionsUi(AppState* state) {
   ComposeOptions& o = ConjoinState(state).options;
   ConjoinWeights& w = o.weights;
   float wc = static_cast<float>(w.contact), ws = static_cast<float>(w.scale);
-  float wt = static_cast<float>(w.translation);
+  float wt = static_cast<float>(w.translation), wl = static_cast<float>(w.size);
   constexpr ImGuiSliderFlags kFlags = ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp;
   bool changed = false;
   ImGui::PushItemWidth(-70.0f);
@@ -175,8 +175,12 @@ void OptionsUi(AppState* state) {
   HelpMarker("Weight of Es = sum |s_i - 1|^2: proxies keep their size. Paper: 0.5.");
   changed |= Committed(state, ImGui::SliderFloat("wt", &wt, 0.001f, 100.0f, "%.3f", kFlags));
   HelpMarker("Weight of Et = sum |t_i|^2: proxies stay where their photo put them. Paper: 0.1.");
+  changed |= Committed(state, ImGui::SliderFloat("wl", &wl, 0.001f, 100.0f, "%.3f", kFlags));
+  HelpMarker("Factor on wc for Ec's size terms alone: connected proxies take the sizes their "
+             "partners had in their own photos. Paper: 1 (as the contact points); near 0 each "
+             "imported part keeps its own size, as the demo's true composites do.");
   ImGui::PopItemWidth();
-  w.contact = wc, w.scale = ws, w.translation = wt;
+  w.contact = wc, w.scale = ws, w.translation = wt, w.size = wl;
   if (ImGui::SmallButton("Reset to the paper's weights")) {
     PushUndo(state, TakeConjoinSnapshot(*state));
     w = ConjoinWeights();
@@ -204,7 +208,7 @@ void OptionsUi(AppState* state) {
 // ---- Script actions.
 
 void ValidateComposeAction(const ActionChecker& check) {
-  for (const char* w : {"contact", "scale", "translation"}) {
+  for (const char* w : {"contact", "scale", "translation", "size"}) {
     check.Number(w);
     if (check.Has(w) && check.action()[w].get<double>() < 0.0) check.Fail(w, "a weight must be >= 0");
   }
@@ -225,6 +229,7 @@ void ApplyComposeAction(const json& action, ActionContext* context) {
   o.weights.contact = weight("contact", o.weights.contact);
   o.weights.scale = weight("scale", o.weights.scale);
   o.weights.translation = weight("translation", o.weights.translation);
+  o.weights.size = weight("size", o.weights.size);
   o.color = action.value("colour", o.color);
   o.direct = action.value("direct", o.direct);
   o.hold_base = action.value("hold_base", o.hold_base);

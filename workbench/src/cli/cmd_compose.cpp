@@ -1,5 +1,5 @@
 // viewaware compose SPEC.json --out OUT.png [--direct] [--warp moments|least-squares] [--no-colour]
-//                   [--weights c=1,s=0.5,t=0.1]
+//                   [--weights c=1,s=0.5,t=0.1,l=1]
 //                   [--color-model M.json] [--distortion K1,K2,P1,P2,K3] [--trace T.jsonl]
 //                   [--json] [--no-cache] [--cache-dir DIR]
 // Composes the components a spec names (§3.3): writes OUT.png (RGBA, transparent outside the
@@ -259,7 +259,8 @@ void RegisterCompose(CLI::App& app, int* exit_code) {
   compose->add_flag("--no-colour,--no-color", args->no_colour, "skip colour optimisation");
   compose->add_option("--color-model,--colour-model", args->color_model,
                       "compatibility model file (linear; default: hue templates)");
-  compose->add_option("--weights", args->weights, "e.g. c=1,s=0.5,t=0.1 (any subset)");
+  compose->add_option("--weights", args->weights,
+                      "e.g. c=1,s=0.5,t=0.1,l=1 (any subset; l: Ec's size terms, a factor on c)");
   AddDistortionOption(compose, &args->distortion,
                       "every source's annotation is undistorted before it is calibrated");
   compose->add_option("--trace", args->trace, "write the conjoin trace (JSONL)");

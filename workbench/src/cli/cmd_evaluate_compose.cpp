@@ -1,5 +1,6 @@
 // viewaware evaluate-compose DIR [--json] [--per-case] [--pictures OUT_DIR]
-//                            [--warp moments|least-squares] [--no-cache] [--cache-dir DIR]
+//                            [--warp moments|least-squares] [--weights c=,s=,t=,l=]
+//                            [--no-cache] [--cache-dir DIR]
 // Composes every demo compose case (DIR/<category>/composites/<case>.spec.json) view-aware
 // and direct, with colour optimisation off, and prints the figures of
 // viewaware/compose_evaluation.h against the true composites: iou_median,
@@ -85,12 +86,18 @@ struct EvaluateComposeArgs {
   ComposeCacheArgs cache;
   bool json = false, per_case = false;
   WarpModel warp = WarpModel::kMoments;
+  std::string weights;  // --weights, as compose's
 };
 
 int RunEvaluateCompose(const EvaluateComposeArgs& args) {
   ComposeEvaluationOptions options;
   options.pictures = !args.pictures.empty();
   options.compose.warp = args.warp;
+  std::string why;
+  if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.compose.weights, &why)) {
+    std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
+    return kExitBadInput;
+  }
   options.compose.cache_dir = ComposeCacheDir(args.cache);
   const ComposeDirectoryEvaluation evaluation = EvaluateComposeDirectory(args.dir, options);
   ReportComposeCache(options.compose.cache_dir, evaluation.disk_hits, evaluation.disk_writes);
@@ -150,6 +157,8 @@ void RegisterEvaluateCompose(CLI::App& app, int* exit_code) {
                       "write per case direct | view-aware | truth (PNG) into this folder");
   AddComposeCacheOptions(command, &args->cache);
   AddWarpOption(command, &args->warp);
+  command->add_option("--weights", args->weights,
+                      "the view-aware conjoin's weights, as compose's: c=1,s=0.5,t=0.1,l=1");
   command->callback([args, exit_code] {
     *exit_code = RunGuarded([&] { return RunEvaluateCompose(*args); });
   });
