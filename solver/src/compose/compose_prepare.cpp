@@ -190,13 +190,12 @@ Cuboid ContactRegion(const Cuboid& a, const Cuboid& b) {
   // there from the intersection's centre to the whole face's, a jump of half the part's
   // overhang: the base's arm (touching) gave the upper half of its face, the imported one (off
   // by 0.0005) its whole face, and the imported arm stood 0.06 (18 px) too high.
-  int gap_axis = -1;
+  int gaps = 0, gap_axis = 0;
   for (int axis = 0; axis < 3; ++axis) {
-    if (hi[axis] >= lo[axis]) continue;
-    const double tolerance = kTouchingGapFraction * std::min(a.size[axis], b.size[axis]);
-    gap_axis = gap_axis < 0 && lo[axis] - hi[axis] <= tolerance ? axis : 3;
+    if (hi[axis] < lo[axis]) ++gaps, gap_axis = axis;
   }
-  if (gap_axis >= 0 && gap_axis < 3) {
+  if (gaps == 1 && lo[gap_axis] - hi[gap_axis] <=
+                       kTouchingGapFraction * std::min(a.size[gap_axis], b.size[gap_axis])) {
     Eigen::Vector3d size = hi - lo;
     size[gap_axis] = 0.0;
     return {0.5 * (lo + hi), size};

@@ -140,15 +140,15 @@ CategorySpec ParseCategorySpec(const std::string& json_text, const std::string& 
     }
     if (node.contains("round")) {
       const std::string field = Field("types", i, "round");
+      const std::string solids = "cylinder_x, cylinder_y, cylinder_z, ellipsoid";
       if (!node["round"].is_array()) {
-        throw InputError(origin, field, "expected an array of cylinder_x, cylinder_y, cylinder_z, ellipsoid");
+        throw InputError(origin, field, "expected an array of " + solids);
       }
       for (const json& name : node["round"]) {
         ProxyShape shape;
         if (!name.is_string() || !ProxyShapeFromString(name.get<std::string>(), &shape) ||
             shape == ProxyShape::kBox) {
-          throw InputError(origin, field,
-                           name.dump() + " is not a round solid (cylinder_x, cylinder_y, cylinder_z, ellipsoid)");
+          throw InputError(origin, field, name.dump() + " is not a round solid (" + solids + ")");
         }
         if (std::find(type.round.begin(), type.round.end(), shape) == type.round.end()) {
           type.round.push_back(shape);

@@ -159,7 +159,7 @@ std::vector<int> ProcessingOrder(const CategorySpec& spec, const ImageObject& ob
 struct LiftProblem {
   Eigen::Matrix<double, 3, 4> m;
   std::vector<SupportLine> lines;
-  int hexagon_lines = 0;
+  int rms_lines = 0;      // the first lines, which the RMS counts: the hexagon's, or all
   LiftGauge gauge;
   std::vector<Eigen::Vector3d> unit_points = internal::UnitBoxCorners();  // the solid
   int thin_axis = -1;     // >= 0: tie the other two sizes
@@ -168,14 +168,14 @@ struct LiftProblem {
   int unseen_reference = -1;
 };
 
-// RMS of the first `lift.hexagon_lines` support residuals of the solid at p (pixels).
+// RMS of the first `lift.rms_lines` support residuals of the solid at p (pixels).
 double SupportRms(const LiftProblem& lift, const double* p) {
   std::vector<double> residuals(lift.lines.size());
   internal::LiftSupportCost cost(lift.m, lift.lines, lift.gauge, lift.unit_points);
   cost.Evaluate(p, residuals.data());
   double sum = 0.0;
-  for (int e = 0; e < lift.hexagon_lines; ++e) sum += residuals[e] * residuals[e];
-  return lift.hexagon_lines > 0 ? std::sqrt(sum / lift.hexagon_lines) : 0.0;
+  for (int e = 0; e < lift.rms_lines; ++e) sum += residuals[e] * residuals[e];
+  return lift.rms_lines > 0 ? std::sqrt(sum / lift.rms_lines) : 0.0;
 }
 
 // Fits the box; returns the RMS of the hexagon-line residuals (pixels).
@@ -340,7 +340,7 @@ LiftProblem MakeLiftProblem(const LiftContext& c, const Silhouette& s, const Lif
   lift.m = c.m;
   lift.gauge = gauge;
   for (const auto& edge : s.edges) lift.lines.push_back({edge.outward_normal, edge.offset, 1.0});
-  lift.hexagon_lines = static_cast<int>(lift.lines.size());
+  lift.rms_lines = static_cast<int>(lift.lines.size());
   for (int d = 0; d < kUniformDirections; ++d) {
     const double angle = 2.0 * kPi * d / kUniformDirections;
     const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
@@ -546,7 +546,7 @@ void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& sil
   LiftProblem outline;
   outline.m = c.m;
   outline.lines = OutlineLines(s.hull);
-  outline.hexagon_lines = static_cast<int>(outline.lines.size());
+  outline.rms_lines = static_cast<int>(outline.lines.size());
   outline.gauge = gauge;
   const double box_iou = OutlineIoU(c, outline, p, silhouette);
   result->shape = ProxyShape::kBox;
@@ -579,6 +579,7 @@ void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& sil
   for (const auto& [shape, taper] : candidates) {
     LiftProblem round = outline;
     round.unit_points = RoundShapePoints(shape, taper);
+    // A cylinder's cross-section, an ellipsoid's horizontal sizes, weakly tied.
     round.round_axis = shape == ProxyShape::kCylinderX   ? 0
                        : shape == ProxyShape::kCylinderY ? 1
                                                          : 2;
