@@ -236,6 +236,7 @@ struct ComposedComponent {
   int source = 0;             // index into Composition::sources (0 = the base)
   int component = -1;         // index in that source's components
   Cuboid proxy;               // its source proxy, in the base frame
+  ProxyShape shape = ProxyShape::kBox;  // the solid the proxy bounds (Component::proxy_shape)
   std::vector<Slot> slots;
   int block = -1;             // the conjoin parameter block (symmetric pairs share one)
   bool mirrored = false;      // uses its block's t mirrored in x = 0

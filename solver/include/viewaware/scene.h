@@ -56,6 +56,7 @@ struct Component {
   Eigen::Vector3d major_color_lab = Eigen::Vector3d::Zero();  // CIE L*a*b*
   double major_color_share = 0.0;  // fraction of visible pixels in the dominant cluster
   std::optional<Cuboid> proxy;     // P_i, filled by proxy fitting
+  ProxyShape proxy_shape = ProxyShape::kBox;  // the solid P_i bounds (ProxyInit::shape)
 
   std::string name() const;  // "type#instance"
 };

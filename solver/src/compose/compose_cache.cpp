@@ -19,7 +19,7 @@ namespace viewaware {
 namespace internal {
 namespace {
 
-constexpr const char* kFitFormat = "viewaware-compose-fit/3";
+constexpr const char* kFitFormat = "viewaware-compose-fit/4";
 constexpr const char* kThemeFormat = "viewaware-compose-theme/1";
 
 // Two FNV-1a 64 lanes with different offsets: a 128-bit key. Each value is added with its
@@ -288,6 +288,9 @@ std::optional<CachedFit> ReadFitCache(const std::string& dir, const std::string&
       proxy.center = Vec3(c.at("proxy").at("center"));
       proxy.size = Vec3(c.at("proxy").at("size"));
       fit.proxies.push_back(proxy);
+      ProxyShape shape = ProxyShape::kBox;
+      if (!ProxyShapeFromString(c.at("proxy").at("shape").get<std::string>(), &shape)) return std::nullopt;
+      fit.shapes.push_back(shape);
       fit.major_colors.push_back({Vec3(c.at("major_color_rgb")), Vec3(c.at("major_color_lab"))});
       fit.major_color_shares.push_back(c.at("major_color_share").get<double>());
       // Every component's texture, or none of them.
@@ -316,7 +319,8 @@ bool WriteFitCache(const std::string& dir, const std::string& key, const Compose
     if (!component.proxy) return false;
     nlohmann::json entry = {{"name", component.name()},
                             {"proxy", {{"center", Vec(component.proxy->center)},
-                                       {"size", Vec(component.proxy->size)}}},
+                                       {"size", Vec(component.proxy->size)},
+                                       {"shape", ToString(component.proxy_shape)}}},
                             {"major_color_rgb", Vec(component.major_color_rgb)},
                             {"major_color_lab", Vec(component.major_color_lab)},
                             {"major_color_share", component.major_color_share}};
@@ -360,6 +364,7 @@ void RestoreFit(const CachedFit& fit, bool textures, const SceneOptions& scene, 
   for (size_t k = 0; k < object->components.size(); ++k) {
     Component& component = object->components[k];
     component.proxy = fit.proxies[k];
+    component.proxy_shape = fit.shapes[k];
     component.major_color_rgb = fit.major_colors[k][0];
     component.major_color_lab = fit.major_colors[k][1];
     component.major_color_share = fit.major_color_shares[k];

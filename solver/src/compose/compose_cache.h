@@ -43,6 +43,7 @@ std::string ThemeCacheKey(const AnnotationBytes& bytes, const CategorySpec& spec
 struct CachedFit {
   Camera camera;
   std::vector<Cuboid> proxies;  // per component, in component order
+  std::vector<ProxyShape> shapes;  // the solid each proxy bounds
   std::vector<std::array<Eigen::Vector3d, 2>> major_colors;  // rgb, lab
   std::vector<double> major_color_shares;
   // Per component: RGB of every pixel of its mask; empty for an entry without textures

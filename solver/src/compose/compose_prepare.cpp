@@ -317,6 +317,7 @@ Composition PrepareComposition(const ComposeSpec& spec, const ComposeOptions& op
     composed.source = source;
     composed.component = index;
     composed.proxy = *component.proxy;  // identity into the base frame (compose.h)
+    composed.shape = component.proxy_shape;
     composed.slots = SlotsOf(category, object, index);
     composition.components.push_back(std::move(composed));
   };

@@ -382,10 +382,15 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
       const bool corners_seen = ProjectedCorners(part, camera, base_camera, &corners_from, &corners_to);
       // An upright part (at least half as tall as its narrower side: a leg, a pole, a back, a
       // robot's head) keeps its vertical axis; a flat one (a seat, a wing, a lid), whose axis
-      // is short in the image and says little of its turn, follows its corners.
+      // is short in the image and says little of its turn, follows its corners. A part round
+      // about the vertical (a lamp's flat base disc, a cup's lid) keeps it too, however flat:
+      // turning it about z changes nothing of it, so its corners' turn is no turn of its image,
+      // and its axis is measured over its width, not its height.
       const Cuboid& box = part.proxy;
-      const bool upright = box.size.z() >= kUprightHeightRatio * std::min(box.size.x(), box.size.y());
-      const Vector3d half_up(0.0, 0.0, 0.5 * box.size.z());
+      const bool round_about_z = part.shape == ProxyShape::kCylinderZ || part.shape == ProxyShape::kEllipsoid;
+      const bool upright = round_about_z ||
+                           box.size.z() >= kUprightHeightRatio * std::min(box.size.x(), box.size.y());
+      const Vector3d half_up(0.0, 0.0, 0.5 * (round_about_z ? box.size.maxCoeff() : box.size.z()));
       const Vector2d up_from = camera.Project(box.center + half_up) - camera.Project(box.center - half_up);
       const Vector2d up_to = base_camera.Project(internal::TransformPoint(part, box.center + half_up)) -
                              base_camera.Project(internal::TransformPoint(part, box.center - half_up));

@@ -374,6 +374,7 @@ bool FitPinhole(const ProxyFitOptions& options, const Camera& camera, ImageObjec
   if (!summary->solve.IsSolutionUsable()) return false;
   for (size_t i = 0; i < object->components.size(); ++i) {
     object->components[i].proxy = internal::CuboidFromParameters(p.parameters[i].data());
+    object->components[i].proxy_shape = summary->init[i].shape;
   }
   return true;
 }

@@ -533,6 +533,42 @@ TEST_CASE("an upright part's vertical axis stays vertical under the moment-match
         doctest::Approx(std::abs(corners.leftCols<2>().determinant())).epsilon(1e-9));
 }
 
+TEST_CASE("a flat part round about z keeps its vertical axis; a flat box follows its corners") {
+  // A lamp's base disc (0.6 wide, 0.05 high) seen 80 degrees round. As a box it is flat, so its
+  // corners' turn sets A's orthogonal part and its rim swings off the bottom of its outline;
+  // as a cylinder_z its corners' turn is no turn of its image (turning it about z changes
+  // nothing), so A takes its vertical axis onto the base's, measured over its width.
+  const Camera base_camera = LookAtCamera(Vector3d(0, -10, 4), Vector3d(0, 0, 0.3), 800, 640, 480);
+  const Camera other = LookAtCamera(Vector3d(9.85, -1.74, 4), Vector3d(0, 0, 0.3), 800, 640, 480);
+  const Cuboid disc{Vector3d(0.1, 0.2, 0.025), Vector3d(0.6, 0.6, 0.05)};
+  const auto base = BoxSource(base_camera, {BoxComponent("pole", Cuboid{Vector3d(0.1, 0.2, 0.5), Vector3d(0.05, 0.05, 0.9)}, base_camera, 50)});
+  const auto source = BoxSource(other, {BoxComponent("base", disc, other, 200)});
+  const Vector3d half_up(0, 0, 0.3);
+  const Vector2d up_from = other.Project(disc.center + half_up) - other.Project(disc.center - half_up);
+  const Vector2d up_to = base_camera.Project(disc.center + half_up) - base_camera.Project(disc.center - half_up);
+  auto vertical_cosine = [&](ProxyShape shape) {
+    Composition c;
+    c.base_camera = base_camera;
+    c.sources = {base, source};
+    ComposedComponent part;
+    part.name = "base#1";
+    part.type = "base";
+    part.source = 1;
+    part.component = 0;
+    part.proxy = part.conjoined = disc;
+    part.shape = shape;
+    c.components = {part};
+    WarpComponents(ComposeOptions(), &c);
+    const Vector2d mapped = c.components[0].affine.leftCols<2>() * up_from;
+    return mapped.dot(up_to) / (mapped.norm() * up_to.norm());
+  };
+  const double round = vertical_cosine(ProxyShape::kCylinderZ), box = vertical_cosine(ProxyShape::kBox);
+  MESSAGE("the disc's vertical axis after A: cos " << round << " (cylinder_z), " << box << " (box)");
+  CHECK(round > 0.9999);
+  CHECK(box < 0.999);
+  CHECK(vertical_cosine(ProxyShape::kEllipsoid) > 0.9999);
+}
+
 TEST_CASE("a thin leg seen from 45 degrees round keeps its width: moments, not least squares") {
   // A square-section leg, face-on in the base camera and seen along its diagonal in its own.
   // Its outline is sqrt(2) wider in its own image. The least-squares fit regresses the width

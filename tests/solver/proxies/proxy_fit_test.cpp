@@ -128,12 +128,17 @@ TEST_CASE("proxy_fit: each constraint's residual by hand on two cuboids") {
   CHECK(Residuals(internal::GlobReflectionCost::Create(0, 1.0),
                   {Params(testing::Box(0.1, 0.3, 0.5, 1, 1, 1))})[0] == doctest::Approx(0.1));
   // Symmetry in yz: (0.2, -0.2, 0.2) mirrored is (-0.2, -0.2, 0.2); partner at x = -0.21.
+  // Mirrored boxes are the same size too: the partner 0.02 longer in y, 0.03 shorter in z.
   const auto sym = Residuals(internal::SymmetryCost::Create(0, 1.0),
                              {Params(testing::Box(0.2, -0.2, 0.2, 0.1, 0.1, 0.1)),
-                              Params(testing::Box(-0.21, -0.2, 0.25, 0.1, 0.1, 0.1))});
+                              Params(testing::Box(-0.21, -0.2, 0.25, 0.1, 0.12, 0.07))});
+  REQUIRE(sym.size() == 6);
   CHECK(sym[0] == doctest::Approx(0.01));
   CHECK(sym[1] == doctest::Approx(0.0).scale(1.0));
   CHECK(sym[2] == doctest::Approx(-0.05));
+  CHECK(sym[3] == doctest::Approx(0.0).scale(1.0));
+  CHECK(sym[4] == doctest::Approx(-0.02));
+  CHECK(sym[5] == doctest::Approx(0.03));
   // Side along +y: a handle whose min-y face is at 0.26 beside a body whose max-y face is 0.25.
   const Cuboid body = testing::Box(0.0, 0.0, 0.5, 0.5, 0.5, 1.0);
   const Cuboid handle = testing::Box(0.0, 0.31, 0.5, 0.04, 0.1, 0.3);
