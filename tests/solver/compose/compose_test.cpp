@@ -367,6 +367,25 @@ std::shared_ptr<ComposeSource> BoxSource(const Camera& camera, std::vector<Compo
   return source;
 }
 
+// A composition of one part: `source`'s first component (its proxy `proxy`, a `shape`),
+// named type#1, to be seen by `base_camera` beside `base`.
+Composition OnePartComposition(const Camera& base_camera, std::shared_ptr<ComposeSource> base,
+                               std::shared_ptr<ComposeSource> source, const std::string& type,
+                               const Cuboid& proxy, ProxyShape shape = ProxyShape::kBox) {
+  Composition c;
+  c.base_camera = base_camera;
+  c.sources = {std::move(base), std::move(source)};
+  ComposedComponent part;
+  part.name = type + "#1";
+  part.type = type;
+  part.source = 1;
+  part.component = 0;
+  part.proxy = part.conjoined = proxy;
+  part.shape = shape;
+  c.components = {part};
+  return c;
+}
+
 TEST_CASE("layering: where two proxies overlap in the image the nearer one is painted over") {
   // A body box and a "handle" deep along the view axis, in front of its right part: the
   // handle's centre lies beyond the body's (10.5 against 10 from the camera), but over most
@@ -547,17 +566,7 @@ TEST_CASE("a flat part round about z keeps its vertical axis; a flat box follows
   const Vector2d up_from = other.Project(disc.center + half_up) - other.Project(disc.center - half_up);
   const Vector2d up_to = base_camera.Project(disc.center + half_up) - base_camera.Project(disc.center - half_up);
   auto vertical_cosine = [&](ProxyShape shape) {
-    Composition c;
-    c.base_camera = base_camera;
-    c.sources = {base, source};
-    ComposedComponent part;
-    part.name = "base#1";
-    part.type = "base";
-    part.source = 1;
-    part.component = 0;
-    part.proxy = part.conjoined = disc;
-    part.shape = shape;
-    c.components = {part};
+    Composition c = OnePartComposition(base_camera, base, source, "base", disc, shape);
     WarpComponents(ComposeOptions(), &c);
     const Vector2d mapped = c.components[0].affine.leftCols<2>() * up_from;
     return mapped.dot(up_to) / (mapped.norm() * up_to.norm());
@@ -581,16 +590,7 @@ TEST_CASE("a thin leg seen from 45 degrees round keeps its width: moments, not l
   const auto base = BoxSource(base_camera, {BoxComponent("host", host_box, base_camera, 50)});
   const auto source = BoxSource(other, {BoxComponent("leg", leg, other, 200)});
   const Image truth = BoxComponent("leg", leg, base_camera, 200).mask;
-  Composition c;
-  c.base_camera = base_camera;
-  c.sources = {base, source};
-  ComposedComponent part;
-  part.name = "leg#1";
-  part.type = "leg";
-  part.source = 1;
-  part.component = 0;
-  part.proxy = part.conjoined = leg;
-  c.components = {part};
+  Composition c = OnePartComposition(base_camera, base, source, "leg", leg);
   auto iou = [&](WarpModel warp) {
     ComposeOptions options;
     options.warp = warp;
