@@ -552,7 +552,7 @@ TEST_CASE("an upright part's vertical axis stays vertical under the moment-match
         doctest::Approx(std::abs(corners.leftCols<2>().determinant())).epsilon(1e-9));
 }
 
-TEST_CASE("a flat part round about z keeps its vertical axis; a flat box follows its corners") {
+TEST_CASE("a flat part round about z keeps its vertical axis, a flat box follows its corners") {
   // A lamp's base disc (0.6 wide, 0.05 high) seen 80 degrees round. As a box it is flat, so its
   // corners' turn sets A's orthogonal part and its rim swings off the bottom of its outline;
   // as a cylinder_z its corners' turn is no turn of its image (turning it about z changes
