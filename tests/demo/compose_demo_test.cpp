@@ -338,6 +338,29 @@ TEST_CASE("evaluate-compose through the fit cache: a warm run fits nothing, ever
   CHECK(cold.direct.pixel_error_median == warm.direct.pixel_error_median);
 }
 
+TEST_CASE("the default demo's 15 compose cases meet the compositing targets") {
+  // What `scripts/demo.sh` prints and the compositing issue asks, guarded: view-aware
+  // iou_median >= 0.85 and >= direct + 0.15, component_iou_median >= 0.7, contact gap <= 1 px,
+  // with the paper's weights. A change to calibration, fitting, conjoin or warps that costs
+  // the composites fails here, with the figures (about 7 s: the whole demo and 44 fits).
+  const std::string dir = FreshDir("compose_targets_" + std::to_string(::getpid()));
+  DemoOptions demo;
+  demo.compose_cases = true;
+  GenerateDemoDataset(demo, dir);
+  const ComposeDirectoryEvaluation e = EvaluateComposeDirectory(dir, ComposeEvaluationOptions());
+  MESSAGE("view-aware iou_median " << e.view_aware.iou_median << ", component "
+                                  << e.view_aware.component_iou_median << ", gap "
+                                  << e.view_aware.contact_gap_px_median << " px; direct "
+                                  << e.direct.iou_median);
+  CHECK(e.cases.size() == 15);
+  for (const ComposeCaseEvaluation& c : e.cases) CHECK_MESSAGE(c.error.empty(), c.spec, ": ", c.error);
+  CHECK(e.view_aware.iou_median >= 0.85);
+  CHECK(e.view_aware.iou_median >= e.direct.iou_median + 0.15);
+  CHECK(e.view_aware.component_iou_median >= 0.7);
+  CHECK(e.view_aware.contact_gap_px_median <= 1.0);
+  fs::remove_all(dir);
+}
+
 // Counts the iterations of the solves it observes; sets `cancel` at iteration `at` (-1: never).
 class CancelAt : public SolverObserver {
  public:
