@@ -534,6 +534,21 @@ TEST_CASE("compose --warp: moments by default, the paper's least squares on requ
   REQUIRE_MESSAGE(run.exit_code == 0, run.err);
   const nlohmann::json moments = nlohmann::json::parse(run.out);
   CHECK(moments["warp"] == "moments");
+  // Each component's proxy says which solid it bounds: the base's seat, as `fit` says.
+  const nlohmann::json spec_doc = nlohmann::json::parse(ReadFileToString(spec));
+  const Run fit = RunCli("fit " + ComposeDir() + "/chair/composites/" + spec_doc["base"].get<std::string>() + " --json");
+  REQUIRE_MESSAGE(fit.exit_code == 0, fit.err);
+  std::string fitted_seat;
+  const nlohmann::json fit_doc = nlohmann::json::parse(fit.out);
+  for (const auto& c : fit_doc["cuboids"]) {
+    if (c["component"] == "seat#1") fitted_seat = c["shape"].get<std::string>();
+  }
+  for (const auto& c : moments["components"]) {
+    ProxyShape shape = ProxyShape::kBox;
+    CHECK(ProxyShapeFromString(c["shape"].get<std::string>(), &shape));
+    if (c["component"] == "seat#1") CHECK(c["shape"] == fitted_seat);
+  }
+  CHECK(!fitted_seat.empty());
   run = RunCli("compose " + spec + " --out " + out + "/l.png --json --no-colour --warp least-squares");
   REQUIRE_MESSAGE(run.exit_code == 0, run.err);
   const nlohmann::json least_squares = nlohmann::json::parse(run.out);

@@ -90,7 +90,8 @@ bool ParseConjoinWeights(const std::string& text, ConjoinWeights* weights, std::
 //   in the source camera onto the transformed proxy's outline in the base camera, matched by
 //   their area moments (centroid and second moments); the orthogonal part (a rotation, or a
 //   reflection when the view turns a part's other side towards the base camera) keeps an
-//   upright part's vertical axis vertical (a proxy at least half as tall as its narrower side),
+//   upright part's vertical axis vertical (a proxy at least half as tall as its narrower side,
+//   or a cylinder_z or ellipsoid of round cross-section however flat: ComposedComponent::shape),
 //   else follows the corners' correspondence (FitMomentAffine).
 // - kLeastSquares: the paper's least-squares affine on the reference points and the proxy's
 //   corners (FitAffine with corner_weight and similarity_spread_px). Where the view turns a

@@ -69,6 +69,9 @@ struct ProxyFitOptions {
   bool glob_reflection = true;
   bool on_ground = true;
   bool symmetry = true;
+  // Symmetry ties the pair's sizes as well as its mirrored centres (the default: a mirrored
+  // box keeps its size); false: the paper's Eq. (1), the centres alone (proxy_costs.h).
+  bool symmetric_sizes = true;
   bool on = true;
   bool side = true;
   int max_iterations = 200;                   // LM iterations
@@ -102,7 +105,9 @@ struct ProxyFitSummary {
   std::string BriefReport() const;
 };
 
-// Fills Component::proxy of every component of *object with its structure-aware cuboid.
+// Fills Component::proxy of every component of *object with its structure-aware cuboid, and
+// Component::proxy_shape with the solid its initial cuboid was lifted as (ProxyInit::shape;
+// kBox for every component when ProxyFitOptions::initial gives the cuboids).
 // Bad options ("ProxyFitOptions: ...") or input (too small a silhouette, an unknown category)
 // leave the proxies untouched, run no solve and explain in summary->message; returns
 // IsSolutionUsable(). A camera with a lens's distortion (a calibration with

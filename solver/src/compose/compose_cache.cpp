@@ -140,7 +140,7 @@ void AddFit(Hasher* h, const ProxyFitOptions& o) {
     h->Add(v);
   }
   h->Add(static_cast<int>(o.fit_coordinates));
-  for (bool v : {o.glob_reflection, o.on_ground, o.symmetry, o.on, o.side}) h->Add(v);
+  for (bool v : {o.glob_reflection, o.on_ground, o.symmetry, o.symmetric_sizes, o.on, o.side}) h->Add(v);
   h->Add(o.max_iterations);
   h->Add(o.init.max_sides);
   h->Add(o.init.max_iterations);

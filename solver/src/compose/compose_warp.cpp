@@ -31,6 +31,10 @@ constexpr double kUprightHeightRatio = 0.5;
 // The vertical axis's projected length, in units of the outline's spread along it, below
 // which it is too short to set an upright part's turn (on the demo's cases it is 1.5-3.5).
 constexpr double kMinWhitenedUpLength = 0.2;
+// A cylinder_z or ellipsoid proxy is round about z when its x and y sizes are within this
+// ratio (an oval one turns in the image as it turns about z; the demo's round parts are
+// within 1.02).
+constexpr double kRoundSectionRatio = 1.15;
 
 struct Box2d {
   Vector2d lo, hi;
@@ -383,11 +387,17 @@ void WarpComponents(const ComposeOptions& options, Composition* composition) {
       // An upright part (at least half as tall as its narrower side: a leg, a pole, a back, a
       // robot's head) keeps its vertical axis; a flat one (a seat, a wing, a lid), whose axis
       // is short in the image and says little of its turn, follows its corners. A part round
-      // about the vertical (a lamp's flat base disc, a cup's lid) keeps it too, however flat:
-      // turning it about z changes nothing of it, so its corners' turn is no turn of its image,
-      // and its axis is measured over its width, not its height.
+      // about the vertical (a lamp's flat base disc, a cup's lid: a cylinder_z or an ellipsoid
+      // with a round cross-section) keeps it too, however flat: turning it about z changes
+      // nothing of it, so its corners' turn is no turn of its image. Its axis is measured over
+      // the larger of its height and width: only its direction in each image matters, which a
+      // round part shows unless it is seen straight down its axis (the whitened-length check of
+      // FitMomentAffine then still hands it to the corners).
       const Cuboid& box = part.proxy;
-      const bool round_about_z = part.shape == ProxyShape::kCylinderZ || part.shape == ProxyShape::kEllipsoid;
+      const bool round_section = std::max(box.size.x(), box.size.y()) <=
+                                 kRoundSectionRatio * std::min(box.size.x(), box.size.y());
+      const bool round_about_z =
+          round_section && (part.shape == ProxyShape::kCylinderZ || part.shape == ProxyShape::kEllipsoid);
       const bool upright = round_about_z ||
                            box.size.z() >= kUprightHeightRatio * std::min(box.size.x(), box.size.y());
       const Vector3d half_up(0.0, 0.0, 0.5 * (round_about_z ? box.size.maxCoeff() : box.size.z()));

@@ -130,30 +130,35 @@ struct OnGroundCost {
 };
 
 // Symmetry(i, j, p): sqrt(wp) (rf(c_i, p) - c_j), p a coordinate plane through the origin,
-// and sqrt(wp) (l_i - l_j). The paper's Eq. (1) writes the centres' term alone, but its text
-// asks for "the cuboids to be of reflectional symmetry": an axis-aligned box mirrored in a
-// coordinate plane keeps its size, so the pair's sizes are tied too (world units, as the
-// centres). Without it a pair seen unequally (a wing edge-on, a leg half hidden) keeps
-// unequal boxes: the demo's toy-plane wings' median |log size error| was 0.85, now 0.47.
+// and with `sizes` sqrt(wp) (l_i - l_j) (ProxyFitOptions::symmetric_sizes). Deviation: the
+// paper's Eq. (1) and its explanation tie the centres alone; its text asks for "the cuboids
+// to be of reflectional symmetry", and an axis-aligned box mirrored in a coordinate plane
+// keeps its size, so by default the pair's sizes are tied too (world units, as the centres).
+// Without it a pair seen unequally (a wing edge-on, a leg half hidden) keeps unequal boxes:
+// the demo's toy-plane wings' median |log size error| 0.85, with it 0.47.
 struct SymmetryCost {
-  SymmetryCost(int normal_axis, double sqrt_weight)
-      : axis_(normal_axis), sqrt_weight_(sqrt_weight) {}
+  SymmetryCost(int normal_axis, double sqrt_weight, bool sizes)
+      : axis_(normal_axis), sqrt_weight_(sqrt_weight), sizes_(sizes) {}
   template <typename T>
   bool operator()(const T* cuboid_i, const T* cuboid_j, T* residuals) const {
     for (int a = 0; a < 3; ++a) {
       const T reflected = a == axis_ ? -cuboid_i[a] : cuboid_i[a];
       residuals[a] = T(sqrt_weight_) * (reflected - cuboid_j[a]);
-      residuals[3 + a] = T(sqrt_weight_) * (exp(cuboid_i[3 + a]) - exp(cuboid_j[3 + a]));
+      if (sizes_) residuals[3 + a] = T(sqrt_weight_) * (exp(cuboid_i[3 + a]) - exp(cuboid_j[3 + a]));
     }
     return true;
   }
-  static ceres::CostFunction* Create(int normal_axis, double sqrt_weight) {
-    return new ceres::AutoDiffCostFunction<SymmetryCost, 6, kCuboidParameters,
-                                           kCuboidParameters>(
-        new SymmetryCost(normal_axis, sqrt_weight));
+  // 6 residuals with `sizes` (centres, then sizes), else the paper's 3.
+  static ceres::CostFunction* Create(int normal_axis, double sqrt_weight, bool sizes = true) {
+    auto* functor = new SymmetryCost(normal_axis, sqrt_weight, sizes);
+    if (!sizes) {
+      return new ceres::AutoDiffCostFunction<SymmetryCost, 3, kCuboidParameters, kCuboidParameters>(functor);
+    }
+    return new ceres::AutoDiffCostFunction<SymmetryCost, 6, kCuboidParameters, kCuboidParameters>(functor);
   }
   int axis_;
   double sqrt_weight_;
+  bool sizes_;
 };
 
 // On(i, j): sqrt(wp) dist(bc_i, tp_j): bottom-face centre of i to the top plane of j.

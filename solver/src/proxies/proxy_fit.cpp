@@ -20,7 +20,8 @@
 // - GlobReflection uses the yz plane (x = 0), as the paper's chair example does.
 // - Symmetry between instances of one type: each instance is paired with the other instance
 //   whose mirrored centre (initial cuboids) is nearest; each unordered pair once. Between two
-//   types: each a-instance with its nearest mirrored b-instance.
+//   types: each a-instance with its nearest mirrored b-instance. Deviation: the pair's sizes
+//   are tied too (ProxyFitOptions::symmetric_sizes; SymmetryCost in proxy_costs.h).
 // - On(a, b) with several b instances (a seat on four legs): one residual per (a, b_instance).
 // - Side(a, b): the facing side faces (x or y, never z) are chosen once from the initial
 //   cuboids: the horizontal axis along which the two boxes are most separated (gap minus
@@ -288,7 +289,7 @@ void AddUnaryTerm(const ProxyFitOptions& options, const CategorySpec& spec,
 // cuboids); between instances of one type, each unordered pair once.
 void AddSymmetryPairs(const PairwiseConstraint& pair, const std::vector<int>& as,
                       const std::vector<int>& bs, const std::vector<Cuboid>& initial,
-                      StructureAwareProblem* p) {
+                      bool sizes, StructureAwareProblem* p) {
   const int axis = PlaneNormalAxis(pair.plane);
   std::vector<std::pair<int, int>> added;
   for (int i : as) {
@@ -308,7 +309,7 @@ void AddSymmetryPairs(const PairwiseConstraint& pair, const std::vector<int>& as
     const std::pair<int, int> key{std::min(i, best), std::max(i, best)};
     if (pair.a == pair.b && std::find(added.begin(), added.end(), key) != added.end()) continue;
     added.push_back(key);
-    p->AddPair(internal::SymmetryCost::Create(axis, p->sqrt_wp), i, best, "Symmetry");
+    p->AddPair(internal::SymmetryCost::Create(axis, p->sqrt_wp, sizes), i, best, "Symmetry");
   }
 }
 
@@ -321,7 +322,7 @@ void AddPairTerm(const ProxyFitOptions& options, const CategorySpec& spec,
     const std::vector<int> as = internal::ComponentsOfType(object, pair.a);
     const std::vector<int> bs = internal::ComponentsOfType(object, pair.b);
     if (pair.constraint == ConstraintType::kSymmetry && options.symmetry) {
-      AddSymmetryPairs(pair, as, bs, initial, p);
+      AddSymmetryPairs(pair, as, bs, initial, options.symmetric_sizes, p);
       continue;
     }
     const bool on = pair.constraint == ConstraintType::kOn && options.on;

@@ -555,27 +555,34 @@ TEST_CASE("an upright part's vertical axis stays vertical under the moment-match
 TEST_CASE("a flat part round about z keeps its vertical axis, a flat box follows its corners") {
   // A lamp's base disc (0.6 wide, 0.05 high) seen 80 degrees round. As a box it is flat, so its
   // corners' turn sets A's orthogonal part and its rim swings off the bottom of its outline;
-  // as a cylinder_z its corners' turn is no turn of its image (turning it about z changes
-  // nothing), so A takes its vertical axis onto the base's, measured over its width.
+  // as a cylinder_z (or an ellipsoid) its corners' turn is no turn of its image (turning it
+  // about z changes nothing), so A takes its vertical axis onto the base's. An oval one
+  // (0.6 by 0.3) does turn in the image as it turns about z: its corners decide again.
   const Camera base_camera = LookAtCamera(Vector3d(0, -10, 4), Vector3d(0, 0, 0.3), 800, 640, 480);
   const Camera other = LookAtCamera(Vector3d(9.85, -1.74, 4), Vector3d(0, 0, 0.3), 800, 640, 480);
   const Cuboid disc{Vector3d(0.1, 0.2, 0.025), Vector3d(0.6, 0.6, 0.05)};
+  const Cuboid oval{Vector3d(0.1, 0.2, 0.025), Vector3d(0.6, 0.3, 0.05)};
   const auto base = BoxSource(base_camera, {BoxComponent("pole", Cuboid{Vector3d(0.1, 0.2, 0.5), Vector3d(0.05, 0.05, 0.9)}, base_camera, 50)});
-  const auto source = BoxSource(other, {BoxComponent("base", disc, other, 200)});
   const Vector3d half_up(0, 0, 0.3);
   const Vector2d up_from = other.Project(disc.center + half_up) - other.Project(disc.center - half_up);
   const Vector2d up_to = base_camera.Project(disc.center + half_up) - base_camera.Project(disc.center - half_up);
-  auto vertical_cosine = [&](ProxyShape shape) {
-    Composition c = OnePartComposition(base_camera, base, source, "base", disc, shape);
+  auto vertical_cosine = [&](const Cuboid& proxy, ProxyShape shape) {
+    const auto source = BoxSource(other, {BoxComponent("base", proxy, other, 200)});
+    Composition c = OnePartComposition(base_camera, base, source, "base", proxy, shape);
     WarpComponents(ComposeOptions(), &c);
     const Vector2d mapped = c.components[0].affine.leftCols<2>() * up_from;
     return mapped.dot(up_to) / (mapped.norm() * up_to.norm());
   };
-  const double round = vertical_cosine(ProxyShape::kCylinderZ), box = vertical_cosine(ProxyShape::kBox);
-  MESSAGE("the disc's vertical axis after A: cos " << round << " (cylinder_z), " << box << " (box)");
+  const double round = vertical_cosine(disc, ProxyShape::kCylinderZ);
+  const double box = vertical_cosine(disc, ProxyShape::kBox);
+  const double oval_round = vertical_cosine(oval, ProxyShape::kCylinderZ);
+  MESSAGE("the disc's vertical axis after A: cos " << round << " (cylinder_z), " << box
+                                                   << " (box); the oval's " << oval_round);
   CHECK(round > 0.9999);
   CHECK(box < 0.999);
-  CHECK(vertical_cosine(ProxyShape::kEllipsoid) > 0.9999);
+  CHECK(vertical_cosine(disc, ProxyShape::kEllipsoid) > 0.9999);
+  CHECK(oval_round < 0.999);
+  CHECK(oval_round == doctest::Approx(vertical_cosine(oval, ProxyShape::kBox)));
 }
 
 TEST_CASE("a thin leg seen from 45 degrees round keeps its width: moments, not least squares") {

@@ -139,6 +139,12 @@ TEST_CASE("proxy_fit: each constraint's residual by hand on two cuboids") {
   CHECK(sym[3] == doctest::Approx(0.0).scale(1.0));
   CHECK(sym[4] == doctest::Approx(-0.02));
   CHECK(sym[5] == doctest::Approx(0.03));
+  // ProxyFitOptions::symmetric_sizes = false: the paper's Eq. (1), the centres alone.
+  const auto centres = Residuals(internal::SymmetryCost::Create(0, 1.0, false),
+                                 {Params(testing::Box(0.2, -0.2, 0.2, 0.1, 0.1, 0.1)),
+                                  Params(testing::Box(-0.21, -0.2, 0.25, 0.1, 0.12, 0.07))});
+  REQUIRE(centres.size() == 3);
+  CHECK(centres[2] == doctest::Approx(-0.05));
   // Side along +y: a handle whose min-y face is at 0.26 beside a body whose max-y face is 0.25.
   const Cuboid body = testing::Box(0.0, 0.0, 0.5, 0.5, 0.5, 1.0);
   const Cuboid handle = testing::Box(0.0, 0.31, 0.5, 0.04, 0.1, 0.3);

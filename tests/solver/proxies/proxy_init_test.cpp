@@ -171,6 +171,30 @@ TEST_CASE("proxy_init: a round part's proxy is the box around its cylinder, not 
   CHECK(std::abs(round.cuboid.min_corner().z()) < 1e-9);  // still on the ground
 }
 
+TEST_CASE("proxy_init: the fit records the solid each proxy bounds (Component::proxy_shape)") {
+  const Camera camera = testing::ChairCamera();
+  const Polygon2d drum = UprightRoundOutline(camera, 0.0, 0.0, 0.0, 0.4, 0.25, 0.25);
+  for (const auto& [round, expected] :
+       {std::pair{std::vector<ProxyShape>{ProxyShape::kCylinderZ}, ProxyShape::kCylinderZ},
+        std::pair{std::vector<ProxyShape>{}, ProxyShape::kBox}}) {
+    const CategorySpec spec = StandingSpec(round);
+    ImageObject object;
+    object.source_path = "synthetic_stand.json";
+    object.category = "stand";
+    Component component;
+    component.type = "part";
+    component.silhouette = drum;
+    component.proxy_shape = ProxyShape::kEllipsoid;  // stale: the fit overwrites it
+    object.components.push_back(component);
+    ProxyFitOptions options;
+    options.spec = &spec;
+    ProxyFitSummary summary;
+    REQUIRE_MESSAGE(FitProxies(options, camera, &object, &summary), summary.BriefReport());
+    CHECK(object.components[0].proxy_shape == expected);
+    CHECK(object.components[0].proxy_shape == summary.init[0].shape);
+  }
+}
+
 TEST_CASE("proxy_init: a cone's taper is found, and a box allowed to be round stays a box") {
   const Camera camera = testing::ChairCamera();
   const CategorySpec spec = StandingSpec({ProxyShape::kCylinderZ, ProxyShape::kEllipsoid});

@@ -110,6 +110,7 @@ ordered_json CompositionJson(const Composition& c, const ComposeOptions& options
                           {"bfs_order", part.bfs_order},
                           {"depth", part.depth},
                           {"proxy", Box(part.proxy)},
+                          {"shape", ToString(part.shape)},
                           {"conjoined", Box(part.conjoined)},
                           {"reference_points", part.reference_points_px.size()},
                           {"slots", slots}});
