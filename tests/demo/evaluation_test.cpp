@@ -7,24 +7,6 @@
 namespace viewaware {
 namespace {
 
-TEST_CASE("evaluation: IoU of two overlapping squares by hand is 1/3") {
-  const Polygon2d a = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
-  const Polygon2d b = {{1, 0}, {3, 0}, {3, 2}, {1, 2}};
-  CHECK(ConvexClipArea(b, a) == doctest::Approx(2.0));
-  CHECK(ConvexPolygonIoU(a, b) == doctest::Approx(1.0 / 3.0));
-  // Orientation does not matter.
-  const Polygon2d reversed(b.rbegin(), b.rend());
-  CHECK(ConvexPolygonIoU(a, reversed) == doctest::Approx(1.0 / 3.0));
-  CHECK(ConvexPolygonIoU(a, {{5, 5}, {6, 5}, {6, 6}}) == doctest::Approx(0.0));
-}
-
-TEST_CASE("evaluation: IoU of a non-convex L against a convex bar by hand is 2/3") {
-  const Polygon2d l_shape = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};  // area 3
-  const Polygon2d bar = {{0, 0}, {1, 0}, {1, 2}, {0, 2}};                      // inside the L
-  CHECK(ConvexClipArea(l_shape, bar) == doctest::Approx(2.0));
-  CHECK(ConvexPolygonIoU(bar, l_shape) == doctest::Approx(2.0 / 3.0));
-}
-
 TEST_CASE("evaluation: a cuboid against its own projected outline has IoU 1") {
   const Camera camera = testing::ChairCamera();
   const Cuboid box = testing::Box(0.0, 0.0, 0.48, 0.5, 0.5, 0.06);

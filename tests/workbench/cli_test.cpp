@@ -522,6 +522,19 @@ TEST_CASE("compose writes the composite, labels and JSON with the colour step's 
   CHECK(nlohmann::json::parse(run.out)["color"] == false);
 }
 
+TEST_CASE("compose and evaluate-compose --weights: a bad weight is one line and exit 2, nothing written") {
+  const std::string out = ProcessDir("cli_compose_weights");
+  const std::string spec = ComposeDir() + "/chair/composites/case_01.spec.json";
+  Run run = RunCli("compose " + spec + " --out " + out + "/w.png --weights l=-1");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "error: --weights: l: must be >= 0, got -1\n");
+  CHECK(!std::filesystem::exists(out + "/w.png"));
+  run = RunCli("evaluate-compose " + ComposeDir() + " --weights q=1");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "error: --weights: unknown weight \"q=1\"; expected c=, s=, t=, l=\n");
+  CHECK(run.out.empty());
+}
+
 TEST_CASE("compose --warp: moments by default, the paper's least squares on request, else exit 2") {
   const std::string out = ProcessDir("cli_compose_warp");
   const std::string spec = ComposeDir() + "/chair/composites/case_01.spec.json";

@@ -20,11 +20,6 @@
 
 namespace viewaware {
 
-// Area of the intersection of any simple polygon with a convex polygon (Sutherland-Hodgman,
-// whose clipped area is exact even when the subject is not convex), pixels^2.
-double ConvexClipArea(const Polygon2d& subject, const Polygon2d& convex_clip);
-// IoU of a convex polygon and a simple polygon; 0 when either has no area.
-double ConvexPolygonIoU(const Polygon2d& convex, const Polygon2d& polygon);
 // IoU of the projected cuboid's convex hull and the polygon.
 double ProjectedCuboidIoU(const Camera& camera, const Cuboid& cuboid, const Polygon2d& polygon);
 

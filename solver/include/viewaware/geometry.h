@@ -16,6 +16,12 @@ using Polygon2d = std::vector<Eigen::Vector2d>;
 // Signed area (positive when counter-clockwise in a y-up frame, i.e. clockwise on screen).
 double SignedArea(const Polygon2d& polygon);
 
+// Area of the intersection of any simple polygon with a convex polygon (Sutherland-Hodgman,
+// whose clipped area is exact even when the subject is not convex), pixels^2.
+double ConvexClipArea(const Polygon2d& subject, const Polygon2d& convex_clip);
+// IoU of a convex polygon and a simple polygon; 0 when either has no area.
+double ConvexPolygonIoU(const Polygon2d& convex, const Polygon2d& polygon);
+
 // Even-odd point-in-polygon test.
 bool PolygonContains(const Polygon2d& polygon, const Eigen::Vector2d& point);
 

@@ -16,6 +16,39 @@ double SignedArea(const Polygon2d& polygon) {
   return 0.5 * twice;
 }
 
+double ConvexClipArea(const Polygon2d& subject, const Polygon2d& convex_clip) {
+  if (subject.size() < 3 || convex_clip.size() < 3) return 0.0;
+  const double orientation = SignedArea(convex_clip) >= 0.0 ? 1.0 : -1.0;
+  Polygon2d output = subject;
+  const size_t n = convex_clip.size();
+  for (size_t i = 0; i < n && !output.empty(); ++i) {
+    const Eigen::Vector2d a = convex_clip[i], b = convex_clip[(i + 1) % n];
+    // Inside: on the left of a -> b for a positively oriented clip polygon.
+    auto side = [&](const Eigen::Vector2d& p) {
+      return orientation * ((b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x()));
+    };
+    Polygon2d input;
+    input.swap(output);
+    for (size_t k = 0; k < input.size(); ++k) {
+      const Eigen::Vector2d p = input[k], q = input[(k + 1) % input.size()];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0.0) output.push_back(p);
+      if ((sp >= 0.0) != (sq >= 0.0)) {
+        const double t = sp / (sp - sq);
+        output.push_back(p + t * (q - p));
+      }
+    }
+  }
+  return output.size() < 3 ? 0.0 : std::abs(SignedArea(output));
+}
+
+double ConvexPolygonIoU(const Polygon2d& convex, const Polygon2d& polygon) {
+  const double a = std::abs(SignedArea(convex)), b = std::abs(SignedArea(polygon));
+  if (!(a > 0.0) || !(b > 0.0)) return 0.0;
+  const double intersection = ConvexClipArea(polygon, convex);
+  return intersection / (a + b - intersection);
+}
+
 bool PolygonContains(const Polygon2d& polygon, const Eigen::Vector2d& point) {
   bool inside = false;
   const size_t n = polygon.size();

@@ -222,11 +222,8 @@ struct SupportLine {
 // its outline is the convex hull of their projections. The gauge coordinate of the parameters
 // is ignored (held constant by the caller) and computed from the gauge.
 inline std::vector<Eigen::Vector3d> UnitBoxCorners() {
-  std::vector<Eigen::Vector3d> corners;
-  for (int k = 0; k < 8; ++k) {
-    corners.emplace_back((k & 1) ? 0.5 : -0.5, (k & 2) ? 0.5 : -0.5, (k & 4) ? 0.5 : -0.5);
-  }
-  return corners;
+  const auto corners = Cuboid().Corners();  // centre 0, size 1
+  return {corners.begin(), corners.end()};
 }
 
 struct LiftSupportCost {

@@ -168,6 +168,16 @@ struct LiftProblem {
   int unseen_reference = -1;
 };
 
+bool FiniteParameters(const double* p) {
+  return std::all_of(p, p + internal::kCuboidParameters, [](double v) { return std::isfinite(v); });
+}
+
+// The axis a round solid is round about: a cylinder's, z for the ellipsoid (its horizontal
+// sizes are the ones weakly tied).
+int RoundAxis(ProxyShape shape) {
+  return shape == ProxyShape::kCylinderX ? 0 : shape == ProxyShape::kCylinderY ? 1 : 2;
+}
+
 // RMS of the first `lift.rms_lines` support residuals of the solid at p (pixels).
 double SupportRms(const LiftProblem& lift, const double* p) {
   std::vector<double> residuals(lift.lines.size());
@@ -335,19 +345,27 @@ Silhouette ApproximateSilhouette(const LiftContext& c, const CategorySpec& spec,
 
 // The lift's support lines: the hexagon's edges, then kUniformDirections evenly spaced
 // directions that keep a box from poking out between them.
+// The polygon's support lines (its extent) in `directions` even directions, each of `weight`.
+std::vector<SupportLine> EvenSupportLines(const Polygon2d& polygon, int directions, double weight) {
+  std::vector<SupportLine> lines;
+  for (int d = 0; d < directions; ++d) {
+    const double angle = 2.0 * kPi * d / directions;
+    const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
+    double support = -std::numeric_limits<double>::infinity();
+    for (const auto& v : polygon) support = std::max(support, normal.dot(v));
+    lines.push_back({normal, support, weight});
+  }
+  return lines;
+}
+
 LiftProblem MakeLiftProblem(const LiftContext& c, const Silhouette& s, const LiftGauge& gauge) {
   LiftProblem lift;
   lift.m = c.m;
   lift.gauge = gauge;
   for (const auto& edge : s.edges) lift.lines.push_back({edge.outward_normal, edge.offset, 1.0});
   lift.rms_lines = static_cast<int>(lift.lines.size());
-  for (int d = 0; d < kUniformDirections; ++d) {
-    const double angle = 2.0 * kPi * d / kUniformDirections;
-    const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
-    double support = -std::numeric_limits<double>::infinity();
-    for (const auto& v : s.polygon) support = std::max(support, normal.dot(v));
-    lift.lines.push_back({normal, support, kUniformWeight});
-  }
+  const std::vector<SupportLine> uniform = EvenSupportLines(s.polygon, kUniformDirections, kUniformWeight);
+  lift.lines.insert(lift.lines.end(), uniform.begin(), uniform.end());
   return lift;
 }
 
@@ -437,7 +455,7 @@ double LiftWithGauge(const LiftContext& c, const Silhouette& s, const LiftGauge&
       q[3 + a] += std::log(factor);
     }
     const double rms = SolveLift(lift, c.options.max_iterations, min_log_size, q);
-    if (rms < best && std::all_of(q, q + 6, [](double v) { return std::isfinite(v); })) {
+    if (rms < best && FiniteParameters(q)) {
       best = rms;
       std::copy(q, q + internal::kCuboidParameters, p);
     }
@@ -470,7 +488,7 @@ std::vector<Eigen::Vector3d> RoundShapePoints(ProxyShape shape, double taper = 1
     }
     return points;
   }
-  const int axis = shape == ProxyShape::kCylinderX ? 0 : shape == ProxyShape::kCylinderY ? 1 : 2;
+  const int axis = RoundAxis(shape);
   const double bottom = 0.5 / std::max(1.0, taper), top = bottom * taper;
   for (double end : {-0.5, 0.5}) {
     const double radius = end < 0.0 ? bottom : top;
@@ -486,29 +504,6 @@ std::vector<Eigen::Vector3d> RoundShapePoints(ProxyShape shape, double taper = 1
   return points;
 }
 
-// The part of `subject` (any simple polygon) inside `clip` (convex, positive SignedArea):
-// Sutherland-Hodgman. Its degenerate edges along the clip's boundary enclose no area, so the
-// area is exact for a concave subject too.
-Polygon2d ClipByConvex(Polygon2d subject, const Polygon2d& clip) {
-  const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() * v.y() - u.y() * v.x();
-  };
-  for (size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
-    const Eigen::Vector2d& a = clip[e];
-    const Eigen::Vector2d edge = clip[(e + 1) % clip.size()] - a;
-    Polygon2d kept;
-    for (size_t i = 0; i < subject.size(); ++i) {
-      const Eigen::Vector2d& p = subject[i];
-      const Eigen::Vector2d& q = subject[(i + 1) % subject.size()];
-      const double sp = cross(edge, p - a), sq = cross(edge, q - a);
-      if (sp >= 0.0) kept.push_back(p);
-      if ((sp >= 0.0) != (sq >= 0.0)) kept.push_back(p + (q - p) * (sp / (sp - sq)));
-    }
-    subject = std::move(kept);
-  }
-  return subject;
-}
-
 // IoU of the outline of the solid at p (its points' projections' hull) with the silhouette.
 double OutlineIoU(const LiftContext& c, const LiftProblem& lift, const double* p,
                   const Polygon2d& silhouette) {
@@ -517,24 +512,7 @@ double OutlineIoU(const LiftContext& c, const LiftProblem& lift, const double* p
   for (const Eigen::Vector3d& u : lift.unit_points) {
     projected.push_back(c.camera.Project(box.center + box.size.cwiseProduct(u)));
   }
-  const Polygon2d outline = internal::ConvexHull(projected);
-  if (outline.size() < 3) return 0.0;
-  const double inside = std::abs(SignedArea(ClipByConvex(silhouette, outline)));
-  const double both = std::abs(SignedArea(silhouette)) + std::abs(SignedArea(outline)) - inside;
-  return both > 0.0 ? inside / both : 0.0;
-}
-
-// The silhouette's convex hull as support lines in kOutlineDirections even directions.
-std::vector<SupportLine> OutlineLines(const Polygon2d& hull) {
-  std::vector<SupportLine> lines;
-  for (int d = 0; d < kOutlineDirections; ++d) {
-    const double angle = 2.0 * kPi * d / kOutlineDirections;
-    const Eigen::Vector2d normal(std::cos(angle), std::sin(angle));
-    double support = -std::numeric_limits<double>::infinity();
-    for (const auto& v : hull) support = std::max(support, normal.dot(v));
-    lines.push_back({normal, support, 1.0});
-  }
-  return lines;
+  return ConvexPolygonIoU(internal::ConvexHull(projected), silhouette);
 }
 
 // Compares the lifted box at p with the round solids lifted from it (same gauge, fitted to the
@@ -545,7 +523,7 @@ void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& sil
                  const LiftGauge& gauge, double* p, ProxyInit* result) {
   LiftProblem outline;
   outline.m = c.m;
-  outline.lines = OutlineLines(s.hull);
+  outline.lines = EvenSupportLines(s.hull, kOutlineDirections, 1.0);
   outline.rms_lines = static_cast<int>(outline.lines.size());
   outline.gauge = gauge;
   const double box_iou = OutlineIoU(c, outline, p, silhouette);
@@ -560,7 +538,7 @@ void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& sil
   double refit[internal::kCuboidParameters];
   std::copy(p, p + internal::kCuboidParameters, refit);
   SolveLift(outline, c.options.max_iterations, min_log_size, refit);
-  const bool refit_finite = std::all_of(refit, refit + 6, [](double v) { return std::isfinite(v); });
+  const bool refit_finite = FiniteParameters(refit);
   double best_iou =
       std::max(box_iou, refit_finite ? OutlineIoU(c, outline, refit, silhouette) : 0.0) + kRoundGain;
   double best[internal::kCuboidParameters];
@@ -580,13 +558,11 @@ void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& sil
     LiftProblem round = outline;
     round.unit_points = RoundShapePoints(shape, taper);
     // A cylinder's cross-section, an ellipsoid's horizontal sizes, weakly tied.
-    round.round_axis = shape == ProxyShape::kCylinderX   ? 0
-                       : shape == ProxyShape::kCylinderY ? 1
-                                                         : 2;
+    round.round_axis = RoundAxis(shape);
     double q[internal::kCuboidParameters];
     std::copy(p, p + internal::kCuboidParameters, q);
     SolveLift(round, c.options.max_iterations, min_log_size, q);
-    if (!std::all_of(q, q + 6, [](double v) { return std::isfinite(v); })) continue;
+    if (!FiniteParameters(q)) continue;
     const double iou = OutlineIoU(c, round, q, silhouette);
     if (iou > best_iou) {
       best_iou = iou;

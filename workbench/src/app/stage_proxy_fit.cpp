@@ -191,8 +191,6 @@ void OptionsUi(AppState* state) {
 
 // ---- The Parameters tab: one row per cuboid.
 
-// The "init" cell: how the initial cuboid was lifted (its words, wrapped to the column: the
-// method's name is the tooltip's), details in the tooltip.
 // How the initial cuboid was lifted, as words that wrap: the method, and the round solid
 // whose bounding box it is, if any ("hexagon cylinder z").
 std::string InitWords(const ProxyInit& init) {
@@ -202,6 +200,8 @@ std::string InitWords(const ProxyInit& init) {
   return words;
 }
 
+// The "init" cell: InitWords, wrapped to the column (the method's name is the tooltip's),
+// details in the tooltip.
 void InitCell(AppState* state, const ProxyInit* init) {
   ++state->table_cells;
   if (init == nullptr) {

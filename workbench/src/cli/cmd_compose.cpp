@@ -197,11 +197,7 @@ int RunCompose(const ComposeArgs& args) {
   options.color_options.model_path = args.color_model;
   options.calibration.distortion = args.distortion;
   options.cache_dir = ComposeCacheDir(args.cache);
-  std::string why;
-  if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.weights, &why)) {
-    std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
-    return kExitBadInput;
-  }
+  if (!ApplyWeightsArg(args.weights, &options.weights)) return kExitBadInput;
   TraceRecorder recorder;
   if (!args.trace.empty()) options.observers.push_back(&recorder);
   const ComposeSpec spec = ReadComposeSpec(args.spec);

@@ -93,11 +93,7 @@ int RunEvaluateCompose(const EvaluateComposeArgs& args) {
   ComposeEvaluationOptions options;
   options.pictures = !args.pictures.empty();
   options.compose.warp = args.warp;
-  std::string why;
-  if (!args.weights.empty() && !ParseConjoinWeights(args.weights, &options.compose.weights, &why)) {
-    std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
-    return kExitBadInput;
-  }
+  if (!ApplyWeightsArg(args.weights, &options.compose.weights)) return kExitBadInput;
   options.compose.cache_dir = ComposeCacheDir(args.cache);
   const ComposeDirectoryEvaluation evaluation = EvaluateComposeDirectory(args.dir, options);
   ReportComposeCache(options.compose.cache_dir, evaluation.disk_hits, evaluation.disk_writes);

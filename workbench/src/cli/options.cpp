@@ -90,6 +90,13 @@ void AddWarpOption(CLI::App* command, WarpModel* warp) {
       ->check(CLI::IsMember(names));
 }
 
+bool ApplyWeightsArg(const std::string& text, ConjoinWeights* weights) {
+  std::string why;
+  if (text.empty() || ParseConjoinWeights(text, weights, &why)) return true;
+  std::fprintf(stderr, "error: --weights: %s\n", why.c_str());
+  return false;
+}
+
 std::string ComposeCacheDir(const ComposeCacheArgs& args) {
   if (args.none) return "";
   return args.dir.empty() ? DefaultComposeCacheDir() : args.dir;

@@ -83,4 +83,8 @@ void ReportComposeCache(const std::string& dir, int read, int written);
 // --warp moments|least-squares (ComposeOptions::warp; CLI11 rejects any other name).
 void AddWarpOption(CLI::App* command, WarpModel* warp);
 
+// --weights "c=1,s=0.5,t=0.1,l=1" (any subset) into *weights; "" leaves them. False after
+// "error: --weights: REASON" on stderr (ParseConjoinWeights's reason).
+bool ApplyWeightsArg(const std::string& text, ConjoinWeights* weights);
+
 }  // namespace viewaware::cli
