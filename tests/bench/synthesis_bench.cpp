@@ -48,7 +48,7 @@ const std::vector<ImageObject>& Chairs() {
     DemoOptions options;
     options.category = "chair";  // 42 images (Table 2)
     GenerateDemoDataset(options, dir);
-    return LoadTrainingObjects(dir + "/chair", "", 4, nullptr);
+    return LoadTrainingObjects(dir + "/chair", {}, nullptr);
   }();
   return chairs;
 }

@@ -210,8 +210,9 @@ TEST_CASE("the fit cache entries train writes (no textures) compose the same pix
   // train's fit of the folder: every annotation written, geometry and colours only.
   FitCacheUse use;
   std::vector<std::string> warnings;
-  const std::vector<ImageObject> objects =
-      LoadTrainingObjects(DemoDir() + "/chair", "", 4, &warnings, {}, nullptr, options.cache_dir, &use);
+  TrainingFolderOptions folder;
+  folder.cache_dir = options.cache_dir;
+  const std::vector<ImageObject> objects = LoadTrainingObjects(DemoDir() + "/chair", folder, &warnings, &use);
   CHECK(use.read == 0);
   CHECK(use.written == static_cast<int>(objects.size()));
   for (const ImageObject& object : objects) {
@@ -231,7 +232,7 @@ TEST_CASE("the fit cache entries train writes (no textures) compose the same pix
   CHECK(second.composite.pixels == reference.composite.pixels);
   // And a second train reads them all, textures or not.
   FitCacheUse again;
-  LoadTrainingObjects(DemoDir() + "/chair", "", 4, &warnings, {}, nullptr, options.cache_dir, &again);
+  LoadTrainingObjects(DemoDir() + "/chair", folder, &warnings, &again);
   CHECK(again.read == static_cast<int>(objects.size()));
   CHECK(again.written == 0);
 }

@@ -4,9 +4,8 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <chrono>
 #include <string>
-#include <thread>
+#include <utility>
 #include <vector>
 
 #include "test_util.h"
@@ -33,9 +32,9 @@ const std::string& ChairDir() {
 }
 
 // LoadTrainingObjects' TrainingCancelled message, "" when it returned.
-std::string CancelledMessage(const std::atomic<bool>* cancel, std::vector<std::string>* warnings) {
+std::string CancelledMessage(const TrainingFolderOptions& options, std::vector<std::string>* warnings) {
   try {
-    LoadTrainingObjects(ChairDir(), "", 4, warnings, {}, cancel);
+    LoadTrainingObjects(ChairDir(), options, warnings);
   } catch (const TrainingCancelled& e) {
     return e.what();
   }
@@ -44,31 +43,40 @@ std::string CancelledMessage(const std::atomic<bool>* cancel, std::vector<std::s
 
 TEST_CASE("a set cancel flag stops LoadTrainingObjects before any annotation: nothing returned, why said") {
   std::atomic<bool> cancel{true};
+  TrainingFolderOptions options;
+  options.cancel = &cancel;
   std::vector<std::string> warnings;
-  CHECK(CancelledMessage(&cancel, &warnings) == ChairDir() + ": cancelled after 0 of 8 annotations");
+  CHECK(CancelledMessage(options, &warnings) == ChairDir() + ": cancelled after 0 of 8 annotations");
   CHECK(warnings.empty());
   cancel = false;
-  CHECK(LoadTrainingObjects(ChairDir(), "", 4, &warnings, {}, &cancel).size() == kChairs);
+  CHECK(LoadTrainingObjects(ChairDir(), options, &warnings).size() == kChairs);
 }
 
-TEST_CASE("cancel set while the folder is fitted stops it at the annotation in hand") {
+TEST_CASE("progress is reported before each annotation and after the last, in order") {
+  std::vector<std::pair<int, int>> reports;
+  TrainingFolderOptions options;
+  options.progress = [&](int done, int total) { reports.emplace_back(done, total); };
   std::vector<std::string> warnings;
-  const std::string dir = ChairDir();
-  const auto start = std::chrono::steady_clock::now();
-  LoadTrainingObjects(dir, "", 4, &warnings);
-  const auto full = std::chrono::steady_clock::now() - start;
-  std::atomic<bool> cancel{false};
-  std::thread canceller([&] {
-    std::this_thread::sleep_for(full / 4);
-    cancel = true;
-  });
-  const std::string message = CancelledMessage(&cancel, &warnings);
-  canceller.join();
-  const std::string prefix = ChairDir() + ": cancelled after ";
-  REQUIRE(message.rfind(prefix, 0) == 0);
-  const int done = std::stoi(message.substr(prefix.size()));
-  CHECK(done < kChairs);
-  CHECK(message == prefix + std::to_string(done) + " of 8 annotations");
+  REQUIRE(LoadTrainingObjects(ChairDir(), options, &warnings).size() == kChairs);
+  REQUIRE(reports.size() == kChairs + 1);
+  for (int i = 0; i <= kChairs; ++i) CHECK(reports[i] == std::make_pair(i, kChairs));
+}
+
+// The cancel flag is set from the progress callback: at an observable point, not after a
+// sleep, so the outcome does not depend on the machine's speed.
+TEST_CASE("cancel set while the folder is fitted stops it at the annotation in hand") {
+  for (int at : {1, 3, kChairs - 1, kChairs}) {
+    INFO("cancelled at " << at);
+    std::atomic<bool> cancel{false};
+    TrainingFolderOptions options;
+    options.cancel = &cancel;
+    options.progress = [&](int done, int) {
+      if (done == at) cancel = true;
+    };
+    std::vector<std::string> warnings;
+    CHECK(CancelledMessage(options, &warnings) ==
+          ChairDir() + ": cancelled after " + std::to_string(at) + " of 8 annotations");
+  }
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ inline const std::string& BnDemoDir() {
     options.count = kBnDemoImages;
     GenerateDemoDataset(options, out);
     std::vector<std::string> warnings;
-    const std::vector<ImageObject> objects = LoadTrainingObjects(out + "/chair", "", 4, &warnings);
+    const std::vector<ImageObject> objects = LoadTrainingObjects(out + "/chair", {}, &warnings);
     TrainingSet data = ExtractFeatures(FeatureOptions(), LoadCategorySpec(objects.front().category), objects);
     BnModel model;
     StructureSearchSummary search;

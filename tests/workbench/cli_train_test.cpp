@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -181,31 +182,56 @@ TEST_CASE("train fits each annotation once: a second train and synthesize read t
   CHECK(written == sources + 6);
 }
 
+// Ctrl-C is sent when train says it has begun fitting (its first progress line on stderr, read
+// through a pipe), not after a sleep: the outcome does not depend on the machine's speed.
 TEST_CASE("Ctrl-C while train fits the folder stops it: exit 1, the reason on stderr, nothing written") {
   const std::string dir = Dir("cli_train_interrupt");
   REQUIRE(RunCli("demo --out " + dir + "/data --category chair --count 40 --seed 4").exit_code == 0);
-  const std::string model = dir + "/m.json", err = dir + "/stderr.txt";
+  const std::string model = dir + "/m.json";
+  int err[2];
+  REQUIRE(::pipe(err) == 0);
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    std::freopen(err.c_str(), "w", stderr);
+    ::dup2(err[1], STDERR_FILENO);
+    ::close(err[0]);
+    ::close(err[1]);
     std::freopen("/dev/null", "w", stdout);
     // --no-cache: an earlier run of this build may have cached these very annotations.
     ::execl(VIEWAWARE_CLI, VIEWAWARE_CLI, "train", (dir + "/data/chair").c_str(), "--out", model.c_str(),
             "--no-cache", nullptr);
     std::_Exit(127);
   }
-  // Fitting 40 annotations takes seconds; the handler is in place long before 0.8 s.
-  ::usleep(800000);
+  ::close(err[1]);
+  // Reads the child's stderr until `until` appears in it or the pipe closes.
+  std::string text;
+  auto read_until = [&](const std::string& until) {
+    char buffer[4096];
+    while (until.empty() || text.find(until) == std::string::npos) {
+      const ssize_t n = ::read(err[0], buffer, sizeof(buffer));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return false;
+      text.append(buffer, static_cast<size_t>(n));
+    }
+    return true;
+  };
+  // The first line: the handler is in place and none of the 40 annotations is fitted yet.
+  const bool began = read_until("fitting annotations: 0/40\n");
   ::kill(pid, SIGINT);
+  read_until("");  // the rest, to the end
+  ::close(err[0]);
   int status = 0;
   ::waitpid(pid, &status, 0);
+  REQUIRE_MESSAGE(began, text);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 1);
-  const std::string text = ReadFileToString(err);
   const std::string prefix = dir + "/data/chair: cancelled after ";
-  CHECK_MESSAGE(text.rfind(prefix, 0) == 0, text);
-  CHECK(text.find(" of 40 annotations; nothing written\n") != std::string::npos);
+  const size_t at = text.find(prefix);
+  REQUIRE_MESSAGE(at != std::string::npos, text);
+  const int done = std::atoi(text.c_str() + at + prefix.size());
+  CHECK(done >= 0);
+  CHECK(done <= 40);
+  CHECK(text.substr(at) == prefix + std::to_string(done) + " of 40 annotations; nothing written\n");
   CHECK_FALSE(std::filesystem::exists(model));
 }
 

@@ -357,24 +357,34 @@ struct FitCacheUse {
   int read = 0, written = 0;
 };
 
+// How LoadTrainingObjects reads a folder.
+struct TrainingFolderOptions {
+  std::string category;  // a built-in name or a spec file; "": each annotation's category.json
+  int min_images = 4;    // fewer usable annotations: InputError
+  std::array<double, 5> distortion{};  // the lens's (CalibrationOptions::distortion)
+  // The workbench stage's Cancel, train's Ctrl-C (may be null): read before each annotation,
+  // at every iteration of its calibration and cuboid fit (which it stops), and after the
+  // last; once set, LoadTrainingObjects throws TrainingCancelled and returns nothing.
+  const std::atomic<bool>* cancel = nullptr;
+  // The compose stage's fit cache (ComposeOptions::cache_dir; "" none): an annotation fitted
+  // before is read from it (that object holds its image's size, not its pixels), one fitted
+  // now is written to it without textures.
+  std::string cache_dir;
+  // Called with (annotations handled so far, annotations in the folder) before each
+  // annotation and once after the last (done == total), each time just before `cancel` is
+  // read: train's progress bar, and an observable point for a test to cancel at.
+  std::function<void(int done, int total)> progress;
+};
+
 // Every annotation of a category folder (*.json but category.json, *.truth.json, compose specs
-// *.spec.json and model files, sorted),
-// loaded, calibrated and fitted with the default options (as `viewaware fit`). An annotation
-// whose calibration or fit is unusable is left out with a line in *warnings. Throws
-// InputError: not a folder, "FILE: category: 'cup', the first annotation's is 'chair'" for a
-// mixed folder, and "DIR: annotations: N usable, the structure search needs at least
-// min_images" when too few remain. `distortion`: the lens's (CalibrationOptions::distortion).
-// `cancel` (the workbench stage's Cancel, train's Ctrl-C; may be null): read before each
-// annotation and at every iteration of its calibration and cuboid fit, which it stops; once
-// set, throws TrainingCancelled and returns nothing. `cache_dir`: the compose stage's fit
-// cache (ComposeOptions::cache_dir; "" none): an annotation fitted before is read from it
-// (that object holds its image's size, not its pixels), one fitted now is written to it
-// without textures; `cache_use` (may be null) counts the entries read and written.
-std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
-                                             int min_images, std::vector<std::string>* warnings,
-                                             const std::array<double, 5>& distortion = {},
-                                             const std::atomic<bool>* cancel = nullptr,
-                                             const std::string& cache_dir = "",
+// *.spec.json and model files, sorted), loaded, calibrated and fitted with the default options
+// (as `viewaware fit`). An annotation whose calibration or fit is unusable is left out with a
+// line in *warnings. Throws InputError: not a folder, "FILE: category: 'cup', the first
+// annotation's is 'chair'" for a mixed folder, and "DIR: annotations: N usable, the structure
+// search needs at least min_images" when too few remain. `cache_use` (may be null) counts the
+// fit cache entries read and written.
+std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const TrainingFolderOptions& options,
+                                             std::vector<std::string>* warnings,
                                              FitCacheUse* cache_use = nullptr);
 
 // Thrown when LoadTrainingObjects' cancel is set: "DIR: cancelled after N of M annotations"

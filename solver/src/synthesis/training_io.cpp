@@ -33,11 +33,8 @@ bool IsModelFile(const std::string& path) {
 
 }  // namespace
 
-std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::string& category,
-                                             int min_images, std::vector<std::string>* warnings,
-                                             const std::array<double, 5>& distortion,
-                                             const std::atomic<bool>* cancel,
-                                             const std::string& cache_dir, FitCacheUse* cache_use) {
+std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const TrainingFolderOptions& options,
+                                             std::vector<std::string>* warnings, FitCacheUse* cache_use) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "not a folder");
@@ -53,8 +50,14 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
   std::sort(paths.begin(), paths.end());
   std::vector<ImageObject> objects;
   std::string first_category;
-  CancelFlagObserver stop(cancel);
-  // Read before each annotation and after its calibration and fit (which it stops).
+  const std::string& cache_dir = options.cache_dir;
+  CancelFlagObserver stop(options.cancel);
+  const int total = static_cast<int>(paths.size());
+  auto report = [&](size_t done) {
+    if (options.progress) options.progress(static_cast<int>(done), total);
+  };
+  // Read before each annotation, after its calibration and fit (which it stops), and after the
+  // last, each time after the progress report.
   auto check = [&](size_t done) {
     if (stop.Cancelled()) {
       throw TrainingCancelled(dir + ": cancelled after " + std::to_string(done) + " of " + std::to_string(paths.size()) + " annotations");
@@ -64,11 +67,12 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
   // that train, compose or synthesize fitted before is read; one fitted here is written
   // without textures (compositing computes them and rewrites the entry).
   ComposeOptions keyed;
-  keyed.calibration.distortion = distortion;
+  keyed.calibration.distortion = options.distortion;
   for (size_t i = 0; i < paths.size(); ++i) {
+    report(i);
     check(i);
     const std::string& path = paths[i];
-    const CategorySpec spec = ResolveCategory(path, category);
+    const CategorySpec spec = ResolveCategory(path, options.category);
     if (first_category.empty()) first_category = spec.name;
     if (spec.name != first_category) {
       throw InputError(path, "category", "'" + spec.name + "', the first annotation's is '" + first_category + "'");
@@ -91,7 +95,7 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     ImageObject object = LoadImageObject(path, spec, SceneOptions(), nullptr);
     CalibrationOptions calibration;
     calibration.source = path;
-    calibration.distortion = distortion;
+    calibration.distortion = options.distortion;
     calibration.observers = stop.With();
     calibration.stop_requested = stop.StopRequested();
     CalibrationSummary calibrated;
@@ -122,8 +126,10 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const std::
     }
     objects.push_back(std::move(object));
   }
-  if (static_cast<int>(objects.size()) < min_images) {
-    throw InputError(dir, "annotations", std::to_string(objects.size()) + " usable, the structure search needs at least " + std::to_string(min_images));
+  report(paths.size());
+  check(paths.size());
+  if (static_cast<int>(objects.size()) < options.min_images) {
+    throw InputError(dir, "annotations", std::to_string(objects.size()) + " usable, the structure search needs at least " + std::to_string(options.min_images));
   }
   return objects;
 }

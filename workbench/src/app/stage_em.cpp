@@ -24,9 +24,6 @@ using nlohmann::json;
 
 namespace {
 
-// Fewer images cannot separate styles (as `viewaware train`).
-constexpr int kMinTrainingImages = 4;
-
 // ---- The solve.
 
 struct EmInput : StageInput {
@@ -39,8 +36,10 @@ struct EmInput : StageInput {
 
 // The folder's training features, sources absolute (ResolveModelSource keeps them).
 TrainingSet FolderFeatures(const EmInput& input, std::vector<std::string>* warnings) {
-  const std::vector<ImageObject> objects =
-      LoadTrainingObjects(input.folder, input.category, kMinTrainingImages, warnings, {}, input.cancel);
+  TrainingFolderOptions folder;  // as `viewaware train`
+  folder.category = input.category;
+  folder.cancel = input.cancel;
+  const std::vector<ImageObject> objects = LoadTrainingObjects(input.folder, folder, warnings);
   const CategorySpec spec = LoadCategorySpec(objects.front().category);
   TrainingSet data = ExtractFeatures(FeatureOptions(), spec, objects);
   for (Observation& o : data.observations) o.source = fs::absolute(o.source).lexically_normal().string();

@@ -182,8 +182,19 @@ int RunTrain(const TrainArgs& args) {
   const std::string cache_dir = ComposeCacheDir(args.cache);
   FitCacheUse cache_use;
   try {
-    objects = LoadTrainingObjects(args.dir, args.category, kMinTrainingImages, &warnings, args.distortion,
-                                  interrupt.flag(), cache_dir, &cache_use);
+    TrainingFolderOptions folder;
+    folder.category = args.category;
+    folder.min_images = kMinTrainingImages;
+    folder.distortion = args.distortion;
+    folder.cancel = interrupt.flag();
+    folder.cache_dir = cache_dir;
+    // The bar ends its line when the fit ends, cancelled or not (it lives in this block).
+    std::unique_ptr<ProgressBar> bar;
+    folder.progress = [&](int done, int total) {
+      if (!bar) bar = std::make_unique<ProgressBar>("fitting annotations", total, &interrupt);
+      bar->Draw(done);
+    };
+    objects = LoadTrainingObjects(args.dir, folder, &warnings, &cache_use);
   } catch (const TrainingCancelled& e) {
     std::fprintf(stderr, "%s; nothing written\n", e.what());
     return kExitUnusable;

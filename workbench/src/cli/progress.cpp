@@ -27,16 +27,20 @@ InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
 
 const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
 
-ProgressBar::ProgressBar(std::string label, int total)
-    : label_(std::move(label)), total_(std::max(1, total)), tty_(::isatty(STDERR_FILENO)) {}
+ProgressBar::ProgressBar(std::string label, int total, const InterruptScope* interrupt)
+    : label_(std::move(label)),
+      total_(std::max(1, total)),
+      tty_(::isatty(STDERR_FILENO)),
+      own_interrupt_(interrupt == nullptr ? std::make_unique<InterruptScope>() : nullptr),
+      interrupt_(interrupt == nullptr ? own_interrupt_.get() : interrupt) {}
 
 ProgressBar::~ProgressBar() {
   if (tty_) std::fprintf(stderr, "\n");
 }
 
-bool ProgressBar::cancelled() const { return interrupt_.interrupted(); }
+bool ProgressBar::cancelled() const { return interrupt_->interrupted(); }
 
-bool ProgressBar::Update(int done, const std::string& detail) {
+void ProgressBar::Draw(int done, const std::string& detail) {
   const double fraction = std::clamp(double(done) / total_, 0.0, 1.0);
   if (tty_) {
     constexpr int kWidth = 30;
@@ -52,7 +56,11 @@ bool ProgressBar::Update(int done, const std::string& detail) {
       std::fprintf(stderr, "%s: %d/%d\n", label_.c_str(), done, total_);
     }
   }
-  const bool interrupted = interrupt_.interrupted();
+}
+
+bool ProgressBar::Update(int done, const std::string& detail) {
+  Draw(done, detail);
+  const bool interrupted = interrupt_->interrupted();
   if (interrupted) {
     std::fprintf(stderr, "%s%s: cancelled after %d of %d\n", tty_ ? "\n" : "", label_.c_str(),
                  done, total_);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <memory>
 #include <string>
 
 namespace viewaware::cli {
@@ -26,11 +27,17 @@ class InterruptScope {
 
 class ProgressBar {
  public:
-  ProgressBar(std::string label, int total);
+  // `interrupt`: the command's own scope, when it has one (scopes do not nest); null: the
+  // bar's own, for as long as it lives.
+  ProgressBar(std::string label, int total, const InterruptScope* interrupt = nullptr);
   ~ProgressBar();  // ends the bar's line
 
-  // Shows `done` of `total`; returns false once the user has pressed Ctrl-C.
+  // Shows `done` of `total`; returns false once the user has pressed Ctrl-C, after a line
+  // "LABEL: cancelled after DONE of TOTAL".
   bool Update(int done, const std::string& detail = "");
+  // Shows `done` of `total` only: for a job that reads the interrupt flag itself and says
+  // in its own words where it stopped.
+  void Draw(int done, const std::string& detail = "");
   bool cancelled() const;
 
  private:
@@ -38,7 +45,8 @@ class ProgressBar {
   int total_;
   int last_decile_ = -1;
   bool tty_;
-  InterruptScope interrupt_;
+  std::unique_ptr<InterruptScope> own_interrupt_;
+  const InterruptScope* interrupt_;
 };
 
 }  // namespace viewaware::cli
