@@ -3,6 +3,10 @@
 #
 # src/ has one folder per stage, in the order data flows:
 #   core/         LabelMe, category specs, the scene model (§3.1), images, geometry, cameras
+#   import/       part annotations of public datasets (Pascal-Part, ADE20K, mask folders) as
+#                 frameless LabelMe files
+#   assist/       annotation assistance on a photo: GrabCut part outlines, line segments
+#                 grouped by vanishing point
 #   trace/        observers, traces, the instrumented Ceres problem
 #   calibration/  coordinate-frame calibration (App. A.1)
 #   proxies/      initial and structure-aware cuboids (§3.2)
@@ -12,7 +16,7 @@
 #                 of its own (viewaware::demo), so the solver library does not carry it
 # Private headers are included by their folder ("core/hexagon.h"); public ones as
 # "viewaware/<stage>.h".
-set(SOLVER_STAGES core trace calibration proxies compose synthesis)
+set(SOLVER_STAGES core import assist trace calibration proxies compose synthesis)
 set(SOLVER_SOURCES "")
 foreach(stage ${SOLVER_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp")
