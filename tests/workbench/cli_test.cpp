@@ -318,6 +318,35 @@ TEST_CASE("every command rejects a polygon of two points in the same words") {
       });
 }
 
+TEST_CASE("every command says a file without any frame shape has none, and what to do") {
+  const auto is_frame = [](const nlohmann::ordered_json& shape) {
+    const std::string label = shape["label"].get<std::string>();
+    return label == "origin" || label == "up" || label.rfind("axis_", 0) == 0;
+  };
+  CheckEveryCommandSays(
+      "cli_frameless",
+      [&](nlohmann::ordered_json* doc) {
+        auto& shapes = (*doc)["shapes"];
+        shapes.erase(std::remove_if(shapes.begin(), shapes.end(), is_frame), shapes.end());
+      },
+      [](const std::string& file, const nlohmann::ordered_json&) {
+        return file + ": no coordinate frame: add one in the workbench (origin, axes, up)";
+      });
+  // A frame with its up point alone missing still names it.
+  CheckEveryCommandSays(
+      "cli_no_up",
+      [](nlohmann::ordered_json* doc) {
+        auto& shapes = (*doc)["shapes"];
+        shapes.erase(std::remove_if(shapes.begin(), shapes.end(),
+                                    [](const auto& shape) { return shape["label"] == "up"; }),
+                     shapes.end());
+      },
+      [](const std::string& file, const nlohmann::ordered_json&) {
+        return file + ": shapes: no 'up' point: the coordinate frame is missing (DESIGN.md: "
+                      "'origin' and 'up' points, 'axis_x|y|z' lines)";
+      });
+}
+
 TEST_CASE("every command says that shapes is missing, and escapes a binary file's bytes") {
   CheckEveryCommandSays(
       "cli_no_shapes", [](nlohmann::ordered_json* doc) { doc->erase("shapes"); },

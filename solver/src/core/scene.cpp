@@ -400,6 +400,13 @@ CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document) {
       frame.circles[circle].push_back(ReadCircleArc(shape, i, origin_name));
     }
   }
+  // A file without any frame shape (e.g. one `viewaware import` wrote): one message that says
+  // what to do; a partial frame is named shape by shape below.
+  if (origin_shape < 0 && up_shape < 0 &&
+      std::all_of(axis_shape.begin(), axis_shape.end(), [](int shape) { return shape < 0; })) {
+    throw InputError(origin_name, "",
+                     "no coordinate frame: add one in the workbench (origin, axes, up)");
+  }
   const char* const kMissing =
       "the coordinate frame is missing (DESIGN.md: 'origin' and "
       "'up' points, 'axis_x|y|z' lines)";

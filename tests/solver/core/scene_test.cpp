@@ -292,6 +292,25 @@ TEST_CASE("the coordinate frame is read from points and lines") {
             "'point'");
 }
 
+TEST_CASE("a document without any frame shape says so once, with what to do") {
+  LabelMeDocument frameless = ChairDocument();
+  frameless.shapes.resize(4);  // the polygons alone, as `viewaware import` writes them
+  frameless.shapes.push_back(Line("parallel_x", {0, 0}, {10, 3}));  // not a frame shape
+  const std::string expected =
+      "chair.json: no coordinate frame: add one in the workbench (origin, axes, up)";
+  CHECK(InputErrorMessage([&] { ExtractCoordinateFrame(frameless); }) == expected);
+  CHECK(InputErrorMessage([&] {
+          BuildImageObject(frameless, ChairImage(), LoadCategorySpec("chair"), SceneOptions(),
+                           nullptr);
+        }) == expected);
+  // A partial frame names what is missing, as before.
+  LabelMeDocument only_up = frameless;
+  only_up.shapes.push_back(Point("up", {50, 40}));
+  CHECK(InputErrorMessage([&] { ExtractCoordinateFrame(only_up); })
+            .rfind("chair.json: shapes: no 'origin' point: the coordinate frame is missing", 0) ==
+        0);
+}
+
 TEST_CASE("labels outside the category are warned about and only occlude") {
   LabelMeDocument doc = ChairDocument();
   doc.shapes.insert(doc.shapes.begin() + 1, Box("cushion", std::nullopt, 20, 45, 80, 50));
