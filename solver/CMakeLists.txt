@@ -34,14 +34,25 @@ add_custom_command(
   COMMENT "Embedding the built-in category specs"
   VERBATIM)
 
-add_library(solver STATIC ${SOLVER_SOURCES} "${EMBEDDED_SPECS}")
+# The built-in import maps (part names of public datasets onto the categories' types), alike.
+file(GLOB IMPORT_MAPS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/import_maps/*.json")
+set(EMBEDDED_MAPS "${CMAKE_CURRENT_BINARY_DIR}/builtin_import_maps.cpp")
+add_custom_command(
+  OUTPUT "${EMBEDDED_MAPS}"
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_MAPS} -DFUNCTION=BuiltinImportMapSources
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_specs.cmake" ${IMPORT_MAPS}
+  DEPENDS ${IMPORT_MAPS} "${CMAKE_CURRENT_SOURCE_DIR}/embed_specs.cmake"
+  COMMENT "Embedding the built-in import maps"
+  VERBATIM)
+
+add_library(solver STATIC ${SOLVER_SOURCES} "${EMBEDDED_SPECS}" "${EMBEDDED_MAPS}")
 add_library(viewaware::solver ALIAS solver)
 target_include_directories(solver PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
                                   PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_compile_features(solver PUBLIC cxx_std_17)
 target_link_libraries(solver
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE Ceres::ceres viewaware::opencv)
+  PRIVATE Ceres::ceres viewaware::opencv viewaware::matio)
 viewaware_warnings(solver)
 
 # The demo generator (procedural models, rasteriser, annotator) and the evaluation against

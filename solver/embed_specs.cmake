@@ -1,5 +1,9 @@
-# cmake -DOUT=file.cpp -P embed_specs.cmake spec1.json spec2.json ...
-# Writes a C++ source defining viewaware::internal::BuiltinCategorySources().
+# cmake -DOUT=file.cpp [-DFUNCTION=Name] -P embed_specs.cmake a.json b.json ...
+# Writes a C++ source defining viewaware::internal::FUNCTION() (default
+# BuiltinCategorySources): the files' {stem, text} pairs, in the order given.
+if(NOT FUNCTION)
+  set(FUNCTION BuiltinCategorySources)
+endif()
 set(body "")
 math(EXPR last "${CMAKE_ARGC} - 1")
 foreach(i RANGE 0 ${last})
@@ -10,12 +14,12 @@ foreach(i RANGE 0 ${last})
     string(APPEND body "    {\"${stem}\", R\"VIEWAWARE_JSON(${text})VIEWAWARE_JSON\"},\n")
   endif()
 endforeach()
-file(WRITE "${OUT}.tmp" "// Generated from solver/data/categories/*.json by embed_specs.cmake. Do not edit.
+file(WRITE "${OUT}.tmp" "// Generated from solver/data/ by embed_specs.cmake. Do not edit.
 #include <string>
 #include <utility>
 #include <vector>
 namespace viewaware::internal {
-const std::vector<std::pair<std::string, std::string>>& BuiltinCategorySources() {
+const std::vector<std::pair<std::string, std::string>>& ${FUNCTION}() {
   static const std::vector<std::pair<std::string, std::string>> sources = {
 ${body}  };
   return sources;
