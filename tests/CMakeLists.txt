@@ -37,6 +37,9 @@ viewaware_add_test(solver_tests
 # Solver tests also exercise private pieces (instrumented_problem.h, cost functors).
 target_include_directories(solver_tests PRIVATE "${PROJECT_SOURCE_DIR}/solver/src")
 target_link_libraries(solver_tests PRIVATE Ceres::ceres)
+# The import tests count Pascal-Part's mask pixels with libmatio's own API (not the importer's)
+# and write malformed .mat files with it; the outline tests hand masks over as cv::Mat.
+target_link_libraries(solver_tests PRIVATE viewaware::matio viewaware::opencv)
 
 # The demo generator and the evaluation against its truth (solver/src/demo/).
 file(GLOB DEMO_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/demo/*_test.cpp")
