@@ -21,6 +21,7 @@ constexpr int kExitBadInput = 2;
 int RunGuarded(const std::function<int()>& body);
 
 void RegisterDemo(CLI::App& app, int* exit_code);
+void RegisterImport(CLI::App& app, int* exit_code);
 void RegisterInspect(CLI::App& app, int* exit_code);
 void RegisterCalibrate(CLI::App& app, int* exit_code);
 void RegisterFit(CLI::App& app, int* exit_code);

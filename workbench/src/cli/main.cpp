@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = viewaware::cli::kExitOk;
   viewaware::cli::RegisterDemo(app, &exit_code);
+  viewaware::cli::RegisterImport(app, &exit_code);
   viewaware::cli::RegisterInspect(app, &exit_code);
   viewaware::cli::RegisterCalibrate(app, &exit_code);
   viewaware::cli::RegisterFit(app, &exit_code);
