@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(labelme category trace compose model)
+[ ${#targets[@]} -gt 0 ] || targets=(labelme category trace compose model import)
 "$here/tests/fuzz/build.sh" >/dev/null
 
 # Any sanitizer report is a finding: stop at the first one, with a stack.
