@@ -58,8 +58,9 @@ std::string Join(const std::vector<std::string>& names, const char* separator) {
 std::optional<ComponentMask> ResolvePartName(const std::string& name, const ImportMap& map,
                                              const CategorySpec& spec) {
   const auto [base, suffix] = internal::SplitInstanceSuffix(name);
-  for (const auto& [candidate, instance] : {std::pair{name, 0}, std::pair{base, suffix}}) {
-    if (instance == 0 && candidate != name) continue;
+  std::vector<std::pair<std::string, int>> candidates = {{name, 0}};
+  if (suffix > 0) candidates.emplace_back(base, suffix);
+  for (const auto& [candidate, instance] : candidates) {
     for (const auto& [part, type] : map.parts) {
       if (part == candidate) return ComponentMask{type, 0, instance, {}, {name}};
     }
