@@ -133,6 +133,11 @@ std::vector<Polygon2d> ReadAnnotationPolygons(const LabelMeDocument& document,
                                               const Image& image, const SceneOptions& options,
                                               std::vector<std::string>* warnings);
 
+// A polygon's pixels as a width x height mask (1 channel, 255 inside), by the rule of
+// Component::mask: a pixel is inside when its centre is (even-odd rule, camera.h's pixel
+// convention), so abutting polygons share no pixel. Parts outside the image are clipped.
+Image PolygonMask(const Polygon2d& polygon, int width, int height);
+
 // ReadLabelMe + LoadLabelMeImage (its size only unless options.NeedsPixels()) +
 // BuildImageObject.
 ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,

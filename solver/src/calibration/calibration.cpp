@@ -19,8 +19,8 @@
 #include "calibration/calibration_costs.h"
 #include "calibration/calibration_internal.h"
 #include "core/hexagon.h"
+#include "core/vanishing_points.h"
 #include "trace/instrumented_problem.h"
-#include "calibration/vanishing_points.h"
 #include "viewaware/errors.h"
 
 namespace viewaware {

@@ -638,6 +638,13 @@ std::vector<Polygon2d> ReadAnnotationPolygons(const LabelMeDocument& document,
   return polygons;
 }
 
+Image PolygonMask(const Polygon2d& polygon, int width, int height) {
+  if (polygon.empty() || width <= 0 || height <= 0) {
+    return Image(std::max(0, width), std::max(0, height), 1, 0);
+  }
+  return FullMask(RasterisePolygon(polygon, width, height), width, height);
+}
+
 ImageObject LoadImageObject(const std::string& labelme_path, const CategorySpec& spec,
                             const SceneOptions& options, std::vector<std::string>* warnings) {
   const LabelMeDocument document = ReadLabelMe(labelme_path);

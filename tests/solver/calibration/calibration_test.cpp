@@ -4,7 +4,7 @@
 #include "calibration/calibration_costs.h"
 #include "calibration/calibration_internal.h"
 #include "core/hexagon.h"
-#include "calibration/vanishing_points.h"
+#include "core/vanishing_points.h"
 #include "viewaware/calibration.h"
 
 #include <doctest/doctest.h>

@@ -424,5 +424,22 @@ TEST_CASE("the category comes from category.json beside the annotation") {
                 "--category");
 }
 
+TEST_CASE("PolygonMask: a W x H box covers W x H pixels, clipped to the image") {
+  const Image mask = PolygonMask({{10, 20}, {30, 20}, {30, 25}, {10, 25}}, 40, 30);
+  REQUIRE(mask.width == 40);
+  REQUIRE(mask.channels == 1);
+  int inside = 0;
+  for (std::uint8_t v : mask.pixels) inside += v == 255;
+  CHECK(inside == 20 * 5);
+  CHECK(mask.at(10, 20)[0] == 255);
+  CHECK(mask.at(29, 24)[0] == 255);
+  CHECK(mask.at(30, 24)[0] == 0);
+  const Image clipped = PolygonMask({{-10, -10}, {5, -10}, {5, 5}, {-10, 5}}, 40, 30);
+  inside = 0;
+  for (std::uint8_t v : clipped.pixels) inside += v == 255;
+  CHECK(inside == 25);
+  CHECK(PolygonMask({}, 8, 4).pixels == std::vector<std::uint8_t>(32, 0));
+}
+
 }  // namespace
 }  // namespace viewaware

@@ -1,5 +1,6 @@
 // Private: image lines, their least-squares vanishing points, and the focal length from two
-// orthogonal vanishing points (principal point known).
+// orthogonal vanishing points (principal point known). Core, because both the calibration
+// (annotated parallel lines) and the annotation assistance (detected segments) use them.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,6 +29,11 @@ struct VanishingPoint {
 // stacked lines, in coordinates centred on `center` and scaled by `scale` for conditioning).
 // Returns false with fewer than two segments.
 bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen::Vector2d& center,
+                            double scale, VanishingPoint* vanishing_point);
+// The same with a weight >= 0 per segment (its line's row scaled by sqrt(weight); the RMS
+// distance weighted alike). Returns false with fewer than two segments of positive weight.
+bool EstimateVanishingPoint(const std::vector<Segment2d>& segments,
+                            const std::vector<double>& weights, const Eigen::Vector2d& center,
                             double scale, VanishingPoint* vanishing_point);
 
 // f^2 = -(v_i - c) . (v_j - c) for two finite vanishing points of orthogonal directions.

@@ -1,6 +1,8 @@
-#include "calibration/vanishing_points.h"
+#include "core/vanishing_points.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace viewaware::internal {
@@ -15,13 +17,23 @@ Eigen::Vector3d LineThrough(const Segment2d& segment) {
 
 bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen::Vector2d& center,
                             double scale, VanishingPoint* vanishing_point) {
-  if (segments.size() < 2) return false;
+  return EstimateVanishingPoint(segments, std::vector<double>(segments.size(), 1.0), center,
+                                scale, vanishing_point);
+}
+
+bool EstimateVanishingPoint(const std::vector<Segment2d>& segments,
+                            const std::vector<double>& weights, const Eigen::Vector2d& center,
+                            double scale, VanishingPoint* vanishing_point) {
+  assert(weights.size() == segments.size() && "one weight per segment");
+  const auto weighted =
+      std::count_if(weights.begin(), weights.end(), [](double w) { return w > 0.0; });
+  if (weighted < 2) return false;
   Eigen::MatrixXd lines(segments.size(), 3);
   for (size_t i = 0; i < segments.size(); ++i) {
     Segment2d normalized;
     normalized.from = (segments[i].from - center) / scale;
     normalized.to = (segments[i].to - center) / scale;
-    lines.row(i) = LineThrough(normalized).transpose();
+    lines.row(i) = std::sqrt(std::max(0.0, weights[i])) * LineThrough(normalized).transpose();
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(lines, Eigen::ComputeFullV);
   const Eigen::Vector3d v = svd.matrixV().col(2);  // in normalised coordinates
@@ -34,23 +46,23 @@ bool EstimateVanishingPoint(const std::vector<Segment2d>& segments, const Eigen:
   // Finite when the point lies within ~1e4 image scales of the centre.
   out.finite = std::abs(v.z()) > 1e-4 * v.head<2>().norm();
   if (out.finite) out.point = in_pixels.head<2>() / in_pixels.z();
-  double sum = 0.0;
-  int count = 0;
-  for (const Segment2d& segment : segments) {
+  double sum = 0.0, weight_sum = 0.0;
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const Segment2d& segment = segments[i];
     // Distance of each end point from the line through the segment's midpoint and the VP.
     const Eigen::Vector2d mid = 0.5 * (segment.from + segment.to);
     Eigen::Vector2d direction = out.finite ? Eigen::Vector2d(out.point - mid)
                                            : Eigen::Vector2d(in_pixels.head<2>());
-    if (direction.norm() == 0.0) continue;
+    if (direction.norm() == 0.0 || !(weights[i] > 0.0)) continue;
     direction.normalize();
     for (const Eigen::Vector2d& p : {segment.from, segment.to}) {
       const Eigen::Vector2d offset = p - mid;
       const double distance = offset.x() * direction.y() - offset.y() * direction.x();
-      sum += distance * distance;
-      ++count;
+      sum += weights[i] * distance * distance;
+      weight_sum += weights[i];
     }
   }
-  out.rms_distance_px = count > 0 ? std::sqrt(sum / count) : 0.0;
+  out.rms_distance_px = weight_sum > 0.0 ? std::sqrt(sum / weight_sum) : 0.0;
   *vanishing_point = out;
   return true;
 }
