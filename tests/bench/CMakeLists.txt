@@ -32,3 +32,12 @@ endif()
 if(TARGET synthesis_bench)
   target_include_directories(synthesis_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 endif()
+# The annotation-assistance benchmark loads the demo through the tests' measurement header.
+target_include_directories(assist_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+# The annotation-assistance accuracy report (a plain main: demo outlines and vanishing points,
+# the real circle grid's f from its lines).
+add_executable(assist_report assist_report.cpp)
+target_link_libraries(assist_report PRIVATE viewaware::solver viewaware::demo)
+target_include_directories(assist_report PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+target_compile_definitions(assist_report PRIVATE VIEWAWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+viewaware_warnings(assist_report)
