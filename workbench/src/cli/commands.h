@@ -29,5 +29,6 @@ void RegisterCompose(CLI::App& app, int* exit_code);
 void RegisterEvaluateCompose(CLI::App& app, int* exit_code);
 void RegisterTrain(CLI::App& app, int* exit_code);
 void RegisterSynthesize(CLI::App& app, int* exit_code);
+void RegisterLines(CLI::App& app, int* exit_code);
 
 }  // namespace viewaware::cli

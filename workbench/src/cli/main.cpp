@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   viewaware::cli::RegisterEvaluateCompose(app, &exit_code);
   viewaware::cli::RegisterTrain(app, &exit_code);
   viewaware::cli::RegisterSynthesize(app, &exit_code);
+  viewaware::cli::RegisterLines(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
