@@ -15,7 +15,7 @@
 namespace viewaware::internal {
 namespace {
 
-constexpr double kMaxGuessSkewDeg = 10.0;  // with f guessed: two directions this near 90 deg
+constexpr double kMaxGuessSkewDeg = 10.0;  // with f held: two directions this near 90 deg
 constexpr int kRefineRounds = 2;           // inlier assignments, each followed by a refinement
 constexpr int kSolverIterations = 12;      // Levenberg-Marquardt iterations per refinement
 
@@ -29,35 +29,32 @@ Eigen::Vector3d Direction(const Eigen::Vector3d& point_h, const Eigen::Vector2d&
       .normalized();
 }
 
-// f for two points of orthogonal directions: from f^2 when both are finite, well conditioned
-// and give a plausible f (*fixed = false); the guess when either lies beyond
-// max_vanishing_distance guesses from the centre (f is then not observable: *fixed = true).
-bool FocalFor(const Eigen::Vector3d& v1, const Eigen::Vector3d& v2,
+// f for two points of orthogonal directions: from f^2 = -(v1 - c).(v2 - c) when both are
+// finite, give a plausible f and lie within max_vanishing_distance f of the centre (*fixed =
+// false); else the given f or the guess, held (*fixed = true): FrameFromPoints then tests
+// whether the two directions can be orthogonal with it.
+void FocalFor(const Eigen::Vector3d& v1, const Eigen::Vector3d& v2,
               const GroupingGeometry& geometry, double* focal, bool* fixed) {
   const VanishingPointOptions& options = *geometry.options;
   const Eigen::Vector2d& c = geometry.principal_point;
   *fixed = true;
   *focal = geometry.FocalGuess();
-  if (options.focal_px) return true;
   Eigen::Vector2d p1, p2;
-  const bool finite = geometry.Finite(v1, &p1) && geometry.Finite(v2, &p2);
   double f = 0.0;
-  if (finite && FocalFromOrthogonalPair(p1, p2, c, &f, options.max_vanishing_distance) &&
-      geometry.PlausibleFocal(f)) {
-    *focal = f;
-    *fixed = false;
-    return true;
+  if (options.focal_px || !geometry.Finite(v1, &p1) || !geometry.Finite(v2, &p2) ||
+      !FocalFromOrthogonalPair(p1, p2, c, &f, options.max_vanishing_distance) ||
+      !geometry.PlausibleFocal(f)) {
+    return;
   }
-  const double far = options.max_vanishing_distance * *focal;
-  return !geometry.Finite(v1, &p1) || !geometry.Finite(v2, &p2) || (p1 - c).norm() > far ||
-         (p2 - c).norm() > far;
+  *focal = f;
+  *fixed = false;
 }
 
 // The frame of two points (homogeneous pixels) of orthogonal directions; false when they
-// cannot be (no plausible f, or with f guessed more than kMaxGuessSkewDeg off 90 degrees).
+// cannot be (with f held, their directions more than kMaxGuessSkewDeg off 90 degrees).
 bool FrameFromPoints(const Eigen::Vector3d& v1, const Eigen::Vector3d& v2,
                      const GroupingGeometry& geometry, OrthogonalFrame* frame) {
-  if (!FocalFor(v1, v2, geometry, &frame->focal, &frame->focal_fixed)) return false;
+  FocalFor(v1, v2, geometry, &frame->focal, &frame->focal_fixed);
   const Eigen::Vector2d& c = geometry.principal_point;
   const Eigen::Vector3d d1 = Direction(v1, c, frame->focal);
   Eigen::Vector3d d2 = Direction(v2, c, frame->focal);
