@@ -95,6 +95,7 @@ endif()
 if(TARGET viewaware::workbench_app)
   viewaware_add_test(app_unit_tests
     SOURCES test_main.cpp workbench/app_script_test.cpp workbench/app_session_test.cpp
+            workbench/app_annotate_test.cpp
             workbench/app_stage_test.cpp
             workbench/app_replay_test.cpp workbench/app_view_test.cpp
             workbench/app_conjoin_test.cpp workbench/app_desktop_test.cpp workbench/app_bn_test.cpp

@@ -4,6 +4,9 @@
 
 #include "chair_fixture.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace viewaware::viz {
 namespace {
 
@@ -58,4 +61,25 @@ TEST_CASE("a camera in front of and above a cube sees the edges of two faces") {
 }
 
 }  // namespace
+TEST_CASE("ear clipping fills a concave outline exactly, either way round") {
+  // An L: area 3 x 1 + 1 x 2 = 5, six vertices, four triangles.
+  std::vector<ImVec2> l = {{0, 0}, {3, 0}, {3, 1}, {1, 1}, {1, 3}, {0, 3}};
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::vector<std::array<int, 3>> triangles = TriangulatePolygon(l);
+    REQUIRE(triangles.size() == 4);
+    double area = 0.0;
+    for (const auto& t : triangles) {
+      const ImVec2 &a = l[t[0]], &b = l[t[1]], &c = l[t[2]];
+      const double twice = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+      area += std::abs(0.5 * twice);
+      // No triangle covers the notch: its centroid is inside the L.
+      const ImVec2 m((a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3);
+      CHECK_FALSE((m.x > 1 && m.y > 1));
+    }
+    CHECK(area == doctest::Approx(5.0));
+    std::reverse(l.begin(), l.end());
+  }
+  CHECK(TriangulatePolygon({{0, 0}, {1, 0}}).empty());
+}
+
 }  // namespace viewaware::viz

@@ -287,7 +287,7 @@ TEST_CASE("the compose stage's script actions validate their fields") {
         "s.json: actions[0].from: expected an image of the dataset (stem or path), or null for "
         "the base's own");
   CHECK(error(R"({"action": "run", "stage": "lsq"})") ==
-        "s.json: actions[0].stage: unknown stage 'lsq': valid stages are calibration, proxy_fit, "
+        "s.json: actions[0].stage: unknown stage 'lsq': valid stages are annotate, calibration, proxy_fit, "
         "conjoin, em");
 }
 

@@ -139,7 +139,7 @@ done
 # File > Quit (the menu's last item); a hung or wedged UI does not get there.
 xdotool mousemove --window "$wid" 25 9 sleep 0.3 click 1 sleep 1; wait_idle "$pid" 30
 import -window root menu.png
-xdotool mousemove --window "$wid" 40 "${QUIT_Y:-127}" sleep 0.3; wait_idle "$pid" 30
+xdotool mousemove --window "$wid" 40 "${QUIT_Y:-144}" sleep 0.3; wait_idle "$pid" 30
 xdotool click 1
 for _ in $(seq 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
 if kill -0 "$pid" 2>/dev/null; then

@@ -47,7 +47,7 @@ TEST_CASE("malformed actions name the index, the field and the reason") {
   CHECK(ScriptError(R"({"actions": [{"action": "jump"}]})").rfind(
             "tour.json: actions[0].action: unknown action 'jump': valid actions are open", 0) == 0);
   CHECK(ScriptError(R"({"actions": [{"action": "run", "stage": "lsq"}]})") ==
-        "tour.json: actions[0].stage: unknown stage 'lsq': valid stages are calibration, proxy_fit, "
+        "tour.json: actions[0].stage: unknown stage 'lsq': valid stages are annotate, calibration, proxy_fit, "
         "conjoin, em");
   CHECK(ScriptError(R"({"actions": [{"action": "show", "panels": ["image", "plots"]}]})")
             .rfind("tour.json: actions[0].panels[1]: unknown panel \"plots\"", 0) == 0);

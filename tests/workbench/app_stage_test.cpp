@@ -25,14 +25,18 @@ TEST_CASE("a stage is found by name in the registry") {
   CHECK(FindStage("em")->input == StageInputKind::kDataset);
   CHECK(FindStage("lsq") == nullptr);
   CHECK(FindStage("") == nullptr);
-  CHECK(StageNames() == "calibration, proxy_fit, conjoin, em");
+  CHECK(StageNames() == "annotate, calibration, proxy_fit, conjoin, em");
+  REQUIRE(FindStage("annotate") != nullptr);
+  CHECK(FindStage("annotate")->input == StageInputKind::kAnnotation);
+  CHECK(FindStage("annotate")->next == "calibration");
+  CHECK_FALSE(FindStage("annotate")->iterative);
   for (const StageDescriptor& stage : Stages()) {
     INFO(stage.name);
     CHECK((stage.make_stage != nullptr));
     CHECK((stage.make_data != nullptr));
     CHECK((stage.make_input != nullptr));
     CHECK((stage.apply != nullptr));
-    CHECK((stage.decode != nullptr));
+    CHECK((stage.decode != nullptr) == stage.iterative);  // no iterations, no records
     CHECK((stage.next.empty() || FindStage(stage.next) != nullptr));
   }
 }
@@ -87,11 +91,11 @@ TEST_CASE("a stage that cannot run yet says why, naming itself") {
 
 TEST_CASE("an unknown stage name in a script gives the one-line error naming it") {
   CHECK(ScriptError(R"({"actions": [{"action": "stage", "name": "lsq"}]})") ==
-        "s.json: actions[0].name: unknown stage 'lsq': valid stages are calibration, proxy_fit, "
+        "s.json: actions[0].name: unknown stage 'lsq': valid stages are annotate, calibration, proxy_fit, "
         "conjoin, em");
   CHECK(ScriptError(R"({"actions": [{"action": "frames", "count": 1},
         {"action": "iteration", "stage": "lsq", "value": 0}]})") ==
-        "s.json: actions[1].stage: unknown stage 'lsq': valid stages are calibration, proxy_fit, "
+        "s.json: actions[1].stage: unknown stage 'lsq': valid stages are annotate, calibration, proxy_fit, "
         "conjoin, em");
   CHECK(ScriptError(R"({"actions": [{"action": "run"}]})") ==
         "s.json: actions[0].stage: missing: expected a string");
@@ -99,8 +103,8 @@ TEST_CASE("an unknown stage name in a script gives the one-line error naming it"
 
 TEST_CASE("panels and actions are tables: names unique, stage tabs and actions included") {
   CHECK(PanelNames() ==
-        "dataset, image, scene3d, solver, energy, residuals, parameters, calibration, conjoin, "
-        "colour, gallery, cpts, tour");
+        "dataset, image, scene3d, solver, energy, residuals, parameters, annotation, calibration, "
+        "conjoin, colour, gallery, cpts, tour");
   REQUIRE(FindPanel("calibration") != nullptr);
   CHECK(FindPanel("calibration")->place == PanelPlace::kInspectorTab);
   CHECK(FindPanel("tour")->shown == false);
@@ -113,7 +117,8 @@ TEST_CASE("panels and actions are tables: names unique, stage tabs and actions i
     names += (names.empty() ? "" : " ") + std::string(action.name);
   }
   CHECK(names ==
-        "open select run stage iteration play calibration handle weights compose pick "
+        "open select run stage iteration play annotate autosave save calibration handle weights "
+        "compose pick "
         "compose_view bn gallery gallery_open camera3d show hide "
         "hover frames tour_step capture command");
 }

@@ -227,11 +227,16 @@ TEST_CASE("save from the GUI: the annotation as fit --out writes it, the trace, 
   AppState state;
   testing::OpenTestDemoImage(&state);  // chair_01
   REQUIRE(state.dataset[state.selected_entry].stem == "chair_01");
-  state.object->frame.up = Eigen::Vector2d(301, 41);  // an edited handle
+  const std::string source = state.annotation_path;
+  state.object->frame.up = Eigen::Vector2d(301, 41);  // an edited handle, released
+  CalibrationInputChanged(&state);
   const std::string dir = testing::FreshDir("app_view_save");
   REQUIRE(SaveAs(&state, "save_annotation", dir + "/chair.fit.json"));
   const LabelMeDocument saved = ReadLabelMe(dir + "/chair.fit.json");
-  const LabelMeDocument original = ReadLabelMe(state.annotation_path);
+  const LabelMeDocument original = ReadLabelMe(source);
+  // Saved as: the document is that file now, and its folder has the category beside it.
+  CHECK(state.annotation_path == dir + "/chair.fit.json");
+  CHECK(ReadFileToString(dir + "/category.json") == "{\"category\":\"chair\"}\n");
   CHECK(saved.extra.contains("viewaware_camera"));
   CHECK(saved.extra["viewaware_cuboids"].size() == state.object->components.size());
   CHECK(saved.extra["version"] == original.extra["version"]);  // unknown fields kept

@@ -14,6 +14,7 @@
 
 #include "app_test_util.h"
 #include "viewaware/file_io.h"
+#include "viewaware/labelme.h"
 #include "viewaware/viz/capture.h"
 
 namespace viewaware::app {
@@ -126,7 +127,7 @@ quit() {
   if kill -0 $pid 2> /dev/null; then
     echo "menu (Ctrl+Q lost)" > quit.txt
     xdotool mousemove 25 9; settle; xdotool click 1; settle
-    xdotool mousemove 40 127; settle; xdotool click 1
+    xdotool mousemove 40 144; settle; xdotool click 1
     i=0; while kill -0 $pid 2> /dev/null && [ $i -lt 200 ]; do sleep 0.1; i=$((i+1)); done
   fi
   kill $pid 2> /dev/null
@@ -293,6 +294,60 @@ TEST_CASE("the tour in a real window idles on a settled frame: its calibration t
               redrawn_inspector.at(0, y));
   }
   CHECK(testing::SimilarImages(redrawn_inspector, idle_inspector, 0.002));
+}
+
+// Annotating a photo by hand: P for the polygon tool, four clicks on the image, Enter closes
+// the polygon, Ctrl+S asks where (an untitled photo: beside it), Enter saves.
+constexpr const char* kAnnotateSession = R"sh(
+start "$1"
+xdotool mousemove 500 250; settle; xdotool key p; settle
+for at in "400 150" "600 160" "590 310" "410 300"; do
+  xdotool mousemove $at; settle; xdotool mousedown 1; sleep 0.05; xdotool mouseup 1; settle
+done
+xdotool key Return; settle
+xdotool keydown ctrl; settle; xdotool key s; settle; xdotool keyup ctrl; settle
+import -window root dialog.png
+xdotool key Return; settle
+import -window root saved.png
+quit
+)sh";
+
+TEST_CASE("a polygon drawn with the mouse on a photo in a real window, saved with Ctrl+S") {
+  if (!testing::HavePrograms("Xvfb xdotool import")) {
+    MESSAGE("Xvfb, xdotool or ImageMagick import missing: skipped");
+    return;
+  }
+  testing::EnsureTestDemo();
+  const std::string dir = testing::FreshDir("app_window_annotate");
+  std::filesystem::copy_file(testing::AppDemoDir() + "/chair/chair_01.png", dir + "/chair_01.png");
+  WriteFileAtomically(dir + "/session.json", R"({"actions": [
+      {"action": "open", "path": "chair_01.png", "category": "chair"},
+      {"action": "capture", "name": "ready.png"}]})");
+  WriteFileAtomically(dir + "/session.sh", std::string(kSessionPrelude) + kAnnotateSession);
+  const std::string command = "cd '" + dir + "' && " +
+                              testing::InXvfb("1280x800", "sh session.sh '" WORKBENCH_BIN "'");
+  REQUIRE(std::system(command.c_str()) == 0);
+  INFO(ReadFileToString(dir + "/workbench.log"));
+  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(dir + "/state.json"));
+  INFO(report.dump(2));
+  CHECK(report["errors"].empty());
+  CHECK(report["active_stage"] == "annotate");
+  REQUIRE(std::filesystem::exists(dir + "/chair_01.json"));
+  const LabelMeDocument saved = ReadLabelMe(dir + "/chair_01.json");
+  REQUIRE(saved.shapes.size() == 1);
+  CHECK(saved.shapes[0].label == "seat");  // the category's first type no polygon has
+  CHECK(saved.shapes[0].group_id == 1);
+  // Where the clicks were, in image pixels through the view the state report gives.
+  const double zoom = report["image_view"]["zoom"].get<double>();
+  const Eigen::Vector2d offset(report["image_view"]["offset"][0].get<double>(),
+                               report["image_view"]["offset"][1].get<double>());
+  const std::vector<Eigen::Vector2d> clicks = {{400, 150}, {600, 160}, {590, 310}, {410, 300}};
+  REQUIRE(saved.shapes[0].points.size() == clicks.size());
+  for (size_t i = 0; i < clicks.size(); ++i) {
+    CHECK((saved.shapes[0].points[i] - (clicks[i] - offset) / zoom).norm() < 1e-6);
+  }
+  CHECK_FALSE(report["modified"].get<bool>());
+  CHECK(report["title"].get<std::string>().rfind("chair_01.json - ", 0) == 0);  // no '*': saved
 }
 
 }  // namespace

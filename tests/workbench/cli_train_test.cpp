@@ -29,6 +29,18 @@ using testing::RunCli;
 
 std::string Dir(const std::string& name) { return testing::ProcessDir(name); }
 
+// stderr without train's progress lines ("fitting annotations: 3/40", one per tenth).
+std::string WithoutProgress(const std::string& err) {
+  std::string out;
+  for (size_t at = 0; at < err.size();) {
+    const size_t end = std::min(err.find('\n', at), err.size());
+    const std::string line = err.substr(at, end - at + 1);
+    if (line.rfind("fitting annotations: ", 0) != 0) out += line;
+    at = end + 1;
+  }
+  return out;
+}
+
 // `count` demo images of `category` generated under DIR/data; returns their folder.
 std::string DemoFolder(const std::string& dir, const std::string& category, int count, int seed) {
   const Run demo = RunCli("demo --out " + dir + "/data --category " + category + " --count " +
@@ -121,12 +133,12 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
   const std::string chairs = dir + "/data/chair";
   Run run = RunCli("train " + chairs + " --out " + dir + "/m.json");
   CHECK(run.exit_code == 2);
-  CHECK(run.err == "error: " + chairs + ": annotations: 2 usable, the structure search needs at least 4\n");
+  CHECK(WithoutProgress(run.err) == "error: " + chairs + ": annotations: 2 usable, the structure search needs at least 4\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
   REQUIRE(RunCli("demo --out " + dir + "/data --category cup --count 2 --seed 4").exit_code == 0);
   run = RunCli("train " + dir + "/data --out " + dir + "/m.json");
   CHECK(run.exit_code == 2);
-  CHECK(run.err == "error: " + dir + "/data/cup/cup_01.json: category: 'cup', the first annotation's is 'chair'\n");
+  CHECK(WithoutProgress(run.err) == "error: " + dir + "/data/cup/cup_01.json: category: 'cup', the first annotation's is 'chair'\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
 }
 

@@ -97,6 +97,58 @@ void DrawImage(ImDrawList* draw_list, const ImageView& view, const ImageTexture&
   draw_list->AddImage(texture.imgui_id(), top_left, bottom_right);
 }
 
+namespace {
+
+double Cross(const ImVec2& o, const ImVec2& a, const ImVec2& b) {
+  return static_cast<double>(a.x - o.x) * (b.y - o.y) - static_cast<double>(a.y - o.y) * (b.x - o.x);
+}
+
+bool InTriangle(const ImVec2& p, const ImVec2& a, const ImVec2& b, const ImVec2& c, double sign) {
+  return sign * Cross(a, b, p) >= 0.0 && sign * Cross(b, c, p) >= 0.0 && sign * Cross(c, a, p) >= 0.0;
+}
+
+// Whether the corner at ring[i] is an ear: convex (turning as the polygon does) with no other
+// vertex inside its triangle.
+bool IsEar(const std::vector<ImVec2>& polygon, const std::vector<int>& ring, size_t i, double sign) {
+  const size_t n = ring.size();
+  const ImVec2& a = polygon[ring[(i + n - 1) % n]];
+  const ImVec2& b = polygon[ring[i]];
+  const ImVec2& c = polygon[ring[(i + 1) % n]];
+  if (sign * Cross(a, b, c) <= 0.0) return false;
+  for (size_t k = 0; k < n; ++k) {
+    if (k == i || k == (i + 1) % n || k == (i + n - 1) % n) continue;
+    if (InTriangle(polygon[ring[k]], a, b, c, sign)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::array<int, 3>> TriangulatePolygon(const std::vector<ImVec2>& polygon) {
+  std::vector<std::array<int, 3>> triangles;
+  const int n = static_cast<int>(polygon.size());
+  if (n < 3) return triangles;
+  double area = 0.0;
+  for (int i = 0; i < n; ++i) area += Cross(ImVec2(0, 0), polygon[i], polygon[(i + 1) % n]);
+  const double sign = area >= 0.0 ? 1.0 : -1.0;
+  std::vector<int> ring(n);
+  for (int i = 0; i < n; ++i) ring[i] = i;
+  while (ring.size() > 3) {
+    bool clipped = false;
+    for (size_t i = 0; i < ring.size(); ++i) {
+      if (!IsEar(polygon, ring, i, sign)) continue;
+      const size_t m = ring.size();
+      triangles.push_back({ring[(i + m - 1) % m], ring[i], ring[(i + 1) % m]});
+      ring.erase(ring.begin() + static_cast<long>(i));
+      clipped = true;
+      break;
+    }
+    if (!clipped) break;  // self-intersecting: the rest as a fan
+  }
+  for (size_t i = 1; i + 1 < ring.size(); ++i) triangles.push_back({ring[0], ring[i], ring[i + 1]});
+  return triangles;
+}
+
 void DrawComponentPolygons(ImDrawList* draw_list, const ImageView& view,
                            const std::vector<OverlayPolygon>& polygons,
                            const OverlayStyle& style, int highlighted) {
@@ -109,13 +161,20 @@ void DrawComponentPolygons(ImDrawList* draw_list, const ImageView& view,
     points.reserve(item.polygon.size());
     for (const auto& p : item.polygon) points.push_back(ToIm(view.ScreenFromImage(p)));
     if (style.fill_alpha > 0.0f) {
-      // AddConvexPolyFilled handles convex shapes only; fill concave ones as a fan of
-      // triangles from the centroid, which is right for star-shaped silhouettes.
+      // AddConvexPolyFilled handles convex shapes only; fill concave ones by ear clipping
+      // (exact_fill), or as a fan of triangles from the centroid, which is right for
+      // star-shaped silhouettes.
       const ImU32 fill = WithAlpha(color, hot ? std::min(1.0f, 2.0f * style.fill_alpha)
                                               : style.fill_alpha);
-      const ImVec2 centre = ToIm(view.ScreenFromImage(Centroid(item.polygon)));
-      for (size_t k = 0; k < points.size(); ++k) {
-        draw_list->AddTriangleFilled(centre, points[k], points[(k + 1) % points.size()], fill);
+      if (style.exact_fill) {
+        for (const std::array<int, 3>& t : TriangulatePolygon(points)) {
+          draw_list->AddTriangleFilled(points[t[0]], points[t[1]], points[t[2]], fill);
+        }
+      } else {
+        const ImVec2 centre = ToIm(view.ScreenFromImage(Centroid(item.polygon)));
+        for (size_t k = 0; k < points.size(); ++k) {
+          draw_list->AddTriangleFilled(centre, points[k], points[(k + 1) % points.size()], fill);
+        }
       }
     }
     draw_list->AddPolyline(points.data(), static_cast<int>(points.size()), color,

@@ -220,6 +220,10 @@ class GlfwContext final : public RenderContext {
       self->presses_.push_back(
           {key, (mods & GLFW_MOD_CONTROL) != 0, (mods & GLFW_MOD_SHIFT) != 0});
     });
+    glfwSetDropCallback(window_, [](GLFWwindow* window, int count, const char** paths) {
+      auto* self = static_cast<GlfwContext*>(glfwGetWindowUserPointer(window));
+      for (int i = 0; i < count; ++i) self->dropped_.emplace_back(paths[i]);
+    });
     internal::ForgetGlOwner(this);
     if (!internal::LoadGlFor(this, GlfwLoad)) {
       if (why) *why = "glfw: glad could not load GL 3.3 through glfwGetProcAddress";
@@ -263,6 +267,7 @@ class GlfwContext final : public RenderContext {
     return glfwWindowShouldClose(window_) != 0;
   }
   std::vector<KeyPress> TakeKeyPresses() override { return std::exchange(presses_, {}); }
+  std::vector<std::string> TakeDroppedPaths() override { return std::exchange(dropped_, {}); }
   void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
   void SetMinimumSize(int width, int height) override {
     glfwSetWindowSizeLimits(window_, width, height, GLFW_DONT_CARE, GLFW_DONT_CARE);
@@ -272,6 +277,7 @@ class GlfwContext final : public RenderContext {
  private:
   GLFWwindow* window_ = nullptr;
   std::vector<KeyPress> presses_;
+  std::vector<std::string> dropped_;
 };
 
 template <typename T>

@@ -205,7 +205,7 @@ CoordinateFrame UndistortedFrame(const CoordinateFrame& frame, const Camera& cam
 // evaluation). Bad options: returns false with termination kFailure and the reason in
 // summary->solve.message ("CalibrationOptions: ..."). Bad input throws InputError (file =
 // options.source, field = the shape, e.g. "axis_z"): non-finite or zero-length shapes,
-// nearly parallel axis images, up on the origin or behind it. Returns false when the solve
+// nearly parallel axis images, a left-handed frame, up on the origin or behind it. Returns false when the solve
 // fails or the result is unusable (e.g. the object behind the camera); summary->solve.message
 // says why. Never returns non-finite numbers.
 //
@@ -226,6 +226,15 @@ CoordinateFrame UndistortedFrame(const CoordinateFrame& frame, const Camera& cam
 // computed.
 bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
                CalibrationSummary* summary);
+
+// The checks Calibrate makes of the annotated frame before it solves, alone: the same
+// InputError (file = options.source, field = the shape: "axis_x", "up", "parallel_y[2]") for
+// a degenerate frame, a left-handed one (seen from above, +y must be counter-clockwise from
+// +x: the message says to flip axis_x), up off +z; `warnings` (may be null) gets the rest.
+// For the workbench's annotate stage, which shows a problem at its shape as the annotation
+// grows.
+void CheckCoordinateFrame(const CalibrationOptions& options, const CoordinateFrame& frame,
+                          int width, int height, std::vector<std::string>* warnings);
 
 // The focal valley: for each f, the best residual with f held (closed-form R and t, then a
 // short refine). Flat in frame_cost when the frame alone leaves f free.

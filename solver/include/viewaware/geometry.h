@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,20 @@ double ConvexPolygonIoU(const Polygon2d& convex, const Polygon2d& polygon);
 
 // Even-odd point-in-polygon test.
 bool PolygonContains(const Polygon2d& polygon, const Eigen::Vector2d& point);
+
+// The point of segment [a, b] nearest to `point`, as the fraction t in [0, 1] along it
+// (a + t (b - a)); 0 for a zero-length segment.
+double NearestOnSegment(const Eigen::Vector2d& point, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b);
+// The distance from `point` to segment [a, b].
+double DistanceToSegment(const Eigen::Vector2d& point, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b);
+
+// Where the closed polygon's boundary first crosses itself (two edges that are not
+// neighbours intersect, or neighbours fold back onto each other), scanning edge pairs in
+// order; nullopt for a simple polygon. A self-intersecting outline is no silhouette: its
+// even-odd fill has holes where the annotator meant none.
+std::optional<Eigen::Vector2d> FirstSelfIntersection(const Polygon2d& polygon);
 
 // Length of the polygon's boundary, closed.
 double Perimeter(const Polygon2d& polygon);

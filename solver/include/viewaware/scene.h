@@ -103,12 +103,17 @@ struct SceneOptions {
   static SceneOptions GeometryOnly();
 };
 
+// The label of a polygon that is no component but hides part of one (a table leg in front of a
+// chair, a hand on a mug): it only occludes, as any label outside the category does, but
+// without a warning.
+constexpr char kOccluderLabel[] = "occluder";
+
 // The coordinate frame of a document. Throws InputError naming the missing or malformed
 // shape (e.g. "chair.json: shapes: no 'origin' point: the coordinate frame is missing").
 CoordinateFrame ExtractCoordinateFrame(const LabelMeDocument& document);
 
 // Builds G from a LabelMe document and its image. Appends a line per oddity to `warnings`
-// (may be null): a label not in the spec, an instance above max_instances, a component
+// (may be null): a label not in the spec (kOccluderLabel aside), an instance above max_instances, a component
 // fully occluded. Throws InputError for degenerate polygons, a missing frame, a missing image.
 // `image` may be only a size (no pixels) when !options.NeedsPixels(). The rvalue overload
 // moves the image into the object instead of copying it.

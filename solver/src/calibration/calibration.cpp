@@ -137,6 +137,27 @@ void CheckAxes(const CalibrationOptions& options, const CoordinateFrame& frame, 
   }
 }
 
+// The frame must be right-handed (DESIGN.md: x, y, z right-handed, z up, the origin on the
+// ground). Seen from above, the ground plane keeps its orientation in the image, and the
+// camera is above the ground in any photo of an object standing on it: so y must turn
+// counter-clockwise from x as seen from above, which in the image (y down) is a negative
+// cross product of the drawn x and y directions. A positive one is a mirrored frame (the
+// calibration would fit it only with a camera below the floor, or badly: 4.09 px instead of
+// 1.7 on a real chair). Which axis the annotator got wrong the image cannot say; flipping x
+// is the safe fix, since x is the reflection plane's normal (the object is symmetric in it).
+// Called after CheckAxes, so neither axis is degenerate.
+void CheckHandedness(const CalibrationOptions& options, const CoordinateFrame& frame) {
+  const Eigen::Vector2d x = frame.axes[0].direction().normalized();
+  const Eigen::Vector2d y = frame.axes[1].direction().normalized();
+  const double cross = x.x() * y.y() - x.y() * y.x();
+  if (cross > 0.0) {
+    FailOn(options, "axis_x",
+           "the coordinate frame is left-handed (seen from above, +y must be counter-clockwise "
+           "from +x, z up): flip axis_x (swap its two points; or flip axis_y if it is +y that "
+           "points the wrong way)");
+  }
+}
+
 // The up point: not on the origin, along +z, close to the z axis line (a warning when it is
 // off by more than up_off_axis_warning).
 void CheckUp(const CalibrationOptions& options, const CoordinateFrame& frame,
@@ -223,6 +244,7 @@ CircleArcs UsableCircles(const CalibrationOptions& options, const CoordinateFram
 CheckedInput CheckFrame(const CalibrationOptions& options, const CoordinateFrame& frame, int width,
                         int height, std::vector<std::string>* warnings) {
   CheckAxes(options, frame, width, height);
+  CheckHandedness(options, frame);
   CheckUp(options, frame, warnings);
   CheckedInput checked;
   checked.parallel = UsableLines(options, frame.parallel, "parallel_", warnings);
@@ -1567,6 +1589,12 @@ bool Calibrate(const CalibrationOptions& options, const CalibrationInput& input,
       "stopped on request (Cancel, Ctrl-C or an observer's stop): no camera was calibrated";
   summary->warnings.clear();
   return false;
+}
+
+void CheckCoordinateFrame(const CalibrationOptions& options, const CoordinateFrame& frame,
+                          int width, int height, std::vector<std::string>* warnings) {
+  std::vector<std::string> ignored;
+  CheckFrame(options, frame, width, height, warnings != nullptr ? warnings : &ignored);
 }
 
 std::vector<FocalValleyPoint> FocalValley(const CalibrationOptions& options,

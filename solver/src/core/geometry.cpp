@@ -63,6 +63,73 @@ bool PolygonContains(const Polygon2d& polygon, const Eigen::Vector2d& point) {
   return inside;
 }
 
+double NearestOnSegment(const Eigen::Vector2d& point, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double length2 = d.squaredNorm();
+  if (length2 <= 0.0) return 0.0;
+  return std::clamp((point - a).dot(d) / length2, 0.0, 1.0);
+}
+
+double DistanceToSegment(const Eigen::Vector2d& point, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b) {
+  return (a + NearestOnSegment(point, a, b) * (b - a) - point).norm();
+}
+
+namespace {
+
+double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return u.x() * v.y() - u.y() * v.x();
+}
+
+// The crossing of segments [p, p + r] and [q, q + s] (proper or touching; collinear
+// overlaps give the start of the overlap), or nullopt.
+std::optional<Eigen::Vector2d> SegmentCrossing(const Eigen::Vector2d& p, const Eigen::Vector2d& r,
+                                               const Eigen::Vector2d& q, const Eigen::Vector2d& s) {
+  const double denominator = Cross(r, s);
+  const Eigen::Vector2d qp = q - p;
+  const double scale = std::max(1.0, r.norm() * s.norm());
+  if (std::abs(denominator) <= 1e-12 * scale) {
+    if (std::abs(Cross(qp, r)) > 1e-9 * std::max(1.0, r.norm())) return std::nullopt;  // parallel
+    const double rr = r.squaredNorm();
+    if (rr <= 0.0) return std::nullopt;
+    const double t0 = qp.dot(r) / rr, t1 = t0 + s.dot(r) / rr;
+    const double lo = std::max(0.0, std::min(t0, t1)), hi = std::min(1.0, std::max(t0, t1));
+    if (lo > hi) return std::nullopt;
+    return Eigen::Vector2d(p + lo * r);
+  }
+  const double t = Cross(qp, s) / denominator, u = Cross(qp, r) / denominator;
+  if (t < 0.0 || t > 1.0 || u < 0.0 || u > 1.0) return std::nullopt;
+  return Eigen::Vector2d(p + t * r);
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector2d> FirstSelfIntersection(const Polygon2d& polygon) {
+  const size_t n = polygon.size();
+  if (n < 3) return std::nullopt;
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d r = polygon[(i + 1) % n] - a;
+    for (size_t j = i + 1; j < n; ++j) {
+      const Eigen::Vector2d& b = polygon[j];
+      const Eigen::Vector2d s = polygon[(j + 1) % n] - b;
+      const bool next = j == i + 1, wraps = i == 0 && j == n - 1;
+      if (next || wraps) {
+        // Neighbours share a vertex; they cross only by folding back along each other.
+        const Eigen::Vector2d out = next ? r : s, back = next ? -s : -r;
+        if (std::abs(Cross(out, back)) <= 1e-9 * std::max(1.0, out.norm() * back.norm()) &&
+            out.dot(back) > 0.0) {
+          return Eigen::Vector2d(next ? b : a);
+        }
+        continue;
+      }
+      if (const auto at = SegmentCrossing(a, r, b, s)) return at;
+    }
+  }
+  return std::nullopt;
+}
+
 double Perimeter(const Polygon2d& polygon) {
   double length = 0.0;
   for (size_t i = 0; i < polygon.size(); ++i) {

@@ -463,8 +463,10 @@ ImageObject BuildImageObject(const LabelMeDocument& document, Image&& image_in,
     if (!checked) continue;
     const ComponentType* type = spec.FindType(shape.label);
     if (!type) {
-      warn(ShapeField(i) + ": label '" + shape.label + "' is not a type of category '" + spec.name +
-           "'; it only occludes");
+      if (shape.label != kOccluderLabel) {
+        warn(ShapeField(i) + ": label '" + shape.label + "' is not a type of category '" +
+             spec.name + "'; it only occludes (label it '" + kOccluderLabel + "' to say so)");
+      }
       painted.push_back({std::move(checked->mask), -1});
       continue;
     }

@@ -994,6 +994,27 @@ TEST_CASE("bad coordinate frames are rejected with a message naming the shape") 
   frame.up = frame.origin;
   CHECK(CalibrationError(frame).find("chair.json: up: coincides with the origin") == 0);
 
+  const std::string left_handed =
+      "chair.json: axis_x: the coordinate frame is left-handed (seen from above, +y must be "
+      "counter-clockwise from +x, z up): flip axis_x (swap its two points; or flip axis_y if it "
+      "is +y that points the wrong way)";
+  for (int axis : {0, 1}) {  // either ground axis mirrored
+    frame = good;
+    frame.axes[axis].to = 2.0 * frame.axes[axis].from - frame.axes[axis].to;
+    CHECK(CalibrationError(frame) == left_handed);
+    CalibrationOptions options;  // the same check alone, as the workbench's annotate stage runs it
+    options.source = "chair.json";
+    CHECK_THROWS_WITH_AS(CheckCoordinateFrame(options, frame, kWidth, kHeight, nullptr),
+                         left_handed.c_str(), InputError);
+  }
+  CHECK_NOTHROW(CheckCoordinateFrame(CalibrationOptions(), good, kWidth, kHeight, nullptr));
+  frame = good;  // x and y swapped: a mirror too
+  std::swap(frame.axes[0], frame.axes[1]);
+  CHECK(CalibrationError(frame) == left_handed);
+  frame = good;  // both flipped: a half turn about z, right-handed again
+  for (int axis : {0, 1}) frame.axes[axis].to = 2.0 * frame.axes[axis].from - frame.axes[axis].to;
+  CHECK(CalibrationError(frame).find("left-handed") == std::string::npos);
+
   frame = good;
   frame.up = frame.origin - (good.up - good.origin);
   CHECK(CalibrationError(frame).find("chair.json: up: lies on the negative side of axis_z") == 0);
@@ -1032,6 +1053,8 @@ TEST_CASE("random valid-looking frames never produce non-finite outputs") {
     CoordinateFrame frame;
     frame.origin = {x(rng), y(rng)};
     for (int i = 0; i < 3; ++i) frame.axes[i] = {frame.origin, {x(rng), y(rng)}};
+    const Eigen::Vector2d dx = frame.axes[0].direction(), dy = frame.axes[1].direction();
+    if (dx.x() * dy.y() - dx.y() * dy.x() > 0.0) std::swap(frame.axes[0], frame.axes[1]);  // right-handed
     frame.up = frame.origin + 0.8 * frame.axes[2].direction();
     if (trial % 2 == 0) frame.parallel[0].push_back({{x(rng), y(rng)}, {x(rng), y(rng)}});
     CalibrationSummary summary;

@@ -81,6 +81,33 @@ TEST_CASE("atomic writes replace the file whole and leave no temporary behind") 
         dir + ": is a folder, not a file");
 }
 
+TEST_CASE("nearest point on a segment and the distance to it by hand") {
+  const Eigen::Vector2d a(0, 0), b(10, 0);
+  CHECK(NearestOnSegment({3, 4}, a, b) == doctest::Approx(0.3));
+  CHECK(DistanceToSegment({3, 4}, a, b) == doctest::Approx(4));
+  CHECK(NearestOnSegment({-5, 1}, a, b) == 0.0);  // clamped to the ends
+  CHECK(DistanceToSegment({13, 4}, a, b) == doctest::Approx(5));
+  CHECK(NearestOnSegment({1, 1}, a, a) == 0.0);
+  CHECK(DistanceToSegment({3, 4}, a, a) == doctest::Approx(5));
+}
+
+TEST_CASE("a self-intersecting outline is found where it crosses, a simple one is not") {
+  CHECK_FALSE(FirstSelfIntersection({{0, 0}, {4, 0}, {4, 4}, {0, 4}}));
+  CHECK_FALSE(FirstSelfIntersection({{0, 0}, {4, 0}, {2, 1}, {4, 4}, {0, 4}}));  // concave
+  // A bow tie: edges (0,0)-(4,4) and (4,0)-(0,4) cross at (2, 2).
+  const auto bow = FirstSelfIntersection({{0, 0}, {4, 4}, {4, 0}, {0, 4}});
+  REQUIRE(bow);
+  CHECK((*bow - Eigen::Vector2d(2, 2)).norm() == doctest::Approx(0.0));
+  // A spike folding back on its own edge: (4,0) -> (8,0) -> (6,0).
+  const auto fold = FirstSelfIntersection({{0, 0}, {4, 0}, {8, 0}, {6, 0}, {4, 4}});
+  REQUIRE(fold);
+  // A vertex touching a non-neighbouring edge.
+  const auto touch = FirstSelfIntersection({{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}});
+  REQUIRE(touch);
+  CHECK((*touch - Eigen::Vector2d(2, 0)).norm() == doctest::Approx(0.0));
+  CHECK_FALSE(FirstSelfIntersection({{0, 0}, {4, 0}}));  // no polygon at all
+}
+
 TEST_CASE("PNG encoding round trips RGB and RGBA pixels") {
   Image rgba(3, 2, 4, 0);
   rgba.at(2, 1)[0] = 10;

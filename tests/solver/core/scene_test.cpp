@@ -321,9 +321,17 @@ TEST_CASE("labels outside the category are warned about and only occlude") {
   REQUIRE(warnings.size() == 1);
   CHECK(warnings[0] ==
         "chair.json: shapes[1]: label 'cushion' is not a type of category 'chair'; it only "
-        "occludes");
+        "occludes (label it 'occluder' to say so)");
   // The cushion hides the seat's lower rows 45..49, the back rows 40..43: one row left.
   CHECK(object.components[0].visible_pixel_count == 60);
+  // Labelled 'occluder': the same occlusion, no warning.
+  doc.shapes[1].label = kOccluderLabel;
+  warnings.clear();
+  const ImageObject occluded = BuildImageObject(doc, ChairImage(), LoadCategorySpec("chair"),
+                                                SceneOptions(), &warnings);
+  CHECK(warnings.empty());
+  CHECK(occluded.components.size() == 4);
+  CHECK(occluded.components[0].visible_pixel_count == 60);
 }
 
 TEST_CASE("degenerate annotations are rejected with the shape index and reason") {

@@ -13,7 +13,7 @@ AppState::AppState() : demo_options(AppDemoOptions()) {
     slot->data = stage.make_data();
     stages.push_back(std::move(slot));
   }
-  active_stage = Stages().front().name;
+  active_stage = FirstStageTaking(StageInputKind::kImageObject).name;
   for (const PanelDescriptor& panel : Panels()) panels[panel.name].shown = panel.shown;
 }
 

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/annotation_document.h"
 #include "app/stage.h"
 #include "app/stage_runner.h"
 #include "app/undo.h"
@@ -103,6 +104,9 @@ struct AppState {
   std::string dataset_dir;
   int selected_entry = -1;
   std::string annotation_path;   // "" when nothing (or only a trace) is open
+  // The annotation being edited (the annotate stage's document; its shapes are the truth the
+  // object is built from). Open whenever an annotation or a photo is.
+  std::optional<AnnotationDocument> annotation;
   std::optional<ImageObject> object;
   std::uint64_t object_id = 0;  // a new one per opened object: textures of it key on it
   std::optional<CategorySpec> spec;

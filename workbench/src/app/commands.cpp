@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "app/session.h"
+#include "app/stage_annotate.h"
 #include "app/stage_calibration.h"
 #include "app/stage_proxy_fit.h"
 #include "app/tour.h"
@@ -25,7 +26,25 @@ namespace {
 // GLFW key codes (glfw3.h) of the keys that are not letters.
 constexpr int kKeySpace = 32, kKeyRight = 262, kKeyLeft = 263, kKeyDown = 264, kKeyUp = 265;
 
-bool HasObject(const AppState& state) { return state.object.has_value(); }
+bool HasAnnotation(const AppState& state) { return state.annotation.has_value(); }
+
+bool Annotating(const AppState& state) {
+  return state.annotation.has_value() && state.active_stage == kAnnotateStage;
+}
+
+template <AnnotateTool tool>
+void UseTool(AppState* state) {
+  SetTool(&AnnotateState(state).editor, tool);
+}
+
+// Ctrl+S: to the annotation's own file; an untitled one (a photo) asks where.
+void SaveAnnotation(AppState* state) {
+  if (state->annotation && !state->annotation->untitled) {
+    SaveAs(state, "save_annotation", state->annotation->labelme.path);
+  } else {
+    OpenFileDialog(state, "save_annotation");
+  }
+}
 bool HasTrace(const AppState& state) { return !state.active().trace.iterations.empty(); }
 bool HasDataset(const AppState& state) { return !state.dataset.empty(); }
 
@@ -67,14 +86,18 @@ const std::vector<Command>& MakeCommands() {
   static const std::vector<Command> commands = {
       {"open_annotation", "Open annotation...", "Ctrl+O", 'O', true, false,
        [](AppState* s) { OpenFileDialog(s, "annotation"); }},
+      {"new_annotation", "New annotation from image...", "Ctrl+N", 'N', true, false,
+       [](AppState* s) { OpenFileDialog(s, "image"); }},
       {"open_dataset", "Open dataset folder...", "", 0, false, false,
        [](AppState* s) { OpenFileDialog(s, "dataset"); }},
       {"open_trace", "Open trace...", "", 0, false, false,
        [](AppState* s) { OpenFileDialog(s, "trace"); }},
       {"open_demo", "Open built-in demo", "", 0, false, false,
        [](AppState* s) { EnsureDemoDataset(s); }},
-      {"save_annotation", "Save annotation...", "Ctrl+S", 'S', true, false,
-       [](AppState* s) { OpenFileDialog(s, "save_annotation"); }, HasObject},
+      {"save_annotation", "Save annotation", "Ctrl+S", 'S', true, false, SaveAnnotation,
+       HasAnnotation},
+      {"save_annotation_as", "Save annotation as...", "Ctrl+Shift+S", 'S', true, true,
+       [](AppState* s) { OpenFileDialog(s, "save_annotation"); }, HasAnnotation},
       {"save_trace", "Save trace...", "", 0, false, false,
        [](AppState* s) { OpenFileDialog(s, "save_trace"); }, HasTrace},
       {"save_plot_png", "Save energy plot as PNG...", "", 0, false, false,
@@ -107,60 +130,14 @@ const std::vector<Command>& MakeCommands() {
       {"messages", "Messages", "", 0, false, false,
        [](AppState* s) { s->show_message_log = !s->show_message_log; }},
       {"tour", "Start the guided tour", "", 0, false, false, StartTour},
+      {"tool_select", "Select tool", "V", 'V', false, false, UseTool<AnnotateTool::kSelect>, Annotating},
+      {"tool_polygon", "Polygon tool", "P", 'P', false, false, UseTool<AnnotateTool::kPolygon>, Annotating},
+      {"tool_grabcut", "GrabCut tool", "G", 'G', false, false, UseTool<AnnotateTool::kGrabCut>, Annotating},
+      {"tool_frame", "Frame tool", "K", 'K', false, false, UseTool<AnnotateTool::kFrame>, Annotating},
+      {"tool_line", "Parallel line tool", "L", 'L', false, false, UseTool<AnnotateTool::kLine>, Annotating},
+      {"tool_circle", "Circle arc tool", "C", 'C', false, false, UseTool<AnnotateTool::kCircle>, Annotating},
   };
   return commands;
-}
-
-// The annotation as `viewaware fit --out` writes it: the LabelMe file with the frame as
-// edited, the camera, the focal source and the cuboids; unknown fields kept.
-void WriteAnnotation(const AppState& state, const std::string& path) {
-  LabelMeDocument document = ReadLabelMe(state.annotation_path);
-  const CoordinateFrame& frame = state.object->frame;
-  const auto points_of = [&frame](const std::string& label) -> std::vector<Eigen::Vector2d> {
-    if (label == "origin") return {frame.origin};
-    if (label == "up") return {frame.up};
-    for (int i = 0; i < 3; ++i) {
-      if (label == std::string("axis_") + "xyz"[i]) return {frame.axes[i].from, frame.axes[i].to};
-    }
-    return {};
-  };
-  for (LabelMeShape& shape : document.shapes) {
-    std::vector<Eigen::Vector2d> points = points_of(shape.label);
-    if (!points.empty() && points.size() == shape.points.size()) shape.points = points;
-  }
-  // The image stays found from the new folder.
-  const fs::path image = document.ResolvedImagePath();
-  if (!image.empty()) {
-    document.image_path = fs::relative(fs::absolute(image),
-                                       fs::absolute(fs::path(path)).parent_path()).string();
-  }
-  const CalibrationOutput* calibration = CalibrationResult(state);
-  if (calibration != nullptr && calibration->usable) {
-    document.extra["viewaware_camera"] = CameraToJson(calibration->summary.camera);
-    document.extra["viewaware_focal_source"] = ToString(calibration->summary.focal_source);
-  }
-  const ProxyFitOutput* fit = ProxyFitResult(state);
-  if (fit != nullptr) {
-    const std::vector<Cuboid>& boxes = fit->usable ? fit->proxies : fit->initial;
-    nlohmann::json cuboids = nlohmann::json::array();
-    for (size_t i = 0; i < boxes.size() && i < state.object->components.size(); ++i) {
-      const auto v = [](const Eigen::Vector3d& x) { return nlohmann::json{x.x(), x.y(), x.z()}; };
-      nlohmann::json entry = {{"component", state.object->components[i].name()},
-                              {"center", v(boxes[i].center)},
-                              {"size", v(boxes[i].size)}};
-      if (i < fit->init.size()) {
-        entry["init_method"] = ToString(fit->init[i].init_method);
-        entry["gauge"] = fit->init[i].gauge;
-        entry["shape"] = ToString(fit->init[i].shape);
-        entry["taper"] = fit->init[i].taper;
-        entry["initial_center"] = v(fit->init[i].cuboid.center);
-        entry["initial_size"] = v(fit->init[i].cuboid.size);
-      }
-      cuboids.push_back(entry);
-    }
-    document.extra["viewaware_cuboids"] = cuboids;
-  }
-  WriteLabelMe(path, document);
 }
 
 // The active stage's energy per iteration: iteration, cost, accepted, one column per term.
@@ -238,8 +215,7 @@ void HandleShortcuts(AppState* state) {
 bool SaveAs(AppState* state, const std::string& kind, const std::string& path) {
   try {
     if (kind == "save_annotation") {
-      if (!state->object) throw InputError(path, "", "no annotation open");
-      WriteAnnotation(*state, path);
+      SaveAnnotationDocument(state, path);
     } else if (kind == "save_trace") {
       std::vector<Trace> traces;
       for (const auto& slot : state->stages) {
@@ -271,6 +247,11 @@ std::string SuggestedPath(const AppState& state, const std::string& kind) {
                               ? fs::path(state.annotation_path).parent_path()
                               : fs::current_path();
   const std::string stem = Stem(state);
+  if (kind == "save_annotation" && state.annotation) {
+    // Its own file (a photo's proposed one), in the capture folder when one is set.
+    const fs::path own(state.annotation->labelme.path);
+    return state.capture_dir.empty() ? own.string() : (folder / own.filename()).string();
+  }
   if (kind == "save_annotation") return (folder / (stem + ".fit.json")).string();
   if (kind == "save_trace") return (folder / (stem + ".trace.jsonl")).string();
   if (kind == "plot_png") return (folder / (stem + "_energy.png")).string();

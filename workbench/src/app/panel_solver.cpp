@@ -85,6 +85,10 @@ void Scrubber(AppState* state, StageSlot* slot) {
 void DrawSolverPanel(AppState* state, GpuResources*) {
   StageCombo(state);
   StageSlot& slot = state->active();
+  if (!slot.stage->iterative) {  // annotate: its tools are its options
+    if (slot.stage->options_ui) slot.stage->options_ui(state);
+    return;
+  }
   SolveButtons(state, &slot);
   Scrubber(state, &slot);
   ImGui::Separator();
@@ -100,6 +104,12 @@ void DrawEnergyPanel(AppState* state, GpuResources*) {
   StageSlot& slot = state->active();
   const Trace& trace = slot.trace;
   const int n = static_cast<int>(trace.iterations.size());
+  if (!slot.stage->iterative) {
+    TextDisabledWrapped("%s runs no iterative solve: each edit re-runs calibration and the cuboid "
+                        "fit after it (choose either stage above to step through them).",
+                        slot.name().c_str());
+    return;
+  }
   if (n == 0) {
     ImGui::TextDisabled("No iterations yet: run a stage or open a trace.");
     return;

@@ -88,6 +88,7 @@ void ApplyOpen(const json& action, ActionContext* context) {
   const std::string path = p.is_absolute() || context->base_dir.empty()
                                ? p.string()
                                : (fs::path(context->base_dir) / p).string();
+  if (action.contains("category")) state->category = action["category"].get<std::string>();
   std::error_code error;
   if (OpenPath(state, path) && fs::is_directory(path, error) && !state->dataset.empty()) {
     SelectEntry(state, 0);

@@ -4,7 +4,9 @@
 //
 // Actions (fields in brackets are optional):
 //   open        path (relative to the script's folder) | demo: true   open file / folder / trace
-//               [category, count]: with demo, only that part of the demo dataset
+//               [category, count]: with demo, only that part of the demo dataset; else
+//               category is the opened annotation's or photo's (as --category); a photo
+//               (PNG, JPEG) opens as a new annotation in the annotate stage
 //   select      image: stem or index | component: name or null
 //   run         stage: calibration | proxy_fit | conjoin | em     runs it (to the end, headless)
 //   stage       name: calibration | proxy_fit | conjoin | em      makes it the active stage
@@ -33,6 +35,7 @@
 //   tour_step   index                                             shows that tour step
 //   capture     name: relative .png path inside --out  [view: "ui" or a panel name]
 //   command     name: a menu command / shortcut of commands.h (undo, redo, fit_view, ...)
+//   annotate, autosave, save   the annotate stage's (annotate_script.cpp)
 // A malformed script fails before anything runs, naming the action and the field:
 //   "tour.json: actions[3].name: capture name must be relative".
 // Each action is one ScriptAction (script_action.h): the app's in script.cpp, a stage's

@@ -6,7 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "app/annotate_check.h"
 #include "app/commands.h"
+#include "app/stage_annotate.h"
+#include "app/stage_calibration.h"
 #include "viewaware/demo.h"
 #include "viewaware/errors.h"
 #include "viewaware/file_io.h"
@@ -178,6 +181,7 @@ bool OpenPath(AppState* state, const std::string& path) {
 void CloseDocument(AppState* state) {
   ClearStages(state);
   state->object.reset();
+  state->annotation.reset();
   state->spec.reset();
   state->camera.reset();
   state->warnings.clear();
@@ -232,14 +236,16 @@ bool OpenDataset(AppState* state, const std::string& dir) {
 
 bool OpenAnnotation(AppState* state, const std::string& path) {
   CloseDocument(state);
+  AnnotationCheck check;
   try {
     CategorySpec spec = ResolveCategory(path, state->category);
-    std::vector<std::string> warnings;
-    ImageObject object = LoadImageObject(path, spec, SceneOptions(), &warnings);
-    state->object = std::move(object);
+    AnnotationDocument document = OpenAnnotationDocument(path);
+    check = CheckAnnotation(document.labelme, *document.image, &spec,
+                            CalibrationState(*state).options);
+    state->annotation = std::move(document);
     ++state->object_id;
     state->spec = std::move(spec);
-    state->warnings = std::move(warnings);
+    state->warnings = check.warnings;
     state->annotation_path = path;
   } catch (const InputError& e) {
     AddError(state, e.what());
@@ -251,8 +257,21 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
   state->selected_component = state->hovered_component = -1;
   state->image_view.FitView();
   state->fit_scene_view = true;
-  state->active_stage = Stages().front().name;
-  RunStage(state, Stages().front().name);
+  AnnotateState(state).problems = check.problems;
+  if (!check.object) {
+    // Incomplete (an imported file has no frame) or wrong: it opens to be annotated, each
+    // problem shown at its shape.
+    ShowAnnotateStage(state);
+    return true;
+  }
+  state->object = std::move(check.object);
+  if (FindNewerAutosave(path, state->annotation->labelme.shapes, nullptr)) {
+    ShowAnnotateStage(state);  // offers the autosave first
+    return true;
+  }
+  const std::string& first = FirstStageTaking(StageInputKind::kImageObject).name;
+  state->active_stage = first;
+  RunStage(state, first);
   return true;
 }
 
@@ -318,6 +337,7 @@ bool OpenTraceSource(AppState* state, const std::string& source) {
   } else {
     ClearStages(state);
     state->object.reset();
+    state->annotation.reset();
     state->spec.reset();
     state->annotation_path.clear();
   }

@@ -1,6 +1,6 @@
 // The stage registry: every iterative solve the workbench runs is one StageDescriptor.
 //
-// A stage (calibration, proxy_fit; conjoin and em plug in the same way) lives in its own file,
+// A stage (annotate, calibration, proxy_fit; conjoin and em plug in the same way) lives in its own file,
 // stage_<name>.h/.cpp, and is registered by one line in stage_registry.cpp. Its descriptor
 // says everything the workbench needs to know about it; the solver panel, the energy plot,
 // the residual bars, the scrubber, the script actions and the tour take stages from Stages()
@@ -39,6 +39,7 @@ struct StageSlot;
 
 // What the document must hold before a stage can run (the Run button is disabled without).
 enum class StageInputKind {
+  kAnnotation,     // an annotation document, complete or not (AppState::annotation): annotate
   kImageObject,    // one annotated image (AppState::object): calibration, proxy_fit
   kCompositeSpec,  // the open image as the base, parts picked from other dataset images: conjoin
   kDataset,        // every image object of the open dataset: em
@@ -106,12 +107,18 @@ struct StageDescriptor {
   void (*image_view)(AppState* state, GpuResources* gpu) = nullptr;
   void (*scene_view)(AppState* state, GpuResources* gpu) = nullptr;
   std::string next;  // the stage to run after a usable solve ("" = none)
+  // False for a stage that runs no iterative solve (annotate): the solver panel shows its
+  // options alone, without Run, Step, the scrubber and the energy plot.
+  bool iterative = true;
 };
 
 // Every registered stage, in pipeline order (the order of the combo and of replay).
 const std::vector<StageDescriptor>& Stages();
 // The stage of that name, or null.
 const StageDescriptor* FindStage(const std::string& name);
+// The first registered stage that takes `kind` (kImageObject: calibration, the stage an
+// opened annotation starts in).
+const StageDescriptor& FirstStageTaking(StageInputKind kind);
 // "calibration, proxy_fit" (for messages), joined by `separator`.
 std::string StageNames(const std::string& separator = ", ");
 

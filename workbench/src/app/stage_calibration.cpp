@@ -11,6 +11,7 @@
 
 #include "app/app_state.h"
 #include "app/session.h"
+#include "app/stage_annotate.h"
 #include "app/ui_util.h"
 #include <imgui.h>
 
@@ -476,6 +477,7 @@ bool KeepLastFinished(AppState* state, const char* stage, bool stopped,
 }
 
 void CalibrationInputChanged(AppState* state) {
+  FrameEditedElsewhere(state);  // a handle drag: into the annotation's shapes
   CalibrationState(state).valley_dirty = true;
   if (state->live_resolve && state->object) RequestResolve(state, kCalibrationStage);
 }

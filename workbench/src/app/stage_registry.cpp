@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "app/app_state.h"
+#include "app/stage_annotate.h"
 #include "app/stage_calibration.h"
 #include "app/stage_conjoin.h"
 #include "app/stage_em.h"
@@ -11,6 +12,7 @@ namespace viewaware::app {
 
 const std::vector<StageDescriptor>& Stages() {
   static const std::vector<StageDescriptor> stages = {
+      AnnotateStage(),     // the annotation of a photo: polygons, the frame, lines, arcs
       CalibrationStage(),  // §3.2, App. A.1: the camera from the coordinate frame
       ProxyFitStage(),     // §3.2: structure-aware 3D proxy fitting
       ConjoinStage(),      // §3.3: compositing, the 3D conjoin of proxies from several images
@@ -26,6 +28,13 @@ const StageDescriptor* FindStage(const std::string& name) {
   return nullptr;
 }
 
+const StageDescriptor& FirstStageTaking(StageInputKind kind) {
+  for (const StageDescriptor& stage : Stages()) {
+    if (stage.input == kind) return stage;
+  }
+  return Stages().front();
+}
+
 std::string StageNames(const std::string& separator) {
   std::string names;
   for (const StageDescriptor& stage : Stages()) {
@@ -36,6 +45,8 @@ std::string StageNames(const std::string& separator) {
 
 bool InputAvailable(const AppState& state, StageInputKind kind) {
   switch (kind) {
+    case StageInputKind::kAnnotation:
+      return state.annotation.has_value();
     case StageInputKind::kImageObject:
       return state.object.has_value();
     case StageInputKind::kCompositeSpec:

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "app/annotation_document.h"
 #include "app/commands.h"
 #include "app/panels.h"
 #include "app/session.h"
@@ -28,10 +29,10 @@ bool BeginPanel(AppState* state, const PanelDescriptor& panel, const Rect& rect)
 
 void DrawMenuBar(AppState* state) {
   if (!ImGui::BeginMainMenuBar()) return;
-  // Five rows, two separators, then Quit: where it always was (the random-input test's
+  // Six rows, two separators, then Quit at y = 144 (the random-input test's
   // driver clicks it there).
   if (ImGui::BeginMenu("File")) {
-    for (const char* name : {"open_annotation", "open_dataset", "open_trace"}) {
+    for (const char* name : {"new_annotation", "open_annotation", "open_dataset", "open_trace"}) {
       CommandMenuItem(state, name);
     }
     if (ImGui::BeginMenu("Open recent")) {
@@ -48,8 +49,8 @@ void DrawMenuBar(AppState* state) {
     }
     ImGui::Separator();
     if (ImGui::BeginMenu("Save")) {
-      for (const char* name : {"save_annotation", "save_trace", "save_plot_png", "save_plot_csv",
-                               "save_capture"}) {
+      for (const char* name : {"save_annotation", "save_annotation_as", "save_trace",
+                               "save_plot_png", "save_plot_csv", "save_capture"}) {
         CommandMenuItem(state, name);
       }
       ImGui::EndMenu();
@@ -61,6 +62,14 @@ void DrawMenuBar(AppState* state) {
   if (ImGui::BeginMenu("Edit")) {
     CommandMenuItem(state, "undo");
     CommandMenuItem(state, "redo");
+    ImGui::Separator();
+    if (ImGui::BeginMenu("Annotation tools")) {
+      for (const char* name : {"tool_select", "tool_polygon", "tool_grabcut", "tool_frame",
+                               "tool_line", "tool_circle"}) {
+        CommandMenuItem(state, name);
+      }
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
     CommandMenuItem(state, "reset_weights");
     ImGui::EndMenu();
@@ -202,21 +211,27 @@ void DrawFileDialog(AppState* state) {
       if (ImGui::Selectable((name + "/").c_str())) dialog.directory = entry.path().string();
     } else {
       const std::string ext = entry.path().extension().string();
-      const bool wanted = dialog.save || (dialog.kind == "trace" ? ext == ".jsonl" : ext == ".json");
+      const bool image = IsImagePath(name);
+      const bool wanted = dialog.save || (dialog.kind == "trace"   ? ext == ".jsonl"
+                                          : dialog.kind == "image" ? image
+                                                                   : ext == ".json" || image);
       if (wanted && ImGui::Selectable(name.c_str())) {
         std::snprintf(dialog.path, sizeof(dialog.path), "%s", entry.path().string().c_str());
       }
     }
   }
   ImGui::EndChild();
-  ImGui::InputText("path", dialog.path, sizeof(dialog.path));
+  // Enter in the path field does what the button does.
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  const bool entered = ImGui::InputText("path", dialog.path, sizeof(dialog.path),
+                                        ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (dialog.save) {
-    if (ImGui::Button("Save") && dialog.path[0] != '\0') {
+    if ((ImGui::Button("Save") || entered) && dialog.path[0] != '\0') {
       dialog.open = false;
       SaveAs(state, dialog.kind, dialog.path);
     }
-  } else if (ImGui::Button("Open") && dialog.path[0] != '\0') {
+  } else if ((ImGui::Button("Open") || entered) && dialog.path[0] != '\0') {
     dialog.open = false;
     if (dialog.kind == "dataset") {
       if (OpenDataset(state, dialog.path) && !state->dataset.empty()) SelectEntry(state, 0);

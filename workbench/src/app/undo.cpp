@@ -4,6 +4,7 @@
 #include "app/session.h"
 #include "app/stage_calibration.h"
 #include "app/stage_conjoin.h"
+#include "app/stage_annotate.h"
 #include "app/stage_proxy_fit.h"
 
 namespace viewaware::app {
@@ -18,15 +19,25 @@ void Restore(AppState* state, const EditSnapshot& snapshot) {
     }
     return;
   }
-  if (state->object) state->object->frame = snapshot.frame;
   CalibrationState(state).options = snapshot.calibration;
   ProxyFitState(state).options = snapshot.proxy_fit;
+  if (state->annotation) {
+    std::vector<LabelMeShape>& shapes = state->annotation->labelme.shapes;
+    const bool polygons_changed = !SamePolygons(shapes, snapshot.shapes);
+    const bool rebuild = polygons_changed || !state->object || !snapshot.has_object;
+    shapes = snapshot.shapes;
+    if (rebuild) {
+      AnnotationChanged(state);  // re-builds the object, then calibrates and fits it
+      return;
+    }
+  }
+  if (state->object) state->object->frame = snapshot.frame;
   CalibrationInputChanged(state);  // re-calibrates, and re-fits after it
 }
 
 // Moves the top of `from` into effect, the current state onto `to`.
 void Swap(AppState* state, std::vector<EditSnapshot>* from, std::vector<EditSnapshot>* to) {
-  if (from->empty() || !state->object) return;
+  if (from->empty() || !(state->object || state->annotation)) return;
   to->push_back(from->back().conjoin_edit ? TakeConjoinSnapshot(*state) : TakeSnapshot(*state));
   const EditSnapshot snapshot = from->back();
   from->pop_back();
@@ -37,7 +48,9 @@ void Swap(AppState* state, std::vector<EditSnapshot>* from, std::vector<EditSnap
 
 EditSnapshot TakeSnapshot(const AppState& state) {
   EditSnapshot snapshot;
+  if (state.annotation) snapshot.shapes = state.annotation->labelme.shapes;
   if (state.object) snapshot.frame = state.object->frame;
+  snapshot.has_object = state.object.has_value();
   snapshot.calibration = CalibrationState(state).options;
   snapshot.proxy_fit = ProxyFitState(state).options;
   snapshot.conjoin = ConjoinState(state).options.weights;
@@ -56,8 +69,12 @@ void PushUndo(AppState* state, const EditSnapshot& before) {
   state->history.redo.clear();
 }
 
-bool CanUndo(const AppState& state) { return !state.history.undo.empty() && state.object; }
-bool CanRedo(const AppState& state) { return !state.history.redo.empty() && state.object; }
+bool CanUndo(const AppState& state) {
+  return !state.history.undo.empty() && (state.object || state.annotation);
+}
+bool CanRedo(const AppState& state) {
+  return !state.history.redo.empty() && (state.object || state.annotation);
+}
 
 void Undo(AppState* state) {
   if (!CanUndo(*state)) return;

@@ -1,10 +1,13 @@
-// Undo and redo of the user's edits: frame-handle drags, weights and constraint toggles, the
-// calibration options, the conjoin weights. Each edit pushes the state before it; undo
-// restores it and re-solves (a conjoin-weight edit re-composes only).
+// Undo and redo of the user's edits: the annotation's shapes (polygons, the frame, lines,
+// arcs), frame-handle drags, weights and constraint toggles, the calibration options, the
+// conjoin weights. Each edit pushes the state before it; undo restores it and re-solves (a
+// conjoin-weight edit re-composes only; a change of polygons re-builds the object first).
 #pragma once
 
+#include <optional>
 #include <vector>
 
+#include "viewaware/labelme.h"
 #include "viewaware/calibration.h"
 #include "viewaware/compose.h"
 #include "viewaware/proxies.h"
@@ -16,7 +19,9 @@ struct AppState;
 
 // What an edit changes.
 struct EditSnapshot {
-  CoordinateFrame frame;
+  std::vector<LabelMeShape> shapes;  // the annotation document's (empty without one)
+  CoordinateFrame frame;              // the image object's (valid when has_object)
+  bool has_object = false;
   CalibrationOptions calibration;
   ProxyFitOptions proxy_fit;
   ConjoinWeights conjoin;      // the compose stage's wc, ws, wt

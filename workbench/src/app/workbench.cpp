@@ -85,6 +85,8 @@ void Workbench::Frame(bool capture) {
   const double dt = state.headless ? 1.0 / 60.0 : 0.0;
   PollDemo(&state);
   PollTour(&state);
+  // A file dropped on the window opens as File > Open would (a photo: a new annotation).
+  for (const std::string& path : context_->TakeDroppedPaths()) OpenPath(&state, path);
   ApplyDueActions();
   PollStages(&state, dt);
   UpdateScriptInput(state, &input_);
@@ -160,13 +162,17 @@ void Workbench::SetMinimumSize(int width, int height) {
   context_->SetMinimumSize(width, height);
 }
 
-// The window title names the open file.
+// The window title names the open file, with a '*' when it has unsaved edits.
 void Workbench::UpdateTitle() {
   const AppState& state = *state_;
-  const std::string& open = !state.annotation_path.empty() ? state.annotation_path : state.trace_path;
+  const std::string open = state.annotation         ? state.annotation->labelme.path
+                           : !state.annotation_path.empty() ? state.annotation_path
+                                                            : state.trace_path;
+  const bool modified = state.annotation && state.annotation->modified();
   const std::string title =
       open.empty() ? "ViewAware Workbench"
-                   : fs::path(open).filename().string() + " - ViewAware Workbench (" + open + ")";
+                   : (modified ? "*" : "") + fs::path(open).filename().string() +
+                         " - ViewAware Workbench (" + open + ")";
   if (title == title_) return;
   title_ = title;
   context_->SetTitle(title);
@@ -259,6 +265,11 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
       {"title", workbench.title()},
       {"framebuffer", {workbench.context().width(), workbench.context().height()}},
       {"annotation", state.annotation_path},
+      {"document", state.annotation ? state.annotation->labelme.path : ""},
+      {"modified", state.annotation && state.annotation->modified()},
+      {"active_stage", state.active_stage},
+      {"image_view", {{"offset", {state.image_view.view.offset.x(), state.image_view.view.offset.y()}},
+                      {"zoom", state.image_view.view.zoom}}},
       {"errors", state.errors},
       {"messages", messages},
       {"solves_started", solves},

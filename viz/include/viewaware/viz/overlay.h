@@ -41,6 +41,9 @@ struct OverlayStyle {
   float point_radius = 3.5f;     // screen pixels
   float arrow_head = 10.0f;      // coordinate-frame arrow heads, screen pixels
   bool show_labels = true;
+  // Fill concave polygons exactly (ear clipping); false: a fan from the centroid, right for
+  // star-shaped silhouettes only (what the goldens were drawn with).
+  bool exact_fill = false;
 };
 
 // One component's silhouette, in image pixels.
@@ -64,6 +67,10 @@ void DrawImage(ImDrawList* draw_list, const ImageView& view, const ImageTexture&
 void DrawComponentPolygons(ImDrawList* draw_list, const ImageView& view,
                            const std::vector<OverlayPolygon>& polygons,
                            const OverlayStyle& style, int highlighted = -1);
+
+// The triangles (index triples into `polygon`) of a simple polygon by ear clipping, either
+// orientation; a self-intersecting one gets what can be clipped, then a fan of the rest.
+std::vector<std::array<int, 3>> TriangulatePolygon(const std::vector<ImVec2>& polygon);
 
 // A closed outline with its vertices marked (e.g. a hexagon silhouette).
 void DrawHexagon(ImDrawList* draw_list, const ImageView& view, const Polygon2d& hexagon,

@@ -72,6 +72,8 @@ class RenderContext {
   // Window only: the keys pressed since the last call. A press and its release can arrive in
   // one batch of events (a fast typist, xdotool): ImGuiFrame replays them so none is lost.
   virtual std::vector<KeyPress> TakeKeyPresses() { return {}; }
+  // Window only: the paths of the files dropped on the window since the last call.
+  virtual std::vector<std::string> TakeDroppedPaths() { return {}; }
   // Window only: the window's title (the open file).
   virtual void SetTitle(const std::string& title) { (void)title; }
   // Window only: the smallest size the user can resize the window to.

@@ -1,0 +1,120 @@
+// The annotate stage's assistance (assist.h): a part's polygon from a box dragged over it
+// (GrabCut, with the pixels other polygons claim as probable background), and the photo's line
+// segments grouped by vanishing point, offered to the line tool and to the frame tool's snap.
+#include <algorithm>
+
+#include "app/app_state.h"
+#include "app/session.h"
+#include "app/stage_annotate.h"
+#include "viewaware/assist.h"
+#include "viewaware/errors.h"
+
+namespace viewaware::app {
+namespace {
+
+// The pixels the document's other polygons cover (255), image-sized.
+Image ClaimedMask(const LabelMeDocument& document, const Image& image) {
+  Image claimed(image.width, image.height, 1, 0);
+  for (const LabelMeShape& shape : document.shapes) {
+    if (!IsPolygonShape(shape) || shape.points.size() < 3) continue;
+    const Image mask = PolygonMask(shape.points, image.width, image.height);
+    for (size_t i = 0; i < claimed.pixels.size(); ++i) claimed.pixels[i] |= mask.pixels[i];
+  }
+  return claimed;
+}
+
+// The drawn axes' image directions, when the frame has them: the groups go to the axes they
+// align with.
+std::array<std::optional<Eigen::Vector2d>, 3> DrawnAxes(const LabelMeDocument& document) {
+  std::array<std::optional<Eigen::Vector2d>, 3> directions;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int s = FindShape(document, std::string("axis_") + "xyz"[axis]);
+    if (s >= 0 && document.shapes[s].points.size() == 2) {
+      const Eigen::Vector2d d = document.shapes[s].points[1] - document.shapes[s].points[0];
+      if (d.norm() > 1.0) directions[axis] = d.normalized();
+    }
+  }
+  return directions;
+}
+
+Eigen::Vector2d OriginOf(const LabelMeDocument& document, const Image& image) {
+  const int s = FindShape(document, "origin");
+  if (s >= 0 && document.shapes[s].points.size() == 1) return document.shapes[s].points[0];
+  return {0.5 * image.width, 0.9 * image.height};  // an object's feet are low in the frame
+}
+
+}  // namespace
+
+void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box) {
+  if (!state->annotation) return;
+  AnnotateData& data = AnnotateState(state);
+  const Image& image = *state->annotation->image;
+  OutlineOptions options;
+  options.max_vertices = data.grabcut_vertices;
+  options.claimed_mask = ClaimedMask(state->annotation->labelme, image);
+  OutlineResult result;
+  try {
+    result = OutlinePart(image, Eigen::AlignedBox2d(box[0], box[1]), options);
+  } catch (const InputError& e) {
+    PostMessage(state, std::string("GrabCut: ") + e.reason());
+    return;
+  }
+  if (result.polygon.empty()) {
+    PostMessage(state, "GrabCut found no part in the box: " + result.message);
+    return;
+  }
+  HandleEdit(state, AddPolygon(&data.editor, &state->annotation->labelme, result.polygon));
+}
+
+void DetectLinesForEditor(AppState* state) {
+  if (!state->annotation) return;
+  AnnotateEditor& editor = AnnotateState(state).editor;
+  const Image& image = *state->annotation->image;
+  const LabelMeDocument& document = state->annotation->labelme;
+  try {
+    const std::vector<LineSegment> segments = DetectLineSegments(image);
+    const VanishingPoints points = GroupByVanishingPoint(segments, image.width, image.height);
+    const AxisAssignment axes = AssignAxes(points.groups, OriginOf(document, image), DrawnAxes(document));
+    editor.offered.clear();
+    editor.vanishing = {};
+    std::vector<int> axis_of_group(points.groups.size(), -1);
+    for (int axis = 0; axis < 3; ++axis) {
+      const int g = axes.group[axis];
+      if (g < 0) continue;
+      axis_of_group[g] = axis;
+      editor.vanishing[axis] = points.groups[g].point_h;
+    }
+    std::vector<int> group_of_segment(segments.size(), -1);
+    for (size_t g = 0; g < points.groups.size(); ++g) {
+      for (int s : points.groups[g].segments) group_of_segment[s] = static_cast<int>(g);
+    }
+    for (size_t s = 0; s < segments.size(); ++s) {
+      const int g = group_of_segment[s];
+      editor.offered.push_back({{segments[s].from, segments[s].to}, g >= 0 ? axis_of_group[g] : -1});
+    }
+    PostMessage(state, "lines: " + std::to_string(segments.size()) + " segments; " + points.message);
+  } catch (const InputError& e) {
+    PostMessage(state, std::string("lines: ") + e.what());
+  }
+}
+
+void AddDetectedLines(AppState* state, int axis) {
+  if (!state->annotation) return;
+  AnnotateEditor& editor = AnnotateState(state).editor;
+  LabelMeDocument& document = state->annotation->labelme;
+  const std::vector<LabelMeShape> before = document.shapes;
+  int added = 0;
+  for (const OfferedLine& line : editor.offered) {
+    if (line.axis != axis) continue;
+    AddParallelLine(&document, axis, line.segment);
+    ++added;
+  }
+  if (added == 0) return;
+  EditResult result;
+  result.changed = result.committed = true;
+  result.before = before;
+  result.message = "added " + std::to_string(added) + " parallel_" + "xyz"[axis] + " lines";
+  HandleEdit(state, result);
+}
+
+}  // namespace viewaware::app

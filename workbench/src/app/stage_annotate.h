@@ -1,0 +1,82 @@
+// The annotate stage: draw an annotation on a photo, or correct one (registry and script name
+// "annotate"). Its document is AppState::annotation (annotation_document.h), edited with the
+// tools of annotate_editor.h in its own image view; every committed edit re-runs the stage,
+// which builds the image object from the document (BuildImageObject) and checks it (the
+// frame as calibration checks it, polygons that cross themselves), then calibration and the
+// cuboid fit run after it (its `next`) when the annotation is usable: the cuboids and f
+// follow the annotation as it grows. A problem is drawn at the shape that causes it.
+//
+// Input: an annotation document (a photo, a LabelMe file, complete or not). Applies:
+// AppState::object (reset while the annotation is unusable). Next: calibration. Adds the
+// "annotation" inspector tab (the shapes, the problems, the conventions), the script actions
+// "annotate" (tools, clicks, drags, keys) and "autosave", and opens photos (PNG, JPEG).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/annotate_check.h"
+#include "app/annotate_editor.h"
+#include "app/stage.h"
+#include "viewaware/scene.h"
+
+namespace viewaware::app {
+
+constexpr char kAnnotateStage[] = "annotate";
+
+StageDescriptor AnnotateStage();
+
+struct AnnotateOutput : StageOutput {
+  AnnotationCheck check;  // the object (when usable), the problems
+  std::vector<LabelMeShape> shapes;  // the shapes it checked
+};
+
+struct AnnotateData : StageData {
+  AnnotateEditor editor;
+  std::vector<AnnotationProblem> problems;  // of the last run
+  bool magnifier = true;                    // the zoomed inset beside the cursor
+  int grabcut_vertices = 24;                // GrabCut polygons' vertex budget
+  std::optional<LabelMeDocument> offered_autosave;  // newer than the file: restore it?
+};
+
+AnnotateData& AnnotateState(AppState* state);
+const AnnotateData& AnnotateState(const AppState& state);
+
+// Opens a photo as an untitled annotation in the annotate stage (or the LabelMe file beside
+// it, PHOTO_STEM.json, when that annotates this photo). False with an error on failure,
+// leaving the open document as it was.
+bool OpenImage(AppState* state, const std::string& image_path);
+
+// Makes annotate the active stage with its tab shown and the editor's selection cleared, and
+// offers the document's autosave back when it is newer than the file and differs.
+void ShowAnnotateStage(AppState* state);
+
+// The offered autosave: restored into the document (an edit, undoable) or discarded (the
+// file removed); either way the solves then run on what is open.
+void RestoreAutosave(AppState* state, bool restore);
+
+// After an editor event: a committed edit goes on the undo stack and re-runs the stage (and
+// calibration and the fit after it, when live); its message goes to the status bar.
+void HandleEdit(AppState* state, const EditResult& result);
+// The document's shapes changed (an edit, an undo): autosave, then re-run the stage.
+void AnnotationChanged(AppState* state);
+// The calibration's frame handles moved the object's frame: written into the document.
+void FrameEditedElsewhere(AppState* state);
+
+// Saves the annotation to `path` (LabelMe, unknown fields kept, the camera and cuboids of
+// the last solves as `viewaware fit --out` writes them); writes category.json beside it
+// when the folder has none and the category is known; removes the autosave. Throws
+// InputError.
+void SaveAnnotationDocument(AppState* state, const std::string& path);
+
+// The problems of the last run (errors first), then what the solves after it said of the
+// annotation: a calibration that failed, an f that the annotation does not determine (only
+// the prior fixed it: add parallel lines or arcs), marked at the frame's origin.
+std::vector<AnnotationProblem> AnnotationProblems(const AppState& state);
+
+// The conventions of a category for annotators: where +x, +y, +z point, which instance is 1,
+// where the origin goes; for the help text and the docs.
+std::string AnnotationConventions(const CategorySpec* spec);
+
+}  // namespace viewaware::app
