@@ -41,3 +41,11 @@ target_link_libraries(assist_report PRIVATE viewaware::solver viewaware::demo)
 target_include_directories(assist_report PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_compile_definitions(assist_report PRIVATE VIEWAWARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 viewaware_warnings(assist_report)
+# How many clicks a chair takes in the annotate stage (a plain main that prints them): the
+# workbench's stage driven by its script actions, headless, no GL.
+if(TARGET viewaware::workbench_app)
+  add_executable(annotate_clicks annotate_clicks.cpp)
+  target_link_libraries(annotate_clicks PRIVATE viewaware::workbench_app)
+  target_include_directories(annotate_clicks PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+  viewaware_warnings(annotate_clicks)
+endif()

@@ -151,15 +151,17 @@ TEST_CASE("the frame tool: five clicks, snapped onto the vanishing points and th
   LabelMeDocument document;
   AnnotateEditor editor;
   SetTool(&editor, AnnotateTool::kFrame);
-  editor.vanishing[0] = Eigen::Vector3d(1000, 300, 1);  // x's vanishing point, finite
-  editor.vanishing[1] = Eigen::Vector3d(-1, 0.2, 0);    // y's, at infinity
+  editor.vanishing = {Eigen::Vector3d(1000, 300, 1),  // finite
+                      Eigen::Vector3d(-1, 0.2, 0)};   // at infinity
   CHECK(FrameStepName(0).rfind("the origin", 0) == 0);
   Click(&editor, &document, {300, 300});
-  // +x snaps onto the line from the origin to (1000, 300): y stays 300.
-  CHECK(FramePlacement(editor, {400, 320}) == Eigen::Vector2d(400, 300));
-  Click(&editor, &document, {400, 320});
-  Click(&editor, &document, {250, 320});  // onto the direction (-1, 0.2)
-  Click(&editor, &document, {301, 200});  // z: no vanishing point, as clicked
+  // +x snaps onto the line from the origin to (1000, 300), the nearest in angle (5.7 deg): y
+  // stays 300. 11 degrees off, it stays where it was clicked.
+  CHECK(FramePlacement(editor, {400, 310}) == Eigen::Vector2d(400, 300));
+  CHECK(FramePlacement(editor, {400, 320}) == Eigen::Vector2d(400, 320));
+  Click(&editor, &document, {400, 310});
+  Click(&editor, &document, {250, 312});  // onto the direction (-1, 0.2), 2.2 deg off
+  Click(&editor, &document, {301, 200});  // z: no vanishing point near its direction, as clicked
   // up slides onto the +z line (from the origin through (301, 200)).
   const Eigen::Vector2d up = FramePlacement(editor, {310, 250});
   CHECK(std::abs((up - Eigen::Vector2d(300, 300)).x() * -100 - (up - Eigen::Vector2d(300, 300)).y() * 1) < 1e-9);

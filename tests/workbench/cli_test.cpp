@@ -347,6 +347,24 @@ TEST_CASE("every command says a file without any frame shape has none, and what 
       });
 }
 
+TEST_CASE("every command refuses a left-handed frame, saying which axis to flip") {
+  CheckEveryCommandSays(
+      "cli_left_handed",
+      [](nlohmann::ordered_json* doc) {
+        for (auto& shape : (*doc)["shapes"]) {
+          if (shape["label"] != "axis_x") continue;
+          auto& p = shape["points"];  // the end mirrored through the start
+          p[1] = {2.0 * p[0][0].get<double>() - p[1][0].get<double>(),
+                  2.0 * p[0][1].get<double>() - p[1][1].get<double>()};
+        }
+      },
+      [](const std::string& file, const nlohmann::ordered_json&) {
+        return file + ": axis_x: the coordinate frame is left-handed (seen from above, +y must be "
+                      "counter-clockwise from +x, z up): flip axis_x (swap its two points; or flip "
+                      "axis_y if it is +y that points the wrong way)";
+      });
+}
+
 TEST_CASE("every command says that shapes is missing, and escapes a binary file's bytes") {
   CheckEveryCommandSays(
       "cli_no_shapes", [](nlohmann::ordered_json* doc) { doc->erase("shapes"); },

@@ -2,6 +2,7 @@
 // (GrabCut, with the pixels other polygons claim as probable background), and the photo's line
 // segments grouped by vanishing point, offered to the line tool and to the frame tool's snap.
 #include <algorithm>
+#include <cmath>
 
 #include "app/app_state.h"
 #include "app/session.h"
@@ -68,34 +69,53 @@ void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box) {
 
 void DetectLinesForEditor(AppState* state) {
   if (!state->annotation) return;
-  AnnotateEditor& editor = AnnotateState(state).editor;
+  AnnotateData& data = AnnotateState(state);
+  AnnotateEditor& editor = data.editor;
   const Image& image = *state->annotation->image;
-  const LabelMeDocument& document = state->annotation->labelme;
   try {
     const std::vector<LineSegment> segments = DetectLineSegments(image);
     const VanishingPoints points = GroupByVanishingPoint(segments, image.width, image.height);
-    const AxisAssignment axes = AssignAxes(points.groups, OriginOf(document, image), DrawnAxes(document));
+    data.groups = points.groups;
     editor.offered.clear();
-    editor.vanishing = {};
-    std::vector<int> axis_of_group(points.groups.size(), -1);
-    for (int axis = 0; axis < 3; ++axis) {
-      const int g = axes.group[axis];
-      if (g < 0) continue;
-      axis_of_group[g] = axis;
-      editor.vanishing[axis] = points.groups[g].point_h;
-    }
+    editor.vanishing.clear();
+    for (const VanishingPointGroup& group : points.groups) editor.vanishing.push_back(group.point_h);
     std::vector<int> group_of_segment(segments.size(), -1);
     for (size_t g = 0; g < points.groups.size(); ++g) {
       for (int s : points.groups[g].segments) group_of_segment[s] = static_cast<int>(g);
     }
     for (size_t s = 0; s < segments.size(); ++s) {
-      const int g = group_of_segment[s];
-      editor.offered.push_back({{segments[s].from, segments[s].to}, g >= 0 ? axis_of_group[g] : -1});
+      OfferedLine line;
+      line.segment = {segments[s].from, segments[s].to};
+      line.group = group_of_segment[s];
+      editor.offered.push_back(line);
     }
+    ReassignOfferedAxes(state);
     PostMessage(state, "lines: " + std::to_string(segments.size()) + " segments; " + points.message);
   } catch (const InputError& e) {
     PostMessage(state, std::string("lines: ") + e.what());
   }
+}
+
+void ReassignOfferedAxes(AppState* state) {
+  AnnotateData& data = AnnotateState(state);
+  if (!state->annotation || data.groups.empty()) return;
+  const LabelMeDocument& document = state->annotation->labelme;
+  const AxisAssignment axes =
+      AssignAxes(data.groups, OriginOf(document, *state->annotation->image), DrawnAxes(document));
+
+  // A group is offered for a drawn axis only when its lines point along it (as the frame
+  // tool's snap): lines that disagree with the user's frame would pull f away from it.
+  const std::array<std::optional<Eigen::Vector2d>, 3> drawn = DrawnAxes(document);
+  const Eigen::Vector2d origin = OriginOf(document, *state->annotation->image);
+  std::vector<int> axis_of_group(data.groups.size(), -1);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int g = axes.group[axis];
+    if (g < 0) continue;
+    const Eigen::Vector2d along = DirectionTowards(origin, data.groups[g].point_h);
+    if (drawn[axis] && std::abs(along.dot(*drawn[axis])) < std::cos(kFrameSnapDegrees * M_PI / 180.0)) continue;
+    axis_of_group[g] = axis;
+  }
+  for (OfferedLine& line : data.editor.offered) line.axis = line.group >= 0 ? axis_of_group[line.group] : -1;
 }
 
 void AddDetectedLines(AppState* state, int axis) {

@@ -145,7 +145,15 @@ AnnotationCheck CheckAnnotation(const LabelMeDocument& document, const Image& im
                                             image, *spec, SceneOptions(), &warnings);
       if (frame_ok) check.object = std::move(object);
     } catch (const InputError& e) {
-      check.problems.push_back(ProblemAt(document, Severity::kError, e.field(), e.reason()));
+      if (e.reason().rfind("no component polygons", 0) == 0) {
+        // Nothing drawn yet is no mistake: what to do next.
+        check.problems.push_back({Severity::kHint,
+                                  "no polygons of the category's parts yet: the polygon tool or "
+                                  "GrabCut, a label from the category's types",
+                                  -1, std::nullopt});
+      } else {
+        check.problems.push_back(ProblemAt(document, Severity::kError, e.field(), e.reason()));
+      }
     }
     for (const std::string& warning : warnings) {
       check.problems.push_back(WarningProblem(document, warning));

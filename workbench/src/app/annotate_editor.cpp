@@ -263,15 +263,23 @@ Eigen::Vector2d FramePlacement(const AnnotateEditor& editor, const Eigen::Vector
   const int step = FrameStep(editor);
   if (!editor.snap || step < 1 || step > 4) return at;
   const Eigen::Vector2d origin = editor.pending.front();
+  const Eigen::Vector2d towards = at - origin;
+  if (towards.norm() < 1e-9) return at;
   Eigen::Vector2d direction = Eigen::Vector2d::Zero();
   if (step == 4) {
-    direction = editor.pending[3] - origin;  // up lies on the +z line
-  } else if (const auto& v = editor.vanishing[step - 1]) {
-    direction = v->head<2>() - v->z() * origin;  // towards the vanishing point (or along it)
+    direction = (editor.pending[3] - origin).normalized();  // up lies on the +z line
+  } else {
+    // The vanishing point whose line through the origin is nearest the press, in angle.
+    double best = std::cos(kFrameSnapDegrees * M_PI / 180.0);
+    for (const Eigen::Vector3d& v : editor.vanishing) {
+      const Eigen::Vector2d d = v.head<2>() - v.z() * origin;  // towards it (or along it)
+      if (d.norm() < 1e-9) continue;
+      const double cosine = std::abs(d.normalized().dot(towards.normalized()));
+      if (cosine >= best) best = cosine, direction = d.normalized();
+    }
   }
   if (direction.norm() < 1e-9) return at;
-  direction.normalize();
-  return origin + (at - origin).dot(direction) * direction;
+  return origin + towards.dot(direction) * direction;
 }
 
 EditResult Press(AnnotateEditor* editor, LabelMeDocument* document, const Eigen::Vector2d& at,

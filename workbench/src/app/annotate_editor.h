@@ -13,8 +13,10 @@
 //   grabcut  drag a box over a part; the caller turns the box into a polygon (assist.h) and
 //            adds it with AddPolygon.
 //   frame    five presses: the origin, the ends of +x, +y and +z, then `up` (the image of
-//            (0, 0, 1)); with snapping, each axis end slides onto the line from the origin to
-//            that axis's vanishing point (when known) and `up` onto the +z line.
+//            (0, 0, 1)); with snapping, an axis end slides onto the line from the origin to the
+//            detected vanishing point whose direction is nearest the press (within
+//            kFrameSnapDegrees; which axis it is the user says by where they click), and `up`
+//            onto the +z line.
 //   line     two presses: a parallel_<axis> segment; a press on an offered (detected) line
 //            adds that segment at once.
 //   circle   five presses or more along the image of a circle perpendicular to <axis>
@@ -44,7 +46,11 @@ std::string AnnotateToolNames();  // "select, polygon, ..." for messages
 struct OfferedLine {
   Segment2d segment;
   int axis = -1;  // the axis of its vanishing point, -1 unassigned
+  int group = -1;  // its vanishing point: an index into AnnotateEditor::vanishing, -1 none
 };
+
+// An axis end within this many degrees of a vanishing point's direction snaps onto it.
+constexpr double kFrameSnapDegrees = 10.0;
 
 struct AnnotateEditor {
   AnnotateTool tool = AnnotateTool::kSelect;
@@ -52,8 +58,8 @@ struct AnnotateEditor {
   int instance = 1;           // its group id
   int axis = 0;               // the line and circle tools' axis: 0 x, 1 y, 2 z
   bool snap = true;           // the frame tool snaps to vanishing points and the +z line
-  // Homogeneous vanishing points of x, y, z (image pixels), when known: the frame tool's snap.
-  std::array<std::optional<Eigen::Vector3d>, 3> vanishing;
+  // The detected vanishing points (homogeneous, image pixels): the frame tool's snap.
+  std::vector<Eigen::Vector3d> vanishing;
   std::vector<OfferedLine> offered;  // the line tool's detected segments
   std::vector<Eigen::Vector2d> pending;  // the shape being placed, in press order
   int selected_shape = -1, selected_vertex = -1;

@@ -1,5 +1,7 @@
 #include "app/stage_annotate.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "app/app_state.h"
@@ -269,6 +271,7 @@ void HandleEdit(AppState* state, const EditResult& result) {
   before.shapes = result.before;
   PushUndo(state, before);
   DefaultLabel(state);
+  ReassignOfferedAxes(state);  // the frame may have changed
   AnnotationChanged(state);
 }
 
@@ -326,6 +329,18 @@ std::vector<AnnotationProblem> AnnotationProblems(const AppState& state) {
   if (!calibration->usable) {
     problem.message = "calibration: " + calibration->summary.solve.message;
     problems.insert(problems.begin(), problem);
+  } else if (const double f = calibration->summary.camera.focal,
+                    side = std::max(state.annotation->image->width, state.annotation->image->height);
+             f < 0.5 * side || f > 8.0 * side) {
+    // A view wider than 90 degrees or narrower than 7 is seldom a photo of an object: the
+    // lines that fixed f are likely not parallel in the scene (a detected group can mix
+    // directions).
+    problem.severity = Severity::kWarning;
+    problem.message = "f = " + std::to_string(static_cast<int>(std::lround(f))) + " px (" +
+                      ToString(calibration->summary.focal_source) + ") is a " +
+                      std::to_string(static_cast<int>(std::lround(2.0 * std::atan(0.5 * side / f) * 180.0 / M_PI))) +
+                      " degree view across the image's longer side: are the parallel lines parallel in the scene?";
+    problems.push_back(problem);
   } else if (!calibration->summary.focal_determined) {
     problem.severity = Severity::kWarning;
     problem.message = "f is not determined by the annotation (" +

@@ -19,6 +19,7 @@
 #include "app/annotate_check.h"
 #include "app/annotate_editor.h"
 #include "app/stage.h"
+#include "viewaware/assist.h"
 #include "viewaware/scene.h"
 
 namespace viewaware::app {
@@ -37,6 +38,7 @@ struct AnnotateData : StageData {
   std::vector<AnnotationProblem> problems;  // of the last run
   bool magnifier = true;                    // the zoomed inset beside the cursor
   int grabcut_vertices = 24;                // GrabCut polygons' vertex budget
+  std::vector<VanishingPointGroup> groups;  // Detect lines' groups (editor.offered's `group`)
   std::optional<LabelMeDocument> offered_autosave;  // newer than the file: restore it?
 };
 
@@ -55,6 +57,10 @@ void ShowAnnotateStage(AppState* state);
 // The offered autosave: restored into the document (an edit, undoable) or discarded (the
 // file removed); either way the solves then run on what is open.
 void RestoreAutosave(AppState* state, bool restore);
+
+// The detected groups' axes (editor.offered's `axis`) from the drawn frame's axis directions
+// (assist.h's AssignAxes), once there is a frame; before, z the most vertical group.
+void ReassignOfferedAxes(AppState* state);
 
 // After an editor event: a committed edit goes on the undo stack and re-runs the stage (and
 // calibration and the fit after it, when live); its message goes to the status bar.

@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "cli/report.h"
+#include "viewaware/calibration.h"
 #include "viewaware/scene.h"
 
 namespace viewaware::cli {
@@ -29,6 +30,11 @@ void RegisterInspect(CLI::App& app, int* exit_code) {
       scene.build_masks = false;
       const Annotation annotation = ReadAnnotation(args->file, args->category, true, scene);
       const ImageObject& object = *annotation.object;
+      // The frame as calibration will check it: a degenerate or left-handed one is refused
+      // here too.
+      CalibrationOptions frame_check;
+      frame_check.source = args->file;
+      CheckCoordinateFrame(frame_check, object.frame, object.image.width, object.image.height, nullptr);
       const std::vector<std::string>& warnings = annotation.warnings;
       if (args->json) {
         std::printf("%s\n", ObjectReportJson(object, warnings).dump(2).c_str());
