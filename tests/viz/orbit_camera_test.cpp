@@ -94,6 +94,9 @@ TEST_CASE("an empty or non-finite box leaves the view as it was") {
   CHECK_FALSE(camera.FitView(Eigen::AlignedBox3d(nan, Eigen::Vector3d::Ones()), 1.0));
   CHECK_FALSE(
       camera.FitView(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()), 0.0));
+  // A diverged fit's box (seen once: 1e203 on a degenerate frame): finite, but its distance
+  // would overflow and the view would draw nothing.
+  CHECK_FALSE(camera.FitView(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(1e10, 1, 1e203)), 1.0));
   CHECK(ToJson(camera) == before);
 }
 

@@ -540,6 +540,19 @@ TEST_CASE("GrabCut in the annotate stage: a box dragged over the seat becomes it
   MESSAGE("GrabCut seat IoU with the seat's visible pixels: " << iou << " (with its whole polygon "
           << MaskIoU(outline.points, seat, 640, 480) << ")");
   CHECK(iou > 0.85);  // 0.861: the tops of the legs below it are in the box (assist_report: parts median 0.93)
+  // A Ctrl stroke over the legs' tops below the seat (surely not the seat) outlines it again,
+  // in place: the same shape, other points; undone, the first outline is back.
+  const Eigen::Vector2d low(box.center().x(), box.max().y() - 2.0);
+  RunActions(workbench.get(), json::array({{{"action", "annotate"}, {"modifier", "ctrl"},
+                                            {"drag", {{"from", {box.min().x() + 4, low.y()}}, {"to", {box.max().x() - 4, low.y()}}}}}}), dir);
+  const std::vector<LabelMeShape> stroked = Shapes(*workbench);
+  REQUIRE(stroked.size() == 2);
+  CHECK(stroked[1].label == "seat");
+  CHECK(stroked[1].points != outline.points);
+  REQUIRE(AnnotateState(state).grabcut);
+  CHECK(AnnotateState(state).grabcut->strokes.size() == 1);
+  RunCommand(&state, *FindCommand("undo"));
+  CHECK(SameShapes(Shapes(*workbench), after));
   RunCommand(&state, *FindCommand("undo"));
   CHECK(SameShapes(Shapes(*workbench), before));
   RunCommand(&state, *FindCommand("redo"));

@@ -74,7 +74,10 @@ bool OrbitCamera::FitView(const Eigen::AlignedBox3d& box, double aspect, double 
   const double half_width = std::atan(std::tan(half_height) * aspect);
   const double half_angle =
       (1.0 - std::clamp(margin, 0.0, 0.9)) * std::min(half_height, half_width);
+  // A diverged solve's cuboids (1e203 once, on a degenerate frame) would put the camera at
+  // infinity and draw nothing: such a box is not framed.
   const double radius = std::max(0.5 * box.diagonal().norm(), 1e-3);
+  if (!std::isfinite(radius / std::sin(half_angle)) || radius > 1e9) return false;
   target = box.center();
   distance = radius / std::sin(half_angle);
   near_clip = 0.1 * (distance - radius);

@@ -46,25 +46,97 @@ Eigen::Vector2d OriginOf(const LabelMeDocument& document, const Image& image) {
 
 }  // namespace
 
+namespace {
+
+// The outline of the GrabCut session's box with its strokes, the other polygons claimed.
+OutlineResult OutlineOfSession(const AppState& state, const AnnotateData::GrabCutSession& session) {
+  const LabelMeDocument& document = state.annotation->labelme;
+  LabelMeDocument others = document;
+  if (session.shape >= 0 && session.shape < static_cast<int>(others.shapes.size())) {
+    others.shapes.erase(others.shapes.begin() + session.shape);
+  }
+  const Image& image = *state.annotation->image;
+  OutlineOptions options;
+  options.max_vertices = AnnotateState(state).grabcut_vertices;
+  options.claimed_mask = ClaimedMask(others, image);
+  for (const EditResult::Stroke& stroke : session.strokes) {
+    Stroke s;
+    s.points = stroke.points;
+    (stroke.foreground ? options.foreground_strokes : options.background_strokes).push_back(s);
+  }
+  return OutlinePart(image, Eigen::AlignedBox2d(session.box[0], session.box[1]), options);
+}
+
+}  // namespace
+
 void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box) {
   if (!state->annotation) return;
   AnnotateData& data = AnnotateState(state);
-  const Image& image = *state->annotation->image;
-  OutlineOptions options;
-  options.max_vertices = data.grabcut_vertices;
-  options.claimed_mask = ClaimedMask(state->annotation->labelme, image);
+  AnnotateData::GrabCutSession session;
+  session.box = box;
   OutlineResult result;
   try {
-    result = OutlinePart(image, Eigen::AlignedBox2d(box[0], box[1]), options);
+    result = OutlineOfSession(*state, session);
   } catch (const InputError& e) {
     PostMessage(state, std::string("GrabCut: ") + e.reason());
     return;
   }
   if (result.polygon.empty()) {
-    PostMessage(state, "GrabCut found no part in the box: " + result.message);
+    PostMessage(state, "GrabCut found no part in the box: " + result.message +
+                           " (Shift+drag over the part to say where it is)");
+    session.shape = -1;
+    data.grabcut = session;
     return;
   }
-  HandleEdit(state, AddPolygon(&data.editor, &state->annotation->labelme, result.polygon));
+  const EditResult added = AddPolygon(&data.editor, &state->annotation->labelme, result.polygon);
+  if (added.committed) session.Remember(state->annotation->labelme);
+  data.grabcut = session;
+  HandleEdit(state, added);
+}
+
+void AddGrabCutStroke(AppState* state, const EditResult::Stroke& stroke) {
+  AnnotateData& data = AnnotateState(state);
+  if (!state->annotation || !data.grabcut) {
+    PostMessage(state, "GrabCut: drag a box around the part first, then stroke over it");
+    return;
+  }
+  AnnotateData::GrabCutSession& session = *data.grabcut;
+  session.strokes.push_back(stroke);
+  OutlineResult result;
+  try {
+    result = OutlineOfSession(*state, session);
+  } catch (const InputError& e) {
+    PostMessage(state, std::string("GrabCut: ") + e.reason());
+    return;
+  }
+  if (result.polygon.empty()) {
+    PostMessage(state, "GrabCut found no part with that stroke: " + result.message);
+    return;
+  }
+  LabelMeDocument& document = state->annotation->labelme;
+  // Its polygon, unless it was deleted or the list reordered since.
+  const bool ours = session.shape >= 0 && session.shape < static_cast<int>(document.shapes.size()) &&
+                    document.shapes[session.shape].label == session.label &&
+                    document.shapes[session.shape].group_id == session.group_id;
+  if (!ours) {
+    const EditResult added = AddPolygon(&data.editor, &document, result.polygon);
+    if (added.committed) session.Remember(document);
+    HandleEdit(state, added);
+    return;
+  }
+  EditResult edit;
+  edit.changed = edit.committed = true;
+  edit.before = document.shapes;
+  document.shapes[session.shape].points = result.polygon;
+  edit.message = std::string("GrabCut: the outline again with ") + std::to_string(session.strokes.size()) +
+                 " stroke" + (session.strokes.size() == 1 ? "" : "s");
+  data.editor.selected_shape = session.shape;
+  HandleEdit(state, edit);
+}
+
+void RunGrabCutOf(AppState* state, const EditResult& result) {
+  if (result.grabcut_box) RunGrabCut(state, *result.grabcut_box);
+  if (result.grabcut_stroke) AddGrabCutStroke(state, *result.grabcut_stroke);
 }
 
 void DetectLinesForEditor(AppState* state) {

@@ -283,12 +283,18 @@ Eigen::Vector2d FramePlacement(const AnnotateEditor& editor, const Eigen::Vector
 }
 
 EditResult Press(AnnotateEditor* editor, LabelMeDocument* document, const Eigen::Vector2d& at,
-                 double pick) {
+                 double pick, PressModifier modifier) {
   editor->hover = at;
   switch (editor->tool) {
     case AnnotateTool::kSelect:
       return PressSelect(editor, document, at, pick);
     case AnnotateTool::kGrabCut:
+      if (modifier != PressModifier::kNone) {
+        editor->drag = AnnotateEditor::Drag::kStroke;
+        editor->stroke_foreground = modifier == PressModifier::kShift;
+        editor->stroke = {at};
+        return {};
+      }
       editor->drag = AnnotateEditor::Drag::kBox;
       editor->press_at = editor->last_at = at;
       editor->moved = false;
@@ -306,6 +312,9 @@ EditResult MoveTo(AnnotateEditor* editor, LabelMeDocument* document, const Eigen
     case AnnotateEditor::Drag::kNone:
       return result;
     case AnnotateEditor::Drag::kBox:
+      break;
+    case AnnotateEditor::Drag::kStroke:
+      editor->stroke.push_back(at);
       break;
     case AnnotateEditor::Drag::kVertex:
       MoveVertex(document, s, editor->selected_vertex, editor->grab_from + (at - editor->press_at));
@@ -326,6 +335,11 @@ EditResult Release(AnnotateEditor* editor, LabelMeDocument* document, const Eige
   if (drag == AnnotateEditor::Drag::kNone) return {};
   EditResult result = MoveTo(editor, document, at);
   editor->drag = AnnotateEditor::Drag::kNone;
+  if (drag == AnnotateEditor::Drag::kStroke) {
+    result.grabcut_stroke = EditResult::Stroke{std::move(editor->stroke), editor->stroke_foreground};
+    editor->stroke.clear();
+    return result;
+  }
   if (drag == AnnotateEditor::Drag::kBox) {
     const Eigen::Vector2d size = (at - editor->press_at).cwiseAbs();
     if (size.minCoeff() < 3.0) return Refused("drag a box around the part (3 px or more each way)");
@@ -357,7 +371,7 @@ EditResult Key(AnnotateEditor* editor, LabelMeDocument* document, EditKey key) {
       if (editor->tool == AnnotateTool::kCircle) return CommitCircle(editor, document);
       return {};
     case EditKey::kEscape:
-      if (editor->drag != AnnotateEditor::Drag::kNone && editor->drag != AnnotateEditor::Drag::kBox) {
+      if (editor->drag == AnnotateEditor::Drag::kVertex || editor->drag == AnnotateEditor::Drag::kShape) {
         document->shapes = editor->before;  // the drag undone
         editor->drag = AnnotateEditor::Drag::kNone;
         EditResult result;

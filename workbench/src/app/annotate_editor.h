@@ -11,7 +11,9 @@
 //            closes it (at least 3 vertices); Escape cancels; Backspace drops the last vertex.
 //            Label and group id from the editor (a type of the category, or kOccluderLabel).
 //   grabcut  drag a box over a part; the caller turns the box into a polygon (assist.h) and
-//            adds it with AddPolygon.
+//            adds it with AddPolygon. Then Shift+drag strokes over what is surely the part and
+//            Ctrl+drag over what is surely not: the caller re-runs GrabCut with them and
+//            replaces that polygon.
 //   frame    five presses: the origin, the ends of +x, +y and +z, then `up` (the image of
 //            (0, 0, 1)); with snapping, an axis end slides onto the line from the origin to the
 //            detected vanishing point whose direction is nearest the press (within
@@ -66,11 +68,13 @@ struct AnnotateEditor {
   std::optional<Eigen::Vector2d> hover;  // the cursor on the image: ghosts follow it
 
   // The gesture in progress (a press not yet released).
-  enum class Drag { kNone, kVertex, kShape, kBox };
+  enum class Drag { kNone, kVertex, kShape, kBox, kStroke };
   Drag drag = Drag::kNone;
   Eigen::Vector2d press_at = Eigen::Vector2d::Zero(), last_at = Eigen::Vector2d::Zero();
   Eigen::Vector2d grab_from = Eigen::Vector2d::Zero();  // the dragged vertex where it was
   bool moved = false, inserted = false;
+  bool stroke_foreground = true;     // kStroke: surely the part (Shift), else surely not (Ctrl)
+  std::vector<Eigen::Vector2d> stroke;  // kStroke: the points so far
   std::vector<LabelMeShape> before;  // the shapes when the gesture began
 };
 
@@ -81,14 +85,23 @@ struct EditResult {
   std::vector<LabelMeShape> before;
   std::string message;     // for the status bar, e.g. "closed seat#1 (12 vertices)"
   std::optional<std::array<Eigen::Vector2d, 2>> grabcut_box;  // grabcut: the dragged box's corners
+  struct Stroke {
+    std::vector<Eigen::Vector2d> points;
+    bool foreground = true;
+  };
+  std::optional<Stroke> grabcut_stroke;  // grabcut: a stroke over the part (or not the part)
 };
+
+// A press's modifier keys: in the GrabCut tool Shift starts a foreground stroke, Ctrl a
+// background one.
+enum class PressModifier { kNone, kShift, kCtrl };
 
 enum class EditKey { kEnter, kEscape, kDelete, kBackspace };
 
 // Events, in image pixels; `pick` is the pick radius in image pixels (a few screen pixels
 // over the zoom).
 EditResult Press(AnnotateEditor* editor, LabelMeDocument* document, const Eigen::Vector2d& at,
-                 double pick);
+                 double pick, PressModifier modifier = PressModifier::kNone);
 EditResult MoveTo(AnnotateEditor* editor, LabelMeDocument* document, const Eigen::Vector2d& at);
 EditResult Release(AnnotateEditor* editor, LabelMeDocument* document, const Eigen::Vector2d& at);
 EditResult DoubleClick(AnnotateEditor* editor, LabelMeDocument* document);

@@ -15,9 +15,6 @@
 
 namespace viewaware::app {
 
-void DetectLinesForEditor(AppState* state);  // annotate_assist.cpp
-void AddDetectedLines(AppState* state, int axis);
-
 namespace {
 
 using Severity = AnnotationProblem::Severity;
@@ -34,7 +31,9 @@ constexpr struct {
                                             "on the first vertex closes; Esc cancels; Backspace "
                                             "drops the last vertex."},
     {AnnotateTool::kGrabCut, "GrabCut (G)", "Drag a box around one part: its outline (OpenCV's "
-                                            "GrabCut) becomes a polygon with the label below."},
+                                            "GrabCut) becomes a polygon with the label below. "
+                                            "Then Shift+drag over what is surely the part, "
+                                            "Ctrl+drag over what is not: it outlines again."},
     {AnnotateTool::kFrame, "Frame (K)", "Five clicks: the origin on the ground, the ends of +x, "
                                         "+y and +z, then up (the image of (0, 0, 1))."},
     {AnnotateTool::kLine, "Line (L)", "Two clicks: a scene line parallel to the axis below (of "

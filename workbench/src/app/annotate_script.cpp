@@ -6,6 +6,7 @@
 //             [select: shape index | null] [detect_lines: true] [add_detected: "x"|"y"|"z"]
 //             [clicks: [[x, y], ...]] [click: [x, y]] [double_click: true]
 //             [drag: {from: [x, y], to: [x, y]}] [press | move | release: [x, y]]
+//             [modifier: "shift"|"ctrl"] (of the presses: GrabCut strokes)
 //             [key: "enter"|"escape"|"delete"|"backspace"] [hover: [x, y] | null]
 //             [grabcut: [x0, y0, x1, y1]] [relabel: {label, instance}] [reorder: "front"|"back"]
 //             [flip_axis: "x"|"y"]
@@ -23,10 +24,6 @@
 #include "viewaware/errors.h"
 
 namespace viewaware::app {
-
-void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box);  // annotate_assist.cpp
-void DetectLinesForEditor(AppState* state);
-void AddDetectedLines(AppState* state, int axis);
 
 namespace {
 namespace fs = std::filesystem;
@@ -70,6 +67,10 @@ void ValidateEvents(const ActionChecker& check) {
     check.Fail("drag", "expected {\"from\": [x, y], \"to\": [x, y]}");
   }
   check.Boolean("double_click");
+  check.String("modifier");
+  if (check.Has("modifier") && action["modifier"] != "shift" && action["modifier"] != "ctrl") {
+    check.Fail("modifier", "expected \"shift\" (a stroke over the part) or \"ctrl\" (over what is not)");
+  }
   check.String("key");
   if (check.Has("key")) {
     const std::string key = action["key"].get<std::string>();
@@ -153,29 +154,33 @@ void ApplySettings(const json& action, AppState* state, AnnotateEditor* editor) 
 
 void ApplyEvents(const json& action, AppState* state, AnnotateEditor* editor, double pick) {
   LabelMeDocument* document = &state->annotation->labelme;
+  const std::string modifier_name = action.value("modifier", std::string());
+  const PressModifier modifier = modifier_name == "shift"  ? PressModifier::kShift
+                                 : modifier_name == "ctrl" ? PressModifier::kCtrl
+                                                           : PressModifier::kNone;
   const auto click = [&](const Eigen::Vector2d& at) {
-    HandleEdit(state, Press(editor, document, at, pick));
+    HandleEdit(state, Press(editor, document, at, pick, modifier));
     const EditResult released = Release(editor, document, at);
     HandleEdit(state, released);
-    if (released.grabcut_box) RunGrabCut(state, *released.grabcut_box);
+    RunGrabCutOf(state, released);
   };
   for (const json& point : action.value("clicks", json::array())) click(PointOf(point));
   if (action.contains("click")) click(PointOf(action["click"]));
   if (action.value("double_click", false)) HandleEdit(state, DoubleClick(editor, document));
   if (action.contains("drag")) {
     const Eigen::Vector2d from = PointOf(action["drag"]["from"]), to = PointOf(action["drag"]["to"]);
-    HandleEdit(state, Press(editor, document, from, pick));
+    HandleEdit(state, Press(editor, document, from, pick, modifier));
     HandleEdit(state, MoveTo(editor, document, 0.5 * (from + to)));
     const EditResult released = Release(editor, document, to);
     HandleEdit(state, released);
-    if (released.grabcut_box) RunGrabCut(state, *released.grabcut_box);
+    RunGrabCutOf(state, released);
   }
-  if (action.contains("press")) HandleEdit(state, Press(editor, document, PointOf(action["press"]), pick));
+  if (action.contains("press")) HandleEdit(state, Press(editor, document, PointOf(action["press"]), pick, modifier));
   if (action.contains("move")) HandleEdit(state, MoveTo(editor, document, PointOf(action["move"])));
   if (action.contains("release")) {
     const EditResult released = Release(editor, document, PointOf(action["release"]));
     HandleEdit(state, released);
-    if (released.grabcut_box) RunGrabCut(state, *released.grabcut_box);
+    RunGrabCutOf(state, released);
   }
   if (action.contains("key")) {
     const std::string key = action["key"].get<std::string>();

@@ -16,8 +16,6 @@
 
 namespace viewaware::app {
 
-void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box);
-
 namespace {
 
 constexpr float kPickRadiusPx = 6.0f;  // screen pixels
@@ -154,7 +152,26 @@ void DrawProblems(ImDrawList* draw, const viz::ImageView& view, const std::vecto
   }
 }
 
-void DrawBox(ImDrawList* draw, const viz::ImageView& view, const AnnotateEditor& editor) {
+void DrawStroke(ImDrawList* draw, const viz::ImageView& view, const std::vector<Eigen::Vector2d>& points,
+                bool foreground) {
+  std::vector<ImVec2> screen;
+  for (const Eigen::Vector2d& p : points) screen.push_back(Screen(view, p));
+  const ImU32 color = foreground ? IM_COL32(80, 240, 90, 220) : IM_COL32(240, 70, 60, 220);
+  if (screen.size() == 1) draw->AddCircleFilled(screen[0], 3.0f, color);
+  draw->AddPolyline(screen.data(), static_cast<int>(screen.size()), color, 0, 4.0f);
+}
+
+// The GrabCut tool's box being dragged, its strokes, the last GrabCut's box and strokes.
+void DrawBox(ImDrawList* draw, const viz::ImageView& view, const AnnotateData& data) {
+  const AnnotateEditor& editor = data.editor;
+  if (editor.tool == AnnotateTool::kGrabCut && data.grabcut) {
+    draw->AddRect(Screen(view, data.grabcut->box[0]), Screen(view, data.grabcut->box[1]),
+                  IM_COL32(255, 230, 80, 110), 0.0f, 0, 1.0f);
+    for (const EditResult::Stroke& stroke : data.grabcut->strokes) {
+      DrawStroke(draw, view, stroke.points, stroke.foreground);
+    }
+  }
+  if (editor.drag == AnnotateEditor::Drag::kStroke) DrawStroke(draw, view, editor.stroke, editor.stroke_foreground);
   if (editor.drag != AnnotateEditor::Drag::kBox) return;
   draw->AddRect(Screen(view, editor.press_at), Screen(view, editor.last_at),
                 IM_COL32(255, 230, 80, 255), 0.0f, 0, 2.0f);
@@ -176,7 +193,7 @@ void DrawOverlays(AppState* state, ImDrawList* draw, const viz::ImageView& view)
   DrawOffered(draw, view, data.editor);
   if (state->show_polygons) DrawShapes(draw, view, state->annotation->labelme, data.editor);
   DrawPending(draw, view, data.editor);
-  DrawBox(draw, view, data.editor);
+  DrawBox(draw, view, data);
 }
 
 // The zoomed inset beside the cursor: the pixels and overlays around it, a cross at it.
@@ -265,7 +282,10 @@ void HandleMouse(AppState* state, const viz::ImageView& view, bool hovered) {
     return;
   }
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    HandleEdit(state, Press(&editor, &document, at, pick));
+    const PressModifier modifier = io.KeyShift  ? PressModifier::kShift
+                                   : io.KeyCtrl ? PressModifier::kCtrl
+                                                : PressModifier::kNone;
+    HandleEdit(state, Press(&editor, &document, at, pick, modifier));
     return;
   }
   if (editor.drag == AnnotateEditor::Drag::kNone) return;
@@ -273,11 +293,11 @@ void HandleMouse(AppState* state, const viz::ImageView& view, bool hovered) {
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) HandleEdit(state, MoveTo(&editor, &document, at));
     return;
   }
-  const bool dragged = editor.moved;
-  const EditResult result =
-      Release(&editor, &document, dragged || editor.drag == AnnotateEditor::Drag::kBox ? at : editor.press_at);
+  const bool dragged = editor.moved || editor.drag == AnnotateEditor::Drag::kBox ||
+                       editor.drag == AnnotateEditor::Drag::kStroke;
+  const EditResult result = Release(&editor, &document, dragged ? at : editor.press_at);
   HandleEdit(state, result);
-  if (result.grabcut_box) RunGrabCut(state, *result.grabcut_box);
+  RunGrabCutOf(state, result);
 }
 
 void DrawToolbar(AppState* state) {

@@ -348,6 +348,12 @@ std::vector<AnnotationProblem> AnnotationProblems(const AppState& state) {
                       "): add parallel lines (the line tool, or Detect lines) or circle arcs";
     problems.push_back(problem);
   }
+  if (const ProxyFitOutput* fit = ProxyFitResult(state); fit != nullptr && !fit->usable) {
+    AnnotationProblem failed;
+    failed.message = "the cuboid fit failed (" + fit->brief_report +
+                     "): check the frame and the polygons, or see the proxy_fit stage";
+    problems.insert(problems.begin(), failed);
+  }
   return problems;
 }
 

@@ -39,6 +39,21 @@ struct AnnotateData : StageData {
   bool magnifier = true;                    // the zoomed inset beside the cursor
   int grabcut_vertices = 24;                // GrabCut polygons' vertex budget
   std::vector<VanishingPointGroup> groups;  // Detect lines' groups (editor.offered's `group`)
+  // The last GrabCut: its box, the strokes drawn since, the polygon it made (strokes re-run
+  // it and replace that polygon's points).
+  struct GrabCutSession {
+    std::array<Eigen::Vector2d, 2> box;
+    std::vector<EditResult::Stroke> strokes;
+    int shape = -1;  // its polygon's index, label and group id (-1: none yet)
+    std::string label;
+    std::optional<int> group_id;
+    void Remember(const LabelMeDocument& document) {  // the polygon just added, the last
+      shape = static_cast<int>(document.shapes.size()) - 1;
+      label = document.shapes.back().label;
+      group_id = document.shapes.back().group_id;
+    }
+  };
+  std::optional<GrabCutSession> grabcut;
   std::optional<LabelMeDocument> offered_autosave;  // newer than the file: restore it?
 };
 
@@ -57,6 +72,17 @@ void ShowAnnotateStage(AppState* state);
 // The offered autosave: restored into the document (an edit, undoable) or discarded (the
 // file removed); either way the solves then run on what is open.
 void RestoreAutosave(AppState* state, bool restore);
+
+// GrabCut (assist.h's OutlinePart) in `box`, the other polygons claimed: a polygon with the
+// editor's label (an edit); a stroke re-runs the last GrabCut with it and replaces its polygon.
+void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box);
+void AddGrabCutStroke(AppState* state, const EditResult::Stroke& stroke);
+// After an editor event that released a GrabCut box or stroke: runs it.
+void RunGrabCutOf(AppState* state, const EditResult& result);
+// Detect lines: the photo's segments grouped by vanishing point, offered to the line tool and
+// the frame tool's snap; AddDetectedLines adds the group of `axis` as parallel lines (an edit).
+void DetectLinesForEditor(AppState* state);
+void AddDetectedLines(AppState* state, int axis);
 
 // The detected groups' axes (editor.offered's `axis`) from the drawn frame's axis directions
 // (assist.h's AssignAxes), once there is a frame; before, z the most vertical group.

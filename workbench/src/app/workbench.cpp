@@ -268,6 +268,7 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
       {"document", state.annotation ? state.annotation->labelme.path : ""},
       {"modified", state.annotation && state.annotation->modified()},
       {"active_stage", state.active_stage},
+      {"orbit", viz::ToJson(state.orbit)},
       {"image_view", {{"offset", {state.image_view.view.offset.x(), state.image_view.view.offset.y()}},
                       {"zoom", state.image_view.view.zoom}}},
       {"errors", state.errors},

@@ -47,7 +47,8 @@ struct OrbitCamera {
   // Looks at the centre of `box` from just far enough that all of it is inside a viewport
   // of `aspect` (width / height), `margin` of the narrower half-angle to spare; keeps yaw,
   // pitch and the field of view, and sets the clip planes from the distance. False, and
-  // nothing changed, for an empty or non-finite box or a non-positive aspect.
+  // nothing changed, for an empty or non-finite box, one larger than 1e9 (a diverged solve's:
+  // the distance would overflow), or a non-positive aspect.
   bool FitView(const Eigen::AlignedBox3d& box, double aspect, double margin = 0.1);
   // The reset-view action: the default yaw and pitch, then FitView.
   bool ResetView(const Eigen::AlignedBox3d& box, double aspect);
