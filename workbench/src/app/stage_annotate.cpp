@@ -120,19 +120,29 @@ std::optional<CategorySpec> CategoryFor(const AppState& state, const std::string
   }
 }
 
-// The editor's label when unset or foreign: the first type of the category no polygon has.
+// Whether every instance a type may have is drawn (a type without a bound never is).
+bool TypeComplete(const LabelMeDocument& document, const ComponentType& type) {
+  return type.max_instances > 0 && NextFreeInstance(document, type.name) > type.max_instances;
+}
+
+// The editor's label when unset, foreign, or of a type whose instances are all drawn (a seat
+// after the seat): the first type of the category that still has one to draw.
 void DefaultLabel(AppState* state) {
   AnnotateEditor& editor = AnnotateState(state).editor;
   if (!state->spec || !state->annotation) return;
-  if (!editor.label.empty() && (editor.label == kOccluderLabel || state->spec->FindType(editor.label))) return;
+  const LabelMeDocument& document = state->annotation->labelme;
+  if (editor.label == kOccluderLabel) return;
+  if (const ComponentType* type = state->spec->FindType(editor.label); type && !TypeComplete(document, *type)) {
+    return;
+  }
   editor.label = state->spec->types.front().name;
   for (const ComponentType& type : state->spec->types) {
-    if (FindShape(state->annotation->labelme, type.name) < 0) {
+    if (!TypeComplete(document, type)) {
       editor.label = type.name;
       break;
     }
   }
-  editor.instance = NextFreeInstance(state->annotation->labelme, editor.label);
+  editor.instance = NextFreeInstance(document, editor.label);
 }
 
 // The camera and the cuboids of the last solves, as `viewaware fit --out` writes them.
