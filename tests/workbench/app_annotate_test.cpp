@@ -76,7 +76,7 @@ TEST_CASE("the polygon tool: clicks add vertices, Enter, a double click or the f
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(200, 100), Eigen::Vector2d(240, 100), Eigen::Vector2d(240, 150)}) {
     Click(&editor, &document, p);
   }
-  CHECK(DoubleClick(&editor, &document).committed);
+  CHECK(DoubleClick(&editor, &document, kPick).committed);
   CHECK(document.shapes.back().group_id == 2);
   // Escape cancels, Backspace drops the last vertex.
   Click(&editor, &document, {300, 300});
@@ -147,6 +147,63 @@ TEST_CASE("the select tool: drag a vertex, insert one on an edge, move a polygon
   CHECK(SameShapes(document.shapes, before_drag));
 }
 
+TEST_CASE("interrupted gestures: a tool change or Delete during a drag, Escape after an insert, a triangle's vertex") {
+  LabelMeDocument document;
+  AnnotateEditor editor;
+  editor.label = "seat";
+  AddPolygon(&editor, &document, {{10, 10}, {50, 10}, {50, 40}, {10, 40}});
+  SetTool(&editor, AnnotateTool::kSelect);
+  const std::vector<LabelMeShape> original = document.shapes;
+  // A tool chosen mid-drag puts the vertex back and ends the gesture.
+  Press(&editor, &document, {50, 10}, kPick);
+  MoveTo(&editor, &document, {80, 80});
+  CHECK_FALSE(SameShapes(document.shapes, original));  // the drag is live
+  SetTool(&editor, AnnotateTool::kPolygon, &document);
+  CHECK(SameShapes(document.shapes, original));
+  CHECK(editor.drag == AnnotateEditor::Drag::kNone);
+  CHECK_FALSE(Release(&editor, &document, {80, 80}).committed);  // a stray release: nothing
+  // Delete (the panel's button) during a drag does nothing; Enter neither.
+  SetTool(&editor, AnnotateTool::kSelect);
+  editor.selected_shape = 0;
+  Press(&editor, &document, {30, 25}, kPick);
+  MoveTo(&editor, &document, {35, 25});
+  CHECK_FALSE(DeleteSelected(&editor, &document).committed);
+  CHECK_FALSE(Key(&editor, &document, EditKey::kEnter).changed);
+  REQUIRE(document.shapes.size() == 1);
+  CHECK(Release(&editor, &document, {35, 25}).committed);  // the move itself still lands
+  CHECK(document.shapes[0].points[0] == Eigen::Vector2d(15, 10));
+  // Escape while dragging a just-inserted vertex removes it and leaves no vertex selected.
+  const std::vector<LabelMeShape> before_insert = document.shapes;
+  Press(&editor, &document, {35, 40.5}, kPick);  // on the bottom edge
+  CHECK(editor.selected_vertex == 3);
+  MoveTo(&editor, &document, {35, 60});
+  Key(&editor, &document, EditKey::kEscape);
+  CHECK(SameShapes(document.shapes, before_insert));
+  CHECK(editor.selected_vertex == -1);
+  CHECK(editor.selected_shape == 0);
+  // A triangle keeps its vertices: Delete on one says how to delete the whole.
+  LabelMeDocument triangle;
+  editor.label = "back";
+  editor.instance = 1;
+  AddPolygon(&editor, &triangle, {{0, 0}, {40, 0}, {0, 40}});
+  Press(&editor, &triangle, {40, 0}, kPick);
+  Release(&editor, &triangle, {40, 0});
+  REQUIRE(editor.selected_vertex == 1);
+  const EditResult refused = DeleteSelected(&editor, &triangle);
+  CHECK_FALSE(refused.committed);
+  CHECK(refused.message == "a polygon keeps 3 vertices: click inside back#1 (no vertex) to delete it whole");
+  CHECK(triangle.shapes[0].points.size() == 3);
+  // A double click with nothing placed is nothing; on the last vertex it drops the repeat.
+  SetTool(&editor, AnnotateTool::kPolygon);
+  CHECK_FALSE(DoubleClick(&editor, &triangle, kPick).changed);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(100, 100), Eigen::Vector2d(140, 100), Eigen::Vector2d(140, 140)}) {
+    Click(&editor, &triangle, p);
+  }
+  Click(&editor, &triangle, {140.5, 140});  // the double click's first press
+  CHECK(DoubleClick(&editor, &triangle, kPick).committed);
+  CHECK(triangle.shapes.back().points.size() == 3);
+}
+
 TEST_CASE("the frame tool: five clicks, snapped onto the vanishing points and the +z line, the origin drags its axes") {
   LabelMeDocument document;
   AnnotateEditor editor;
@@ -197,17 +254,25 @@ TEST_CASE("the line and circle tools, and an offered line taken by one click") {
   REQUIRE(document.shapes.size() == 1);
   CHECK(document.shapes[0].label == "parallel_y");
   CHECK(document.shapes[0].shape_type == "line");
-  editor.offered = {{{{0, 200}, {300, 220}}, 0}};
-  CHECK(Click(&editor, &document, {150, 212}).committed);  // on it: parallel_x, its own axis
+  editor.offered = {{{{0, 200}, {300, 220}}, 0}, {{{0, 400}, {300, 380}}, -1}};
+  // An x line offered while the tool draws y: the click starts a y line of the user's own.
+  CHECK_FALSE(Click(&editor, &document, {150, 212}).committed);
+  CHECK(editor.pending.size() == 1);
+  Key(&editor, &document, EditKey::kEscape);
+  editor.axis = 0;
+  CHECK(Click(&editor, &document, {150, 212}).committed);  // on it, tool on x: taken whole
   CHECK(document.shapes[1].label == "parallel_x");
   CHECK(document.shapes[1].points == std::vector<Eigen::Vector2d>{{0, 200}, {300, 220}});
+  editor.axis = 1;  // a line no vanishing point claimed: taken for the tool's axis
+  CHECK(Click(&editor, &document, {150, 390}).committed);
+  CHECK(document.shapes[2].label == "parallel_y");
 
   SetTool(&editor, AnnotateTool::kCircle);
   editor.axis = 2;
   for (int i = 0; i < 4; ++i) Click(&editor, &document, {100.0 + 20 * i, 100.0 + 5 * i * i});
   CHECK(Key(&editor, &document, EditKey::kEnter).message == "a circle arc needs 5 points or more");
   Click(&editor, &document, {200, 200});
-  CHECK(DoubleClick(&editor, &document).committed);
+  CHECK(DoubleClick(&editor, &document, kPick).committed);
   CHECK(document.shapes.back().label == "circle_z");
   CHECK(document.shapes.back().shape_type == "linestrip");
   CHECK(document.shapes.back().points.size() == 5);
@@ -363,6 +428,7 @@ TEST_CASE("a scripted annotation session reproduces the reference file exactly, 
   auto workbench = testing::HeadlessWorkbench();
   REQUIRE(workbench);
   AppState& state = workbench->state();
+  state.autosave = true;  // the folder is the test's own
   EnqueueScript(ParseScript(json{{"actions", actions}}.dump(), "session.json", dir), &state);
   std::string why;
   REQUIRE(workbench->RunQueuedActions(dir, &why) >= 0);
@@ -395,6 +461,7 @@ TEST_CASE("a scripted annotation session reproduces the reference file exactly, 
 std::unique_ptr<Workbench> PhotoSession(const std::string& dir) {
   auto workbench = testing::HeadlessWorkbench();
   REQUIRE(workbench);
+  workbench->state().autosave = true;  // the folder is the test's own
   workbench->state().category = "chair";
   REQUIRE(OpenPath(&workbench->state(), dir + "/chair_01.png"));
   FinishStages(&workbench->state());
@@ -579,6 +646,45 @@ TEST_CASE("a left-handed frame is refused at axis_x, the view shows it, and Flip
   REQUIRE(state.object);
   CHECK(state.camera);
   for (const AnnotationProblem& p : AnnotationProblems(state)) CHECK(p.severity != AnnotationProblem::Severity::kError);
+  // Undo of the flip checks the frame again: the problem is back, the fit gone.
+  RunCommand(&state, *FindCommand("undo"));
+  FinishStages(&state);
+  const std::vector<AnnotationProblem> again = AnnotationProblems(state);
+  REQUIRE_FALSE(again.empty());
+  CHECK(again[0].message.find("left-handed") != std::string::npos);
+  CHECK_FALSE(state.object);
+}
+
+TEST_CASE("the autosave follows undo and save, an offer goes with its file, and undo clears the selection") {
+  const std::string dir = PhotoFolder("annotate_follow");
+  fs::copy_file(dir + "/chair_01.png", dir + "/other.png");
+  auto workbench = PhotoSession(dir);
+  AppState& state = workbench->state();
+  const std::string autosave = dir + "/chair_01.json.autosave";
+  RunActions(workbench.get(), json::array({{{"action", "annotate"}, {"tool", "polygon"}, {"label", "seat"},
+                                            {"clicks", {{200, 200}, {300, 200}, {300, 260}}}, {"key", "enter"}}}), dir);
+  CHECK(fs::exists(autosave));
+  CHECK(AnnotateState(state).editor.selected_shape == 0);  // the new polygon
+  RunCommand(&state, *FindCommand("undo"));  // back to the file as opened (nothing): no autosave
+  CHECK_FALSE(fs::exists(autosave));
+  CHECK(AnnotateState(state).editor.selected_shape == -1);  // no dangling selection
+  RunCommand(&state, *FindCommand("redo"));
+  CHECK(fs::exists(autosave));
+  RunActions(workbench.get(), json::array({{{"action", "save"}, {"path", dir + "/chair_01.json"}}}), dir);
+  CHECK_FALSE(fs::exists(autosave));
+  // An autosave newer than the file is offered with it, and the offer goes when another
+  // file is opened (its Restore would have written these shapes into that one).
+  LabelMeDocument changed = ReadLabelMe(dir + "/chair_01.json");
+  changed.shapes[0].points[0] = {190, 190};
+  WriteFileAtomically(autosave, LabelMeToJson(changed));
+  REQUIRE(OpenPath(&state, dir + "/chair_01.json"));
+  REQUIRE(AnnotateState(state).offered_autosave);
+  REQUIRE(OpenPath(&state, dir + "/other.png"));
+  CHECK_FALSE(AnnotateState(state).offered_autosave);
+  CHECK(state.annotation->labelme.shapes.empty());
+  CHECK(fs::exists(autosave));  // not discarded: offered again with its own file
+  REQUIRE(OpenPath(&state, dir + "/chair_01.json"));
+  CHECK(AnnotateState(state).offered_autosave);
 }
 
 // The autosave outlives a killed process: a headless session adds a polygon (and goes on
@@ -625,7 +731,12 @@ TEST_CASE("the autosave of a killed session is offered back and restored") {
   LabelMeDocument changed = saved;
   changed.shapes[0].points[0] = {199, 199};
   WriteFileAtomically(autosave, LabelMeToJson(changed));
+  auto unoffered = testing::HeadlessWorkbench();  // --no-autosave: not offered
+  unoffered->state().category = "chair";
+  REQUIRE(OpenPath(&unoffered->state(), dir + "/chair_01.json"));
+  CHECK_FALSE(AnnotateState(unoffered->state()).offered_autosave);
   auto second = testing::HeadlessWorkbench();
+  second->state().autosave = true;
   second->state().category = "chair";
   REQUIRE(OpenPath(&second->state(), dir + "/chair_01.json"));
   REQUIRE(AnnotateState(second->state()).offered_autosave);

@@ -103,8 +103,9 @@ TEST_CASE("recent files: most recent first, no duplicates, at most 8, a missing 
   CHECK(std::find(state.recent_files.begin(), state.recent_files.end(), opened[1]) ==
         state.recent_files.end());
 
-  // A recent entry whose file has gone: "PATH: no such file", the document closed, and the
-  // entry kept where it was (the file may come back, e.g. a folder not mounted now).
+  // A recent entry whose file has gone: "PATH: no such file", the open document kept as it
+  // was, and the entry kept where it was (the file may come back, e.g. a folder not mounted
+  // now).
   const std::string dir = testing::FreshDir("app_desktop_recent");
   const std::string gone = dir + "/gone.json";
   const fs::path lamp = DemoAnnotation("lamp_01");
@@ -121,8 +122,8 @@ TEST_CASE("recent files: most recent first, no duplicates, at most 8, a missing 
   CHECK_FALSE(OpenPath(&state, before.at(1)));
   REQUIRE(state.errors.size() == 1);
   CHECK(state.errors[0] == gone + ": no such file");
-  CHECK_FALSE(state.object);
-  CHECK(state.annotation_path.empty());
+  CHECK(state.object);
+  CHECK(state.annotation_path == cup);
   CHECK(state.recent_files == before);
 }
 

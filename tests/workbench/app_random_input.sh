@@ -35,7 +35,7 @@ wait_idle() {
   done
 }
 
-"$wb" --backend glfw --size 1280x800 --demo-dir "$demo" "$demo" > workbench.log 2>&1 &
+"$wb" --backend glfw --size 1280x800 --no-autosave --demo-dir "$demo" "$demo" > workbench.log 2>&1 &
 pid=$!
 wid=$(timeout 120 xdotool search --sync --onlyvisible --name 'ViewAware Workbench' | head -1)
 if [ -z "$wid" ]; then say events_sent 0; say alive 0; kill "$pid" 2>/dev/null; exit 1; fi

@@ -32,7 +32,9 @@ inline std::string AppDemoDir() {
 inline DemoOptions AppTestDemoOptions() { return app::AppDemoOptions("all", 2); }
 
 // Points `state` at the test demo dataset, generates it when missing (headless) and opens it.
+// Autosave off: concurrent tests share the folder (an autosave one writes is offered to all).
 inline void OpenTestDemo(app::AppState* state) {
+  state->autosave = false;
   state->demo_dir = AppDemoDir();
   state->demo_options = AppTestDemoOptions();
   const bool headless = state->headless;
@@ -58,9 +60,11 @@ inline void OpenTestDemoImage(app::AppState* state, int index = 0) {
   app::FinishStages(state);
 }
 
-// A headless workbench (egl, else osmesa) of 1280 x 800 on the test demo dataset.
+// A headless workbench (egl, else osmesa) of 1280 x 800 on the test demo dataset, autosave
+// off as in OpenTestDemo (a test on a folder of its own turns it on).
 inline std::unique_ptr<app::Workbench> HeadlessWorkbench(int width = 1280, int height = 800) {
   app::WorkbenchOptions options;
+  options.autosave = false;
   options.headless = true;
   options.width = width;
   options.height = height;

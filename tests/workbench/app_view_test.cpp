@@ -148,20 +148,50 @@ TEST_CASE("the 3D view opens framed on the real cookie tin, from outside the box
   CHECK(off_screen > 0);
 }
 
-TEST_CASE("a missing file says no such file and leaves nothing of the previous image shown") {
+// A failed open (a missing file, a broken one, a dataset entry that no longer reads) leaves
+// what is open as it was: the image, its solves, its unsaved edit, its undo, the list's row.
+TEST_CASE("a failed open says why and leaves the open annotation, its edits and its undo as they were") {
   AppState state;
-  testing::OpenTestDemoImage(&state);
+  testing::OpenTestDemoImage(&state, 1);
   REQUIRE(state.object);
   REQUIRE(!state.status.empty());
+  const int row = state.selected_entry;
+  const std::string path = state.annotation_path;
+  PushUndo(&state, TakeSnapshot(state));  // a handle dragged and released, as FrameHandles does
+  state.object->frame.up += Eigen::Vector2d(0, -4);
+  HandleMoved(&state);
+  FinishStages(&state);
+  REQUIRE(state.annotation->modified());
+  const std::vector<LabelMeShape> edited = state.annotation->labelme.shapes;
+  const std::string status = state.status;
   const std::string missing = testing::AppDemoDir() + "/chair/no_such_chair.json";
-  CHECK_FALSE(OpenPath(&state, missing));
-  REQUIRE(state.errors.size() == 1);
-  CHECK(state.errors[0] == missing + ": no such file");
-  CHECK_FALSE(state.object);
-  CHECK_FALSE(state.camera);
-  CHECK(state.status.empty());
-  CHECK(state.annotation_path.empty());
-  for (const auto& slot : state.stages) CHECK(slot->trace.iterations.empty());
+  const std::string broken = testing::FreshDir("app_view_failed_open") + "/broken.json";
+  WriteFileAtomically(broken, "{\"shapes\": [");
+  for (const std::string& bad : {missing, broken}) {
+    INFO(bad);
+    state.errors.clear();
+    CHECK_FALSE(OpenPath(&state, bad));
+    REQUIRE(state.errors.size() == 1);
+    CHECK(state.errors[0].rfind(bad + ": ", 0) == 0);
+    CHECK(state.object);
+    CHECK(state.camera);
+    CHECK(state.status == status);
+    CHECK(state.annotation_path == path);
+    CHECK(SameShapes(state.annotation->labelme.shapes, edited));
+    CHECK(state.selected_entry == row);
+    CHECK(CanUndo(state));
+    for (const char* stage : {kCalibrationStage, kProxyFitStage}) CHECK_FALSE(state.slot(stage).trace.iterations.empty());
+  }
+  // A dataset row whose file went away: its row is not selected, the open one stays.
+  const std::string moved = state.dataset[0].path + ".moved";
+  std::filesystem::rename(state.dataset[0].path, moved);
+  CHECK_FALSE(SelectEntry(&state, 0));
+  std::filesystem::rename(moved, state.dataset[0].path);
+  CHECK(state.selected_entry == row);
+  CHECK(state.annotation_path == path);
+  RunCommand(&state, *FindCommand("undo"));  // the edit is still undoable
+  FinishStages(&state);
+  CHECK_FALSE(state.annotation->modified());
 }
 
 TEST_CASE("--category: an annotation without category.json opens with the category given") {
@@ -229,7 +259,7 @@ TEST_CASE("save from the GUI: the annotation as fit --out writes it, the trace, 
   REQUIRE(state.dataset[state.selected_entry].stem == "chair_01");
   const std::string source = state.annotation_path;
   state.object->frame.up = Eigen::Vector2d(301, 41);  // an edited handle, released
-  CalibrationInputChanged(&state);
+  HandleMoved(&state);
   const std::string dir = testing::FreshDir("app_view_save");
   REQUIRE(SaveAs(&state, "save_annotation", dir + "/chair.fit.json"));
   const LabelMeDocument saved = ReadLabelMe(dir + "/chair.fit.json");

@@ -37,7 +37,7 @@ TEST_CASE("a scripted session renders the panels in a real window under Xvfb") {
   const std::string command =
       "cd '" + dir + "' && " +
       testing::InXvfb("1280x800",
-                      "sh -c '\"" WORKBENCH_BIN "\" --backend glfw --size 1280x800 "
+                      "sh -c '\"" WORKBENCH_BIN "\" --backend glfw --size 1280x800 --no-autosave "
                       "--script session.json --out . --frames 400 --screenshot framebuffer.png "
                       "> workbench.log 2>&1 & pid=$!; "
                       "i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; "
@@ -105,7 +105,7 @@ quit
 // focus and the pointer); the fallback keeps that from failing tests about other things.
 constexpr const char* kSessionPrelude = R"sh(
 start() {
-  "$1" --backend glfw --size 1280x800 --script session.json --out . --state-out state.json \
+  "$1" --backend glfw --size 1280x800 --no-autosave --script session.json --out . --state-out state.json \
       > workbench.log 2>&1 &
   pid=$!
   i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
@@ -260,7 +260,7 @@ TEST_CASE("a real window asked to shrink below 640 x 400 stays at 640 x 400") {
 // The guided tour in a window: its first step shows the calibration table (its cells were
 // once one character wide in a window, never headless); quit with Ctrl+Q after a while.
 constexpr const char* kTourSession = R"sh(
-"$1" --backend glfw --size 1280x800 --tour --demo-dir "$2" --state-out state.json \
+"$1" --backend glfw --size 1280x800 --no-autosave --tour --demo-dir "$2" --state-out state.json \
     > workbench.log 2>&1 &
 pid=$!
 xdotool search --sync --onlyvisible --name 'ViewAware Workbench' > /dev/null
@@ -297,7 +297,9 @@ TEST_CASE("the tour in a real window idles on a settled frame: its calibration t
 }
 
 // Annotating a photo by hand: P for the polygon tool, four clicks on the image, Enter closes
-// the polygon, Ctrl+S asks where (an untitled photo: beside it), Enter saves.
+// the polygon, Ctrl+S asks where (an untitled photo: beside it, under a free name, for
+// chair_01.json annotates another image), Enter saves. Then Ctrl+Shift+S onto that other
+// file: the first Enter only warns, the second replaces it.
 constexpr const char* kAnnotateSession = R"sh(
 start "$1"
 xdotool mousemove 500 250; settle; xdotool key p; settle
@@ -309,6 +311,11 @@ xdotool keydown ctrl; settle; xdotool key s; settle; xdotool keyup ctrl; settle
 import -window root dialog.png
 xdotool key Return; settle
 import -window root saved.png
+xdotool keydown ctrl shift; settle; xdotool key s; settle; xdotool keyup shift ctrl; settle
+xdotool keydown ctrl; settle; xdotool key a; settle; xdotool keyup ctrl; settle
+xdotool type --delay 50 chair_01.json; settle; xdotool key Return; settle
+cp chair_01.json warned.json; import -window root replace.png
+xdotool key Return; settle
 quit
 )sh";
 
@@ -320,6 +327,12 @@ TEST_CASE("a polygon drawn with the mouse on a photo in a real window, saved wit
   testing::EnsureTestDemo();
   const std::string dir = testing::FreshDir("app_window_annotate");
   std::filesystem::copy_file(testing::AppDemoDir() + "/chair/chair_01.png", dir + "/chair_01.png");
+  LabelMeDocument other;  // another tool's annotation of another image, under the photo's name
+  other.image_path = "other.png";
+  other.image_width = 10;
+  other.image_height = 10;
+  const std::string other_text = LabelMeToJson(other);
+  WriteFileAtomically(dir + "/chair_01.json", other_text);
   WriteFileAtomically(dir + "/session.json", R"({"actions": [
       {"action": "open", "path": "chair_01.png", "category": "chair"},
       {"action": "capture", "name": "ready.png"}]})");
@@ -332,8 +345,10 @@ TEST_CASE("a polygon drawn with the mouse on a photo in a real window, saved wit
   INFO(report.dump(2));
   CHECK(report["errors"].empty());
   CHECK(report["active_stage"] == "annotate");
-  REQUIRE(std::filesystem::exists(dir + "/chair_01.json"));
-  const LabelMeDocument saved = ReadLabelMe(dir + "/chair_01.json");
+  REQUIRE(std::filesystem::exists(dir + "/chair_01_2.json"));
+  CHECK(ReadFileToString(dir + "/warned.json") == other_text);  // the first Enter only warned
+  const LabelMeDocument saved = ReadLabelMe(dir + "/chair_01_2.json");
+  CHECK(ReadLabelMe(dir + "/chair_01.json").shapes.size() == 1);  // the second replaced it
   REQUIRE(saved.shapes.size() == 1);
   CHECK(saved.shapes[0].label == "seat");  // the category's first type no polygon has
   CHECK(saved.shapes[0].group_id == 1);
@@ -347,7 +362,7 @@ TEST_CASE("a polygon drawn with the mouse on a photo in a real window, saved wit
     CHECK((saved.shapes[0].points[i] - (clicks[i] - offset) / zoom).norm() < 1e-6);
   }
   CHECK_FALSE(report["modified"].get<bool>());
-  CHECK(report["title"].get<std::string>().rfind("chair_01.json - ", 0) == 0);  // no '*': saved
+  CHECK(report["title"].get<std::string>().rfind("chair_01.json - ", 0) == 0);  // no '*': saved as
 }
 
 }  // namespace

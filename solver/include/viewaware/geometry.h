@@ -37,7 +37,8 @@ double DistanceToSegment(const Eigen::Vector2d& point, const Eigen::Vector2d& a,
 // Where the closed polygon's boundary first crosses itself (two edges that are not
 // neighbours intersect, or neighbours fold back onto each other), scanning edge pairs in
 // order; nullopt for a simple polygon. A self-intersecting outline is no silhouette: its
-// even-odd fill has holes where the annotator meant none.
+// even-odd fill has holes where the annotator meant none. A vertex repeated in a row
+// (closing vertex included) counts once.
 std::optional<Eigen::Vector2d> FirstSelfIntersection(const Polygon2d& polygon);
 
 // Length of the polygon's boundary, closed.

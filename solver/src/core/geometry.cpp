@@ -105,7 +105,15 @@ std::optional<Eigen::Vector2d> SegmentCrossing(const Eigen::Vector2d& p, const E
 
 }  // namespace
 
-std::optional<Eigen::Vector2d> FirstSelfIntersection(const Polygon2d& polygon) {
+std::optional<Eigen::Vector2d> FirstSelfIntersection(const Polygon2d& outline) {
+  // A vertex repeated in a row (a double click's second press; other tools write them) is
+  // one corner: its zero-length edge would make its two neighbours meet at a shared vertex
+  // without being neighbours, a crossing that is not there.
+  Polygon2d polygon;
+  for (const Eigen::Vector2d& p : outline) {
+    if (polygon.empty() || p != polygon.back()) polygon.push_back(p);
+  }
+  while (polygon.size() > 1 && polygon.back() == polygon.front()) polygon.pop_back();
   const size_t n = polygon.size();
   if (n < 3) return std::nullopt;
   for (size_t i = 0; i < n; ++i) {

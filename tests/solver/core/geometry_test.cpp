@@ -106,6 +106,9 @@ TEST_CASE("a self-intersecting outline is found where it crosses, a simple one i
   REQUIRE(touch);
   CHECK((*touch - Eigen::Vector2d(2, 0)).norm() == doctest::Approx(0.0));
   CHECK_FALSE(FirstSelfIntersection({{0, 0}, {4, 0}}));  // no polygon at all
+  // Repeated vertices are one corner, the closing one too; a bow tie stays one.
+  CHECK_FALSE(FirstSelfIntersection({{0, 0}, {4, 0}, {4, 0}, {4, 4}, {0, 4}, {0, 0}}));
+  CHECK(FirstSelfIntersection({{0, 0}, {4, 4}, {4, 4}, {4, 0}, {0, 4}}));
 }
 
 TEST_CASE("PNG encoding round trips RGB and RGBA pixels") {

@@ -90,8 +90,8 @@ void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box) {
   }
   const EditResult added = AddPolygon(&data.editor, &state->annotation->labelme, result.polygon);
   if (added.committed) session.Remember(state->annotation->labelme);
-  data.grabcut = session;
   HandleEdit(state, added);
+  data.grabcut = session;  // after HandleEdit, which ends the sessions of other edits
 }
 
 void AddGrabCutStroke(AppState* state, const EditResult::Stroke& stroke) {
@@ -110,6 +110,7 @@ void AddGrabCutStroke(AppState* state, const EditResult::Stroke& stroke) {
     return;
   }
   if (result.polygon.empty()) {
+    session.strokes.pop_back();  // as if it had not been drawn
     PostMessage(state, "GrabCut found no part with that stroke: " + result.message);
     return;
   }
@@ -121,7 +122,9 @@ void AddGrabCutStroke(AppState* state, const EditResult::Stroke& stroke) {
   if (!ours) {
     const EditResult added = AddPolygon(&data.editor, &document, result.polygon);
     if (added.committed) session.Remember(document);
+    const AnnotateData::GrabCutSession kept = session;
     HandleEdit(state, added);
+    data.grabcut = kept;
     return;
   }
   EditResult edit;
@@ -131,7 +134,9 @@ void AddGrabCutStroke(AppState* state, const EditResult::Stroke& stroke) {
   edit.message = std::string("GrabCut: the outline again with ") + std::to_string(session.strokes.size()) +
                  " stroke" + (session.strokes.size() == 1 ? "" : "s");
   data.editor.selected_shape = session.shape;
+  const AnnotateData::GrabCutSession kept = session;
   HandleEdit(state, edit);
+  data.grabcut = kept;
 }
 
 void RunGrabCutOf(AppState* state, const EditResult& result) {

@@ -93,6 +93,7 @@ LabelMeShape NewShape(const std::string& label, const std::string& type,
 std::string AxisLabel(const char* prefix, int axis) { return std::string(prefix) + "xyz"[axis]; }
 
 EditResult ClosePolygon(AnnotateEditor* editor, LabelMeDocument* document) {
+  if (editor->label.empty()) return Refused("choose the polygon's label first (its vertices are kept)");
   if (editor->pending.size() < 3) return Refused("a polygon needs 3 vertices or more");
   if (std::abs(SignedArea(editor->pending)) < 1.0) return Refused("the polygon has no area");
   const std::vector<Eigen::Vector2d> points = editor->pending;
@@ -146,9 +147,9 @@ EditResult PressPlacing(AnnotateEditor* editor, LabelMeDocument* document, const
       return pending.size() == 5 ? CommitFrame(editor, document) : EditResult();
     case AnnotateTool::kLine:
       if (pending.empty()) {
-        if (const OfferedLine* offered = OfferedLineAt(*editor, at, pick)) {
-          return AddParallelLine(document, offered->axis >= 0 ? offered->axis : editor->axis,
-                                 offered->segment);
+        if (const OfferedLine* offered = OfferedLineAt(*editor, at, pick);
+            offered != nullptr && (offered->axis < 0 || offered->axis == editor->axis)) {
+          return AddParallelLine(document, editor->axis, offered->segment);
         }
         pending.push_back(at);
         return {};
@@ -222,7 +223,10 @@ EditResult DeleteSelection(AnnotateEditor* editor, LabelMeDocument* document) {
   LabelMeShape& shape = document->shapes[s];
   const std::string name = ShapeName(shape);
   const int v = editor->selected_vertex;
-  if (IsPolygon(shape) && v >= 0 && v < static_cast<int>(shape.points.size()) && shape.points.size() > 3) {
+  if (IsPolygon(shape) && v >= 0 && v < static_cast<int>(shape.points.size())) {
+    if (shape.points.size() <= 3) {
+      return Refused("a polygon keeps 3 vertices: click inside " + name + " (no vertex) to delete it whole");
+    }
     shape.points.erase(shape.points.begin() + v);
     editor->selected_vertex = -1;
     return Committed(std::move(before), "removed a vertex of " + name);
@@ -308,6 +312,14 @@ EditResult MoveTo(AnnotateEditor* editor, LabelMeDocument* document, const Eigen
   editor->hover = at;
   EditResult result;
   const int s = editor->selected_shape;
+  const bool on_shape = s >= 0 && s < static_cast<int>(document->shapes.size());
+  const bool on_vertex = on_shape && editor->selected_vertex >= 0 &&
+                         editor->selected_vertex < static_cast<int>(document->shapes[s].points.size());
+  if ((editor->drag == AnnotateEditor::Drag::kVertex && !on_vertex) ||
+      (editor->drag == AnnotateEditor::Drag::kShape && !on_shape)) {
+    editor->drag = AnnotateEditor::Drag::kNone;  // what it dragged is gone (an undo, an open)
+    return result;
+  }
   switch (editor->drag) {
     case AnnotateEditor::Drag::kNone:
       return result;
@@ -348,16 +360,22 @@ EditResult Release(AnnotateEditor* editor, LabelMeDocument* document, const Eige
   }
   // A press that only selected: nothing to undo (MoveTo marked it moved only when it moved).
   const bool moved = (at - editor->press_at).norm() > 0.0 || editor->inserted;
+  const int s = editor->selected_shape;
+  if (s < 0 || s >= static_cast<int>(document->shapes.size())) return {};  // dropped meanwhile
   if (!moved) {
     document->shapes = editor->before;  // no drift from a zero-length drag
     return {};
   }
-  const std::string name = ShapeName(document->shapes[editor->selected_shape]);
+  const std::string name = ShapeName(document->shapes[s]);
   return Committed(std::move(editor->before),
                    (editor->inserted ? "inserted a vertex in " : "moved ") + name);
 }
 
-EditResult DoubleClick(AnnotateEditor* editor, LabelMeDocument* document) {
+EditResult DoubleClick(AnnotateEditor* editor, LabelMeDocument* document, double pick) {
+  if (editor->pending.empty()) return {};  // the second click after a close on the first vertex
+  // The double click's first press added a vertex where the last one already was: dropped.
+  std::vector<Eigen::Vector2d>& pending = editor->pending;
+  if (pending.size() >= 2 && (pending.back() - pending[pending.size() - 2]).norm() <= pick) pending.pop_back();
   if (editor->tool == AnnotateTool::kPolygon) return ClosePolygon(editor, document);
   if (editor->tool == AnnotateTool::kCircle) return CommitCircle(editor, document);
   return {};
@@ -365,6 +383,8 @@ EditResult DoubleClick(AnnotateEditor* editor, LabelMeDocument* document) {
 
 EditResult Key(AnnotateEditor* editor, LabelMeDocument* document, EditKey key) {
   const bool placing = !editor->pending.empty();
+  const bool dragging = editor->drag != AnnotateEditor::Drag::kNone;
+  if (dragging && key != EditKey::kEscape) return {};  // the gesture first
   switch (key) {
     case EditKey::kEnter:
       if (editor->tool == AnnotateTool::kPolygon) return ClosePolygon(editor, document);
@@ -373,6 +393,7 @@ EditResult Key(AnnotateEditor* editor, LabelMeDocument* document, EditKey key) {
     case EditKey::kEscape:
       if (editor->drag == AnnotateEditor::Drag::kVertex || editor->drag == AnnotateEditor::Drag::kShape) {
         document->shapes = editor->before;  // the drag undone
+        if (editor->inserted) editor->selected_vertex = -1;  // the inserted vertex is gone
         editor->drag = AnnotateEditor::Drag::kNone;
         EditResult result;
         result.changed = true;
@@ -398,10 +419,26 @@ EditResult Key(AnnotateEditor* editor, LabelMeDocument* document, EditKey key) {
   return {};
 }
 
-void SetTool(AnnotateEditor* editor, AnnotateTool tool) {
-  editor->tool = tool;
+bool CancelGesture(AnnotateEditor* editor, LabelMeDocument* document) {
+  const bool live = editor->drag == AnnotateEditor::Drag::kVertex || editor->drag == AnnotateEditor::Drag::kShape;
+  if (live && document != nullptr) {
+    document->shapes = editor->before;
+    if (editor->inserted) editor->selected_vertex = -1;
+  }
   editor->pending.clear();
+  editor->stroke.clear();
   editor->drag = AnnotateEditor::Drag::kNone;
+  return live;
+}
+
+void SetTool(AnnotateEditor* editor, AnnotateTool tool, LabelMeDocument* document) {
+  CancelGesture(editor, document);
+  editor->tool = tool;
+}
+
+EditResult DeleteSelected(AnnotateEditor* editor, LabelMeDocument* document) {
+  if (editor->drag != AnnotateEditor::Drag::kNone) return {};
+  return DeleteSelection(editor, document);
 }
 
 EditResult AddPolygon(AnnotateEditor* editor, LabelMeDocument* document,

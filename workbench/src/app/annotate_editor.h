@@ -5,8 +5,9 @@
 // Tools (DESIGN.md's annotation conventions):
 //   select   press a vertex or a frame point and drag it; press an edge of the selected
 //            polygon to insert a vertex there (and drag it); press inside a polygon to select
-//            it and drag to move it whole; Delete removes the selected vertex (a polygon keeps
-//            three) or the selected shape.
+//            it and drag to move it whole; Delete removes the selected vertex (refused on a
+//            triangle: a polygon keeps three) or, with no vertex selected, the shape. Keys
+//            other than Escape wait while a drag is in progress; Escape undoes the drag.
 //   polygon  each press adds a vertex; Enter, a double click or a press on the first vertex
 //            closes it (at least 3 vertices); Escape cancels; Backspace drops the last vertex.
 //            Label and group id from the editor (a type of the category, or kOccluderLabel).
@@ -104,11 +105,19 @@ EditResult Press(AnnotateEditor* editor, LabelMeDocument* document, const Eigen:
                  double pick, PressModifier modifier = PressModifier::kNone);
 EditResult MoveTo(AnnotateEditor* editor, LabelMeDocument* document, const Eigen::Vector2d& at);
 EditResult Release(AnnotateEditor* editor, LabelMeDocument* document, const Eigen::Vector2d& at);
-EditResult DoubleClick(AnnotateEditor* editor, LabelMeDocument* document);
+// A double click's second press (the first was a Press). Drops the vertex the first press
+// added on top of the last one (within `pick`); nothing while nothing is being placed.
+EditResult DoubleClick(AnnotateEditor* editor, LabelMeDocument* document, double pick);
 EditResult Key(AnnotateEditor* editor, LabelMeDocument* document, EditKey key);
 
-// Drops what is being placed and any gesture.
-void SetTool(AnnotateEditor* editor, AnnotateTool tool);
+// Drops what is being placed and any gesture; a drag in progress is undone in `document`
+// (may be null when it has none). Returns whether a drag was undone.
+bool CancelGesture(AnnotateEditor* editor, LabelMeDocument* document);
+// CancelGesture, then the tool.
+void SetTool(AnnotateEditor* editor, AnnotateTool tool, LabelMeDocument* document = nullptr);
+// Delete of the selected vertex (a polygon keeps three: refused) or shape, whatever the tool;
+// nothing during a drag.
+EditResult DeleteSelected(AnnotateEditor* editor, LabelMeDocument* document);
 
 // Edits from the panel, each committed.
 // A polygon with the editor's label and instance (GrabCut's), selected; refused (message)

@@ -43,11 +43,11 @@ constexpr struct {
                                           "perpendicular to the axis below); Enter ends."},
 };
 
-void ToolButtons(AnnotateData* data) {
+void ToolButtons(AnnotateData* data, LabelMeDocument* document) {
   for (size_t i = 0; i < std::size(kTools); ++i) {
-    if (i % 2 == 1) ImGui::SameLine(ImGui::GetContentRegionAvail().x * 0.0f + 118.0f);
+    if (i % 2 == 1) ImGui::SameLine(118.0f);
     if (ImGui::RadioButton(kTools[i].label, data->editor.tool == kTools[i].tool)) {
-      SetTool(&data->editor, kTools[i].tool);
+      SetTool(&data->editor, kTools[i].tool, document);
     }
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", kTools[i].help);
   }
@@ -130,7 +130,7 @@ void DrawAnnotateOptions(AppState* state) {
                         "window) or a LabelMe file to annotate it.");
     return;
   }
-  ToolButtons(&data);
+  ToolButtons(&data, &state->annotation->labelme);
   ImGui::Separator();
   switch (editor.tool) {
     case AnnotateTool::kPolygon:
@@ -159,8 +159,9 @@ void DrawAnnotateOptions(AppState* state) {
   DetectedLinesControls(state, &editor);
   LeftHandedFix(state);
   ImGui::Separator();
-  ImGui::Checkbox("fit after each edit", &state->run_next_stage);
-  HelpMarker("Calibrate and fit the cuboids whenever the annotation is usable after an edit.");
+  ImGui::Checkbox("solve after each edit", &state->live_resolve);
+  HelpMarker("Calibrate (and fit the cuboids, with the solver's \"fit after calibration\") whenever "
+             "the annotation is usable after an edit: live re-solve.");
 }
 
 namespace {
@@ -173,6 +174,7 @@ void CategoryPicker(AppState* state) {
       if (ImGui::Selectable(name.c_str(), name == current)) {
         state->spec = LoadCategorySpec(name);
         AnnotateState(state).editor.label.clear();
+        DefaultLabel(state);
         AnnotationChanged(state);
       }
     }
@@ -208,7 +210,10 @@ void ProblemList(AppState* state) {
     ImGui::TextWrapped("%s: %s", ToString(p.severity), p.message.c_str());
     ImGui::PopStyleColor();
     // A click on the problem selects its shape.
-    if (ImGui::IsItemClicked() && p.shape >= 0) AnnotateState(state).editor.selected_shape = p.shape;
+    if (ImGui::IsItemClicked() && p.shape >= 0) {
+      AnnotateState(state).editor.selected_shape = p.shape;
+      AnnotateState(state).editor.selected_vertex = -1;
+    }
     if (ImGui::IsItemHovered() && p.shape >= 0) ImGui::SetTooltip("click: select its shape");
   }
 }
@@ -228,7 +233,7 @@ void SelectedShapeControls(AppState* state) {
     ImGui::PushItemWidth(140.0f);
     if (ImGui::BeginCombo("##relabel", shape.label.c_str())) {
       for (const std::string& label : labels) {
-        if (ImGui::Selectable(label.c_str(), label == shape.label)) {
+        if (ImGui::Selectable(label.c_str(), label == shape.label) && label != shape.label) {
           HandleEdit(state, Relabel(&editor, &document, label, NextFreeInstance(document, label)));
         }
       }
@@ -250,8 +255,8 @@ void SelectedShapeControls(AppState* state) {
   if (ImGui::SmallButton("to back")) HandleEdit(state, Reorder(&editor, &document, false));
   ImGui::SameLine();
   if (ImGui::SmallButton("delete")) {
-    editor.selected_vertex = -1;
-    HandleEdit(state, Key(&editor, &document, EditKey::kDelete));
+    editor.selected_vertex = -1;  // the shape, not its vertex
+    HandleEdit(state, DeleteSelected(&editor, &document));
   }
   HelpMarker("Later shapes occlude earlier ones (LabelMe's paint order): bring a part in front "
              "to the front.");

@@ -11,7 +11,7 @@
 //             [grabcut: [x0, y0, x1, y1]] [relabel: {label, instance}] [reorder: "front"|"back"]
 //             [flip_axis: "x"|"y"]
 //             applied in that order; points in image pixels; solve: calibrate and fit after
-//             each edit (the panel's "fit after each edit")
+//             each edit (live re-solve, the panel's "solve after each edit")
 //   autosave  restore: true | false          the offered autosave: restore it, or discard it
 //   save      path                           Save annotation as (relative to the script)
 #include <filesystem>
@@ -126,16 +126,17 @@ void ApplySettings(const json& action, AppState* state, AnnotateEditor* editor) 
     try {
       state->spec = LoadCategorySpec(action["category"].get<std::string>());
       editor->label.clear();
+      DefaultLabel(state);
       AnnotationChanged(state);
     } catch (const InputError& e) {
       state->errors.push_back(std::string("annotate: ") + e.what());
     }
   }
-  if (action.contains("solve")) state->run_next_stage = action["solve"].get<bool>();
+  if (action.contains("solve")) state->live_resolve = action["solve"].get<bool>();
   if (action.contains("tool")) {
     AnnotateTool tool = AnnotateTool::kSelect;
     AnnotateToolFromString(action["tool"].get<std::string>(), &tool);
-    SetTool(editor, tool);
+    SetTool(editor, tool, &state->annotation->labelme);
   }
   if (action.contains("label")) {
     editor->label = action["label"].get<std::string>();
@@ -166,7 +167,7 @@ void ApplyEvents(const json& action, AppState* state, AnnotateEditor* editor, do
   };
   for (const json& point : action.value("clicks", json::array())) click(PointOf(point));
   if (action.contains("click")) click(PointOf(action["click"]));
-  if (action.value("double_click", false)) HandleEdit(state, DoubleClick(editor, document));
+  if (action.value("double_click", false)) HandleEdit(state, DoubleClick(editor, document, pick));
   if (action.contains("drag")) {
     const Eigen::Vector2d from = PointOf(action["drag"]["from"]), to = PointOf(action["drag"]["to"]);
     HandleEdit(state, Press(editor, document, from, pick, modifier));

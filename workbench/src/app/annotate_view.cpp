@@ -248,7 +248,12 @@ void HandleKeys(AppState* state, bool hovered) {
   const ImGuiIO& io = ImGui::GetIO();
   AnnotateData& data = AnnotateState(state);
   if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
-  if (!hovered && data.editor.pending.empty() && data.editor.selected_shape < 0) return;
+  if (state->file_dialog.open) return;  // its Enter and Escape are the dialog's
+  // Keys edit the image's shapes while the pointer is over it, or while the image window has
+  // the focus and something is being placed or is selected (Delete over the inspector's
+  // buttons must not delete the selected polygon).
+  const bool focused = ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows);
+  if (!hovered && !(focused && (!data.editor.pending.empty() || data.editor.selected_shape >= 0))) return;
   const std::pair<ImGuiKey_, EditKey> keys[] = {{ImGuiKey_Enter, EditKey::kEnter},
                                                {ImGuiKey_KeyPadEnter, EditKey::kEnter},
                                                {ImGuiKey_Escape, EditKey::kEscape},
@@ -277,7 +282,7 @@ void HandleMouse(AppState* state, const viz::ImageView& view, bool hovered) {
     if (editor.tool == AnnotateTool::kSelect && editor.selected_shape < 0) {
       state->image_view.FitView();
     } else {
-      HandleEdit(state, DoubleClick(&editor, &document));
+      HandleEdit(state, DoubleClick(&editor, &document, pick));
     }
     return;
   }

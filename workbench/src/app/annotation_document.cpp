@@ -55,9 +55,39 @@ bool IsImagePath(const std::string& path) {
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 
-std::string AnnotationPathForImage(const std::string& image_path) {
-  return (fs::path(image_path).parent_path() / (fs::path(image_path).stem().string() + ".json"))
+namespace {
+
+// PHOTO_STEM.json for k = 1, PHOTO_STEM_k.json after.
+std::string AnnotationCandidate(const std::string& image_path, int k) {
+  const std::string stem = fs::path(image_path).stem().string();
+  return (fs::path(image_path).parent_path() / (k == 1 ? stem + ".json" : stem + "_" + std::to_string(k) + ".json"))
       .string();
+}
+
+bool IsFile(const std::string& path) {
+  std::error_code error;
+  return fs::exists(path, error);
+}
+
+}  // namespace
+
+std::string AnnotationOfImage(const std::string& image_path) {
+  for (int k = 1;; ++k) {
+    const std::string candidate = AnnotationCandidate(image_path, k);
+    if (!IsFile(candidate)) return "";
+    try {
+      std::error_code error;
+      if (fs::equivalent(ReadLabelMe(candidate).ResolvedImagePath(), image_path, error)) return candidate;
+    } catch (const InputError&) {
+    }
+  }
+}
+
+std::string AnnotationPathForImage(const std::string& image_path) {
+  for (int k = 1;; ++k) {
+    const std::string candidate = AnnotationCandidate(image_path, k);
+    if (!IsFile(candidate)) return candidate;
+  }
 }
 
 AnnotationDocument OpenAnnotationDocument(const std::string& labelme_path) {

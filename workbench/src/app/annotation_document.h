@@ -32,7 +32,12 @@ struct AnnotationDocument {
 
 // PNG or JPEG by extension (.png, .jpg, .jpeg; any case).
 bool IsImagePath(const std::string& path);
-// PHOTO_DIR/PHOTO_STEM.json: where a new annotation of the photo saves.
+// The LabelMe file beside a photo that annotates it (its imagePath is the photo), or "":
+// PHOTO_STEM.json, else PHOTO_STEM_2.json, _3, ... (the names AnnotationPathForImage gives).
+std::string AnnotationOfImage(const std::string& image_path);
+// Where a new annotation of the photo saves: PHOTO_DIR/PHOTO_STEM.json, or the first of
+// PHOTO_STEM_2.json, _3, ... that is free when that name is taken (chair.jpg's annotation
+// beside chair.png, a file of another tool): a save never lands on another image's file.
 std::string AnnotationPathForImage(const std::string& image_path);
 
 // A LabelMe file and its image (decoded). Throws InputError as ReadLabelMe and

@@ -74,6 +74,7 @@ struct FileDialogState {
   std::string directory;  // the folder being listed
   char path[1024] = {};   // the chosen path
   bool save = false;      // a save dialog (kinds save_*, capture, plot_*)
+  std::string replace;    // an existing file Save was pressed on: a second press replaces it
 };
 
 struct TourStep {
@@ -97,6 +98,9 @@ struct AppState {
   std::string demo_dir;        // where the built-in demo dataset lives (or is generated)
   DemoOptions demo_options;    // what "Open built-in demo" generates (see AppDemoOptions)
   std::string capture_dir;     // where "Save capture" writes ("" = the working folder)
+  // Write <annotation>.autosave while an annotation has unsaved edits, and offer a newer one
+  // back on open. Off (--no-autosave): neither, for a folder other sessions share.
+  bool autosave = true;
   std::string category;        // --category / the picker: overrides category.json ("" = none)
 
   // The open data.

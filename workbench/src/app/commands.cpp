@@ -34,7 +34,7 @@ bool Annotating(const AppState& state) {
 
 template <AnnotateTool tool>
 void UseTool(AppState* state) {
-  SetTool(&AnnotateState(state).editor, tool);
+  SetTool(&AnnotateState(state).editor, tool, &state->annotation->labelme);
 }
 
 // Ctrl+S: to the annotation's own file; an untitled one (a photo) asks where.

@@ -31,7 +31,7 @@ using app::Workbench;
 struct CommandLine {
   std::string input, script_path, out_dir, backend = "auto", size = "1280x800", demo_dir;
   std::string screenshot, category, state_out;
-  bool headless = false, tour = false;
+  bool headless = false, tour = false, no_autosave = false;
   int frames = 0;
   int width = 0, height = 0;  // parsed from size
   std::array<double, 5> distortion{};  // --distortion: the calibration panel's, from the start
@@ -63,6 +63,9 @@ std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* c) {
                                       "calibrated (the calibration panel's distortion)");
   cli.add_option("--state-out", c->state_out,
                  "On exit, write the options, messages and solve count as JSON (for tests)");
+  cli.add_flag("--no-autosave", c->no_autosave,
+               "Neither write <annotation>.autosave while edits are unsaved nor offer one back "
+               "(a folder other sessions share)");
   cli.add_option("--demo-dir", c->demo_dir,
                  "Where the built-in demo dataset lives or is generated");
   try {
@@ -97,6 +100,7 @@ std::unique_ptr<Workbench> CreateWorkbench(const CommandLine& c) {
   options.headless = c.headless;
   options.demo_dir = c.demo_dir;
   options.capture_dir = c.out_dir;
+  options.autosave = !c.no_autosave;
   std::string why;
   std::unique_ptr<Workbench> workbench = Workbench::Create(options, &why);
   if (!workbench && c.headless && c.backend == "egl") {

@@ -64,7 +64,7 @@ bool FrameHandles(AppState* state, const viz::ImageView& view, ImDrawList* draw,
     } else {
       // Released: re-calibrate (and re-fit after it) with the moved handle.
       panel.dragging = FrameHandle::kNone;
-      CalibrationInputChanged(state);
+      HandleMoved(state);
     }
   }
   for (FrameHandle handle : kHandles) {

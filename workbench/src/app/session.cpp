@@ -45,8 +45,10 @@ void ClearStages(AppState* state) {
 void CollectOutput(AppState* state, StageSlot* slot, std::unique_ptr<StageOutput> output) {
   if (!output->error.empty()) AddError(state, output->error);
   slot->stage->apply(state, *output);
-  const bool chain = !slot->stage->next.empty() && output->usable && state->run_next_stage &&
-                     !slot->rerun_pending;
+  // After a solve, its next when "fit after calibration"; after annotate (no solve), the
+  // calibration of the annotation it built when live re-solve is on.
+  const bool wanted = slot->stage->iterative ? state->run_next_stage : state->live_resolve;
+  const bool chain = !slot->stage->next.empty() && output->usable && wanted && !slot->rerun_pending;
   slot->output = std::move(output);
   if (chain) RunStage(state, slot->stage->next);
 }
@@ -160,7 +162,7 @@ void PollDemo(AppState* state) {
 bool OpenPath(AppState* state, const std::string& path) {
   std::error_code error;
   if (!fs::exists(path, error)) {
-    CloseDocument(state);
+    // A failed open leaves what is open as it was (its unsaved edits, its undo history).
     AddError(state, FormatInputError(path, "", "no such file"));
     return false;
   }
@@ -235,13 +237,15 @@ bool OpenDataset(AppState* state, const std::string& dir) {
 }
 
 bool OpenAnnotation(AppState* state, const std::string& path) {
-  CloseDocument(state);
+  // Everything is read before what is open is closed: a file that cannot be opened leaves the
+  // open document, its unsaved edits and its undo history as they were.
   AnnotationCheck check;
   try {
     CategorySpec spec = ResolveCategory(path, state->category);
     AnnotationDocument document = OpenAnnotationDocument(path);
     check = CheckAnnotation(document.labelme, *document.image, &spec,
                             CalibrationState(*state).options);
+    CloseDocument(state);
     state->annotation = std::move(document);
     ++state->object_id;
     state->spec = std::move(spec);
@@ -296,8 +300,9 @@ std::vector<int> FilteredEntries(const AppState& state) {
 
 bool SelectEntry(AppState* state, int index) {
   if (index < 0 || index >= static_cast<int>(state->dataset.size())) return false;
+  if (!OpenAnnotation(state, state->dataset[index].path)) return false;  // the list keeps its row
   state->selected_entry = index;
-  return OpenAnnotation(state, state->dataset[index].path);
+  return true;
 }
 
 int FindEntry(const AppState& state, const std::string& stem_or_path) {

@@ -30,9 +30,10 @@ void EnsureDemoDataset(AppState* state, const DemoOptions& options);
 void CancelDemo(AppState* state);  // stops after the image being written; keeps what exists
 void PollDemo(AppState* state);
 
-// Opens by kind: a folder (dataset), a .jsonl (trace) or a .json (annotation). Errors become
-// state->errors entries (InputError messages; "PATH: no such file" for a missing path) and
-// leave nothing of the previous document shown; returns false on error. Annotations take
+// Opens by kind: a folder (dataset), a .jsonl (trace), a photo (a new annotation: the
+// annotate stage) or a .json (annotation). Errors become state->errors entries (InputError
+// messages; "PATH: no such file" for a missing path) and leave what was open as it was (its
+// unsaved edits, its undo history); returns false on error. Annotations take
 // their category from state->category when set, else from category.json beside them.
 bool OpenPath(AppState* state, const std::string& path);
 bool OpenDataset(AppState* state, const std::string& dir);

@@ -83,12 +83,24 @@ void ResetObjectStages(AppState* state) {
 
 void Apply(AppState* state, const StageOutput& output) {
   const AnnotateOutput& annotate = As<AnnotateOutput>(output);
+  // An output for shapes the document no longer has (an edit, an undo or a handle drag while
+  // it ran, which asked for the run that follows) is dropped: its object would undo them.
+  if (!state->annotation || !SameShapes(annotate.shapes, state->annotation->labelme.shapes)) return;
   AnnotateState(state).problems = annotate.check.problems;
   if (!annotate.check.object) {
     state->object.reset();
     ResetObjectStages(state);
     return;
   }
+  // The solves of the object replaced stay on screen until the next ones replace them, if
+  // they are of the same components and a calibration follows; else they would be paired
+  // with components they are not of (the view and Save pair them by index).
+  std::vector<std::string> before, after;
+  if (state->object) {
+    for (const Component& c : state->object->components) before.push_back(c.name());
+  }
+  for (const Component& c : annotate.check.object->components) after.push_back(c.name());
+  if (before != after || !state->live_resolve) ResetObjectStages(state);
   state->object = *annotate.check.object;
   state->warnings = annotate.check.warnings;
   const int n = static_cast<int>(state->object->components.size());
@@ -96,19 +108,20 @@ void Apply(AppState* state, const StageOutput& output) {
   if (state->hovered_component >= n) state->hovered_component = -1;
 }
 
-void Reset(AppState* state) { AnnotateState(state).problems.clear(); }
-
-// The LabelMe file beside a photo that annotates it, or "".
-std::string AnnotationOfImage(const std::string& image_path) {
-  const std::string candidate = AnnotationPathForImage(image_path);
-  std::error_code error;
-  if (!fs::is_regular_file(candidate, error)) return "";
-  try {
-    const LabelMeDocument document = ReadLabelMe(candidate);
-    if (fs::equivalent(document.ResolvedImagePath(), image_path, error)) return candidate;
-  } catch (const InputError&) {
-  }
-  return "";
+// Everything of the document closed, the user's settings kept (the tool, snapping, the
+// magnifier, GrabCut's vertex budget).
+void Reset(AppState* state) {
+  AnnotateData& data = AnnotateState(state);
+  AnnotateData fresh;
+  fresh.editor.tool = data.editor.tool;
+  fresh.editor.snap = data.editor.snap;
+  fresh.magnifier = data.magnifier;
+  fresh.grabcut_vertices = data.grabcut_vertices;
+  data.editor = std::move(fresh.editor);
+  data.problems.clear();
+  data.groups.clear();
+  data.grabcut.reset();
+  data.offered_autosave.reset();
 }
 
 // The category of an annotation at `path`: --category, else category.json beside it.
@@ -118,31 +131,6 @@ std::optional<CategorySpec> CategoryFor(const AppState& state, const std::string
   } catch (const InputError&) {
     return std::nullopt;
   }
-}
-
-// Whether every instance a type may have is drawn (a type without a bound never is).
-bool TypeComplete(const LabelMeDocument& document, const ComponentType& type) {
-  return type.max_instances > 0 && NextFreeInstance(document, type.name) > type.max_instances;
-}
-
-// The editor's label when unset, foreign, or of a type whose instances are all drawn (a seat
-// after the seat): the first type of the category that still has one to draw.
-void DefaultLabel(AppState* state) {
-  AnnotateEditor& editor = AnnotateState(state).editor;
-  if (!state->spec || !state->annotation) return;
-  const LabelMeDocument& document = state->annotation->labelme;
-  if (editor.label == kOccluderLabel) return;
-  if (const ComponentType* type = state->spec->FindType(editor.label); type && !TypeComplete(document, *type)) {
-    return;
-  }
-  editor.label = state->spec->types.front().name;
-  for (const ComponentType& type : state->spec->types) {
-    if (!TypeComplete(document, type)) {
-      editor.label = type.name;
-      break;
-    }
-  }
-  editor.instance = NextFreeInstance(document, editor.label);
 }
 
 // The camera and the cuboids of the last solves, as `viewaware fit --out` writes them.
@@ -190,6 +178,35 @@ void WriteCategoryBeside(const AppState& state, const std::string& path) {
 }
 
 }  // namespace
+
+// Whether every instance a type may have is drawn (a type without a bound never is).
+namespace {
+
+bool TypeComplete(const LabelMeDocument& document, const ComponentType& type) {
+  return type.max_instances > 0 && NextFreeInstance(document, type.name) > type.max_instances;
+}
+
+}  // namespace
+
+// The editor's label when unset, foreign, or of a type whose instances are all drawn (a seat
+// after the seat): the first type of the category that still has one to draw.
+void DefaultLabel(AppState* state) {
+  AnnotateEditor& editor = AnnotateState(state).editor;
+  if (!state->spec || !state->annotation) return;
+  const LabelMeDocument& document = state->annotation->labelme;
+  if (editor.label == kOccluderLabel) return;
+  if (const ComponentType* type = state->spec->FindType(editor.label); type && !TypeComplete(document, *type)) {
+    return;
+  }
+  editor.label = state->spec->types.front().name;
+  for (const ComponentType& type : state->spec->types) {
+    if (!TypeComplete(document, type)) {
+      editor.label = type.name;
+      break;
+    }
+  }
+  editor.instance = NextFreeInstance(document, editor.label);
+}
 
 StageDescriptor AnnotateStage() {
   StageDescriptor d;
@@ -244,7 +261,7 @@ void ShowAnnotateStage(AppState* state) {
   data.editor.selected_shape = data.editor.selected_vertex = -1;
   DefaultLabel(state);
   std::string why;
-  if (state->annotation) {
+  if (state->annotation && state->autosave) {
     data.offered_autosave = FindNewerAutosave(state->annotation->labelme.path,
                                               state->annotation->labelme.shapes, &why);
   }
@@ -280,17 +297,34 @@ void HandleEdit(AppState* state, const EditResult& result) {
   EditSnapshot before = TakeSnapshot(*state);
   before.shapes = result.before;
   PushUndo(state, before);
+  // The last GrabCut's polygon may have moved in the list or gone: its strokes start over
+  // (RunGrabCut and AddGrabCutStroke keep their own session after this).
+  AnnotateState(state).grabcut.reset();
   DefaultLabel(state);
   ReassignOfferedAxes(state);  // the frame may have changed
   AnnotationChanged(state);
 }
 
+namespace {
+
+// The autosave follows the document: written while it has unsaved edits, removed once it has
+// none (an undo back to the saved shapes).
+void SyncAutosave(AppState* state) {
+  if (!state->autosave) return;
+  const AnnotationDocument& annotation = *state->annotation;
+  if (!annotation.modified()) {
+    RemoveAutosave(annotation.labelme.path);
+    return;
+  }
+  std::string why;
+  if (!WriteAutosave(annotation, &why)) PostMessage(state, "autosave failed: " + why);
+}
+
+}  // namespace
+
 void AnnotationChanged(AppState* state) {
   if (!state->annotation) return;
-  std::string why;
-  if (state->annotation->modified() && !WriteAutosave(*state->annotation, &why)) {
-    PostMessage(state, "autosave failed: " + why);
-  }
+  SyncAutosave(state);
   RequestResolve(state, kAnnotateStage);
 }
 
@@ -299,10 +333,20 @@ void FrameEditedElsewhere(AppState* state) {
   LabelMeDocument& document = state->annotation->labelme;
   const std::vector<LabelMeShape> before = document.shapes;
   SetFrameShapes(state->object->frame, &document);
-  std::string why;
-  if (!SameShapes(before, document.shapes) && !WriteAutosave(*state->annotation, &why)) {
-    PostMessage(state, "autosave failed: " + why);
+  if (SameShapes(before, document.shapes)) return;
+  AnnotationChanged(state);  // re-checks the frame, then calibrates (annotate's next)
+}
+
+void RestoreEditorAfterUndo(AppState* state) {
+  AnnotateData& data = AnnotateState(state);
+  CancelGesture(&data.editor, nullptr);
+  data.editor.selected_shape = data.editor.selected_vertex = -1;
+  data.grabcut.reset();
+  if (state->annotation && !data.editor.label.empty()) {
+    data.editor.instance = NextFreeInstance(state->annotation->labelme, data.editor.label);
   }
+  DefaultLabel(state);
+  ReassignOfferedAxes(state);
 }
 
 void SaveAnnotationDocument(AppState* state, const std::string& path) {

@@ -88,13 +88,21 @@ void AddDetectedLines(AppState* state, int axis);
 // (assist.h's AssignAxes), once there is a frame; before, z the most vertical group.
 void ReassignOfferedAxes(AppState* state);
 
+// The editor's label when unset, foreign, or of a type whose instances are all drawn: the
+// first type of the category that still has one to draw; its instance the next free one.
+void DefaultLabel(AppState* state);
+
 // After an editor event: a committed edit goes on the undo stack and re-runs the stage (and
 // calibration and the fit after it, when live); its message goes to the status bar.
 void HandleEdit(AppState* state, const EditResult& result);
 // The document's shapes changed (an edit, an undo): autosave, then re-run the stage.
 void AnnotationChanged(AppState* state);
-// The calibration's frame handles moved the object's frame: written into the document.
+// The calibration's frame handles moved the object's frame (a drag released, the script
+// action handle): written into the document, which is checked and calibrated again.
 void FrameEditedElsewhere(AppState* state);
+// After an undo or redo restored the shapes: the editor's gesture, selection and GrabCut
+// session let go, its instance the next free one.
+void RestoreEditorAfterUndo(AppState* state);
 
 // Saves the annotation to `path` (LabelMe, unknown fields kept, the camera and cuboids of
 // the last solves as `viewaware fit --out` writes them); writes category.json beside it

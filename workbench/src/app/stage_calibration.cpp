@@ -423,7 +423,7 @@ void ApplyHandleAction(const nlohmann::json& action, ActionContext* context) {
   } else {
     frame.axes[name.back() - 'x'].to = to;
   }
-  CalibrationInputChanged(state);
+  HandleMoved(state);
 }
 
 }  // namespace
@@ -477,9 +477,17 @@ bool KeepLastFinished(AppState* state, const char* stage, bool stopped,
 }
 
 void CalibrationInputChanged(AppState* state) {
-  FrameEditedElsewhere(state);  // a handle drag: into the annotation's shapes
   CalibrationState(state).valley_dirty = true;
   if (state->live_resolve && state->object) RequestResolve(state, kCalibrationStage);
+}
+
+void HandleMoved(AppState* state) {
+  CalibrationState(state).valley_dirty = true;
+  if (state->annotation) {
+    FrameEditedElsewhere(state);
+  } else {
+    CalibrationInputChanged(state);
+  }
 }
 
 std::optional<Camera> CameraAt(const Trace& trace, int iteration, int width, int height) {

@@ -72,7 +72,10 @@ std::optional<Camera> CameraAt(const Trace& trace, int iteration, int width, int
 // Recomputes the focal valley for the current frame annotation.
 void UpdateFocalValley(AppState* state);
 
-// Marks the valley stale and re-calibrates when live (after an option or a handle moved).
+// Marks the valley stale and re-calibrates when live (after an option changed).
 void CalibrationInputChanged(AppState* state);
+// A frame handle was released: the frame goes into the annotation's shapes, which are checked
+// and calibrated again (with no annotation document: CalibrationInputChanged).
+void HandleMoved(AppState* state);
 
 }  // namespace viewaware::app

@@ -227,9 +227,25 @@ void DrawFileDialog(AppState* state) {
                                         ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (dialog.save) {
-    if ((ImGui::Button("Save") || entered) && dialog.path[0] != '\0') {
-      dialog.open = false;
-      SaveAs(state, dialog.kind, dialog.path);
+    // Enter left the path field when it warned: the next Enter, anywhere in it, replaces.
+    const bool warned = !dialog.replace.empty() && dialog.replace == dialog.path;
+    const bool confirmed = warned && !entered && !ImGui::GetIO().WantTextInput &&
+                           ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter), false);
+    if ((ImGui::Button(warned ? "Replace" : "Save") || entered || confirmed) && dialog.path[0] != '\0') {
+      // An existing file other than the annotation's own is replaced on the second press.
+      const bool own = state->annotation && dialog.path == state->annotation->labelme.path &&
+                       !state->annotation->untitled;
+      if (!own && fs::exists(dialog.path, error) && dialog.replace != dialog.path) {
+        dialog.replace = dialog.path;
+      } else {
+        dialog.open = false;
+        dialog.replace.clear();
+        SaveAs(state, dialog.kind, dialog.path);
+      }
+    }
+    if (warned) {
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s exists: Replace (or Enter) overwrites it",
+                         fs::path(dialog.replace).filename().string().c_str());
     }
   } else if ((ImGui::Button("Open") || entered) && dialog.path[0] != '\0') {
     dialog.open = false;
@@ -344,6 +360,7 @@ void OpenFileDialog(AppState* state, const std::string& kind) {
   dialog.kind = kind;
   dialog.save = kind.rfind("save_", 0) == 0 || kind == "capture" || kind.rfind("plot_", 0) == 0;
   dialog.path[0] = '\0';
+  dialog.replace.clear();
   if (dialog.save) {
     const std::string suggested = SuggestedPath(*state, kind);
     std::snprintf(dialog.path, sizeof(dialog.path), "%s", suggested.c_str());

@@ -22,14 +22,12 @@ void Restore(AppState* state, const EditSnapshot& snapshot) {
   CalibrationState(state).options = snapshot.calibration;
   ProxyFitState(state).options = snapshot.proxy_fit;
   if (state->annotation) {
-    std::vector<LabelMeShape>& shapes = state->annotation->labelme.shapes;
-    const bool polygons_changed = !SamePolygons(shapes, snapshot.shapes);
-    const bool rebuild = polygons_changed || !state->object || !snapshot.has_object;
-    shapes = snapshot.shapes;
-    if (rebuild) {
-      AnnotationChanged(state);  // re-builds the object, then calibrates and fits it
-      return;
-    }
+    // The shapes are the truth: the object is built from them again (its frame too), then
+    // calibrated and fitted; the editor lets go of what pointed into the old shapes.
+    state->annotation->labelme.shapes = snapshot.shapes;
+    RestoreEditorAfterUndo(state);
+    AnnotationChanged(state);
+    return;
   }
   if (state->object) state->object->frame = snapshot.frame;
   CalibrationInputChanged(state);  // re-calibrates, and re-fits after it
@@ -50,7 +48,6 @@ EditSnapshot TakeSnapshot(const AppState& state) {
   EditSnapshot snapshot;
   if (state.annotation) snapshot.shapes = state.annotation->labelme.shapes;
   if (state.object) snapshot.frame = state.object->frame;
-  snapshot.has_object = state.object.has_value();
   snapshot.calibration = CalibrationState(state).options;
   snapshot.proxy_fit = ProxyFitState(state).options;
   snapshot.conjoin = ConjoinState(state).options.weights;

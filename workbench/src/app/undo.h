@@ -20,8 +20,7 @@ struct AppState;
 // What an edit changes.
 struct EditSnapshot {
   std::vector<LabelMeShape> shapes;  // the annotation document's (empty without one)
-  CoordinateFrame frame;              // the image object's (valid when has_object)
-  bool has_object = false;
+  CoordinateFrame frame;              // the image object's, when there is no annotation document
   CalibrationOptions calibration;
   ProxyFitOptions proxy_fit;
   ConjoinWeights conjoin;      // the compose stage's wc, ws, wt

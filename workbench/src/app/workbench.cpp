@@ -38,6 +38,7 @@ std::unique_ptr<Workbench> Workbench::Create(const WorkbenchOptions& options, st
   state.headless = options.headless || wb->context_->offscreen();
   state.demo_dir = options.demo_dir.empty() ? DefaultDemoDir() : options.demo_dir;
   state.capture_dir = options.capture_dir;
+  state.autosave = options.autosave;
   return wb;
 }
 

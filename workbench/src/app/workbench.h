@@ -25,6 +25,7 @@ struct WorkbenchOptions {
   bool headless = false;         // synchronous solves; backend must be offscreen
   std::string demo_dir;          // "" = DefaultDemoDir()
   std::string capture_dir;       // Save capture target ("" = working folder)
+  bool autosave = true;          // AppState::autosave
 };
 
 class Workbench {
