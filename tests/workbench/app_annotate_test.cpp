@@ -94,12 +94,17 @@ TEST_CASE("the polygon tool: clicks add vertices, Enter, a double click or the f
   CHECK(AddPolygon(&editor, &document, {{0, 0}, {5, 0}, {5, 5}}).message == "choose the polygon's label first");
 }
 
+// A 40 x 30 seat at (10, 10), the select tool chosen.
+void SelectOneSeat(AnnotateEditor* editor, LabelMeDocument* document) {
+  editor->label = "seat";
+  AddPolygon(editor, document, {{10, 10}, {50, 10}, {50, 40}, {10, 40}});
+  SetTool(editor, AnnotateTool::kSelect);
+}
+
 TEST_CASE("the select tool: drag a vertex, insert one on an edge, move a polygon, delete, a bare click edits nothing") {
   LabelMeDocument document;
   AnnotateEditor editor;
-  editor.label = "seat";
-  AddPolygon(&editor, &document, {{10, 10}, {50, 10}, {50, 40}, {10, 40}});
-  SetTool(&editor, AnnotateTool::kSelect);
+  SelectOneSeat(&editor, &document);
   const std::vector<LabelMeShape> original = document.shapes;
 
   // Press on a vertex 2 px off it and release without moving: selected, nothing changed.
@@ -150,9 +155,7 @@ TEST_CASE("the select tool: drag a vertex, insert one on an edge, move a polygon
 TEST_CASE("interrupted gestures: a tool change or Delete during a drag, Escape after an insert, a triangle's vertex") {
   LabelMeDocument document;
   AnnotateEditor editor;
-  editor.label = "seat";
-  AddPolygon(&editor, &document, {{10, 10}, {50, 10}, {50, 40}, {10, 40}});
-  SetTool(&editor, AnnotateTool::kSelect);
+  SelectOneSeat(&editor, &document);
   const std::vector<LabelMeShape> original = document.shapes;
   // A tool chosen mid-drag puts the vertex back and ends the gesture.
   Press(&editor, &document, {50, 10}, kPick);

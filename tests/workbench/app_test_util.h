@@ -12,6 +12,9 @@
 #include <vector>
 
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "app/script.h"
 #include "app/session.h"
@@ -33,13 +36,22 @@ inline DemoOptions AppTestDemoOptions() { return app::AppDemoOptions("all", 2); 
 
 // Points `state` at the test demo dataset, generates it when missing (headless) and opens it.
 // Autosave off: concurrent tests share the folder (an autosave one writes is offered to all).
+// The first test process to get here generates it; the others (ctest -j) wait on a lock
+// file for it to be done rather than generate it into the same folder at the same time.
 inline void OpenTestDemo(app::AppState* state) {
   state->autosave = false;
   state->demo_dir = AppDemoDir();
   state->demo_options = AppTestDemoOptions();
   const bool headless = state->headless;
   state->headless = true;
+  std::filesystem::create_directories(VIEWAWARE_TEST_OUTPUT_DIR);
+  const std::string lock_path = AppDemoDir() + ".lock";
+  const int lock = ::open(lock_path.c_str(), O_CREAT | O_RDWR, 0644);
+  REQUIRE_MESSAGE(lock >= 0, "cannot open " << lock_path);
+  REQUIRE(::flock(lock, LOCK_EX) == 0);
   app::EnsureDemoDataset(state);
+  ::flock(lock, LOCK_UN);
+  ::close(lock);
   state->headless = headless;
 }
 

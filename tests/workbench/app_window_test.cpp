@@ -299,7 +299,8 @@ TEST_CASE("the tour in a real window idles on a settled frame: its calibration t
 // Annotating a photo by hand: P for the polygon tool, four clicks on the image, Enter closes
 // the polygon, Ctrl+S asks where (an untitled photo: beside it, under a free name, for
 // chair_01.json annotates another image), Enter saves. Then Ctrl+Shift+S onto that other
-// file: the first Enter only warns, the second replaces it.
+// file: the first Enter only warns, the second replaces it. Ctrl+O, Escape closes the dialog;
+// Ctrl+O again, and Ctrl+Q quits with it open.
 constexpr const char* kAnnotateSession = R"sh(
 start "$1"
 xdotool mousemove 500 250; settle; xdotool key p; settle
@@ -316,6 +317,11 @@ xdotool keydown ctrl; settle; xdotool key a; settle; xdotool keyup ctrl; settle
 xdotool type --delay 50 chair_01.json; settle; xdotool key Return; settle
 cp chair_01.json warned.json; import -window root replace.png
 xdotool key Return; settle
+import -window root before_open.png
+xdotool keydown ctrl; settle; xdotool key o; settle; xdotool keyup ctrl; settle
+import -window root opened.png
+xdotool key Escape; settle; import -window root closed.png
+xdotool keydown ctrl; settle; xdotool key o; settle; xdotool keyup ctrl; settle
 quit
 )sh";
 
@@ -363,6 +369,10 @@ TEST_CASE("a polygon drawn with the mouse on a photo in a real window, saved wit
   }
   CHECK_FALSE(report["modified"].get<bool>());
   CHECK(report["title"].get<std::string>().rfind("chair_01.json - ", 0) == 0);  // no '*': saved as
+  const Image before_open = ReadImage(dir + "/before_open.png");
+  CHECK_FALSE(testing::SimilarImages(before_open, ReadImage(dir + "/opened.png"), 0.01));
+  CHECK(testing::SimilarImages(before_open, ReadImage(dir + "/closed.png"), 0.002));  // Escape closed it
+  CHECK(ReadFileToString(dir + "/quit.txt") == "ctrl+q\n");  // Ctrl+Q worked over the dialog
 }
 
 }  // namespace

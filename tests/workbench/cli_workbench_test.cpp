@@ -17,11 +17,12 @@ namespace {
 
 using testing::ProcessDir;
 
-// Runs the workbench binary; its exit code, stderr in `err`.
-int RunWorkbench(const std::string& arguments, std::string* err) {
+// Runs the workbench binary (after `environment`, an `env ...` prefix); its exit code, stderr
+// in `err`. `timeout 60`: a hang fails the test (124) instead of hanging ctest.
+int RunWorkbench(const std::string& arguments, std::string* err, const std::string& environment = "") {
   const std::string dir = ProcessDir("cli_workbench_err");
-  const std::string command =
-      "LP_NUM_THREADS=2 '" WORKBENCH_BIN "' " + arguments + " >/dev/null 2>" + dir + "/err.txt";
+  const std::string command = "LP_NUM_THREADS=2 timeout 60 " + environment + " '" WORKBENCH_BIN "' " +
+                              arguments + " >/dev/null 2>" + dir + "/err.txt";
   const int status = std::system(command.c_str());
   *err = ReadFileToString(dir + "/err.txt");
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -53,6 +54,26 @@ TEST_CASE("workbench --distortion reaches the calibration, and bad values read a
     const testing::Run cli = testing::RunCli("calibrate x.json --distortion=" + std::string(value));
     CHECK(cli.err == std::string("viewaware: ") + message + "\n");
   }
+}
+
+// Issue 30 item 15: no X server, no silent hang or silent success.
+TEST_CASE("workbench without a display says it cannot open a window and exits non-zero") {
+  const std::string dir = ProcessDir("cli_workbench_nodisplay");
+  REQUIRE(testing::RunCli("demo --out " + dir + "/demo --category chair --count 1").exit_code == 0);
+  const std::string file = dir + "/demo/chair/chair_01.json";
+  for (const std::string& environment : {std::string("env -u DISPLAY"), std::string("env DISPLAY=:98765")}) {
+    for (const std::string& arguments : {std::string(), "--frames 5 '" + file + "'"}) {
+      CAPTURE(environment);
+      CAPTURE(arguments);
+      std::string err;
+      CHECK(RunWorkbench(arguments, &err, environment) == 1);
+      CHECK(err.rfind("workbench: cannot open a window (glfw: glfwInit failed: ", 0) == 0);
+      CHECK(err.find("run with --headless --script S.json --out DIR") != std::string::npos);
+    }
+  }
+  std::string err;
+  CHECK(RunWorkbench("--backend osmesa '" + file + "'", &err) == 2);
+  CHECK(err == "workbench: --backend osmesa draws offscreen: add --headless (with --script S.json or --tour, and --out DIR)\n");
 }
 
 }  // namespace

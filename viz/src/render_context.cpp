@@ -194,9 +194,17 @@ class GlfwContext final : public RenderContext {
       glfwDestroyWindow(window_);
     }
   }
+  // GLFW's own description of its last error ("X11: The DISPLAY environment variable is
+  // missing"), or "".
+  static std::string LastGlfwError() {
+    const char* description = nullptr;
+    glfwGetError(&description);
+    return description != nullptr ? std::string(": ") + description : std::string();
+  }
+
   bool Init(const ContextOptions& options, std::string* why) {
     if (!glfwInit()) {
-      if (why) *why = "glfw: glfwInit failed (is DISPLAY set to a running X server?)";
+      if (why) *why = "glfw: glfwInit failed" + LastGlfwError();
       return false;
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -207,7 +215,7 @@ class GlfwContext final : public RenderContext {
     window_ = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr,
                                nullptr);
     if (window_ == nullptr) {
-      if (why) *why = "glfw: cannot open a GL 3.3 core window";
+      if (why) *why = "glfw: cannot open a GL 3.3 core window" + LastGlfwError();
       return false;
     }
     glfwMakeContextCurrent(window_);

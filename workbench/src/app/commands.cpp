@@ -197,11 +197,23 @@ void CommandMenuItem(AppState* state, const char* name) {
   }
 }
 
+namespace {
+
+// Ctrl+A, C, V, X, Y, Z: the text field's own (select all, copy, paste, cut, redo, undo).
+bool IsTextEditingKey(int key) {
+  return key == 'A' || key == 'C' || key == 'V' || key == 'X' || key == 'Y' || key == 'Z';
+}
+
+}  // namespace
+
 void HandleShortcuts(AppState* state) {
   const ImGuiIO& io = ImGui::GetIO();
-  if (io.WantTextInput || state->file_dialog.open) return;
+  // While a field is typed into or the file dialog is open, plain keys are its own; Ctrl ones
+  // still work (Ctrl+Q quits, Ctrl+S saves) but for the field's editing keys.
+  const bool typing = io.WantTextInput || state->file_dialog.open;
   for (const Command& command : Commands()) {
     if (command.key == 0 || io.KeyCtrl != command.ctrl || io.KeyShift != command.shift) continue;
+    if (typing && (!command.ctrl || IsTextEditingKey(command.key))) continue;
     if (ImGui::IsKeyPressed(command.key, /*repeat=*/!command.ctrl)) {
       // Which way a quit came, for the random-input test's log (it fails on a self-quit: a Q
       // replayed with an earlier press's Ctrl was one, fixed in viz's key replay).

@@ -88,6 +88,14 @@ std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* c) {
     return 2;
   }
   if (c->headless && c->backend == "auto") c->backend = "egl";
+  // Without --headless the workbench is a window: an offscreen context would run unseen
+  // (forever, without --frames) and say nothing.
+  if (!c->headless && c->backend == "auto") c->backend = "glfw";
+  if (!c->headless && c->backend != "glfw") {
+    std::cerr << "workbench: --backend " << c->backend
+              << " draws offscreen: add --headless (with --script S.json or --tour, and --out DIR)\n";
+    return 2;
+  }
   return std::nullopt;
 }
 
@@ -108,7 +116,12 @@ std::unique_ptr<Workbench> CreateWorkbench(const CommandLine& c) {
     options.backend = "osmesa";
     workbench = Workbench::Create(options, &why);
   }
-  if (!workbench) std::cerr << "workbench: cannot create the render context: " << why << "\n";
+  if (!workbench && !c.headless) {
+    std::cerr << "workbench: cannot open a window (" << why
+              << "); for offscreen captures run with --headless --script S.json --out DIR\n";
+  } else if (!workbench) {
+    std::cerr << "workbench: cannot create the render context: " << why << "\n";
+  }
   return workbench;
 }
 

@@ -27,11 +27,19 @@ bool BeginPanel(AppState* state, const PanelDescriptor& panel, const Rect& rect)
   return ImGui::Begin(panel.title.c_str(), nullptr, kPanelFlags | panel.flags);
 }
 
+// A menu of the menu bar that Escape closes (with its sub-menus: closing a popup closes the
+// ones it opened).
+bool BeginBarMenu(const char* label) {
+  if (!ImGui::BeginMenu(label)) return false;
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) ImGui::CloseCurrentPopup();
+  return true;
+}
+
 void DrawMenuBar(AppState* state) {
   if (!ImGui::BeginMainMenuBar()) return;
   // Six rows, two separators, then Quit at y = 144 (the random-input test's
   // driver clicks it there).
-  if (ImGui::BeginMenu("File")) {
+  if (BeginBarMenu("File")) {
     for (const char* name : {"new_annotation", "open_annotation", "open_dataset", "open_trace"}) {
       CommandMenuItem(state, name);
     }
@@ -59,7 +67,7 @@ void DrawMenuBar(AppState* state) {
     CommandMenuItem(state, "quit");
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Edit")) {
+  if (BeginBarMenu("Edit")) {
     CommandMenuItem(state, "undo");
     CommandMenuItem(state, "redo");
     ImGui::Separator();
@@ -74,7 +82,7 @@ void DrawMenuBar(AppState* state) {
     CommandMenuItem(state, "reset_weights");
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("View")) {
+  if (BeginBarMenu("View")) {
     for (const PanelDescriptor& panel : Panels()) {
       ImGui::MenuItem(panel.name.c_str(), nullptr, &state->panels[panel.name].shown);
     }
@@ -87,14 +95,14 @@ void DrawMenuBar(AppState* state) {
     for (const char* name : {"fit_view", "reset_view", "messages"}) CommandMenuItem(state, name);
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Solve")) {
+  if (BeginBarMenu("Solve")) {
     for (const char* name : {"play", "previous_iteration", "next_iteration", "previous_image",
                              "next_image"}) {
       CommandMenuItem(state, name);
     }
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Tour")) {
+  if (BeginBarMenu("Tour")) {
     CommandMenuItem(state, "tour");
     ImGui::EndMenu();
   }
@@ -182,17 +190,40 @@ void DrawErrorPopup(AppState* state) {
   }
 }
 
+// "Save annotation", "Open dataset folder": what the dialog does, in words.
+std::string FileDialogTitle(const std::string& kind) {
+  static const std::pair<const char*, const char*> kTitles[] = {
+      {"annotation", "Open annotation or photo"}, {"image", "New annotation from image"},
+      {"dataset", "Open dataset folder"},         {"trace", "Open trace"},
+      {"save_annotation", "Save annotation"},     {"save_trace", "Save trace"},
+      {"plot_png", "Save energy plot (PNG)"},     {"plot_csv", "Save energy plot (CSV)"},
+      {"capture", "Save capture"}};
+  for (const auto& [name, title] : kTitles) {
+    if (kind == name) return title;
+  }
+  return kind;
+}
+
 void DrawFileDialog(AppState* state) {
   FileDialogState& dialog = state->file_dialog;
   if (!dialog.open) return;
   const ImVec2 center = ImGui::GetMainViewport()->GetCenter();
   ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_Appearing);
-  const std::string title = std::string(dialog.save ? "Save" : "Open") + " " + dialog.kind + "###file";
+  const std::string title = FileDialogTitle(dialog.kind) + "###file";
   if (!ImGui::Begin(title.c_str(), &dialog.open, ImGuiWindowFlags_NoSavedSettings)) {
     ImGui::End();
     return;
   }
+  // Escape closes it, typing in the path field or not.
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) dialog.open = false;
+  // Inside the main window whatever its size (after a shrink its buttons stay reachable).
+  const ImVec2 area = ImGui::GetMainViewport()->WorkSize, corner = ImGui::GetMainViewport()->WorkPos;
+  const ImVec2 size(std::min(ImGui::GetWindowWidth(), area.x), std::min(ImGui::GetWindowHeight(), area.y));
+  const ImVec2 at(std::clamp(ImGui::GetWindowPos().x, corner.x, corner.x + area.x - size.x),
+                  std::clamp(ImGui::GetWindowPos().y, corner.y, corner.y + area.y - size.y));
+  if (size.x != ImGui::GetWindowWidth() || size.y != ImGui::GetWindowHeight()) ImGui::SetWindowSize(size);
+  if (at.x != ImGui::GetWindowPos().x || at.y != ImGui::GetWindowPos().y) ImGui::SetWindowPos(at);
   ImGui::TextWrapped("%s", dialog.directory.c_str());
   if (ImGui::Button("Up")) dialog.directory = fs::path(dialog.directory).parent_path().string();
   ImGui::SameLine();
@@ -365,8 +396,12 @@ void OpenFileDialog(AppState* state, const std::string& kind) {
     const std::string suggested = SuggestedPath(*state, kind);
     std::snprintf(dialog.path, sizeof(dialog.path), "%s", suggested.c_str());
     dialog.directory = fs::path(suggested).parent_path().string();
-  } else if (dialog.directory.empty()) {
-    dialog.directory = state->dataset_dir.empty() ? fs::current_path().string() : state->dataset_dir;
+  } else {
+    // Where the open document is, as Save does; else the dataset's folder; else here.
+    dialog.directory = !state->annotation_path.empty() ? fs::path(state->annotation_path).parent_path().string()
+                       : !state->dataset_dir.empty()   ? state->dataset_dir
+                                                       : fs::current_path().string();
+    if (dialog.directory.empty()) dialog.directory = fs::current_path().string();
   }
 }
 
