@@ -15,6 +15,10 @@
 
 #include "app/commands.h"
 #include "app/script.h"
+#include "app/undo.h"
+#include "app/unsaved_guard.h"
+#include "viewaware/file_io.h"
+#include "viewaware/labelme.h"
 #include "app_test_util.h"
 
 namespace viewaware::app {
@@ -125,6 +129,77 @@ TEST_CASE("recent files: most recent first, no duplicates, at most 8, a missing 
   CHECK(state.object);
   CHECK(state.annotation_path == cup);
   CHECK(state.recent_files == before);
+}
+
+// The up handle dragged 6 px up from `up` and released, as FrameHandles does.
+void DragUp(AppState* state, const Eigen::Vector2d& up) {
+  PushUndo(state, TakeSnapshot(*state));
+  state->object->frame.up = up + Eigen::Vector2d(0, -6);
+  HandleMoved(state);
+  FinishStages(state);
+}
+
+// Issue 30 item 2: unsaved edits are asked about before a quit, another image, another file.
+TEST_CASE("unsaved edits: quit, the next image and another file ask first; Cancel, Discard, Save") {
+  const std::string dir = testing::FreshDir("app_desktop_unsaved");
+  const fs::path chair = DemoAnnotation("chair_01");
+  for (const char* name : {"chair_01.json", "chair_01.png", "chair_02.json", "chair_02.png", "category.json"}) {
+    fs::copy_file(chair.parent_path() / name, fs::path(dir) / name);
+  }
+  AppState state;
+  state.headless = true;
+  REQUIRE(OpenPath(&state, dir));
+  REQUIRE(SelectEntry(&state, 0));
+  FinishStages(&state);
+  // Nothing unsaved: quit at once.
+  RunCommand(&state, *FindCommand("quit"));
+  CHECK(state.quit_requested);
+  CHECK_FALSE(state.unsaved);
+  state.quit_requested = false;
+  // A frame handle dragged: the annotation is modified; quit asks, Cancel keeps everything.
+  const std::string saved_text = ReadFileToString(dir + "/chair_01.json");
+  const Eigen::Vector2d up = state.object->frame.up;
+  DragUp(&state, up);
+  REQUIRE(HasUnsavedEdits(state));
+  RunCommand(&state, *FindCommand("quit"));
+  CHECK_FALSE(state.quit_requested);
+  REQUIRE(state.unsaved);
+  CHECK(state.unsaved->action == "quit");
+  AnswerUnsaved(&state, UnsavedAnswer::kCancel);
+  CHECK_FALSE(state.unsaved);
+  CHECK_FALSE(state.quit_requested);
+  CHECK(HasUnsavedEdits(state));
+  // Down (the next image) asks too; Discard goes there and drops the edit.
+  RunCommand(&state, *FindCommand("next_image"));
+  REQUIRE(state.unsaved);
+  CHECK(state.unsaved->action == "open another image");
+  CHECK(state.selected_entry == 0);
+  AnswerUnsaved(&state, UnsavedAnswer::kDiscard);
+  CHECK(state.selected_entry == 1);
+  CHECK_FALSE(HasUnsavedEdits(state));
+  CHECK(ReadFileToString(dir + "/chair_01.json") == saved_text);  // the file as it was
+  // Save writes the file, then the action runs.
+  RunCommand(&state, *FindCommand("previous_image"));
+  FinishStages(&state);
+  DragUp(&state, up);
+  RunCommand(&state, *FindCommand("quit"));
+  AnswerUnsaved(&state, UnsavedAnswer::kSave);
+  CHECK(state.quit_requested);
+  const LabelMeDocument written = ReadLabelMe(dir + "/chair_01.json");
+  CHECK(written.shapes[FindShape(written, "up")].points[0] == up + Eigen::Vector2d(0, -6));
+  // A photo's annotation never saved: Save opens the Save dialog, and the quit waits for it.
+  state.quit_requested = false;
+  fs::copy_file(dir + "/chair_01.png", dir + "/photo.png");
+  REQUIRE(OpenPath(&state, dir + "/photo.png"));
+  REQUIRE(state.annotation->untitled);
+  state.annotation->labelme.shapes.push_back(written.shapes[0]);
+  REQUIRE(HasUnsavedEdits(state));
+  RunCommand(&state, *FindCommand("quit"));
+  AnswerUnsaved(&state, UnsavedAnswer::kSave);
+  CHECK_FALSE(state.quit_requested);
+  CHECK(state.file_dialog.open);
+  CHECK(state.file_dialog.kind == "save_annotation");
+  CHECK(state.messages.back().text == "choose where to save, then quit again");
 }
 
 TEST_CASE("the dataset filter: a case-insensitive part of the name or the category") {

@@ -274,6 +274,7 @@ class GlfwContext final : public RenderContext {
     glfwWaitEventsTimeout(std::max(1e-3, timeout_s));
     return glfwWindowShouldClose(window_) != 0;
   }
+  void CancelClose() override { glfwSetWindowShouldClose(window_, GLFW_FALSE); }
   std::vector<KeyPress> TakeKeyPresses() override { return std::exchange(presses_, {}); }
   std::vector<std::string> TakeDroppedPaths() override { return std::exchange(dropped_, {}); }
   void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }

@@ -18,6 +18,7 @@
 #include "app/stage.h"
 #include "app/stage_runner.h"
 #include "app/undo.h"
+#include "app/unsaved_guard.h"
 #include "viewaware/category.h"
 #include "viewaware/demo.h"
 #include "viewaware/scene.h"
@@ -175,6 +176,7 @@ struct AppState {
   FileDialogState file_dialog;
   TourState tour;
   bool quit_requested = false;
+  std::optional<UnsavedQuestion> unsaved;  // asked before unsaved edits are lost (unsaved_guard.h)
   bool save_capture_requested = false;  // write the next frame to save_capture_path
   std::string save_capture_path;        // "" = capture_dir/workbench_capture_N.png
   std::string save_capture_panel;       // crop to this panel ("" = the whole window)

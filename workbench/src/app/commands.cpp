@@ -73,8 +73,11 @@ void StepImage(AppState* state, int delta) {
   if (selected < 0 && delta < 0) at = n;  // nothing selected: Up starts from the end
   const bool shown = at < n && rows[at] == selected;
   const int target = shown || delta < 0 ? at + delta : at + delta - 1;
-  SelectEntry(state, rows[std::clamp(target, 0, n - 1)]);
-  state->scroll_to_selected = true;
+  const int row = rows[std::clamp(target, 0, n - 1)];
+  UnlessUnsaved(state, "open another image", [row](AppState* s) {
+    SelectEntry(s, row);
+    s->scroll_to_selected = true;
+  });
 }
 
 void FitViews(AppState* state) {
@@ -93,7 +96,7 @@ const std::vector<Command>& MakeCommands() {
       {"open_trace", "Open trace...", "", 0, false, false,
        [](AppState* s) { OpenFileDialog(s, "trace"); }},
       {"open_demo", "Open built-in demo", "", 0, false, false,
-       [](AppState* s) { EnsureDemoDataset(s); }},
+       [](AppState* s) { UnlessUnsaved(s, "open the demo", [](AppState* t) { EnsureDemoDataset(t); }); }},
       {"save_annotation", "Save annotation", "Ctrl+S", 'S', true, false, SaveAnnotation,
        HasAnnotation},
       {"save_annotation_as", "Save annotation as...", "Ctrl+Shift+S", 'S', true, true,
@@ -106,7 +109,7 @@ const std::vector<Command>& MakeCommands() {
        [](AppState* s) { OpenFileDialog(s, "plot_csv"); }, HasTrace},
       {"save_capture", "Save capture...", "", 0, false, false,
        [](AppState* s) { OpenFileDialog(s, "capture"); }},
-      {"quit", "Quit", "Ctrl+Q", 'Q', true, false, [](AppState* s) { s->quit_requested = true; }},
+      {"quit", "Quit", "Ctrl+Q", 'Q', true, false, RequestQuit},
       {"undo", "Undo", "Ctrl+Z", 'Z', true, false, Undo, CanUndo},
       {"redo", "Redo", "Ctrl+Shift+Z", 'Z', true, true, Redo, CanRedo},
       {"reset_weights", "Reset to the paper's weights", "", 0, false, false,

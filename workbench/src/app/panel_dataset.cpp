@@ -76,19 +76,21 @@ void CategoryPicker(AppState* state) {
   }
   ImGui::EndCombo();
   if (!changed) return;
-  state->category = chosen;
-  const std::string open = state->annotation_path;
-  const int selected = state->selected_entry;
-  if (!state->dataset_dir.empty()) OpenDataset(state, state->dataset_dir);
-  if (!open.empty()) {
-    const int index = FindEntry(*state, open);
+  // Re-reading the folder re-opens the annotation from its file: asked first.
+  UnlessUnsaved(state, "change the category", [chosen](AppState* s) {
+    s->category = chosen;
+    const std::string open = s->annotation_path;
+    const int selected = s->selected_entry;
+    if (!s->dataset_dir.empty()) OpenDataset(s, s->dataset_dir);
+    if (open.empty()) return;
+    const int index = FindEntry(*s, open);
     if (index >= 0) {
-      SelectEntry(state, index);
+      SelectEntry(s, index);
     } else {
-      OpenAnnotation(state, open);
-      state->selected_entry = selected;
+      OpenAnnotation(s, open);
+      s->selected_entry = selected;
     }
-  }
+  });
 }
 
 }  // namespace
@@ -97,7 +99,9 @@ void DrawDatasetPanel(AppState* state, GpuResources* gpu) {
   CategoryPicker(state);
   if (state->dataset.empty()) {
     ImGui::TextWrapped("No dataset open. File > Open dataset folder, or the built-in demo.");
-    if (ImGui::Button("Open the built-in demo")) EnsureDemoDataset(state);
+    if (ImGui::Button("Open the built-in demo")) {
+      UnlessUnsaved(state, "open the demo", [](AppState* s) { EnsureDemoDataset(s); });
+    }
     return;
   }
   ImGui::SetNextItemWidth(-1.0f);
@@ -118,8 +122,8 @@ void DrawDatasetPanel(AppState* state, GpuResources* gpu) {
     ImGui::PushID(i);
     const bool selected = i == state->selected_entry;
     const ImVec2 row = ImGui::GetCursorScreenPos();
-    if (ImGui::Selectable("##row", selected, 0, ImVec2(0, row_h))) {
-      SelectEntry(state, i);
+    if (ImGui::Selectable("##row", selected, 0, ImVec2(0, row_h)) && !selected) {
+      UnlessUnsaved(state, "open " + entry.stem, [i](AppState* s) { SelectEntry(s, i); });
     }
     if (selected && state->scroll_to_selected) {
       ImGui::SetScrollHereY();

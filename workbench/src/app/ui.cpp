@@ -47,7 +47,8 @@ void DrawMenuBar(AppState* state) {
       for (const std::string& path : state->recent_files) {
         if (ImGui::MenuItem(path.c_str())) {
           const std::string chosen = path;  // OpenPath reorders the list
-          OpenPath(state, chosen);
+          UnlessUnsaved(state, "open " + fs::path(chosen).filename().string(),
+                        [chosen](AppState* s) { OpenPath(s, chosen); });
           break;
         }
       }
@@ -280,11 +281,14 @@ void DrawFileDialog(AppState* state) {
     }
   } else if ((ImGui::Button("Open") || entered) && dialog.path[0] != '\0') {
     dialog.open = false;
-    if (dialog.kind == "dataset") {
-      if (OpenDataset(state, dialog.path) && !state->dataset.empty()) SelectEntry(state, 0);
-    } else {
-      OpenPath(state, dialog.path);
-    }
+    const std::string path = dialog.path, kind = dialog.kind;
+    UnlessUnsaved(state, "open " + fs::path(path).filename().string(), [path, kind](AppState* s) {
+      if (kind == "dataset") {
+        if (OpenDataset(s, path) && !s->dataset.empty()) SelectEntry(s, 0);
+      } else {
+        OpenPath(s, path);
+      }
+    });
   }
   ImGui::End();
 }
@@ -428,6 +432,7 @@ void DrawWorkbench(AppState* state, GpuResources* gpu) {
   DrawStatusBar(state, Rect{0, h - status_h, w, status_h});
   DrawMessageLog(state);
   DrawFileDialog(state);
+  DrawUnsavedQuestion(state);
   DrawErrorPopup(state);
 }
 

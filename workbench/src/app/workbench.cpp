@@ -87,7 +87,9 @@ void Workbench::Frame(bool capture) {
   PollDemo(&state);
   PollTour(&state);
   // A file dropped on the window opens as File > Open would (a photo: a new annotation).
-  for (const std::string& path : context_->TakeDroppedPaths()) OpenPath(&state, path);
+  for (const std::string& path : context_->TakeDroppedPaths()) {
+    UnlessUnsaved(&state, "open " + fs::path(path).filename().string(), [path](AppState* s) { OpenPath(s, path); });
+  }
   ApplyDueActions();
   PollStages(&state, dt);
   UpdateScriptInput(state, &input_);
@@ -230,6 +232,15 @@ bool Workbench::Animating() const {
 
 bool Workbench::ShouldClose(bool wait) {
   if (state_->quit_requested) return true;
+  if (!PumpEvents(wait)) return false;
+  // The window manager's close button: a quit as Ctrl+Q's, through the unsaved-work question.
+  std::fprintf(stderr, "quit: the window's close button\n");
+  context_->CancelClose();
+  RequestQuit(state_.get());
+  return state_->quit_requested;
+}
+
+bool Workbench::PumpEvents(bool wait) {
   // Frames to draw after an event: ImGui settles hover and popups over a couple of frames.
   constexpr int kSettleFrames = 3;
   // And after the last frame that changed something: a table that appeared in it sizes its

@@ -51,7 +51,9 @@ class Workbench {
   int RunQueuedActions(const std::string& out_dir, std::string* why, int max_frames = 100000);
   bool Idle() const;  // no queued action, no running solve, no pending capture
 
-  // Handles the window's events; true once the window was closed or File > Quit chosen.
+  // Handles the window's events; true once the user quit (File > Quit, Ctrl+Q, the window's
+  // close button) and nothing unsaved stood in the way or the user said to discard it
+  // (unsaved_guard.h: otherwise the question is asked and the window stays).
   // `wait`: when nothing moves (no solve, playback, demo generation, queued action, drag or
   // timed message), sleeps until an event arrives instead of drawing frames: an idle window
   // uses no CPU. A few frames follow each event so that ImGui's hover state settles.
@@ -65,6 +67,7 @@ class Workbench {
   void SetMinimumSize(int width, int height);
 
  private:
+  bool PumpEvents(bool wait);  // ShouldClose's event handling: true on a close request
   Workbench() = default;
   void ApplyDueActions();
   void SaveRequestedCapture();

@@ -69,6 +69,9 @@ class RenderContext {
   // draws nothing and uses no CPU), then handles the events; true once the user asked to
   // close the window. Offscreen: returns false at once.
   virtual bool WaitEvents(double timeout_s) { return (void)timeout_s, false; }
+  // Window only: takes back the close the user asked for (the app asks about unsaved work
+  // first, and the answer may be Cancel).
+  virtual void CancelClose() {}
   // Window only: the keys pressed since the last call. A press and its release can arrive in
   // one batch of events (a fast typist, xdotool): ImGuiFrame replays them so none is lost.
   virtual std::vector<KeyPress> TakeKeyPresses() { return {}; }
