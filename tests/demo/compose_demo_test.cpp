@@ -208,13 +208,13 @@ TEST_CASE("the fit cache entries train writes (no textures) compose the same pix
   ComposeOptions options;
   options.cache_dir = FreshDir("fit_cache_train_" + std::to_string(::getpid()));
   // train's fit of the folder: every annotation written, geometry and colours only.
-  FitCacheUse use;
+  TrainingFolderUse use;
   std::vector<std::string> warnings;
   TrainingFolderOptions folder;
   folder.cache_dir = options.cache_dir;
   const std::vector<ImageObject> objects = LoadTrainingObjects(DemoDir() + "/chair", folder, &warnings, &use);
-  CHECK(use.read == 0);
-  CHECK(use.written == static_cast<int>(objects.size()));
+  CHECK(use.cache_read == 0);
+  CHECK(use.cache_written == static_cast<int>(objects.size()));
   for (const ImageObject& object : objects) {
     for (const Component& component : object.components) CHECK(component.texture.empty());
   }
@@ -231,10 +231,10 @@ TEST_CASE("the fit cache entries train writes (no textures) compose the same pix
   CHECK(cache2.disk_writes() == 0);
   CHECK(second.composite.pixels == reference.composite.pixels);
   // And a second train reads them all, textures or not.
-  FitCacheUse again;
+  TrainingFolderUse again;
   LoadTrainingObjects(DemoDir() + "/chair", folder, &warnings, &again);
-  CHECK(again.read == static_cast<int>(objects.size()));
-  CHECK(again.written == 0);
+  CHECK(again.cache_read == static_cast<int>(objects.size()));
+  CHECK(again.cache_written == 0);
 }
 
 // The on-disk fit cache (ComposeOptions::cache_dir): a second run reads every source and

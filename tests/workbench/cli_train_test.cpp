@@ -18,6 +18,7 @@
 #include "test_util.h"
 #include "workbench/cli_run.h"
 #include "viewaware/file_io.h"
+#include "viewaware/labelme.h"
 #include "viewaware/synthesis.h"
 #include "viewaware/trace.h"
 
@@ -133,13 +134,47 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
   const std::string chairs = dir + "/data/chair";
   Run run = RunCli("train " + chairs + " --out " + dir + "/m.json");
   CHECK(run.exit_code == 2);
-  CHECK(WithoutProgress(run.err) == "error: " + chairs + ": annotations: 2 usable, the structure search needs at least 4\n");
+  CHECK(WithoutProgress(run.err) == "error: " + chairs + ": annotations: 2 usable of 2, the structure search needs at least 4\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
   REQUIRE(RunCli("demo --out " + dir + "/data --category cup --count 2 --seed 4").exit_code == 0);
   run = RunCli("train " + dir + "/data --out " + dir + "/m.json");
   CHECK(run.exit_code == 2);
   CHECK(WithoutProgress(run.err) == "error: " + dir + "/data/cup/cup_01.json: category: 'cup', the first annotation's is 'chair'\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/m.json"));
+}
+
+// Issue 30 item 11: one bad annotation does not stop a folder.
+TEST_CASE("train skips an annotation it cannot use, naming it and why; --strict refuses it") {
+  const std::string dir = Dir("cli_train_skip");
+  const std::string chairs = DemoFolder(dir, "chair", 6, 3);
+  // chair_03: axis_z drawn along axis_y (a degenerate frame); chair_05: not JSON.
+  LabelMeDocument degenerate = ReadLabelMe(chairs + "/chair_03.json");
+  const auto shape = [&](const std::string& label) -> LabelMeShape& {
+    return *std::find_if(degenerate.shapes.begin(), degenerate.shapes.end(),
+                         [&](const LabelMeShape& s) { return s.label == label; });
+  };
+  shape("axis_z").points = shape("axis_y").points;
+  shape("axis_z").points[1] += Eigen::Vector2d(0.01, 0.01);
+  WriteFileAtomically(chairs + "/chair_03.json", LabelMeToJson(degenerate));
+  WriteFileAtomically(chairs + "/chair_05.json", "{\"shapes\": [");
+  Run run = RunCli("train " + chairs + " --out " + dir + "/m.json --no-cache --json");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const std::string err = WithoutProgress(run.err);
+  CHECK(err.find("warning: " + chairs + "/chair_03.json: axis_z: nearly parallel to axis_y") != std::string::npos);
+  CHECK(err.find("the coordinate frame is degenerate; skipped\n") != std::string::npos);
+  CHECK(err.find("warning: " + chairs + "/chair_05.json: ") != std::string::npos);
+  CHECK(err.find(chairs + ": 4 of 6 annotations used, 2 skipped\n") != std::string::npos);
+  const nlohmann::json summary = nlohmann::json::parse(run.out);
+  CHECK(summary["annotations"] == nlohmann::json({{"found", 6}, {"used", 4}, {"skipped", 2}}));
+  CHECK(summary["images"] == 4);
+  CHECK(summary["warnings"].size() == 2);
+  CHECK(std::filesystem::exists(dir + "/m.json"));
+  // --strict: the first bad one is the error, exit 2, nothing written.
+  run = RunCli("train " + chairs + " --out " + dir + "/strict.json --no-cache --strict");
+  CHECK(run.exit_code == 2);
+  CHECK(WithoutProgress(run.err).rfind("error: " + chairs + "/chair_03.json: axis_z: nearly parallel to axis_y", 0) == 0);
+  CHECK_FALSE(std::filesystem::exists(dir + "/strict.json"));
 }
 
 TEST_CASE("train --dirichlet-ess and --style-pooling set the CPTs' prior, and bad values are refused with one line") {

@@ -352,9 +352,11 @@ TrainingSet ExtractFeatures(const FeatureOptions& options, const CategorySpec& s
 // ---------------------------------------------------------------------------------------
 // A training folder and the model file
 
-// The fit cache entries LoadTrainingObjects read and wrote.
-struct FitCacheUse {
-  int read = 0, written = 0;
+// What LoadTrainingObjects did with a folder: its annotations, the ones used and skipped
+// (each skipped one named in the warnings), and the fit cache entries read and written.
+struct TrainingFolderUse {
+  int annotations = 0, used = 0, skipped = 0;
+  int cache_read = 0, cache_written = 0;
 };
 
 // How LoadTrainingObjects reads a folder.
@@ -374,18 +376,23 @@ struct TrainingFolderOptions {
   // annotation and once after the last (done == total), each time just before `cancel` is
   // read: train's progress bar, and an observable point for a test to cancel at.
   std::function<void(int done, int total)> progress;
+  // An annotation that cannot be used (a malformed file, a missing image, a degenerate or
+  // left-handed frame: its InputError) fails the whole folder; by default it is skipped
+  // with a warning naming it and the reason (train --strict).
+  bool strict = false;
 };
 
 // Every annotation of a category folder (*.json but category.json, *.truth.json, compose specs
 // *.spec.json and model files, sorted), loaded, calibrated and fitted with the default options
-// (as `viewaware fit`). An annotation whose calibration or fit is unusable is left out with a
-// line in *warnings. Throws InputError: not a folder, "FILE: category: 'cup', the first
-// annotation's is 'chair'" for a mixed folder, and "DIR: annotations: N usable, the structure
-// search needs at least min_images" when too few remain. `cache_use` (may be null) counts the
-// fit cache entries read and written.
+// (as `viewaware fit`). An annotation that does not load, or whose calibration or fit is
+// unusable, is skipped with a line in *warnings ("FILE: FIELD: reason; skipped"; with
+// options.strict one that does not load throws its InputError). Throws InputError: not a
+// folder, "FILE: category: 'cup', the first annotation's is 'chair'" for a mixed folder, and
+// "DIR: annotations: N usable of M, the structure search needs at least min_images" when too
+// few remain. `use` (may be null) gets the counts.
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const TrainingFolderOptions& options,
                                              std::vector<std::string>* warnings,
-                                             FitCacheUse* cache_use = nullptr);
+                                             TrainingFolderUse* use = nullptr);
 
 // Thrown when LoadTrainingObjects' cancel is set: "DIR: cancelled after N of M annotations"
 // (N: the annotations fitted before it).

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <utility>
 
 #include "compose/compose_cache.h"
@@ -33,8 +35,70 @@ bool IsModelFile(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// One annotation of a training folder: read from the fit cache, or loaded, calibrated and
+// fitted (then written to the cache). nullopt, with a warning, when its calibration or fit is
+// unusable; its InputError when it does not load; TrainingCancelled (from `check`) once
+// cancelled.
+std::optional<ImageObject> FitFolderAnnotation(const std::string& path, const CategorySpec& spec,
+                                               const TrainingFolderOptions& options, const ComposeOptions& keyed,
+                                               CancelFlagObserver* stop, const std::function<void()>& check,
+                                               std::vector<std::string>* warnings, TrainingFolderUse* use) {
+  const std::string& cache_dir = options.cache_dir;
+  std::string key;
+  if (!cache_dir.empty()) {
+    const internal::AnnotationBytes bytes = internal::ReadAnnotationBytes(path);
+    key = internal::FitCacheKey(bytes, spec, keyed);
+    SceneOptions geometry = keyed.scene;  // the features need no pixels
+    geometry.build_colors = false;
+    ImageObject object = internal::CachedFitObject(bytes, spec, geometry);
+    if (const auto cached = internal::ReadFitCache(cache_dir, key, object)) {
+      internal::RestoreFit(*cached, false, keyed.scene, &object);
+      object.source_path = path;
+      if (use != nullptr) ++use->cache_read;
+      return object;
+    }
+  }
+  ImageObject object = LoadImageObject(path, spec, SceneOptions(), nullptr);
+  CalibrationOptions calibration;
+  calibration.source = path;
+  calibration.distortion = options.distortion;
+  calibration.observers = stop->With();
+  calibration.stop_requested = stop->StopRequested();
+  CalibrationSummary calibrated;
+  const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
+  check();
+  if (!calibrated_ok) {
+    if (warnings) warnings->push_back(path + ": calibration: " + calibrated.solve.message + "; skipped");
+    return std::nullopt;
+  }
+  object.camera = calibrated.camera;
+  ProxyFitOptions fit;
+  fit.spec = &spec;
+  fit.source = path;
+  fit.observers = stop->With();
+  ProxyFitSummary summary;
+  const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
+  check();
+  if (!fitted) {
+    if (warnings) warnings->push_back(path + ": proxies: " + summary.BriefReport() + "; skipped");
+    return std::nullopt;
+  }
+  if (!cache_dir.empty()) {
+    ComposeSource source;
+    source.path = path;
+    source.object = std::move(object);
+    if (internal::WriteFitCache(cache_dir, key, source) && use != nullptr) ++use->cache_written;
+    object = std::move(source.object);
+  }
+  return object;
+}
+
+}  // namespace
+
 std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const TrainingFolderOptions& options,
-                                             std::vector<std::string>* warnings, FitCacheUse* cache_use) {
+                                             std::vector<std::string>* warnings, TrainingFolderUse* use) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "not a folder");
@@ -48,88 +112,63 @@ std::vector<ImageObject> LoadTrainingObjects(const std::string& dir, const Train
     paths.push_back(entry.path().string());
   }
   std::sort(paths.begin(), paths.end());
+  TrainingFolderUse counts;
+  counts.annotations = static_cast<int>(paths.size());
   std::vector<ImageObject> objects;
   std::string first_category;
-  const std::string& cache_dir = options.cache_dir;
   CancelFlagObserver stop(options.cancel);
   const int total = static_cast<int>(paths.size());
-  auto report = [&](size_t done) {
-    if (options.progress) options.progress(static_cast<int>(done), total);
-  };
   // Read before each annotation, after its calibration and fit (which it stops), and after the
   // last, each time after the progress report.
-  auto check = [&](size_t done) {
+  size_t done = 0;
+  const auto check = [&] {
     if (stop.Cancelled()) {
       throw TrainingCancelled(dir + ": cancelled after " + std::to_string(done) + " of " + std::to_string(paths.size()) + " annotations");
     }
+  };
+  const auto report = [&] {
+    if (options.progress) options.progress(static_cast<int>(done), total);
+    check();
+  };
+  // An annotation that does not load is skipped (named, with its reason) unless strict.
+  const auto skip = [&](const InputError& e) {
+    if (options.strict) throw e;
+    if (warnings) warnings->push_back(std::string(e.what()) + "; skipped");
   };
   // The compose stage's fit cache (compose_cache.h), keyed as compose keys it: an annotation
   // that train, compose or synthesize fitted before is read; one fitted here is written
   // without textures (compositing computes them and rewrites the entry).
   ComposeOptions keyed;
   keyed.calibration.distortion = options.distortion;
-  for (size_t i = 0; i < paths.size(); ++i) {
-    report(i);
-    check(i);
-    const std::string& path = paths[i];
-    const CategorySpec spec = ResolveCategory(path, options.category);
-    if (first_category.empty()) first_category = spec.name;
-    if (spec.name != first_category) {
-      throw InputError(path, "category", "'" + spec.name + "', the first annotation's is '" + first_category + "'");
+  for (; done < paths.size(); ++done) {
+    report();
+    const std::string& path = paths[done];
+    std::optional<CategorySpec> spec;
+    try {
+      spec = ResolveCategory(path, options.category);
+    } catch (const InputError& e) {
+      skip(e);
+      continue;
     }
-    std::string key;
-    if (!cache_dir.empty()) {
-      const internal::AnnotationBytes bytes = internal::ReadAnnotationBytes(path);
-      key = internal::FitCacheKey(bytes, spec, keyed);
-      SceneOptions geometry = keyed.scene;  // the features need no pixels
-      geometry.build_colors = false;
-      ImageObject object = internal::CachedFitObject(bytes, spec, geometry);
-      if (const auto cached = internal::ReadFitCache(cache_dir, key, object)) {
-        internal::RestoreFit(*cached, false, keyed.scene, &object);
-        object.source_path = path;
-        objects.push_back(std::move(object));
-        if (cache_use != nullptr) ++cache_use->read;
-        continue;
+    if (first_category.empty()) first_category = spec->name;
+    if (spec->name != first_category) {
+      throw InputError(path, "category", "'" + spec->name + "', the first annotation's is '" + first_category + "'");
+    }
+    try {
+      if (auto object = FitFolderAnnotation(path, *spec, options, keyed, &stop, check, warnings, &counts)) {
+        objects.push_back(std::move(*object));
       }
+    } catch (const InputError& e) {
+      skip(e);
     }
-    ImageObject object = LoadImageObject(path, spec, SceneOptions(), nullptr);
-    CalibrationOptions calibration;
-    calibration.source = path;
-    calibration.distortion = options.distortion;
-    calibration.observers = stop.With();
-    calibration.stop_requested = stop.StopRequested();
-    CalibrationSummary calibrated;
-    const bool calibrated_ok = Calibrate(calibration, CalibrationInputOf(object), &calibrated);
-    check(i);
-    if (!calibrated_ok) {
-      if (warnings) warnings->push_back(path + ": calibration: " + calibrated.solve.message + "; left out");
-      continue;
-    }
-    object.camera = calibrated.camera;
-    ProxyFitOptions fit;
-    fit.spec = &spec;
-    fit.source = path;
-    fit.observers = stop.With();
-    ProxyFitSummary summary;
-    const bool fitted = FitProxies(fit, calibrated.camera, &object, &summary);
-    check(i);
-    if (!fitted) {
-      if (warnings) warnings->push_back(path + ": proxies: " + summary.BriefReport() + "; left out");
-      continue;
-    }
-    if (!cache_dir.empty()) {
-      ComposeSource source;
-      source.path = path;
-      source.object = std::move(object);
-      if (internal::WriteFitCache(cache_dir, key, source) && cache_use != nullptr) ++cache_use->written;
-      object = std::move(source.object);
-    }
-    objects.push_back(std::move(object));
   }
-  report(paths.size());
-  check(paths.size());
-  if (static_cast<int>(objects.size()) < options.min_images) {
-    throw InputError(dir, "annotations", std::to_string(objects.size()) + " usable, the structure search needs at least " + std::to_string(options.min_images));
+  report();
+  counts.used = static_cast<int>(objects.size());
+  counts.skipped = counts.annotations - counts.used;
+  if (use != nullptr) *use = counts;
+  if (counts.used < options.min_images) {
+    throw InputError(dir, "annotations", std::to_string(counts.used) + " usable of " + std::to_string(counts.annotations) +
+                                             ", the structure search needs at least " + std::to_string(options.min_images));
   }
   return objects;
 }

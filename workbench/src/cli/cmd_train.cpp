@@ -1,12 +1,15 @@
-// viewaware train DIR --out MODEL.json [--category NAME] [--trace T.jsonl] [--json]
+// viewaware train DIR --out MODEL.json [--category NAME] [--trace T.jsonl] [--json] [--strict]
 //                     [--seed S] [--restarts N] [--dirichlet-ess E] [--style-pooling B] [--no-cache] [--cache-dir DIR]
 // Image object synthesis, training (§4.1): fits every annotation of a category folder
 // (calibration, cuboids), extracts the features, searches the structure by BIC with MAP-EM
 // for each candidate, and writes the model file (viewaware/synthesis.h documents it).
 // --trace: one "em" run per candidate structure. Ctrl-C cancels (nothing written, exit 1).
+// An annotation that cannot be used is skipped with a warning naming it and why, and stderr
+// says "DIR: 59 of 60 annotations used, 1 skipped"; --strict makes it an error (exit 2).
 // --json prints
 //   {"chosen": {"R": r, "S": {type: size}}, "candidates": [...], "images": K, "viewpoints": V,
-//    "warnings": [...], "time_s": {"fit": .., "search": ..}}, and when every annotation has a
+//    "warnings": [...], "annotations": {"found", "used", "skipped"}, "time_s": {"fit": .., "search": ..}},
+//   and when every annotation has a
 //   <stem>.truth.json beside it (generated data): "ari_family" (the adjusted Rand index of
 //   the MAP R per image against the truth's "family"), "ari_style" (the median over the
 //   component types whose truth has two styles or more of the ARI of the MAP S_l against
@@ -50,7 +53,7 @@ struct TrainArgs {
   int restarts = 4;
   double dirichlet_ess = EmOptions().dirichlet_ess;
   double style_pooling = EmOptions().style_pooling;
-  bool json = false;
+  bool json = false, strict = false;
   std::array<double, 5> distortion{};
   ComposeCacheArgs cache;
 };
@@ -180,7 +183,7 @@ int RunTrain(const TrainArgs& args) {
   std::vector<std::string> warnings;
   std::vector<ImageObject> objects;
   const std::string cache_dir = ComposeCacheDir(args.cache);
-  FitCacheUse cache_use;
+  TrainingFolderUse use;
   try {
     TrainingFolderOptions folder;
     folder.category = args.category;
@@ -188,19 +191,22 @@ int RunTrain(const TrainArgs& args) {
     folder.distortion = args.distortion;
     folder.cancel = interrupt.flag();
     folder.cache_dir = cache_dir;
+    folder.strict = args.strict;
     // The bar ends its line when the fit ends, cancelled or not (it lives in this block).
     std::unique_ptr<ProgressBar> bar;
     folder.progress = [&](int done, int total) {
       if (!bar) bar = std::make_unique<ProgressBar>("fitting annotations", total, &interrupt);
       bar->Draw(done);
     };
-    objects = LoadTrainingObjects(args.dir, folder, &warnings, &cache_use);
+    objects = LoadTrainingObjects(args.dir, folder, &warnings, &use);
   } catch (const TrainingCancelled& e) {
     std::fprintf(stderr, "%s; nothing written\n", e.what());
     return kExitUnusable;
   }
   for (const std::string& warning : warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
-  ReportComposeCache(cache_dir, cache_use.read, cache_use.written);
+  ReportComposeCache(cache_dir, use.cache_read, use.cache_written);
+  std::fprintf(stderr, "%s: %d of %d annotations used, %d skipped\n", args.dir.c_str(), use.used, use.annotations,
+               use.skipped);
   const CategorySpec spec = LoadCategorySpec(objects.front().category);
   const TrainingSet data = ExtractFeatures(FeatureOptions(), spec, objects);
   const double fit_s = Seconds(start);
@@ -245,6 +251,7 @@ int RunTrain(const TrainArgs& args) {
         {"viewpoints", data.viewpoints},
         {"model", args.out},
         {"warnings", warnings},
+        {"annotations", {{"found", use.annotations}, {"used", use.used}, {"skipped", use.skipped}}},
         {"time_s", {{"fit", fit_s}, {"search", search_s}}}};
     summary.update(TruthAgreement(model, data, options.em));
     std::printf("%s\n", summary.dump(2).c_str());
@@ -276,6 +283,9 @@ void RegisterTrain(CLI::App& app, int* exit_code) {
                     "pooled row (default 2; 0: independent rows)")
       ->check(FiniteNumberCheck([](double value) { return value >= 0.0; }, "a finite weight >= 0", "BETA"));
   train->add_flag("--json", args->json, "print one JSON object on stdout");
+  train->add_flag("--strict", args->strict,
+                  "an annotation that cannot be used (malformed, a degenerate frame) fails the "
+                  "whole folder (exit 2) instead of being skipped with a warning");
   AddComposeCacheOptions(train, &args->cache);
   train->callback([args, exit_code] { *exit_code = RunGuarded([&] { return RunTrain(*args); }); });
 }
