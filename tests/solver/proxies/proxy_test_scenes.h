@@ -44,8 +44,8 @@ inline CategorySpec ChairSpec() {
   CategorySpec spec;
   spec.name = "chair";
   spec.base_type = "seat";
-  spec.types = {{"seat", 1, false}, {"back", 1, false}, {"front_leg", 2, true},
-                {"back_leg", 2, true}};
+  spec.types = {{"seat", 1, false, {}}, {"back", 1, false, {}}, {"front_leg", 2, true, {}},
+                {"back_leg", 2, true, {}}};
   using C = ConstraintType;
   spec.unary = {{C::kGlobReflection, "seat"}, {C::kGlobReflection, "back"},
                 {C::kOnGround, "front_leg"}, {C::kOnGround, "back_leg"}};
