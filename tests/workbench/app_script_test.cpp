@@ -57,6 +57,10 @@ TEST_CASE("malformed actions name the index, the field and the reason") {
             .rfind("tour.json: actions[0].camera: ", 0) == 0);
   CHECK(ScriptError(R"({"actions": [{"action": "iteration", "value": "middle"}]})") ==
         "tour.json: actions[0].value: expected an integer, \"first\" or \"last\"");
+  CHECK(ScriptError(R"({"actions": [{"action": "calibration", "distortion": [19, 0, 0, 0, 0]}]})") ==
+        "tour.json: actions[0].distortion: k1 = 19 is outside [-2, 2] (no lens of this model)");
+  CHECK(ScriptError(R"({"actions": [{"action": "calibration", "distortion": [0, 0, 0, 0]}]})") ==
+        "tour.json: actions[0].distortion: expected [k1, k2, p1, p2, k3], five numbers");
   CHECK(ScriptError(R"({"steps": []})") ==
         "tour.json: actions: missing: expected {\"actions\": [ ... ]}");
   CHECK(ScriptError("{not json").rfind("tour.json: not valid JSON", 0) == 0);

@@ -77,14 +77,16 @@ namespace {
 
 // The user's session, a shell script run inside Xvfb: once the solves have finished, 5 s of
 // CPU with nothing touched (cpu.txt: CPU seconds before and after, from /proc/PID/stat); then
-// a value typed into the focal prior (Ctrl held, a click, 1e9, Enter), Down for the next image and
-// Ctrl+Q to quit.
+// a value typed into the focal prior (Ctrl held, a click, 1e9, Enter), 2.5e-2 typed into k1 (a
+// click, the text, Enter), Down for the next image and Ctrl+Q to quit.
 constexpr const char* kIdleSession = R"sh(
 start "$1"
 settle; sleep 1; t0=$(cpu $pid); sleep 5; t1=$(cpu $pid); echo "$t0 $t1" > cpu.txt
 xdotool mousemove 60 566; settle; xdotool keydown ctrl; settle; xdotool click 1; settle
 xdotool keyup ctrl; settle
 xdotool type --delay 100 1e9; settle; xdotool key Return; settle; import -window root typed.png
+xdotool mousemove 28 654; settle; xdotool click 1; settle
+xdotool type --delay 100 2.5e-2; settle; xdotool key Return; settle
 xdotool key Down; settle
 quit
 )sh";
@@ -197,9 +199,12 @@ TEST_CASE("an idle window uses no CPU, and the keyboard and typed values work as
   CHECK(report["errors"].empty());
   // 1e9 typed into the focal prior clamps to its upper limit, and solves once, on Enter.
   CHECK(report["focal_prior"].get<double>() == doctest::Approx(10000.0));
+  // k1 typed in scientific notation is read as typed (the field once dropped the 'e': 2.5-2).
+  CHECK(report["distortion"][0].get<double>() == doctest::Approx(0.025));
   // Calibrations: opening the folder (its first image), `select`, the committed focal prior
-  // (once, not once per typed character: that would be 6), the next image (Down).
-  CHECK(report["solves_started"]["calibration"].get<int>() == 4);
+  // (once, not once per typed character: that would be 6), the committed k1 (once), the next
+  // image (Down).
+  CHECK(report["solves_started"]["calibration"].get<int>() == 5);
   CHECK(report["selected_entry"].get<int>() == 1);
   CHECK(report["undo"].get<int>() == 0);  // a new image starts a new history
   CHECK(report["title"].get<std::string>().find("chair_02.json - ViewAware Workbench") == 0);

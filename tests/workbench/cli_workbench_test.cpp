@@ -46,7 +46,9 @@ TEST_CASE("workbench --distortion reaches the calibration, and bad values read a
 
   const std::pair<const char*, const char*> bad[] = {
       {"1,2", "--distortion: expected 5 comma-separated coefficients k1,k2,p1,p2,k3, got 2: 1,2"},
-      {"x,0,0,0,0", "--distortion: coefficient 1 (k1) is not a finite number: 'x'"}};
+      {"x,0,0,0,0", "--distortion: coefficient 1 (k1) is not a finite number: 'x'"},
+      {"19,0,0,0,0", "--distortion: coefficient 1 (k1) is 19, outside [-2, 2] (no lens of this model)"},
+      {"0,0,0,0.5,0", "--distortion: coefficient 4 (p2) is 0.5, outside [-0.2, 0.2] (no lens of this model)"}};
   for (const auto& [value, message] : bad) {
     CAPTURE(value);
     CHECK(RunWorkbench(std::string("--distortion=") + value, &err) == 2);

@@ -55,6 +55,12 @@ constexpr bool HasCue(FocalSource source, FocalSource cue) {
 std::string ToString(FocalSource source);
 bool FocalSourceFromString(const std::string& name, FocalSource* source);
 
+// The largest distortion coefficient, k1, k2, p1, p2, k3 by index, that a lens of OpenCV's
+// model takes here: |k| <= 2 radial, |p| <= 0.2 tangential (the author's calibration of the
+// real circle grid: k1 -0.09, k2 0.19, k3 -0.14). Beyond, the image corners fold back and the
+// undistortion has no single answer; a typed 19 is a slip, not a lens.
+inline double MaxDistortionCoefficient(int i) { return i == 2 || i == 3 ? 0.2 : 2.0; }
+
 struct CalibrationOptions {
   double focal_prior = 0.0;         // f prior (pixels); <= 0: 1.2 * max(width, height)
   double focal_prior_weight = 0.1;  // residual = weight * (f - prior) / prior (pixel-equivalent)
@@ -107,6 +113,7 @@ struct CalibrationOptions {
   // the normalisation needs f, calibration and undistortion alternate until f settles
   // (distortion_rounds at most, from the plain calibration of the raw annotation). The
   // summary's camera carries the coefficients, so that it projects through the distortion.
+  // Each within +-MaxDistortionCoefficient(i) (IsValid).
   std::array<double, 5> distortion{};
   int distortion_rounds = 6;
   double silhouette_min_edge_px = 30.0;   // shorter hexagon edges are not used

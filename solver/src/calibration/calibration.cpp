@@ -783,8 +783,10 @@ bool CalibrationOptions::IsValid(std::string* why) const {
   if (!std::isfinite(max_focal_relative_sigma)) {
     return fail("max_focal_relative_sigma must be finite (<= 0: no bound)");
   }
-  for (double k : distortion) {
-    if (!std::isfinite(k)) return fail("distortion coefficients must be finite");
+  for (int i = 0; i < 5; ++i) {
+    if (!(std::abs(distortion[i]) <= MaxDistortionCoefficient(i))) {
+      return fail("distortion coefficients must be finite, |k1|, |k2|, |k3| <= 2 and |p1|, |p2| <= 0.2");
+    }
   }
   if (distortion_rounds < 1) return fail("distortion_rounds must be >= 1");
   if (!(silhouette_min_edge_px >= 0.0) || !(silhouette_max_fit_px > 0.0) ||

@@ -112,6 +112,34 @@ DecodedRecord Decode(const AppState& state, const StageSlot& slot, int iteration
 
 // ---- The solver panel's options.
 
+// k1, k2, p1, p2, k3 in a row of their own under their label: each typed as a number (1e-3
+// too: scientific input), clamped to what a lens takes (MaxDistortionCoefficient), solved
+// once when committed (Enter or focus lost), not on every keystroke.
+bool DistortionFields(AppState* state, std::array<double, 5>* distortion) {
+  bool committed = false;
+  ImGui::TextUnformatted("distortion k1 k2 p1 p2 k3");
+  HelpMarker(
+      "The lens's distortion k1, k2, p1, p2, k3 (OpenCV's model and order, principal point at "
+      "the image centre; all 0: none; |k| <= 2, |p| <= 0.2). The annotation is undistorted "
+      "before App. A.1 and the overlays are drawn through the distortion. Without it, f's "
+      "interval covers the annotation's noise only.");
+  const float width = (ImGui::GetContentRegionAvail().x - 4 * ImGui::GetStyle().ItemInnerSpacing.x) / 5;
+  ImGui::PushID("distortion");
+  for (int i = 0; i < 5; ++i) {
+    ImGui::PushID(i);
+    if (i > 0) ImGui::SameLine(0.0f, ImGui::GetStyle().ItemInnerSpacing.x);
+    ImGui::SetNextItemWidth(std::max(1.0f, width));
+    double value = (*distortion)[i];
+    ImGui::InputDouble("##k", &value, 0.0, 0.0, "%.4g", ImGuiInputTextFlags_CharsScientific);
+    const double bound = MaxDistortionCoefficient(i);
+    (*distortion)[i] = std::isfinite(value) ? std::clamp(value, -bound, bound) : (*distortion)[i];
+    committed |= OptionEdited(state, false);
+    ImGui::PopID();
+  }
+  ImGui::PopID();
+  return committed;
+}
+
 void OptionsUi(AppState* state) {
   CalibrationOptions& o = CalibrationState(state).options;
   bool changed = false;
@@ -129,15 +157,7 @@ void OptionsUi(AppState* state) {
   ImGui::PopItemWidth();
   changed |= OptionCheckbox(state, "hold focal", &o.hold_focal);
   HelpMarker("Keep f at the prior (needs a prior > 0).");
-  ImGui::PushItemWidth(-118.0f);
-  changed |= ImGui::InputScalarN("distortion", ImGuiDataType_Double, o.distortion.data(), 5,
-                                 nullptr, nullptr, "%.4g");
-  ImGui::PopItemWidth();
-  HelpMarker(
-      "The lens's distortion k1, k2, p1, p2, k3 (OpenCV's model and order, principal point at "
-      "the image centre; all 0: none). The annotation is undistorted before App. A.1 and the "
-      "overlays are drawn through the distortion. Without it, f's interval covers the "
-      "annotation's noise only.");
+  changed |= DistortionFields(state, &o.distortion);
   o.focal_prior = prior, o.focal_prior_weight = weight;
   if (o.hold_focal && o.focal_prior <= 0.0 && state->camera) o.focal_prior = state->camera->focal;
   if (changed) CalibrationInputChanged(state);
@@ -368,6 +388,8 @@ void DrawCalibrationTab(AppState* state, GpuResources*) {
 
 // ---- Script actions.
 
+constexpr const char* kDistortionNames[5] = {"k1", "k2", "p1", "p2", "k3"};
+
 void ValidateOptionsAction(const ActionChecker& check) {
   check.Number("focal_prior"), check.Number("focal_prior_weight"), check.Boolean("hold_focal");
   if (check.Has("distortion")) {
@@ -375,6 +397,14 @@ void ValidateOptionsAction(const ActionChecker& check) {
     bool numbers = d.is_array() && d.size() == 5;
     for (size_t i = 0; numbers && i < 5; ++i) numbers = d[i].is_number();
     if (!numbers) check.Fail("distortion", "expected [k1, k2, p1, p2, k3], five numbers");
+    for (size_t i = 0; i < 5; ++i) {
+      if (std::abs(d[i].get<double>()) > MaxDistortionCoefficient(static_cast<int>(i))) {
+        check.Fail("distortion", Format("%s = %g is outside [-%g, %g] (no lens of this model)",
+                                        kDistortionNames[i], d[i].get<double>(),
+                                        MaxDistortionCoefficient(static_cast<int>(i)),
+                                        MaxDistortionCoefficient(static_cast<int>(i))));
+      }
+    }
   }
 }
 

@@ -1,6 +1,9 @@
 #include "cli/distortion.h"
 
 #include <cmath>
+#include <cstdio>
+
+#include "viewaware/calibration.h"
 
 namespace viewaware::cli {
 namespace {
@@ -23,6 +26,13 @@ bool ParseDistortion(const std::string& text, std::array<double, 5>* coefficient
     if (item.empty() || !CLI::detail::lexical_cast(item, value) || !std::isfinite(value)) {
       *why = "coefficient " + std::to_string(count + 1) + " (" + kDistortionNames[count] +
              ") is not a finite number: '" + item + "'";
+      return false;
+    }
+    if (std::abs(value) > MaxDistortionCoefficient(count)) {
+      char bound[32];
+      std::snprintf(bound, sizeof(bound), "%g", MaxDistortionCoefficient(count));
+      *why = "coefficient " + std::to_string(count + 1) + " (" + kDistortionNames[count] + ") is " + item +
+             ", outside [-" + bound + ", " + bound + "] (no lens of this model)";
       return false;
     }
     parsed[count++] = value;
