@@ -211,6 +211,13 @@ TEST_CASE("--category: an annotation without category.json opens with the catego
   CHECK(OpenAnnotation(&state, dir + "/chair.json"));
   CHECK(state.errors.empty());
   CHECK(state.spec->name == "chair");
+  // A file that is not JSON says so (issue 30 item 9: it said "unknown category" when the
+  // folder had no category.json).
+  state.category.clear();
+  WriteFileAtomically(dir + "/broken.json", "{\"shapes\": [");
+  CHECK_FALSE(OpenAnnotation(&state, dir + "/broken.json"));
+  REQUIRE(!state.errors.empty());
+  CHECK(state.errors.back().rfind(dir + "/broken.json: malformed JSON: parse error at line 1", 0) == 0);
 }
 
 TEST_CASE("undo and redo restore a handle drag and a weight edit, and re-solve") {

@@ -241,8 +241,9 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
   // open document, its unsaved edits and its undo history as they were.
   AnnotationCheck check;
   try {
-    CategorySpec spec = ResolveCategory(path, state->category);
+    // The file first: a file that is not LabelMe says so, whatever its folder lacks.
     AnnotationDocument document = OpenAnnotationDocument(path);
+    CategorySpec spec = ResolveCategory(path, state->category);
     check = CheckAnnotation(document.labelme, *document.image, &spec,
                             CalibrationState(*state).options);
     CloseDocument(state);
@@ -269,7 +270,7 @@ bool OpenAnnotation(AppState* state, const std::string& path) {
     return true;
   }
   state->object = std::move(check.object);
-  if (FindNewerAutosave(path, state->annotation->labelme.shapes, nullptr)) {
+  if (state->autosave && FindNewerAutosave(path, state->annotation->labelme.shapes, nullptr)) {
     ShowAnnotateStage(state);  // offers the autosave first
     return true;
   }
