@@ -15,6 +15,7 @@
 #include "app_conjoin_test.h"
 #include "app_test_util.h"
 #include "viewaware/file_io.h"
+#include "viewaware/labelme.h"
 
 namespace viewaware::app {
 namespace {
@@ -253,6 +254,35 @@ TEST_CASE("the colour step's before and after composites differ, with colour off
   FinishStages(&state);
   CHECK_FALSE(Composed(state).color.applied);
   CHECK(ConjoinResult(state)->composite_before_color.empty());
+}
+
+// Issue 30 item 9: the session's own picks have no spec file, and their errors name none.
+TEST_CASE("a picked source that cannot be composed: the error names the part and its source, not a spec file") {
+  AppState state;
+  OpenCase(&state, 1);
+  const std::string source = testing::ComposeDemoDir() + "/chair/chair_03.json";
+  const std::string text = ReadFileToString(source);
+  LabelMeDocument broken = ReadLabelMe(source);
+  for (LabelMeShape& shape : broken.shapes) {
+    if (shape.label == "axis_z") {  // along axis_y: a degenerate frame
+      for (const LabelMeShape& y : broken.shapes) {
+        if (y.label == "axis_y") shape.points = {y.points[0], y.points[1] + Eigen::Vector2d(0.01, 0.01)};
+      }
+    }
+  }
+  WriteFileAtomically(source, LabelMeToJson(broken));
+  // The session fitted chair_03 already (case 1's front legs): a fresh cache fits the broken file.
+  ConjoinState(&state).cache = std::make_shared<SourceCache>();
+  std::string why;
+  const bool picked = PickPart(&state, "back", "chair_03", &why);
+  FinishStages(&state);
+  WriteFileAtomically(source, text);  // the next case in this process reads it
+  REQUIRE_MESSAGE(picked, why);
+  REQUIRE(state.errors.size() == 1);
+  INFO(state.errors[0]);
+  CHECK(state.errors[0].rfind("front_leg and back picked from chair_03.json: " + source + ": axis_z: ", 0) == 0);
+  CHECK(state.errors[0].find("the coordinate frame is degenerate") != std::string::npos);
+  CHECK(state.errors[0].find("workbench.spec.json") == std::string::npos);
 }
 
 TEST_CASE("a spec naming a component its source lacks: one error naming the spec and the field") {

@@ -39,6 +39,32 @@ std::string Median(std::vector<double> values) {
   return text;
 }
 
+// An error about the session's own picks (no spec file: PickedSpec names one beside the base
+// that does not exist), told by the part it concerns ("back#1 picked from chair_07.json: ..."),
+// not by that file.
+std::string PicksError(const ComposeSpec& spec, const InputError& e) {
+  std::error_code error;
+  if (fs::exists(spec.path, error)) return e.what();  // a spec file: its errors name it
+  if (e.file() != spec.path) {
+    // About a source itself (its frame, its fit): the picks that brought it in, then the error.
+    std::string picks;
+    for (const ComposePart& part : spec.parts) {
+      if (part.from_path == e.file()) picks += (picks.empty() ? "" : " and ") + part.component;
+    }
+    if (picks.empty()) return e.what();
+    return picks + " picked from " + fs::path(e.file()).filename().string() + ": " + e.what();
+  }
+  const std::string& field = e.field();
+  size_t k = 0;
+  int read = 0;
+  if (std::sscanf(field.c_str(), "parts[%zu]%n", &k, &read) == 1 && read > 0 && k < spec.parts.size()) {
+    const std::string rest = field.substr(static_cast<size_t>(read));
+    return spec.parts[k].component + " picked from " + fs::path(spec.parts[k].from_path).filename().string() +
+           (rest.empty() ? "" : " (" + rest.substr(rest[0] == '.' ? 1 : 0) + ")") + ": " + e.reason();
+  }
+  return "the picks" + (field.empty() ? std::string() : " (" + field + ")") + ": " + e.reason();
+}
+
 class Conjoin : public Stage {
  public:
   std::unique_ptr<StageOutput> Run(const StageInput& stage_input,
@@ -56,7 +82,7 @@ class Conjoin : public Stage {
       out->brief_report = std::string(kConjoinStage) + ": cancelled while preparing the sources";
       return out;
     } catch (const InputError& e) {
-      out->error = e.what();
+      out->error = PicksError(input.spec, e);
     } catch (const std::exception& e) {
       out->error = FormatInputError(input.spec.path, "", e.what());
     }
