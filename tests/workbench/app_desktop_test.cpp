@@ -140,7 +140,7 @@ void DragUp(AppState* state, const Eigen::Vector2d& up) {
 }
 
 // Issue 30 item 2: unsaved edits are asked about before a quit, another image, another file.
-TEST_CASE("unsaved edits: quit, the next image and another file ask first; Cancel, Discard, Save") {
+TEST_CASE("unsaved edits: quit, the next image and another file ask first, then Cancel, Discard or Save") {
   const std::string dir = testing::FreshDir("app_desktop_unsaved");
   const fs::path chair = DemoAnnotation("chair_01");
   for (const char* name : {"chair_01.json", "chair_01.png", "chair_02.json", "chair_02.png", "category.json"}) {

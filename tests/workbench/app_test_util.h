@@ -104,9 +104,10 @@ inline bool HavePrograms(const std::string& programs) {
 // The shell command line running `command` on a fresh Xvfb screen of `size` (WxH) whose
 // display number the server picks (tests/workbench/xvfb_run.sh): concurrent runs never share
 // a display. DISPLAY is unset around it.
+// The workbench's settings (settings.h) go to ./config, the test's folder: never the user's.
 inline std::string InXvfb(const std::string& size, const std::string& command) {
-  return "env -u DISPLAY LP_NUM_THREADS=2 sh '" + SourcePath("tests/workbench/xvfb_run.sh") +
-         "' " + size + " " + command;
+  return "env -u DISPLAY LP_NUM_THREADS=2 XDG_CONFIG_HOME=\"$PWD/config\" sh '" +
+         SourcePath("tests/workbench/xvfb_run.sh") + "' " + size + " " + command;
 }
 
 // Whether `actual` matches `expected` but for at most `max_fraction` of its pixels (channel

@@ -380,5 +380,53 @@ TEST_CASE("a polygon drawn with the mouse on a photo in a real window, saved wit
   CHECK(ReadFileToString(dir + "/quit.txt") == "ctrl+q\n");  // Ctrl+Q worked over the dialog
 }
 
+// Issue 30 item 3: a second window session finds the first one's recent files, its hidden
+// panel and its window size (settings.h; XDG_CONFIG_HOME is the test's folder, InXvfb).
+constexpr const char* kSettingsSession = R"sh(
+run() {
+  rm -f ready.png
+  "$@" --script session.json --out . --state-out state.json > workbench.log 2>&1 &
+  pid=$!
+  i=0; while [ ! -f ready.png ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done
+  quit
+}
+run "$1" --backend glfw --size 1000x700 --no-autosave
+cp state.json first.json
+printf '{"actions": [{"action": "capture", "name": "ready.png"}]}' > session.json
+run "$1" --backend glfw --no-autosave
+)sh";
+
+TEST_CASE("a window session keeps its recent files, panels and size for the next one") {
+  if (!testing::HavePrograms("Xvfb xdotool import")) {
+    MESSAGE("Xvfb, xdotool or ImageMagick import missing: skipped");
+    return;
+  }
+  testing::EnsureTestDemo();
+  const std::string dir = testing::FreshDir("app_window_settings");
+  const std::string chair = testing::AppDemoDir() + "/chair/chair_01.json";
+  WriteFileAtomically(dir + "/session.json", R"({"actions": [
+      {"action": "open", "path": ")" + chair + R"("},
+      {"action": "hide", "panels": ["energy"]},
+      {"action": "capture", "name": "ready.png"}]})");
+  // The prelude's quit() without its start(): each run starts its own workbench.
+  WriteFileAtomically(dir + "/session.sh", std::string(kSessionPrelude) + kSettingsSession);
+  const std::string command = "cd '" + dir + "' && " + testing::InXvfb("1280x800", "sh session.sh '" WORKBENCH_BIN "'");
+  REQUIRE(std::system(command.c_str()) == 0);
+  INFO(ReadFileToString(dir + "/workbench.log"));
+  const nlohmann::json settings = nlohmann::json::parse(ReadFileToString(dir + "/config/viewaware/workbench.json"));
+  INFO(settings.dump(2));
+  CHECK(settings["window"] == nlohmann::json::array({1000, 700}));
+  CHECK(settings["panels"]["energy"] == false);
+  const nlohmann::json second = nlohmann::json::parse(ReadFileToString(dir + "/state.json"));
+  INFO(second.dump(2));
+  CHECK(second["framebuffer"] == nlohmann::json::array({1000, 700}));  // no --size: the last size
+  REQUIRE(second["recent_files"].size() == 1);
+  CHECK(second["recent_files"][0] == std::filesystem::absolute(chair).lexically_normal().string());
+  CHECK(second["annotation"] == "");  // nothing opened: only remembered
+  CHECK(second["panels_shown"]["energy"] == false);
+  CHECK(second["panels_shown"]["image"] == true);
+  CHECK(ReadFileToString(dir + "/quit.txt") == "ctrl+q\n");
+}
+
 }  // namespace
 }  // namespace viewaware::app

@@ -144,7 +144,7 @@ TEST_CASE("train refuses too few images and mixed categories with one line, writ
 }
 
 // Issue 30 item 11: one bad annotation does not stop a folder.
-TEST_CASE("train skips an annotation it cannot use, naming it and why; --strict refuses it") {
+TEST_CASE("train skips an annotation it cannot use, naming it and why, and --strict refuses it") {
   const std::string dir = Dir("cli_train_skip");
   const std::string chairs = DemoFolder(dir, "chair", 6, 3);
   // chair_03: axis_z drawn along axis_y (a degenerate frame); chair_05: not JSON.

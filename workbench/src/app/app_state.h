@@ -17,6 +17,7 @@
 #include "app/annotation_document.h"
 #include "app/stage.h"
 #include "app/stage_runner.h"
+#include "app/settings.h"
 #include "app/undo.h"
 #include "app/unsaved_guard.h"
 #include "viewaware/category.h"
@@ -152,6 +153,8 @@ struct AppState {
   UndoHistory history;  // handle drags and option edits (undo.h)
   std::optional<EditSnapshot> edit_before;  // when the slider being edited was grabbed
   std::vector<std::string> recent_files;  // most recent first (File > Open recent)
+  std::string settings_path;  // kept across restarts (settings.h); "" = none (headless, tests)
+  WindowSize window_size;     // the window's, as last drawn (for the settings)
   char dataset_filter[128] = {};          // the dataset list's filter box
   bool scroll_to_selected = false;        // the dataset list scrolls to the selected row
 

@@ -282,6 +282,7 @@ void AddRecentFile(AppState* state, const std::string& path) {
   recent.erase(std::remove(recent.begin(), recent.end(), absolute), recent.end());
   recent.insert(recent.begin(), absolute);
   if (recent.size() > 8) recent.resize(8);
+  SaveSettings(state);  // a crash later keeps them
 }
 
 }  // namespace viewaware::app

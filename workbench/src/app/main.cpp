@@ -31,7 +31,7 @@ using app::Workbench;
 struct CommandLine {
   std::string input, script_path, out_dir, backend = "auto", size = "1280x800", demo_dir;
   std::string screenshot, category, state_out;
-  bool headless = false, tour = false, no_autosave = false;
+  bool headless = false, tour = false, no_autosave = false, size_given = false;
   int frames = 0;
   int width = 0, height = 0;  // parsed from size
   std::array<double, 5> distortion{};  // --distortion: the calibration panel's, from the start
@@ -74,6 +74,7 @@ std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* c) {
     const int code = cli.exit(e);
     return code == 0 ? 0 : 2;
   }
+  c->size_given = cli.count("--size") > 0;
   if (!ParseSize(c->size, &c->width, &c->height)) {
     std::cerr << "workbench: --size: expected WxH (320x240 .. 8192x8192), got '" << c->size
               << "'\n";
@@ -88,6 +89,13 @@ std::optional<int> ParseCommandLine(int argc, char** argv, CommandLine* c) {
     return 2;
   }
   if (c->headless && c->backend == "auto") c->backend = "egl";
+  // A window without --size opens at the size it last had (settings.h).
+  if (!c->headless && !c->size_given) {
+    const app::WindowSize stored = app::StoredWindowSize(app::DefaultSettingsPath());
+    if (stored.width >= 320 && stored.height >= 240 && stored.width <= 8192 && stored.height <= 8192) {
+      c->width = stored.width, c->height = stored.height;
+    }
+  }
   // Without --headless the workbench is a window: an offscreen context would run unseen
   // (forever, without --frames) and say nothing.
   if (!c->headless && c->backend == "auto") c->backend = "glfw";
@@ -150,6 +158,7 @@ int RunWindow(const CommandLine& c, const app::Script& script, Workbench* workbe
     const bool last = c.frames > 0 && frame == c.frames - 1;
     workbench->Frame(last && !c.screenshot.empty());
   }
+  app::SaveSettings(&workbench->state());
   if (!c.state_out.empty()) app::WriteStateReport(c.state_out, *workbench);
   if (c.screenshot.empty()) return 0;
   std::string error;
@@ -179,6 +188,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<Workbench> workbench = CreateWorkbench(c);
   if (!workbench) return 1;
   app::AppState& state = workbench->state();
+  if (!c.headless) {
+    state.settings_path = app::DefaultSettingsPath();
+    app::LoadSettings(&state);
+  }
   state.category = c.category;
   app::CalibrationState(&state).options.distortion = c.distortion;
   workbench->SetMinimumSize(std::min(app::kMinimumWidth, c.width),

@@ -82,6 +82,7 @@ void Workbench::ApplyDueActions() {
 
 void Workbench::Frame(bool capture) {
   AppState& state = *state_;
+  state.window_size = {context_->width(), context_->height()};
   // Headless frames advance by the fixed delta time; a window's by its real frame time.
   const double dt = state.headless ? 1.0 / 60.0 : 0.0;
   PollDemo(&state);
@@ -271,12 +272,16 @@ void WriteStateReport(const std::string& path, const Workbench& workbench) {
   for (const AppState::Message& message : state.messages) messages.push_back(message.text);
   nlohmann::json solves = nlohmann::json::object();
   for (const auto& slot : state.stages) solves[slot->name()] = slot->solves_started;
+  nlohmann::json shown = nlohmann::json::object();
+  for (const auto& [name, view] : state.panels) shown[name] = view.shown;
   const ProxyFitOptions& fit = ProxyFitState(state).options;
   const CalibrationOptions& calibration = CalibrationState(state).options;
   const nlohmann::json report = {
       {"title", workbench.title()},
       {"framebuffer", {workbench.context().width(), workbench.context().height()}},
       {"annotation", state.annotation_path},
+      {"recent_files", state.recent_files},
+      {"panels_shown", shown},
       {"document", state.annotation ? state.annotation->labelme.path : ""},
       {"modified", state.annotation && state.annotation->modified()},
       {"active_stage", state.active_stage},
