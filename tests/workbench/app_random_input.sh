@@ -141,6 +141,11 @@ xdotool mousemove --window "$wid" 25 9 sleep 0.3 click 1 sleep 1; wait_idle "$pi
 import -window root menu.png
 xdotool mousemove --window "$wid" 40 "${QUIT_Y:-144}" sleep 0.3; wait_idle "$pid" 30
 xdotool click 1
+# Random drags may have left unsaved edits: Quit then asks first, and D discards them.
+for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$pid" 2>/dev/null; then
+  wait_idle "$pid" 30; import -window root question.png; xdotool key d
+fi
 for _ in $(seq 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
 if kill -0 "$pid" 2>/dev/null; then
   say exit_status hung

@@ -40,10 +40,14 @@ TEST_CASE("random input in a real window: no crash, no hang, bounded memory, pan
   const int events = EnvInt("VIEWAWARE_RANDOM_EVENTS", 1000);
   const int seed = EnvInt("VIEWAWARE_RANDOM_SEED", 13);
   const std::string dir = testing::FreshDir("app_random_input");
+  // A copy of the demo: a random click on Save in the unsaved-edits question writes the
+  // annotation, and the shared demo must stay as generated for the other tests.
+  std::filesystem::copy(testing::AppDemoDir(), dir + "/demo", std::filesystem::copy_options::recursive);
   const std::string command =
+      "cd '" + dir + "' && " +
       testing::InXvfb("1280x800", "bash '" +
                                       testing::SourcePath("tests/workbench/app_random_input.sh") +
-                                      "' '" WORKBENCH_BIN "' '" + testing::AppDemoDir() + "' '" +
+                                      "' '" WORKBENCH_BIN "' '" + dir + "/demo' '" +
                                       dir + "' " + std::to_string(events) + " " +
                                       std::to_string(seed));
   const int status = std::system(command.c_str());

@@ -314,7 +314,13 @@ TEST_CASE("bad distortion options are explained in the summary") {
   options.distortion = {0.0, NAN, 0.0, 0.0, 0.0};
   std::string why;
   CHECK(!options.IsValid(&why));
-  CHECK(why == "distortion coefficients must be finite");
+  const std::string rule = "distortion coefficients must be finite, |k1|, |k2|, |k3| <= 2 and |p1|, |p2| <= 0.2";
+  CHECK(why == rule);
+  options.distortion = {19.0, 0.0, 0.0, 0.0, 0.0};  // a slip, not a lens
+  CHECK(!options.IsValid(&why));
+  CHECK(why == rule);
+  options.distortion = {-2.0, 2.0, 0.2, -0.2, 2.0};  // the bounds themselves are lenses
+  CHECK(options.IsValid(&why));
   options.distortion = {};
   options.distortion_rounds = 0;
   CHECK(!options.IsValid(&why));

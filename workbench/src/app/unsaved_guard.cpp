@@ -50,12 +50,14 @@ void DrawUnsavedQuestion(AppState* state) {
   const std::string name = std::filesystem::path(state->annotation->labelme.path).filename().string();
   ImGui::Text("%s has unsaved edits.", name.c_str());
   ImGui::Text("Save them before you %s?", state->unsaved->action.c_str());
+  // The keys: S saves, D discards, Escape cancels (GLFW's key codes are the capitals).
+  const auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false) && !ImGui::GetIO().KeyCtrl; };
   std::optional<UnsavedAnswer> answer;
-  if (ImGui::Button("Save")) answer = UnsavedAnswer::kSave;
+  if (ImGui::Button("Save (S)") || pressed('S')) answer = UnsavedAnswer::kSave;
   ImGui::SameLine();
-  if (ImGui::Button("Discard")) answer = UnsavedAnswer::kDiscard;
+  if (ImGui::Button("Discard (D)") || pressed('D')) answer = UnsavedAnswer::kDiscard;
   ImGui::SameLine();
-  if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) {
+  if (ImGui::Button("Cancel") || pressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
     answer = UnsavedAnswer::kCancel;
   }
   if (answer) {

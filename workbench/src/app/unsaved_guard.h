@@ -32,7 +32,7 @@ void AnswerUnsaved(AppState* state, UnsavedAnswer answer);
 // Quit through the question (File > Quit, Ctrl+Q, the window manager's close).
 void RequestQuit(AppState* state);
 
-// The modal, while a question is asked.
+// The modal, while a question is asked: Save (S), Discard (D), Cancel (Escape).
 void DrawUnsavedQuestion(AppState* state);
 
 }  // namespace viewaware::app
