@@ -541,7 +541,7 @@ void ChooseShape(const LiftContext& c, const Silhouette& s, const Polygon2d& sil
   const bool refit_finite = FiniteParameters(refit);
   double best_iou =
       std::max(box_iou, refit_finite ? OutlineIoU(c, outline, refit, silhouette) : 0.0) + kRoundGain;
-  double best[internal::kCuboidParameters];
+  double best[internal::kCuboidParameters] = {};  // written before it is read (GCC cannot tell)
   struct Candidate {
     ProxyShape shape;
     double taper;

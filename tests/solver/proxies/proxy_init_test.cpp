@@ -124,7 +124,7 @@ CategorySpec StandingSpec(std::vector<ProxyShape> round) {
   CategorySpec spec;
   spec.name = "stand";
   spec.base_type = "part";
-  ComponentType part{"part", 1, false};
+  ComponentType part{"part", 1, false, {}};
   part.round = std::move(round);
   spec.types = {part};
   spec.unary = {{ConstraintType::kGlobReflection, "part"}, {ConstraintType::kOnGround, "part"}};

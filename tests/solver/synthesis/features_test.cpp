@@ -148,7 +148,7 @@ CategorySpec StoolSpec() {
   CategorySpec spec;
   spec.name = "stool";
   spec.base_type = "seat";
-  spec.types = {{"seat", 1, false}, {"leg", 0, true}, {"back", 1, false}};
+  spec.types = {{"seat", 1, false, {}}, {"leg", 0, true, {}}, {"back", 1, false, {}}};
   return spec;
 }
 
