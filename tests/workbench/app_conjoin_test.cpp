@@ -256,10 +256,14 @@ TEST_CASE("the colour step's before and after composites differ, with colour off
   CHECK(ConjoinResult(state)->composite_before_color.empty());
 }
 
-// Issue 30 item 9: the session's own picks have no spec file, and their errors name none.
-TEST_CASE("a picked source that cannot be composed: the error names the part and its source, not a spec file") {
+// Issue 30 items 9 and 1: the session's own picks have no spec file, and their errors name
+// none; a failed compose leaves the composite and its picks as they were.
+TEST_CASE("a picked source that cannot be composed: the error names the part and its source, and the composite stays") {
   AppState state;
   OpenCase(&state, 1);
+  const std::shared_ptr<const Composition> before = ConjoinResult(state)->composition;
+  REQUIRE(before);
+  const std::vector<ComposePart> picks = ConjoinState(state).parts;
   const std::string source = testing::ComposeDemoDir() + "/chair/chair_03.json";
   const std::string text = ReadFileToString(source);
   LabelMeDocument broken = ReadLabelMe(source);
@@ -283,6 +287,15 @@ TEST_CASE("a picked source that cannot be composed: the error names the part and
   CHECK(state.errors[0].rfind("front_leg and back picked from chair_03.json: " + source + ": axis_z: ", 0) == 0);
   CHECK(state.errors[0].find("the coordinate frame is degenerate") != std::string::npos);
   CHECK(state.errors[0].find("workbench.spec.json") == std::string::npos);
+  REQUIRE(ConjoinResult(state) != nullptr);
+  CHECK(ConjoinResult(state)->composition == before);  // the composite shown, not wiped
+  CHECK_FALSE(ConjoinResult(state)->usable);
+  const std::vector<ComposePart>& now = ConjoinState(state).parts;
+  REQUIRE(now.size() == picks.size());
+  for (size_t i = 0; i < picks.size(); ++i) {
+    CHECK(now[i].component == picks[i].component);
+    CHECK(now[i].from_path == picks[i].from_path);  // back from chair_02 again
+  }
 }
 
 TEST_CASE("a spec naming a component its source lacks: one error naming the spec and the field") {

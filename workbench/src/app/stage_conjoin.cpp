@@ -29,6 +29,7 @@ struct ConjoinInput : StageInput {
   ComposeSpec spec;
   ComposeOptions options;
   std::shared_ptr<SourceCache> cache;
+  std::shared_ptr<const ConjoinOutput> previous;  // the composite shown: kept if this one fails
 };
 
 std::string Median(std::vector<double> values) {
@@ -88,6 +89,15 @@ class Conjoin : public Stage {
     }
     if (!out->error.empty()) {
       out->brief_report = std::string(kConjoinStage) + ": " + out->error;
+      if (input.previous && input.previous->composition) {
+        // A failed compose leaves the composite shown and its picks as they were (issue 30
+        // item 1): Apply puts the picks back.
+        out->composition = input.previous->composition;
+        out->composite_before_color = input.previous->composite_before_color;
+        out->parts = input.previous->parts;
+        out->kept_previous = true;
+        out->brief_report += "; the previous composite and its picks are kept";
+      }
       return out;
     }
     if (composition->color.applied) {
@@ -107,6 +117,7 @@ class Conjoin : public Stage {
         energies;
     if (options.direct) out->usable = true;
     out->composition = std::move(composition);
+    out->parts = input.spec.parts;
     return out;
   }
 };
@@ -133,6 +144,7 @@ std::unique_ptr<StageInput> MakeInput(const AppState& state, std::string* why) {
   input->spec = PickedSpec(state);
   input->options = ConjoinState(state).options;
   input->cache = ConjoinState(state).cache;
+  input->previous = ConjoinState(state).shown;
   return input;
 }
 
@@ -140,6 +152,7 @@ void Apply(AppState* state, const StageOutput& output) {
   ConjoinData& data = ConjoinState(state);
   ++data.output_version;
   const ConjoinOutput& out = As<ConjoinOutput>(output);
+  if (out.kept_previous) data.parts = out.parts;  // the picks of the composite still shown
   data.shown = std::make_shared<const ConjoinOutput>(out);
   const int steps = out.composition ? static_cast<int>(out.composition->bfs.size()) : 0;
   if (data.bfs_steps > steps) data.bfs_steps = -1;

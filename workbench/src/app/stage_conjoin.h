@@ -28,8 +28,12 @@ constexpr char kConjoinStage[] = "conjoin";
 StageDescriptor ConjoinStage();
 
 struct ConjoinOutput : StageOutput {
-  std::shared_ptr<const Composition> composition;  // null when the spec was bad
+  // Null when the spec was bad and nothing was composed before; a failed re-compose keeps the
+  // previous one (kept_previous, its picks in `parts`) with the error beside it.
+  std::shared_ptr<const Composition> composition;
   Image composite_before_color;  // the composite without the colour transfer (colour on only)
+  std::vector<ComposePart> parts;  // the picks `composition` was composed from
+  bool kept_previous = false;
 };
 
 // What the image view shows while the stage is active.
