@@ -26,7 +26,7 @@ void AnswerUnsaved(AppState* state, UnsavedAnswer answer) {
   UnsavedQuestion question = std::move(*state->unsaved);
   state->unsaved.reset();
   if (answer == UnsavedAnswer::kCancel) return;
-  if (answer == UnsavedAnswer::kSave) {
+  if (answer == UnsavedAnswer::kSave && state->annotation) {  // (closed meanwhile: nothing to save)
     if (state->annotation->untitled) {
       OpenFileDialog(state, "save_annotation");
       PostMessage(state, "choose where to save, then " + question.action + " again");
@@ -44,6 +44,10 @@ void RequestQuit(AppState* state) {
 void DrawUnsavedQuestion(AppState* state) {
   constexpr const char* kTitle = "Unsaved changes###unsaved";
   if (!state->unsaved) return;
+  if (!HasUnsavedEdits(*state)) {  // saved or closed meanwhile (a script): nothing to ask
+    AnswerUnsaved(state, UnsavedAnswer::kDiscard);
+    return;
+  }
   if (!ImGui::IsPopupOpen(kTitle)) ImGui::OpenPopup(kTitle);
   ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   if (!ImGui::BeginPopupModal(kTitle, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
