@@ -3,6 +3,7 @@
 // segments grouped by vanishing point, offered to the line tool and to the frame tool's snap.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "app/app_state.h"
 #include "app/session.h"
@@ -67,6 +68,16 @@ OutlineResult OutlineOfSession(const AppState& state, const AnnotateData::GrabCu
   return OutlinePart(image, Eigen::AlignedBox2d(session.box[0], session.box[1]), options);
 }
 
+// OutlineOfSession, or nullopt with its InputError in the status bar.
+std::optional<OutlineResult> TryOutline(AppState* state, const AnnotateData::GrabCutSession& session) {
+  try {
+    return OutlineOfSession(*state, session);
+  } catch (const InputError& e) {
+    PostMessage(state, std::string("GrabCut: ") + e.reason());
+    return std::nullopt;
+  }
+}
+
 }  // namespace
 
 void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box) {
@@ -74,13 +85,9 @@ void RunGrabCut(AppState* state, const std::array<Eigen::Vector2d, 2>& box) {
   AnnotateData& data = AnnotateState(state);
   AnnotateData::GrabCutSession session;
   session.box = box;
-  OutlineResult result;
-  try {
-    result = OutlineOfSession(*state, session);
-  } catch (const InputError& e) {
-    PostMessage(state, std::string("GrabCut: ") + e.reason());
-    return;
-  }
+  const std::optional<OutlineResult> outlined = TryOutline(state, session);
+  if (!outlined) return;
+  const OutlineResult& result = *outlined;
   if (result.polygon.empty()) {
     PostMessage(state, "GrabCut found no part in the box: " + result.message +
                            " (Shift+drag over the part to say where it is)");
@@ -102,18 +109,13 @@ void AddGrabCutStroke(AppState* state, const EditResult::Stroke& stroke) {
   }
   AnnotateData::GrabCutSession& session = *data.grabcut;
   session.strokes.push_back(stroke);
-  OutlineResult result;
-  try {
-    result = OutlineOfSession(*state, session);
-  } catch (const InputError& e) {
-    PostMessage(state, std::string("GrabCut: ") + e.reason());
-    return;
-  }
-  if (result.polygon.empty()) {
+  const std::optional<OutlineResult> outlined = TryOutline(state, session);
+  if (!outlined || outlined->polygon.empty()) {
     session.strokes.pop_back();  // as if it had not been drawn
-    PostMessage(state, "GrabCut found no part with that stroke: " + result.message);
+    if (outlined) PostMessage(state, "GrabCut found no part with that stroke: " + outlined->message);
     return;
   }
+  const OutlineResult& result = *outlined;
   LabelMeDocument& document = state->annotation->labelme;
   // Its polygon, unless it was deleted or the list reordered since.
   const bool ours = session.shape >= 0 && session.shape < static_cast<int>(document.shapes.size()) &&
