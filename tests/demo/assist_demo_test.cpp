@@ -2,6 +2,9 @@
 // truth: GrabCut outlines against the parts' visible regions, vanishing points against the
 // true cameras. The figures over more images and seeds: tests/bench/assist_report.
 #include <map>
+#include <string>
+
+#include <unistd.h>
 
 #include "demo/assist_measure.h"
 #include "test_util.h"
@@ -13,7 +16,10 @@ namespace {
 using namespace assist_measure;
 
 const std::vector<DemoView>& Views() {
-  static const std::vector<DemoView> views = LoadDemoViews(testing::FreshDir("assist_demo"), 1, 3);
+  // A folder of this process's own: ctest runs the two cases at once, and a shared one was
+  // wiped by one while the other read it ("chair_02.json: no such file").
+  static const std::vector<DemoView> views =
+      LoadDemoViews(testing::FreshDir("assist_demo_" + std::to_string(::getpid())), 1, 3);
   return views;
 }
 
